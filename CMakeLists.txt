@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.22)
+project(cotransport VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(COTRANSPORT_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Every dependency is a Debian package; nothing is fetched at configure time.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Double precision: the single-precision build drifts ~7e-6 m in final error
+# over 4e5 steps, which is above the 1e-6 m the theory checks hold us to.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+add_library(Bullet::Bullet ALIAS PkgConfig::BULLET)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+add_subdirectory(controllers)
+add_subdirectory(physics)
+add_subdirectory(app)
+
+if(COTRANSPORT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,30 @@
+# The app's core: scenario → simulation → trajectory, and the trajectory's
+# JSON form. Rendering (render/) and the web site export (site/) read only
+# the trajectory.
+add_library(cotransport_core
+  scenario/shapes.cpp
+  scenario/mass_properties.cpp
+  scenario/obj_mesh.cpp
+  scenario/scenario.cpp
+  scenario/scenario_file.cpp
+  simulation/simulate.cpp
+  trajectory/trajectory.cpp
+  trajectory/theory.cpp
+  trajectory/trajectory_json.cpp
+  trajectory/regression.cpp
+  common/atomic_file.cpp
+  common/json_node.cpp
+  common/rotation.cpp
+)
+target_include_directories(cotransport_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cotransport_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cotransport_controllers cotransport_physics)
+
+add_executable(cotransport
+  cli/args.cpp
+  cli/main.cpp
+  cli/scenario_runs.cpp
+  cli/cmd_run.cpp
+  cli/cmd_verify.cpp
+)
+target_link_libraries(cotransport PRIVATE cotransport_core)

@@ -1,0 +1,84 @@
+#include "app/cli/args.h"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+namespace cot::cli {
+
+ArgParser::ArgParser(std::string usage, std::string description)
+    : usage_(std::move(usage)), description_(std::move(description)) {}
+
+void ArgParser::flag(const std::string& name, bool* out, const std::string& help) {
+  specs_.push_back({name, "", help, out, nullptr});
+}
+
+void ArgParser::option(const std::string& name, std::string* out, const std::string& metavar, const std::string& help) {
+  specs_.push_back({name, metavar, help, nullptr, out});
+}
+
+void ArgParser::positionals(std::vector<std::string>* out, std::size_t minimum) {
+  positionals_ = out;
+  minimum_positionals_ = minimum;
+}
+
+bool ArgParser::parse(const std::vector<std::string>& args) {
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << help();
+      return false;
+    }
+    if (arg.size() > 1 && arg[0] == '-') {
+      const auto eq = arg.find('=');
+      const std::string name = arg.substr(0, eq);
+      const Spec* spec = nullptr;
+      for (const auto& s : specs_)
+        if (s.name == name) spec = &s;
+      if (!spec) throw UsageError("unknown option " + name);
+      if (spec->flag) {
+        if (eq != std::string::npos) throw UsageError(name + " takes no value");
+        *spec->flag = true;
+      } else if (eq != std::string::npos) {
+        *spec->value = arg.substr(eq + 1);
+      } else {
+        if (i + 1 >= args.size()) throw UsageError(name + " needs a value (" + spec->metavar + ")");
+        *spec->value = args[++i];
+      }
+      continue;
+    }
+    if (!positionals_) throw UsageError("unexpected argument " + arg);
+    positionals_->push_back(arg);
+  }
+  if (positionals_ && positionals_->size() < minimum_positionals_) throw UsageError("missing arguments");
+  return true;
+}
+
+std::string ArgParser::help() const {
+  std::ostringstream out;
+  out << "usage: cotransport " << usage_ << "\n\n" << description_ << "\n";
+  if (!specs_.empty()) out << "\noptions:\n";
+  for (const auto& s : specs_) {
+    std::string left = "  " + s.name + (s.metavar.empty() ? "" : " " + s.metavar);
+    if (left.size() < 26) left.resize(26, ' ');
+    else left += "\n" + std::string(26, ' ');
+    out << left << s.help << "\n";
+  }
+  out << "  --help                  show this help\n";
+  return out.str();
+}
+
+double parse_number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value))
+    throw UsageError(option + " must be a number, got '" + text + "'");
+  return value;
+}
+
+}  // namespace cot::cli

@@ -1,0 +1,57 @@
+// cotransport run: simulate scenarios and write their outputs.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/scenario_runs.h"
+#include "app/trajectory/trajectory_json.h"
+
+namespace cot::cli {
+
+namespace {
+
+void print_summary(const CompletedRun& run, const std::filesystem::path& trajectory_file) {
+  const Summary& s = run.trajectory.summary;
+  std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
+              s.steps, run.wall_seconds);
+  std::printf("  final error     |e_o|  = %.9f m  [%.6f, %.6f, %.6f]\n", s.final_error_norm, s.final_error.x(),
+              s.final_error.y(), s.final_error.z());
+  std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
+              std::abs(s.final_error_norm - s.predicted_error_norm));
+  if (s.settled)
+    std::printf("  settled         yes, from t = %.3f s\n", *s.settling_time);
+  else
+    std::printf("  settled         no\n");
+  std::printf("  trajectory      %s\n", trajectory_file.string().c_str());
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  std::string out_dir = "out";
+  bool no_video = false;
+  ArgParser parser("run SCENARIO.json... [options]",
+                   "Simulates each scenario and writes OUT/<name>.trajectory.json, then prints a summary:\n"
+                   "final payload error, the theory's prediction, whether and when it settled.\n"
+                   "All scenarios are checked before any is run; a bad one exits with code 2.");
+  parser.positionals(&files, 1);
+  parser.option("--out", &out_dir, "DIR", "output folder (created if missing; default: out)");
+  parser.flag("--no-video", &no_video, "write no video");
+  if (!parser.parse(args)) return kExitOk;
+
+  const auto scenarios = load_scenarios(files);
+  std::filesystem::create_directories(out_dir);
+  for (const auto& scenario : scenarios) {
+    const CompletedRun run = simulate_scenario(scenario);
+    print_warnings(run);
+    const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
+    print_summary(run, trajectory_file);
+  }
+  return kExitOk;
+}
+
+}  // namespace cot::cli

@@ -1,0 +1,13 @@
+#pragma once
+// The subcommands of `cotransport`. Each takes the arguments after its name
+// and returns the process exit code (see ExitCode in args.h).
+
+#include <string>
+#include <vector>
+
+namespace cot::cli {
+
+int run_command(const std::vector<std::string>& args);
+int verify_command(const std::vector<std::string>& args);
+
+}  // namespace cot::cli

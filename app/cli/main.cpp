@@ -1,0 +1,66 @@
+// cotransport: simulate, render and check teams of free-flying robots that
+// carry a payload in microgravity.
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/common/json_node.h"
+
+namespace {
+
+struct Subcommand {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>&);
+};
+
+const std::vector<Subcommand>& subcommands() {
+  static const std::vector<Subcommand> list = {
+      {"run", "simulate scenarios, write trajectories (and videos, and the viewer site)", cot::cli::run_command},
+      {"verify", "simulate scenarios and check final errors against the theory and expectations",
+       cot::cli::verify_command},
+  };
+  return list;
+}
+
+void print_usage(std::ostream& out) {
+  out << "usage: cotransport COMMAND [options]\n\ncommands:\n";
+  for (const auto& c : subcommands()) out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  out << "\n'cotransport COMMAND --help' describes a command.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    print_usage(std::cerr);
+    return cot::cli::kExitBadInput;
+  }
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_usage(std::cout);
+    return cot::cli::kExitOk;
+  }
+  for (const auto& c : subcommands()) {
+    if (args[0] != c.name) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    try {
+      return c.run(rest);
+    } catch (const cot::cli::UsageError& e) {
+      std::cerr << "cotransport " << c.name << ": " << e.what() << "\nTry 'cotransport " << c.name << " --help'.\n";
+      return cot::cli::kExitBadInput;
+    } catch (const cot::InputError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return cot::cli::kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "cotransport " << c.name << ": " << e.what() << "\n";
+      return cot::cli::kExitCheckFailed;
+    }
+  }
+  std::cerr << "cotransport: unknown command '" << args[0] << "'\n";
+  print_usage(std::cerr);
+  return cot::cli::kExitBadInput;
+}

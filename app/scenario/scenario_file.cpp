@@ -1,0 +1,329 @@
+#include "app/scenario/scenario_file.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <regex>
+
+#include "app/scenario/mass_properties.h"
+#include "app/scenario/obj_mesh.h"
+#include "app/common/json_node.h"
+
+namespace cot {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+// Trajectory storage above this many numbers would not fit comfortably in
+// memory (8 bytes each) nor in a JSON file (≈10 bytes each): ~1 GB.
+constexpr double kMaxRecordedValues = 1e8;
+
+Vec3 optional_vec3(const JsonNode& parent, const char* key) {
+  const auto node = parent.find(key);
+  return node ? node->vec3() : Vec3::Zero();
+}
+
+class Loader {
+ public:
+  explicit Loader(std::filesystem::path source) : source_(std::move(source)), file_(source_.string()) {}
+
+  Scenario load(const json& document) {
+    const JsonNode root(document, "", file_);
+    root.expect_object({"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation",
+                        "expect"});
+    Scenario s;
+    s.source = source_;
+    const JsonNode format = root.at("format");
+    if (format.string() != kScenarioFormat) format.fail(std::string("must be \"") + kScenarioFormat + "\"");
+    s.name = parse_name(root.at("name"));
+    s.title = root.find("title") ? root.at("title").string() : s.name;
+
+    const JsonNode robot = root.at("robot");
+    robot.expect_object({"mass", "size"});
+    s.robot_mass = robot.at("mass").positive();
+    s.robot_size = robot.at("size").positive();
+
+    const JsonNode robots = root.at("robots");
+    if (robots.array_size() == 0) robots.fail("must list at least one robot");
+    for (std::size_t i = 0; i < robots.array_size(); ++i) {
+      const JsonNode r = robots.element(i);
+      r.expect_object({"position", "grip"});
+      RobotSpec spec;
+      spec.position = r.at("position").vec3();
+      if (auto grip = r.find("grip")) spec.grip = grip->vec3();
+      s.robots.push_back(spec);
+    }
+
+    s.payload = parse_payload(root.at("payload"));
+    s.controller = parse_controller(root.at("controller"));
+    s.target = root.at("target").vec3();
+    s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
+    if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
+    return s;
+  }
+
+ private:
+  static std::string parse_name(const JsonNode& node) {
+    // The name becomes a file name: nothing that could leave the output folder.
+    static const std::regex kName("[A-Za-z0-9_-]{1,100}");
+    const std::string name = node.string();
+    if (!std::regex_match(name, kName)) node.fail("must be 1 to 100 letters, digits, '-' or '_'");
+    return name;
+  }
+
+  PayloadSpec parse_payload(const JsonNode& node) {
+    node.expect_object({"shape", "mass", "inertia", "position", "orientation", "velocity", "angular_velocity"});
+    PayloadSpec p;
+    const JsonNode mass = node.at("mass");
+    p.mass = mass.positive();
+    p.shape = parse_shape(node.at("shape"), p.mass, mass);
+    if (auto inertia = node.find("inertia")) p.inertia = parse_inertia(*inertia);
+    p.position = node.at("position").vec3();
+    p.orientation = optional_vec3(node, "orientation");
+    p.velocity = optional_vec3(node, "velocity");
+    p.angular_velocity = optional_vec3(node, "angular_velocity");
+    return p;
+  }
+
+  // `mass` is what this shape weighs; `mass_node` is where that came from,
+  // for the message when compound part masses do not add up to it.
+  Shape parse_shape(const JsonNode& node, double mass, const JsonNode& mass_node) {
+    if (!node.value().is_object()) node.fail("must be an object");
+    const JsonNode type_node = node.at("type");
+    const std::string type = type_node.string();
+    if (type == "box") {
+      node.expect_object({"type", "size"});
+      return BoxShape{node.at("size").positive_vec3()};
+    }
+    if (type == "sphere") {
+      node.expect_object({"type", "radius"});
+      return SphereShape{node.at("radius").positive()};
+    }
+    if (type == "cylinder") {
+      node.expect_object({"type", "radius", "length", "axis"});
+      CylinderShape c{node.at("radius").positive(), node.at("length").positive(), 2};
+      if (auto axis = node.find("axis")) {
+        const std::string a = axis->string();
+        if (a != "x" && a != "y" && a != "z") axis->fail("must be \"x\", \"y\" or \"z\"");
+        c.axis = a[0] - 'x';
+      }
+      return c;
+    }
+    if (type == "mesh") {
+      node.expect_object({"type", "file", "scale"});
+      return parse_mesh(node);
+    }
+    if (type == "compound") {
+      node.expect_object({"type", "parts"});
+      return parse_compound(node.at("parts"), mass, mass_node);
+    }
+    type_node.fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\", \"compound\"");
+  }
+
+  MeshShape parse_mesh(const JsonNode& node) {
+    MeshShape m;
+    const JsonNode file = node.at("file");
+    m.file = file.string();
+    if (auto scale = node.find("scale"))
+      m.scale = scale->value().is_number() ? Vec3::Constant(scale->positive()) : scale->positive_vec3();
+    const auto resolved = source_.parent_path() / m.file;
+    try {
+      m.mesh = read_obj(resolved);
+    } catch (const std::runtime_error& e) {
+      file.fail(std::string("cannot load mesh: ") + e.what());
+    }
+    if (auto problem = closed_surface_problem(m.mesh))
+      file.fail("mesh " + resolved.string() + " is not a closed surface: " + *problem);
+    for (auto& v : m.mesh.vertices) v = v.cwiseProduct(m.scale);
+    const double v = mesh_moments(m.mesh).volume;
+    // Faces wound clockwise from outside give a negative volume: flip them.
+    if (v < 0.0) flip_orientation(&m.mesh);
+    const Eigen::AlignedBox3d bounds = [&] {
+      Eigen::AlignedBox3d b;
+      for (const auto& p : m.mesh.vertices) b.extend(p);
+      return b;
+    }();
+    if (std::abs(v) <= 1e-9 * bounds.volume()) file.fail("mesh " + resolved.string() + " encloses no volume");
+    return m;
+  }
+
+  CompoundShape parse_compound(const JsonNode& parts, double mass, const JsonNode& mass_node) {
+    if (parts.array_size() == 0) parts.fail("must list at least one part");
+    CompoundShape c;
+    std::size_t with_mass = 0;
+    double mass_sum = 0.0;
+    for (std::size_t i = 0; i < parts.array_size(); ++i) {
+      const JsonNode part = parts.element(i);
+      part.expect_object({"shape", "position", "orientation", "mass"});
+      if (auto m = part.find("mass")) {
+        ++with_mass;
+        mass_sum += m->positive();
+      }
+    }
+    if (with_mass != 0 && with_mass != parts.array_size())
+      parts.fail("give a mass for every part or for none (" + std::to_string(with_mass) + " of " +
+                 std::to_string(parts.array_size()) + " have one)");
+    if (with_mass != 0 && std::isnan(mass))
+      parts.fail("a nested compound can give part masses only when its own part gives a mass");
+    if (with_mass != 0 && std::abs(mass_sum - mass) > 1e-9 * mass)
+      parts.fail("part masses add up to " + json(mass_sum).dump() + " but " + mass_node.path() + " is " +
+                 json(mass).dump());
+    for (std::size_t i = 0; i < parts.array_size(); ++i) {
+      const JsonNode part = parts.element(i);
+      CompoundPart p;
+      p.position = part.at("position").vec3();
+      p.orientation = optional_vec3(part, "orientation");
+      if (auto m = part.find("mass")) p.mass = m->number();
+      c.parts.push_back(std::move(p));
+    }
+    // Shapes last: a part without a given mass gets its share by volume.
+    for (std::size_t i = 0; i < parts.array_size(); ++i) {
+      const JsonNode part = parts.element(i);
+      const auto mass_of_part = part.find("mass");
+      // NaN: this part's mass is a share by volume, not known while parsing.
+      const double part_mass = mass_of_part ? *c.parts[i].mass : std::nan("");
+      c.parts[i].shape = parse_shape(part.at("shape"), part_mass, mass_of_part ? *mass_of_part : mass_node);
+    }
+    return c;
+  }
+
+  static Mat3 parse_inertia(const JsonNode& node) {
+    Mat3 I = Mat3::Zero();
+    const std::size_t n = node.array_size();
+    if (n == 3 && node.element(0).value().is_number()) {
+      I = node.positive_vec3().asDiagonal();
+    } else if (n == 3) {
+      for (int r = 0; r < 3; ++r) I.row(r) = node.element(r).vec3().transpose();
+      if (!I.isApprox(I.transpose(), 1e-12 * I.norm())) node.fail("must be a symmetric 3x3 matrix");
+    } else {
+      node.fail("must be [Ixx, Iyy, Izz] or a 3x3 array");
+    }
+    const Vec3 principal = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();
+    if (!(principal.minCoeff() > 0.0)) node.fail("must be positive definite");
+    // Any real body has I1 + I2 >= I3 for its principal moments.
+    if (principal(0) + principal(1) < principal(2) * (1.0 - 1e-9))
+      node.fail("is not a physical inertia: principal moments violate I1 + I2 >= I3");
+    return I;
+  }
+
+  static controllers::ControllerConfig parse_controller(const JsonNode& node) {
+    if (!node.value().is_object()) node.fail("must be an object");
+    const JsonNode type = node.at("type");
+    if (type.string() != "pd") type.fail("must be \"pd\"");
+    node.expect_object({"type", "kp", "kd"});
+    return controllers::PdGains{node.at("kp").positive(), node.at("kd").positive()};
+  }
+
+  static SimulationSpec parse_simulation(const JsonNode& node, std::size_t robot_count) {
+    node.expect_object({"duration", "timestep", "output_rate"});
+    SimulationSpec s;
+    const JsonNode duration = node.at("duration");
+    s.duration = duration.positive();
+    if (auto dt = node.find("timestep")) {
+      s.timestep = dt->positive();
+      if (s.timestep > s.duration) dt->fail("must be <= simulation.duration (" + json(s.duration).dump() + ")");
+    }
+    if (auto rate = node.find("output_rate")) {
+      s.output_rate = rate->positive();
+      if (s.output_rate * s.timestep > 1.0 + 1e-12)
+        rate->fail("must be <= 1 / simulation.timestep (" + json(1.0 / s.timestep).dump() + ")");
+    }
+    if (s.duration / s.timestep > 9.0e15) duration.fail("needs more steps than can be counted at this timestep");
+    const double frames = std::floor(s.duration * s.output_rate) + 2.0;
+    const double values = frames * (18.0 + 6.0 * static_cast<double>(robot_count));
+    if (values > kMaxRecordedValues)
+      duration.fail("would record " + json(frames).dump() + " frames of " + std::to_string(robot_count) +
+                    " robots, more than fits in memory; shorten the run or lower simulation.output_rate");
+    return s;
+  }
+
+  static ExpectSpec parse_expect(const JsonNode& node) {
+    node.expect_object({"final_error_norm", "tolerance", "settled", "settling_time_max"});
+    ExpectSpec e;
+    e.final_error_norm = node.at("final_error_norm").non_negative();
+    e.tolerance = node.at("tolerance").positive();
+    if (auto settled = node.find("settled")) e.settled = settled->boolean();
+    if (auto t = node.find("settling_time_max")) e.settling_time_max = t->positive();
+    return e;
+  }
+
+  std::filesystem::path source_;
+  std::string file_;
+};
+
+ordered_json vec_json(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+
+ordered_json shape_to_json(const Shape& shape) {
+  struct Visitor {
+    ordered_json operator()(const BoxShape& b) const { return {{"type", "box"}, {"size", vec_json(b.size)}}; }
+    ordered_json operator()(const SphereShape& s) const { return {{"type", "sphere"}, {"radius", s.radius}}; }
+    ordered_json operator()(const CylinderShape& c) const {
+      return {{"type", "cylinder"}, {"radius", c.radius}, {"length", c.length}, {"axis", std::string(1, char('x' + c.axis))}};
+    }
+    ordered_json operator()(const MeshShape& m) const { return {{"type", "mesh"}, {"file", m.file}, {"scale", vec_json(m.scale)}}; }
+    ordered_json operator()(const CompoundShape& c) const {
+      ordered_json parts = ordered_json::array();
+      for (const auto& p : c.parts) {
+        ordered_json part = {{"shape", shape_to_json(p.shape)}, {"position", vec_json(p.position)},
+                     {"orientation", vec_json(p.orientation)}};
+        if (p.mass) part["mass"] = *p.mass;
+        parts.push_back(part);
+      }
+      return {{"type", "compound"}, {"parts", parts}};
+    }
+  };
+  return std::visit(Visitor{}, shape);
+}
+
+}  // namespace
+
+Scenario parse_scenario(const json& document, const std::filesystem::path& source) {
+  return Loader(source).load(document);
+}
+
+Scenario load_scenario(const std::filesystem::path& file) {
+  return parse_scenario(read_json_file(file.string()), file);
+}
+
+ordered_json scenario_to_json(const Scenario& s) {
+  ordered_json payload = {{"shape", shape_to_json(s.payload.shape)},
+                  {"mass", s.payload.mass},
+                  {"position", vec_json(s.payload.position)},
+                  {"orientation", vec_json(s.payload.orientation)},
+                  {"velocity", vec_json(s.payload.velocity)},
+                  {"angular_velocity", vec_json(s.payload.angular_velocity)}};
+  if (s.payload.inertia) {
+    const Mat3& I = *s.payload.inertia;
+    payload["inertia"] = ordered_json::array({vec_json(I.row(0)), vec_json(I.row(1)), vec_json(I.row(2))});
+  }
+  ordered_json robots = ordered_json::array();
+  for (const auto& r : s.robots) {
+    ordered_json robot = {{"position", vec_json(r.position)}};
+    if (r.grip) robot["grip"] = vec_json(*r.grip);
+    robots.push_back(robot);
+  }
+  const auto& pd = std::get<controllers::PdGains>(s.controller);
+  ordered_json out = {{"format", kScenarioFormat},
+              {"name", s.name},
+              {"title", s.title},
+              {"payload", payload},
+              {"robot", {{"mass", s.robot_mass}, {"size", s.robot_size}}},
+              {"robots", robots},
+              {"controller", {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}}},
+              {"target", vec_json(s.target)},
+              {"simulation",
+               {{"duration", s.simulation.duration},
+                {"timestep", s.simulation.timestep},
+                {"output_rate", s.simulation.output_rate}}}};
+  if (s.expect) {
+    ordered_json e = {{"final_error_norm", s.expect->final_error_norm}, {"tolerance", s.expect->tolerance}};
+    if (s.expect->settled) e["settled"] = *s.expect->settled;
+    if (s.expect->settling_time_max) e["settling_time_max"] = *s.expect->settling_time_max;
+    out["expect"] = e;
+  }
+  return out;
+}
+
+}  // namespace cot

@@ -1,0 +1,34 @@
+#pragma once
+// The step loop: scenario → one rigid body (physics/) + one controller per
+// robot (controllers/) → trajectory.
+//
+// Each step, for every robot i: sense (x_i, ẋ_i from the body's state at that
+// robot's point) → controller i → apply its force at x_i → then one physics
+// step. The loop is the only place where robot and body meet, so sensing
+// noise or delay, actuator limits, a slower control rate or robot failures
+// are changes to the loop (or to a wrapper around a Controller), never to the
+// physics or to the controllers.
+
+#include <functional>
+#include <memory>
+
+#include "app/scenario/mass_properties.h"
+#include "app/scenario/scenario.h"
+#include "app/trajectory/trajectory.h"
+#include "controllers/controller.h"
+
+namespace cot {
+
+using ControllerFactory =
+    std::function<std::unique_ptr<controllers::Controller>(const controllers::ControllerConfig&)>;
+
+// Physics steps a scenario takes: duration / timestep, rounded up, so that
+// the run covers at least `duration`.
+long long step_count(const SimulationSpec& simulation);
+
+// Runs the scenario to its end. `make_controller` is called once per robot.
+Trajectory simulate(const Scenario& scenario, const MassProperties& mass,
+                    const ControllerFactory& make_controller = controllers::make_controller,
+                    const SettleRule& settle_rule = {});
+
+}  // namespace cot

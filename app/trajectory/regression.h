@@ -1,0 +1,33 @@
+#pragma once
+// Regression checks of a finished run: against the theory and against the
+// scenario's own `expect` block.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/scenario/scenario.h"
+#include "app/trajectory/trajectory.h"
+
+namespace cot {
+
+struct Check {
+  std::string name;    // "theory", "expect.final_error_norm", ...
+  bool passed = false;
+  std::string detail;  // numbers, for the table
+};
+
+// Default for the theory check: the final |e_o| must equal |ρ_o|/N this
+// closely. A settled PD run reaches the equilibrium to ~1e-9 m; 1e-6 m leaves
+// room for slow rotational modes without hiding a wrong model.
+inline constexpr double kTheoryTolerance = 1e-6;
+
+// A run that has not settled cannot be held to the equilibrium of the
+// theory: the theory check then fails, unless the scenario expects
+// `settled: false`, in which case it is not made.
+std::vector<Check> check_run(const Trajectory& trajectory, const std::optional<ExpectSpec>& expect,
+                             double theory_tolerance = kTheoryTolerance);
+
+bool all_passed(const std::vector<Check>& checks);
+
+}  // namespace cot

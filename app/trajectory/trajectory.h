@@ -1,0 +1,85 @@
+#pragma once
+// What a run produced: everything the renderer, the JSON exporter, the web
+// viewer and the tests read. Nothing here refers to Bullet.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cot {
+
+using Vec3 = Eigen::Vector3d;
+
+// One leaf of the payload's shape, posed in the payload frame P, for drawing.
+struct PayloadPart {
+  enum class Kind { kBox, kSphere, kCylinder, kMesh };
+  Kind kind = Kind::kBox;
+  Vec3 size = Vec3::Zero();        // box: full edge lengths
+  double radius = 0.0;             // sphere, cylinder
+  double length = 0.0;             // cylinder
+  int axis = 2;                    // cylinder: 0 = x, 1 = y, 2 = z
+  std::vector<Vec3> vertices;      // mesh, scaled, in the part frame
+  std::vector<std::array<int, 3>> triangles;
+  Vec3 position = Vec3::Zero();    // part frame origin in P
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // part → P
+};
+
+// The team as built: fixed for the whole run, all in the payload frame P.
+struct TeamGeometry {
+  std::vector<PayloadPart> payload_parts;
+  Vec3 payload_com = Vec3::Zero();            // O in P
+  double robot_size = 0.0;                    // cube edge
+  std::vector<Vec3> robot_positions;          // robot centres in P
+  std::vector<std::optional<Vec3>> robot_grips;
+};
+
+// Thresholds of the settling rule, documented in docs/trajectory-format.md.
+struct SettleRule {
+  double speed = 1e-4;           // |v_O| at the last frame (m/s)
+  double angular_speed = 1e-4;   // |ω| at the last frame (rad/s)
+  double centroid_error = 1e-4;  // |mean x_i − x_d| at the last frame (m)
+  double position_band = 1e-3;   // settling band around the final position of O (m)
+  double angle_band = 1e-3;      // settling band around the final orientation (rad)
+};
+
+struct Summary {
+  Vec3 final_error = Vec3::Zero();            // e_o = x_o - x_d at the last frame
+  double final_error_norm = 0.0;
+  Vec3 predicted_error = Vec3::Zero();        // e_o* = -(1/N) R_final ρ_o
+  double predicted_error_norm = 0.0;          // |ρ_o| / N
+  Vec3 rho_o = Vec3::Zero();                  // Σ r_{i,o}, payload frame
+  Vec3 final_orientation = Vec3::Zero();      // roll, pitch, yaw
+  bool settled = false;
+  std::optional<double> settling_time;        // s; empty when not settled
+  SettleRule settle_rule;                     // the thresholds that decided `settled`
+  std::vector<std::string> warnings;
+  long long steps = 0;                        // physics steps taken
+};
+
+// Samples, column-wise; frame k of every column belongs to time t[k].
+struct Trajectory {
+  std::string name;
+  std::string title;
+  Vec3 target = Vec3::Zero();
+  TeamGeometry geometry;
+
+  std::vector<double> t;
+  std::vector<Vec3> payload_position;                   // O, world
+  std::vector<Eigen::Quaterniond> payload_orientation;  // P → world
+  std::vector<Vec3> payload_velocity;                   // of O, world
+  std::vector<Vec3> payload_angular_velocity;           // payload frame
+  std::vector<std::vector<Vec3>> robot_positions;       // [frame][robot], world
+  std::vector<std::vector<Vec3>> robot_forces;          // [frame][robot], world
+  std::vector<double> lyapunov;                         // V, Eq. (16)
+
+  Summary summary;
+
+  std::size_t frame_count() const { return t.size(); }
+  std::size_t robot_count() const { return geometry.robot_positions.size(); }
+  // Pose of the payload frame P in the world at frame k.
+  Eigen::Isometry3d payload_pose(std::size_t k) const;
+};
+
+}  // namespace cot
