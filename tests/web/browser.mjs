@@ -1,0 +1,45 @@
+// Starts Debian's Chromium headless through playwright-core (never a
+// downloaded browser), with WebGL in software (SwiftShader) and none of the
+// background traffic that a closed network refuses.
+
+import { existsSync, mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { createRequire } from 'node:module';
+
+// playwright-core is installed under web/ (npm ci --prefix web).
+const require = createRequire(new URL('../../web/package.json', import.meta.url));
+
+const CANDIDATES = [process.env.COTRANSPORT_CHROMIUM, '/usr/bin/chromium', '/usr/bin/chromium-browser'];
+
+// The Chromium executable, or null when none is installed.
+export function findChromium() {
+  return CANDIDATES.find((path) => path && existsSync(path)) ?? null;
+}
+
+// Resolves to { browser context, close() }; every launch gets a fresh profile folder.
+export async function launchChromium(executablePath) {
+  const { chromium } = require('playwright-core');
+  const profile = mkdtempSync(join(tmpdir(), 'cotransport-chromium-'));
+  const args = [
+    '--headless', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync',
+    // Files opened from file:// may read other local files only with this; the standalone test
+    // opens one page from disk and must work without it, so it is not passed.
+  ];
+  if (process.getuid?.() === 0) args.push('--no-sandbox');  // Chromium refuses to start sandboxed as root
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath,
+    headless: true,
+    args,
+    viewport: { width: 1280, height: 900 },
+  });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      rmSync(profile, { recursive: true, force: true });
+    },
+  };
+}

@@ -1,0 +1,129 @@
+// Writes trajectory files that follow docs/trajectory-format.md exactly, for
+// the browser tests and the load benchmark: a box payload carried by N robots
+// on its faces, moving to the target along a damped curve while it turns
+// back to level. The motion is made up; the layout of the file is not.
+
+import { writeFileSync } from 'node:fs';
+
+const BOX = [1.2, 0.8, 0.4];
+const ROBOT_SIZE = 0.32;
+
+// Options: name, title, robots (N), frames (K), rate (Hz), start ([x, y, z] of O at t = 0),
+// meshPart (also give the payload a small mesh part on top, to draw a mesh).
+export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots = 4, frames = 301, rate = 30,
+  start = [2.0, 1.5, 1.0], meshPart = true } = {}) {
+  const timestep = 0.002;
+  const stepsPerFrame = Math.round(1 / (rate * timestep));
+  const robotPoints = robotLayout(robots);
+  const rho = robotPoints.reduce((sum, p) => sum.map((s, j) => s + p.position[j]), [0, 0, 0]);
+  const predicted = rho.map((v) => -v / robots);
+  const target = [0, 0, 0];
+  const columns = { t: [], payload_position: [], payload_orientation: [], payload_velocity: [],
+    payload_angular_velocity: [], robot_positions: [], robot_forces: [], lyapunov: [] };
+  const duration = (frames - 1) * stepsPerFrame * timestep;
+  for (let k = 0; k < frames; k++) {
+    const t = k * stepsPerFrame * timestep;
+    const decay = Math.exp(-6 * t / duration);
+    const swing = Math.cos(3 * Math.PI * t / duration);
+    const position = start.map((s, j) => target[j] + predicted[j] + (s - predicted[j]) * decay * swing);
+    const euler = [0.39 * decay, 0.31 * decay * swing, 0.52 * decay];
+    const q = quaternionFromEuler(euler);
+    columns.t.push(round(t, 9));
+    columns.payload_position.push(position.map((v) => round(v, 6)));
+    columns.payload_orientation.push(q.map((v) => round(v, 9)));
+    columns.payload_velocity.push([0, 0, 0]);
+    columns.payload_angular_velocity.push([0, 0, 0]);
+    columns.robot_positions.push(robotPoints.map((p) => add(position, rotate(q, p.position)).map((v) => round(v, 6))));
+    columns.robot_forces.push(robotPoints.map(() => [0, 0, 0]));
+    columns.lyapunov.push(round(decay, 9));
+  }
+  const last = columns.payload_position[frames - 1];
+  const finalError = last.map((v, j) => v - target[j]);
+  const norm = (v) => Math.hypot(...v);
+  return {
+    format: 'cotransport.trajectory/1',
+    name,
+    title,
+    summary: {
+      robot_count: robots, steps: (frames - 1) * stepsPerFrame, final_time: duration,
+      final_error: finalError, final_error_norm: norm(finalError),
+      predicted_error: predicted, predicted_error_norm: norm(rho) / robots, rho_o: rho,
+      final_orientation: [0, 0, 0], settled: false, settling_time: null,
+      settle_rule: { speed: 1e-4, angular_speed: 1e-4, centroid_error: 1e-4, position_band: 1e-3, angle_band: 1e-3 },
+      warnings: robots === 1 ? ['one robot: rotation about any axis through the robot is undamped'] : [],
+    },
+    scenario: {
+      format: 'cotransport.scenario/1', name, title,
+      payload: { shape: { type: 'box', size: BOX }, mass: 20, position: start, orientation: [0.39, 0.31, 0.52],
+        velocity: [0, 0, 0], angular_velocity: [0, 0, 0] },
+      robot: { mass: 9.58, size: ROBOT_SIZE },
+      robots: robotPoints.map((p) => ({ position: p.position, grip: p.grip })),
+      controller: { type: 'pd', kp: 0.5, kd: 2 },
+      target,
+      simulation: { duration, timestep, output_rate: rate },
+    },
+    mass_properties: {
+      payload: { mass: 20, center_of_mass: [0, 0, 0], inertia: [[1.33, 0, 0], [0, 2.67, 0], [0, 0, 3.47]] },
+      system: { mass: 20 + 9.58 * robots, center_of_mass: rho.map((v) => v * 9.58 / (20 + 9.58 * robots)),
+        inertia: [[1, 0, 0], [0, 1, 0], [0, 0, 1]] },
+    },
+    geometry: {
+      payload_com: [0, 0, 0],
+      robot_size: ROBOT_SIZE,
+      robots: robotPoints.map((p) => ({ position: p.position, grip: p.grip })),
+      payload_parts: [
+        { type: 'box', size: BOX, position: [0, 0, 0], orientation: [0, 0, 0, 1] },
+        ...(meshPart ? [{ type: 'mesh', position: [0, 0, BOX[2] / 2], orientation: [0, 0, 0, 1],
+          vertices: [[-0.2, -0.2, 0], [0.2, -0.2, 0], [0.2, 0.2, 0], [-0.2, 0.2, 0], [0, 0, 0.25]],
+          triangles: [[0, 2, 1], [0, 3, 2], [0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]] }] : []),
+      ],
+    },
+    frames: { count: frames, ...columns },
+  };
+}
+
+export function writeTrajectory(path, options) {
+  writeFileSync(path, JSON.stringify(makeTrajectory(options)));
+}
+
+// Robots around the box's side faces, centres just outside, grips on the faces;
+// the layout is lopsided on purpose so that ρ_o ≠ 0.
+function robotLayout(count) {
+  const half = BOX.map((v) => v / 2);
+  const out = [];
+  for (let i = 0; i < count; i++) {
+    const angle = (2 * Math.PI * i) / count + 0.3;
+    const c = Math.cos(angle), s = Math.sin(angle);
+    // Scale the direction to reach the box side it points at.
+    const reach = Math.min(half[0] / Math.abs(c || 1e-9), half[1] / Math.abs(s || 1e-9));
+    const grip = [c * reach, s * reach, (i % 3 - 1) * 0.1];
+    const outward = Math.abs(c) * half[1] > Math.abs(s) * half[0] ? [Math.sign(c), 0, 0] : [0, Math.sign(s), 0];
+    const gap = ROBOT_SIZE / 2 + 0.08;
+    out.push({ grip, position: grip.map((v, j) => v + outward[j] * gap) });
+  }
+  return out;
+}
+
+// R = Rz(ψ)·Ry(θ)·Rx(φ) as [x, y, z, w].
+function quaternionFromEuler([roll, pitch, yaw]) {
+  const [cr, sr] = [Math.cos(roll / 2), Math.sin(roll / 2)];
+  const [cp, sp] = [Math.cos(pitch / 2), Math.sin(pitch / 2)];
+  const [cy, sy] = [Math.cos(yaw / 2), Math.sin(yaw / 2)];
+  return [sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy];
+}
+
+function rotate([x, y, z, w], v) {
+  // v + 2w(q×v) + 2q×(q×v)
+  const u = [y * v[2] - z * v[1], z * v[0] - x * v[2], x * v[1] - y * v[0]];
+  const uu = [y * u[2] - z * u[1], z * u[0] - x * u[2], x * u[1] - y * u[0]];
+  return v.map((vj, j) => vj + 2 * w * u[j] + 2 * uu[j]);
+}
+
+function add(a, b) {
+  return a.map((v, j) => v + b[j]);
+}
+
+// Rounded to `digits` decimals, as the format rounds frames.
+function round(value, digits) {
+  return Number(value.toFixed(digits));
+}

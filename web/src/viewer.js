@@ -1,0 +1,387 @@
+// The viewer page: loads one or more runs (inlined in a standalone page,
+// `?run=<url>` once or more, a picked file, or dropped files), then shows them
+// in one 3D scene with playback controls, plots and the facts table.
+//
+// `<body data-ready>` is set once a run's first frame is drawn and
+// `<body data-error="...">` when loading failed, for tests and benchmarks.
+
+import { parseRunText, runFromDocument, RunFormatError } from './trajectory.js';
+import { PlayClock, frameIndexAt } from './playback.js';
+import { Scene3D } from './scene.js';
+import { Plots, formatNumber } from './plots.js';
+import { fillFacts } from './facts.js';
+
+const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
+const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 60];
+const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
+
+export function startViewer() {
+  const page = findElements();
+  let shown = null;  // the Display now on the page
+
+  const show = (runs, videoCandidates) => {
+    shown?.dispose();
+    shown = null;
+    clearMessage(page);
+    shown = new Display(page, runs, videoCandidates);
+  };
+  const fail = (error) => {
+    shown?.dispose();
+    shown = null;
+    showMessage(page, error instanceof RunFormatError ? error.message : `Unexpected error: ${error.message}`);
+    document.body.dataset.error = page.message.textContent;
+  };
+  const load = (promise) => promise.then(({ runs, videos }) => show(runs, videos)).catch(fail);
+
+  page.fileInput.addEventListener('change', () => {
+    if (page.fileInput.files.length > 0) load(runsFromFiles([...page.fileInput.files]));
+    page.fileInput.value = '';
+  });
+  listenForDrops(page, (files) => load(runsFromFiles(files)));
+
+  const embedded = document.getElementById('cotransport-run');
+  if (embedded) {
+    page.indexLink.hidden = true;  // a standalone file has no site around it
+    load(runsFromEmbedded(embedded));
+    return;
+  }
+  const urls = new URLSearchParams(location.search).getAll('run');
+  if (urls.length > 0) {
+    load(runsFromUrls(urls));
+  } else {
+    showMessage(page, 'No run chosen: open a trajectory file (button above, or drop it on the page), or pick runs on the index page.', 'info');
+  }
+}
+
+function findElements() {
+  const byId = (id) => document.getElementById(id);
+  return {
+    indexLink: byId('index-link'),
+    title: byId('run-title'),
+    fileInput: byId('file-input'),
+    message: byId('message'),
+    main: byId('viewer'),
+    canvas: byId('scene'),
+    sceneBox: byId('scene-box'),
+    legend: byId('legend'),
+    play: byId('play'),
+    scrubber: byId('scrubber'),
+    readout: byId('time-readout'),
+    speed: byId('speed'),
+    loop: byId('loop'),
+    video: byId('video'),
+    facts: byId('facts'),
+    plots: byId('plots'),
+    dropHint: byId('drop-hint'),
+  };
+}
+
+// One set of runs on the page, with its scene, plots and listeners; dispose()
+// takes it all down so that another file can be opened.
+class Display {
+  constructor(page, runs, videoCandidates) {
+    this.page = page;
+    this.runs = runs;
+    this.primary = runs[0];
+    this.listeners = [];
+    const colors = runs.map((_, i) => RUN_COLORS[i % RUN_COLORS.length]);
+    const duration = Math.max(...runs.map((run) => run.t[run.count - 1]));
+    this.clock = new PlayClock(duration);
+    this.lastWallTime = null;
+    this.frameScheduled = false;
+    this.onFrame = (now) => this.frame(now);
+
+    document.title = runs.map((run) => run.title).join(' vs ') + ' · cotransport';
+    page.title.textContent = runs.map((run) => run.title).join('  vs  ');
+    page.main.hidden = false;
+    fillLegend(page.legend, runs, colors);
+    fillFacts(page.facts, runs, colors);
+    this.showVideo(videoCandidates);
+
+    this.scene = new Scene3D(page.canvas, runs, colors);
+    performance.mark('cotransport:scene-built');
+    this.plots = new Plots(page.plots, runs, colors, (time) => this.seek(time));
+    performance.mark('cotransport:plots-built');
+    this.setUpControls();
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(page.sceneBox);
+    this.resize();
+    this.listen(this.scene.controls, 'change', () => this.requestDraw());
+
+    this.applyTime();
+    this.scene.renderIfDirty();
+    performance.mark('cotransport:first-frame-drawn');
+    // Mark ready once the browser has had a frame to present the drawing.
+    requestAnimationFrame(() => {
+      if (this.disposed) return;
+      document.body.dataset.ready = '';
+      performance.mark('cotransport:ready');
+    });
+    window.cotransportViewer = this;  // for tests and the browser console
+  }
+
+  setUpControls() {
+    const { page, primary } = this;
+    page.scrubber.min = '0';
+    page.scrubber.max = String(primary.count - 1);
+    page.scrubber.step = '1';
+    page.speed.replaceChildren(...SPEEDS.map((speed) => new Option(`${speed}×`, String(speed), speed === 1, speed === 1)));
+    page.loop.checked = this.clock.loop;
+    this.listen(page.play, 'click', () => this.togglePlay());
+    this.listen(page.scrubber, 'input', () => this.seekFrame(Number(page.scrubber.value)));
+    this.listen(page.speed, 'change', () => { this.clock.speed = Number(page.speed.value); });
+    this.listen(page.loop, 'change', () => { this.clock.loop = page.loop.checked; });
+    this.listen(document, 'keydown', (event) => this.onKey(event));
+  }
+
+  listen(target, type, handler) {
+    target.addEventListener(type, handler);
+    this.listeners.push(() => target.removeEventListener(type, handler));
+  }
+
+  onKey(event) {
+    const target = event.target;
+    if (target instanceof HTMLSelectElement || (target instanceof HTMLInputElement && target.type !== 'range' && target.type !== 'checkbox')) return;
+    if (event.ctrlKey || event.metaKey || event.altKey) return;
+    const t = this.primary.t;
+    const frame = frameIndexAt(t, this.clock.time);
+    const onFrame = t[frame] === this.clock.time;
+    switch (event.key) {
+      case ' ':
+        if (target instanceof HTMLButtonElement) return;  // the button's own activation handles it
+        this.togglePlay();
+        break;
+      case 'ArrowRight':
+        if (event.shiftKey) this.seekPaused(this.clock.time + 1);
+        else this.seekFramePaused(frame + 1);
+        break;
+      case 'ArrowLeft':
+        if (event.shiftKey) this.seekPaused(this.clock.time - 1);
+        else this.seekFramePaused(onFrame ? frame - 1 : frame);
+        break;
+      case 'Home': this.seekFramePaused(0); break;
+      case 'End': this.seekFramePaused(this.primary.count - 1); break;
+      default: return;
+    }
+    event.preventDefault();
+  }
+
+  togglePlay() {
+    this.clock.toggle();
+    this.page.play.textContent = this.clock.playing ? 'Pause' : 'Play';
+    this.applyTime();
+    this.requestDraw();
+  }
+
+  // Seeks to frame `k` of the first run exactly (frame-accurate: no interpolation left).
+  seekFrame(k) {
+    const frame = Math.min(Math.max(k, 0), this.primary.count - 1);
+    this.seek(this.primary.t[frame]);
+  }
+
+  seekFramePaused(k) {
+    this.pause();
+    this.seekFrame(k);
+  }
+
+  seekPaused(time) {
+    this.pause();
+    this.seek(time);
+  }
+
+  pause() {
+    if (this.clock.playing) this.togglePlay();
+  }
+
+  seek(time) {
+    this.clock.seek(time);
+    this.applyTime();
+    this.requestDraw();
+  }
+
+  // Brings the scene, the plots' cursors and the controls to the clock's time.
+  applyTime() {
+    const { page, primary, clock } = this;
+    this.scene.setTime(clock.time);
+    this.plots.setTime(clock.time);
+    const frame = frameIndexAt(primary.t, clock.time);
+    page.scrubber.value = String(frame);
+    page.readout.textContent =
+      `t = ${clock.time.toFixed(3)} s / ${formatNumber(clock.duration)} s · frame ${frame} of ${primary.count - 1}`;
+  }
+
+  requestDraw() {
+    if (this.frameScheduled || this.disposed) return;
+    this.frameScheduled = true;
+    requestAnimationFrame(this.onFrame);
+  }
+
+  // One display frame: advance the clock by the wall time since the last one
+  // (capped, so a hidden tab does not jump), draw if anything changed.
+  frame(now) {
+    this.frameScheduled = false;
+    if (this.disposed) return;
+    const wallSeconds = this.lastWallTime === null ? 0 : Math.min((now - this.lastWallTime) / 1000, 0.1);
+    if (this.clock.advance(wallSeconds)) {
+      this.applyTime();
+      if (!this.clock.playing) this.page.play.textContent = 'Play';
+    }
+    this.scene.renderIfDirty();
+    if (this.clock.playing) {
+      this.lastWallTime = now;
+      this.requestDraw();
+    } else {
+      this.lastWallTime = null;
+    }
+  }
+
+  resize() {
+    const { clientWidth, clientHeight } = this.page.sceneBox;
+    this.scene.resize(clientWidth, clientHeight);
+    this.plots.resize();
+    this.requestDraw();
+  }
+
+  showVideo(candidates) {
+    const video = this.page.video;
+    video.hidden = true;
+    let next = 0;
+    const tryNext = () => {
+      if (next >= candidates.length) {
+        video.removeAttribute('src');
+        return;
+      }
+      video.src = candidates[next++];
+    };
+    video.onerror = tryNext;
+    video.onloadedmetadata = () => { video.hidden = false; };
+    tryNext();
+  }
+
+  // The payload's drawn position of run `i` in the data's Z-up world frame (for tests).
+  payloadPosition(i = 0) {
+    return this.scene.payloadPosition(i);
+  }
+
+  dispose() {
+    this.disposed = true;
+    for (const remove of this.listeners) remove();
+    this.resizeObserver.disconnect();
+    this.scene.dispose();
+    // A fresh canvas for the next scene: a WebGL context stays bound to its canvas.
+    const canvas = this.page.canvas.cloneNode(false);
+    this.page.canvas.replaceWith(canvas);
+    this.page.canvas = canvas;
+    this.plots.destroy();
+    const video = this.page.video;
+    video.onerror = null;
+    video.onloadedmetadata = null;
+    video.removeAttribute('src');
+    video.load();
+    video.hidden = true;
+    this.page.main.hidden = true;
+    delete document.body.dataset.ready;
+    if (window.cotransportViewer === this) delete window.cotransportViewer;
+  }
+}
+
+function fillLegend(legend, runs, colors) {
+  legend.replaceChildren();
+  legend.hidden = runs.length < 2;
+  runs.forEach((run, i) => {
+    const item = document.createElement('div');
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = colors[i];
+    item.append(swatch, document.createTextNode(run.title));
+    legend.append(item);
+  });
+}
+
+async function runsFromUrls(urls) {
+  const runs = await Promise.all(urls.map(async (url) => {
+    const text = await fetchText(url);
+    performance.mark('cotransport:fetched');
+    return parseRunText(text, url);
+  }));
+  performance.mark('cotransport:parsed');
+  // A video is shown for a single run only: with several, which one would it be?
+  const videos = runs.length === 1 ? VIDEO_EXTENSIONS.map((ext) => siblingUrl(urls[0], ext)) : [];
+  return { runs, videos };
+}
+
+async function fetchText(url) {
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (error) {
+    const hint = location.protocol === 'file:'
+      ? '; a page opened from disk cannot fetch files: serve this folder (for example `python3 -m http.server`) or open the run\'s standalone .html file'
+      : '';
+    throw new RunFormatError(`${url}: cannot be fetched (${error.message})${hint}`);
+  }
+  if (!response.ok) throw new RunFormatError(`${url}: HTTP ${response.status} ${response.statusText}`);
+  return response.text();
+}
+
+// `runs/a.trajectory.json` → `runs/a.mp4`.
+function siblingUrl(url, extension) {
+  return url.replace(/(\.trajectory)?\.json$/, '') + extension;
+}
+
+async function runsFromFiles(files) {
+  const trajectories = files.filter((file) => !VIDEO_EXTENSIONS.some((ext) => file.name.endsWith(ext)));
+  if (trajectories.length === 0) throw new RunFormatError('No trajectory file among the files opened (expected a .json file)');
+  const runs = await Promise.all(trajectories.map(async (file) => parseRunText(await file.text(), file.name)));
+  let videos = [];
+  if (runs.length === 1) {
+    const stem = trajectories[0].name.replace(/(\.trajectory)?\.json$/, '');
+    videos = files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext)).map((file) => URL.createObjectURL(file));
+  }
+  return { runs, videos };
+}
+
+async function runsFromEmbedded(script) {
+  const source = decodeURIComponent(location.pathname.split('/').pop() || 'this page');
+  let doc;
+  try {
+    doc = JSON.parse(script.textContent);
+  } catch (error) {
+    throw new RunFormatError(`${source}: the inlined run is not valid JSON (${error.message})`);
+  }
+  const run = runFromDocument(doc, source);
+  return { runs: [run], videos: VIDEO_EXTENSIONS.map((ext) => run.name + ext) };
+}
+
+function listenForDrops(page, onFiles) {
+  let depth = 0;  // dragenter/dragleave fire for every child element crossed
+  window.addEventListener('dragenter', (event) => {
+    event.preventDefault();
+    depth++;
+    page.dropHint.hidden = false;
+  });
+  window.addEventListener('dragleave', () => {
+    depth = Math.max(depth - 1, 0);
+    if (depth === 0) page.dropHint.hidden = true;
+  });
+  window.addEventListener('dragover', (event) => event.preventDefault());
+  window.addEventListener('drop', (event) => {
+    event.preventDefault();
+    depth = 0;
+    page.dropHint.hidden = true;
+    const files = [...(event.dataTransfer?.files ?? [])];
+    if (files.length > 0) onFiles(files);
+  });
+}
+
+function showMessage(page, text, kind = 'error') {
+  page.message.textContent = text;
+  page.message.className = kind;
+  page.message.hidden = false;
+}
+
+function clearMessage(page) {
+  page.message.hidden = true;
+  page.message.textContent = '';
+  delete document.body.dataset.error;
+}
