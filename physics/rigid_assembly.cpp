@@ -23,9 +23,9 @@ btTransform to_bt(const Eigen::Isometry3d& X) {
 }
 
 Eigen::Isometry3d from_bt(const btTransform& X) {
-  const btQuaternion q = X.getRotation();
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  const btMatrix3x3& R = X.getBasis();
+  for (int r = 0; r < 3; ++r) out.linear().row(r) = from_bt(R.getRow(r)).transpose();
   out.translation() = from_bt(X.getOrigin());
   return out;
 }
@@ -98,14 +98,14 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
   if (!(spec_.mass > 0.0)) throw std::invalid_argument("physics: mass must be > 0, got " + std::to_string(spec_.mass));
   Eigen::Vector3d moments;
   X_PB_ = principal_frame(spec_, &moments);
-  const Eigen::Isometry3d X_BP = X_PB_.inverse();
+  X_BP_ = X_PB_.inverse();
 
   auto& b = *bullet_;
   b.world.setGravity(btVector3(0, 0, 0));
   b.compound = std::make_unique<btCompoundShape>();
   for (const auto& part : spec_.parts) {
     b.children.push_back(make_shape(part.geometry));
-    b.compound->addChildShape(to_bt(X_BP * part.X_PS), b.children.back().get());
+    b.compound->addChildShape(to_bt(X_BP_ * part.X_PS), b.children.back().get());
   }
 
   btRigidBody::btRigidBodyConstructionInfo info(spec_.mass, nullptr, b.compound.get(), to_bt(moments));
@@ -127,7 +127,7 @@ RigidAssembly::~RigidAssembly() = default;
 BodyState RigidAssembly::state() const {
   const btRigidBody& body = *bullet_->body;
   BodyState s;
-  s.X_WP = from_bt(body.getCenterOfMassTransform()) * X_PB_.inverse();
+  s.X_WP = from_bt(body.getCenterOfMassTransform()) * X_BP_;
   s.v_WC = from_bt(body.getLinearVelocity());
   s.w_W = from_bt(body.getAngularVelocity());
   return s;

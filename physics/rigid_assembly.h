@@ -78,7 +78,8 @@ class RigidAssembly {
  private:
   struct Bullet;
   BodySpec spec_;
-  Eigen::Isometry3d X_PB_;  // Bullet's body frame (C, principal axes) in P
+  Eigen::Isometry3d X_PB_;  // Bullet's body frame B (C, principal axes) in P
+  Eigen::Isometry3d X_BP_;  // and its inverse, used every step
   std::unique_ptr<Bullet> bullet_;
 };
 

@@ -45,7 +45,8 @@ int verify_command(const std::vector<std::string>& args) {
     for (const auto& c : checks)
       if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
   }
-  std::printf("%zu passed, %d failed\n", scenarios.size() - failures, failures);
+  if (failures == 0) std::printf("verify: all %zu scenarios passed\n", scenarios.size());
+  else std::printf("verify: %d of %zu scenarios failed\n", failures, scenarios.size());
   return failures == 0 ? kExitOk : kExitCheckFailed;
 }
 

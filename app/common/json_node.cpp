@@ -25,6 +25,10 @@ json read_json_file(const std::string& file) {
     return json::parse(in);
   } catch (const json::parse_error& e) {
     throw InputError(file + ": not valid JSON: " + e.what());
+  } catch (const json::out_of_range& e) {
+    // nlohmann rejects numbers beyond double range while parsing, before any
+    // key path is known; its message quotes the number.
+    throw InputError(file + ": not valid JSON: numbers must be finite: " + e.what());
   }
 }
 

@@ -1,6 +1,7 @@
 #include "app/trajectory/trajectory_json.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "app/common/atomic_file.h"
@@ -14,21 +15,14 @@ using nlohmann::ordered_json;
 
 namespace {
 
-// Frames carry what a viewer or a plot needs; the summary keeps full precision.
-constexpr double kPositionStep = 1e-6;
-constexpr double kQuaternionStep = 1e-9;
-constexpr double kTimeStep = 1e-9;
-constexpr double kEnergyStep = 1e-9;
-
-double rounded(double x, double step) {
-  const double r = std::round(x / step) * step;
-  return r == 0.0 ? 0.0 : r;  // no "-0.0"
-}
+// Frames carry what a viewer or a plot needs, in decimal places; the
+// summary keeps full precision.
+constexpr int kPositionDigits = 6;  // m, m/s, rad/s, N
+constexpr int kQuaternionDigits = 9;
+constexpr int kTimeDigits = 9;      // s
+constexpr int kEnergyDigits = 9;    // J
 
 ordered_json vec(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
-ordered_json vec(const Vec3& v, double step) {
-  return ordered_json::array({rounded(v.x(), step), rounded(v.y(), step), rounded(v.z(), step)});
-}
 ordered_json mat(const Eigen::Matrix3d& m) { return ordered_json::array({vec(m.row(0)), vec(m.row(1)), vec(m.row(2))}); }
 ordered_json quat(const Eigen::Quaterniond& q) { return ordered_json::array({q.x(), q.y(), q.z(), q.w()}); }
 
@@ -99,44 +93,94 @@ ordered_json geometry_json(const TeamGeometry& g) {
   return {{"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
 }
 
-// One line per column, so the file stays readable and diffable.
+// Frames are most of a run's output. They are written straight into one
+// string, one line per column so the file stays readable and diffable, each
+// number rounded to a fixed count of decimals and printed exactly (0.3, not
+// 0.30000000000000004) with integer arithmetic, which keeps writing cheap.
+class FrameWriter {
+ public:
+  void number(double x, int digits) {
+    static const long long kPowers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+    const long long scale = kPowers[digits];
+    const double scaled = std::round(x * static_cast<double>(scale));
+    char buffer[40];
+    char* end = buffer;
+    if (!(std::abs(scaled) < 9e18)) {  // beyond 64 bits: shortest round-trip form
+      end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+    } else {
+      long long n = static_cast<long long>(scaled);
+      if (n < 0) {
+        *end++ = '-';
+        n = -n;
+      }
+      end = std::to_chars(end, buffer + sizeof buffer, n / scale).ptr;
+      long long fraction = n % scale;
+      if (fraction != 0) {
+        int width = digits;
+        for (; fraction % 10 == 0; fraction /= 10) --width;
+        *end++ = '.';
+        for (int d = width - 1; d >= 0; --d, fraction /= 10) end[d] = static_cast<char>('0' + fraction % 10);
+        end += width;
+      }
+    }
+    text_.append(buffer, end);
+  }
+  void numbers(const double* values, int count, int digits) {
+    text_ += '[';
+    for (int c = 0; c < count; ++c) {
+      if (c) text_ += ',';
+      number(values[c], digits);
+    }
+    text_ += ']';
+  }
+  void vector(const Vec3& v) { numbers(v.data(), 3, kPositionDigits); }
+  template <class Element>
+  void column(const char* key, std::size_t count, Element&& element, bool last = false) {
+    text_ += "    \"";
+    text_ += key;
+    text_ += "\": [";
+    for (std::size_t k = 0; k < count; ++k) {
+      if (k) text_ += ',';
+      element(k);
+    }
+    text_ += last ? "]\n" : "],\n";
+  }
+  std::string& text() { return text_; }
+
+ private:
+  std::string text_;
+};
+
 std::string frames_text(const Trajectory& tr) {
-  auto column = [&](const char* key, auto&& element) {
-    ordered_json values = ordered_json::array();
-    for (std::size_t k = 0; k < tr.frame_count(); ++k) values.push_back(element(k));
-    return std::string("    \"") + key + "\": " + values.dump();
-  };
-  auto per_robot = [&](const std::vector<std::vector<Vec3>>& column_of) {
-    return [&](std::size_t k) {
-      ordered_json robots = ordered_json::array();
-      for (const auto& v : column_of[k]) robots.push_back(vec(v, kPositionStep));
-      return robots;
-    };
-  };
-  const std::vector<std::string> lines = {
-      "    \"count\": " + std::to_string(tr.frame_count()),
-      column("t", [&](std::size_t k) { return rounded(tr.t[k], kTimeStep); }),
-      column("payload_position", [&](std::size_t k) { return vec(tr.payload_position[k], kPositionStep); }),
-      column("payload_orientation",
-             [&](std::size_t k) {
-               const auto& q = tr.payload_orientation[k];
-               return ordered_json::array({rounded(q.x(), kQuaternionStep), rounded(q.y(), kQuaternionStep),
-                                           rounded(q.z(), kQuaternionStep), rounded(q.w(), kQuaternionStep)});
-             }),
-      column("payload_velocity", [&](std::size_t k) { return vec(tr.payload_velocity[k], kPositionStep); }),
-      column("payload_angular_velocity",
-             [&](std::size_t k) { return vec(tr.payload_angular_velocity[k], kPositionStep); }),
-      column("robot_positions", per_robot(tr.robot_positions)),
-      column("robot_forces", per_robot(tr.robot_forces)),
-      column("lyapunov",
-             [&](std::size_t k) {
-               return std::isfinite(tr.lyapunov[k]) ? ordered_json(rounded(tr.lyapunov[k], kEnergyStep))
-                                                    : ordered_json(nullptr);
-             }),
-  };
-  std::string text = "{\n";
-  for (std::size_t i = 0; i < lines.size(); ++i) text += lines[i] + (i + 1 < lines.size() ? ",\n" : "\n");
-  return text + "  }";
+  const std::size_t count = tr.frame_count();
+  FrameWriter w;
+  // About 10 bytes a number: reserve once rather than grow a megabyte string.
+  w.text().reserve(count * (18 + 6 * tr.robot_count()) * 10);
+  w.text() += "{\n    \"count\": " + std::to_string(count) + ",\n";
+  w.column("t", count, [&](std::size_t k) { w.number(tr.t[k], kTimeDigits); });
+  w.column("payload_position", count, [&](std::size_t k) { w.vector(tr.payload_position[k]); });
+  w.column("payload_orientation", count,
+           [&](std::size_t k) { w.numbers(tr.payload_orientation[k].coeffs().data(), 4, kQuaternionDigits); });
+  w.column("payload_velocity", count, [&](std::size_t k) { w.vector(tr.payload_velocity[k]); });
+  w.column("payload_angular_velocity", count, [&](std::size_t k) { w.vector(tr.payload_angular_velocity[k]); });
+  for (const auto* robots : {&tr.robot_positions, &tr.robot_forces}) {
+    w.column(robots == &tr.robot_positions ? "robot_positions" : "robot_forces", count, [&](std::size_t k) {
+      w.text() += '[';
+      for (std::size_t i = 0; i < (*robots)[k].size(); ++i) {
+        if (i) w.text() += ',';
+        w.vector((*robots)[k][i]);
+      }
+      w.text() += ']';
+    });
+  }
+  w.column(
+      "lyapunov", count,
+      [&](std::size_t k) {
+        if (std::isfinite(tr.lyapunov[k])) w.number(tr.lyapunov[k], kEnergyDigits);
+        else w.text() += "null";
+      },
+      true);
+  return w.text() + "  }";
 }
 
 // Pretty-prints objects one key per line but keeps arrays of numbers (and

@@ -1,0 +1,137 @@
+// Benchmark: what a whole `cotransport run --no-video` costs against bare
+// Bullet stepping the same body with the same forces, in the same process.
+//
+// This is the one file outside physics/ that includes Bullet: it is the
+// baseline the product is measured against. Usage:
+//   build/tests/bench_simulation [SCENARIO.json ...] [--repeat N]
+// Prints ns per physics step for each stage and the ratio whole-run / bare.
+
+#include <btBulletDynamicsCommon.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "app/scenario/scenario_file.h"
+#include "app/simulation/simulate.h"
+#include "app/trajectory/trajectory_json.h"
+#include "physics/rigid_assembly.h"
+
+namespace {
+
+using cot::Vec3;
+
+double best_seconds(int repeat, const std::function<void()>& work) {
+  double best = 1e300;
+  for (int i = 0; i < repeat; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return best;
+}
+
+// Bare Bullet: one compound body (payload box + robot cubes) in a zero-g
+// world, the PD force computed inline and applied at each robot, one
+// stepSimulation per step. No sensing structs, no controllers, no recording.
+void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long steps) {
+  btDefaultCollisionConfiguration configuration;
+  btCollisionDispatcher dispatcher(&configuration);
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &configuration);
+  world.setGravity(btVector3(0, 0, 0));
+  btCompoundShape compound;
+  btBoxShape payload(btVector3(0.5, 0.5, 0.5));
+  btBoxShape cube(btVector3(0.5 * s.robot_size, 0.5 * s.robot_size, 0.5 * s.robot_size));
+  const Vec3 C = m.system.com;
+  compound.addChildShape(btTransform(btQuaternion::getIdentity(), btVector3(-C.x(), -C.y(), -C.z())), &payload);
+  std::vector<btVector3> r;
+  for (const auto& robot : s.robots) {
+    const Vec3 p = robot.position - C;
+    r.emplace_back(p.x(), p.y(), p.z());
+    compound.addChildShape(btTransform(btQuaternion::getIdentity(), r.back()), &cube);
+  }
+  const Vec3 I = m.system.inertia.diagonal();
+  btRigidBody::btRigidBodyConstructionInfo info(m.system.mass, nullptr, &compound, btVector3(I.x(), I.y(), I.z()));
+  info.m_startWorldTransform.setOrigin(btVector3(s.payload.position.x(), s.payload.position.y(), s.payload.position.z()));
+  btRigidBody body(info);
+  body.setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+  body.forceActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&body);
+  const auto& pd = std::get<cot::controllers::PdGains>(s.controller);
+  const btVector3 target(s.target.x(), s.target.y(), s.target.z());
+  const double dt = s.simulation.timestep;
+  for (long long n = 0; n < steps; ++n) {
+    const btTransform& X = body.getCenterOfMassTransform();
+    for (const auto& ri : r) {
+      const btVector3 arm = X.getBasis() * ri;
+      const btVector3 v = body.getLinearVelocity() + body.getAngularVelocity().cross(arm);
+      body.applyForce(-pd.kd * v - pd.kp * (X.getOrigin() + arm - target), arm);
+    }
+    world.stepSimulation(dt, 0, dt);
+  }
+  world.removeRigidBody(&body);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> files;
+  int repeat = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--repeat" && i + 1 < argc) repeat = std::stoi(argv[++i]);
+    else files.push_back(arg);
+  }
+  if (files.empty()) {
+    const auto dir = std::filesystem::path(COTRANSPORT_SOURCE_DIR_FOR_BENCH) / "assets" / "scenarios";
+    files = {(dir / "paper-2-box-4-asymmetric.json").string(), (dir / "paper-5-rock-10-uniform.json").string()};
+  }
+  const auto out_dir = std::filesystem::temp_directory_path() / "cotransport-bench";
+  std::filesystem::create_directories(out_dir);
+  std::printf("%-28s %6s %10s %10s %10s %10s %8s\n", "scenario", "steps", "bare ns", "loop ns", "sim ns", "run ns",
+              "run/bare");
+  for (const auto& file : files) {
+    const cot::Scenario scenario = cot::load_scenario(file);
+    const cot::MassProperties mass = cot::compute_mass_properties(scenario);
+    const long long steps = cot::step_count(scenario.simulation);
+
+    const double bare = best_seconds(repeat, [&] { bare_bullet(scenario, mass, steps); });
+    // The physics loop alone: our RigidAssembly, inline PD, no recording.
+    const double loop = best_seconds(repeat, [&] {
+      cot::physics::BodySpec spec;
+      spec.mass = mass.system.mass;
+      spec.p_PC_P = mass.system.com;
+      spec.I_C_P = mass.system.inertia;
+      cot::physics::BodyState start;
+      start.X_WP.translation() = scenario.payload.position;
+      cot::physics::RigidAssembly body(spec, start);
+      const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+      for (long long n = 0; n < steps; ++n) {
+        const auto state = body.state();
+        for (const auto& robot : scenario.robots) {
+          const Vec3 x = state.X_WP * robot.position;
+          body.apply_force(-pd.kd * state.point_velocity(spec, x) - pd.kp * (x - scenario.target), x);
+        }
+        body.step(scenario.simulation.timestep);
+      }
+    });
+    const double sim = best_seconds(repeat, [&] { cot::simulate(scenario, mass); });
+    // The whole of `run --no-video`: load, mass properties, simulate, write.
+    const double run = best_seconds(repeat, [&] {
+      const cot::Scenario s = cot::load_scenario(file);
+      const cot::MassProperties m = cot::compute_mass_properties(s);
+      cot::write_trajectory_file(out_dir, cot::simulate(s, m), s, m);
+    });
+    const double per_step = 1e9 / static_cast<double>(steps);
+    std::printf("%-28.28s %6lld %10.0f %10.0f %10.0f %10.0f %8.2f\n", scenario.name.c_str(), steps, bare * per_step,
+                loop * per_step, sim * per_step, run * per_step, run / bare);
+  }
+  std::filesystem::remove_all(out_dir);
+  return 0;
+}
