@@ -1,0 +1,34 @@
+# Headless rendering: trajectory → video, snapshot and plots. Reads only the
+# trajectory (app/trajectory), never the simulator. EGL and OpenGL stay in
+# here; OpenCV draws the overlay and plots and drives the encoder.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Threads REQUIRED)
+# libavformat remuxes the encoder's file so its index comes first; it is
+# what OpenCV's FFmpeg backend links anyway.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+
+add_library(cotransport_render
+  egl_context.cpp
+  gl_check.cpp
+  frame_schedule.cpp
+  scene_state.cpp
+  camera.cpp
+  scene_mesh.cpp
+  scene_renderer.cpp
+  pixel_readback.cpp
+  chart.cpp
+  error_history.cpp
+  overlay.cpp
+  plots.cpp
+  stream_remux.cpp
+  video_encoder.cpp
+  progress_bar.cpp
+  frame_pipeline.cpp
+  render.cpp
+  render_options.cpp
+)
+target_include_directories(cotransport_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cotransport_render
+  PUBLIC cotransport_core Eigen3::Eigen opencv_core opencv_imgproc opencv_videoio
+  PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Threads::Threads)

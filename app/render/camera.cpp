@@ -1,0 +1,101 @@
+#include "app/render/camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cot::render {
+namespace {
+
+struct Basis {
+  Vec3 right, up, forward;
+};
+
+Basis camera_basis(const Vec3& forward_direction) {
+  Basis b;
+  b.forward = forward_direction.normalized();
+  b.right = b.forward.cross(Vec3::UnitZ()).normalized();
+  b.up = b.right.cross(b.forward);
+  return b;
+}
+
+}  // namespace
+
+Vec3 view_direction() {
+  // From the eye towards the scene. The eye sits at +x, −y and above, so +x
+  // points out of the screen to the right and +y into it to the right.
+  const double azimuth = -0.95;  // rad, of the eye about +z from +x
+  const double elevation = 0.45;  // rad
+  const Vec3 to_eye(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
+                    std::sin(elevation));
+  return -to_eye;
+}
+
+Eigen::Matrix4d Camera::view() const {
+  const Basis b = camera_basis(look_at - eye);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  m.block<1, 3>(0, 0) = b.right.transpose();
+  m.block<1, 3>(1, 0) = b.up.transpose();
+  m.block<1, 3>(2, 0) = -b.forward.transpose();
+  m(0, 3) = -b.right.dot(eye);
+  m(1, 3) = -b.up.dot(eye);
+  m(2, 3) = b.forward.dot(eye);
+  return m;
+}
+
+Eigen::Matrix4d Camera::projection() const {
+  const double f = 1.0 / std::tan(0.5 * vertical_fov);
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = f / aspect;
+  m(1, 1) = f;
+  m(2, 2) = (far_plane + near_plane) / (near_plane - far_plane);
+  m(2, 3) = 2.0 * far_plane * near_plane / (near_plane - far_plane);
+  m(3, 2) = -1.0;
+  return m;
+}
+
+Eigen::Vector3d Camera::project(const Vec3& p_W, int width, int height) const {
+  const Eigen::Vector4d clip = projection() * view() * p_W.homogeneous();
+  const double x_ndc = clip.x() / clip.w();
+  const double y_ndc = clip.y() / clip.w();
+  return {0.5 * (x_ndc + 1.0) * width, 0.5 * (1.0 - y_ndc) * height, clip.w()};
+}
+
+Camera overview_camera(const Eigen::AlignedBox3d& bounds, double aspect, double margin) {
+  Camera camera;
+  camera.aspect = aspect;
+  const Basis b = camera_basis(view_direction());
+  const Vec3 centre = bounds.center();
+  const double tan_v = std::tan(0.5 * camera.vertical_fov) * (1.0 - 2.0 * margin);
+  const double tan_h = std::tan(0.5 * camera.vertical_fov) * aspect * (1.0 - 2.0 * margin);
+  // Smallest distance from the centre at which every corner of the box lies
+  // inside the frustum: a corner at (x, y, z) in the camera basis needs
+  // |x| ≤ tan_h·(d + z) and |y| ≤ tan_v·(d + z).
+  double distance = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    const Vec3 corner = bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - centre;
+    const double x = corner.dot(b.right), y = corner.dot(b.up), z = corner.dot(b.forward);
+    distance = std::max({distance, std::abs(x) / tan_h - z, std::abs(y) / tan_v - z});
+  }
+  const double size = std::max(bounds.diagonal().norm(), 1e-3);
+  distance = std::max(distance, size);  // a point-like scene still gets a sensible distance
+  camera.look_at = centre;
+  camera.eye = centre - distance * b.forward;
+  camera.near_plane = std::max(0.05 * distance, distance - 1.5 * size);
+  camera.far_plane = distance + 4.0 * size;  // room for the grid around the bounds
+  return camera;
+}
+
+Camera follow_camera(const SceneState& state, double team_radius, double aspect) {
+  Camera camera;
+  camera.aspect = aspect;
+  const double half_angle = 0.5 * camera.vertical_fov * std::min(1.0, aspect);
+  const double radius = std::max(team_radius, 1e-3);
+  const double distance = 1.25 * radius / std::sin(half_angle);
+  camera.look_at = state.p_WO;
+  camera.eye = state.p_WO - distance * view_direction();
+  camera.near_plane = std::max(1e-3, 0.05 * distance);
+  camera.far_plane = 50.0 * distance;
+  return camera;
+}
+
+}  // namespace cot::render

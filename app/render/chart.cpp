@@ -1,0 +1,223 @@
+#include "app/render/chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <opencv2/imgproc.hpp>
+
+namespace cot::render {
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+// Fixed-point pixel coordinates for OpenCV's drawing: 4 fractional bits, so
+// lines land between pixels as precisely as anti-aliasing can show.
+constexpr int kShift = 4;
+
+cv::Point fixed(const cv::Point2d& p) {
+  return {static_cast<int>(std::lround(p.x * (1 << kShift))), static_cast<int>(std::lround(p.y * (1 << kShift)))};
+}
+
+const cv::Scalar kInk(40, 40, 40);
+const cv::Scalar kGridLine(225, 225, 225);
+
+}  // namespace
+
+std::vector<double> nice_ticks(double low, double high, int target) {
+  if (!(high > low)) return {low};
+  const double raw = (high - low) / std::max(1, target);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = decade;
+  for (const double f : {1.0, 2.0, 5.0, 10.0})
+    if (f * decade >= raw) {
+      step = f * decade;
+      break;
+    }
+  std::vector<double> ticks;
+  const long first = static_cast<long>(std::ceil(low / step - 1e-9));
+  const long last = static_cast<long>(std::floor(high / step + 1e-9));
+  for (long i = first; i <= last; ++i) ticks.push_back(static_cast<double>(i) * step);
+  return ticks;
+}
+
+std::string tick_label(double value, double step) {
+  char text[32];
+  if (std::abs(value) < 1e-12 * std::max(1.0, step)) return "0";
+  if (step < 1e-3 || std::abs(value) >= 1e5) {
+    std::snprintf(text, sizeof text, "%.0e", value);
+    return text;
+  }
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  std::snprintf(text, sizeof text, "%.*f", decimals, value);
+  return text;
+}
+
+void draw_text(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
+               int thickness) {
+  cv::putText(image, text, origin, kFont, font_scale, color, thickness, cv::LINE_AA);
+}
+
+cv::Size text_size(const std::string& text, double font_scale, int thickness) {
+  int baseline = 0;
+  return cv::getTextSize(text, kFont, font_scale, thickness, &baseline);
+}
+
+void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness,
+                   double dash) {
+  if (points.size() < 2) return;
+  if (dash <= 0.0) {
+    std::vector<cv::Point> fixed_points;
+    fixed_points.reserve(points.size());
+    for (const auto& p : points) fixed_points.push_back(fixed(p));
+    cv::polylines(image, fixed_points, false, color, thickness, cv::LINE_AA, kShift);
+    return;
+  }
+  // Walk the line, drawing the "on" half of each dash period.
+  double phase = 0.0;  // distance into the current period
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const cv::Point2d a = points[i - 1], d = points[i] - points[i - 1];
+    const double length = std::hypot(d.x, d.y);
+    double done = 0.0;
+    while (done < length) {
+      const bool on = phase < dash;
+      const double step = std::min(length - done, (on ? dash : 2.0 * dash) - phase);
+      if (on)
+        cv::line(image, fixed(a + d * (done / length)), fixed(a + d * ((done + step) / length)), color, thickness,
+                 cv::LINE_AA, kShift);
+      done += step;
+      phase = std::fmod(phase + step, 2.0 * dash);
+    }
+  }
+}
+
+ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, double y_high, bool log_y,
+                     double scale, std::string title, std::string x_label, std::string y_label)
+    : area_(area), x_low_(x_low), x_high_(x_high), y_low_(y_low), y_high_(y_high), log_y_(log_y), scale_(scale),
+      title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {
+  const double font = 0.5 * scale;
+  const int line = text_size("0", font).height;
+  const int left = static_cast<int>(text_size("-0.000", font).width + (y_label_.empty() ? 0 : 2.2 * line) + 10 * scale);
+  const int top = static_cast<int>((title_.empty() ? 0.8 : 2.6) * line + 6 * scale);
+  const int bottom = static_cast<int>((x_label_.empty() ? 2.0 : 4.0) * line + 8 * scale);
+  const int right = static_cast<int>(14 * scale);
+  plot_ = cv::Rect(area.x + left, area.y + top, std::max(10, area.width - left - right),
+                   std::max(10, area.height - top - bottom));
+}
+
+double ChartAxes::map_y(double y) const {
+  if (log_y_) return (std::log10(std::max(y, 1e-300)) - std::log10(y_low_)) / (std::log10(y_high_) - std::log10(y_low_));
+  return (y - y_low_) / (y_high_ - y_low_);
+}
+
+cv::Point2d ChartAxes::to_pixel(double x, double y) const {
+  const double u = (x - x_low_) / (x_high_ - x_low_);
+  const double v = map_y(y);
+  return {plot_.x + u * plot_.width, plot_.y + (1.0 - v) * plot_.height};
+}
+
+void ChartAxes::draw_frame(cv::Mat& image) const {
+  const double font = 0.5 * scale_;
+  const int thin = std::max(1, static_cast<int>(std::lround(scale_)));
+  cv::rectangle(image, plot_, cv::Scalar(255, 255, 255), cv::FILLED);
+  const auto x_ticks = nice_ticks(x_low_, x_high_, 6);
+  const double x_step = x_ticks.size() > 1 ? x_ticks[1] - x_ticks[0] : 1.0;
+  for (const double x : x_ticks) {
+    const cv::Point2d p = to_pixel(x, y_low_);
+    cv::line(image, fixed({p.x, double(plot_.y)}), fixed({p.x, double(plot_.y + plot_.height)}), kGridLine, thin,
+             cv::LINE_AA, kShift);
+    const std::string label = tick_label(x, x_step);
+    const cv::Size size = text_size(label, font);
+    draw_text(image, label, {static_cast<int>(p.x) - size.width / 2, plot_.y + plot_.height + size.height + 6}, font,
+              kInk);
+  }
+  std::vector<std::pair<double, std::string>> y_ticks;
+  if (log_y_) {
+    for (long e = std::lround(std::ceil(std::log10(y_low_) - 1e-9)); e <= std::lround(std::floor(std::log10(y_high_) + 1e-9)); ++e) {
+      const double value = std::pow(10.0, static_cast<double>(e));
+      y_ticks.emplace_back(value, e >= 0 && e < 4 ? tick_label(value, 1.0) : tick_label(value, value));
+    }
+  } else {
+    const auto ticks = nice_ticks(y_low_, y_high_, 5);
+    const double y_step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    for (const double y : ticks) y_ticks.emplace_back(y, tick_label(y, y_step));
+  }
+  for (const auto& [y, label] : y_ticks) {
+    const cv::Point2d p = to_pixel(x_low_, y);
+    cv::line(image, fixed({double(plot_.x), p.y}), fixed({double(plot_.x + plot_.width), p.y}), kGridLine, thin,
+             cv::LINE_AA, kShift);
+    const cv::Size size = text_size(label, font);
+    draw_text(image, label, {plot_.x - size.width - 6, static_cast<int>(p.y) + size.height / 2}, font, kInk);
+  }
+  cv::rectangle(image, plot_, kInk, thin, cv::LINE_AA);
+  const int line = text_size("0", font).height;
+  if (!title_.empty()) {
+    const cv::Size size = text_size(title_, 1.2 * font, 2);
+    draw_text(image, title_, {plot_.x + (plot_.width - size.width) / 2, plot_.y - line}, 1.2 * font, kInk,
+              std::max(1, static_cast<int>(std::lround(1.5 * scale_))));
+  }
+  if (!x_label_.empty()) {
+    const cv::Size size = text_size(x_label_, font);
+    draw_text(image, x_label_, {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + 3 * line + 8},
+              font, kInk);
+  }
+  if (!y_label_.empty()) {
+    // OpenCV writes only horizontally: draw the label into a strip and turn it.
+    const cv::Size size = text_size(y_label_, font);
+    const cv::Vec3b background = image.at<cv::Vec3b>(area_.y, area_.x);
+    cv::Mat strip(size.height * 2, size.width + 4, CV_8UC3, cv::Scalar(background[0], background[1], background[2]));
+    draw_text(strip, y_label_, {2, size.height + size.height / 2}, font, kInk);
+    cv::Mat turned;
+    cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int x = area_.x + static_cast<int>(4 * scale_);
+    const int y = plot_.y + (plot_.height - turned.rows) / 2;
+    const cv::Rect target(x, std::max(area_.y, y), turned.cols, std::min(turned.rows, image.rows - std::max(area_.y, y)));
+    turned(cv::Rect(0, 0, target.width, target.height)).copyTo(image(target));
+  }
+}
+
+void ChartAxes::draw_series(cv::Mat& image, const ChartSeries& series, long count) const {
+  const std::size_t n = count < 0 ? series.x.size() : std::min(series.x.size(), static_cast<std::size_t>(count));
+  std::vector<cv::Point2d> points;
+  points.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cv::Point2d p = to_pixel(series.x[i], series.y[i]);
+    p.x = std::clamp(p.x, double(plot_.x), double(plot_.x + plot_.width));
+    p.y = std::clamp(p.y, double(plot_.y), double(plot_.y + plot_.height));
+    // Skip points that add nothing at this resolution (long runs have
+    // thousands of frames for a few hundred pixels).
+    if (!points.empty() && i + 1 < n && std::abs(p.x - points.back().x) < 0.5 && std::abs(p.y - points.back().y) < 0.5)
+      continue;
+    points.push_back(p);
+  }
+  const int thickness = std::max(1, static_cast<int>(std::lround(series.thickness * scale_)));
+  draw_polyline(image, points, series.color, thickness, series.dash * scale_);
+}
+
+void ChartAxes::draw_legend(cv::Mat& image, const std::vector<ChartSeries>& series) const {
+  const double font = 0.45 * scale_;
+  const int line = static_cast<int>(text_size("0", font).height * 1.9);
+  const int swatch = static_cast<int>(26 * scale_);
+  int width = 0, rows = 0;
+  for (const auto& s : series)
+    if (!s.label.empty()) {
+      width = std::max(width, text_size(s.label, font).width);
+      ++rows;
+    }
+  if (rows == 0) return;
+  const int pad = static_cast<int>(8 * scale_);
+  const cv::Rect box(plot_.x + plot_.width - width - swatch - 3 * pad, plot_.y + pad, width + swatch + 2 * pad + pad / 2,
+                     rows * line + pad);
+  cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(image, box, cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
+  int y = box.y + pad / 2 + line / 2;
+  for (const auto& s : series) {
+    if (s.label.empty()) continue;
+    const int thickness = std::max(1, static_cast<int>(std::lround(s.thickness * scale_)));
+    draw_polyline(image, {{double(box.x + pad), double(y)}, {double(box.x + pad + swatch), double(y)}}, s.color,
+                  thickness, s.dash * scale_ * 0.5);
+    draw_text(image, s.label, {box.x + 2 * pad + swatch, y + text_size("0", font).height / 2}, font, kInk);
+    y += line;
+  }
+}
+
+}  // namespace cot::render

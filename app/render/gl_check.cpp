@@ -1,0 +1,87 @@
+#include "app/render/gl_check.h"
+
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+namespace cot::render {
+namespace {
+
+const char* gl_error_name(GLenum error) {
+  switch (error) {
+    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+    default: return "unknown OpenGL error";
+  }
+}
+
+GLuint compile_shader(const char* name, GLenum stage, const std::string& source) {
+  const GLuint shader = glCreateShader(stage);
+  if (shader == 0) throw std::runtime_error(std::string(name) + ": glCreateShader failed");
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(length) + 1, '\0');
+    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    glDeleteShader(shader);
+    throw std::runtime_error(std::string(name) + (stage == GL_VERTEX_SHADER ? " vertex" : " fragment") +
+                             " shader does not compile: " + log.data());
+  }
+  return shader;
+}
+
+}  // namespace
+
+void check_gl(const char* what) {
+  const GLenum error = glGetError();
+  if (error == GL_NO_ERROR) return;
+  char code[16];
+  std::snprintf(code, sizeof code, "0x%04X", error);
+  throw std::runtime_error(std::string("OpenGL error after ") + what + ": " + gl_error_name(error) + " (" + code + ")");
+}
+
+GLuint link_program(const char* name, const std::string& vertex_source, const std::string& fragment_source) {
+  const GLuint vertex = compile_shader(name, GL_VERTEX_SHADER, vertex_source);
+  GLuint fragment = 0;
+  try {
+    fragment = compile_shader(name, GL_FRAGMENT_SHADER, fragment_source);
+  } catch (...) {
+    glDeleteShader(vertex);
+    throw;
+  }
+  const GLuint program = glCreateProgram();
+  glAttachShader(program, vertex);
+  glAttachShader(program, fragment);
+  glLinkProgram(program);
+  glDeleteShader(vertex);
+  glDeleteShader(fragment);
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    GLint length = 0;
+    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(static_cast<std::size_t>(length) + 1, '\0');
+    glGetProgramInfoLog(program, length, nullptr, log.data());
+    glDeleteProgram(program);
+    throw std::runtime_error(std::string(name) + " program does not link: " + log.data());
+  }
+  check_gl(name);
+  return program;
+}
+
+GLint uniform_location(GLuint program, const char* program_name, const char* uniform) {
+  const GLint location = glGetUniformLocation(program, uniform);
+  if (location < 0)
+    throw std::runtime_error(std::string(program_name) + " program has no uniform " + uniform);
+  return location;
+}
+
+}  // namespace cot::render

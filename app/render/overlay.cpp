@@ -1,0 +1,125 @@
+#include "app/render/overlay.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace cot::render {
+namespace {
+
+const cv::Scalar kInk(40, 40, 40);
+const cv::Scalar kErrorColour(40, 40, 200);      // BGR: red, like the path
+const cv::Scalar kPredictedColour(60, 140, 30);  // BGR: green, like the target
+const cv::Scalar kTargetColour(50, 128, 26);
+
+std::string format(const char* pattern, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, pattern, value);
+  return text;
+}
+
+// Metres with a precision that suits the magnitude.
+std::string metres(double value) {
+  if (value == 0.0) return "0 m";
+  if (std::abs(value) < 1e-3) return format("%.2e m", value);
+  return format("%.4f m", value);
+}
+
+cv::Rect inset_rect(cv::Size size) {
+  const int width = static_cast<int>(0.30 * size.width), height = static_cast<int>(0.27 * size.height);
+  const int margin = static_cast<int>(0.015 * size.height);
+  return {size.width - width - margin, size.height - height - margin, width, height};
+}
+
+}  // namespace
+
+Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size)
+    : trajectory_(trajectory), layout_(layout), size_(size), scale_(size.height / 720.0),
+      history_(error_history(trajectory)), inset_(inset_rect(size)),
+      inset_axes_(cv::Rect(0, 0, inset_.width, inset_.height), trajectory.t.front(),
+                  trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
+                  history_.axis_low, history_.axis_high, true, 0.75 * scale_, "|e_o| (m)", "t (s)", "") {
+  inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
+  inset_axes_.draw_frame(inset_background_);
+  ChartSeries predicted;
+  const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
+  predicted.x = {trajectory.t.front(), trajectory.t.back()};
+  predicted.y = {level, level};
+  predicted.color = kPredictedColour;
+  predicted.thickness = 1.5;
+  predicted.dash = 6.0;
+  inset_axes_.draw_series(inset_background_, predicted);
+  const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
+  const cv::Point2d at = inset_axes_.to_pixel(trajectory.t.back(), level);
+  const double font = 0.4 * scale_;
+  const cv::Size text = text_size(label, font);
+  draw_text(inset_background_, label, {static_cast<int>(at.x) - text.width - 4, static_cast<int>(at.y) - 5}, font,
+            kPredictedColour);
+  cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
+}
+
+void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const {
+  const double font = 0.62 * scale_;
+  const int bold = std::max(1, static_cast<int>(std::lround(2 * scale_)));
+  const int line = static_cast<int>(34 * scale_);
+  const int left = static_cast<int>(18 * scale_);
+
+  // Text panel, top left, on a translucent white box so it reads over the scene.
+  const std::string lines[] = {
+      trajectory_.title.empty() ? trajectory_.name : trajectory_.title,
+      format("t = %.1f s", state.time),
+      "|e_o|  = " + metres(state.error_norm),
+      "|e_o*| = " + metres(trajectory_.summary.predicted_error_norm) + " (predicted)",
+  };
+  int width = 0;
+  for (const auto& text : lines) width = std::max(width, text_size(text, font, bold).width);
+  const cv::Rect panel(left / 2, left / 2, std::min(width + left, size_.width - left), line * 4 + left / 2);
+  cv::Mat area = bgr(panel);
+  area.convertTo(area, -1, 0.25, 255 * 0.75);
+  for (int i = 0; i < 4; ++i)
+    draw_text(bgr, lines[i], {left, left / 2 + line * (i + 1) - line / 4}, i == 0 ? 1.1 * font : font, kInk,
+              i == 0 ? bold : std::max(1, bold - 1));
+
+  // Inset: |e_o| so far, and a dot at now.
+  cv::Mat inset = bgr(inset_);
+  inset_background_.copyTo(inset);
+  ChartSeries error;
+  error.x = history_.time;
+  error.y = history_.error_norm;
+  error.color = kErrorColour;
+  error.thickness = 2.0;
+  inset_axes_.draw_series(inset, error, static_cast<long>(state.path_frames));
+  const cv::Point2d now = inset_axes_.to_pixel(state.time, std::max(state.error_norm, history_.axis_low));
+  if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
+    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), kErrorColour, cv::FILLED, cv::LINE_AA);
+
+  // Target marker: a ring and a cross, drawn over everything so it shows
+  // even when the payload covers it.
+  const Eigen::Vector3d target = camera.project(trajectory_.target, size_.width, size_.height);
+  if (target.z() > 0.0) {
+    const cv::Point2d c(target.x(), target.y());
+    const double r = 9 * scale_;
+    const int thickness = std::max(1, static_cast<int>(std::lround(2 * scale_)));
+    cv::circle(bgr, c, static_cast<int>(r), kTargetColour, thickness, cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), kTargetColour, thickness, cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), kTargetColour, thickness, cv::LINE_AA);
+    draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)),
+              0.5 * scale_, kTargetColour, std::max(1, thickness - 1));
+  }
+
+  // Axis names at the tips of the triad, and the grid spacing.
+  const char* names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 tip = layout_.axes_origin + 1.15 * layout_.axes_length * Vec3::Unit(i);
+    const Eigen::Vector3d p = camera.project(tip, size_.width, size_.height);
+    if (p.z() > 0.0)
+      draw_text(bgr, names[i], cv::Point(static_cast<int>(p.x() - 5 * scale_), static_cast<int>(p.y() + 5 * scale_)),
+                0.55 * scale_, kInk, std::max(1, bold - 1));
+  }
+  draw_text(bgr, "grid " + format("%g", layout_.grid_spacing) + " m",
+            {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk, 1);
+}
+
+}  // namespace cot::render

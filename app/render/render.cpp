@@ -1,0 +1,80 @@
+#include "app/render/render.h"
+
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+
+#include "app/render/frame_pipeline.h"
+#include "app/render/frame_schedule.h"
+#include "app/render/plots.h"
+#include "app/render/progress_bar.h"
+
+namespace cot::render {
+namespace {
+
+void validate(const RenderOptions& options, const Trajectory& trajectory) {
+  if (trajectory.frame_count() == 0) throw std::invalid_argument("trajectory '" + trajectory.name + "' has no frames");
+  if (options.width <= 0 || options.height <= 0 || options.width % 2 != 0 || options.height % 2 != 0)
+    throw std::invalid_argument("frame size must be positive and even, got " + std::to_string(options.width) + "x" +
+                                std::to_string(options.height));
+  if (options.fps <= 0) throw std::invalid_argument("fps must be positive, got " + std::to_string(options.fps));
+  if (!(options.speed > 0.0)) throw std::invalid_argument("speed must be positive");
+  if (options.samples < 1) throw std::invalid_argument("samples must be at least 1");
+}
+
+}  // namespace
+
+bool needs_rendering(const RenderOptions& options) { return options.video || options.snapshot; }
+
+RenderResult render_trajectory(const Trajectory& trajectory, const std::filesystem::path& out_dir,
+                               const RenderOptions& options) {
+  validate(options, trajectory);
+  std::filesystem::create_directories(out_dir);
+  RenderResult result;
+  if (needs_rendering(options)) {
+    const EglContext context = EglContext::open(options.egl_device);
+    result.device = context.description();
+    if (!options.quiet) {
+      std::cerr << "render: " << context.description() << "\n";
+      if (context.software()) std::cerr << "render: software rasterizer, drawing on the CPU\n";
+    }
+    PipelineSettings settings;
+    settings.width = options.width;
+    settings.height = options.height;
+    settings.samples = options.samples;
+    settings.camera = options.camera;
+    const FrameSchedule full = schedule_frames(trajectory.t.front(), trajectory.t.back(), options.fps, options.speed);
+    // Without a video only the last frame is drawn.
+    const FrameSchedule schedule = options.video ? full : FrameSchedule{1, full.last_time, full.last_time};
+
+    std::optional<VideoEncoder> encoder;
+    if (options.video) {
+      encoder.emplace(out_dir / trajectory.name, cv::Size(options.width, options.height), options.fps, options.codec);
+      if (encoder->fell_back() && !options.quiet)
+        std::cerr << "render: H.264 is not available here; writing " << encoder->codec_name() << " instead\n";
+    }
+    cv::Mat last_frame;
+    ProgressBar progress(schedule.count, options.video && !options.quiet, "render " + trajectory.name);
+    const PipelineTimes times =
+        render_frames(context, trajectory, settings, schedule, [&](const cv::Mat& bgr, long long index) {
+          if (encoder) encoder->write(bgr);
+          if (index == schedule.count - 1 && options.snapshot) bgr.copyTo(last_frame);
+          progress.update(index + 1);
+        });
+    if (encoder) {
+      result.written.push_back(encoder->finish());
+      result.video_codec = encoder->codec_name();
+      result.frames = encoder->frames_written();
+      result.seconds = times.total;
+    }
+    if (options.snapshot) {
+      result.written.push_back(out_dir / (trajectory.name + ".png"));
+      write_png(last_frame, result.written.back());
+    }
+  }
+  if (options.plots)
+    for (auto& path : write_plots(trajectory, out_dir)) result.written.push_back(std::move(path));
+  return result;
+}
+
+}  // namespace cot::render

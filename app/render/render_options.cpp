@@ -1,0 +1,93 @@
+#include "app/render/render_options.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cot::render {
+namespace {
+
+std::invalid_argument bad(const std::string& name, const std::string& value, const std::string& expected) {
+  return std::invalid_argument(name + " must be " + expected + ", got '" + value + "'");
+}
+
+int parse_int(const std::string& name, const std::string& value, int low, int high) {
+  std::size_t used = 0;
+  long parsed = 0;
+  try {
+    parsed = std::stol(value, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size() || parsed < low || parsed > high)
+    throw bad(name, value, "a whole number from " + std::to_string(low) + " to " + std::to_string(high));
+  return static_cast<int>(parsed);
+}
+
+}  // namespace
+
+const std::vector<RenderOptionSpec>& render_option_specs() {
+  static const std::vector<RenderOptionSpec> specs = {
+      {"--no-video", "", "do not write the video"},
+      {"--snapshot", "", "also write the last frame as NAME.png"},
+      {"--plots", "", "also write NAME.position.png, NAME.orientation.png and NAME.error.png"},
+      {"--size", "WxH", "video frame size, both even (default 1280x720)"},
+      {"--fps", "N", "video frames per second (default 30)"},
+      {"--speed", "X", "simulated seconds per video second (default 10: a 200 s run plays in 20 s)"},
+      {"--camera", "MODE", "overview (fixed, framed on the whole run; default) or follow (moves with the payload)"},
+      {"--samples", "N", "multisampling, samples per pixel (default 4; 1 turns it off)"},
+      {"--codec", "CODEC", "auto (H.264 in MP4, else VP9 in WebM; default), h264 or vp9"},
+      {"--egl-device", "N", "EGL device to render on (default: $COTRANSPORT_EGL_DEVICE, else the first that works)"},
+      {"--quiet", "", "no device line, progress bar or notes on stderr"},
+  };
+  return specs;
+}
+
+void apply_render_option(RenderOptions& options, const std::string& name, const std::string& value) {
+  if (name == "--no-video") {
+    options.video = false;
+  } else if (name == "--snapshot") {
+    options.snapshot = true;
+  } else if (name == "--plots") {
+    options.plots = true;
+  } else if (name == "--quiet") {
+    options.quiet = true;
+  } else if (name == "--size") {
+    const auto x = value.find('x');
+    if (x == std::string::npos) throw bad(name, value, "WIDTHxHEIGHT, e.g. 1280x720");
+    const int width = parse_int(name, value.substr(0, x), 16, 8192);
+    const int height = parse_int(name, value.substr(x + 1), 16, 8192);
+    if (width % 2 != 0 || height % 2 != 0) throw bad(name, value, "even in both directions (yuv420p)");
+    options.width = width;
+    options.height = height;
+  } else if (name == "--fps") {
+    options.fps = parse_int(name, value, 1, 240);
+  } else if (name == "--speed") {
+    std::size_t used = 0;
+    double speed = 0.0;
+    try {
+      speed = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size() || !std::isfinite(speed) || speed <= 0.0)
+      throw bad(name, value, "a positive number");
+    options.speed = speed;
+  } else if (name == "--camera") {
+    if (value == "overview") options.camera = CameraMode::kOverview;
+    else if (value == "follow") options.camera = CameraMode::kFollow;
+    else throw bad(name, value, "overview or follow");
+  } else if (name == "--samples") {
+    options.samples = parse_int(name, value, 1, 32);
+  } else if (name == "--codec") {
+    if (value == "auto") options.codec = VideoCodec::kAuto;
+    else if (value == "h264") options.codec = VideoCodec::kH264;
+    else if (value == "vp9") options.codec = VideoCodec::kVp9;
+    else throw bad(name, value, "auto, h264 or vp9");
+  } else if (name == "--egl-device") {
+    options.egl_device = parse_int(name, value, 0, 1000);
+  } else {
+    throw std::invalid_argument("unknown render option " + name);
+  }
+}
+
+}  // namespace cot::render

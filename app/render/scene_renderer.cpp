@@ -1,0 +1,425 @@
+#include "app/render/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app/render/gl_check.h"
+#include "app/render/scene_mesh.h"
+
+namespace cot::render {
+namespace {
+
+// Colours, linear RGB, after the paper's figures.
+const Eigen::Vector3f kBackground(0.965f, 0.970f, 0.980f);
+const Eigen::Vector3f kPayload(0.56f, 0.78f, 0.96f);
+const Eigen::Vector3f kRobot(0.60f, 0.60f, 0.62f);
+const Eigen::Vector3f kArm(0.07f, 0.07f, 0.07f);
+const Eigen::Vector3f kPath(0.86f, 0.08f, 0.08f);
+const Eigen::Vector3f kGrid(0.80f, 0.82f, 0.86f);
+const Eigen::Vector3f kTargetLine(0.10f, 0.50f, 0.20f);
+const Eigen::Vector3f kAxis[3] = {{0.72f, 0.36f, 0.36f}, {0.34f, 0.60f, 0.34f}, {0.34f, 0.44f, 0.76f}};
+
+const char* const kLitVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_model;
+uniform mat3 u_normal_matrix;
+uniform mat4 u_view_projection;
+out vec3 v_world;
+out vec3 v_normal;
+void main() {
+  vec4 world = u_model * vec4(a_position, 1.0);
+  v_world = world.xyz;
+  v_normal = u_normal_matrix * a_normal;
+  gl_Position = u_view_projection * world;
+}
+)";
+
+// Soft light: a sky/ground hemisphere for the ambient part, a key light
+// above and to the left of the camera, a weak fill from the other side, and
+// a faint highlight. Lit from both sides, so that meshes whose triangles
+// face inwards still shade.
+const char* const kLitFragment = R"(#version 330 core
+in vec3 v_world;
+in vec3 v_normal;
+uniform vec3 u_color;
+uniform vec3 u_eye;
+uniform vec3 u_key;
+uniform vec3 u_fill;
+out vec4 out_color;
+void main() {
+  vec3 n = normalize(v_normal);
+  vec3 v = normalize(u_eye - v_world);
+  if (dot(n, v) < 0.0) n = -n;
+  vec3 ambient = mix(vec3(0.50, 0.50, 0.55), vec3(1.0), 0.5 + 0.5 * n.z) * 0.50;
+  float key = max(dot(n, u_key), 0.0) * 0.55;
+  float fill = max(dot(n, u_fill), 0.0) * 0.20;
+  float highlight = pow(max(dot(n, normalize(u_key + v)), 0.0), 40.0) * 0.12;
+  out_color = vec4(u_color * (ambient + key + fill) + vec3(highlight), 1.0);
+}
+)";
+
+// Lines of constant width in pixels: each segment is a quad widened in
+// screen space, clipped to the near side of the camera first. A positive
+// u_dash cuts the line into dashes of that length (in the units of a_arc).
+const char* const kLineVertex = R"(#version 330 core
+layout(location = 0) in vec3 a_start;
+layout(location = 1) in vec3 a_end;
+layout(location = 2) in vec2 a_corner;
+layout(location = 3) in float a_arc;
+uniform mat4 u_view_projection;
+uniform vec2 u_viewport;
+uniform float u_half_width;
+out float v_arc;
+void main() {
+  vec4 c0 = u_view_projection * vec4(a_start, 1.0);
+  vec4 c1 = u_view_projection * vec4(a_end, 1.0);
+  const float near_w = 1e-5;
+  if (c0.w < near_w && c1.w < near_w) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    v_arc = 0.0;
+    return;
+  }
+  if (c0.w < near_w) c0 = mix(c0, c1, (near_w - c0.w) / (c1.w - c0.w));
+  if (c1.w < near_w) c1 = mix(c1, c0, (near_w - c1.w) / (c0.w - c1.w));
+  vec2 s0 = c0.xy / c0.w * u_viewport;
+  vec2 s1 = c1.xy / c1.w * u_viewport;
+  vec2 along = s1 - s0;
+  along = length(along) > 1e-6 ? normalize(along) : vec2(1.0, 0.0);
+  vec2 across = vec2(-along.y, along.x);
+  vec4 c = a_corner.x < 0.5 ? c0 : c1;
+  vec2 offset = (across * a_corner.y + along * (a_corner.x < 0.5 ? -1.0 : 1.0)) * u_half_width;
+  c.xy += offset * 2.0 / u_viewport * c.w;
+  gl_Position = c;
+  v_arc = a_arc;
+}
+)";
+
+const char* const kLineFragment = R"(#version 330 core
+in float v_arc;
+uniform vec3 u_color;
+uniform float u_dash;
+out vec4 out_color;
+void main() {
+  if (u_dash > 0.0 && fract(v_arc / u_dash) > 0.55) discard;
+  out_color = vec4(u_color, 1.0);
+}
+)";
+
+// A largest "nice" step (1, 2 or 5 times a power of ten) of at most `raw`.
+double nice_step(double raw) {
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double f : {5.0, 2.0, 1.0})
+    if (f * decade <= raw) return f * decade;
+  return decade;
+}
+
+struct Buffer {
+  GLuint vao = 0, vbo = 0;
+  GLsizei vertices = 0;
+};
+
+Buffer upload_mesh(const Mesh& mesh) {
+  std::vector<float> data;
+  data.reserve(mesh.vertex_count() * 6);
+  for (std::size_t i = 0; i < mesh.vertex_count(); ++i) {
+    data.insert(data.end(), mesh.positions[i].data(), mesh.positions[i].data() + 3);
+    data.insert(data.end(), mesh.normals[i].data(), mesh.normals[i].data() + 3);
+  }
+  Buffer b;
+  glGenVertexArrays(1, &b.vao);
+  glGenBuffers(1, &b.vbo);
+  glBindVertexArray(b.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  b.vertices = static_cast<GLsizei>(mesh.vertex_count());
+  check_gl("uploading a mesh");
+  return b;
+}
+
+// Line segments as quads for kLineVertex: six vertices each.
+class LineBuilder {
+ public:
+  void segment(const Vec3& a, const Vec3& b, double arc_a, double arc_b) {
+    static const float corners[6][2] = {{0, -1}, {1, -1}, {1, 1}, {0, -1}, {1, 1}, {0, 1}};
+    for (const auto& c : corners) {
+      for (const Vec3* p : {&a, &b})
+        for (int i = 0; i < 3; ++i) data_.push_back(static_cast<float>((*p)[i]));
+      data_.push_back(c[0]);
+      data_.push_back(c[1]);
+      data_.push_back(static_cast<float>(c[0] < 0.5f ? arc_a : arc_b));
+    }
+  }
+  // Consecutive points joined, with the arc length running along them.
+  void polyline(const std::vector<Vec3>& points) {
+    double arc = 0.0;
+    for (std::size_t i = 1; i < points.size(); ++i) {
+      const double length = (points[i] - points[i - 1]).norm();
+      segment(points[i - 1], points[i], arc, arc + length);
+      arc += length;
+    }
+  }
+  GLsizei vertices() const { return static_cast<GLsizei>(data_.size() / kFloats); }
+
+  Buffer upload() const {
+    Buffer b;
+    glGenVertexArrays(1, &b.vao);
+    glGenBuffers(1, &b.vbo);
+    glBindVertexArray(b.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data_.size() * sizeof(float)), data_.data(),
+                 GL_STATIC_DRAW);
+    const GLsizei stride = kFloats * sizeof(float);
+    const int sizes[4] = {3, 3, 2, 1};
+    std::size_t offset = 0;
+    for (GLuint location = 0; location < 4; ++location) {
+      glEnableVertexAttribArray(location);
+      glVertexAttribPointer(location, sizes[location], GL_FLOAT, GL_FALSE, stride,
+                            reinterpret_cast<void*>(offset * sizeof(float)));
+      offset += static_cast<std::size_t>(sizes[location]);
+    }
+    b.vertices = vertices();
+    check_gl("uploading lines");
+    return b;
+  }
+
+ private:
+  static constexpr int kFloats = 9;
+  std::vector<float> data_;
+};
+
+Eigen::Matrix4f to_float(const Eigen::Matrix4d& m) { return m.cast<float>(); }
+
+}  // namespace
+
+SceneLayout scene_layout(const Trajectory& trajectory) {
+  const Eigen::AlignedBox3d bounds = scene_bounds(trajectory);
+  SceneLayout layout;
+  const Vec3 size = bounds.sizes();
+  const double extent = std::max({size.x(), size.y(), 1e-3});
+  layout.grid_spacing = nice_step(extent / 6.0);
+  const double s = layout.grid_spacing;
+  layout.floor_height = bounds.min().z() - 0.25 * std::max(size.z(), s);
+  layout.grid = Eigen::AlignedBox2d(
+      Eigen::Vector2d(std::floor(bounds.min().x() / s) * s, std::floor(bounds.min().y() / s) * s),
+      Eigen::Vector2d(std::ceil(bounds.max().x() / s) * s, std::ceil(bounds.max().y() / s) * s));
+  layout.axes_origin = Vec3(layout.grid.min().x(), layout.grid.min().y(), layout.floor_height);
+  layout.axes_length = s;
+  return layout;
+}
+
+struct SceneRenderer::Resources {
+  GLuint lit = 0, line = 0;
+  struct {
+    GLint model, normal_matrix, view_projection, color, eye, key, fill;
+  } lit_uniforms{};
+  struct {
+    GLint view_projection, viewport, half_width, color, dash;
+  } line_uniforms{};
+  Buffer payload, cube, cylinder, path, grid, axes, target_line;
+  double dash_length = 0.1;
+  GLuint draw_fbo = 0, color_rb = 0, depth_rb = 0;
+  GLuint resolve_fbo = 0, resolve_rb = 0;  // only when multisampling
+
+  ~Resources() {
+    for (Buffer* b : {&payload, &cube, &cylinder, &path, &grid, &axes, &target_line}) {
+      glDeleteBuffers(1, &b->vbo);
+      glDeleteVertexArrays(1, &b->vao);
+    }
+    glDeleteProgram(lit);
+    glDeleteProgram(line);
+    glDeleteFramebuffers(1, &draw_fbo);
+    glDeleteFramebuffers(1, &resolve_fbo);
+    const GLuint renderbuffers[3] = {color_rb, depth_rb, resolve_rb};
+    glDeleteRenderbuffers(3, renderbuffers);
+  }
+};
+
+SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height, int samples)
+    : trajectory_(trajectory), width_(width), height_(height), layout_(scene_layout(trajectory)),
+      gl_(std::make_unique<Resources>()) {
+  Resources& r = *gl_;
+  r.lit = link_program("lit", kLitVertex, kLitFragment);
+  r.lit_uniforms = {uniform_location(r.lit, "lit", "u_model"), uniform_location(r.lit, "lit", "u_normal_matrix"),
+                    uniform_location(r.lit, "lit", "u_view_projection"), uniform_location(r.lit, "lit", "u_color"),
+                    uniform_location(r.lit, "lit", "u_eye"), uniform_location(r.lit, "lit", "u_key"),
+                    uniform_location(r.lit, "lit", "u_fill")};
+  r.line = link_program("line", kLineVertex, kLineFragment);
+  r.line_uniforms = {uniform_location(r.line, "line", "u_view_projection"),
+                     uniform_location(r.line, "line", "u_viewport"), uniform_location(r.line, "line", "u_half_width"),
+                     uniform_location(r.line, "line", "u_color"), uniform_location(r.line, "line", "u_dash")};
+
+  r.payload = upload_mesh(payload_mesh(trajectory.geometry.payload_parts));
+  r.cube = upload_mesh(box_mesh(Vec3::Ones()));
+  r.cylinder = upload_mesh(cylinder_mesh(1.0, 1.0, 2, 16));
+
+  LineBuilder path;
+  path.polyline(trajectory.payload_position);
+  r.path = path.upload();
+  r.dash_length = 0.012 * std::max(scene_bounds(trajectory).diagonal().norm(), 1e-3);
+
+  const SceneLayout& l = layout_;
+  LineBuilder grid;
+  const double s = l.grid_spacing;
+  const long columns = std::lround(l.grid.sizes().x() / s), rows = std::lround(l.grid.sizes().y() / s);
+  for (long i = 0; i <= columns; ++i) {
+    const double x = l.grid.min().x() + static_cast<double>(i) * s;
+    grid.segment(Vec3(x, l.grid.min().y(), l.floor_height), Vec3(x, l.grid.max().y(), l.floor_height), 0, 0);
+  }
+  for (long j = 0; j <= rows; ++j) {
+    const double y = l.grid.min().y() + static_cast<double>(j) * s;
+    grid.segment(Vec3(l.grid.min().x(), y, l.floor_height), Vec3(l.grid.max().x(), y, l.floor_height), 0, 0);
+  }
+  r.grid = grid.upload();
+
+  LineBuilder axes;
+  for (int i = 0; i < 3; ++i)
+    axes.segment(l.axes_origin, l.axes_origin + l.axes_length * Vec3::Unit(i), 0, 0);
+  r.axes = axes.upload();
+
+  LineBuilder target_line;
+  const Vec3 foot(trajectory.target.x(), trajectory.target.y(), l.floor_height);
+  target_line.segment(foot, trajectory.target, 0.0, (trajectory.target - foot).norm());
+  r.target_line = target_line.upload();
+
+  // Multisampled colour and depth; with several samples, a single-sampled
+  // colour buffer to resolve into, since only that can be read back.
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (samples < 1 || samples > std::max(1, max_samples))
+    throw std::runtime_error("multisampling: " + std::to_string(samples) + " samples asked for, the driver offers 1 to " +
+                             std::to_string(std::max(1, max_samples)));
+  const GLsizei draw_samples = samples > 1 ? samples : 0;
+  glGenFramebuffers(1, &r.draw_fbo);
+  glGenRenderbuffers(1, &r.color_rb);
+  glGenRenderbuffers(1, &r.depth_rb);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
+  glBindRenderbuffer(GL_RENDERBUFFER, r.color_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_RGBA8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.color_rb);
+  glBindRenderbuffer(GL_RENDERBUFFER, r.depth_rb);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_DEPTH_COMPONENT24, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.depth_rb);
+  check_gl("creating the multisampled framebuffer");
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE)
+    throw std::runtime_error("multisampled framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
+                             " with " + std::to_string(samples) + " samples is incomplete: status 0x" +
+                             std::to_string(status));
+  if (draw_samples > 0) {
+    glGenFramebuffers(1, &r.resolve_fbo);
+    glGenRenderbuffers(1, &r.resolve_rb);
+    glBindFramebuffer(GL_FRAMEBUFFER, r.resolve_fbo);
+    glBindRenderbuffer(GL_RENDERBUFFER, r.resolve_rb);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.resolve_rb);
+    check_gl("creating the resolve framebuffer");
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("resolve framebuffer is incomplete");
+  }
+}
+
+SceneRenderer::~SceneRenderer() = default;
+
+void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
+  Resources& r = *gl_;
+  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
+  glViewport(0, 0, width_, height_);
+  glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+
+  // Upside down (see the header), so y is negated after projection.
+  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
+  flip(1, 1) = -1.0;
+  const Eigen::Matrix4f view_projection = to_float(flip * camera.projection() * camera.view());
+
+  // Lines: grid, axes, target drop line, and the path so far.
+  glUseProgram(r.line);
+  glUniformMatrix4fv(r.line_uniforms.view_projection, 1, GL_FALSE, view_projection.data());
+  glUniform2f(r.line_uniforms.viewport, 0.5f * static_cast<float>(width_), 0.5f * static_cast<float>(height_));
+  const float pixel = static_cast<float>(height_) / 720.0f;  // line widths scale with the frame
+  const auto draw_lines = [&](const Buffer& b, GLint first, GLsizei count, const Eigen::Vector3f& color,
+                              float half_width, float dash) {
+    glUniform3fv(r.line_uniforms.color, 1, color.data());
+    glUniform1f(r.line_uniforms.half_width, std::max(0.5f, half_width * pixel));
+    glUniform1f(r.line_uniforms.dash, dash);
+    glBindVertexArray(b.vao);
+    glDrawArrays(GL_TRIANGLES, first, count);
+  };
+  draw_lines(r.grid, 0, r.grid.vertices, kGrid, 0.6f, 0.0f);
+  for (int i = 0; i < 3; ++i) draw_lines(r.axes, 6 * i, 6, kAxis[i], 1.5f, 0.0f);
+  draw_lines(r.target_line, 0, r.target_line.vertices, kTargetLine, 1.0f,
+             static_cast<float>(0.6 * r.dash_length));
+  if (state.path_frames > 1)
+    draw_lines(r.path, 0, static_cast<GLsizei>(6 * (state.path_frames - 1)), kPath, 1.6f,
+               static_cast<float>(r.dash_length));
+
+  // Solids.
+  glUseProgram(r.lit);
+  glUniformMatrix4fv(r.lit_uniforms.view_projection, 1, GL_FALSE, view_projection.data());
+  const Vec3 forward = (camera.look_at - camera.eye).normalized();
+  const Vec3 right = forward.cross(Vec3::UnitZ()).normalized();
+  const Vec3 up = right.cross(forward);
+  const Eigen::Vector3f eye = camera.eye.cast<float>();
+  const Eigen::Vector3f key = (-forward + 1.2 * up - 0.8 * right).normalized().cast<float>();
+  const Eigen::Vector3f fill = (-forward - 0.3 * up + 1.0 * right).normalized().cast<float>();
+  glUniform3fv(r.lit_uniforms.eye, 1, eye.data());
+  glUniform3fv(r.lit_uniforms.key, 1, key.data());
+  glUniform3fv(r.lit_uniforms.fill, 1, fill.data());
+  const auto draw_solid = [&](const Buffer& b, const Eigen::Affine3d& model, const Eigen::Vector3f& color) {
+    const Eigen::Matrix4f m = model.matrix().cast<float>();
+    const Eigen::Matrix3f normal_matrix = model.linear().inverse().transpose().cast<float>();
+    glUniformMatrix4fv(r.lit_uniforms.model, 1, GL_FALSE, m.data());
+    glUniformMatrix3fv(r.lit_uniforms.normal_matrix, 1, GL_FALSE, normal_matrix.data());
+    glUniform3fv(r.lit_uniforms.color, 1, color.data());
+    glBindVertexArray(b.vao);
+    glDrawArrays(GL_TRIANGLES, 0, b.vertices);
+  };
+  draw_solid(r.payload, Eigen::Affine3d(state.X_WP.matrix()), kPayload);
+  const auto& geometry = trajectory_.geometry;
+  const Eigen::Matrix3d R_WP = state.X_WP.linear();
+  const double size = geometry.robot_size;
+  for (std::size_t i = 0; i < state.robot_positions.size(); ++i) {
+    const Vec3& centre = state.robot_positions[i];
+    Eigen::Affine3d cube = Eigen::Affine3d::Identity();
+    cube.translate(centre).rotate(R_WP).scale(size);
+    draw_solid(r.cube, cube, kRobot);
+    if (i >= geometry.robot_grips.size() || !geometry.robot_grips[i]) continue;
+    // The arm: a rod from the robot's centre to its grip point, and a small
+    // gripper block there.
+    const Vec3 grip = state.X_WP * *geometry.robot_grips[i];
+    const Vec3 reach = grip - centre;
+    if (reach.norm() > 1e-9) {
+      Eigen::Affine3d arm = Eigen::Affine3d::Identity();
+      arm.translate(0.5 * (centre + grip))
+          .rotate(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), reach))
+          .scale(Vec3(0.07 * size, 0.07 * size, reach.norm()));
+      draw_solid(r.cylinder, arm, kArm);
+    }
+    Eigen::Affine3d gripper = Eigen::Affine3d::Identity();
+    gripper.translate(grip).rotate(R_WP).scale(0.22 * size);
+    draw_solid(r.cube, gripper, kArm);
+  }
+  check_gl("drawing the scene");
+
+  if (r.resolve_fbo != 0) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
+    check_gl("resolving the multisampled framebuffer");
+  } else {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
+  }
+}
+
+}  // namespace cot::render

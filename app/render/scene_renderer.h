@@ -1,0 +1,60 @@
+#pragma once
+// Draws the scene of a trajectory, like the paper's figures, into an
+// offscreen multisampled framebuffer with OpenGL 3.3 core: the payload in
+// light blue, the robots as gray cubes with black arms reaching to their grip
+// points, the payload centre of mass's path so far as a red dashed line, a
+// grid on a floor below the run with an axis triad, and a drop line from the
+// target to the floor. Text and the target marker are drawn later, on the
+// read-back image (overlay.h).
+//
+// Needs a current OpenGL context (egl_context.h); reads only the
+// trajectory.
+
+#include <memory>
+
+#include "app/render/camera.h"
+#include "app/render/gl.h"
+#include "app/render/scene_state.h"
+#include "app/trajectory/trajectory.h"
+
+namespace cot::render {
+
+// Fixed decorations of a run, shared with the overlay (which labels them).
+struct SceneLayout {
+  double floor_height = 0.0;    // z of the grid plane
+  double grid_spacing = 1.0;    // m
+  Eigen::AlignedBox2d grid;     // extent of the grid in x and y
+  Vec3 axes_origin = Vec3::Zero();
+  double axes_length = 1.0;
+};
+
+SceneLayout scene_layout(const Trajectory& trajectory);
+
+class SceneRenderer {
+ public:
+  // @throws std::runtime_error for an OpenGL failure, or `samples` above
+  // what the driver offers.
+  SceneRenderer(const Trajectory& trajectory, int width, int height, int samples);
+  ~SceneRenderer();
+  SceneRenderer(const SceneRenderer&) = delete;
+  SceneRenderer& operator=(const SceneRenderer&) = delete;
+
+  // Draws one frame. Afterwards the finished, single-sampled image is bound
+  // as GL_READ_FRAMEBUFFER, rows top to bottom in memory order (the image is
+  // drawn upside down so that OpenGL's bottom-up rows come out top-down
+  // without a flip per frame), RGBA.
+  void draw(const SceneState& state, const Camera& camera);
+
+  const SceneLayout& layout() const { return layout_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  struct Resources;
+  const Trajectory& trajectory_;
+  int width_, height_;
+  SceneLayout layout_;
+  std::unique_ptr<Resources> gl_;
+};
+
+}  // namespace cot::render

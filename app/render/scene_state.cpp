@@ -1,0 +1,77 @@
+#include "app/render/scene_state.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cot::render {
+namespace {
+
+// Farthest distance from the part frame origin of any point of the part.
+double part_radius(const PayloadPart& part) {
+  switch (part.kind) {
+    case PayloadPart::Kind::kBox: return 0.5 * part.size.norm();
+    case PayloadPart::Kind::kSphere: return part.radius;
+    case PayloadPart::Kind::kCylinder: return std::hypot(part.radius, 0.5 * part.length);
+    case PayloadPart::Kind::kMesh: {
+      double radius = 0.0;
+      for (const auto& v : part.vertices) radius = std::max(radius, v.norm());
+      return radius;
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+SceneState sample_scene(const Trajectory& trajectory, double time) {
+  const std::size_t count = trajectory.frame_count();
+  if (count == 0) throw std::invalid_argument("trajectory '" + trajectory.name + "' has no frames");
+  const auto& t = trajectory.t;
+  const double clamped = std::clamp(time, t.front(), t.back());
+  // First frame strictly after `clamped`; the sample lies between it and the one before.
+  const std::size_t after = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), clamped) - t.begin());
+  const std::size_t k1 = std::min(after, count - 1);
+  const std::size_t k0 = after == 0 ? 0 : after - 1;
+  const double span = t[k1] - t[k0];
+  const double s = span > 0.0 ? (clamped - t[k0]) / span : 0.0;
+
+  SceneState state;
+  state.time = clamped;
+  state.path_frames = after;
+  state.p_WO = (1.0 - s) * trajectory.payload_position[k0] + s * trajectory.payload_position[k1];
+  const Eigen::Quaterniond q = trajectory.payload_orientation[k0].slerp(s, trajectory.payload_orientation[k1]);
+  state.X_WP.linear() = q.normalized().toRotationMatrix();
+  state.X_WP.translation() = state.p_WO - state.X_WP.linear() * trajectory.geometry.payload_com;
+  const auto& r0 = trajectory.robot_positions[k0];
+  const auto& r1 = trajectory.robot_positions[k1];
+  state.robot_positions.resize(r0.size());
+  for (std::size_t i = 0; i < r0.size(); ++i) state.robot_positions[i] = (1.0 - s) * r0[i] + s * r1[i];
+  state.error_norm = (state.p_WO - trajectory.target).norm();
+  return state;
+}
+
+double team_radius(const Trajectory& trajectory) {
+  const auto& geometry = trajectory.geometry;
+  double radius = 0.0;
+  for (const auto& part : geometry.payload_parts)
+    radius = std::max(radius, (part.position - geometry.payload_com).norm() + part_radius(part));
+  const double robot_half_diagonal = 0.5 * std::sqrt(3.0) * geometry.robot_size;
+  for (const auto& p : geometry.robot_positions)
+    radius = std::max(radius, (p - geometry.payload_com).norm() + robot_half_diagonal);
+  return radius;
+}
+
+Eigen::AlignedBox3d scene_bounds(const Trajectory& trajectory) {
+  Eigen::AlignedBox3d bounds(trajectory.target, trajectory.target);
+  // A sphere of the team's radius about O bounds the payload and the robots
+  // in any orientation; checking frames, not every step, is enough for a view.
+  const double radius = team_radius(trajectory);
+  const Vec3 extent = Vec3::Constant(radius);
+  for (const auto& p : trajectory.payload_position) {
+    bounds.extend(p - extent);
+    bounds.extend(p + extent);
+  }
+  return bounds;
+}
+
+}  // namespace cot::render

@@ -1,0 +1,36 @@
+#pragma once
+// The scene at one instant, sampled from a trajectory between its frames.
+
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <vector>
+
+#include "app/trajectory/trajectory.h"
+
+namespace cot::render {
+
+struct SceneState {
+  double time = 0.0;
+  Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // payload frame P in the world
+  Vec3 p_WO = Vec3::Zero();                                // payload centre of mass O
+  std::vector<Vec3> robot_positions;                       // robot centres, world
+  double error_norm = 0.0;                                 // |e_o| = |x_o − x_d|
+  // Frames [0, path_frames) of the trajectory lie at or before `time`: the
+  // part of the centre-of-mass path drawn so far.
+  std::size_t path_frames = 0;
+};
+
+// Interpolates linearly between the two frames around `time` (positions
+// lerped, the orientation slerped), clamped to the trajectory's time span.
+// @throws std::invalid_argument for a trajectory with no frames.
+SceneState sample_scene(const Trajectory& trajectory, double time);
+
+// Every point the scene occupies over the whole run, as an axis-aligned box
+// in the world: the payload (its parts' extent around the path of O), the
+// robots and the target.
+Eigen::AlignedBox3d scene_bounds(const Trajectory& trajectory);
+
+// Radius of a sphere about O that holds the payload and the robots.
+double team_radius(const Trajectory& trajectory);
+
+}  // namespace cot::render

@@ -1,0 +1,58 @@
+#pragma once
+// A video file written frame by frame through OpenCV's FFmpeg backend:
+// H.264 in MP4 (fourcc avc1, yuv420p), or VP9 in WebM when H.264 is not
+// available. Frames go to a hidden temporary file beside the target; only
+// finish() remuxes it for streaming (stream_remux.h) and renames it into
+// place. An encoder destroyed without finish() (an error anywhere in the
+// pipeline) removes its temporary file, and a crash leaves only that hidden
+// file: never a truncated video under the target's name.
+
+#include <filesystem>
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace cot::render {
+
+enum class VideoCodec {
+  kAuto,  // H.264 in MP4, else VP9 in WebM
+  kH264,  // H.264 in MP4 only
+  kVp9,   // VP9 in WebM only
+};
+
+class VideoEncoder {
+ public:
+  // `stem`: the target without extension; ".mp4" or ".webm" is added.
+  // @throws std::runtime_error when no allowed codec opens, naming each tried.
+  VideoEncoder(const std::filesystem::path& stem, cv::Size size, int fps, VideoCodec codec);
+  ~VideoEncoder();
+  VideoEncoder(const VideoEncoder&) = delete;
+  VideoEncoder& operator=(const VideoEncoder&) = delete;
+
+  // @throws std::invalid_argument for a frame of another size or type than BGR 8-bit.
+  void write(const cv::Mat& bgr);
+
+  // Closes the encoder, checks that every frame reached the file, moves the
+  // index to the front and renames the file into place; returns its path.
+  // @throws std::runtime_error when any of that fails (nothing is left behind).
+  std::filesystem::path finish();
+
+  const std::filesystem::path& target() const { return target_; }
+  // "H.264 in MP4" or "VP9 in WebM".
+  const std::string& codec_name() const { return codec_name_; }
+  // True when kAuto had to fall back from H.264 to VP9.
+  bool fell_back() const { return fell_back_; }
+  long long frames_written() const { return frames_; }
+
+ private:
+  cv::Size size_;
+  cv::VideoWriter writer_;
+  std::filesystem::path target_;
+  std::filesystem::path encoding_;  // temporary file the writer fills
+  std::string codec_name_;
+  bool fell_back_ = false;
+  long long frames_ = 0;
+};
+
+}  // namespace cot::render
