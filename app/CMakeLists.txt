@@ -21,6 +21,7 @@ target_link_libraries(cotransport_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json cotransport_controllers cotransport_physics)
 
 add_subdirectory(render)
+add_subdirectory(site)
 
 add_executable(cotransport
   cli/args.cpp
@@ -28,5 +29,6 @@ add_executable(cotransport
   cli/scenario_runs.cpp
   cli/cmd_run.cpp
   cli/cmd_verify.cpp
+  cli/cmd_site.cpp
 )
-target_link_libraries(cotransport PRIVATE cotransport_core)
+target_link_libraries(cotransport PRIVATE cotransport_core cotransport_site)

@@ -7,6 +7,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/scenario_runs.h"
+#include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {
@@ -34,6 +35,7 @@ int run_command(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   std::string out_dir = "out";
   bool no_video = false;
+  bool standalone = false;
   ArgParser parser("run SCENARIO.json... [options]",
                    "Simulates each scenario and writes OUT/<name>.trajectory.json, then prints a summary:\n"
                    "final payload error, the theory's prediction, whether and when it settled.\n"
@@ -41,6 +43,7 @@ int run_command(const std::vector<std::string>& args) {
   parser.positionals(&files, 1);
   parser.option("--out", &out_dir, "DIR", "output folder (created if missing; default: out)");
   parser.flag("--no-video", &no_video, "write no video");
+  parser.flag("--standalone", &standalone, "also write OUT/<name>.html: viewer and run in one file that opens from disk");
   if (!parser.parse(args)) return kExitOk;
 
   const auto scenarios = load_scenarios(files);
@@ -50,7 +53,12 @@ int run_command(const std::vector<std::string>& args) {
     print_warnings(run);
     const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
     print_summary(run, trajectory_file);
+    if (standalone) write_standalone(trajectory_file, standalone_path_for(trajectory_file));
   }
+  // The folder's site lists every run in it, these and earlier ones.
+  const std::size_t listed = write_site(out_dir);
+  std::printf("site: %zu run%s listed in %s\n", listed, listed == 1 ? "" : "s",
+              (std::filesystem::path(out_dir) / "index.html").string().c_str());
   return kExitOk;
 }
 

@@ -9,5 +9,6 @@ namespace cot::cli {
 
 int run_command(const std::vector<std::string>& args);
 int verify_command(const std::vector<std::string>& args);
+int site_command(const std::vector<std::string>& args);
 
 }  // namespace cot::cli

@@ -22,6 +22,7 @@ const std::vector<Subcommand>& subcommands() {
       {"run", "simulate scenarios, write trajectories (and videos, and the viewer site)", cot::cli::run_command},
       {"verify", "simulate scenarios and check final errors against the theory and expectations",
        cot::cli::verify_command},
+      {"site", "rebuild the web viewer site of an output folder from its trajectories", cot::cli::site_command},
   };
   return list;
 }

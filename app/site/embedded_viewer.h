@@ -1,0 +1,19 @@
+#pragma once
+// The web viewer's files, built from web/ by web/build.mjs and compiled into
+// the binary, so that `cotransport` writes a site from any directory.
+
+#include <string_view>
+#include <vector>
+
+namespace cot {
+
+struct EmbeddedFile {
+  std::string_view name;     // e.g. "viewer.js"
+  std::string_view content;
+};
+
+// index.html, viewer.html, viewer.js, style.css and standalone.html (the
+// viewer page with script and style inlined, for one-file runs).
+const std::vector<EmbeddedFile>& embedded_viewer_files();
+
+}  // namespace cot

@@ -1,0 +1,160 @@
+#include "app/site/site.h"
+
+#include <algorithm>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "app/common/atomic_file.h"
+#include "app/common/json_node.h"
+#include "app/site/embedded_viewer.h"
+#include "app/site/packed_trajectory.h"
+
+namespace cot {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::string_view kTrajectorySuffix = ".trajectory.json";
+constexpr const char* kManifestFormat = "cotransport.site-manifest/1";
+// Where the pages take their data; each occurs once (web/build.mjs checks the templates).
+constexpr std::string_view kManifestPlaceholder = "<!--cotransport:manifest-->";
+constexpr std::string_view kRunPlaceholder = "<!--cotransport:run-->";
+constexpr const char* kVideoExtensions[] = {".mp4", ".webm"};
+// The viewer files every site holds, as built from web/.
+constexpr const char* kViewerFiles[] = {"viewer.html", "viewer.js", "style.css"};
+// Runs whose standalone page `<name>.html` would overwrite a page of the site.
+constexpr const char* kReservedRunNames[] = {"index", "viewer"};
+
+std::string_view embedded(std::string_view name) {
+  for (const auto& file : embedded_viewer_files()) {
+    if (file.name == name) return file.content;
+  }
+  // Only a build that left a file out of web/build.mjs gets here.
+  throw std::logic_error("the viewer built into this binary has no " + std::string(name));
+}
+
+std::string fill_placeholder(std::string_view page, std::string_view placeholder, std::string_view content) {
+  const auto at = page.find(placeholder);
+  if (at == std::string_view::npos) throw std::logic_error("viewer page template lacks " + std::string(placeholder));
+  std::string out;
+  out.reserve(page.size() + content.size());
+  out.append(page.substr(0, at)).append(content).append(page.substr(at + placeholder.size()));
+  return out;
+}
+
+// "box-4" for ".../box-4.trajectory.json".
+std::string run_stem(const fs::path& trajectory_file) {
+  const std::string name = trajectory_file.filename().string();
+  return name.substr(0, name.size() - kTrajectorySuffix.size());
+}
+
+bool is_trajectory_file(const fs::directory_entry& entry) {
+  const std::string name = entry.path().filename().string();
+  return entry.is_regular_file() && name.size() > kTrajectorySuffix.size() &&
+         name.compare(name.size() - kTrajectorySuffix.size(), kTrajectorySuffix.size(), kTrajectorySuffix) == 0 &&
+         name[0] != '.';  // hidden: a temporary file of an atomic write in progress
+}
+
+std::vector<fs::path> trajectory_files(const fs::path& folder) {
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) throw InputError(folder.string() + ": not a folder");
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (is_trajectory_file(entry)) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string standalone_page(const json& packed_document) {
+  const std::string data =
+      "<script type=\"application/json\" id=\"cotransport-run\">" + json_for_script_element(packed_document) + "</script>";
+  return fill_placeholder(embedded("standalone.html"), kRunPlaceholder, data);
+}
+
+bool is_reserved(const std::string& stem) {
+  return std::any_of(std::begin(kReservedRunNames), std::end(kReservedRunNames),
+                     [&](const char* name) { return stem == name; });
+}
+
+// The file name of `path` when it exists, else null.
+json existing_file_name(const fs::path& path) {
+  std::error_code error;
+  return fs::is_regular_file(path, error) ? json(path.filename().string()) : json(nullptr);
+}
+
+// True when `file` exists and was last written before `reference`.
+bool older_than(const fs::path& file, const fs::path& reference) {
+  std::error_code error;
+  const auto file_time = fs::last_write_time(file, error);
+  if (error) return false;
+  return file_time < fs::last_write_time(reference);
+}
+
+json manifest_entry(const RunListing& listing, const fs::path& trajectory_file) {
+  const fs::path folder = trajectory_file.parent_path();
+  const std::string stem = run_stem(trajectory_file);
+  json video = nullptr;
+  for (const char* extension : kVideoExtensions) {
+    video = existing_file_name(folder / (stem + extension));
+    if (!video.is_null()) break;
+  }
+  return {
+      {"name", listing.name},
+      {"title", listing.title},
+      {"robot_count", listing.robot_count},
+      {"final_time", listing.final_time},
+      {"final_error_norm", listing.final_error_norm},
+      {"predicted_error_norm", listing.predicted_error_norm},
+      {"settled", listing.settled},
+      {"settling_time", listing.settling_time ? json(*listing.settling_time) : json(nullptr)},
+      {"trajectory", trajectory_file.filename().string()},
+      {"packed", stem + ".packed.json"},
+      {"video", video},
+      {"standalone", is_reserved(stem) ? json(nullptr) : existing_file_name(standalone_path_for(trajectory_file))},
+  };
+}
+
+}  // namespace
+
+fs::path standalone_path_for(const fs::path& trajectory_file) {
+  const std::string stem = run_stem(trajectory_file);
+  if (is_reserved(stem)) {
+    throw InputError(trajectory_file.string() + ": a run named \"" + stem + "\" can have no standalone page: " + stem +
+                     ".html is the site's own page (rename the scenario)");
+  }
+  return trajectory_file.parent_path() / (stem + ".html");
+}
+
+void write_standalone(const fs::path& trajectory_file, const fs::path& out_html) {
+  write_text_atomically(out_html, standalone_page(pack_trajectory_file(trajectory_file).document));
+}
+
+std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
+  const std::vector<fs::path> files = trajectory_files(folder);
+  for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded(name));
+
+  json runs = json::array();
+  for (const auto& file : files) {
+    const PackedTrajectory packed = pack_trajectory_file(file);
+    write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.document));
+    if (options.standalone || (!is_reserved(run_stem(file)) && older_than(standalone_path_for(file), file))) {
+      write_text_atomically(standalone_path_for(file), standalone_page(packed.document));
+    }
+    runs.push_back(manifest_entry(packed.listing, file));
+  }
+
+  // Written last, so the list never names a run whose files are not there yet.
+  const json manifest = {{"format", kManifestFormat}, {"runs", runs}};
+  write_text_atomically(folder / "runs.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
+  const std::string inlined =
+      "<script type=\"application/json\" id=\"cotransport-manifest\">" + json_for_script_element(manifest) + "</script>";
+  write_text_atomically(folder / "index.html", fill_placeholder(embedded("index.html"), kManifestPlaceholder, inlined));
+  return files.size();
+}
+
+}  // namespace cot
