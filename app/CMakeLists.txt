@@ -32,3 +32,5 @@ add_executable(cotransport
   cli/cmd_site.cpp
 )
 target_link_libraries(cotransport PRIVATE cotransport_core cotransport_site)
+# At the top of the build folder, where the README's commands expect it.
+set_target_properties(cotransport PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
