@@ -16,10 +16,9 @@ Overloaded(Ts...) -> Overloaded<Ts...>;
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
-  return std::visit(Overloaded{[](const PdGains& g) -> std::unique_ptr<Controller> {
-                      return std::make_unique<PdController>(g);
-                    }},
-                    config);
+  return std::visit(
+      Overloaded{[](const PdGains& g) -> std::unique_ptr<Controller> { return std::make_unique<PdController>(g); }},
+      config);
 }
 
 std::string describe(const ControllerConfig& config) {

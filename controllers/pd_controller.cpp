@@ -18,8 +18,7 @@ PdController::PdController(PdGains gains) : gains_(gains) {
 
 Force PdController::compute(const RobotSensing& s) {
   Force u{};
-  for (int k = 0; k < 3; ++k)
-    u[k] = -gains_.kd * s.velocity[k] - gains_.kp * (s.position[k] - s.target[k]);
+  for (int k = 0; k < 3; ++k) u[k] = -gains_.kd * s.velocity[k] - gains_.kp * (s.position[k] - s.target[k]);
   return u;
 }
 

@@ -41,8 +41,8 @@ struct CollisionPart {
 // AABB approximation.
 struct BodySpec {
   double mass = 0.0;
-  Eigen::Vector3d p_PC_P = Eigen::Vector3d::Zero();        // centre of mass in P
-  Eigen::Matrix3d I_C_P = Eigen::Matrix3d::Identity();     // inertia about C, P axes
+  Eigen::Vector3d p_PC_P = Eigen::Vector3d::Zero();     // centre of mass in P
+  Eigen::Matrix3d I_C_P = Eigen::Matrix3d::Identity();  // inertia about C, P axes
   std::vector<CollisionPart> parts;
 };
 

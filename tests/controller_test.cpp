@@ -1,13 +1,12 @@
 // The controller boundary: a controller sees only its own robot's sensing.
 
-#include "controllers/pd_controller.h"
-
 #include <gtest/gtest.h>
 
 #include <type_traits>
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "controllers/pd_controller.h"
 #include "test_support.h"
 
 namespace cot {
@@ -23,8 +22,8 @@ using controllers::RobotSensing;
 static_assert(sizeof(RobotSensing) == 10 * sizeof(double));
 static_assert(std::is_trivially_copyable_v<RobotSensing>);
 // A controller is made from its configuration alone.
-static_assert(std::is_same_v<decltype(&controllers::make_controller),
-                             std::unique_ptr<Controller> (*)(const ControllerConfig&)>);
+static_assert(
+    std::is_same_v<decltype(&controllers::make_controller), std::unique_ptr<Controller> (*)(const ControllerConfig&)>);
 
 TEST(PdController, AppliesEquationFour) {
   controllers::PdController pd(PdGains{0.5, 5.0});
@@ -76,7 +75,7 @@ TEST(ControllerBoundary, EachRobotsControllerSeesOnlyThatRobot) {
   const Trajectory tr = simulate(scenario, compute_mass_properties(scenario), factory);
 
   ASSERT_EQ(recorders.size(), scenario.robots.size());  // one controller per robot
-  ASSERT_EQ(tr.frame_count(), 51u);                      // a frame every step
+  ASSERT_EQ(tr.frame_count(), 51u);                     // a frame every step
   for (std::size_t i = 0; i < recorders.size(); ++i) {
     const auto& seen = recorders[i]->seen;
     ASSERT_EQ(seen.size(), tr.frame_count());

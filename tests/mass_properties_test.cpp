@@ -22,8 +22,8 @@ constexpr double kExact = 1e-12;
 TriangleMesh unit_cube_mesh(const Vec3& size) {
   TriangleMesh m;
   for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(0.5 * Vec3((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(),
-                                    (i & 4) ? size.z() : -size.z()));
+    m.vertices.push_back(
+        0.5 * Vec3((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(), (i & 4) ? size.z() : -size.z()));
   // Outward, counter-clockwise faces of the cube with corner bits (x, y, z).
   m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                  {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};

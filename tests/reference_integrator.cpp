@@ -22,10 +22,10 @@ Derivative derivative(const ReferenceTeam& team, const ReferenceState& s) {
   }
   Derivative d;
   d.dx = s.v_c;
-  d.dv = force / team.mass;                                                  // Eq. (2)
-  d.dw = team.J.ldlt().solve(torque - s.w.cross(team.J * s.w));              // Eq. (3)
+  d.dv = force / team.mass;                                      // Eq. (2)
+  d.dw = team.J.ldlt().solve(torque - s.w.cross(team.J * s.w));  // Eq. (3)
   const Eigen::Quaterniond w_quat(0.0, s.w.x(), s.w.y(), s.w.z());
-  d.dq = 0.5 * (s.q * w_quat).coeffs();                                      // q̇ = ½ q ⊗ ω
+  d.dq = 0.5 * (s.q * w_quat).coeffs();  // q̇ = ½ q ⊗ ω
   return d;
 }
 

@@ -8,19 +8,19 @@
 namespace cot::test {
 
 struct ReferenceTeam {
-  double mass;                           // m, whole system
-  Eigen::Matrix3d J;                     // about C, payload-frame axes
-  std::vector<Eigen::Vector3d> r;        // robots from C, payload frame
-  Eigen::Vector3d O_from_C;              // payload centre of mass from C, payload frame
+  double mass;                     // m, whole system
+  Eigen::Matrix3d J;               // about C, payload-frame axes
+  std::vector<Eigen::Vector3d> r;  // robots from C, payload frame
+  Eigen::Vector3d O_from_C;        // payload centre of mass from C, payload frame
   double kp, kd;
   Eigen::Vector3d target;
 };
 
 struct ReferenceState {
-  Eigen::Vector3d x_c;                   // C, world
+  Eigen::Vector3d x_c;  // C, world
   Eigen::Vector3d v_c;
-  Eigen::Quaterniond q;                  // payload frame → world
-  Eigen::Vector3d w;                     // angular velocity, payload frame
+  Eigen::Quaterniond q;  // payload frame → world
+  Eigen::Vector3d w;     // angular velocity, payload frame
 };
 
 // Positions of O at times k·dt_out for k = 0..samples-1, integrating with dt.

@@ -43,7 +43,8 @@ class ScenarioFileTest : public ::testing::Test {
     } catch (const InputError& e) {
       const std::string message = e.what();
       EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-      for (const auto& part : parts) EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+      for (const auto& part : parts)
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
     }
   }
 
@@ -98,9 +99,12 @@ TEST_F(ScenarioFileTest, EveryShapeLoads) {
       {{"type", "cylinder"}, {"radius", 0.3}, {"length", 1.0}, {"axis", "x"}},
       {{"type", "mesh"}, {"file", "tet.obj"}, {"scale", {2, 2, 2}}},
       {{"type", "compound"},
-       {"parts", {{{"shape", {{"type", "sphere"}, {"radius", 0.2}}}, {"position", {1, 0, 0}}, {"mass", 12.0}},
-                  {{"shape", {{"type", "box"}, {"size", {1, 1, 1}}}}, {"position", {0, 0, 0}},
-                   {"orientation", {0, 0, 1}}, {"mass", 8.0}}}}},
+       {"parts",
+        {{{"shape", {{"type", "sphere"}, {"radius", 0.2}}}, {"position", {1, 0, 0}}, {"mass", 12.0}},
+         {{"shape", {{"type", "box"}, {"size", {1, 1, 1}}}},
+          {"position", {0, 0, 0}},
+          {"orientation", {0, 0, 1}},
+          {"mass", 8.0}}}}},
   };
   for (const auto& shape : shapes) {
     json doc = test::box_scenario();
@@ -165,7 +169,9 @@ TEST_F(ScenarioFileTest, RejectsWrongTypesRangesAndLengths) {
       {json::json_pointer("/simulation/output_rate"), 1000.0, {"simulation.output_rate", "1 / simulation.timestep"}},
       {json::json_pointer("/payload/inertia"), {1.0, 1.0, 5.0}, {"payload.inertia", "I1 + I2 >= I3"}},
       {json::json_pointer("/payload/inertia"), {{1, 0, 0}, {0.5, 1, 0}, {0, 0, 1}}, {"payload.inertia", "symmetric"}},
-      {json::json_pointer("/payload/inertia"), {{1, 2, 0}, {2, 1, 0}, {0, 0, 1}}, {"payload.inertia", "positive definite"}},
+      {json::json_pointer("/payload/inertia"),
+       {{1, 2, 0}, {2, 1, 0}, {0, 0, 1}},
+       {"payload.inertia", "positive definite"}},
       {json::json_pointer("/expect"), {{"final_error_norm", 0.1}}, {"expect.tolerance", "missing"}},
       {json::json_pointer("/title"), 7, {"title", "must be a string"}},
   };
@@ -209,8 +215,9 @@ TEST_F(ScenarioFileTest, RejectsCompoundMassesThatDoNotAddUp) {
   json doc = test::box_scenario();
   const json sphere = {{"type", "sphere"}, {"radius", 0.2}};
   doc["payload"]["shape"] = {{"type", "compound"},
-                             {"parts", {{{"shape", sphere}, {"position", {1, 0, 0}}, {"mass", 5.0}},
-                                        {{"shape", sphere}, {"position", {-1, 0, 0}}, {"mass", 5.0}}}}};
+                             {"parts",
+                              {{{"shape", sphere}, {"position", {1, 0, 0}}, {"mass", 5.0}},
+                               {{"shape", sphere}, {"position", {-1, 0, 0}}, {"mass", 5.0}}}}};
   expect_error(doc, {"payload.shape.parts", "add up to 10", "payload.mass is 20"});
   doc["payload"]["shape"]["parts"][1].erase("mass");
   expect_error(doc, {"payload.shape.parts", "every part or for none"});

@@ -1,11 +1,10 @@
 // The simulation against the theory (Eq. 23), against an independent RK4
 // integration of Eqs. (2)–(3), and for determinism.
 
-#include "app/simulation/simulate.h"
-
 #include <gtest/gtest.h>
 
 #include "app/scenario/scenario_file.h"
+#include "app/simulation/simulate.h"
 #include "app/trajectory/theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "reference_integrator.h"
@@ -92,15 +91,16 @@ TEST(Simulation, SameScenarioGivesTheSameBytes) {
   const auto file = test::scenarios_dir() / "paper-5-rock-10-uniform.json";
   const TeamRun a = run_file(file);
   const TeamRun b = run_file(file);
-  EXPECT_EQ(trajectory_file_text(a.trajectory, a.scenario, a.mass), trajectory_file_text(b.trajectory, b.scenario, b.mass));
+  EXPECT_EQ(trajectory_file_text(a.trajectory, a.scenario, a.mass),
+            trajectory_file_text(b.trajectory, b.scenario, b.mass));
 }
 
 // The payload path, compared frame by frame with the RK4 reference.
 double max_path_deviation(const TeamRun& r) {
   const Scenario& s = r.scenario;
   const auto& pd = std::get<controllers::PdGains>(s.controller);
-  test::ReferenceTeam team{r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com,
-                           pd.kp, pd.kd, s.target};
+  test::ReferenceTeam team{
+      r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com, pd.kp, pd.kd, s.target};
   for (const auto& robot : s.robots) team.r.push_back(robot.position - r.mass.system.com);
 
   test::ReferenceState start;
@@ -149,7 +149,8 @@ json hand_made(const json& shape, const json& robots) {
 }
 
 TEST(Simulation, HandMadeTeamsOfEveryShapeMatchTheoryAndReference) {
-  const json three = {{{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}, {{"position", {0.0, -0.6, -0.3}}}};
+  const json three = {
+      {{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}, {{"position", {0.0, -0.6, -0.3}}}};
   const json sphere = {{"type", "sphere"}, {"radius", 0.3}};
   const json cases[] = {
       hand_made({{"type", "box"}, {"size", {1.0, 0.6, 0.5}}}, three),
@@ -159,8 +160,10 @@ TEST(Simulation, HandMadeTeamsOfEveryShapeMatchTheoryAndReference) {
       hand_made({{"type", "compound"},
                  {"parts",
                   {{{"shape", sphere}, {"position", {0.4, 0, 0}}, {"mass", 15.0}},
-                   {{"shape", {{"type", "box"}, {"size", {0.4, 0.4, 0.8}}}}, {"position", {-0.3, 0, 0}},
-                    {"orientation", {0.0, 0.3, 0.0}}, {"mass", 5.0}}}}},
+                   {{"shape", {{"type", "box"}, {"size", {0.4, 0.4, 0.8}}}},
+                    {"position", {-0.3, 0, 0}},
+                    {"orientation", {0.0, 0.3, 0.0}},
+                    {"mass", 5.0}}}}},
                 three),
   };
   for (const auto& doc : cases) {
@@ -194,7 +197,8 @@ TEST(Simulation, FramesAreScheduledByStepCount) {
 }
 
 TEST(Simulation, InitialStateIsTheScenarios) {
-  json doc = hand_made({{"type", "box"}, {"size", {1.0, 0.6, 0.5}}}, {{{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}});
+  json doc = hand_made({{"type", "box"}, {"size", {1.0, 0.6, 0.5}}},
+                       {{{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}});
   const TeamRun r = run_json(doc);
   const Trajectory& tr = r.trajectory;
   EXPECT_TRUE(test::near(tr.payload_position[0], Vec3(2.0, 1.5, 1.0), 1e-12));

@@ -18,8 +18,9 @@ using nlohmann::json;
 class TrajectoryFileTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cotransport-trajectory-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ =
+        std::filesystem::temp_directory_path() /
+        ("cotransport-trajectory-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     std::filesystem::create_directories(dir_);
     nlohmann::json doc = test::box_scenario();
     doc["robots"][0]["grip"] = {0.6, 0.2, 0.0};

@@ -1,9 +1,10 @@
 #include "app/common/atomic_file.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
-#include <unistd.h>
 
 namespace cot {
 

@@ -10,8 +10,8 @@ namespace cot {
 
 struct RigidMass {
   double mass = 0.0;
-  Vec3 com = Vec3::Zero();           // in the frame the body is described in
-  Mat3 inertia = Mat3::Zero();       // about com, axes of that frame
+  Vec3 com = Vec3::Zero();      // in the frame the body is described in
+  Mat3 inertia = Mat3::Zero();  // about com, axes of that frame
 };
 
 // Mass properties of a primitive of the given mass, in its own frame.

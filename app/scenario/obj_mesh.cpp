@@ -78,8 +78,10 @@ std::optional<std::string> closed_surface_problem(const TriangleMesh& mesh) {
   }
   for (const auto& [edge, count] : directed) {
     const std::string name = std::to_string(edge.first + 1) + "-" + std::to_string(edge.second + 1);
-    if (count > 1) return "edge " + name + " is used twice in the same direction (inconsistent orientation or non-manifold)";
-    if (!directed.count({edge.second, edge.first})) return "edge " + name + " borders only one face (the surface has a hole)";
+    if (count > 1)
+      return "edge " + name + " is used twice in the same direction (inconsistent orientation or non-manifold)";
+    if (!directed.count({edge.second, edge.first}))
+      return "edge " + name + " borders only one face (the surface has a hole)";
   }
   return std::nullopt;
 }

@@ -15,16 +15,16 @@ namespace cot {
 struct PayloadSpec {
   Shape shape;
   double mass = 0.0;
-  std::optional<Mat3> inertia;                      // about O, payload frame
-  Vec3 position = Vec3::Zero();                     // payload frame origin, world
-  Vec3 orientation = Vec3::Zero();                  // roll, pitch, yaw
-  Vec3 velocity = Vec3::Zero();                     // of O, world frame
-  Vec3 angular_velocity = Vec3::Zero();             // payload frame
+  std::optional<Mat3> inertia;           // about O, payload frame
+  Vec3 position = Vec3::Zero();          // payload frame origin, world
+  Vec3 orientation = Vec3::Zero();       // roll, pitch, yaw
+  Vec3 velocity = Vec3::Zero();          // of O, world frame
+  Vec3 angular_velocity = Vec3::Zero();  // payload frame
 };
 
 struct RobotSpec {
-  Vec3 position = Vec3::Zero();                     // payload frame
-  std::optional<Vec3> grip;                         // payload frame
+  Vec3 position = Vec3::Zero();  // payload frame
+  std::optional<Vec3> grip;      // payload frame
 };
 
 struct SimulationSpec {
@@ -43,7 +43,7 @@ struct ExpectSpec {
 };
 
 struct Scenario {
-  std::filesystem::path source;                     // the file it came from
+  std::filesystem::path source;  // the file it came from
   std::string name;
   std::string title;
   PayloadSpec payload;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <regex>
 
+#include "app/common/json_node.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
-#include "app/common/json_node.h"
 
 namespace cot {
 
@@ -31,8 +31,8 @@ class Loader {
 
   Scenario load(const json& document) {
     const JsonNode root(document, "", file_);
-    root.expect_object({"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation",
-                        "expect"});
+    root.expect_object(
+        {"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation", "expect"});
     Scenario s;
     s.source = source_;
     const JsonNode format = root.at("format");
@@ -260,14 +260,20 @@ ordered_json shape_to_json(const Shape& shape) {
     ordered_json operator()(const BoxShape& b) const { return {{"type", "box"}, {"size", vec_json(b.size)}}; }
     ordered_json operator()(const SphereShape& s) const { return {{"type", "sphere"}, {"radius", s.radius}}; }
     ordered_json operator()(const CylinderShape& c) const {
-      return {{"type", "cylinder"}, {"radius", c.radius}, {"length", c.length}, {"axis", std::string(1, char('x' + c.axis))}};
+      return {{"type", "cylinder"},
+              {"radius", c.radius},
+              {"length", c.length},
+              {"axis", std::string(1, char('x' + c.axis))}};
     }
-    ordered_json operator()(const MeshShape& m) const { return {{"type", "mesh"}, {"file", m.file}, {"scale", vec_json(m.scale)}}; }
+    ordered_json operator()(const MeshShape& m) const {
+      return {{"type", "mesh"}, {"file", m.file}, {"scale", vec_json(m.scale)}};
+    }
     ordered_json operator()(const CompoundShape& c) const {
       ordered_json parts = ordered_json::array();
       for (const auto& p : c.parts) {
-        ordered_json part = {{"shape", shape_to_json(p.shape)}, {"position", vec_json(p.position)},
-                     {"orientation", vec_json(p.orientation)}};
+        ordered_json part = {{"shape", shape_to_json(p.shape)},
+                             {"position", vec_json(p.position)},
+                             {"orientation", vec_json(p.orientation)}};
         if (p.mass) part["mass"] = *p.mass;
         parts.push_back(part);
       }
@@ -288,12 +294,10 @@ Scenario load_scenario(const std::filesystem::path& file) {
 }
 
 ordered_json scenario_to_json(const Scenario& s) {
-  ordered_json payload = {{"shape", shape_to_json(s.payload.shape)},
-                  {"mass", s.payload.mass},
-                  {"position", vec_json(s.payload.position)},
-                  {"orientation", vec_json(s.payload.orientation)},
-                  {"velocity", vec_json(s.payload.velocity)},
-                  {"angular_velocity", vec_json(s.payload.angular_velocity)}};
+  ordered_json payload = {
+      {"shape", shape_to_json(s.payload.shape)},  {"mass", s.payload.mass},
+      {"position", vec_json(s.payload.position)}, {"orientation", vec_json(s.payload.orientation)},
+      {"velocity", vec_json(s.payload.velocity)}, {"angular_velocity", vec_json(s.payload.angular_velocity)}};
   if (s.payload.inertia) {
     const Mat3& I = *s.payload.inertia;
     payload["inertia"] = ordered_json::array({vec_json(I.row(0)), vec_json(I.row(1)), vec_json(I.row(2))});
@@ -306,17 +310,17 @@ ordered_json scenario_to_json(const Scenario& s) {
   }
   const auto& pd = std::get<controllers::PdGains>(s.controller);
   ordered_json out = {{"format", kScenarioFormat},
-              {"name", s.name},
-              {"title", s.title},
-              {"payload", payload},
-              {"robot", {{"mass", s.robot_mass}, {"size", s.robot_size}}},
-              {"robots", robots},
-              {"controller", {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}}},
-              {"target", vec_json(s.target)},
-              {"simulation",
-               {{"duration", s.simulation.duration},
-                {"timestep", s.simulation.timestep},
-                {"output_rate", s.simulation.output_rate}}}};
+                      {"name", s.name},
+                      {"title", s.title},
+                      {"payload", payload},
+                      {"robot", {{"mass", s.robot_mass}, {"size", s.robot_size}}},
+                      {"robots", robots},
+                      {"controller", {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}}},
+                      {"target", vec_json(s.target)},
+                      {"simulation",
+                       {{"duration", s.simulation.duration},
+                        {"timestep", s.simulation.timestep},
+                        {"output_rate", s.simulation.output_rate}}}};
   if (s.expect) {
     ordered_json e = {{"final_error_norm", s.expect->final_error_norm}, {"tolerance", s.expect->tolerance}};
     if (s.expect->settled) e["settled"] = *s.expect->settled;

@@ -23,8 +23,10 @@ namespace {
 std::optional<PrimitiveShape> as_primitive(const Shape& shape) {
   return std::visit(
       [](const auto& s) -> std::optional<PrimitiveShape> {
-        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, CompoundShape>) return std::nullopt;
-        else return PrimitiveShape(s);
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, CompoundShape>)
+          return std::nullopt;
+        else
+          return PrimitiveShape(s);
       },
       shape);
 }

@@ -32,9 +32,9 @@ struct CylinderShape {
   int axis = 2;  // 0 = x, 1 = y, 2 = z
 };
 struct MeshShape {
-  std::string file;             // as written in the scenario
+  std::string file;  // as written in the scenario
   Vec3 scale = Vec3::Ones();
-  TriangleMesh mesh;            // loaded, scaled, outward-oriented, closed
+  TriangleMesh mesh;  // loaded, scaled, outward-oriented, closed
 };
 
 struct CompoundPart;

@@ -30,7 +30,9 @@ struct PartBuilder {
       physics::CollisionGeometry operator()(const CylinderShape& c) const {
         return physics::CollisionCylinder{c.radius, 0.5 * c.length, c.axis};
       }
-      physics::CollisionGeometry operator()(const MeshShape& m) const { return physics::CollisionHull{m.mesh.vertices}; }
+      physics::CollisionGeometry operator()(const MeshShape& m) const {
+        return physics::CollisionHull{m.mesh.vertices};
+      }
     };
     return std::visit(Visitor{}, leaf.shape);
   }

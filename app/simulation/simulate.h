@@ -19,8 +19,7 @@
 
 namespace cot {
 
-using ControllerFactory =
-    std::function<std::unique_ptr<controllers::Controller>(const controllers::ControllerConfig&)>;
+using ControllerFactory = std::function<std::unique_ptr<controllers::Controller>(const controllers::ControllerConfig&)>;
 
 // Physics steps a scenario takes: duration / timestep, rounded up, so that
 // the run covers at least `duration`.

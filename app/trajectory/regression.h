@@ -12,7 +12,7 @@
 namespace cot {
 
 struct Check {
-  std::string name;    // "theory", "expect.final_error_norm", ...
+  std::string name;  // "theory", "expect.final_error_norm", ...
   bool passed = false;
   std::string detail;  // numbers, for the table
 };

@@ -48,8 +48,9 @@ Settling assess_settling(const Trajectory& tr, const SettleRule& rule) {
 
 std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_P) {
   if (robot_positions_P.size() == 1)
-    return {"one robot: rotation about any axis through the robot is undamped (Q of Eq. 20 is only "
-            "semidefinite); the payload may never settle"};
+    return {
+        "one robot: rotation about any axis through the robot is undamped (Q of Eq. 20 is only "
+        "semidefinite); the payload may never settle"};
   Eigen::MatrixXd spread(3, robot_positions_P.size() - 1);
   double extent = 0.0;
   for (std::size_t i = 1; i < robot_positions_P.size(); ++i) {

@@ -16,22 +16,22 @@ using Vec3 = Eigen::Vector3d;
 struct PayloadPart {
   enum class Kind { kBox, kSphere, kCylinder, kMesh };
   Kind kind = Kind::kBox;
-  Vec3 size = Vec3::Zero();        // box: full edge lengths
-  double radius = 0.0;             // sphere, cylinder
-  double length = 0.0;             // cylinder
-  int axis = 2;                    // cylinder: 0 = x, 1 = y, 2 = z
-  std::vector<Vec3> vertices;      // mesh, scaled, in the part frame
+  Vec3 size = Vec3::Zero();    // box: full edge lengths
+  double radius = 0.0;         // sphere, cylinder
+  double length = 0.0;         // cylinder
+  int axis = 2;                // cylinder: 0 = x, 1 = y, 2 = z
+  std::vector<Vec3> vertices;  // mesh, scaled, in the part frame
   std::vector<std::array<int, 3>> triangles;
-  Vec3 position = Vec3::Zero();    // part frame origin in P
+  Vec3 position = Vec3::Zero();                                     // part frame origin in P
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // part → P
 };
 
 // The team as built: fixed for the whole run, all in the payload frame P.
 struct TeamGeometry {
   std::vector<PayloadPart> payload_parts;
-  Vec3 payload_com = Vec3::Zero();            // O in P
-  double robot_size = 0.0;                    // cube edge
-  std::vector<Vec3> robot_positions;          // robot centres in P
+  Vec3 payload_com = Vec3::Zero();    // O in P
+  double robot_size = 0.0;            // cube edge
+  std::vector<Vec3> robot_positions;  // robot centres in P
   std::vector<std::optional<Vec3>> robot_grips;
 };
 
@@ -45,17 +45,17 @@ struct SettleRule {
 };
 
 struct Summary {
-  Vec3 final_error = Vec3::Zero();            // e_o = x_o - x_d at the last frame
+  Vec3 final_error = Vec3::Zero();  // e_o = x_o - x_d at the last frame
   double final_error_norm = 0.0;
-  Vec3 predicted_error = Vec3::Zero();        // e_o* = -(1/N) R_final ρ_o
-  double predicted_error_norm = 0.0;          // |ρ_o| / N
-  Vec3 rho_o = Vec3::Zero();                  // Σ r_{i,o}, payload frame
-  Vec3 final_orientation = Vec3::Zero();      // roll, pitch, yaw
+  Vec3 predicted_error = Vec3::Zero();    // e_o* = -(1/N) R_final ρ_o
+  double predicted_error_norm = 0.0;      // |ρ_o| / N
+  Vec3 rho_o = Vec3::Zero();              // Σ r_{i,o}, payload frame
+  Vec3 final_orientation = Vec3::Zero();  // roll, pitch, yaw
   bool settled = false;
-  std::optional<double> settling_time;        // s; empty when not settled
-  SettleRule settle_rule;                     // the thresholds that decided `settled`
+  std::optional<double> settling_time;  // s; empty when not settled
+  SettleRule settle_rule;               // the thresholds that decided `settled`
   std::vector<std::string> warnings;
-  long long steps = 0;                        // physics steps taken
+  long long steps = 0;  // physics steps taken
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].

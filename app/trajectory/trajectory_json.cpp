@@ -19,11 +19,13 @@ namespace {
 // summary keeps full precision.
 constexpr int kPositionDigits = 6;  // m, m/s, rad/s, N
 constexpr int kQuaternionDigits = 9;
-constexpr int kTimeDigits = 9;      // s
-constexpr int kEnergyDigits = 9;    // J
+constexpr int kTimeDigits = 9;    // s
+constexpr int kEnergyDigits = 9;  // J
 
 ordered_json vec(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
-ordered_json mat(const Eigen::Matrix3d& m) { return ordered_json::array({vec(m.row(0)), vec(m.row(1)), vec(m.row(2))}); }
+ordered_json mat(const Eigen::Matrix3d& m) {
+  return ordered_json::array({vec(m.row(0)), vec(m.row(1)), vec(m.row(2))});
+}
 ordered_json quat(const Eigen::Quaterniond& q) { return ordered_json::array({q.x(), q.y(), q.z(), q.w()}); }
 
 ordered_json summary_json(const Trajectory& tr) {
@@ -54,10 +56,14 @@ ordered_json rigid_mass_json(const RigidMass& m) {
 
 const char* kind_name(PayloadPart::Kind kind) {
   switch (kind) {
-    case PayloadPart::Kind::kBox: return "box";
-    case PayloadPart::Kind::kSphere: return "sphere";
-    case PayloadPart::Kind::kCylinder: return "cylinder";
-    case PayloadPart::Kind::kMesh: return "mesh";
+    case PayloadPart::Kind::kBox:
+      return "box";
+    case PayloadPart::Kind::kSphere:
+      return "sphere";
+    case PayloadPart::Kind::kCylinder:
+      return "cylinder";
+    case PayloadPart::Kind::kMesh:
+      return "mesh";
   }
   return "";
 }
@@ -67,8 +73,12 @@ ordered_json geometry_json(const TeamGeometry& g) {
   for (const auto& p : g.payload_parts) {
     ordered_json part = {{"type", kind_name(p.kind)}};
     switch (p.kind) {
-      case PayloadPart::Kind::kBox: part["size"] = vec(p.size); break;
-      case PayloadPart::Kind::kSphere: part["radius"] = p.radius; break;
+      case PayloadPart::Kind::kBox:
+        part["size"] = vec(p.size);
+        break;
+      case PayloadPart::Kind::kSphere:
+        part["radius"] = p.radius;
+        break;
       case PayloadPart::Kind::kCylinder:
         part["radius"] = p.radius;
         part["length"] = p.length;
@@ -90,7 +100,8 @@ ordered_json geometry_json(const TeamGeometry& g) {
   for (std::size_t i = 0; i < g.robot_positions.size(); ++i)
     robots.push_back({{"position", vec(g.robot_positions[i])},
                       {"grip", g.robot_grips[i] ? vec(*g.robot_grips[i]) : ordered_json(nullptr)}});
-  return {{"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
+  return {
+      {"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
 }
 
 // Frames are most of a run's output. They are written straight into one
@@ -176,8 +187,10 @@ std::string frames_text(const Trajectory& tr) {
   w.column(
       "lyapunov", count,
       [&](std::size_t k) {
-        if (std::isfinite(tr.lyapunov[k])) w.number(tr.lyapunov[k], kEnergyDigits);
-        else w.text() += "null";
+        if (std::isfinite(tr.lyapunov[k]))
+          w.number(tr.lyapunov[k], kEnergyDigits);
+        else
+          w.text() += "null";
       },
       true);
   return w.text() + "  }";
@@ -197,9 +210,8 @@ std::string pretty(const ordered_json& value, int depth) {
     return text + std::string(2 * depth, ' ') + "}";
   }
   const bool flat = !value.is_array() || std::all_of(value.begin(), value.end(), [](const ordered_json& v) {
-    return !v.is_structured() || (v.is_array() && std::none_of(v.begin(), v.end(), [](const ordered_json& w) {
-                                    return w.is_structured();
-                                  }));
+    return !v.is_structured() ||
+           (v.is_array() && std::none_of(v.begin(), v.end(), [](const ordered_json& w) { return w.is_structured(); }));
   });
   if (flat) return value.dump();
   std::string text = "[\n";
@@ -331,7 +343,8 @@ Trajectory read_trajectory_file(const std::filesystem::path& file) {
   tr.payload_velocity = vec3_list(frames.at("payload_velocity"), count);
   tr.payload_angular_velocity = vec3_list(frames.at("payload_angular_velocity"), count);
   const JsonNode orientation = frames.at("payload_orientation");
-  if (orientation.array_size() != count) orientation.fail("must have " + std::to_string(count) + " entries (frames.count)");
+  if (orientation.array_size() != count)
+    orientation.fail("must have " + std::to_string(count) + " entries (frames.count)");
   for (std::size_t k = 0; k < count; ++k) tr.payload_orientation.push_back(quaternion(orientation.element(k)));
   for (const char* key : {"robot_positions", "robot_forces"}) {
     const JsonNode column = frames.at(key);
@@ -359,8 +372,9 @@ Trajectory read_trajectory_file(const std::filesystem::path& file) {
   const JsonNode settling_time = summary.at("settling_time");
   if (!settling_time.value().is_null()) s.settling_time = settling_time.non_negative();
   const JsonNode rule = summary.at("settle_rule");
-  s.settle_rule = {rule.at("speed").positive(), rule.at("angular_speed").positive(), rule.at("centroid_error").positive(),
-                   rule.at("position_band").positive(), rule.at("angle_band").positive()};
+  s.settle_rule = {rule.at("speed").positive(), rule.at("angular_speed").positive(),
+                   rule.at("centroid_error").positive(), rule.at("position_band").positive(),
+                   rule.at("angle_band").positive()};
   const JsonNode warnings = summary.at("warnings");
   for (std::size_t i = 0; i < warnings.array_size(); ++i) s.warnings.push_back(warnings.element(i).string());
   return tr;

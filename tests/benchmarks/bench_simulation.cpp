@@ -58,7 +58,8 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
   }
   const Vec3 I = m.system.inertia.diagonal();
   btRigidBody::btRigidBodyConstructionInfo info(m.system.mass, nullptr, &compound, btVector3(I.x(), I.y(), I.z()));
-  info.m_startWorldTransform.setOrigin(btVector3(s.payload.position.x(), s.payload.position.y(), s.payload.position.z()));
+  info.m_startWorldTransform.setOrigin(
+      btVector3(s.payload.position.x(), s.payload.position.y(), s.payload.position.z()));
   btRigidBody body(info);
   body.setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body.forceActivationState(DISABLE_DEACTIVATION);
@@ -85,8 +86,10 @@ int main(int argc, char** argv) {
   int repeat = 5;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--repeat" && i + 1 < argc) repeat = std::stoi(argv[++i]);
-    else files.push_back(arg);
+    if (arg == "--repeat" && i + 1 < argc)
+      repeat = std::stoi(argv[++i]);
+    else
+      files.push_back(arg);
   }
   if (files.empty()) {
     const auto dir = std::filesystem::path(COTRANSPORT_SOURCE_DIR_FOR_BENCH) / "assets" / "scenarios";
