@@ -25,6 +25,8 @@ target_compile_definitions(cli_tests PRIVATE
 add_dependencies(cli_tests cotransport)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
+add_subdirectory(web)
+
 # Benchmark, not a test: the cost of a run against bare Bullet stepping the
 # same body. See docs/benchmarks.md.
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)

@@ -8,7 +8,7 @@
 namespace cot {
 
 struct EmbeddedFile {
-  std::string_view name;     // e.g. "viewer.js"
+  std::string_view name;  // e.g. "viewer.js"
   std::string_view content;
 };
 

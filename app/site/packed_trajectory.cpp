@@ -43,8 +43,7 @@ class ByteWriter {
 // values directly; only a failure builds a key path for the message.
 class ColumnReader {
  public:
-  ColumnReader(const JsonNode& frames, const char* key, std::size_t count)
-      : node_(frames.at(key)), count_(count) {
+  ColumnReader(const JsonNode& frames, const char* key, std::size_t count) : node_(frames.at(key)), count_(count) {
     if (node_.array_size() != count) {
       node_.fail("must have frames.count = " + std::to_string(count) + " entries (has " +
                  std::to_string(node_.value().size()) + ")");
@@ -92,7 +91,10 @@ class ColumnReader {
     }
     for (std::size_t j = 0; j < width; ++j) {
       const double value = checked(row[j], k, i, &j);
-      if (as_float64) out.put_float64(value); else out.put_float32(value);
+      if (as_float64)
+        out.put_float64(value);
+      else
+        out.put_float32(value);
     }
   }
 
@@ -121,8 +123,8 @@ RunListing read_listing(const JsonNode& root, std::size_t robot_count) {
   listing.title = root.at("title").string();
   const double n = summary.at("robot_count").number();
   if (n != static_cast<double>(robot_count)) {
-    summary.at("robot_count").fail("must equal the number of robots in geometry.robots (" +
-                                   std::to_string(robot_count) + ")");
+    summary.at("robot_count")
+        .fail("must equal the number of robots in geometry.robots (" + std::to_string(robot_count) + ")");
   }
   listing.robot_count = static_cast<int>(robot_count);
   listing.final_time = summary.at("final_time").number();
@@ -175,8 +177,7 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
            {"t", t.pack_numbers()},
            {"payload_position", ColumnReader(frames, "payload_position", count).pack_rows(3, false)},
            {"payload_orientation", ColumnReader(frames, "payload_orientation", count).pack_rows(4, false)},
-           {"robot_positions",
-            ColumnReader(frames, "robot_positions", count).pack_nested_rows(robot_count, 3)},
+           {"robot_positions", ColumnReader(frames, "robot_positions", count).pack_nested_rows(robot_count, 3)},
        }},
   };
   return packed;
@@ -187,7 +188,10 @@ std::string json_for_script_element(const json& document) {
   std::string out;
   out.reserve(text.size() + text.size() / 64);
   for (const char c : text) {
-    if (c == '<') out += "\\u003c"; else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }

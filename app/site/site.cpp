@@ -71,8 +71,8 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
 }
 
 std::string standalone_page(const json& packed_document) {
-  const std::string data =
-      "<script type=\"application/json\" id=\"cotransport-run\">" + json_for_script_element(packed_document) + "</script>";
+  const std::string data = "<script type=\"application/json\" id=\"cotransport-run\">" +
+                           json_for_script_element(packed_document) + "</script>";
   return fill_placeholder(embedded("standalone.html"), kRunPlaceholder, data);
 }
 
@@ -151,8 +151,8 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
   // Written last, so the list never names a run whose files are not there yet.
   const json manifest = {{"format", kManifestFormat}, {"runs", runs}};
   write_text_atomically(folder / "runs.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
-  const std::string inlined =
-      "<script type=\"application/json\" id=\"cotransport-manifest\">" + json_for_script_element(manifest) + "</script>";
+  const std::string inlined = "<script type=\"application/json\" id=\"cotransport-manifest\">" +
+                              json_for_script_element(manifest) + "</script>";
   write_text_atomically(folder / "index.html", fill_placeholder(embedded("index.html"), kManifestPlaceholder, inlined));
   return files.size();
 }

@@ -59,11 +59,16 @@ export function fillFacts(table, runs, runColors) {
   }
 }
 
-// "pd: kp = 0.5, kd = 2" from {"type": "pd", "kp": 0.5, "kd": 2}.
+// Gains in the order the paper writes them; others follow as given.
+const GAIN_ORDER = ['kp', 'ki', 'kd'];
+
+// "pd: kp = 0.5, kd = 2" from {"type": "pd", "kd": 2, "kp": 0.5}.
 function describeController(controller) {
   if (!controller || typeof controller !== 'object') return '—';
+  const rank = (key) => (GAIN_ORDER.includes(key) ? GAIN_ORDER.indexOf(key) : GAIN_ORDER.length);
   const gains = Object.entries(controller)
     .filter(([key]) => key !== 'type')
+    .sort(([a], [b]) => rank(a) - rank(b))
     .map(([key, value]) => `${key} = ${typeof value === 'number' ? formatNumber(value) : JSON.stringify(value)}`);
   return `${controller.type ?? '?'}: ${gains.join(', ')}`;
 }

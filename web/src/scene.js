@@ -29,7 +29,8 @@ export class Scene3D {
     sun.position.set(3, 10, 6);
     this.scene.add(sun);
 
-    this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], this.root));
+    // Compared runs often start in the same place: later payloads are see-through so the first stays visible.
+    this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], i === 0 ? 1 : 0.45, this.root));
     const bounds = new THREE.Box3();
     for (const view of this.runViews) bounds.union(view.bounds);
     this.addGridAndAxes(bounds);
@@ -45,7 +46,7 @@ export class Scene3D {
     const size = bounds.getSize(new THREE.Vector3());
     const extent = Math.max(size.x, size.y, size.z, 1);
     const cell = niceStep(extent / 8);
-    const divisions = Math.ceil((extent * 1.6) / cell / 2) * 2;
+    const divisions = Math.ceil((extent * 1.3) / cell / 2) * 2;
     const grid = new THREE.GridHelper(cell * divisions, divisions, 0xb0b0b0, 0xdedede);
     grid.rotation.x = Math.PI / 2;  // GridHelper lies in its own XZ plane; put it in the data's XY plane
     const center = bounds.getCenter(new THREE.Vector3());
@@ -58,7 +59,8 @@ export class Scene3D {
   frameCamera(bounds) {
     const center = bounds.getCenter(new THREE.Vector3());
     const radius = Math.max(bounds.getSize(new THREE.Vector3()).length() / 2, 0.5);
-    const distance = radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2)) * 1.05;
+    // The bounding sphere just fills the view's height; its corners are mostly empty, so come a bit closer.
+    const distance = (radius / Math.sin(THREE.MathUtils.degToRad(this.camera.fov / 2))) * 0.8;
     // Looking from +x, −y, above, like the paper's snapshots; given in the data's Z-up frame.
     const direction = new THREE.Vector3(1.0, -1.4, 0.9).normalize();
     const eye = center.clone().addScaledVector(direction, distance);
@@ -110,14 +112,15 @@ export class Scene3D {
 
 // One run's objects in the scene.
 class RunView {
-  constructor(run, pathColor, root) {
+  constructor(run, pathColor, payloadOpacity, root) {
     this.run = run;
     this.cursor = makeFrameCursor();
     const { geometry } = run;
     this.com = new THREE.Vector3().fromArray(geometry.payload_com);
 
     this.payload = new THREE.Group();
-    const payloadMaterial = new THREE.MeshLambertMaterial({ color: PAYLOAD_COLOR });
+    const payloadMaterial = new THREE.MeshLambertMaterial({
+      color: PAYLOAD_COLOR, transparent: payloadOpacity < 1, opacity: payloadOpacity, depthWrite: payloadOpacity === 1 });
     for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial));
     root.add(this.payload);
 

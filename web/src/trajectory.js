@@ -4,14 +4,18 @@
 //
 // Two inputs give the same Run:
 // - `cotransport.trajectory/1` (docs/trajectory-format.md), frames as nested arrays;
-// - `cotransport.standalone/1` (docs/web-viewer.md), the same document with the
-//   drawn columns packed as base64 little-endian floats, inlined in a standalone page.
+// - `cotransport.packed-trajectory/1` (docs/web-viewer.md): the same facts with
+//   only the drawn columns, packed as base64 little-endian floats. The site
+//   serves it beside each trajectory and a standalone page inlines it; it is
+//   several times smaller and quicker to read than the nested arrays.
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
-export const STANDALONE_FORMAT = 'cotransport.standalone/1';
+export const PACKED_FORMAT = 'cotransport.packed-trajectory/1';
 
 // A file the viewer cannot show; the message names the file and the field.
-export class RunFormatError extends Error {}
+export class RunFormatError extends Error {
+  name = 'RunFormatError';
+}
 
 // Parses `text` (the contents of `source`, a file name or URL) into a Run.
 export function parseRunText(text, source) {
@@ -30,7 +34,7 @@ export function runFromDocument(doc, source) {
     fail('not a cotransport trajectory (expected a JSON object with "format": "' + TRAJECTORY_FORMAT + '")');
   }
   const format = doc.format;
-  if (format === STANDALONE_FORMAT) return runFromStandalone(doc, fail);
+  if (format === PACKED_FORMAT) return runFromPacked(doc, fail);
   if (format === TRAJECTORY_FORMAT) return runFromTrajectory(doc, fail);
   if (typeof format === 'string' && format.startsWith('cotransport.trajectory/')) {
     fail(`format is "${format}"; this viewer reads "${TRAJECTORY_FORMAT}" only`);
@@ -52,7 +56,7 @@ function runFromTrajectory(doc, fail) {
   }, fail);
 }
 
-function runFromStandalone(doc, fail) {
+function runFromPacked(doc, fail) {
   const trajectory = requireObject(doc.trajectory, 'trajectory', fail);
   const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
   const frames = requireObject(doc.frames, 'frames', fail);

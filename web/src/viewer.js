@@ -94,6 +94,7 @@ class Display {
     document.title = runs.map((run) => run.title).join(' vs ') + ' · cotransport';
     page.title.textContent = runs.map((run) => run.title).join('  vs  ');
     page.main.hidden = false;
+    page.main.classList.toggle('compare', runs.length > 1);
     fillLegend(page.legend, runs, colors);
     fillFacts(page.facts, runs, colors);
     this.showVideo(videoCandidates);
@@ -324,9 +325,9 @@ async function fetchText(url) {
   return response.text();
 }
 
-// `runs/a.trajectory.json` → `runs/a.mp4`.
+// `runs/a.trajectory.json` (or `runs/a.packed.json`) → `runs/a.mp4`.
 function siblingUrl(url, extension) {
-  return url.replace(/(\.trajectory)?\.json$/, '') + extension;
+  return url.replace(/(\.trajectory|\.packed)?\.json$/, '') + extension;
 }
 
 async function runsFromFiles(files) {
@@ -335,7 +336,7 @@ async function runsFromFiles(files) {
   const runs = await Promise.all(trajectories.map(async (file) => parseRunText(await file.text(), file.name)));
   let videos = [];
   if (runs.length === 1) {
-    const stem = trajectories[0].name.replace(/(\.trajectory)?\.json$/, '');
+    const stem = trajectories[0].name.replace(/(\.trajectory|\.packed)?\.json$/, '');
     videos = files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext)).map((file) => URL.createObjectURL(file));
   }
   return { runs, videos };

@@ -1,0 +1,15 @@
+# Tests of the web viewer and the site export (label `web`).
+# - web_viewer_units: the viewer's pure modules and the test server, in Node.js.
+# - web_viewer_browser: the site of real runs in Debian's headless Chromium,
+#   driven by playwright-core from web/node_modules; skipped (exit 77) only
+#   when no Chromium is installed.
+add_test(NAME web_viewer_units
+  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/trajectory.test.mjs)
+add_test(NAME web_viewer_browser
+  COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer.test.mjs)
+set_tests_properties(web_viewer_units PROPERTIES LABELS web TIMEOUT 60)
+set_tests_properties(web_viewer_browser PROPERTIES
+  LABELS web
+  TIMEOUT 600
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "COTRANSPORT_BINARY=$<TARGET_FILE:cotransport>")

@@ -1,0 +1,364 @@
+// Browser tests of the web viewer and the site that `cotransport` writes, in
+// Debian's headless Chromium (WebGL in software). The site is made of real
+// runs: the test runs three shipped paper scenarios through the binary.
+//
+//   COTRANSPORT_BINARY=build/cotransport node tests/web/viewer.test.mjs
+//
+// Exits 77 (CTest's "skipped") when no Chromium is installed, and only then.
+
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync, spawnSync } from 'node:child_process';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { findChromium, launchChromium } from './browser.mjs';
+import { serveFolder } from './static_server.mjs';
+import { makeTrajectory } from './fixture.mjs';
+
+const HERE = dirname(fileURLToPath(import.meta.url));
+const SOURCE = resolve(HERE, '..', '..');
+const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
+const SCENARIOS = ['paper-2-box-4-asymmetric', 'paper-3-box-6-asymmetric', 'paper-4-box-8-symmetric'];
+const MARKUP_TITLE = '<img src=x onerror="window.__injected=1"></script><script>window.__injected=2</script>';
+const LOAD_TIMEOUT_MS = 30_000;
+
+const chromiumPath = findChromium();
+if (!chromiumPath) {
+  console.log('SKIP: no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
+  process.exit(77);
+}
+
+let site;     // folder the binary wrote
+let server;   // serves `site` on 127.0.0.1
+let chromium;
+
+before(async () => {
+  site = mkdtempSync(join(tmpdir(), 'cotransport-site-'));
+  const scenarios = SCENARIOS.map((name) => join(SOURCE, 'assets', 'scenarios', `${name}.json`));
+  execFileSync(BINARY, ['run', ...scenarios, '--no-video', '--standalone', '--out', site], { stdio: 'pipe' });
+  // A run whose title holds markup, and a video beside the first run.
+  writeFileSync(join(site, 'markup.trajectory.json'), JSON.stringify(makeTrajectory({ name: 'markup', title: MARKUP_TITLE })));
+  copyFileSync(join(HERE, 'fixtures', 'tiny.webm'), join(site, `${SCENARIOS[0]}.webm`));
+  execFileSync(BINARY, ['site', site, '--standalone'], { stdio: 'pipe' });
+  // Files the viewer must refuse with a message; not *.trajectory.json, so the site does not list them.
+  const wrongVersion = makeTrajectory({ name: 'v2' });
+  wrongVersion.format = 'cotransport.trajectory/2';
+  writeFileSync(join(site, 'other-version.json'), JSON.stringify(wrongVersion));
+  writeFileSync(join(site, 'broken.json'), '{"format": "cotransport.trajectory/1", "frames": [');
+  writeFileSync(join(site, 'not-a-trajectory.json'), JSON.stringify({ hello: 'world' }));
+  const shortColumn = makeTrajectory({ name: 'short' });
+  shortColumn.frames.payload_position.pop();
+  writeFileSync(join(site, 'short-column.json'), JSON.stringify(shortColumn));
+  server = await serveFolder(site);
+  chromium = await launchChromium(chromiumPath);
+});
+
+after(async () => {
+  await chromium?.close();
+  await server?.close();
+  if (site) rmSync(site, { recursive: true, force: true });
+});
+
+// Opens `url` and waits until the page is ready or has failed (or for `until`);
+// collects script errors for the test to check.
+async function open(url, until = 'body[data-ready], body[data-error]') {
+  const page = await chromium.context.newPage();
+  const errors = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  page.scriptErrors = errors;
+  await page.goto(url);
+  await page.waitForSelector(until, { timeout: LOAD_TIMEOUT_MS });
+  return page;
+}
+
+// The viewer with no run chosen shows a hint instead.
+const NO_RUN_HINT = '#message.info';
+const viewerUrl = (...runs) => server.url + 'viewer.html?' + runs.map((r) => 'run=' + encodeURIComponent(r)).join('&');
+const packed = (name) => `${name}.packed.json`;
+const trajectory = (name) => JSON.parse(readFileSync(join(site, `${name}.trajectory.json`), 'utf8'));
+
+// Pixels of an element's screenshot that differ from `background` (decoded by the browser itself).
+async function pixelsUnlike(page, selector, background = [255, 255, 255]) {
+  const shot = await page.locator(selector).screenshot();
+  return page.evaluate(async ([png, bg]) => {
+    const image = new Image();
+    image.src = 'data:image/png;base64,' + png;
+    await image.decode();
+    const canvas = new OffscreenCanvas(image.width, image.height);
+    const context = canvas.getContext('2d');
+    context.drawImage(image, 0, 0);
+    const { data } = context.getImageData(0, 0, image.width, image.height);
+    let count = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      if (Math.abs(data[i] - bg[0]) + Math.abs(data[i + 1] - bg[1]) + Math.abs(data[i + 2] - bg[2]) > 24) count++;
+    }
+    return count;
+  }, [shot.toString('base64'), background]);
+}
+
+// Pixels that differ between two screenshots of the same size.
+async function pixelsChanged(page, before, after) {
+  return page.evaluate(async ([a, b]) => {
+    const decode = async (png) => {
+      const image = new Image();
+      image.src = 'data:image/png;base64,' + png;
+      await image.decode();
+      const canvas = new OffscreenCanvas(image.width, image.height);
+      const context = canvas.getContext('2d');
+      context.drawImage(image, 0, 0);
+      return context.getImageData(0, 0, image.width, image.height).data;
+    };
+    const [x, y] = [await decode(a), await decode(b)];
+    let count = 0;
+    for (let i = 0; i < x.length; i += 4) if (Math.abs(x[i] - y[i]) + Math.abs(x[i + 1] - y[i + 1]) + Math.abs(x[i + 2] - y[i + 2]) > 24) count++;
+    return count;
+  }, [before.toString('base64'), after.toString('base64')]);
+}
+
+const state = (page) => page.evaluate(() => ({
+  time: window.cotransportViewer.clock.time,
+  playing: window.cotransportViewer.clock.playing,
+  position: window.cotransportViewer.payloadPosition(0),
+  readout: document.getElementById('time-readout').textContent,
+}));
+
+function assertClose(actual, expected, tolerance, what) {
+  actual.forEach((value, i) => {
+    assert.ok(Math.abs(value - expected[i]) <= tolerance, `${what}[${i}]: ${value} vs ${expected[i]} (tolerance ${tolerance})`);
+  });
+}
+
+describe('site written by cotransport', () => {
+  test('index lists every run, titles as text, and compares the picked ones', async () => {
+    const page = await open(server.url + 'index.html');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    const titles = await page.locator('#runs tbody tr td:nth-child(2) a').allTextContents();
+    const expected = [...SCENARIOS.map((name) => trajectory(name).title), MARKUP_TITLE].sort();
+    assert.deepEqual([...titles].sort(), expected);
+    assert.equal(await page.locator('#runs img').count(), 0, 'the markup title made an element');
+    assert.equal(await page.evaluate(() => window.__injected), undefined, 'a title ran a script');
+    const manifest = JSON.parse(readFileSync(join(site, 'runs.json'), 'utf8'));
+    assert.equal(manifest.runs.length, 4);
+    assert.equal(manifest.runs.find((run) => run.name === SCENARIOS[0]).video, `${SCENARIOS[0]}.webm`);
+
+    assert.ok(await page.locator('#compare').isDisabled());
+    await page.locator(`input[value="${SCENARIOS[0]}.trajectory.json"]`).check();
+    await page.locator(`input[value="${SCENARIOS[2]}.trajectory.json"]`).check();
+    assert.ok(await page.locator('#compare').isEnabled());
+    await page.locator('#compare').click();
+    await page.waitForSelector('body[data-ready], body[data-error]', { timeout: LOAD_TIMEOUT_MS });
+    assert.equal(await page.evaluate(() => window.cotransportViewer.runs.map((run) => run.name).join(',')),
+      `${SCENARIOS[0]},${SCENARIOS[2]}`);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a run opens: 3D scene drawn, facts, plots and the video beside it', async () => {
+    const name = SCENARIOS[0];
+    const page = await open(viewerUrl(packed(name)));
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    const doc = trajectory(name);
+    assert.equal(await page.textContent('#run-title'), doc.title);
+    assert.ok(await pixelsUnlike(page, '#scene') > 2000, 'the 3D canvas is all background');
+    const facts = await page.textContent('#facts');
+    assert.match(facts, new RegExp(`Robots N${doc.summary.robot_count}`));
+    assert.match(facts, /Settledyes/);
+    assert.match(facts, /kp = 0\.5, kd = 5/);
+    assert.equal(await page.locator('.plot').count(), 3);
+    for (let i = 1; i <= 3; i++) assert.ok(await pixelsUnlike(page, `.plot:nth-child(${i}) canvas`) > 500, `plot ${i} is empty`);
+    // The webm beside the trajectory plays in the page; the server answered its range requests.
+    await page.waitForFunction(() => !document.getElementById('video').hidden, null, { timeout: LOAD_TIMEOUT_MS });
+    assert.ok(await page.evaluate(() => document.getElementById('video').duration) > 1.5);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('scrubbing moves the payload, frame-accurately, and the plot cursors follow', async () => {
+    const name = SCENARIOS[1];
+    const doc = trajectory(name);
+    const page = await open(viewerUrl(packed(name)));
+    const cursorX = () => page.$$eval('.time-cursor', (lines) => lines.map((line) => line.getBoundingClientRect().left));
+    const shotBefore = await page.locator('#scene').screenshot();
+    const cursorsBefore = await cursorX();
+    const start = await state(page);
+    assertClose(start.position, doc.frames.payload_position[0], 1e-5, 'payload at frame 0');
+
+    const k = 900;
+    await page.locator('#scrubber').evaluate((input, frame) => {
+      input.value = String(frame);
+      input.dispatchEvent(new Event('input', { bubbles: true }));
+    }, k);
+    const moved = await state(page);
+    assert.equal(moved.time, doc.frames.t[k]);
+    assertClose(moved.position, doc.frames.payload_position[k], 1e-5, `payload at frame ${k}`);
+    assert.match(moved.readout, new RegExp(`frame ${k} of ${doc.frames.count - 1}`));
+    await page.evaluate(() => new Promise(requestAnimationFrame));
+    assert.ok(await pixelsChanged(page, shotBefore, await page.locator('#scene').screenshot()) > 200, 'the picture did not change');
+    const cursorsAfter = await cursorX();
+    assert.equal(cursorsAfter.length, 3);
+    cursorsAfter.forEach((x, i) => assert.ok(x > cursorsBefore[i] + 20, `cursor ${i} stayed at ${x}`));
+
+    // Keys: one frame back, then to the last frame.
+    await page.locator('#scene').click();
+    await page.keyboard.press('ArrowLeft');
+    assert.equal((await state(page)).time, doc.frames.t[k - 1]);
+    await page.keyboard.press('End');
+    const end = await state(page);
+    assert.equal(end.time, doc.frames.t[doc.frames.count - 1]);
+    assertClose(end.position, doc.frames.payload_position[doc.frames.count - 1], 1e-5, 'payload at the last frame');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('space plays and pauses; a click on a plot seeks there', async () => {
+    const page = await open(viewerUrl(packed(SCENARIOS[0])));
+    await page.locator('#scene').click();
+    await page.keyboard.press(' ');
+    await page.waitForTimeout(600);
+    const playing = await state(page);
+    assert.ok(playing.playing && playing.time > 0.2, `played to t = ${playing.time}`);
+    await page.keyboard.press(' ');
+    const paused = await state(page);
+    await page.waitForTimeout(300);
+    assert.equal((await state(page)).time, paused.time);
+
+    const over = page.locator('.plot:nth-child(1) .u-over');
+    const box = await over.boundingBox();
+    await over.click({ position: { x: box.width / 2, y: box.height / 2 } });
+    const duration = trajectory(SCENARIOS[0]).summary.final_time;
+    const seeked = await state(page);
+    assert.ok(Math.abs(seeked.time - duration / 2) < duration / 50, `clicked the middle, got t = ${seeked.time}`);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('comparing two runs shows both in one scene and on the same plots', async () => {
+    const [a, b] = [SCENARIOS[0], SCENARIOS[1]];
+    const page = await open(viewerUrl(packed(a), packed(b)));
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.deepEqual(await page.locator('#legend div').allTextContents(), [trajectory(a).title, trajectory(b).title]);
+    assert.equal(await page.locator('#facts thead th').count(), 3);
+    const series = await page.evaluate(() => window.cotransportViewer.plots.charts.map((chart) => chart.u.series.length));
+    assert.deepEqual(series, [7, 7, 5]);  // time + (x, y, z) per run; time + (|e_o|, predicted) per run
+    await page.evaluate(() => window.cotransportViewer.seekFrame(300));
+    const positions = await page.evaluate(() => [0, 1].map((i) => window.cotransportViewer.payloadPosition(i)));
+    assertClose(positions[0], trajectory(a).frames.payload_position[300], 1e-5, 'first run');
+    assertClose(positions[1], trajectory(b).frames.payload_position[300], 1e-5, 'second run');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a title holding markup is shown as text and runs no script', async () => {
+    const page = await open(viewerUrl(packed('markup')));
+    assert.equal(await page.textContent('#run-title'), MARKUP_TITLE);
+    assert.equal(await page.title(), `${MARKUP_TITLE} · cotransport`);
+    assert.equal(await page.locator('img').count(), 0);
+    assert.equal(await page.evaluate(() => window.__injected), undefined);
+    await page.close();
+
+    const standalone = await open(pathToFileURL(join(site, 'markup.html')).href);
+    assert.equal(await standalone.getAttribute('body', 'data-error'), null);
+    assert.equal(await standalone.textContent('#run-title'), MARKUP_TITLE);
+    assert.equal(await standalone.locator('img').count(), 0);
+    assert.equal(await standalone.evaluate(() => window.__injected), undefined);
+    await standalone.close();
+  });
+
+  test('the standalone file works from file:// with no server', async () => {
+    const name = SCENARIOS[2];
+    const page = await open(pathToFileURL(join(site, `${name}.html`)).href);
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.equal(await page.textContent('#run-title'), trajectory(name).title);
+    assert.ok(await page.locator('#index-link').isHidden());
+    assert.ok(await pixelsUnlike(page, '#scene') > 2000, 'the 3D canvas is all background');
+    await page.evaluate(() => window.cotransportViewer.seekFrame(1200));
+    assertClose((await state(page)).position, trajectory(name).frames.payload_position[1200], 1e-5, 'payload at frame 1200');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a trajectory file opens from the file picker and by drag and drop', async () => {
+    const name = SCENARIOS[1];
+    const file = join(site, `${name}.trajectory.json`);
+    const page = await open(server.url + 'viewer.html', NO_RUN_HINT);
+    assert.equal(await page.getAttribute('body', 'data-ready'), null);
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    await page.setInputFiles('#file-input', file);
+    await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
+    assert.equal(await page.textContent('#run-title'), trajectory(name).title);
+
+    const text = readFileSync(join(site, `${SCENARIOS[0]}.trajectory.json`), 'utf8');
+    const dataTransfer = await page.evaluateHandle(([content, fileName]) => {
+      const transfer = new DataTransfer();
+      transfer.items.add(new File([content], fileName, { type: 'application/json' }));
+      return transfer;
+    }, [text, `${SCENARIOS[0]}.trajectory.json`]);
+    await page.dispatchEvent('body', 'drop', { dataTransfer });
+    await page.waitForFunction((title) => document.getElementById('run-title').textContent === title && 'ready' in document.body.dataset,
+      trajectory(SCENARIOS[0]).title, { timeout: LOAD_TIMEOUT_MS });
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a bad file gets a clear message on the page', async () => {
+    const cases = [
+      ['broken.json', /broken\.json: not valid JSON/],
+      ['other-version.json', /other-version\.json: format is "cotransport\.trajectory\/2"; this viewer reads "cotransport\.trajectory\/1" only/],
+      ['not-a-trajectory.json', /not-a-trajectory\.json: not a cotransport trajectory: "format" is missing/],
+      ['short-column.json', /short-column\.json: frames\.payload_position has 300 entries, expected frames\.count = 301/],
+      ['missing.json', /missing\.json: HTTP 404/],
+    ];
+    for (const [file, expected] of cases) {
+      const page = await open(viewerUrl(file));
+      const error = await page.getAttribute('body', 'data-error');
+      assert.match(error ?? '', expected, file);
+      assert.equal(await page.textContent('#message'), error);
+      assert.ok(await page.locator('#message').isVisible(), `${file}: message hidden`);
+      assert.equal(await page.getAttribute('body', 'data-ready'), null);
+      assert.deepEqual(page.scriptErrors, []);
+      await page.close();
+    }
+    // Through the file picker too, and a good file afterwards clears the message.
+    const page = await open(server.url + 'viewer.html', NO_RUN_HINT);
+    await page.setInputFiles('#file-input', join(site, 'other-version.json'));
+    await page.waitForSelector('body[data-error]');
+    assert.match(await page.textContent('#message'), /^other-version\.json: format is/);
+    await page.setInputFiles('#file-input', join(site, packed(SCENARIOS[0])));
+    await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.ok(await page.locator('#message').isHidden());
+    await page.close();
+  });
+});
+
+describe('cotransport site', () => {
+  test('rejects a broken trajectory with exit code 2, naming the file', () => {
+    const folder = mkdtempSync(join(tmpdir(), 'cotransport-bad-site-'));
+    try {
+      writeFileSync(join(folder, 'bad.trajectory.json'), JSON.stringify({ format: 'cotransport.trajectory/9' }));
+      const result = spawnSync(BINARY, ['site', folder], { encoding: 'utf8' });
+      assert.equal(result.status, 2, result.stderr);
+      assert.match(result.stderr, /bad\.trajectory\.json: format: must be "cotransport\.trajectory\/1"/);
+      const missing = spawnSync(BINARY, ['site', join(folder, 'nowhere')], { encoding: 'utf8' });
+      assert.equal(missing.status, 2);
+      assert.match(missing.stderr, /nowhere: not a folder/);
+      assert.equal(spawnSync(BINARY, ['site', '--help']).status, 0);
+      assert.equal(spawnSync(BINARY, ['site']).status, 2);
+    } finally {
+      rmSync(folder, { recursive: true, force: true });
+    }
+  });
+
+  test('lists an empty folder as no runs', () => {
+    const folder = mkdtempSync(join(tmpdir(), 'cotransport-empty-site-'));
+    try {
+      mkdirSync(folder, { recursive: true });
+      execFileSync(BINARY, ['site', folder], { stdio: 'pipe' });
+      assert.deepEqual(JSON.parse(readFileSync(join(folder, 'runs.json'), 'utf8')).runs, []);
+    } finally {
+      rmSync(folder, { recursive: true, force: true });
+    }
+  });
+});
