@@ -27,6 +27,8 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 add_subdirectory(web)
 
+add_subdirectory(render)
+
 # Benchmark, not a test: the cost of a run against bare Bullet stepping the
 # same body. See docs/benchmarks.md.
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)

@@ -99,7 +99,7 @@ ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, d
   const int left = static_cast<int>(text_size("-0.000", font).width + (y_label_.empty() ? 0 : 2.2 * line) + 10 * scale);
   const int top = static_cast<int>((title_.empty() ? 0.8 : 2.6) * line + 6 * scale);
   const int bottom = static_cast<int>((x_label_.empty() ? 2.0 : 4.0) * line + 8 * scale);
-  const int right = static_cast<int>(14 * scale);
+  const int right = static_cast<int>(text_size("0000", font).width / 2 + 8 * scale);  // room for the last tick label
   plot_ = cv::Rect(area.x + left, area.y + top, std::max(10, area.width - left - right),
                    std::max(10, area.height - top - bottom));
 }

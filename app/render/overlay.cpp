@@ -52,10 +52,9 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   predicted.dash = 6.0;
   inset_axes_.draw_series(inset_background_, predicted);
   const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
-  const cv::Point2d at = inset_axes_.to_pixel(trajectory.t.back(), level);
   const double font = 0.4 * scale_;
-  const cv::Size text = text_size(label, font);
-  draw_text(inset_background_, label, {static_cast<int>(at.x) - text.width - 4, static_cast<int>(at.y) - 5}, font,
+  const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
+  draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
             kPredictedColour);
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }

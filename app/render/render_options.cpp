@@ -10,16 +10,18 @@ std::invalid_argument bad(const std::string& name, const std::string& value, con
   return std::invalid_argument(name + " must be " + expected + ", got '" + value + "'");
 }
 
-int parse_int(const std::string& name, const std::string& value, int low, int high) {
+// Reads `text` as a whole number in [low, high]; errors quote `shown`, the
+// option's whole value.
+int parse_int(const std::string& name, const std::string& text, const std::string& shown, int low, int high) {
   std::size_t used = 0;
   long parsed = 0;
   try {
-    parsed = std::stol(value, &used);
+    parsed = std::stol(text, &used);
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != value.size() || parsed < low || parsed > high)
-    throw bad(name, value, "a whole number from " + std::to_string(low) + " to " + std::to_string(high));
+  if (used == 0 || used != text.size() || parsed < low || parsed > high)
+    throw bad(name, shown, "a whole number from " + std::to_string(low) + " to " + std::to_string(high));
   return static_cast<int>(parsed);
 }
 
@@ -54,13 +56,13 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
   } else if (name == "--size") {
     const auto x = value.find('x');
     if (x == std::string::npos) throw bad(name, value, "WIDTHxHEIGHT, e.g. 1280x720");
-    const int width = parse_int(name, value.substr(0, x), 16, 8192);
-    const int height = parse_int(name, value.substr(x + 1), 16, 8192);
+    const int width = parse_int(name, value.substr(0, x), value, 16, 8192);
+    const int height = parse_int(name, value.substr(x + 1), value, 16, 8192);
     if (width % 2 != 0 || height % 2 != 0) throw bad(name, value, "even in both directions (yuv420p)");
     options.width = width;
     options.height = height;
   } else if (name == "--fps") {
-    options.fps = parse_int(name, value, 1, 240);
+    options.fps = parse_int(name, value, value, 1, 240);
   } else if (name == "--speed") {
     std::size_t used = 0;
     double speed = 0.0;
@@ -77,14 +79,14 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
     else if (value == "follow") options.camera = CameraMode::kFollow;
     else throw bad(name, value, "overview or follow");
   } else if (name == "--samples") {
-    options.samples = parse_int(name, value, 1, 32);
+    options.samples = parse_int(name, value, value, 1, 32);
   } else if (name == "--codec") {
     if (value == "auto") options.codec = VideoCodec::kAuto;
     else if (value == "h264") options.codec = VideoCodec::kH264;
     else if (value == "vp9") options.codec = VideoCodec::kVp9;
     else throw bad(name, value, "auto, h264 or vp9");
   } else if (name == "--egl-device") {
-    options.egl_device = parse_int(name, value, 0, 1000);
+    options.egl_device = parse_int(name, value, value, 0, 1000);
   } else {
     throw std::invalid_argument("unknown render option " + name);
   }

@@ -90,9 +90,10 @@ void main() {
   vec2 along = s1 - s0;
   along = length(along) > 1e-6 ? normalize(along) : vec2(1.0, 0.0);
   vec2 across = vec2(-along.y, along.x);
+  // Widened across only: a path has many segments shorter than the line
+  // is wide, and quads reaching past their ends would fill the dash gaps.
   vec4 c = a_corner.x < 0.5 ? c0 : c1;
-  vec2 offset = (across * a_corner.y + along * (a_corner.x < 0.5 ? -1.0 : 1.0)) * u_half_width;
-  c.xy += offset * 2.0 / u_viewport * c.w;
+  c.xy += across * a_corner.y * u_half_width * 2.0 / u_viewport * c.w;
   gl_Position = c;
   v_arc = a_arc;
 }
@@ -289,6 +290,14 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   target_line.segment(foot, trajectory.target, 0.0, (trajectory.target - foot).norm());
   r.target_line = target_line.upload();
 
+  const Eigen::AlignedBox3d bounds = scene_bounds(trajectory);
+  for (int i = 0; i < 8; ++i) extent_.push_back(bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  for (const auto& corner : {l.grid.min(), l.grid.max(), Eigen::Vector2d(l.grid.min().x(), l.grid.max().y()),
+                             Eigen::Vector2d(l.grid.max().x(), l.grid.min().y())})
+    extent_.emplace_back(corner.x(), corner.y(), l.floor_height);
+  for (int i = 0; i < 3; ++i) extent_.push_back(l.axes_origin + l.axes_length * Vec3::Unit(i));
+  extent_.push_back(foot);
+
   // Multisampled colour and depth; with several samples, a single-sampled
   // colour buffer to resolve into, since only that can be read back.
   GLint max_samples = 0;
@@ -328,11 +337,41 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
 
 SceneRenderer::~SceneRenderer() = default;
 
+SceneRenderer::PixelRect SceneRenderer::content_rect(const Camera& camera) const {
+  const PixelRect whole{0, 0, width_, height_};
+  double x0 = width_, y0 = height_, x1 = 0.0, y1 = 0.0;
+  for (const Vec3& p : extent_) {
+    const Eigen::Vector3d q = camera.project(p, width_, height_);
+    if (q.z() <= camera.near_plane) return whole;  // the hull's projection is not the points' bounding box
+    x0 = std::min(x0, q.x());
+    y0 = std::min(y0, q.y());
+    x1 = std::max(x1, q.x());
+    y1 = std::max(y1, q.y());
+  }
+  // Lines reach a few pixels past their ends' projections.
+  const double pad = 4.0 * std::max(1.0, height_ / 720.0);
+  const int left = std::max(0, static_cast<int>(std::floor(x0 - pad)));
+  const int top = std::max(0, static_cast<int>(std::floor(y0 - pad)));
+  const int right = std::min(width_, static_cast<int>(std::ceil(x1 + pad)));
+  const int bottom = std::min(height_, static_cast<int>(std::ceil(y1 + pad)));
+  if (right <= left || bottom <= top) return whole;
+  return {left, top, right - left, bottom - top};
+}
+
 void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   Resources& r = *gl_;
+  // Multisampled clearing and resolving cost in proportion to area, and on
+  // a CPU rasterizer they are most of a frame: both are confined to the
+  // part of the frame the scene can reach. Without multisampling the draw
+  // buffer is read directly, so all of it is cleared.
+  const PixelRect rect = r.resolve_fbo != 0 ? content_rect(camera) : PixelRect{0, 0, width_, height_};
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
   glViewport(0, 0, width_, height_);
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+  // Rows are stored top-down (the image is drawn upside down), so a rect
+  // counted from the top is also counted from OpenGL's window origin.
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(rect.x, rect.y, rect.width, rect.height);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -414,12 +453,21 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   if (r.resolve_fbo != 0) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    if (!(rect == resolved_)) {
+      // Outside the new rect the resolved image must be background.
+      glDisable(GL_SCISSOR_TEST);
+      glClear(GL_COLOR_BUFFER_BIT);
+      glEnable(GL_SCISSOR_TEST);
+      resolved_ = rect;
+    }
+    const int x1 = rect.x + rect.width, y1 = rect.y + rect.height;
+    glBlitFramebuffer(rect.x, rect.y, x1, y1, rect.x, rect.y, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
     check_gl("resolving the multisampled framebuffer");
   } else {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
   }
+  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace cot::render

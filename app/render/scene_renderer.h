@@ -11,6 +11,7 @@
 // trajectory.
 
 #include <memory>
+#include <vector>
 
 #include "app/render/camera.h"
 #include "app/render/gl.h"
@@ -46,6 +47,14 @@ class SceneRenderer {
   void draw(const SceneState& state, const Camera& camera);
 
   const SceneLayout& layout() const { return layout_; }
+  // Pixels [x, x + width) × [y, y + height), rows counted from the top.
+  struct PixelRect {
+    int x = 0, y = 0, width = 0, height = 0;
+    bool operator==(const PixelRect& o) const { return x == o.x && y == o.y && width == o.width && height == o.height; }
+  };
+  // The part of the frame that anything drawn can cover through `camera`
+  // (the whole frame when some of the scene is behind the camera).
+  PixelRect content_rect(const Camera& camera) const;
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -54,6 +63,8 @@ class SceneRenderer {
   const Trajectory& trajectory_;
   int width_, height_;
   SceneLayout layout_;
+  std::vector<Vec3> extent_;  // points whose convex hull holds everything drawn
+  PixelRect resolved_;        // content_rect of the last resolve, outside which the resolved image is background
   std::unique_ptr<Resources> gl_;
 };
 

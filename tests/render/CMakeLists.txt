@@ -1,0 +1,25 @@
+# Render tests: need an EGL display (Mesa's llvmpipe will do) and skip when
+# none opens. ffprobe, from FFmpeg, reads the videos back.
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+add_executable(render_tests
+  frame_schedule_test.cpp
+  camera_test.cpp
+  scene_mesh_test.cpp
+  render_options_test.cpp
+  egl_context_test.cpp
+  projection_test.cpp
+  golden_image_test.cpp
+  video_test.cpp
+  video_encoder_test.cpp
+  plots_test.cpp
+)
+target_link_libraries(render_tests PRIVATE cotransport_render opencv_imgcodecs OpenGL::OpenGL GTest::gtest_main)
+target_compile_definitions(render_tests PRIVATE
+  COTRANSPORT_RENDER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(render_tests PROPERTIES LABELS render)
+
+# Benchmark, not a test: frames per second end to end against the encoder
+# alone. See docs/benchmarks.md.
+add_executable(bench_render bench_render.cpp)
+target_link_libraries(bench_render PRIVATE cotransport_render)

@@ -1,0 +1,96 @@
+// Frames per second of the video path, end to end (draw, read back,
+// overlay, encode) beside its parts, on the same frames in the same run:
+//
+//   bench_render [FRAMES]     (default 240)
+//
+// For each size (1280x720, 640x480): the pipeline writing an H.264 MP4; the
+// pipeline with no encoder (frames kept in memory); the encoder alone on
+// those kept frames. The scene is the MuJoCo comparison's: a box payload,
+// four robot cubes, 4x multisampling.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "app/render/egl_context.h"
+#include "app/render/frame_pipeline.h"
+#include "app/render/video_encoder.h"
+#include "tests/render/box_team_trajectory.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace cot::render;
+
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+void report(const char* what, long long frames, double seconds) {
+  std::printf("  %-44s %7.1f frames/s  (%lld frames in %.2f s)\n", what, frames / seconds, frames, seconds);
+}
+
+void bench_size(const EglContext& context, const cot::Trajectory& trajectory, int width, int height, long long frames,
+                const std::filesystem::path& dir) {
+  std::printf("%dx%d, 4x MSAA, %lld frames\n", width, height, frames);
+  PipelineSettings settings;
+  settings.width = width;
+  settings.height = height;
+  settings.samples = 4;
+  const FrameSchedule schedule{frames, trajectory.t.front(), trajectory.t.back()};
+  const std::filesystem::path stem = dir / ("bench-" + std::to_string(width));
+
+  {
+    const auto start = Clock::now();
+    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
+    const PipelineTimes times = render_frames(context, trajectory, settings, schedule,
+                                              [&](const cv::Mat& bgr, long long) { encoder.write(bgr); });
+    encoder.finish();
+    report("end to end (draw, readback, overlay, encode)", frames, seconds_since(start));
+    std::printf("    busy per frame: draw+read start %.2f ms, readback+convert %.2f ms, overlay+encode %.2f ms\n",
+                1e3 * times.draw / frames, 1e3 * times.readback / frames, 1e3 * times.output / frames);
+  }
+
+  std::vector<cv::Mat> kept;
+  kept.reserve(static_cast<std::size_t>(frames));
+  {
+    const auto start = Clock::now();
+    render_frames(context, trajectory, settings, schedule,
+                  [&](const cv::Mat& bgr, long long) { kept.push_back(bgr.clone()); });
+    report("pipeline without encoder (frames kept)", frames, seconds_since(start));
+  }
+  {
+    const auto start = Clock::now();
+    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
+    for (const auto& frame : kept) encoder.write(frame);
+    encoder.finish();
+    report("encoder alone, same frames (H.264, remux)", frames, seconds_since(start));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const long long frames = argc > 1 ? std::atoll(argv[1]) : 240;
+  if (frames < 2) {
+    std::fprintf(stderr, "usage: bench_render [FRAMES >= 2]\n");
+    return 2;
+  }
+  try {
+    const EglContext context = EglContext::open(-1);
+    std::printf("device: %s\ncores: %ld\n", context.description().c_str(), sysconf(_SC_NPROCESSORS_ONLN));
+    const cot::Trajectory trajectory = cot::test::box_team_trajectory(601, 200.0);
+    const auto dir = std::filesystem::temp_directory_path() / ("cotransport-bench-" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    bench_size(context, trajectory, 1280, 720, frames, dir);
+    bench_size(context, trajectory, 640, 480, frames, dir);
+    std::filesystem::remove_all(dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_render: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

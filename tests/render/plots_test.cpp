@@ -1,0 +1,67 @@
+#include "app/render/plots.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/render/chart.h"
+#include "app/render/error_history.h"
+#include "tests/render/render_test_support.h"
+
+namespace cot::render {
+namespace {
+
+// Pixels close to a colour (BGR), e.g. a series' line.
+int pixels_near(const cv::Mat& image, const cv::Scalar& colour, int tolerance = 30) {
+  cv::Mat mask;
+  cv::inRange(image, colour - cv::Scalar::all(tolerance), colour + cv::Scalar::all(tolerance), mask);
+  return cv::countNonZero(mask);
+}
+
+TEST(Plots, WritesThreeReadablePictures) {
+  const test::ScratchDir dir;
+  const auto files = write_plots(test::box_team_trajectory(), dir.path());
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(files[0].filename(), "box-team.position.png");
+  EXPECT_EQ(files[1].filename(), "box-team.orientation.png");
+  EXPECT_EQ(files[2].filename(), "box-team.error.png");
+  for (const auto& file : files) {
+    const cv::Mat image = cv::imread(file.string());
+    ASSERT_FALSE(image.empty()) << file;
+    EXPECT_EQ(image.cols, 1500);
+    EXPECT_EQ(image.rows, 900);
+    // Ink for axes and labels: thousands of dark pixels.
+    EXPECT_GT(pixels_near(image, cv::Scalar(40, 40, 40), 40), 2000) << file;
+  }
+  EXPECT_EQ(test::folder_entries(dir.path()).size(), 3u);  // no temporary files left
+}
+
+TEST(Plots, PositionPlotDrawsEachCoordinateInItsColour) {
+  const cv::Mat image = position_plot(test::box_team_trajectory());
+  for (const cv::Scalar& colour : {cv::Scalar(189, 114, 0), cv::Scalar(25, 83, 217), cv::Scalar(32, 177, 237)})
+    EXPECT_GT(pixels_near(image, colour), 500) << colour;
+}
+
+TEST(Plots, ErrorAxisSpansTheRunAndThePrediction) {
+  Trajectory trajectory = test::box_team_trajectory();
+  trajectory.summary.predicted_error_norm = 0.0004;
+  const ErrorHistory history = error_history(trajectory);
+  EXPECT_LE(history.axis_low, 0.0004);
+  EXPECT_GE(history.axis_high, history.error_norm.front());
+  EXPECT_LE(std::log10(history.axis_high / history.axis_low), kMaxDecades + 1e-9);
+}
+
+TEST(Chart, TicksAreRoundNumbersCoveringTheRange) {
+  const auto ticks = nice_ticks(-0.13, 2.71, 6);
+  ASSERT_FALSE(ticks.empty());
+  EXPECT_DOUBLE_EQ(ticks.front(), 0.0);
+  EXPECT_DOUBLE_EQ(ticks.back(), 2.5);
+  EXPECT_DOUBLE_EQ(ticks[1] - ticks[0], 0.5);
+  EXPECT_EQ(tick_label(0.5, 0.5), "0.5");
+  EXPECT_EQ(tick_label(-2.0, 1.0), "-2");
+  EXPECT_EQ(tick_label(1e-14, 0.5), "0");
+}
+
+}  // namespace
+}  // namespace cot::render

@@ -1,0 +1,79 @@
+#include "app/render/render_options.h"
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+namespace cot::render {
+namespace {
+
+TEST(RenderOptions, DefaultsAreTheDocumentedOnes) {
+  const RenderOptions o;
+  EXPECT_TRUE(o.video);
+  EXPECT_EQ(o.width, 1280);
+  EXPECT_EQ(o.height, 720);
+  EXPECT_EQ(o.fps, 30);
+  EXPECT_EQ(o.speed, 10.0);
+  EXPECT_EQ(o.samples, 4);
+  EXPECT_EQ(o.egl_device, -1);
+}
+
+TEST(RenderOptions, ParsesEachOption) {
+  RenderOptions o;
+  apply_render_option(o, "--size", "640x480");
+  apply_render_option(o, "--fps", "24");
+  apply_render_option(o, "--speed", "2.5");
+  apply_render_option(o, "--camera", "follow");
+  apply_render_option(o, "--samples", "1");
+  apply_render_option(o, "--codec", "vp9");
+  apply_render_option(o, "--egl-device", "1");
+  apply_render_option(o, "--no-video", "");
+  apply_render_option(o, "--snapshot", "");
+  apply_render_option(o, "--plots", "");
+  apply_render_option(o, "--quiet", "");
+  EXPECT_EQ(o.width, 640);
+  EXPECT_EQ(o.height, 480);
+  EXPECT_EQ(o.fps, 24);
+  EXPECT_EQ(o.speed, 2.5);
+  EXPECT_EQ(o.camera, CameraMode::kFollow);
+  EXPECT_EQ(o.samples, 1);
+  EXPECT_EQ(o.codec, VideoCodec::kVp9);
+  EXPECT_EQ(o.egl_device, 1);
+  EXPECT_FALSE(o.video);
+  EXPECT_TRUE(o.snapshot && o.plots && o.quiet);
+}
+
+TEST(RenderOptions, EverySpecIsUnderstood) {
+  const auto sample_value = [](const RenderOptionSpec& spec) -> std::string {
+    if (spec.metavar.empty()) return "";
+    if (spec.name == "--size") return "320x240";
+    if (spec.name == "--camera") return "overview";
+    if (spec.name == "--codec") return "auto";
+    return "2";
+  };
+  for (const auto& spec : render_option_specs()) {
+    RenderOptions o;
+    EXPECT_NO_THROW(apply_render_option(o, spec.name, sample_value(spec))) << spec.name;
+    EXPECT_FALSE(spec.help.empty()) << spec.name;
+  }
+}
+
+TEST(RenderOptions, RejectsBadValuesNamingTheOption) {
+  RenderOptions o;
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--size", "641x480"}, {"--size", "640"}, {"--size", "640x"}, {"--fps", "0"}, {"--fps", "2.5"},
+           {"--speed", "0"}, {"--speed", "fast"}, {"--camera", "side"}, {"--codec", "h265"}, {"--samples", "0"},
+           {"--egl-device", "-1"}}) {
+    try {
+      apply_render_option(o, name, value);
+      ADD_FAILURE() << name << " " << value << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'" + value + "'"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(apply_render_option(o, "--colour", "red"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cot::render
