@@ -28,13 +28,19 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
     const position = start.map((s, j) => target[j] + predicted[j] + (s - predicted[j]) * decay * swing);
     const euler = [0.39 * decay, 0.31 * decay * swing, 0.52 * decay];
     const q = quaternionFromEuler(euler);
+    // Velocities by finite difference and the PD forces they give: made up, but
+    // with as many digits as real ones, so the file has a real file's size.
+    const previous = k > 0 ? columns.payload_position[k - 1] : position;
+    const dt = stepsPerFrame * timestep;
+    const velocity = position.map((v, j) => (v - previous[j]) / dt);
+    const robotPositions = robotPoints.map((p) => add(position, rotate(q, p.position)));
     columns.t.push(round(t, 9));
     columns.payload_position.push(position.map((v) => round(v, 6)));
     columns.payload_orientation.push(q.map((v) => round(v, 9)));
-    columns.payload_velocity.push([0, 0, 0]);
-    columns.payload_angular_velocity.push([0, 0, 0]);
-    columns.robot_positions.push(robotPoints.map((p) => add(position, rotate(q, p.position)).map((v) => round(v, 6))));
-    columns.robot_forces.push(robotPoints.map(() => [0, 0, 0]));
+    columns.payload_velocity.push(velocity.map((v) => round(v, 6)));
+    columns.payload_angular_velocity.push(euler.map((v) => round(-v / duration, 6)));
+    columns.robot_positions.push(robotPositions.map((x) => x.map((v) => round(v, 6))));
+    columns.robot_forces.push(robotPositions.map((x) => x.map((v, j) => round(-2 * velocity[j] - 0.5 * (v - target[j]), 6))));
     columns.lyapunov.push(round(decay, 9));
   }
   const last = columns.payload_position[frames - 1];

@@ -146,12 +146,15 @@ class RunView {
       this.arms.push({ mesh, robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) });
     });
 
-    // The path of O: its positions are the run's own array, shared, not copied.
+    // The path of O, thinned to what shows: a settling payload leaves thousands of
+    // points within a pixel of each other, and every segment costs a software
+    // renderer time on every frame drawn.
+    const extent = Math.max(extentOf(run.position), 0.5);
     const pathGeometry = new THREE.BufferGeometry();
-    pathGeometry.setAttribute('position', new THREE.BufferAttribute(run.position, 3));
+    pathGeometry.setAttribute('position', new THREE.BufferAttribute(thinPath(run.position, extent / 2000), 3));
     pathGeometry.computeBoundingBox();
     this.bounds = pathGeometry.boundingBox.clone();
-    const dash = Math.max(this.bounds.getSize(new THREE.Vector3()).length(), 0.5) / 120;
+    const dash = extent / 120;
     const path = new THREE.Line(pathGeometry, new THREE.LineDashedMaterial({ color: pathColor, dashSize: dash, gapSize: dash * 0.8 }));
     path.computeLineDistances();
     root.add(path);
@@ -250,6 +253,39 @@ function payloadRadius(geometry) {
     radius = Math.max(radius, centre + reach);
   }
   return radius;
+}
+
+// The diagonal of the box around the points (xyz, flat).
+function extentOf(points) {
+  const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < points.length; i += 3) {
+    for (let j = 0; j < 3; j++) {
+      low[j] = Math.min(low[j], points[i + j]);
+      high[j] = Math.max(high[j], points[i + j]);
+    }
+  }
+  return Math.hypot(high[0] - low[0], high[1] - low[1], high[2] - low[2]);
+}
+
+// The points (xyz, flat) with each one closer than `minStep` to the last kept
+// one left out; the first and the last are always kept.
+function thinPath(points, minStep) {
+  const count = points.length / 3;
+  const kept = new Float32Array(points.length);
+  let n = 0;
+  const keep = (k) => {
+    kept.set(points.subarray(k * 3, k * 3 + 3), n * 3);
+    n++;
+  };
+  keep(0);
+  for (let k = 1; k < count - 1; k++) {
+    const dx = points[k * 3] - kept[(n - 1) * 3];
+    const dy = points[k * 3 + 1] - kept[(n - 1) * 3 + 1];
+    const dz = points[k * 3 + 2] - kept[(n - 1) * 3 + 2];
+    if (dx * dx + dy * dy + dz * dz >= minStep * minStep) keep(k);
+  }
+  if (count > 1) keep(count - 1);
+  return kept.slice(0, n * 3);
 }
 
 // 1, 2 or 5 times a power of ten, at least `value`.
