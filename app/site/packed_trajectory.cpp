@@ -184,7 +184,10 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
 }
 
 std::string json_for_script_element(const json& document) {
-  const std::string text = document.dump(-1, ' ', false, json::error_handler_t::replace);
+  return script_safe_json(document.dump(-1, ' ', false, json::error_handler_t::replace));
+}
+
+std::string script_safe_json(const std::string& text) {
   std::string out;
   out.reserve(text.size() + text.size() / 64);
   for (const char c : text) {

@@ -40,6 +40,8 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
 // every '<' is written as \u003c (it only occurs inside strings), so no text
 // in it can close the element or open a comment.
 std::string json_for_script_element(const nlohmann::json& document);
+// The same for JSON text already written.
+std::string script_safe_json(const std::string& json_text);
 
 // Standard base64 (RFC 4648, with padding).
 std::string base64_encode(const unsigned char* bytes, std::size_t size);

@@ -15,6 +15,8 @@ namespace cot {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+// The run list keeps its keys in the order written, for people reading runs.json.
+using nlohmann::ordered_json;
 
 namespace {
 
@@ -95,7 +97,7 @@ bool older_than(const fs::path& file, const fs::path& reference) {
   return file_time < fs::last_write_time(reference);
 }
 
-json manifest_entry(const RunListing& listing, const fs::path& trajectory_file) {
+ordered_json manifest_entry(const RunListing& listing, const fs::path& trajectory_file) {
   const fs::path folder = trajectory_file.parent_path();
   const std::string stem = run_stem(trajectory_file);
   json video = nullptr;
@@ -103,7 +105,7 @@ json manifest_entry(const RunListing& listing, const fs::path& trajectory_file) 
     video = existing_file_name(folder / (stem + extension));
     if (!video.is_null()) break;
   }
-  return {
+  return ordered_json{
       {"name", listing.name},
       {"title", listing.title},
       {"robot_count", listing.robot_count},
@@ -138,7 +140,7 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
   const std::vector<fs::path> files = trajectory_files(folder);
   for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded(name));
 
-  json runs = json::array();
+  ordered_json runs = ordered_json::array();
   for (const auto& file : files) {
     const PackedTrajectory packed = pack_trajectory_file(file);
     write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.document));
@@ -149,10 +151,11 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
   }
 
   // Written last, so the list never names a run whose files are not there yet.
-  const json manifest = {{"format", kManifestFormat}, {"runs", runs}};
-  write_text_atomically(folder / "runs.json", manifest.dump(2, ' ', false, json::error_handler_t::replace) + "\n");
-  const std::string inlined = "<script type=\"application/json\" id=\"cotransport-manifest\">" +
-                              json_for_script_element(manifest) + "</script>";
+  const ordered_json manifest = {{"format", kManifestFormat}, {"runs", runs}};
+  const std::string manifest_text = manifest.dump(2, ' ', false, json::error_handler_t::replace);
+  write_text_atomically(folder / "runs.json", manifest_text + "\n");
+  const std::string inlined =
+      "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
   write_text_atomically(folder / "index.html", fill_placeholder(embedded("index.html"), kManifestPlaceholder, inlined));
   return files.size();
 }
