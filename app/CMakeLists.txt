@@ -30,7 +30,9 @@ add_executable(cotransport
   cli/cmd_run.cpp
   cli/cmd_verify.cpp
   cli/cmd_site.cpp
+  cli/cmd_render.cpp
+  cli/render_args.cpp
 )
-target_link_libraries(cotransport PRIVATE cotransport_core cotransport_site)
+target_link_libraries(cotransport PRIVATE cotransport_core cotransport_site cotransport_render)
 # At the top of the build folder, where the README's commands expect it.
 set_target_properties(cotransport PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,6 +6,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/cli/render_args.h"
 #include "app/cli/scenario_runs.h"
 #include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
@@ -34,7 +35,7 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
 int run_command(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   std::string out_dir = "out";
-  bool no_video = false;
+  RenderArgs render_args;
   bool standalone = false;
   ArgParser parser("run SCENARIO.json... [options]",
                    "Simulates each scenario and writes OUT/<name>.trajectory.json, then prints a summary:\n"
@@ -42,9 +43,10 @@ int run_command(const std::vector<std::string>& args) {
                    "All scenarios are checked before any is run; a bad one exits with code 2.");
   parser.positionals(&files, 1);
   parser.option("--out", &out_dir, "DIR", "output folder (created if missing; default: out)");
-  parser.flag("--no-video", &no_video, "write no video");
+  render_args.declare(parser);
   parser.flag("--standalone", &standalone, "also write OUT/<name>.html: viewer and run in one file that opens from disk");
   if (!parser.parse(args)) return kExitOk;
+  const render::RenderOptions render_options = render_args.options();
 
   const auto scenarios = load_scenarios(files);
   std::filesystem::create_directories(out_dir);
@@ -53,6 +55,7 @@ int run_command(const std::vector<std::string>& args) {
     print_warnings(run);
     const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
     print_summary(run, trajectory_file);
+    render_and_report(run.trajectory, out_dir, render_options);
     if (standalone) write_standalone(trajectory_file, standalone_path_for(trajectory_file));
   }
   // The folder's site lists every run in it, these and earlier ones.

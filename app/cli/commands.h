@@ -10,5 +10,6 @@ namespace cot::cli {
 int run_command(const std::vector<std::string>& args);
 int verify_command(const std::vector<std::string>& args);
 int site_command(const std::vector<std::string>& args);
+int render_command(const std::vector<std::string>& args);
 
 }  // namespace cot::cli

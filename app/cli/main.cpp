@@ -23,6 +23,7 @@ const std::vector<Subcommand>& subcommands() {
       {"verify", "simulate scenarios and check final errors against the theory and expectations",
        cot::cli::verify_command},
       {"site", "rebuild the web viewer site of an output folder from its trajectories", cot::cli::site_command},
+      {"render", "render videos, snapshots and plots from trajectory files", cot::cli::render_command},
   };
   return list;
 }

@@ -60,28 +60,37 @@ Eigen::Vector3d Camera::project(const Vec3& p_W, int width, int height) const {
   return {0.5 * (x_ndc + 1.0) * width, 0.5 * (1.0 - y_ndc) * height, clip.w()};
 }
 
-Camera overview_camera(const Eigen::AlignedBox3d& bounds, double aspect, double margin) {
+Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks,
+                       double aspect, double margin) {
   Camera camera;
   camera.aspect = aspect;
   const Basis b = camera_basis(view_direction());
-  const Vec3 centre = bounds.center();
+  Eigen::AlignedBox3d box;
+  for (const Vec3& p : points) box.extend(p);
+  for (const Vec3& p : marks) box.extend(p);
+  const Vec3 centre = box.center();
   const double tan_v = std::tan(0.5 * camera.vertical_fov) * (1.0 - 2.0 * margin);
   const double tan_h = std::tan(0.5 * camera.vertical_fov) * aspect * (1.0 - 2.0 * margin);
-  // Smallest distance from the centre at which every corner of the box lies
-  // inside the frustum: a corner at (x, y, z) in the camera basis needs
-  // |x| ≤ tan_h·(d + z) and |y| ≤ tan_v·(d + z).
+  // Smallest distance from the centre at which every sphere lies inside the
+  // frustum: a centre at (x, y, z) in the camera basis needs
+  // |x| + r/cos(α_h) ≤ tan(α_h)·(d + z), likewise for y, which is a cone
+  // test made conservative by the 1/cos.
+  const double grow_h = radius * std::sqrt(1.0 + tan_h * tan_h);
+  const double grow_v = radius * std::sqrt(1.0 + tan_v * tan_v);
   double distance = 0.0;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3 corner = bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - centre;
-    const double x = corner.dot(b.right), y = corner.dot(b.up), z = corner.dot(b.forward);
-    distance = std::max({distance, std::abs(x) / tan_h - z, std::abs(y) / tan_v - z});
-  }
-  const double size = std::max(bounds.diagonal().norm(), 1e-3);
-  distance = std::max(distance, size);  // a point-like scene still gets a sensible distance
+  const auto fit = [&](const Vec3& p, double h, double v) {
+    const Vec3 q = p - centre;
+    const double x = q.dot(b.right), y = q.dot(b.up), z = q.dot(b.forward);
+    distance = std::max({distance, (std::abs(x) + h) / tan_h - z, (std::abs(y) + v) / tan_v - z});
+  };
+  for (const Vec3& p : points) fit(p, grow_h, grow_v);
+  for (const Vec3& p : marks) fit(p, 0.0, 0.0);
+  const double size = std::max(box.diagonal().norm() + 2.0 * radius, 1e-3);
+  distance = std::max(distance, 0.5 * size);  // a point-like scene still gets a sensible distance
   camera.look_at = centre;
   camera.eye = centre - distance * b.forward;
   camera.near_plane = std::max(0.05 * distance, distance - 1.5 * size);
-  camera.far_plane = distance + 4.0 * size;  // room for the grid around the bounds
+  camera.far_plane = distance + 4.0 * size;  // room for the grid around the scene
   return camera;
 }
 

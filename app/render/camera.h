@@ -4,6 +4,7 @@
 // payload. Pure math; the renderer and the projection tests share it.
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "app/render/scene_state.h"
 #include "app/trajectory/trajectory.h"
@@ -35,9 +36,13 @@ enum class CameraMode {
 // three-quarter view from above, like the paper's figures.
 Vec3 view_direction();
 
-// Fixed camera that keeps `bounds` inside the frame with `margin` (a
-// fraction of the frame) to spare on each side.
-Camera overview_camera(const Eigen::AlignedBox3d& bounds, double aspect, double margin = 0.06);
+// Fixed camera that keeps a sphere of `radius` about each of `points` (the
+// path of O) and each of `marks` (the target, the axis triad) inside the
+// frame, with `margin` (a fraction of the frame) to spare on each side.
+// Framing the points rather than their bounding box keeps a diagonal path
+// from shrinking into the middle of an empty box.
+Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks,
+                       double aspect, double margin = 0.06);
 
 // Camera centred on O at this instant, at a distance that frames a sphere of
 // `team_radius` about it.

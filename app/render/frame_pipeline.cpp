@@ -72,8 +72,12 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
       settings.overlay ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
                                                 cv::Size(settings.width, settings.height))
                        : std::nullopt;
-  const Camera overview = overview_camera(scene_bounds(trajectory), aspect);
   const double radius = team_radius(trajectory);
+  const SceneLayout& layout = renderer.layout();
+  const Camera overview =
+      overview_camera(trajectory.payload_position, radius,
+                      {trajectory.target, layout.axes_origin, layout.axes_origin + layout.axes_length * Vec3::UnitZ()},
+                      aspect);
   EglContext reader_context = context.create_shared();
   PixelReadback readback(settings.width, settings.height, kPixelBuffers);
 

@@ -207,11 +207,12 @@ SceneLayout scene_layout(const Trajectory& trajectory) {
   const double extent = std::max({size.x(), size.y(), 1e-3});
   layout.grid_spacing = nice_step(extent / 6.0);
   const double s = layout.grid_spacing;
-  layout.floor_height = bounds.min().z() - 0.25 * std::max(size.z(), s);
+  layout.floor_height = bounds.min().z();  // the lowest the team's bounding sphere ever reaches
   layout.grid = Eigen::AlignedBox2d(
       Eigen::Vector2d(std::floor(bounds.min().x() / s) * s, std::floor(bounds.min().y() / s) * s),
       Eigen::Vector2d(std::ceil(bounds.max().x() / s) * s, std::ceil(bounds.max().y() / s) * s));
-  layout.axes_origin = Vec3(layout.grid.min().x(), layout.grid.min().y(), layout.floor_height);
+  // Under the target, where the drop line meets the floor: in view whenever the target is.
+  layout.axes_origin = Vec3(trajectory.target.x(), trajectory.target.y(), layout.floor_height);
   layout.axes_length = s;
   return layout;
 }

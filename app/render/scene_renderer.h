@@ -3,8 +3,8 @@
 // offscreen multisampled framebuffer with OpenGL 3.3 core: the payload in
 // light blue, the robots as gray cubes with black arms reaching to their grip
 // points, the payload centre of mass's path so far as a red dashed line, a
-// grid on a floor below the run with an axis triad, and a drop line from the
-// target to the floor. Text and the target marker are drawn later, on the
+// grid on a floor below the run, and a drop line from the target to the
+// floor with an axis triad at its foot. Text and the target marker are drawn later, on the
 // read-back image (overlay.h).
 //
 // Needs a current OpenGL context (egl_context.h); reads only the

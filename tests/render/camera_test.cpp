@@ -26,27 +26,34 @@ TEST(Camera, WorldUpIsImageUp) {
   EXPECT_LT(high.y(), low.y());  // rows count down from the top
 }
 
-TEST(Camera, OverviewKeepsEveryCornerOfTheBoundsInTheFrame) {
+TEST(Camera, OverviewKeepsThePathAndTheTeamInTheFrame) {
   const Trajectory trajectory = test::box_team_trajectory();
-  const Eigen::AlignedBox3d bounds = scene_bounds(trajectory);
+  const double radius = team_radius(trajectory);
   const double margin = 0.06;
-  const Camera camera = overview_camera(bounds, double(kWidth) / kHeight, margin);
+  const Camera camera =
+      overview_camera(trajectory.payload_position, radius, {trajectory.target}, double(kWidth) / kHeight, margin);
+  const Vec3 forward = (camera.look_at - camera.eye).normalized();
+  const Vec3 right = forward.cross(Vec3::UnitZ()).normalized();
+  const Vec3 up = right.cross(forward);
   double widest = 0.0, tallest = 0.0;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3 corner = bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-    const Eigen::Vector3d p = camera.project(corner, kWidth, kHeight);
-    EXPECT_GT(p.z(), camera.near_plane);
-    EXPECT_LT(p.z(), camera.far_plane);
-    // Within the margin, to rounding.
-    EXPECT_GE(p.x(), margin * kWidth - 1e-6) << "corner " << i;
-    EXPECT_LE(p.x(), (1 - margin) * kWidth + 1e-6) << "corner " << i;
-    EXPECT_GE(p.y(), margin * kHeight - 1e-6) << "corner " << i;
-    EXPECT_LE(p.y(), (1 - margin) * kHeight + 1e-6) << "corner " << i;
-    widest = std::max(widest, std::abs(p.x() - kWidth / 2.0) / (0.5 - margin) / kWidth);
-    tallest = std::max(tallest, std::abs(p.y() - kHeight / 2.0) / (0.5 - margin) / kHeight);
+  for (const Vec3& p : trajectory.payload_position) {
+    // The team's sphere about O, sampled where it reaches furthest across
+    // the image: the edge points seen from the eye.
+    for (const Vec3& side : {right, Vec3(-right), up, Vec3(-up)}) {
+      const Eigen::Vector3d q = camera.project(p + radius * side, kWidth, kHeight);
+      ASSERT_GT(q.z(), camera.near_plane);
+      ASSERT_LT(q.z(), camera.far_plane);
+      EXPECT_GE(q.x(), margin * kWidth - 1e-6);
+      EXPECT_LE(q.x(), (1 - margin) * kWidth + 1e-6);
+      EXPECT_GE(q.y(), margin * kHeight - 1e-6);
+      EXPECT_LE(q.y(), (1 - margin) * kHeight + 1e-6);
+      widest = std::max(widest, std::abs(q.x() - kWidth / 2.0) / ((0.5 - margin) * kWidth));
+      tallest = std::max(tallest, std::abs(q.y() - kHeight / 2.0) / ((0.5 - margin) * kHeight));
+    }
   }
-  // Framed tightly: some corner touches the margin in one direction.
-  EXPECT_NEAR(std::max(widest, tallest), 1.0, 1e-6);
+  // Framed tightly: the team reaches at least 85 % of the way to the margin
+  // in one direction (the cone test is conservative by a few per cent).
+  EXPECT_GT(std::max(widest, tallest), 0.85);
 }
 
 TEST(Camera, FollowCentresThePayload) {

@@ -1,0 +1,41 @@
+// cotransport render: the video, snapshot and plots of runs, from their
+// trajectory files alone (no simulation).
+
+#include <cstdio>
+#include <filesystem>
+
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/cli/render_args.h"
+#include "app/trajectory/trajectory_json.h"
+
+namespace cot::cli {
+
+int render_command(const std::vector<std::string>& args) {
+  std::vector<std::string> files;
+  std::string out_dir;
+  RenderArgs render_args;
+  ArgParser parser("render OUT/<name>.trajectory.json... [options]",
+                   "Renders each trajectory file to <name>.mp4 with no display (EGL), and with --snapshot\n"
+                   "and --plots to pictures. Writes beside the trajectory unless --out is given.\n"
+                   "Exits 2 for bad options or a broken trajectory file, 1 when rendering fails\n"
+                   "(for example when no EGL display opens: the message says what to install).");
+  parser.positionals(&files, 1);
+  parser.option("--out", &out_dir, "DIR", "output folder (default: the trajectory file's folder)");
+  render_args.declare(parser);
+  if (!parser.parse(args)) return kExitOk;
+  const render::RenderOptions options = render_args.options();
+
+  // Read every file first, so a broken one stops the command before any rendering.
+  std::vector<Trajectory> trajectories;
+  for (const auto& file : files) trajectories.push_back(read_trajectory_file(file));
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::filesystem::path folder =
+        out_dir.empty() ? std::filesystem::path(files[i]).parent_path() : std::filesystem::path(out_dir);
+    std::printf("%s:\n", trajectories[i].name.c_str());
+    render_and_report(trajectories[i], folder.empty() ? "." : folder.string(), options);
+  }
+  return kExitOk;
+}
+
+}  // namespace cot::cli
