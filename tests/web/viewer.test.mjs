@@ -144,8 +144,8 @@ describe('site written by cotransport', () => {
     assert.equal(manifest.runs.find((run) => run.name === SCENARIOS[0]).video, `${SCENARIOS[0]}.webm`);
 
     assert.ok(await page.locator('#compare').isDisabled());
-    await page.locator(`input[value="${SCENARIOS[0]}.trajectory.json"]`).check();
-    await page.locator(`input[value="${SCENARIOS[2]}.trajectory.json"]`).check();
+    await page.locator(`input[value="${packed(SCENARIOS[0])}"]`).check();
+    await page.locator(`input[value="${packed(SCENARIOS[2])}"]`).check();
     assert.ok(await page.locator('#compare').isEnabled());
     await page.locator('#compare').click();
     await page.waitForSelector('body[data-ready], body[data-error]', { timeout: LOAD_TIMEOUT_MS });

@@ -67,11 +67,11 @@ function runRow(run) {
   const row = document.createElement('tr');
   const pick = document.createElement('input');
   pick.type = 'checkbox';
-  pick.value = run.trajectory;
+  pick.value = run.packed;  // the packed run loads several times faster than the trajectory
   pick.setAttribute('aria-label', `select ${run.title} for comparison`);
   row.insertCell().append(pick);
   const open = document.createElement('a');
-  open.href = viewerUrl([run.trajectory]);
+  open.href = viewerUrl([run.packed]);
   open.textContent = run.title;
   row.insertCell().append(open);
   row.insertCell().textContent = run.name;
