@@ -29,10 +29,10 @@ bool needs_rendering(const RenderOptions& options) { return options.video || opt
 RenderResult render_trajectory(const Trajectory& trajectory, const std::filesystem::path& out_dir,
                                const RenderOptions& options) {
   validate(options, trajectory);
-  std::filesystem::create_directories(out_dir);
   RenderResult result;
   if (needs_rendering(options)) {
     const EglContext context = EglContext::open(options.egl_device);
+    std::filesystem::create_directories(out_dir);  // only once there is something to write
     result.device = context.description();
     if (!options.quiet) {
       std::cerr << "render: " << context.description() << "\n";
@@ -72,8 +72,10 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
       write_png(last_frame, result.written.back());
     }
   }
-  if (options.plots)
+  if (options.plots) {
+    std::filesystem::create_directories(out_dir);
     for (auto& path : write_plots(trajectory, out_dir)) result.written.push_back(std::move(path));
+  }
   return result;
 }
 

@@ -13,10 +13,14 @@ add_executable(render_tests
   video_test.cpp
   video_encoder_test.cpp
   plots_test.cpp
+  render_command_test.cpp
 )
 target_link_libraries(render_tests PRIVATE cotransport_render opencv_imgcodecs OpenGL::OpenGL GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE
-  COTRANSPORT_RENDER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  COTRANSPORT_RENDER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+add_dependencies(render_tests cotransport)
 gtest_discover_tests(render_tests PROPERTIES LABELS render)
 
 # Benchmark, not a test: frames per second end to end against the encoder
