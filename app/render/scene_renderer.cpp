@@ -361,18 +361,11 @@ SceneRenderer::PixelRect SceneRenderer::content_rect(const Camera& camera) const
 
 void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   Resources& r = *gl_;
-  // Multisampled clearing and resolving cost in proportion to area, and on
-  // a CPU rasterizer they are most of a frame: both are confined to the
-  // part of the frame the scene can reach. Without multisampling the draw
-  // buffer is read directly, so all of it is cleared.
-  const PixelRect rect = r.resolve_fbo != 0 ? content_rect(camera) : PixelRect{0, 0, width_, height_};
+  // The whole buffer is cleared: on llvmpipe a full clear takes a fast path
+  // that a scissored one misses.
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
   glViewport(0, 0, width_, height_);
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
-  // Rows are stored top-down (the image is drawn upside down), so a rect
-  // counted from the top is also counted from OpenGL's window origin.
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(rect.x, rect.y, rect.width, rect.height);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -452,13 +445,17 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   check_gl("drawing the scene");
 
   if (r.resolve_fbo != 0) {
+    // Resolving costs in proportion to area, and on a CPU rasterizer it is
+    // the largest part of a frame: only the part of the frame the scene can
+    // reach is resolved. Rows are stored top-down (the image is drawn upside
+    // down), so a rect counted from the top is also counted from OpenGL's
+    // window origin.
+    const PixelRect rect = content_rect(camera);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
     if (!(rect == resolved_)) {
       // Outside the new rect the resolved image must be background.
-      glDisable(GL_SCISSOR_TEST);
       glClear(GL_COLOR_BUFFER_BIT);
-      glEnable(GL_SCISSOR_TEST);
       resolved_ = rect;
     }
     const int x1 = rect.x + rect.width, y1 = rect.y + rect.height;
@@ -468,7 +465,6 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   } else {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
   }
-  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace cot::render

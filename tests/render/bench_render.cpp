@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "app/render/egl_context.h"
@@ -29,9 +30,27 @@ using namespace cot::render;
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-void report(const char* what, long long frames, double seconds) {
-  std::printf("  %-44s %7.1f frames/s  (%lld frames in %.2f s)\n", what, frames / seconds, frames, seconds);
+// CPU time of the whole process, all threads (the encoder's and the
+// rasterizer's included): on a shared machine this moves less than wall time.
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
+
+// Wall and CPU time of one measured stretch.
+class Stopwatch {
+ public:
+  void report(const char* what, long long frames) const {
+    const double wall = seconds_since(wall_start_), cpu = cpu_seconds() - cpu_start_;
+    std::printf("  %-44s %7.1f frames/s  (%lld frames in %.2f s; CPU %.1f ms/frame)\n", what, frames / wall, frames,
+                wall, 1e3 * cpu / frames);
+  }
+
+ private:
+  Clock::time_point wall_start_ = Clock::now();
+  double cpu_start_ = cpu_seconds();
+};
 
 void bench_size(const EglContext& context, const cot::Trajectory& trajectory, int width, int height, long long frames,
                 const std::filesystem::path& dir) {
@@ -44,12 +63,12 @@ void bench_size(const EglContext& context, const cot::Trajectory& trajectory, in
   const std::filesystem::path stem = dir / ("bench-" + std::to_string(width));
 
   {
-    const auto start = Clock::now();
+    const Stopwatch watch;
     VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
     const PipelineTimes times = render_frames(context, trajectory, settings, schedule,
                                               [&](const cv::Mat& bgr, long long) { encoder.write(bgr); });
     encoder.finish();
-    report("end to end (draw, readback, overlay, encode)", frames, seconds_since(start));
+    watch.report("end to end (draw, readback, overlay, encode)", frames);
     std::printf("    busy per frame: draw+read start %.2f ms, readback+convert %.2f ms, overlay+encode %.2f ms\n",
                 1e3 * times.draw / frames, 1e3 * times.readback / frames, 1e3 * times.output / frames);
   }
@@ -57,17 +76,17 @@ void bench_size(const EglContext& context, const cot::Trajectory& trajectory, in
   std::vector<cv::Mat> kept;
   kept.reserve(static_cast<std::size_t>(frames));
   {
-    const auto start = Clock::now();
+    const Stopwatch watch;
     render_frames(context, trajectory, settings, schedule,
                   [&](const cv::Mat& bgr, long long) { kept.push_back(bgr.clone()); });
-    report("pipeline without encoder (frames kept)", frames, seconds_since(start));
+    watch.report("pipeline without encoder (frames kept)", frames);
   }
   {
-    const auto start = Clock::now();
+    const Stopwatch watch;
     VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
     for (const auto& frame : kept) encoder.write(frame);
     encoder.finish();
-    report("encoder alone, same frames (H.264, remux)", frames, seconds_since(start));
+    watch.report("encoder alone, same frames (H.264, remux)", frames);
   }
 }
 
