@@ -37,8 +37,7 @@ render::RenderOptions RenderArgs::options() const {
   return options;
 }
 
-void render_and_report(const Trajectory& trajectory, const std::string& out_dir,
-                       const render::RenderOptions& options) {
+void render_and_report(const Trajectory& trajectory, const std::string& out_dir, const render::RenderOptions& options) {
   if (!render::needs_rendering(options) && !options.plots) return;
   const render::RenderResult result = render::render_trajectory(trajectory, out_dir, options);
   if (!result.video_codec.empty())

@@ -27,7 +27,6 @@ class RenderArgs {
 };
 
 // Renders what `options` ask for and prints one line per file written.
-void render_and_report(const Trajectory& trajectory, const std::string& out_dir,
-                       const render::RenderOptions& options);
+void render_and_report(const Trajectory& trajectory, const std::string& out_dir, const render::RenderOptions& options);
 
 }  // namespace cot::cli

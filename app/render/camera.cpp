@@ -23,7 +23,7 @@ Basis camera_basis(const Vec3& forward_direction) {
 Vec3 view_direction() {
   // From the eye towards the scene. The eye sits at +x, −y and above, so +x
   // points out of the screen to the right and +y into it to the right.
-  const double azimuth = -0.95;  // rad, of the eye about +z from +x
+  const double azimuth = -0.95;   // rad, of the eye about +z from +x
   const double elevation = 0.45;  // rad
   const Vec3 to_eye(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
                     std::sin(elevation));
@@ -60,8 +60,8 @@ Eigen::Vector3d Camera::project(const Vec3& p_W, int width, int height) const {
   return {0.5 * (x_ndc + 1.0) * width, 0.5 * (1.0 - y_ndc) * height, clip.w()};
 }
 
-Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks,
-                       double aspect, double margin) {
+Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks, double aspect,
+                       double margin) {
   Camera camera;
   camera.aspect = aspect;
   const Basis b = camera_basis(view_direction());

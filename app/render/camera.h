@@ -14,7 +14,7 @@ namespace cot::render {
 struct Camera {
   Vec3 eye = Vec3(4.0, -5.0, 3.0);
   Vec3 look_at = Vec3::Zero();
-  double vertical_fov = 0.6;  // rad
+  double vertical_fov = 0.6;   // rad
   double aspect = 16.0 / 9.0;  // width / height
   double near_plane = 0.05;
   double far_plane = 100.0;
@@ -41,8 +41,8 @@ Vec3 view_direction();
 // frame, with `margin` (a fraction of the frame) to spare on each side.
 // Framing the points rather than their bounding box keeps a diagonal path
 // from shrinking into the middle of an empty box.
-Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks,
-                       double aspect, double margin = 0.06);
+Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks, double aspect,
+                       double margin = 0.06);
 
 // Camera centred on O at this instant, at a distance that frames a sphere of
 // `team_radius` about it.

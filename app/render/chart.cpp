@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
 #include <opencv2/imgproc.hpp>
 
 namespace cot::render {
@@ -90,10 +89,18 @@ void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const
   }
 }
 
-ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, double y_high, bool log_y,
-                     double scale, std::string title, std::string x_label, std::string y_label)
-    : area_(area), x_low_(x_low), x_high_(x_high), y_low_(y_low), y_high_(y_high), log_y_(log_y), scale_(scale),
-      title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {
+ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, double y_high, bool log_y, double scale,
+                     std::string title, std::string x_label, std::string y_label)
+    : area_(area),
+      x_low_(x_low),
+      x_high_(x_high),
+      y_low_(y_low),
+      y_high_(y_high),
+      log_y_(log_y),
+      scale_(scale),
+      title_(std::move(title)),
+      x_label_(std::move(x_label)),
+      y_label_(std::move(y_label)) {
   const double font = 0.5 * scale;
   const int line = text_size("0", font).height;
   const int left = static_cast<int>(text_size("-0.000", font).width + (y_label_.empty() ? 0 : 2.2 * line) + 10 * scale);
@@ -105,7 +112,8 @@ ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, d
 }
 
 double ChartAxes::map_y(double y) const {
-  if (log_y_) return (std::log10(std::max(y, 1e-300)) - std::log10(y_low_)) / (std::log10(y_high_) - std::log10(y_low_));
+  if (log_y_)
+    return (std::log10(std::max(y, 1e-300)) - std::log10(y_low_)) / (std::log10(y_high_) - std::log10(y_low_));
   return (y - y_low_) / (y_high_ - y_low_);
 }
 
@@ -132,7 +140,8 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
   }
   std::vector<std::pair<double, std::string>> y_ticks;
   if (log_y_) {
-    for (long e = std::lround(std::ceil(std::log10(y_low_) - 1e-9)); e <= std::lround(std::floor(std::log10(y_high_) + 1e-9)); ++e) {
+    for (long e = std::lround(std::ceil(std::log10(y_low_) - 1e-9));
+         e <= std::lround(std::floor(std::log10(y_high_) + 1e-9)); ++e) {
       const double value = std::pow(10.0, static_cast<double>(e));
       y_ticks.emplace_back(value, e >= 0 && e < 4 ? tick_label(value, 1.0) : tick_label(value, value));
     }
@@ -157,8 +166,8 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
   }
   if (!x_label_.empty()) {
     const cv::Size size = text_size(x_label_, font);
-    draw_text(image, x_label_, {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + 3 * line + 8},
-              font, kInk);
+    draw_text(image, x_label_, {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + 3 * line + 8}, font,
+              kInk);
   }
   if (!y_label_.empty()) {
     // OpenCV writes only horizontally: draw the label into a strip and turn it.
@@ -170,7 +179,8 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
     cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
     const int x = area_.x + static_cast<int>(4 * scale_);
     const int y = plot_.y + (plot_.height - turned.rows) / 2;
-    const cv::Rect target(x, std::max(area_.y, y), turned.cols, std::min(turned.rows, image.rows - std::max(area_.y, y)));
+    const cv::Rect target(x, std::max(area_.y, y), turned.cols,
+                          std::min(turned.rows, image.rows - std::max(area_.y, y)));
     turned(cv::Rect(0, 0, target.width, target.height)).copyTo(image(target));
   }
 }
@@ -205,8 +215,8 @@ void ChartAxes::draw_legend(cv::Mat& image, const std::vector<ChartSeries>& seri
     }
   if (rows == 0) return;
   const int pad = static_cast<int>(8 * scale_);
-  const cv::Rect box(plot_.x + plot_.width - width - swatch - 3 * pad, plot_.y + pad, width + swatch + 2 * pad + pad / 2,
-                     rows * line + pad);
+  const cv::Rect box(plot_.x + plot_.width - width - swatch - 3 * pad, plot_.y + pad,
+                     width + swatch + 2 * pad + pad / 2, rows * line + pad);
   cv::rectangle(image, box, cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(image, box, cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
   int y = box.y + pad / 2 + line / 2;

@@ -2,10 +2,9 @@
 // Line charts drawn with OpenCV: axes with ticks and labels, series (solid
 // or dashed), a legend. Used for the --plots pictures and the video's inset.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace cot::render {
 
@@ -17,10 +16,10 @@ std::string tick_label(double value, double step);
 
 struct ChartSeries {
   std::vector<double> x, y;
-  cv::Scalar color;            // BGR
-  double thickness = 2.0;      // px before scaling
-  double dash = 0.0;           // dash length in px before scaling; 0 for solid
-  std::string label;           // legend text; empty for none
+  cv::Scalar color;        // BGR
+  double thickness = 2.0;  // px before scaling
+  double dash = 0.0;       // dash length in px before scaling; 0 for solid
+  std::string label;       // legend text; empty for none
 };
 
 class ChartAxes {

@@ -19,18 +19,41 @@ namespace {
 std::string egl_error_text(EGLint error) {
   const char* name = "unknown EGL error";
   switch (error) {
-    case EGL_SUCCESS: name = "EGL_SUCCESS"; break;
-    case EGL_NOT_INITIALIZED: name = "EGL_NOT_INITIALIZED"; break;
-    case EGL_BAD_ACCESS: name = "EGL_BAD_ACCESS"; break;
-    case EGL_BAD_ALLOC: name = "EGL_BAD_ALLOC"; break;
-    case EGL_BAD_ATTRIBUTE: name = "EGL_BAD_ATTRIBUTE"; break;
-    case EGL_BAD_CONFIG: name = "EGL_BAD_CONFIG"; break;
-    case EGL_BAD_CONTEXT: name = "EGL_BAD_CONTEXT"; break;
-    case EGL_BAD_DISPLAY: name = "EGL_BAD_DISPLAY"; break;
-    case EGL_BAD_MATCH: name = "EGL_BAD_MATCH"; break;
-    case EGL_BAD_PARAMETER: name = "EGL_BAD_PARAMETER"; break;
-    case EGL_BAD_SURFACE: name = "EGL_BAD_SURFACE"; break;
-    default: break;
+    case EGL_SUCCESS:
+      name = "EGL_SUCCESS";
+      break;
+    case EGL_NOT_INITIALIZED:
+      name = "EGL_NOT_INITIALIZED";
+      break;
+    case EGL_BAD_ACCESS:
+      name = "EGL_BAD_ACCESS";
+      break;
+    case EGL_BAD_ALLOC:
+      name = "EGL_BAD_ALLOC";
+      break;
+    case EGL_BAD_ATTRIBUTE:
+      name = "EGL_BAD_ATTRIBUTE";
+      break;
+    case EGL_BAD_CONFIG:
+      name = "EGL_BAD_CONFIG";
+      break;
+    case EGL_BAD_CONTEXT:
+      name = "EGL_BAD_CONTEXT";
+      break;
+    case EGL_BAD_DISPLAY:
+      name = "EGL_BAD_DISPLAY";
+      break;
+    case EGL_BAD_MATCH:
+      name = "EGL_BAD_MATCH";
+      break;
+    case EGL_BAD_PARAMETER:
+      name = "EGL_BAD_PARAMETER";
+      break;
+    case EGL_BAD_SURFACE:
+      name = "EGL_BAD_SURFACE";
+      break;
+    default:
+      break;
   }
   char code[16];
   std::snprintf(code, sizeof code, "0x%04X", static_cast<unsigned>(error));
@@ -64,8 +87,9 @@ bool renderer_is_software(const std::string& renderer) {
   return false;
 }
 
-const EGLint kContextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                     EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+const EGLint kContextAttributes[] = {
+    EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
 
 const char* const kHowToFix =
     "How to fix:\n"
@@ -85,8 +109,8 @@ int device_from_environment() {
   char* end = nullptr;
   const long value = std::strtol(text, &end, 10);
   if (*end != '\0' || value < 0 || value > 1000)
-    throw std::invalid_argument(std::string(kEglDeviceVariable) + " must be a device index (0, 1, ...), got '" +
-                                text + "'");
+    throw std::invalid_argument(std::string(kEglDeviceVariable) + " must be a device index (0, 1, ...), got '" + text +
+                                "'");
   return static_cast<int>(value);
 }
 
@@ -112,8 +136,7 @@ Opened open_on_display(EGLDisplay display, const std::string& name, bool device_
                              " display lacks EGL_KHR_surfaceless_context");
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) throw egl_call_failed("eglBindAPI(EGL_OPENGL_API)");
 
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                      EGL_NONE};
+  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint config_count = 0;
   if (eglChooseConfig(display, config_attributes, &config, 1, &config_count) != EGL_TRUE)
@@ -147,8 +170,8 @@ Opened open_on_display(EGLDisplay display, const std::string& name, bool device_
   opened.context = context;
   opened.software = device_is_software || renderer_is_software(renderer);
   const char* vendor = eglQueryString(display, EGL_VENDOR);
-  opened.description = name + " (" + (vendor ? vendor : "unknown vendor") +
-                       (opened.software ? ", software" : "") + "), GL_RENDERER " + renderer + ", OpenGL " + version;
+  opened.description = name + " (" + (vendor ? vendor : "unknown vendor") + (opened.software ? ", software" : "") +
+                       "), GL_RENDERER " + renderer + ", OpenGL " + version;
   return opened;
 }
 
@@ -198,7 +221,8 @@ EglContext EglContext::open(int device) {
                      is_software(i));
     };
     if (requested >= 0) {
-      if (requested < count) try_device(requested);
+      if (requested < count)
+        try_device(requested);
       else
         tried.push_back("EGL device " + std::to_string(requested) + ": no such device, EGL lists " +
                         std::to_string(count));
@@ -234,12 +258,18 @@ EglContext EglContext::open(int device) {
 }
 
 EglContext::EglContext(void* display, void* config, void* context, std::string description, bool software)
-    : display_(display), config_(config), context_(context), description_(std::move(description)),
+    : display_(display),
+      config_(config),
+      context_(context),
+      description_(std::move(description)),
       software_(software) {}
 
 EglContext::EglContext(EglContext&& other) noexcept
-    : display_(other.display_), config_(other.config_), context_(std::exchange(other.context_, nullptr)),
-      description_(std::move(other.description_)), software_(other.software_) {}
+    : display_(other.display_),
+      config_(other.config_),
+      context_(std::exchange(other.context_, nullptr)),
+      description_(std::move(other.description_)),
+      software_(other.software_) {}
 
 EglContext::~EglContext() {
   if (context_ == nullptr) return;
@@ -260,8 +290,6 @@ void EglContext::make_current() const {
     throw egl_call_failed("eglMakeCurrent (no surface)");
 }
 
-void EglContext::release_current() const {
-  eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-}
+void EglContext::release_current() const { eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT); }
 
 }  // namespace cot::render

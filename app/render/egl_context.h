@@ -43,7 +43,8 @@ class EglContext {
   void make_current() const;
   void release_current() const;
 
-  // e.g. "EGL device 0 of 1 (Mesa Project, software), GL_RENDERER llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core Profile) Mesa 22.3.6"
+  // e.g. "EGL device 0 of 1 (Mesa Project, software), GL_RENDERER llvmpipe (LLVM 15.0.6, 256 bits), OpenGL 4.5 (Core
+  // Profile) Mesa 22.3.6"
   const std::string& description() const { return description_; }
   // True for a rasterizer that runs on the CPU (llvmpipe, softpipe, SwiftShader).
   bool software() const { return software_; }

@@ -4,10 +4,9 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <thread>
-
-#include <opencv2/imgproc.hpp>
 
 #include "app/render/bounded_queue.h"
 #include "app/render/overlay.h"
@@ -68,16 +67,15 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
   const auto start = Clock::now();
   const double aspect = static_cast<double>(settings.width) / settings.height;
   SceneRenderer renderer(trajectory, settings.width, settings.height, settings.samples);
-  const std::optional<Overlay> overlay =
-      settings.overlay ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
-                                                cv::Size(settings.width, settings.height))
-                       : std::nullopt;
+  const std::optional<Overlay> overlay = settings.overlay
+                                             ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
+                                                                      cv::Size(settings.width, settings.height))
+                                             : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();
-  const Camera overview =
-      overview_camera(trajectory.payload_position, radius,
-                      {trajectory.target, layout.axes_origin, layout.axes_origin + layout.axes_length * Vec3::UnitZ()},
-                      aspect);
+  const Camera overview = overview_camera(
+      trajectory.payload_position, radius,
+      {trajectory.target, layout.axes_origin, layout.axes_origin + layout.axes_length * Vec3::UnitZ()}, aspect);
   EglContext reader_context = context.create_shared();
   PixelReadback readback(settings.width, settings.height, kPixelBuffers);
 
@@ -87,8 +85,7 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
   BoundedQueue<ReadBack> read(kFrameQueue);
   // BGR images recycled between the readback and output threads.
   BoundedQueue<cv::Mat> free_images(kFrameQueue + 2);
-  for (std::size_t i = 0; i < kFrameQueue + 2; ++i)
-    free_images.push(cv::Mat(settings.height, settings.width, CV_8UC3));
+  for (std::size_t i = 0; i < kFrameQueue + 2; ++i) free_images.push(cv::Mat(settings.height, settings.width, CV_8UC3));
 
   FirstError error;
   PipelineTimes times;

@@ -11,7 +11,6 @@
 // is rethrown on the calling thread.
 
 #include <functional>
-
 #include <opencv2/core.hpp>
 
 #include "app/render/camera.h"

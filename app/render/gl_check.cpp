@@ -9,12 +9,18 @@ namespace {
 
 const char* gl_error_name(GLenum error) {
   switch (error) {
-    case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
-    case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
-    case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
-    case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
-    case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
-    default: return "unknown OpenGL error";
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "unknown OpenGL error";
   }
 }
 
@@ -79,8 +85,7 @@ GLuint link_program(const char* name, const std::string& vertex_source, const st
 
 GLint uniform_location(GLuint program, const char* program_name, const char* uniform) {
   const GLint location = glGetUniformLocation(program, uniform);
-  if (location < 0)
-    throw std::runtime_error(std::string(program_name) + " program has no uniform " + uniform);
+  if (location < 0) throw std::runtime_error(std::string(program_name) + " program has no uniform " + uniform);
   return location;
 }
 

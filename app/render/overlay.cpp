@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <string>
-
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 namespace cot::render {
 namespace {
@@ -36,8 +35,12 @@ cv::Rect inset_rect(cv::Size size) {
 }  // namespace
 
 Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size)
-    : trajectory_(trajectory), layout_(layout), size_(size), scale_(size.height / 720.0),
-      history_(error_history(trajectory)), inset_(inset_rect(size)),
+    : trajectory_(trajectory),
+      layout_(layout),
+      size_(size),
+      scale_(size.height / 720.0),
+      history_(error_history(trajectory)),
+      inset_(inset_rect(size)),
       inset_axes_(cv::Rect(0, 0, inset_.width, inset_.height), trajectory.t.front(),
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
                   history_.axis_low, history_.axis_high, true, 0.75 * scale_, "|e_o| (m)", "t (s)", "") {
@@ -104,8 +107,8 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
     cv::circle(bgr, c, static_cast<int>(r), kTargetColour, thickness, cv::LINE_AA);
     cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), kTargetColour, thickness, cv::LINE_AA);
     cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), kTargetColour, thickness, cv::LINE_AA);
-    draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)),
-              0.5 * scale_, kTargetColour, std::max(1, thickness - 1));
+    draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)), 0.5 * scale_,
+              kTargetColour, std::max(1, thickness - 1));
   }
 
   // Axis names at the tips of the triad, and the grid spacing.

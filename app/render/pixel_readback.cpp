@@ -8,7 +8,9 @@
 namespace cot::render {
 
 PixelReadback::PixelReadback(int width, int height, int buffers)
-    : width_(width), height_(height), pbos_(static_cast<std::size_t>(buffers), 0),
+    : width_(width),
+      height_(height),
+      pbos_(static_cast<std::size_t>(buffers), 0),
       fences_(static_cast<std::size_t>(buffers), nullptr) {
   glGenBuffers(buffers, pbos_.data());
   const auto bytes = static_cast<GLsizeiptr>(width) * height * 4;

@@ -6,9 +6,8 @@
 // and copies the pixels out.
 
 #include <functional>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "app/render/gl.h"
 

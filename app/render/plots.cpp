@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "app/common/atomic_file.h"
 #include "app/common/rotation.h"
@@ -108,12 +107,12 @@ cv::Mat position_plot(const Trajectory& trajectory) {
     series.push_back(std::move(s));
   }
   for (int i = 0; i < 3; ++i)
-    series.push_back(flat_line(trajectory, predicted[i], kColours[i],
-                               i == 0 ? "predicted steady state x_d + e_o*" : ""));
+    series.push_back(
+        flat_line(trajectory, predicted[i], kColours[i], i == 0 ? "predicted steady state x_d + e_o*" : ""));
   std::vector<const std::vector<double>*> columns;
   for (const auto& s : series) columns.push_back(&s.y);
-  return draw_plot(trajectory, plot_title(trajectory, "payload position"), "position of O (m)",
-                   padded_range(columns), false, series);
+  return draw_plot(trajectory, plot_title(trajectory, "payload position"), "position of O (m)", padded_range(columns),
+                   false, series);
 }
 
 cv::Mat orientation_plot(const Trajectory& trajectory) {
@@ -158,8 +157,9 @@ cv::Mat error_plot(const Trajectory& trajectory) {
   error.thickness = 2.0;
   error.label = "|e_o| = |x_o - x_d|";
   const bool zero = history.predicted_norm <= 0.0;
-  ChartSeries predicted = flat_line(trajectory, zero ? history.axis_low : history.predicted_norm,
-                                    cv::Scalar(60, 140, 30), zero ? "predicted |e_o*| = 0" : "predicted |e_o*| = |rho_o|/N");
+  ChartSeries predicted =
+      flat_line(trajectory, zero ? history.axis_low : history.predicted_norm, cv::Scalar(60, 140, 30),
+                zero ? "predicted |e_o*| = 0" : "predicted |e_o*| = |rho_o|/N");
   return draw_plot(trajectory, plot_title(trajectory, "distance to target"), "|e_o| (m)",
                    {history.axis_low, history.axis_high}, true, {error, predicted});
 }
@@ -172,8 +172,8 @@ void write_png(const cv::Mat& bgr, const std::filesystem::path& path) {
 
 std::vector<std::filesystem::path> write_plots(const Trajectory& trajectory, const std::filesystem::path& dir) {
   const std::vector<std::pair<const char*, cv::Mat>> plots = {{".position.png", position_plot(trajectory)},
-                                                               {".orientation.png", orientation_plot(trajectory)},
-                                                               {".error.png", error_plot(trajectory)}};
+                                                              {".orientation.png", orientation_plot(trajectory)},
+                                                              {".error.png", error_plot(trajectory)}};
   std::vector<std::filesystem::path> written;
   for (const auto& [suffix, image] : plots) {
     written.push_back(dir / (trajectory.name + suffix));

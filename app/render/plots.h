@@ -5,9 +5,8 @@
 // predicted steady state marked.
 
 #include <filesystem>
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "app/trajectory/trajectory.h"
 

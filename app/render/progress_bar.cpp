@@ -8,8 +8,11 @@
 namespace cot::render {
 
 ProgressBar::ProgressBar(long long total, bool enabled, std::string label)
-    : total_(std::max(1LL, total)), shown_(enabled && isatty(STDERR_FILENO) == 1), label_(std::move(label)),
-      start_(Clock::now()), last_draw_(start_) {}
+    : total_(std::max(1LL, total)),
+      shown_(enabled && isatty(STDERR_FILENO) == 1),
+      label_(std::move(label)),
+      start_(Clock::now()),
+      last_draw_(start_) {}
 
 ProgressBar::~ProgressBar() {
   if (drew_) std::fputc('\n', stderr);

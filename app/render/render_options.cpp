@@ -75,16 +75,23 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
       throw bad(name, value, "a positive number");
     options.speed = speed;
   } else if (name == "--camera") {
-    if (value == "overview") options.camera = CameraMode::kOverview;
-    else if (value == "follow") options.camera = CameraMode::kFollow;
-    else throw bad(name, value, "overview or follow");
+    if (value == "overview")
+      options.camera = CameraMode::kOverview;
+    else if (value == "follow")
+      options.camera = CameraMode::kFollow;
+    else
+      throw bad(name, value, "overview or follow");
   } else if (name == "--samples") {
     options.samples = parse_int(name, value, value, 1, 32);
   } else if (name == "--codec") {
-    if (value == "auto") options.codec = VideoCodec::kAuto;
-    else if (value == "h264") options.codec = VideoCodec::kH264;
-    else if (value == "vp9") options.codec = VideoCodec::kVp9;
-    else throw bad(name, value, "auto, h264 or vp9");
+    if (value == "auto")
+      options.codec = VideoCodec::kAuto;
+    else if (value == "h264")
+      options.codec = VideoCodec::kH264;
+    else if (value == "vp9")
+      options.codec = VideoCodec::kVp9;
+    else
+      throw bad(name, value, "auto, h264 or vp9");
   } else if (name == "--egl-device") {
     options.egl_device = parse_int(name, value, value, 0, 1000);
   } else {

@@ -117,10 +117,18 @@ Mesh payload_mesh(const std::vector<PayloadPart>& parts) {
     X_PF.linear() = part.orientation.normalized().toRotationMatrix();
     X_PF.translation() = part.position;
     switch (part.kind) {
-      case PayloadPart::Kind::kBox: mesh.append(box_mesh(part.size), X_PF); break;
-      case PayloadPart::Kind::kSphere: mesh.append(sphere_mesh(part.radius), X_PF); break;
-      case PayloadPart::Kind::kCylinder: mesh.append(cylinder_mesh(part.radius, part.length, part.axis), X_PF); break;
-      case PayloadPart::Kind::kMesh: mesh.append(triangle_mesh(part.vertices, part.triangles), X_PF); break;
+      case PayloadPart::Kind::kBox:
+        mesh.append(box_mesh(part.size), X_PF);
+        break;
+      case PayloadPart::Kind::kSphere:
+        mesh.append(sphere_mesh(part.radius), X_PF);
+        break;
+      case PayloadPart::Kind::kCylinder:
+        mesh.append(cylinder_mesh(part.radius, part.length, part.axis), X_PF);
+        break;
+      case PayloadPart::Kind::kMesh:
+        mesh.append(triangle_mesh(part.vertices, part.triangles), X_PF);
+        break;
     }
   }
   return mesh;

@@ -175,8 +175,7 @@ class LineBuilder {
     glGenBuffers(1, &b.vbo);
     glBindVertexArray(b.vao);
     glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data_.size() * sizeof(float)), data_.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data_.size() * sizeof(float)), data_.data(), GL_STATIC_DRAW);
     const GLsizei stride = kFloats * sizeof(float);
     const int sizes[4] = {3, 3, 2, 1};
     std::size_t offset = 0;
@@ -208,9 +207,9 @@ SceneLayout scene_layout(const Trajectory& trajectory) {
   layout.grid_spacing = nice_step(extent / 6.0);
   const double s = layout.grid_spacing;
   layout.floor_height = bounds.min().z();  // the lowest the team's bounding sphere ever reaches
-  layout.grid = Eigen::AlignedBox2d(
-      Eigen::Vector2d(std::floor(bounds.min().x() / s) * s, std::floor(bounds.min().y() / s) * s),
-      Eigen::Vector2d(std::ceil(bounds.max().x() / s) * s, std::ceil(bounds.max().y() / s) * s));
+  layout.grid =
+      Eigen::AlignedBox2d(Eigen::Vector2d(std::floor(bounds.min().x() / s) * s, std::floor(bounds.min().y() / s) * s),
+                          Eigen::Vector2d(std::ceil(bounds.max().x() / s) * s, std::ceil(bounds.max().y() / s) * s));
   // Under the target, where the drop line meets the floor: in view whenever the target is.
   layout.axes_origin = Vec3(trajectory.target.x(), trajectory.target.y(), layout.floor_height);
   layout.axes_length = s;
@@ -245,13 +244,19 @@ struct SceneRenderer::Resources {
 };
 
 SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height, int samples)
-    : trajectory_(trajectory), width_(width), height_(height), layout_(scene_layout(trajectory)),
+    : trajectory_(trajectory),
+      width_(width),
+      height_(height),
+      layout_(scene_layout(trajectory)),
       gl_(std::make_unique<Resources>()) {
   Resources& r = *gl_;
   r.lit = link_program("lit", kLitVertex, kLitFragment);
-  r.lit_uniforms = {uniform_location(r.lit, "lit", "u_model"), uniform_location(r.lit, "lit", "u_normal_matrix"),
-                    uniform_location(r.lit, "lit", "u_view_projection"), uniform_location(r.lit, "lit", "u_color"),
-                    uniform_location(r.lit, "lit", "u_eye"), uniform_location(r.lit, "lit", "u_key"),
+  r.lit_uniforms = {uniform_location(r.lit, "lit", "u_model"),
+                    uniform_location(r.lit, "lit", "u_normal_matrix"),
+                    uniform_location(r.lit, "lit", "u_view_projection"),
+                    uniform_location(r.lit, "lit", "u_color"),
+                    uniform_location(r.lit, "lit", "u_eye"),
+                    uniform_location(r.lit, "lit", "u_key"),
                     uniform_location(r.lit, "lit", "u_fill")};
   r.line = link_program("line", kLineVertex, kLineFragment);
   r.line_uniforms = {uniform_location(r.line, "line", "u_view_projection"),
@@ -282,8 +287,7 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   r.grid = grid.upload();
 
   LineBuilder axes;
-  for (int i = 0; i < 3; ++i)
-    axes.segment(l.axes_origin, l.axes_origin + l.axes_length * Vec3::Unit(i), 0, 0);
+  for (int i = 0; i < 3; ++i) axes.segment(l.axes_origin, l.axes_origin + l.axes_length * Vec3::Unit(i), 0, 0);
   r.axes = axes.upload();
 
   LineBuilder target_line;
@@ -304,8 +308,8 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (samples < 1 || samples > std::max(1, max_samples))
-    throw std::runtime_error("multisampling: " + std::to_string(samples) + " samples asked for, the driver offers 1 to " +
-                             std::to_string(std::max(1, max_samples)));
+    throw std::runtime_error("multisampling: " + std::to_string(samples) +
+                             " samples asked for, the driver offers 1 to " + std::to_string(std::max(1, max_samples)));
   const GLsizei draw_samples = samples > 1 ? samples : 0;
   glGenFramebuffers(1, &r.draw_fbo);
   glGenRenderbuffers(1, &r.color_rb);
@@ -390,8 +394,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   };
   draw_lines(r.grid, 0, r.grid.vertices, kGrid, 0.6f, 0.0f);
   for (int i = 0; i < 3; ++i) draw_lines(r.axes, 6 * i, 6, kAxis[i], 1.5f, 0.0f);
-  draw_lines(r.target_line, 0, r.target_line.vertices, kTargetLine, 1.0f,
-             static_cast<float>(0.6 * r.dash_length));
+  draw_lines(r.target_line, 0, r.target_line.vertices, kTargetLine, 1.0f, static_cast<float>(0.6 * r.dash_length));
   if (state.path_frames > 1)
     draw_lines(r.path, 0, static_cast<GLsizei>(6 * (state.path_frames - 1)), kPath, 1.6f,
                static_cast<float>(r.dash_length));

@@ -22,9 +22,9 @@ namespace cot::render {
 
 // Fixed decorations of a run, shared with the overlay (which labels them).
 struct SceneLayout {
-  double floor_height = 0.0;    // z of the grid plane
-  double grid_spacing = 1.0;    // m
-  Eigen::AlignedBox2d grid;     // extent of the grid in x and y
+  double floor_height = 0.0;  // z of the grid plane
+  double grid_spacing = 1.0;  // m
+  Eigen::AlignedBox2d grid;   // extent of the grid in x and y
   Vec3 axes_origin = Vec3::Zero();
   double axes_length = 1.0;
 };

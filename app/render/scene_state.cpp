@@ -1,6 +1,7 @@
 #include "app/render/scene_state.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace cot::render {
@@ -9,9 +10,12 @@ namespace {
 // Farthest distance from the part frame origin of any point of the part.
 double part_radius(const PayloadPart& part) {
   switch (part.kind) {
-    case PayloadPart::Kind::kBox: return 0.5 * part.size.norm();
-    case PayloadPart::Kind::kSphere: return part.radius;
-    case PayloadPart::Kind::kCylinder: return std::hypot(part.radius, 0.5 * part.length);
+    case PayloadPart::Kind::kBox:
+      return 0.5 * part.size.norm();
+    case PayloadPart::Kind::kSphere:
+      return part.radius;
+    case PayloadPart::Kind::kCylinder:
+      return std::hypot(part.radius, 0.5 * part.length);
     case PayloadPart::Kind::kMesh: {
       double radius = 0.0;
       for (const auto& v : part.vertices) radius = std::max(radius, v.norm());

@@ -33,8 +33,7 @@ void remove_quietly(const std::filesystem::path& path) {
 
 }  // namespace
 
-VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int fps, VideoCodec codec)
-    : size_(size) {
+VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int fps, VideoCodec codec) : size_(size) {
   if (size.width <= 0 || size.height <= 0 || size.width % 2 != 0 || size.height % 2 != 0)
     throw std::invalid_argument("video size must be positive and even (yuv420p), got " + std::to_string(size.width) +
                                 "x" + std::to_string(size.height));
@@ -42,7 +41,8 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int
   if (codec != VideoCodec::kVp9) choices.push_back(kH264);
   if (codec != VideoCodec::kH264) choices.push_back(kVp9);
   std::string tried;
-  for (const Choice& choice : choices) {
+  for (std::size_t i = 0; i < choices.size(); ++i) {
+    const Choice& choice = choices[i];
     target_ = stem.string() + choice.extension;
     encoding_ = encoding_path_for(target_);
     const auto& f = choice.fourcc;
@@ -53,7 +53,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int
                      parameters) &&
         writer_.isOpened()) {
       codec_name_ = choice.name;
-      fell_back_ = choice.extension != kH264.extension && codec == VideoCodec::kAuto;
+      fell_back_ = codec == VideoCodec::kAuto && i > 0;
       return;
     }
     remove_quietly(encoding_);

@@ -8,10 +8,9 @@
 // file: never a truncated video under the target's name.
 
 #include <filesystem>
-#include <string>
-
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
 
 namespace cot::render {
 

@@ -8,15 +8,15 @@
 // those kept frames. The scene is the MuJoCo comparison's: a box payload,
 // four robot cubes, 4x multisampling.
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "app/render/egl_context.h"
 #include "app/render/frame_pipeline.h"

@@ -3,9 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "app/render/camera.h"
 #include "app/render/gl.h"

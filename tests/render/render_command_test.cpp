@@ -33,7 +33,8 @@ using RenderCommandTest = test::EglTest;
 TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario = std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
+  const std::string scenario =
+      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
   ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
   const std::string trajectory = out + "/paper-1-cylinder-4-symmetric.trajectory.json";
 

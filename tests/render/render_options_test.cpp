@@ -60,10 +60,17 @@ TEST(RenderOptions, EverySpecIsUnderstood) {
 
 TEST(RenderOptions, RejectsBadValuesNamingTheOption) {
   RenderOptions o;
-  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
-           {"--size", "641x480"}, {"--size", "640"}, {"--size", "640x"}, {"--fps", "0"}, {"--fps", "2.5"},
-           {"--speed", "0"}, {"--speed", "fast"}, {"--camera", "side"}, {"--codec", "h265"}, {"--samples", "0"},
-           {"--egl-device", "-1"}}) {
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{{"--size", "641x480"},
+                                                                                    {"--size", "640"},
+                                                                                    {"--size", "640x"},
+                                                                                    {"--fps", "0"},
+                                                                                    {"--fps", "2.5"},
+                                                                                    {"--speed", "0"},
+                                                                                    {"--speed", "fast"},
+                                                                                    {"--camera", "side"},
+                                                                                    {"--codec", "h265"},
+                                                                                    {"--samples", "0"},
+                                                                                    {"--egl-device", "-1"}}) {
     try {
       apply_render_option(o, name, value);
       ADD_FAILURE() << name << " " << value << " was accepted";

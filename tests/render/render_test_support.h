@@ -4,7 +4,6 @@
 // folder per test, and ffprobe.
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,8 +17,8 @@
 #include <vector>
 
 #include "app/render/egl_context.h"
-#include "tests/render/box_team_trajectory.h"
 #include "app/trajectory/trajectory.h"
+#include "tests/render/box_team_trajectory.h"
 
 namespace cot::test {
 
@@ -31,7 +30,8 @@ inline ::testing::AssertionResult near(const Eigen::MatrixXd& actual, const Eige
   const double diff = (actual - expected).cwiseAbs().maxCoeff();
   if (diff <= tolerance) return ::testing::AssertionSuccess();
   std::ostringstream out;
-  out << "max |diff| = " << diff << " > tolerance " << tolerance << "\nactual:\n" << actual << "\nexpected:\n"
+  out << "max |diff| = " << diff << " > tolerance " << tolerance << "\nactual:\n"
+      << actual << "\nexpected:\n"
       << expected;
   return ::testing::AssertionFailure() << out.str();
 }
@@ -55,9 +55,8 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() /
-            ("cotransport-render-" + std::string(info->test_suite_name()) + "-" + info->name() + "-" +
-             std::to_string(::getpid()));
+    path_ = std::filesystem::temp_directory_path() / ("cotransport-render-" + std::string(info->test_suite_name()) +
+                                                      "-" + info->name() + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -82,9 +81,10 @@ inline std::vector<std::string> folder_entries(const std::filesystem::path& dir)
 // The first video stream's fields as ffprobe prints them, frames counted by
 // decoding (nb_read_frames). Empty when ffprobe cannot be run.
 inline std::map<std::string, std::string> probe_video(const std::filesystem::path& file) {
-  const std::string command = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                              "stream=codec_name,pix_fmt,width,height,nb_read_frames -of default=noprint_wrappers=1 '" +
-                              file.string() + "' 2>&1";
+  const std::string command =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames -of default=noprint_wrappers=1 '" +
+      file.string() + "' 2>&1";
   std::map<std::string, std::string> fields;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return fields;
