@@ -105,7 +105,9 @@ ChartAxes::ChartAxes(cv::Rect area, double x_low, double x_high, double y_low, d
   const int line = text_size("0", font).height;
   const int left = static_cast<int>(text_size("-0.000", font).width + (y_label_.empty() ? 0 : 2.2 * line) + 10 * scale);
   const int top = static_cast<int>((title_.empty() ? 0.8 : 2.6) * line + 6 * scale);
-  const int bottom = static_cast<int>((x_label_.empty() ? 2.0 : 4.0) * line + 8 * scale);
+  // Below the plot: a gap, the tick labels, and when there is one a gap and the axis label.
+  const double gap = 6 * scale;
+  const int bottom = static_cast<int>(x_label_.empty() ? 2 * gap + line : 3 * gap + 2.4 * line);
   const int right = static_cast<int>(text_size("0000", font).width / 2 + 8 * scale);  // room for the last tick label
   plot_ = cv::Rect(area.x + left, area.y + top, std::max(10, area.width - left - right),
                    std::max(10, area.height - top - bottom));
@@ -135,8 +137,10 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
              cv::LINE_AA, kShift);
     const std::string label = tick_label(x, x_step);
     const cv::Size size = text_size(label, font);
-    draw_text(image, label, {static_cast<int>(p.x) - size.width / 2, plot_.y + plot_.height + size.height + 6}, font,
-              kInk);
+    draw_text(
+        image, label,
+        {static_cast<int>(p.x) - size.width / 2, plot_.y + plot_.height + static_cast<int>(6 * scale_) + size.height},
+        font, kInk);
   }
   std::vector<std::pair<double, std::string>> y_ticks;
   if (log_y_) {
@@ -166,8 +170,10 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
   }
   if (!x_label_.empty()) {
     const cv::Size size = text_size(x_label_, font);
-    draw_text(image, x_label_, {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + 3 * line + 8}, font,
-              kInk);
+    draw_text(
+        image, x_label_,
+        {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + static_cast<int>(12 * scale_ + 2.2 * line)},
+        font, kInk);
   }
   if (!y_label_.empty()) {
     // OpenCV writes only horizontally: draw the label into a strip and turn it.

@@ -1,6 +1,7 @@
 #include "app/render/render.h"
 
 #include <iostream>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 
@@ -34,10 +35,13 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     const EglContext context = EglContext::open(options.egl_device);
     std::filesystem::create_directories(out_dir);  // only once there is something to write
     result.device = context.description();
-    if (!options.quiet) {
-      std::cerr << "render: " << context.description() << "\n";
-      if (context.software()) std::cerr << "render: software rasterizer, drawing on the CPU\n";
-    }
+    // Once per process: `run` renders several scenarios on the same device.
+    static std::once_flag described;
+    if (!options.quiet)
+      std::call_once(described, [&] {
+        std::cerr << "render: " << context.description() << "\n";
+        if (context.software()) std::cerr << "render: software rasterizer, drawing on the CPU\n";
+      });
     PipelineSettings settings;
     settings.width = options.width;
     settings.height = options.height;
