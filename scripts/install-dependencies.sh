@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
-  libopencv-dev ffmpeg
+  libopencv-dev ffmpeg libavformat-dev libavcodec-dev libavutil-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium
 )

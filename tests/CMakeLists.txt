@@ -10,6 +10,7 @@ add_executable(core_tests
   simulation_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
+  atomic_file_test.cpp
 )
 target_link_libraries(core_tests PRIVATE cotransport_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE

@@ -7,6 +7,7 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/render_args.h"
+#include "app/common/atomic_file.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {
@@ -32,8 +33,10 @@ int render_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::filesystem::path folder =
         out_dir.empty() ? std::filesystem::path(files[i]).parent_path() : std::filesystem::path(out_dir);
+    const std::string target = folder.empty() ? "." : folder.string();
+    remove_stale_temporaries(target);
     std::printf("%s:\n", trajectories[i].name.c_str());
-    render_and_report(trajectories[i], folder.empty() ? "." : folder.string(), options);
+    render_and_report(trajectories[i], target, options);
   }
   return kExitOk;
 }

@@ -8,6 +8,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/render_args.h"
 #include "app/cli/scenario_runs.h"
+#include "app/common/atomic_file.h"
 #include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
 
@@ -44,12 +45,14 @@ int run_command(const std::vector<std::string>& args) {
   parser.positionals(&files, 1);
   parser.option("--out", &out_dir, "DIR", "output folder (created if missing; default: out)");
   render_args.declare(parser);
-  parser.flag("--standalone", &standalone, "also write OUT/<name>.html: viewer and run in one file that opens from disk");
+  parser.flag("--standalone", &standalone,
+              "also write OUT/<name>.html: viewer and run in one file that opens from disk");
   if (!parser.parse(args)) return kExitOk;
   const render::RenderOptions render_options = render_args.options();
 
   const auto scenarios = load_scenarios(files);
   std::filesystem::create_directories(out_dir);
+  remove_stale_temporaries(out_dir);
   for (const auto& scenario : scenarios) {
     const CompletedRun run = simulate_scenario(scenario);
     print_warnings(run);

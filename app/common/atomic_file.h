@@ -21,4 +21,9 @@ void write_text_atomically(const std::filesystem::path& target, std::string_view
 // (so that writers that pick a format by extension, like OpenCV, still work).
 std::filesystem::path temporary_path_for(const std::filesystem::path& target);
 
+// Removes temporaries in `folder` left by a process that no longer runs (one
+// killed mid-write cannot clean up after itself); returns how many.
+// Temporaries of live processes, and every other file, are left alone.
+int remove_stale_temporaries(const std::filesystem::path& folder);
+
 }  // namespace cot

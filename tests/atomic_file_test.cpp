@@ -1,0 +1,75 @@
+// Atomic outputs: whole or nothing, and no leftovers from killed writers.
+
+#include "app/common/atomic_file.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <stdexcept>
+
+namespace cot {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AtomicFileTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cotransport-atomic-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void touch(const std::string& name) { std::ofstream(dir_ / name) << "x"; }
+  fs::path dir_;
+};
+
+// The id of a process that has certainly ended: a child we waited for.
+pid_t finished_process() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST_F(AtomicFileTest, WritesWholeFilesAndLeavesNothingOnFailure) {
+  write_text_atomically(dir_ / "a.json", "{}");
+  std::ifstream in(dir_ / "a.json");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "{}");
+  EXPECT_THROW(write_atomically(dir_ / "b.mp4",
+                                [](const fs::path& temporary) {
+                                  std::ofstream(temporary) << "half";
+                                  throw std::runtime_error("encoder failed");
+                                }),
+               std::runtime_error);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // only a.json
+}
+
+TEST_F(AtomicFileTest, TemporaryKeepsTheExtensionAndIsHidden) {
+  const fs::path t = temporary_path_for(dir_ / "run.mp4");
+  EXPECT_EQ(t.parent_path(), dir_);
+  EXPECT_EQ(t.extension(), ".mp4");
+  EXPECT_EQ(t.filename().string()[0], '.');
+}
+
+TEST_F(AtomicFileTest, RemovesOnlyTemporariesOfEndedProcesses) {
+  const std::string dead = std::to_string(finished_process());
+  const std::string alive = std::to_string(::getpid());
+  touch(".run.partial-" + dead + ".mp4");
+  touch(".run.encoding.partial-" + dead + ".mp4");
+  touch(".run.partial-" + alive + ".json");  // a writer still at work
+  touch("run.partial-" + dead + ".mp4");     // not hidden: not ours
+  touch(".notes.partial-draft");             // no process id: not ours
+  touch("run.mp4");
+  EXPECT_EQ(remove_stale_temporaries(dir_), 2);
+  EXPECT_FALSE(fs::exists(dir_ / (".run.partial-" + dead + ".mp4")));
+  EXPECT_FALSE(fs::exists(dir_ / (".run.encoding.partial-" + dead + ".mp4")));
+  for (const std::string& kept : {".run.partial-" + alive + ".json", "run.partial-" + dead + ".mp4",
+                                  std::string(".notes.partial-draft"), std::string("run.mp4")})
+    EXPECT_TRUE(fs::exists(dir_ / kept)) << kept;
+  EXPECT_EQ(remove_stale_temporaries(dir_ / "missing"), 0);
+}
+
+}  // namespace
+}  // namespace cot
