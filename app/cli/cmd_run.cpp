@@ -39,8 +39,9 @@ int run_command(const std::vector<std::string>& args) {
   RenderArgs render_args;
   bool standalone = false;
   ArgParser parser("run SCENARIO.json... [options]",
-                   "Simulates each scenario and writes OUT/<name>.trajectory.json, then prints a summary:\n"
-                   "final payload error, the theory's prediction, whether and when it settled.\n"
+                   "Simulates each scenario, writes OUT/<name>.trajectory.json and renders OUT/<name>.mp4\n"
+                   "(unless --no-video), prints a summary (final payload error, the theory's prediction,\n"
+                   "whether and when it settled) and updates the folder's viewer site, OUT/index.html.\n"
                    "All scenarios are checked before any is run; a bad one exits with code 2.");
   parser.positionals(&files, 1);
   parser.option("--out", &out_dir, "DIR", "output folder (created if missing; default: out)");
