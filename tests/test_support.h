@@ -7,8 +7,9 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "eigen_assertions.h"
 
 namespace cot::test {
 
@@ -29,18 +30,6 @@ inline nlohmann::json box_scenario() {
     "target": [0.0, 0.0, 0.0],
     "simulation": {"duration": 1.0, "timestep": 0.002}
   })");
-}
-
-// Eigen vectors compared with the difference printed on failure.
-inline ::testing::AssertionResult near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected,
-                                       double tolerance) {
-  const double diff = (actual - expected).cwiseAbs().maxCoeff();
-  if (diff <= tolerance) return ::testing::AssertionSuccess();
-  std::ostringstream out;
-  out << "max |diff| = " << diff << " > tolerance " << tolerance << "\nactual:\n"
-      << actual << "\nexpected:\n"
-      << expected;
-  return ::testing::AssertionFailure() << out.str();
 }
 
 }  // namespace cot::test

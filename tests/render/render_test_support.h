@@ -19,22 +19,12 @@
 #include "app/render/egl_context.h"
 #include "app/trajectory/trajectory.h"
 #include "tests/render/box_team_trajectory.h"
+#include "tests/eigen_assertions.h"
 
 namespace cot::test {
 
 inline std::filesystem::path render_data_dir() { return COTRANSPORT_RENDER_TEST_DATA; }
 
-// Vectors compared with the difference printed on failure.
-inline ::testing::AssertionResult near(const Eigen::MatrixXd& actual, const Eigen::MatrixXd& expected,
-                                       double tolerance) {
-  const double diff = (actual - expected).cwiseAbs().maxCoeff();
-  if (diff <= tolerance) return ::testing::AssertionSuccess();
-  std::ostringstream out;
-  out << "max |diff| = " << diff << " > tolerance " << tolerance << "\nactual:\n"
-      << actual << "\nexpected:\n"
-      << expected;
-  return ::testing::AssertionFailure() << out.str();
-}
 
 // Opens an EGL context for each test, or skips the test when this machine
 // has no EGL display at all (CI runners without Mesa).
