@@ -8,6 +8,12 @@ find_package(Threads REQUIRED)
 # what OpenCV's FFmpeg backend links anyway.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 
+# The video's sidecar (video_sidecar.h): the renderer writes it and the site
+# reads it, so it is a library of its own, without the renderer's dependencies.
+add_library(cotransport_video_sidecar video_sidecar.cpp)
+target_include_directories(cotransport_video_sidecar PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cotransport_video_sidecar PUBLIC cotransport_core)
+
 add_library(cotransport_render
   egl_context.cpp
   gl_check.cpp
@@ -30,5 +36,5 @@ add_library(cotransport_render
 )
 target_include_directories(cotransport_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cotransport_render
-  PUBLIC cotransport_core Eigen3::Eigen opencv_core opencv_imgproc opencv_videoio
+  PUBLIC cotransport_core cotransport_video_sidecar Eigen3::Eigen opencv_core opencv_imgproc opencv_videoio
   PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Threads::Threads)

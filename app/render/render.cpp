@@ -9,6 +9,7 @@
 #include "app/render/frame_schedule.h"
 #include "app/render/plots.h"
 #include "app/render/progress_bar.h"
+#include "app/render/video_sidecar.h"
 
 namespace cot::render {
 namespace {
@@ -21,6 +22,28 @@ void validate(const RenderOptions& options, const Trajectory& trajectory) {
   if (options.fps <= 0) throw std::invalid_argument("fps must be positive, got " + std::to_string(options.fps));
   if (!(options.speed > 0.0)) throw std::invalid_argument("speed must be positive");
   if (options.samples < 1) throw std::invalid_argument("samples must be at least 1");
+}
+
+// Puts the video in place, then its sidecar; returns both paths. A sidecar
+// from an earlier render describes that video, not this one, so it goes
+// first: a crash in between leaves a video without a sidecar, never one with
+// the wrong schedule.
+std::vector<std::filesystem::path> finish_video(VideoEncoder& encoder, const std::string& run_name,
+                                                const RenderOptions& options, const FrameSchedule& schedule) {
+  const std::filesystem::path sidecar = video_sidecar_path(encoder.target().parent_path(), run_name);
+  std::filesystem::remove(sidecar);
+  const std::filesystem::path video = encoder.finish();
+  VideoSchedule written;
+  written.file = video.filename().string();
+  written.codec = encoder.codec_id();
+  written.width = options.width;
+  written.height = options.height;
+  written.fps = options.fps;
+  written.frames = schedule.count;
+  written.first_time = schedule.first_time;
+  written.last_time = schedule.last_time;
+  write_video_sidecar(sidecar, written);
+  return {video, sidecar};
 }
 
 }  // namespace
@@ -66,7 +89,7 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
           progress.update(index + 1);
         });
     if (encoder) {
-      result.written.push_back(encoder->finish());
+      for (auto& path : finish_video(*encoder, trajectory.name, options, schedule)) result.written.push_back(path);
       result.video_codec = encoder->codec_name();
       result.frames = encoder->frames_written();
       result.seconds = times.total;

@@ -21,7 +21,8 @@
 namespace cot::render {
 
 struct RenderOptions {
-  // Write <name>.mp4 (H.264), or <name>.webm (VP9) when H.264 is unavailable.
+  // Write <name>.mp4 (H.264), or <name>.webm (VP9) when H.264 is unavailable,
+  // and beside it <name>.video.json, its frame schedule (video_sidecar.h).
   bool video = true;
   // Write the last frame as <name>.png (the paper's snapshot figures).
   bool snapshot = false;

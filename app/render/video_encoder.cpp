@@ -14,10 +14,11 @@ struct Choice {
   const char* extension;
   const char* fourcc;
   const char* name;
+  const char* codec_id;
 };
 
-const Choice kH264{".mp4", "avc1", "H.264 in MP4"};
-const Choice kVp9{".webm", "VP90", "VP9 in WebM"};
+const Choice kH264{".mp4", "avc1", "H.264 in MP4", "h264"};
+const Choice kVp9{".webm", "VP90", "VP9 in WebM", "vp9"};
 
 // The writer's own file, distinct from the one write_atomically uses for
 // the remuxed result.
@@ -53,6 +54,7 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int
                      parameters) &&
         writer_.isOpened()) {
       codec_name_ = choice.name;
+      codec_id_ = choice.codec_id;
       fell_back_ = codec == VideoCodec::kAuto && i > 0;
       return;
     }

@@ -40,6 +40,8 @@ class VideoEncoder {
   const std::filesystem::path& target() const { return target_; }
   // "H.264 in MP4" or "VP9 in WebM".
   const std::string& codec_name() const { return codec_name_; }
+  // "h264" or "vp9", as ffprobe names the codec.
+  const std::string& codec_id() const { return codec_id_; }
   // True when kAuto had to fall back from H.264 to VP9.
   bool fell_back() const { return fell_back_; }
   long long frames_written() const { return frames_; }
@@ -50,6 +52,7 @@ class VideoEncoder {
   std::filesystem::path target_;
   std::filesystem::path encoding_;  // temporary file the writer fills
   std::string codec_name_;
+  std::string codec_id_;
   bool fell_back_ = false;
   long long frames_ = 0;
 };

@@ -20,6 +20,7 @@ add_custom_command(
     ${web_dir}/src/index_page.js
     ${web_dir}/src/trajectory.js
     ${web_dir}/src/playback.js
+    ${web_dir}/src/video_sync.js
     ${web_dir}/src/scene.js
     ${web_dir}/src/plots.js
     ${web_dir}/src/facts.js
@@ -34,4 +35,4 @@ add_library(cotransport_site
   packed_trajectory.cpp
   ${embedded_viewer_cpp}
 )
-target_link_libraries(cotransport_site PUBLIC cotransport_core)
+target_link_libraries(cotransport_site PUBLIC cotransport_core PRIVATE cotransport_video_sidecar)

@@ -8,6 +8,7 @@
 
 #include "app/common/atomic_file.h"
 #include "app/common/json_node.h"
+#include "app/render/video_sidecar.h"
 #include "app/site/embedded_viewer.h"
 #include "app/site/packed_trajectory.h"
 
@@ -89,22 +90,63 @@ json existing_file_name(const fs::path& path) {
   return fs::is_regular_file(path, error) ? json(path.filename().string()) : json(nullptr);
 }
 
-// True when `file` exists and was last written before `reference`.
+// True when both files exist and `file` was last written before `reference`.
 bool older_than(const fs::path& file, const fs::path& reference) {
   std::error_code error;
   const auto file_time = fs::last_write_time(file, error);
   if (error) return false;
-  return file_time < fs::last_write_time(reference);
+  const auto reference_time = fs::last_write_time(reference, error);
+  return !error && file_time < reference_time;
 }
 
-ordered_json manifest_entry(const RunListing& listing, const fs::path& trajectory_file) {
+// An existing standalone page older than its run or its video's sidecar shows
+// stale data: a run simulated again, or a video rendered again with another schedule.
+bool standalone_out_of_date(const fs::path& trajectory_file) {
+  const fs::path page = standalone_path_for(trajectory_file);
+  const fs::path sidecar = render::video_sidecar_path(trajectory_file.parent_path(), run_stem(trajectory_file));
+  return older_than(page, trajectory_file) || older_than(page, sidecar);
+}
+
+struct RunVideo {
+  json file = nullptr;              // its file name, or null when the run has none
+  ordered_json schedule = nullptr;  // video_schedule_json of its sidecar, or null
+};
+
+// The run's video: the one its sidecar names, with the schedule the viewer
+// follows, when that file is there; else <stem>.mp4 or <stem>.webm with no
+// schedule (rendered before sidecars, put there by hand, or the sidecar's
+// video since deleted), which plays on its own.
+RunVideo find_run_video(const fs::path& trajectory_file) {
   const fs::path folder = trajectory_file.parent_path();
   const std::string stem = run_stem(trajectory_file);
-  json video = nullptr;
-  for (const char* extension : kVideoExtensions) {
-    video = existing_file_name(folder / (stem + extension));
-    if (!video.is_null()) break;
+  RunVideo video;
+  std::error_code error;
+  const fs::path sidecar = render::video_sidecar_path(folder, stem);
+  if (fs::is_regular_file(sidecar, error)) {
+    const render::VideoSchedule schedule = render::read_video_sidecar(sidecar);
+    if (fs::is_regular_file(folder / schedule.file, error)) {
+      video.file = schedule.file;
+      video.schedule = render::video_schedule_json(schedule);
+      return video;
+    }
   }
+  for (const char* extension : kVideoExtensions) {
+    video.file = existing_file_name(folder / (stem + extension));
+    if (!video.file.is_null()) break;
+  }
+  return video;
+}
+
+// The packed run with its video's schedule (null when it has none), which
+// the viewer needs to follow the video.
+PackedTrajectory pack_run(const fs::path& trajectory_file, const RunVideo& video) {
+  PackedTrajectory packed = pack_trajectory_file(trajectory_file);
+  packed.document["video_schedule"] = video.schedule;
+  return packed;
+}
+
+ordered_json manifest_entry(const RunListing& listing, const fs::path& trajectory_file, const RunVideo& video) {
+  const std::string stem = run_stem(trajectory_file);
   return ordered_json{
       {"name", listing.name},
       {"title", listing.title},
@@ -116,7 +158,8 @@ ordered_json manifest_entry(const RunListing& listing, const fs::path& trajector
       {"settling_time", listing.settling_time ? json(*listing.settling_time) : json(nullptr)},
       {"trajectory", trajectory_file.filename().string()},
       {"packed", stem + ".packed.json"},
-      {"video", video},
+      {"video", video.file},
+      {"video_schedule", video.schedule},
       {"standalone", is_reserved(stem) ? json(nullptr) : existing_file_name(standalone_path_for(trajectory_file))},
   };
 }
@@ -133,7 +176,7 @@ fs::path standalone_path_for(const fs::path& trajectory_file) {
 }
 
 void write_standalone(const fs::path& trajectory_file, const fs::path& out_html) {
-  write_text_atomically(out_html, standalone_page(pack_trajectory_file(trajectory_file).document));
+  write_text_atomically(out_html, standalone_page(pack_run(trajectory_file, find_run_video(trajectory_file)).document));
 }
 
 std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
@@ -142,12 +185,13 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
 
   ordered_json runs = ordered_json::array();
   for (const auto& file : files) {
-    const PackedTrajectory packed = pack_trajectory_file(file);
+    const RunVideo video = find_run_video(file);
+    const PackedTrajectory packed = pack_run(file, video);
     write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.document));
-    if (options.standalone || (!is_reserved(run_stem(file)) && older_than(standalone_path_for(file), file))) {
+    if (options.standalone || (!is_reserved(run_stem(file)) && standalone_out_of_date(file))) {
       write_text_atomically(standalone_path_for(file), standalone_page(packed.document));
     }
-    runs.push_back(manifest_entry(packed.listing, file));
+    runs.push_back(manifest_entry(packed.listing, file, video));
   }
 
   // Written last, so the list never names a run whose files are not there yet.

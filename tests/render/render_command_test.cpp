@@ -1,4 +1,5 @@
-// `cotransport render` end to end: exit codes 0, 1 and 2, and its files.
+// `cotransport render` end to end: exit codes 0, 1 and 2, its files, and the
+// site it brings up to date.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -6,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "tests/render/render_test_support.h"
@@ -42,6 +44,12 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "paper-1-cylinder-4-symmetric.mp4")) << ok.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "paper-1-cylinder-4-symmetric.png")) << ok.output;
+  // The folder's site (written by `run`) now passes the new video's schedule to the viewer.
+  const auto run = nlohmann::json::parse(std::ifstream(dir.path() / "runs.json"))["runs"][0];
+  EXPECT_EQ(run["video"], "paper-1-cylinder-4-symmetric.mp4");
+  EXPECT_EQ(run["video_schedule"]["fps"], 5);
+  EXPECT_EQ(run["video_schedule"]["width"], 160);
+  EXPECT_EQ(run["video_schedule"]["last_time"], 120.0);
 
   // Rendering fails (exit 1) with the explanation; nothing half-written.
   const Result no_device = cotransport("render " + trajectory + " --size 160x90 --egl-device 99 --out " + out + "/x");

@@ -3,6 +3,7 @@
 # - web_viewer_browser: the site of real runs in Debian's headless Chromium,
 #   driven by playwright-core from web/node_modules; skipped (exit 77) only
 #   when no Chromium is installed.
+# - site_tests: the site export in C++, with the schedules of its videos.
 add_test(NAME web_viewer_units
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/trajectory.test.mjs)
 add_test(NAME web_viewer_browser
@@ -13,3 +14,8 @@ set_tests_properties(web_viewer_browser PROPERTIES
   TIMEOUT 600
   SKIP_RETURN_CODE 77
   ENVIRONMENT "COTRANSPORT_BINARY=$<TARGET_FILE:cotransport>")
+
+add_executable(site_tests site_test.cpp)
+target_link_libraries(site_tests PRIVATE cotransport_site cotransport_video_sidecar GTest::gtest_main)
+target_compile_definitions(site_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(site_tests PROPERTIES LABELS web)

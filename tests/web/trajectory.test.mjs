@@ -1,6 +1,6 @@
 // Unit tests of the viewer's pure modules (no browser): reading trajectory
-// and packed documents, time lookup and the play clock; and the test
-// server's range requests.
+// and packed documents, time lookup, the play clock and the video that
+// follows it; and the test server's range requests.
 //
 //   node --test tests/web/trajectory.test.mjs
 
@@ -11,10 +11,32 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parseRunText, runFromDocument, eulerFromQuaternion, PACKED_FORMAT } from '../../web/src/trajectory.js';
 import { locateFrame, makeFrameCursor, frameIndexAt, PlayClock } from '../../web/src/playback.js';
+import { playbackRateFor, videoFrameAt, videoTimeAt, videoTimeOfFrame, VideoFollower } from '../../web/src/video_sync.js';
 import { makeTrajectory } from './fixture.mjs';
 import { parseRange, serveFolder } from './static_server.mjs';
 
 const base64Of = (typed) => Buffer.from(typed.buffer, typed.byteOffset, typed.byteLength).toString('base64');
+
+// The packed form of a trajectory document, as the site writes it.
+function packedOf(doc) {
+  const { frames, ...facts } = doc;
+  return {
+    format: PACKED_FORMAT,
+    trajectory: facts,
+    frames: {
+      count: frames.count,
+      t: base64Of(Float64Array.from(frames.t)),
+      payload_position: base64Of(Float32Array.from(frames.payload_position.flat())),
+      payload_orientation: base64Of(Float32Array.from(frames.payload_orientation.flat())),
+      robot_positions: base64Of(Float32Array.from(frames.robot_positions.flat(2))),
+    },
+  };
+}
+
+// A video made of 21 frames at 10 fps for simulated times 0 to 20 s: one simulated
+// second per frame, 10 simulated seconds per second of video.
+const SCHEDULE = { file: 'a.mp4', fps: 10, frames: 21, firstTime: 0, lastTime: 20 };
+const SCHEDULE_JSON = { file: 'a.mp4', codec: 'h264', width: 160, height: 90, fps: 10, frames: 21, first_time: 0, last_time: 20 };
 
 test('a trajectory becomes flat typed arrays, frame by frame as in the file', () => {
   const doc = makeTrajectory({ robots: 3, frames: 40 });
@@ -31,18 +53,7 @@ test('a trajectory becomes flat typed arrays, frame by frame as in the file', ()
 test('the packed form reads back to the same run', () => {
   const doc = makeTrajectory({ robots: 2, frames: 25 });
   const full = runFromDocument(structuredClone(doc), 'x.json');
-  const { frames, ...facts } = doc;
-  const packed = {
-    format: PACKED_FORMAT,
-    trajectory: facts,
-    frames: {
-      count: frames.count,
-      t: base64Of(Float64Array.from(frames.t)),
-      payload_position: base64Of(Float32Array.from(frames.payload_position.flat())),
-      payload_orientation: base64Of(Float32Array.from(frames.payload_orientation.flat())),
-      robot_positions: base64Of(Float32Array.from(frames.robot_positions.flat(2))),
-    },
-  };
+  const packed = packedOf(doc);
   const run = runFromDocument(packed, 'x.packed.json');
   for (const column of ['t', 'position', 'orientation', 'robots', 'euler', 'errorNorm']) {
     assert.deepEqual([...run[column]], [...full[column]], column);
@@ -68,6 +79,27 @@ test('bad documents are refused with the file, the field and the value', () => {
   assert.throws(edit((d) => { d.geometry.payload_parts[0].type = 'cone'; }), /geometry\.payload_parts\[0\]\.type is "cone"/);
   assert.throws(edit((d) => { d.geometry.payload_parts[1].triangles[0] = [0, 1, 9]; }), /triangles\[0\] is \[0,1,9\]: indices must be integers in \[0, 5\)/);
   assert.throws(edit((d) => { delete d.summary; }), /a\.json: summary is missing, expected an object/);
+});
+
+test('a packed run carries its video\'s schedule; a bad one is refused naming the field', () => {
+  const packed = packedOf(makeTrajectory({ frames: 5 }));
+  assert.equal(runFromDocument(packed, 'x.packed.json').videoSchedule, null);  // written before schedules existed
+  packed.video_schedule = null;
+  assert.equal(runFromDocument(packed, 'x.packed.json').videoSchedule, null);
+  packed.video_schedule = SCHEDULE_JSON;
+  assert.deepEqual(runFromDocument(packed, 'x.packed.json').videoSchedule, SCHEDULE);
+  assert.equal(runFromDocument(makeTrajectory({ frames: 5 }), 'x.json').videoSchedule, null);
+
+  const cases = [
+    [{ fps: 0 }, /x\.packed\.json: video_schedule\.fps is 0, expected a whole number ≥ 1/],
+    [{ frames: 2.5 }, /video_schedule\.frames is 2\.5, expected a whole number ≥ 1/],
+    [{ file: 7 }, /video_schedule\.file is 7, expected a string/],
+    [{ last_time: 0 }, /video_schedule\.last_time is 0, expected more than first_time = 0/],
+  ];
+  for (const [change, expected] of cases) {
+    packed.video_schedule = { ...SCHEDULE_JSON, ...change };
+    assert.throws(() => runFromDocument(packed, 'x.packed.json'), expected);
+  }
 });
 
 test('Euler angles follow R = Rz(ψ)·Ry(θ)·Rx(φ), and roll and yaw are unwrapped across ±π', () => {
@@ -111,6 +143,64 @@ test('the play clock advances by wall time × speed, loops or stops at the end',
   assert.equal(clock.playing, false);
   clock.toggle();  // playing again from the end starts over
   assert.equal(clock.time, 0);
+});
+
+test('a video frame shows the nearest simulated time, from the middle of its time on screen', () => {
+  assert.equal(videoFrameAt(SCHEDULE, 7), 7);
+  assert.equal(videoFrameAt(SCHEDULE, 7.49), 7);
+  assert.equal(videoFrameAt(SCHEDULE, 7.51), 8);
+  assert.equal(videoFrameAt(SCHEDULE, -3), 0);
+  assert.equal(videoFrameAt(SCHEDULE, 99), 20);
+  assert.equal(videoTimeOfFrame(SCHEDULE, 7), 0.75);
+  assert.equal(videoTimeAt(SCHEDULE, 7), 0.75);
+  assert.ok(Math.abs(videoTimeAt(SCHEDULE, 7.25) - 0.775) < 1e-12);
+  // 10 simulated seconds per video second: a clock at 1× needs 0.1×, at 30× 3×.
+  assert.equal(playbackRateFor(SCHEDULE, 1), 0.1);
+  assert.equal(playbackRateFor(SCHEDULE, 30), 3);
+  assert.equal(videoFrameAt({ ...SCHEDULE, frames: 1, lastTime: 0 }, 5), 0);
+});
+
+// What VideoFollower uses of a <video> element.
+function fakeVideo() {
+  return {
+    currentTime: 0, paused: true, playbackRate: 1, plays: 0,
+    play() { this.paused = false; this.plays++; return Promise.resolve(); },
+    pause() { this.paused = true; },
+  };
+}
+
+test('the video follows the clock: paused on the frame, playing along, seeked back when it drifts', () => {
+  const video = fakeVideo();
+  const follower = new VideoFollower(video, SCHEDULE);
+  follower.follow(7.2, false, 1);
+  assert.equal(video.currentTime, 0.75);
+  assert.equal(video.paused, true);
+
+  follower.follow(7.2, true, 1);
+  assert.equal(video.paused, false);
+  assert.equal(video.playbackRate, 0.1);
+  assert.equal(video.currentTime, 0.75, 'within two frames of 0.77: no seek');
+  video.currentTime = 0.9;  // 0.9 frames ahead of 0.81: within the two allowed
+  follower.follow(7.6, true, 1);
+  assert.equal(video.currentTime, 0.9);
+  video.currentTime = 1.2;  // 3.5 frames ahead of 0.85: seeked back onto the clock
+  follower.follow(8, true, 1);
+  assert.equal(video.currentTime, 0.85);
+  follower.follow(8.1, true, 1);
+  assert.equal(video.plays, 1, 'play() once, not every frame');
+
+  follower.follow(8.3, false, 1);  // paused: on the middle of frame 8
+  assert.equal(video.paused, true);
+  assert.equal(video.currentTime, 0.85);
+
+  // 0.25× needs 0.025×, slower than browsers play: the video steps frame by frame.
+  follower.follow(12.4, true, 0.25);
+  assert.equal(video.paused, true);
+  assert.equal(video.currentTime, 1.25);
+  // Past the last frame the clock runs on alone, the video on its last frame.
+  follower.follow(20, true, 1);
+  assert.equal(video.paused, true);
+  assert.equal(video.currentTime, 2.05);
 });
 
 test('the test server answers range requests, as a <video> needs', async () => {

@@ -22,6 +22,10 @@ const SOURCE = resolve(HERE, '..', '..');
 const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
 const SCENARIOS = ['paper-2-box-4-asymmetric', 'paper-3-box-6-asymmetric', 'paper-4-box-8-symmetric'];
 const MARKUP_TITLE = '<img src=x onerror="window.__injected=1"></script><script>window.__injected=2</script>';
+// A run whose video follows the 3D: the fixture video (20 frames at 10 fps)
+// with a sidecar written as if the renderer had made it from this run.
+const SYNCED = 'synced';
+const SYNCED_TITLE = 'Video that follows the clock';
 const LOAD_TIMEOUT_MS = 30_000;
 
 const chromiumPath = findChromium();
@@ -33,6 +37,7 @@ if (!chromiumPath) {
 let site;     // folder the binary wrote
 let server;   // serves `site` on 127.0.0.1
 let chromium;
+let syncedSchedule;  // the synced run's sidecar, less its format
 
 before(async () => {
   site = mkdtempSync(join(tmpdir(), 'cotransport-site-'));
@@ -41,6 +46,12 @@ before(async () => {
   // A run whose title holds markup, and a video beside the first run.
   writeFileSync(join(site, 'markup.trajectory.json'), JSON.stringify(makeTrajectory({ name: 'markup', title: MARKUP_TITLE })));
   copyFileSync(join(HERE, 'fixtures', 'tiny.webm'), join(site, `${SCENARIOS[0]}.webm`));
+  const synced = makeTrajectory({ name: SYNCED, title: SYNCED_TITLE });
+  writeFileSync(join(site, `${SYNCED}.trajectory.json`), JSON.stringify(synced));
+  copyFileSync(join(HERE, 'fixtures', 'tiny.webm'), join(site, `${SYNCED}.webm`));
+  syncedSchedule = { file: `${SYNCED}.webm`, codec: 'vp9', width: 96, height: 64, fps: 10, frames: 20,
+    first_time: synced.frames.t[0], last_time: synced.frames.t[synced.frames.count - 1] };
+  writeFileSync(join(site, `${SYNCED}.video.json`), JSON.stringify({ format: 'cotransport.video/1', ...syncedSchedule }));
   execFileSync(BINARY, ['site', site, '--standalone'], { stdio: 'pipe' });
   // Files the viewer must refuse with a message; not *.trajectory.json, so the site does not list them.
   const wrongVersion = makeTrajectory({ name: 'v2' });
@@ -135,13 +146,18 @@ describe('site written by cotransport', () => {
     const page = await open(server.url + 'index.html');
     assert.equal(await page.getAttribute('body', 'data-error'), null);
     const titles = await page.locator('#runs tbody tr td:nth-child(2) a').allTextContents();
-    const expected = [...SCENARIOS.map((name) => trajectory(name).title), MARKUP_TITLE].sort();
+    const expected = [...SCENARIOS.map((name) => trajectory(name).title), MARKUP_TITLE, SYNCED_TITLE].sort();
     assert.deepEqual([...titles].sort(), expected);
     assert.equal(await page.locator('#runs img').count(), 0, 'the markup title made an element');
     assert.equal(await page.evaluate(() => window.__injected), undefined, 'a title ran a script');
     const manifest = JSON.parse(readFileSync(join(site, 'runs.json'), 'utf8'));
-    assert.equal(manifest.runs.length, 4);
-    assert.equal(manifest.runs.find((run) => run.name === SCENARIOS[0]).video, `${SCENARIOS[0]}.webm`);
+    assert.equal(manifest.runs.length, 5);
+    const listed = (name) => manifest.runs.find((run) => run.name === name);
+    assert.equal(listed(SCENARIOS[0]).video, `${SCENARIOS[0]}.webm`);
+    assert.equal(listed(SCENARIOS[0]).video_schedule, null, 'a video without a sidecar has no schedule');
+    assert.equal(listed(SYNCED).video, `${SYNCED}.webm`);
+    assert.deepEqual(listed(SYNCED).video_schedule, syncedSchedule);
+    assert.deepEqual(JSON.parse(readFileSync(join(site, packed(SYNCED)), 'utf8')).video_schedule, syncedSchedule);
 
     assert.ok(await page.locator('#compare').isDisabled());
     await page.locator(`input[value="${packed(SCENARIOS[0])}"]`).check();
@@ -171,6 +187,8 @@ describe('site written by cotransport', () => {
     // The webm beside the trajectory plays in the page; the server answered its range requests.
     await page.waitForFunction(() => !document.getElementById('video').hidden, null, { timeout: LOAD_TIMEOUT_MS });
     assert.ok(await page.evaluate(() => document.getElementById('video').duration) > 1.5);
+    // With no sidecar it plays on its own, with its own controls.
+    assert.equal(await page.evaluate(() => document.getElementById('video').controls), true);
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });
@@ -208,6 +226,61 @@ describe('site written by cotransport', () => {
     const end = await state(page);
     assert.equal(end.time, doc.frames.t[doc.frames.count - 1]);
     assertClose(end.position, doc.frames.payload_position[doc.frames.count - 1], 1e-5, 'payload at the last frame');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('the video follows the 3D time: scrubbing, keys, seeking, playing and pausing', async () => {
+    const { fps, frames, first_time: first, last_time: last } = syncedSchedule;
+    const step = (last - first) / (frames - 1);  // simulated seconds from one video frame to the next
+    const page = await open(viewerUrl(packed(SYNCED)));
+    await page.waitForFunction(() => !document.getElementById('video').hidden, null, { timeout: LOAD_TIMEOUT_MS });
+    assert.equal(await page.evaluate(() => document.getElementById('video').controls), false, 'the viewer\'s controls drive the video');
+    const read = () => page.evaluate(() => {
+      const video = document.getElementById('video');
+      return { time: window.cotransportViewer.clock.time, currentTime: video.currentTime, paused: video.paused, playbackRate: video.playbackRate };
+    });
+    // The frame on screen at currentTime is the one nearest the 3D's time, so
+    // it shows that time to within half a video frame; paused, the video sits
+    // in the middle of that frame's time on screen.
+    const assertShowsTheTime = async (what) => {
+      const now = await read();
+      const shown = Math.floor(now.currentTime * fps);
+      const nearest = Math.min(Math.max(Math.round((now.time - first) / step), 0), frames - 1);
+      assert.equal(shown, nearest, `${what}: the video at ${now.currentTime} s shows frame ${shown}, the 3D at t = ${now.time} s needs frame ${nearest}`);
+      assert.ok(Math.abs(first + shown * step - now.time) <= step / 2 + 1e-9, `${what}: frame ${shown} is more than half a frame from t = ${now.time}`);
+      assert.ok(now.paused, `${what}: the video plays while the 3D is paused`);
+      assert.ok(Math.abs(now.currentTime - (shown + 0.5) / fps) < 0.25 / fps, `${what}: the video at ${now.currentTime} s is not mid-frame`);
+    };
+    await assertShowsTheTime('on opening');
+    const count = trajectory(SYNCED).frames.count;
+    for (const k of [37, 150, 151, count - 2, 0]) {
+      await page.locator('#scrubber').evaluate((input, frame) => {
+        input.value = String(frame);
+        input.dispatchEvent(new Event('input', { bubbles: true }));
+      }, k);
+      await assertShowsTheTime(`scrubbed to frame ${k}`);
+    }
+    await page.locator('#scene').click();
+    for (const key of ['End', 'ArrowLeft', 'Home', 'ArrowRight', 'Shift+ArrowRight']) {
+      await page.keyboard.press(key);
+      await assertShowsTheTime(`after ${key}`);
+    }
+    for (const time of [2.3, first + 7.5 * step, last / 2]) {
+      await page.evaluate((t) => window.cotransportViewer.seek(t), time);
+      await assertShowsTheTime(`seeked to t = ${time}`);
+    }
+
+    // Playing at 1× plays the video at 1 / (simulated seconds per video second); Space pauses both.
+    const before = await read();
+    await page.keyboard.press(' ');
+    await page.waitForTimeout(800);
+    const playing = await read();
+    assert.ok(!playing.paused, 'the video did not play with the 3D');
+    assert.ok(Math.abs(playing.playbackRate - 1 / (step * fps)) < 1e-9, `playbackRate ${playing.playbackRate}`);
+    assert.ok(playing.currentTime > before.currentTime, 'the video did not move');
+    await page.keyboard.press(' ');
+    await assertShowsTheTime('paused after playing');
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

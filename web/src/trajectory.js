@@ -7,7 +7,10 @@
 // - `cotransport.packed-trajectory/1` (docs/web-viewer.md): the same facts with
 //   only the drawn columns, packed as base64 little-endian floats. The site
 //   serves it beside each trajectory and a standalone page inlines it; it is
-//   several times smaller and quicker to read than the nested arrays.
+//   several times smaller and quicker to read than the nested arrays. It may
+//   carry `video_schedule`, the schedule of the run's rendered video, which
+//   becomes `run.videoSchedule` (null when there is none, and for a
+//   trajectory file).
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
 export const PACKED_FORMAT = 'cotransport.packed-trajectory/1';
@@ -47,7 +50,7 @@ function runFromTrajectory(doc, fail) {
   const frames = requireObject(doc.frames, 'frames', fail);
   const count = requireCount(frames.count, fail);
   const robotCount = facts.geometry.robots.length;
-  return finishRun(facts, {
+  return finishRun({ ...facts, videoSchedule: null }, {
     count,
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
     position: flattenColumn(frames.payload_position, 'frames.payload_position', count, [3], Float32Array, fail),
@@ -59,10 +62,11 @@ function runFromTrajectory(doc, fail) {
 function runFromPacked(doc, fail) {
   const trajectory = requireObject(doc.trajectory, 'trajectory', fail);
   const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
+  const videoSchedule = readVideoSchedule(doc.video_schedule, fail);
   const frames = requireObject(doc.frames, 'frames', fail);
   const count = requireCount(frames.count, fail);
   const robotCount = facts.geometry.robots.length;
-  return finishRun(facts, {
+  return finishRun({ ...facts, videoSchedule }, {
     count,
     t: decodeColumn(frames.t, 'frames.t', count, Float64Array, fail),
     position: decodeColumn(frames.payload_position, 'frames.payload_position', count * 3, Float32Array, fail),
@@ -101,6 +105,25 @@ function readFacts(doc, fail) {
     geometry,
     target: scenario.target,
   };
+}
+
+// What the viewer needs of `video_schedule` to follow the video, or null
+// when the run has none (packed files written before it existed have no key).
+function readVideoSchedule(schedule, fail) {
+  if (schedule === undefined || schedule === null) return null;
+  requireObject(schedule, 'video_schedule', fail);
+  const file = requireString(schedule.file, 'video_schedule.file', fail);
+  for (const key of ['fps', 'frames']) {
+    const value = schedule[key];
+    if (!Number.isInteger(value) || value < 1) fail(`video_schedule.${key} is ${describe(value)}, expected a whole number ≥ 1`);
+  }
+  const firstTime = requireNumber(schedule.first_time, 'video_schedule.first_time', fail);
+  const lastTime = requireNumber(schedule.last_time, 'video_schedule.last_time', fail);
+  // Frames between equal times would all show one moment: no clock could follow them.
+  if (schedule.frames > 1 ? !(lastTime > firstTime) : lastTime < firstTime) {
+    fail(`video_schedule.last_time is ${lastTime}, expected ${schedule.frames > 1 ? 'more than' : 'at least'} first_time = ${firstTime}`);
+  }
+  return { file, fps: schedule.fps, frames: schedule.frames, firstTime, lastTime };
 }
 
 function checkPart(part, path, fail) {

@@ -10,6 +10,7 @@ import { PlayClock, frameIndexAt } from './playback.js';
 import { Scene3D } from './scene.js';
 import { Plots, formatNumber } from './plots.js';
 import { fillFacts } from './facts.js';
+import { VideoFollower } from './video_sync.js';
 
 const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 60];
@@ -19,11 +20,11 @@ export function startViewer() {
   const page = findElements();
   let shown = null;  // the Display now on the page
 
-  const show = (runs, videoCandidates) => {
+  const show = (runs, videos) => {
     shown?.dispose();
     shown = null;
     clearMessage(page);
-    shown = new Display(page, runs, videoCandidates);
+    shown = new Display(page, runs, videos);
   };
   const fail = (error) => {
     shown?.dispose();
@@ -77,9 +78,11 @@ function findElements() {
 }
 
 // One set of runs on the page, with its scene, plots and listeners; dispose()
-// takes it all down so that another file can be opened.
+// takes it all down so that another file can be opened. `videos` are the
+// videos to try beside the run, in order, each `{ url, schedule }`; a video
+// with a schedule follows the clock (video_sync.js), one without plays on its own.
 class Display {
-  constructor(page, runs, videoCandidates) {
+  constructor(page, runs, videos) {
     this.page = page;
     this.runs = runs;
     this.primary = runs[0];
@@ -89,6 +92,7 @@ class Display {
     this.clock = new PlayClock(duration);
     this.lastWallTime = null;
     this.frameScheduled = false;
+    this.videoFollower = null;  // set once a video with a schedule has loaded
     this.onFrame = (now) => this.frame(now);
 
     document.title = runs.map((run) => run.title).join(' vs ') + ' · cotransport';
@@ -97,7 +101,7 @@ class Display {
     page.main.classList.toggle('compare', runs.length > 1);
     fillLegend(page.legend, runs, colors);
     fillFacts(page.facts, runs, colors);
-    this.showVideo(videoCandidates);
+    this.showVideo(videos);
 
     this.scene = new Scene3D(page.canvas, runs, colors);
     performance.mark('cotransport:scene-built');
@@ -200,11 +204,12 @@ class Display {
     this.requestDraw();
   }
 
-  // Brings the scene, the plots' cursors and the controls to the clock's time.
+  // Brings the scene, the plots' cursors, the video and the controls to the clock's time.
   applyTime() {
     const { page, primary, clock } = this;
     this.scene.setTime(clock.time);
     this.plots.setTime(clock.time);
+    this.videoFollower?.follow(clock.time, clock.playing, clock.speed);
     const frame = frameIndexAt(primary.t, clock.time);
     page.scrubber.value = String(frame);
     page.readout.textContent =
@@ -243,19 +248,29 @@ class Display {
     this.requestDraw();
   }
 
-  showVideo(candidates) {
+  // Shows the first of `videos` that loads. One with a schedule follows the
+  // clock and has no controls of its own: the viewer's controls drive both.
+  showVideo(videos) {
     const video = this.page.video;
     video.hidden = true;
     let next = 0;
+    let current = null;
     const tryNext = () => {
-      if (next >= candidates.length) {
+      if (next >= videos.length) {
         video.removeAttribute('src');
         return;
       }
-      video.src = candidates[next++];
+      current = videos[next++];
+      video.controls = current.schedule === null;
+      video.src = current.url;
     };
     video.onerror = tryNext;
-    video.onloadedmetadata = () => { video.hidden = false; };
+    video.onloadedmetadata = () => {
+      video.hidden = false;
+      if (current.schedule === null) return;
+      this.videoFollower = new VideoFollower(video, current.schedule);
+      this.applyTime();
+    };
     tryNext();
   }
 
@@ -277,6 +292,7 @@ class Display {
     const video = this.page.video;
     video.onerror = null;
     video.onloadedmetadata = null;
+    video.pause();
     video.removeAttribute('src');
     video.load();
     video.hidden = true;
@@ -307,8 +323,22 @@ async function runsFromUrls(urls) {
   }));
   performance.mark('cotransport:parsed');
   // A video is shown for a single run only: with several, which one would it be?
-  const videos = runs.length === 1 ? VIDEO_EXTENSIONS.map((ext) => siblingUrl(urls[0], ext)) : [];
+  let videos = [];
+  if (runs.length === 1) {
+    const runUrl = new URL(urls[0], location.href);
+    videos = videosBeside(runs[0], runUrl, runStem(decodeURIComponent(runUrl.pathname.split('/').pop())));
+  }
   return { runs, videos };
+}
+
+// The videos to try for a run whose files are in the folder of `folderUrl`:
+// the one its schedule names, else `<stem>.mp4` or `<stem>.webm`, which play
+// on their own.
+function videosBeside(run, folderUrl, stem) {
+  const beside = (name) => new URL(encodeURIComponent(name), folderUrl).href;
+  const schedule = run.videoSchedule;
+  if (schedule) return [{ url: beside(schedule.file), schedule }];
+  return VIDEO_EXTENSIONS.map((ext) => ({ url: beside(stem + ext), schedule: null }));
 }
 
 async function fetchText(url) {
@@ -325,9 +355,9 @@ async function fetchText(url) {
   return response.text();
 }
 
-// `runs/a.trajectory.json` (or `runs/a.packed.json`) → `runs/a.mp4`.
-function siblingUrl(url, extension) {
-  return url.replace(/(\.trajectory|\.packed)?\.json$/, '') + extension;
+// `a.trajectory.json` (or `a.packed.json`) → `a`.
+function runStem(fileName) {
+  return fileName.replace(/(\.trajectory|\.packed)?\.json$/, '');
 }
 
 async function runsFromFiles(files) {
@@ -336,8 +366,15 @@ async function runsFromFiles(files) {
   const runs = await Promise.all(trajectories.map(async (file) => parseRunText(await file.text(), file.name)));
   let videos = [];
   if (runs.length === 1) {
-    const stem = trajectories[0].name.replace(/(\.trajectory|\.packed)?\.json$/, '');
-    videos = files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext)).map((file) => URL.createObjectURL(file));
+    // As on a site: the video the run's schedule names follows the clock;
+    // without it, one of the run's name plays on its own.
+    const schedule = runs[0].videoSchedule;
+    const named = files.find((file) => file.name === schedule?.file);
+    const stem = runStem(trajectories[0].name);
+    videos = named
+      ? [{ url: URL.createObjectURL(named), schedule }]
+      : files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext))
+        .map((file) => ({ url: URL.createObjectURL(file), schedule: null }));
   }
   return { runs, videos };
 }
@@ -351,7 +388,7 @@ async function runsFromEmbedded(script) {
     throw new RunFormatError(`${source}: the inlined run is not valid JSON (${error.message})`);
   }
   const run = runFromDocument(doc, source);
-  return { runs: [run], videos: VIDEO_EXTENSIONS.map((ext) => run.name + ext) };
+  return { runs: [run], videos: videosBeside(run, location.href, run.name) };
 }
 
 function listenForDrops(page, onFiles) {
