@@ -19,3 +19,12 @@ add_executable(site_tests site_test.cpp)
 target_link_libraries(site_tests PRIVATE cotransport_site cotransport_video_sidecar GTest::gtest_main)
 target_compile_definitions(site_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(site_tests PROPERTIES LABELS web)
+
+# Needs the renderer too (Mesa's EGL here): the browser plays a video the binary made.
+add_test(NAME web_video_playback
+  COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/video_playback.test.mjs)
+set_tests_properties(web_video_playback PROPERTIES
+  LABELS "web;render"
+  TIMEOUT 300
+  SKIP_RETURN_CODE 77
+  ENVIRONMENT "COTRANSPORT_BINARY=$<TARGET_FILE:cotransport>")
