@@ -5,6 +5,7 @@
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/trajectory/regression.h"
 #include "app/trajectory/theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "reference_integrator.h"
@@ -15,9 +16,9 @@ namespace {
 
 using nlohmann::json;
 
-// A settled PD run sits at the equilibrium of Eq. (13) to within ~1e-8 m
-// (measured); the product promises 1e-6 m, so that is what we hold it to.
-constexpr double kTheoryTolerance = 1e-6;
+// kTheoryTolerance (1e-6 m, app/trajectory/regression.h) is what `verify`
+// promises; a settled PD run sits at the equilibrium of Eq. (13) to within
+// ~1e-8 m (measured), so the shipped scenarios must meet it with room to spare.
 // Bullet's semi-implicit Euler with forces held over each 2 ms step departs
 // from the continuous dynamics by O(dt); over a full run that is well under
 // a millimetre, the bound the product promises.

@@ -20,6 +20,8 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
   const Summary& s = run.trajectory.summary;
   std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
               s.steps, run.wall_seconds);
+  std::printf("  team            %zu robots, %s\n", run.trajectory.robot_count(),
+              controllers::describe(run.scenario.controller).c_str());
   std::printf("  final error     |e_o|  = %.9f m  [%.6f, %.6f, %.6f]\n", s.final_error_norm, s.final_error.x(),
               s.final_error.y(), s.final_error.z());
   std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
