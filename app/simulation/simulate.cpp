@@ -19,54 +19,49 @@ Eigen::Isometry3d pose(const Vec3& position, const Vec3& rpy) {
   return X;
 }
 
-// Collision shape and drawing description of one payload leaf.
-struct PartBuilder {
-  const Primitive& leaf;
+// What Bullet collides with for one payload leaf.
+physics::CollisionGeometry collision_geometry(const PrimitiveShape& shape) {
+  struct Visitor {
+    physics::CollisionGeometry operator()(const BoxShape& b) const { return physics::CollisionBox{0.5 * b.size}; }
+    physics::CollisionGeometry operator()(const SphereShape& s) const { return physics::CollisionSphere{s.radius}; }
+    physics::CollisionGeometry operator()(const CylinderShape& c) const {
+      return physics::CollisionCylinder{c.radius, 0.5 * c.length, c.axis};
+    }
+    physics::CollisionGeometry operator()(const MeshShape& m) const { return physics::CollisionHull{m.mesh.vertices}; }
+  };
+  return std::visit(Visitor{}, shape);
+}
 
-  physics::CollisionGeometry collision() const {
-    struct Visitor {
-      physics::CollisionGeometry operator()(const BoxShape& b) const { return physics::CollisionBox{0.5 * b.size}; }
-      physics::CollisionGeometry operator()(const SphereShape& s) const { return physics::CollisionSphere{s.radius}; }
-      physics::CollisionGeometry operator()(const CylinderShape& c) const {
-        return physics::CollisionCylinder{c.radius, 0.5 * c.length, c.axis};
-      }
-      physics::CollisionGeometry operator()(const MeshShape& m) const {
-        return physics::CollisionHull{m.mesh.vertices};
-      }
-    };
-    return std::visit(Visitor{}, leaf.shape);
-  }
-
-  PayloadPart drawing() const {
-    PayloadPart part;
-    struct Visitor {
-      PayloadPart& p;
-      void operator()(const BoxShape& b) const {
-        p.kind = PayloadPart::Kind::kBox;
-        p.size = b.size;
-      }
-      void operator()(const SphereShape& s) const {
-        p.kind = PayloadPart::Kind::kSphere;
-        p.radius = s.radius;
-      }
-      void operator()(const CylinderShape& c) const {
-        p.kind = PayloadPart::Kind::kCylinder;
-        p.radius = c.radius;
-        p.length = c.length;
-        p.axis = c.axis;
-      }
-      void operator()(const MeshShape& m) const {
-        p.kind = PayloadPart::Kind::kMesh;
-        p.vertices = m.mesh.vertices;
-        p.triangles = m.mesh.triangles;
-      }
-    };
-    std::visit(Visitor{part}, leaf.shape);
-    part.position = leaf.X_PS.translation();
-    part.orientation = Eigen::Quaterniond(leaf.X_PS.linear()).normalized();
-    return part;
-  }
-};
+// What the renderer and the viewer draw for one payload leaf.
+PayloadPart drawing_part(const Primitive& leaf) {
+  PayloadPart part;
+  struct Visitor {
+    PayloadPart& p;
+    void operator()(const BoxShape& b) const {
+      p.kind = PayloadPart::Kind::kBox;
+      p.size = b.size;
+    }
+    void operator()(const SphereShape& s) const {
+      p.kind = PayloadPart::Kind::kSphere;
+      p.radius = s.radius;
+    }
+    void operator()(const CylinderShape& c) const {
+      p.kind = PayloadPart::Kind::kCylinder;
+      p.radius = c.radius;
+      p.length = c.length;
+      p.axis = c.axis;
+    }
+    void operator()(const MeshShape& m) const {
+      p.kind = PayloadPart::Kind::kMesh;
+      p.vertices = m.mesh.vertices;
+      p.triangles = m.mesh.triangles;
+    }
+  };
+  std::visit(Visitor{part}, leaf.shape);
+  part.position = leaf.X_PS.translation();
+  part.orientation = Eigen::Quaterniond(leaf.X_PS.linear()).normalized();
+  return part;
+}
 
 physics::BodySpec body_spec(const Scenario& scenario, const MassProperties& mass, TeamGeometry* geometry) {
   physics::BodySpec spec;
@@ -74,9 +69,8 @@ physics::BodySpec body_spec(const Scenario& scenario, const MassProperties& mass
   spec.p_PC_P = mass.system.com;
   spec.I_C_P = mass.system.inertia;
   for (const auto& leaf : flatten(scenario.payload.shape, scenario.payload.mass)) {
-    const PartBuilder builder{leaf};
-    spec.parts.push_back({builder.collision(), leaf.X_PS});
-    geometry->payload_parts.push_back(builder.drawing());
+    spec.parts.push_back({collision_geometry(leaf.shape), leaf.X_PS});
+    geometry->payload_parts.push_back(drawing_part(leaf));
   }
   const Vec3 half_cube = Vec3::Constant(0.5 * scenario.robot_size);
   for (const auto& robot : scenario.robots) {
