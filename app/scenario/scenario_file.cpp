@@ -175,16 +175,12 @@ class Loader {
       CompoundPart p;
       p.position = part.at("position").vec3();
       p.orientation = optional_vec3(part, "orientation");
-      if (auto m = part.find("mass")) p.mass = m->number();
+      const auto given_mass = part.find("mass");
+      if (given_mass) p.mass = given_mass->number();
+      // NaN: a part without a mass gets a share by volume, not known while parsing.
+      p.shape =
+          parse_shape(part.at("shape"), given_mass ? *p.mass : std::nan(""), given_mass ? *given_mass : mass_node);
       c.parts.push_back(std::move(p));
-    }
-    // Shapes last: a part without a given mass gets its share by volume.
-    for (std::size_t i = 0; i < parts.array_size(); ++i) {
-      const JsonNode part = parts.element(i);
-      const auto mass_of_part = part.find("mass");
-      // NaN: this part's mass is a share by volume, not known while parsing.
-      const double part_mass = mass_of_part ? *c.parts[i].mass : std::nan("");
-      c.parts[i].shape = parse_shape(part.at("shape"), part_mass, mass_of_part ? *mass_of_part : mass_node);
     }
     return c;
   }
