@@ -174,16 +174,18 @@ std::string frames_text(const Trajectory& tr) {
            [&](std::size_t k) { w.numbers(tr.payload_orientation[k].coeffs().data(), 4, kQuaternionDigits); });
   w.column("payload_velocity", count, [&](std::size_t k) { w.vector(tr.payload_velocity[k]); });
   w.column("payload_angular_velocity", count, [&](std::size_t k) { w.vector(tr.payload_angular_velocity[k]); });
-  for (const auto* robots : {&tr.robot_positions, &tr.robot_forces}) {
-    w.column(robots == &tr.robot_positions ? "robot_positions" : "robot_forces", count, [&](std::size_t k) {
+  const auto robots = [&](const char* key, const std::vector<std::vector<Vec3>>& column) {
+    w.column(key, count, [&](std::size_t k) {
       w.text() += '[';
-      for (std::size_t i = 0; i < (*robots)[k].size(); ++i) {
+      for (std::size_t i = 0; i < column[k].size(); ++i) {
         if (i) w.text() += ',';
-        w.vector((*robots)[k][i]);
+        w.vector(column[k][i]);
       }
       w.text() += ']';
     });
-  }
+  };
+  robots("robot_positions", tr.robot_positions);
+  robots("robot_forces", tr.robot_forces);
   w.column(
       "lyapunov", count,
       [&](std::size_t k) {
@@ -245,11 +247,29 @@ std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir
 
 namespace {
 
-std::vector<Vec3> vec3_list(const JsonNode& node, std::size_t expected, bool check_size = true) {
-  if (check_size && node.array_size() != expected)
-    node.fail("must have " + std::to_string(expected) + " entries (frames.count)");
+std::vector<Vec3> vec3_list(const JsonNode& node) {
   std::vector<Vec3> out;
   for (std::size_t k = 0; k < node.array_size(); ++k) out.push_back(node.element(k).vec3());
+  return out;
+}
+
+// frames.<key>, which must hold one entry per frame.
+JsonNode frame_column(const JsonNode& frames, const char* key, std::size_t count) {
+  const JsonNode column = frames.at(key);
+  if (column.array_size() != count) column.fail("must have " + std::to_string(count) + " entries (frames.count)");
+  return column;
+}
+
+// frames.<key>[k] for every frame, each a list of one vector per robot.
+std::vector<std::vector<Vec3>> robot_column(const JsonNode& frames, const char* key, std::size_t count,
+                                            std::size_t robots) {
+  const JsonNode column = frame_column(frames, key, count);
+  std::vector<std::vector<Vec3>> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    const JsonNode frame = column.element(k);
+    if (frame.array_size() != robots) frame.fail("must have one entry per robot (" + std::to_string(robots) + ")");
+    out.push_back(vec3_list(frame));
+  }
   return out;
 }
 
@@ -282,7 +302,7 @@ PayloadPart read_part(const JsonNode& node) {
   } else if (kind == "mesh") {
     p.kind = PayloadPart::Kind::kMesh;
     const JsonNode vertices = node.at("vertices");
-    p.vertices = vec3_list(vertices, 0, false);
+    p.vertices = vec3_list(vertices);
     const JsonNode triangles = node.at("triangles");
     for (std::size_t k = 0; k < triangles.array_size(); ++k) {
       const JsonNode tri = triangles.element(k);
@@ -336,24 +356,16 @@ Trajectory read_trajectory_file(const std::filesystem::path& file) {
   const double count_value = frames.at("count").number();
   if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
   const auto count = static_cast<std::size_t>(count_value);
-  const JsonNode t = frames.at("t");
-  if (t.array_size() != count) t.fail("must have " + std::to_string(count) + " entries (frames.count)");
+  const JsonNode t = frame_column(frames, "t", count);
   for (std::size_t k = 0; k < count; ++k) tr.t.push_back(t.element(k).number());
-  tr.payload_position = vec3_list(frames.at("payload_position"), count);
-  tr.payload_velocity = vec3_list(frames.at("payload_velocity"), count);
-  tr.payload_angular_velocity = vec3_list(frames.at("payload_angular_velocity"), count);
-  const JsonNode orientation = frames.at("payload_orientation");
-  if (orientation.array_size() != count)
-    orientation.fail("must have " + std::to_string(count) + " entries (frames.count)");
+  tr.payload_position = vec3_list(frame_column(frames, "payload_position", count));
+  tr.payload_velocity = vec3_list(frame_column(frames, "payload_velocity", count));
+  tr.payload_angular_velocity = vec3_list(frame_column(frames, "payload_angular_velocity", count));
+  const JsonNode orientation = frame_column(frames, "payload_orientation", count);
   for (std::size_t k = 0; k < count; ++k) tr.payload_orientation.push_back(quaternion(orientation.element(k)));
-  for (const char* key : {"robot_positions", "robot_forces"}) {
-    const JsonNode column = frames.at(key);
-    if (column.array_size() != count) column.fail("must have " + std::to_string(count) + " entries (frames.count)");
-    auto& target = std::string(key) == "robot_positions" ? tr.robot_positions : tr.robot_forces;
-    for (std::size_t k = 0; k < count; ++k) target.push_back(vec3_list(column.element(k), tr.robot_count()));
-  }
-  const JsonNode lyapunov = frames.at("lyapunov");
-  if (lyapunov.array_size() != count) lyapunov.fail("must have " + std::to_string(count) + " entries (frames.count)");
+  tr.robot_positions = robot_column(frames, "robot_positions", count, tr.robot_count());
+  tr.robot_forces = robot_column(frames, "robot_forces", count, tr.robot_count());
+  const JsonNode lyapunov = frame_column(frames, "lyapunov", count);
   for (std::size_t k = 0; k < count; ++k) {
     const JsonNode v = lyapunov.element(k);
     tr.lyapunov.push_back(v.value().is_null() ? std::nan("") : v.number());
