@@ -20,8 +20,9 @@ using nlohmann::json;
 // promises; a settled PD run sits at the equilibrium of Eq. (13) to within
 // ~1e-8 m (measured), so the shipped scenarios must meet it with room to spare.
 // Bullet's semi-implicit Euler with forces held over each 2 ms step departs
-// from the continuous dynamics by O(dt); over a full run that is well under
-// a millimetre, the bound the product promises.
+// from the continuous dynamics by O(dt): 0.32–0.44 mm at worst over these
+// runs (measured), under the millimetre the product promises. A wrong
+// inertia, lever arm or gyroscopic term shows up as centimetres.
 constexpr double kPathTolerance = 1e-3;
 
 struct TeamRun {
