@@ -15,8 +15,8 @@ import { fileURLToPath } from 'node:url';
 const WEB = dirname(fileURLToPath(import.meta.url));
 const STYLE_LINK = '<link rel="stylesheet" href="style.css">';
 const SCRIPT_TAG = '<script src="viewer.js"></script>';
-// cotransport_site replaces this comment with the run's data in a standalone page.
-const RUN_PLACEHOLDER = '<!--cotransport:run-->';
+// cotransport_site replaces this marker comment with the run's data in a standalone page.
+const RUN_MARKER = '<!--cotransport:run-->';
 
 function fail(message) {
   console.error(`web/build.mjs: ${message}`);
@@ -79,7 +79,7 @@ async function buildFiles() {
   checkInlinable('the bundled viewer script', script);
   checkInlinable('style.css', style);
   let standalone = replaceOnce(viewerPage, STYLE_LINK, `<style>\n${style}</style>`, 'viewer.html');
-  standalone = replaceOnce(standalone, SCRIPT_TAG, `${RUN_PLACEHOLDER}\n<script>\n${script}</script>`, 'viewer.html');
+  standalone = replaceOnce(standalone, SCRIPT_TAG, `${RUN_MARKER}\n<script>\n${script}</script>`, 'viewer.html');
   return {
     'index.html': read('index.html'),
     'viewer.html': viewerPage,

@@ -23,9 +23,9 @@ namespace {
 
 constexpr std::string_view kTrajectorySuffix = ".trajectory.json";
 constexpr const char* kManifestFormat = "cotransport.site-manifest/1";
-// Where the pages take their data; each occurs once (web/build.mjs checks the templates).
-constexpr std::string_view kManifestPlaceholder = "<!--cotransport:manifest-->";
-constexpr std::string_view kRunPlaceholder = "<!--cotransport:run-->";
+// The comments in the pages where their data goes; each occurs once (web/build.mjs checks the templates).
+constexpr std::string_view kManifestMarker = "<!--cotransport:manifest-->";
+constexpr std::string_view kRunMarker = "<!--cotransport:run-->";
 constexpr const char* kVideoExtensions[] = {".mp4", ".webm"};
 // The viewer files every site holds, as built from web/.
 constexpr const char* kViewerFiles[] = {"viewer.html", "viewer.js", "style.css"};
@@ -40,12 +40,13 @@ std::string_view embedded(std::string_view name) {
   throw std::logic_error("the viewer built into this binary has no " + std::string(name));
 }
 
-std::string fill_placeholder(std::string_view page, std::string_view placeholder, std::string_view content) {
-  const auto at = page.find(placeholder);
-  if (at == std::string_view::npos) throw std::logic_error("viewer page template lacks " + std::string(placeholder));
+// `page` with `marker` replaced by `content`.
+std::string insert_at_marker(std::string_view page, std::string_view marker, std::string_view content) {
+  const auto at = page.find(marker);
+  if (at == std::string_view::npos) throw std::logic_error("viewer page template lacks " + std::string(marker));
   std::string out;
   out.reserve(page.size() + content.size());
-  out.append(page.substr(0, at)).append(content).append(page.substr(at + placeholder.size()));
+  out.append(page.substr(0, at)).append(content).append(page.substr(at + marker.size()));
   return out;
 }
 
@@ -76,7 +77,7 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
 std::string standalone_page(const json& packed_document) {
   const std::string data = "<script type=\"application/json\" id=\"cotransport-run\">" +
                            json_for_script_element(packed_document) + "</script>";
-  return fill_placeholder(embedded("standalone.html"), kRunPlaceholder, data);
+  return insert_at_marker(embedded("standalone.html"), kRunMarker, data);
 }
 
 bool is_reserved(const std::string& stem) {
@@ -200,7 +201,7 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
   write_text_atomically(folder / "runs.json", manifest_text + "\n");
   const std::string inlined =
       "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
-  write_text_atomically(folder / "index.html", fill_placeholder(embedded("index.html"), kManifestPlaceholder, inlined));
+  write_text_atomically(folder / "index.html", insert_at_marker(embedded("index.html"), kManifestMarker, inlined));
   return files.size();
 }
 
