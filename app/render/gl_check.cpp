@@ -24,6 +24,16 @@ const char* gl_error_name(GLenum error) {
   }
 }
 
+// The compiler's or linker's log of a shader or program: `get_parameter` and
+// `get_log` are glGetShaderiv and glGetShaderInfoLog, or their program twins.
+std::string info_log(GLuint object, PFNGLGETSHADERIVPROC get_parameter, PFNGLGETSHADERINFOLOGPROC get_log) {
+  GLint length = 0;
+  get_parameter(object, GL_INFO_LOG_LENGTH, &length);
+  std::vector<char> log(static_cast<std::size_t>(length) + 1, '\0');
+  get_log(object, length, nullptr, log.data());
+  return log.data();
+}
+
 GLuint compile_shader(const char* name, GLenum stage, const std::string& source) {
   const GLuint shader = glCreateShader(stage);
   if (shader == 0) throw std::runtime_error(std::string(name) + ": glCreateShader failed");
@@ -33,13 +43,10 @@ GLuint compile_shader(const char* name, GLenum stage, const std::string& source)
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (ok != GL_TRUE) {
-    GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<std::size_t>(length) + 1, '\0');
-    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    const std::string log = info_log(shader, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(shader);
     throw std::runtime_error(std::string(name) + (stage == GL_VERTEX_SHADER ? " vertex" : " fragment") +
-                             " shader does not compile: " + log.data());
+                             " shader does not compile: " + log);
   }
   return shader;
 }
@@ -72,12 +79,9 @@ GLuint link_program(const char* name, const std::string& vertex_source, const st
   GLint ok = GL_FALSE;
   glGetProgramiv(program, GL_LINK_STATUS, &ok);
   if (ok != GL_TRUE) {
-    GLint length = 0;
-    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
-    std::vector<char> log(static_cast<std::size_t>(length) + 1, '\0');
-    glGetProgramInfoLog(program, length, nullptr, log.data());
+    const std::string log = info_log(program, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(program);
-    throw std::runtime_error(std::string(name) + " program does not link: " + log.data());
+    throw std::runtime_error(std::string(name) + " program does not link: " + log);
   }
   check_gl(name);
   return program;
