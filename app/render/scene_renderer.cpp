@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -118,11 +120,44 @@ double nice_step(double raw) {
   return decade;
 }
 
+// "0x8CD6": OpenGL's headers write its enum values in hex.
+std::string hex(GLenum value) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%04X", value);
+  return text;
+}
+
 struct Buffer {
   GLuint vao = 0, vbo = 0;
   GLsizei vertices = 0;
 };
 
+// Interleaved float vertices into a new vertex array: attribute i (at
+// location i) takes the next attribute_sizes[i] floats of each vertex.
+Buffer upload_vertices(const std::vector<float>& data, std::initializer_list<int> attribute_sizes, const char* what) {
+  int floats_per_vertex = 0;
+  for (const int size : attribute_sizes) floats_per_vertex += size;
+  Buffer b;
+  glGenVertexArrays(1, &b.vao);
+  glGenBuffers(1, &b.vbo);
+  glBindVertexArray(b.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+  const GLsizei stride = floats_per_vertex * sizeof(float);
+  GLuint location = 0;
+  std::size_t offset = 0;
+  for (const int size : attribute_sizes) {
+    glEnableVertexAttribArray(location);
+    glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offset * sizeof(float)));
+    ++location;
+    offset += static_cast<std::size_t>(size);
+  }
+  b.vertices = static_cast<GLsizei>(data.size() / static_cast<std::size_t>(floats_per_vertex));
+  check_gl(what);
+  return b;
+}
+
+// Positions and normals, for kLitVertex.
 Buffer upload_mesh(const Mesh& mesh) {
   std::vector<float> data;
   data.reserve(mesh.vertex_count() * 6);
@@ -130,19 +165,7 @@ Buffer upload_mesh(const Mesh& mesh) {
     data.insert(data.end(), mesh.positions[i].data(), mesh.positions[i].data() + 3);
     data.insert(data.end(), mesh.normals[i].data(), mesh.normals[i].data() + 3);
   }
-  Buffer b;
-  glGenVertexArrays(1, &b.vao);
-  glGenBuffers(1, &b.vbo);
-  glBindVertexArray(b.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
-  glEnableVertexAttribArray(0);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
-  glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
-  b.vertices = static_cast<GLsizei>(mesh.vertex_count());
-  check_gl("uploading a mesh");
-  return b;
+  return upload_vertices(data, {3, 3}, "uploading a mesh");
 }
 
 // Line segments as quads for kLineVertex: six vertices each.
@@ -167,35 +190,12 @@ class LineBuilder {
       arc += length;
     }
   }
-  GLsizei vertices() const { return static_cast<GLsizei>(data_.size() / kFloats); }
-
-  Buffer upload() const {
-    Buffer b;
-    glGenVertexArrays(1, &b.vao);
-    glGenBuffers(1, &b.vbo);
-    glBindVertexArray(b.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data_.size() * sizeof(float)), data_.data(), GL_STATIC_DRAW);
-    const GLsizei stride = kFloats * sizeof(float);
-    const int sizes[4] = {3, 3, 2, 1};
-    std::size_t offset = 0;
-    for (GLuint location = 0; location < 4; ++location) {
-      glEnableVertexAttribArray(location);
-      glVertexAttribPointer(location, sizes[location], GL_FLOAT, GL_FALSE, stride,
-                            reinterpret_cast<void*>(offset * sizeof(float)));
-      offset += static_cast<std::size_t>(sizes[location]);
-    }
-    b.vertices = vertices();
-    check_gl("uploading lines");
-    return b;
-  }
+  // Start, end, corner, arc length: the attributes of kLineVertex.
+  Buffer upload() const { return upload_vertices(data_, {3, 3, 2, 1}, "uploading lines"); }
 
  private:
-  static constexpr int kFloats = 9;
   std::vector<float> data_;
 };
-
-Eigen::Matrix4f to_float(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
 }  // namespace
 
@@ -322,11 +322,11 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_DEPTH_COMPONENT24, width, height);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.depth_rb);
   check_gl("creating the multisampled framebuffer");
+  const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("multisampled framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
-                             " with " + std::to_string(samples) + " samples is incomplete: status 0x" +
-                             std::to_string(status));
+    throw std::runtime_error("multisampled framebuffer " + size + " with " + std::to_string(samples) +
+                             " samples is incomplete: status " + hex(status));
   if (draw_samples > 0) {
     glGenFramebuffers(1, &r.resolve_fbo);
     glGenRenderbuffers(1, &r.resolve_rb);
@@ -335,8 +335,9 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.resolve_rb);
     check_gl("creating the resolve framebuffer");
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw std::runtime_error("resolve framebuffer is incomplete");
+    const GLenum resolve_status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (resolve_status != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("resolve framebuffer " + size + " is incomplete: status " + hex(resolve_status));
   }
 }
 
@@ -377,7 +378,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   // Upside down (see the header), so y is negated after projection.
   Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
   flip(1, 1) = -1.0;
-  const Eigen::Matrix4f view_projection = to_float(flip * camera.projection() * camera.view());
+  const Eigen::Matrix4f view_projection = (flip * camera.projection() * camera.view()).cast<float>();
 
   // Lines: grid, axes, target drop line, and the path so far.
   glUseProgram(r.line);
