@@ -20,8 +20,10 @@ void validate(const RenderOptions& options, const Trajectory& trajectory) {
     throw std::invalid_argument("frame size must be positive and even, got " + std::to_string(options.width) + "x" +
                                 std::to_string(options.height));
   if (options.fps <= 0) throw std::invalid_argument("fps must be positive, got " + std::to_string(options.fps));
-  if (!(options.speed > 0.0)) throw std::invalid_argument("speed must be positive");
-  if (options.samples < 1) throw std::invalid_argument("samples must be at least 1");
+  if (!(options.speed > 0.0))
+    throw std::invalid_argument("speed must be positive, got " + std::to_string(options.speed));
+  if (options.samples < 1)
+    throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
 }
 
 // Puts the video in place, then its sidecar; returns both paths. A sidecar
