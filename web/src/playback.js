@@ -28,10 +28,12 @@ function setCursor(cursor, index, next, alpha) {
   return cursor;
 }
 
+// frameIndexAt's own cursor: it is asked on every frame drawn while playing.
+const indexCursor = makeFrameCursor();
+
 // The frame shown at `time`: the last frame whose time is ≤ `time`.
 export function frameIndexAt(t, time) {
-  const cursor = locateFrame(t, time, makeFrameCursor());
-  return cursor.index;
+  return locateFrame(t, time, indexCursor).index;
 }
 
 // The play clock: simulated time advances by wall time × speed while playing.

@@ -16,7 +16,6 @@ const BACKGROUND = 0xffffff;
 export class Scene3D {
   // `runs` with one path colour each (CSS colour strings).
   constructor(canvas, runs, pathColors) {
-    this.canvas = canvas;
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.renderer.setClearColor(BACKGROUND);
@@ -86,12 +85,11 @@ export class Scene3D {
     this.dirty = true;
   }
 
-  // Draws if something changed since the last draw; returns whether it drew.
+  // Draws if something changed since the last draw.
   renderIfDirty() {
-    if (!this.dirty) return false;
+    if (!this.dirty) return;
     this.renderer.render(this.scene, this.camera);
     this.dirty = false;
-    return true;
   }
 
   // Frees the GPU resources; the canvas is not drawn on again.
@@ -172,7 +170,6 @@ class RunView {
     this.q1 = new THREE.Quaternion();
     this.o0 = new THREE.Vector3();
     this.o1 = new THREE.Vector3();
-    this.r0 = new THREE.Vector3();
     this.r1 = new THREE.Vector3();
     this.gripWorld = new THREE.Vector3();
     this.armAxis = new THREE.Vector3();
