@@ -19,12 +19,14 @@ export class Plots {
     const x = sharedTime(runs);
     const aligned = (columns) => alignColumns(runs, x, columns);
 
+    // Three components per run: told apart by colour, the runs by line style.
+    const componentSeries = (names) => runs.flatMap((run, r) => names.map((name, j) => ({
+      label: label(run, name), stroke: COMPONENT_COLORS[j], dash: RUN_DASHES[r % RUN_DASHES.length] })));
+
     this.addChart('Payload position', 'm', aligned((run) => componentColumns(run.position, run.count)),
-      runs.flatMap((run, r) => ['x', 'y', 'z'].map((name, j) => ({
-        label: label(run, name), stroke: COMPONENT_COLORS[j], dash: RUN_DASHES[r % RUN_DASHES.length] }))), x, onSeek);
+      componentSeries(['x', 'y', 'z']), x, onSeek);
     this.addChart('Payload orientation', 'rad', aligned((run) => componentColumns(run.euler, run.count)),
-      runs.flatMap((run, r) => ['φ (roll)', 'θ (pitch)', 'ψ (yaw)'].map((name, j) => ({
-        label: label(run, name), stroke: COMPONENT_COLORS[j], dash: RUN_DASHES[r % RUN_DASHES.length] }))), x, onSeek);
+      componentSeries(['φ (roll)', 'θ (pitch)', 'ψ (yaw)']), x, onSeek);
     this.addChart('Position error |e_o| and predicted |e_o*|', 'm',
       aligned((run) => [run.errorNorm, new Float32Array(run.count).fill(run.summary.predicted_error_norm)]),
       runs.flatMap((run, r) => [

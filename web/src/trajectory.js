@@ -48,7 +48,7 @@ export function runFromDocument(doc, source) {
 function runFromTrajectory(doc, fail) {
   const facts = readFacts(doc, fail);
   const frames = requireObject(doc.frames, 'frames', fail);
-  const count = requireCount(frames.count, fail);
+  const count = requireCount(frames.count, 'frames.count', fail);
   const robotCount = facts.geometry.robots.length;
   return finishRun({ ...facts, videoSchedule: null }, {
     count,
@@ -64,7 +64,7 @@ function runFromPacked(doc, fail) {
   const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
   const videoSchedule = readVideoSchedule(doc.video_schedule, fail);
   const frames = requireObject(doc.frames, 'frames', fail);
-  const count = requireCount(frames.count, fail);
+  const count = requireCount(frames.count, 'frames.count', fail);
   const robotCount = facts.geometry.robots.length;
   return finishRun({ ...facts, videoSchedule }, {
     count,
@@ -113,10 +113,7 @@ function readVideoSchedule(schedule, fail) {
   if (schedule === undefined || schedule === null) return null;
   requireObject(schedule, 'video_schedule', fail);
   const file = requireString(schedule.file, 'video_schedule.file', fail);
-  for (const key of ['fps', 'frames']) {
-    const value = schedule[key];
-    if (!Number.isInteger(value) || value < 1) fail(`video_schedule.${key} is ${describe(value)}, expected a whole number ≥ 1`);
-  }
+  for (const key of ['fps', 'frames']) requireCount(schedule[key], `video_schedule.${key}`, fail);
   const firstTime = requireNumber(schedule.first_time, 'video_schedule.first_time', fail);
   const lastTime = requireNumber(schedule.last_time, 'video_schedule.last_time', fail);
   // Frames between equal times would all show one moment: no clock could follow them.
@@ -267,8 +264,8 @@ function requireNumber(value, path, fail) {
   return value;
 }
 
-function requireCount(value, fail) {
-  if (!Number.isInteger(value) || value < 1) fail(`frames.count is ${describe(value)}, expected a whole number ≥ 1`);
+function requireCount(value, path, fail) {
+  if (!Number.isInteger(value) || value < 1) fail(`${path} is ${describe(value)}, expected a whole number ≥ 1`);
   return value;
 }
 
