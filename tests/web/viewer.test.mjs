@@ -90,42 +90,48 @@ const viewerUrl = (...runs) => server.url + 'viewer.html?' + runs.map((r) => 'ru
 const packed = (name) => `${name}.packed.json`;
 const trajectory = (name) => JSON.parse(readFileSync(join(site, `${name}.trajectory.json`), 'utf8'));
 
-// Pixels of an element's screenshot that differ from `background` (decoded by the browser itself).
-async function pixelsUnlike(page, selector, background = [255, 255, 255]) {
-  const shot = await page.locator(selector).screenshot();
-  return page.evaluate(async ([png, bg]) => {
-    const image = new Image();
-    image.src = 'data:image/png;base64,' + png;
-    await image.decode();
-    const canvas = new OffscreenCanvas(image.width, image.height);
-    const context = canvas.getContext('2d');
-    context.drawImage(image, 0, 0);
-    const { data } = context.getImageData(0, 0, image.width, image.height);
-    let count = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      if (Math.abs(data[i] - bg[0]) + Math.abs(data[i + 1] - bg[1]) + Math.abs(data[i + 2] - bg[2]) > 24) count++;
-    }
-    return count;
-  }, [shot.toString('base64'), background]);
-}
+// A pixel counts as different when its R, G and B differ by more than this in
+// sum: screenshots of the same picture round colours by a few levels, while
+// anything drawn differs from the white background by far more (the faintest,
+// the grid's 0xdedede lines, by 99).
+const PIXEL_DIFFERENCE = 24;
 
-// Pixels that differ between two screenshots of the same size.
-async function pixelsChanged(page, before, after) {
-  return page.evaluate(async ([a, b]) => {
-    const decode = async (png) => {
+// Pixels of the screenshot `png` that differ from `reference`: another
+// screenshot of the same size, or one colour [r, g, b]. The browser decodes both.
+async function pixelsDiffering(page, png, reference) {
+  const other = Buffer.isBuffer(reference) ? reference.toString('base64') : reference;
+  return page.evaluate(async ([a, b, threshold]) => {
+    const decode = async (base64) => {
       const image = new Image();
-      image.src = 'data:image/png;base64,' + png;
+      image.src = 'data:image/png;base64,' + base64;
       await image.decode();
       const canvas = new OffscreenCanvas(image.width, image.height);
       const context = canvas.getContext('2d');
       context.drawImage(image, 0, 0);
       return context.getImageData(0, 0, image.width, image.height).data;
     };
-    const [x, y] = [await decode(a), await decode(b)];
+    const x = await decode(a);
+    const y = typeof b === 'string' ? await decode(b) : null;
     let count = 0;
-    for (let i = 0; i < x.length; i += 4) if (Math.abs(x[i] - y[i]) + Math.abs(x[i + 1] - y[i + 1]) + Math.abs(x[i + 2] - y[i + 2]) > 24) count++;
+    for (let i = 0; i < x.length; i += 4) {
+      const [r, g, bl] = y ? [y[i], y[i + 1], y[i + 2]] : b;
+      if (Math.abs(x[i] - r) + Math.abs(x[i + 1] - g) + Math.abs(x[i + 2] - bl) > threshold) count++;
+    }
     return count;
-  }, [before.toString('base64'), after.toString('base64')]);
+  }, [png.toString('base64'), other, PIXEL_DIFFERENCE]);
+}
+
+// Pixels of an element's screenshot that differ from `background`.
+async function pixelsUnlike(page, selector, background = [255, 255, 255]) {
+  return pixelsDiffering(page, await page.locator(selector).screenshot(), background);
+}
+
+// Moves the slider to frame `k` as a user's drag does: its value, then an input event.
+async function scrubTo(page, k) {
+  await page.locator('#scrubber').evaluate((input, frame) => {
+    input.value = String(frame);
+    input.dispatchEvent(new Event('input', { bubbles: true }));
+  }, k);
 }
 
 const state = (page) => page.evaluate(() => ({
@@ -204,16 +210,13 @@ describe('site written by cotransport', () => {
     assertClose(start.position, doc.frames.payload_position[0], 1e-5, 'payload at frame 0');
 
     const k = 900;
-    await page.locator('#scrubber').evaluate((input, frame) => {
-      input.value = String(frame);
-      input.dispatchEvent(new Event('input', { bubbles: true }));
-    }, k);
+    await scrubTo(page, k);
     const moved = await state(page);
     assert.equal(moved.time, doc.frames.t[k]);
     assertClose(moved.position, doc.frames.payload_position[k], 1e-5, `payload at frame ${k}`);
     assert.match(moved.readout, new RegExp(`frame ${k} of ${doc.frames.count - 1}`));
     await page.evaluate(() => new Promise(requestAnimationFrame));
-    assert.ok(await pixelsChanged(page, shotBefore, await page.locator('#scene').screenshot()) > 200, 'the picture did not change');
+    assert.ok(await pixelsDiffering(page, shotBefore, await page.locator('#scene').screenshot()) > 200, 'the picture did not change');
     const cursorsAfter = await cursorX();
     assert.equal(cursorsAfter.length, 3);
     cursorsAfter.forEach((x, i) => assert.ok(x > cursorsBefore[i] + 20, `cursor ${i} stayed at ${x}`));
@@ -255,10 +258,7 @@ describe('site written by cotransport', () => {
     await assertShowsTheTime('on opening');
     const count = trajectory(SYNCED).frames.count;
     for (const k of [37, 150, 151, count - 2, 0]) {
-      await page.locator('#scrubber').evaluate((input, frame) => {
-        input.value = String(frame);
-        input.dispatchEvent(new Event('input', { bubbles: true }));
-      }, k);
+      await scrubTo(page, k);
       await assertShowsTheTime(`scrubbed to frame ${k}`);
     }
     await page.locator('#scene').click();
