@@ -40,11 +40,11 @@ ReferenceState advanced(const ReferenceState& s, const Derivative& d, double h) 
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
-                                                    int steps_per_sample, int samples) {
-  std::vector<Eigen::Vector3d> path;
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
+                                                  int steps_per_sample, int samples) {
+  std::vector<ReferencePose> path;
   for (int k = 0; k < samples; ++k) {
-    path.push_back(s.x_c + s.q.normalized() * team.O_from_C);
+    path.push_back({s.x_c + s.q.normalized() * team.O_from_C, s.q.normalized()});
     for (int n = 0; n < steps_per_sample; ++n) {
       const Derivative k1 = derivative(team, s);
       const Derivative k2 = derivative(team, advanced(s, k1, dt / 2));

@@ -23,8 +23,13 @@ struct ReferenceState {
   Eigen::Vector3d w;     // angular velocity, payload frame
 };
 
-// Positions of O at times k·dt_out for k = 0..samples-1, integrating with dt.
-std::vector<Eigen::Vector3d> reference_payload_path(const ReferenceTeam& team, ReferenceState state, double dt,
-                                                    int steps_per_sample, int samples);
+struct ReferencePose {
+  Eigen::Vector3d O;     // payload centre of mass, world
+  Eigen::Quaterniond q;  // payload frame → world
+};
+
+// Poses of the payload every `steps_per_sample` steps of dt, `samples` of them.
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState state, double dt,
+                                                  int steps_per_sample, int samples);
 
 }  // namespace cot::test

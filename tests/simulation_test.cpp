@@ -21,9 +21,15 @@ using nlohmann::json;
 // ~1e-8 m (measured), so the shipped scenarios must meet it with room to spare.
 // Bullet's semi-implicit Euler with forces held over each 2 ms step departs
 // from the continuous dynamics by O(dt): 0.32–0.44 mm at worst over these
-// runs (measured), under the millimetre the product promises. A wrong
-// inertia, lever arm or gyroscopic term shows up as centimetres.
+// runs (measured), under the millimetre the product promises.
 constexpr double kPathTolerance = 1e-3;
+// Orientation, same comparison. The hand-made teams start spinning and the
+// integrators part by up to 4.7e-4 rad (measured); 1 mrad bounds that. The
+// paper's teams start at rest and turn little: 7e-6 rad at worst, so they
+// are held to 1e-4 rad. Either bound catches a 20 % error in the inertia,
+// which turns the payloads 6e-4 to 0.1 rad off (checked by hand).
+constexpr double kAngleTolerance = 1e-3;
+constexpr double kPaperAngleTolerance = 1e-4;
 
 struct TeamRun {
   Scenario scenario;
@@ -98,7 +104,12 @@ TEST(Simulation, SameScenarioGivesTheSameBytes) {
 }
 
 // The payload path, compared frame by frame with the RK4 reference.
-double max_path_deviation(const TeamRun& r) {
+struct PathDeviation {
+  double position = 0.0;  // m, payload centre of mass
+  double angle = 0.0;     // rad, payload orientation
+};
+
+PathDeviation max_path_deviation(const TeamRun& r) {
   const Scenario& s = r.scenario;
   const auto& pd = std::get<controllers::PdGains>(s.controller);
   test::ReferenceTeam team{
@@ -119,12 +130,13 @@ double max_path_deviation(const TeamRun& r) {
   const int stride_steps = 50;
   const int samples = static_cast<int>(r.trajectory.t.back() / (stride_steps * dt)) + 1;
   const auto path = test::reference_payload_path(team, start, dt, stride_steps, samples);
-  double worst = 0.0;
+  PathDeviation worst;
   for (std::size_t k = 0; k < r.trajectory.frame_count(); ++k) {
-    const double steps = r.trajectory.t[k] / dt;
-    const long long step = std::llround(steps);
+    const long long step = std::llround(r.trajectory.t[k] / dt);
     if (step % stride_steps != 0) continue;
-    worst = std::max(worst, (r.trajectory.payload_position[k] - path[step / stride_steps]).norm());
+    const test::ReferencePose& reference = path[step / stride_steps];
+    worst.position = std::max(worst.position, (r.trajectory.payload_position[k] - reference.O).norm());
+    worst.angle = std::max(worst.angle, r.trajectory.payload_orientation[k].angularDistance(reference.q));
   }
   return worst;
 }
@@ -132,7 +144,9 @@ double max_path_deviation(const TeamRun& r) {
 TEST(Simulation, PaperScenariosFollowAnIndependentIntegration) {
   for (const auto& file : shipped_scenarios()) {
     SCOPED_TRACE(file.string());
-    EXPECT_LT(max_path_deviation(run_file(file)), kPathTolerance);
+    const PathDeviation d = max_path_deviation(run_file(file));
+    EXPECT_LT(d.position, kPathTolerance);
+    EXPECT_LT(d.angle, kPaperAngleTolerance);
   }
 }
 
@@ -176,7 +190,9 @@ TEST(Simulation, HandMadeTeamsOfEveryShapeMatchTheoryAndReference) {
     EXPECT_GT(s.predicted_error_norm, 0.01);  // asymmetric on purpose
     EXPECT_NEAR(s.final_error_norm, s.predicted_error_norm, kTheoryTolerance);
     EXPECT_TRUE(test::near(s.final_error, s.predicted_error, kTheoryTolerance));
-    EXPECT_LT(max_path_deviation(r), kPathTolerance);
+    const PathDeviation d = max_path_deviation(r);
+    EXPECT_LT(d.position, kPathTolerance);
+    EXPECT_LT(d.angle, kAngleTolerance);
   }
 }
 
