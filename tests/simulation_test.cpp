@@ -27,7 +27,7 @@ constexpr double kPathTolerance = 1e-3;
 // integrators part by up to 4.7e-4 rad (measured); 1 mrad bounds that. The
 // paper's teams start at rest and turn little: 7e-6 rad at worst, so they
 // are held to 1e-4 rad. Either bound catches a 20 % error in the inertia,
-// which turns the payloads 6e-4 to 0.1 rad off (checked by hand).
+// which turns the payloads 1.8e-4 to 0.1 rad off (checked by hand).
 constexpr double kAngleTolerance = 1e-3;
 constexpr double kPaperAngleTolerance = 1e-4;
 
