@@ -17,6 +17,17 @@ export function findChromium() {
   return CANDIDATES.find((path) => path && existsSync(path)) ?? null;
 }
 
+// The Chromium executable for a browser test; when none is installed the test
+// exits 77, which its CTest SKIP_RETURN_CODE reports as skipped.
+export function findChromiumOrSkip() {
+  const path = findChromium();
+  if (!path) {
+    console.log('SKIP: no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
+    process.exit(77);
+  }
+  return path;
+}
+
 // Resolves to { browser context, close() }; every launch gets a fresh profile folder.
 export async function launchChromium(executablePath) {
   const { chromium } = require('playwright-core');

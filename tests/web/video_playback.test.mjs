@@ -12,7 +12,7 @@ import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { findChromium, launchChromium } from './browser.mjs';
+import { findChromiumOrSkip, launchChromium } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
@@ -21,11 +21,7 @@ const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransp
 const NAME = 'paper-2-box-4-asymmetric';
 const TIMEOUT_MS = 30_000;
 
-const chromiumPath = findChromium();
-if (!chromiumPath) {
-  console.log('SKIP: no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
-  process.exit(77);
-}
+const chromiumPath = findChromiumOrSkip();
 
 let site;
 let server;

@@ -13,7 +13,7 @@ import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSy
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
-import { findChromium, launchChromium } from './browser.mjs';
+import { findChromiumOrSkip, launchChromium } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
 import { makeTrajectory } from './fixture.mjs';
 
@@ -28,11 +28,7 @@ const SYNCED = 'synced';
 const SYNCED_TITLE = 'Video that follows the clock';
 const LOAD_TIMEOUT_MS = 30_000;
 
-const chromiumPath = findChromium();
-if (!chromiumPath) {
-  console.log('SKIP: no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
-  process.exit(77);
-}
+const chromiumPath = findChromiumOrSkip();
 
 let site;     // folder the binary wrote
 let server;   // serves `site` on 127.0.0.1
