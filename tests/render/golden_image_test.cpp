@@ -38,15 +38,17 @@ TEST_F(GoldenImageTest, BoxTeamSnapshotMatchesTheStoredFrame) {
 
   cv::Mat difference;
   cv::absdiff(frame, golden, difference);
-  const double mean = cv::mean(difference).val[0] + cv::mean(difference).val[1] + cv::mean(difference).val[2];
+  const cv::Scalar channel_means = cv::mean(difference);
+  const double mean = channel_means[0] + channel_means[1] + channel_means[2];
   cv::Mat worst;
   cv::transform(difference, worst, cv::Matx13f(1, 1, 1));  // summed over channels
   const double far_off = cv::countNonZero(worst > 60) / double(worst.total());
   // Tolerance: rasterizers (Mesa versions, GPU drivers) differ in how they
   // anti-alias edges and text, which moves a few edge pixels by a lot and
   // leaves the rest alone. A wrong colour, a missing or moved object or a
-  // moved camera changes thousands of pixels: mean over 3 or more than 1 %
-  // of the pixels far off. Measured against itself on Mesa llvmpipe: 0 and 0.
+  // moved camera changes thousands of pixels: a mean over 3 or more than 1 %
+  // of the pixels far off. The mean's bound, 1.5, sits halfway between that
+  // and what this render gives against itself on Mesa llvmpipe: 0 and 0.
   EXPECT_LE(mean, 1.5) << "mean difference summed over channels";
   EXPECT_LE(far_off, 0.01) << "fraction of pixels off by more than 60 (summed over channels)";
   if (HasFailure()) {

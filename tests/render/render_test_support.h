@@ -18,13 +18,12 @@
 
 #include "app/render/egl_context.h"
 #include "app/trajectory/trajectory.h"
-#include "tests/render/box_team_trajectory.h"
 #include "tests/eigen_assertions.h"
+#include "tests/render/box_team_trajectory.h"
 
 namespace cot::test {
 
 inline std::filesystem::path render_data_dir() { return COTRANSPORT_RENDER_TEST_DATA; }
-
 
 // Opens an EGL context for each test, or skips the test when this machine
 // has no EGL display at all (CI runners without Mesa).

@@ -73,6 +73,9 @@ void expect_sidecar_describes(const std::filesystem::path& video, const Trajecto
   EXPECT_EQ(sidecar.last_time, trajectory.t.back());
   const std::vector<double> times = frame_times(video);
   ASSERT_EQ(static_cast<long long>(times.size()), sidecar.frames);
+  // 1 ms: the container's time base rounds each timestamp (ffprobe prints
+  // them to the microsecond), and a frame off by one is a whole frame off
+  // (33 ms at 30 fps), far outside it.
   for (std::size_t j = 0; j < times.size(); ++j)
     ASSERT_NEAR(times[j], static_cast<double>(j) / sidecar.fps, 1e-3) << "frame " << j;
 }
