@@ -50,14 +50,14 @@ class ColumnReader {
     }
   }
 
-  // Rows of `width` numbers.
-  std::string pack_rows(std::size_t width, bool as_float64) const {
-    ByteWriter out(count_ * width * (as_float64 ? 8 : 4));
-    for (std::size_t k = 0; k < count_; ++k) put_row(node_.value()[k], k, nullptr, width, as_float64, out);
+  // Rows of `width` numbers, as float32.
+  std::string pack_rows(std::size_t width) const {
+    ByteWriter out(count_ * width * 4);
+    for (std::size_t k = 0; k < count_; ++k) put_row(node_.value()[k], k, nullptr, width, out);
     return out.base64();
   }
 
-  // Rows of `outer` rows of `width` numbers (robots × xyz).
+  // Rows of `outer` rows of `width` numbers (robots × xyz), as float32.
   std::string pack_nested_rows(std::size_t outer, std::size_t width) const {
     ByteWriter out(count_ * outer * width * 4);
     for (std::size_t k = 0; k < count_; ++k) {
@@ -65,18 +65,12 @@ class ColumnReader {
       if (!row.is_array() || row.size() != outer) {
         node_.element(k).fail("must be an array of " + std::to_string(outer) + " entries, one per robot");
       }
-      for (std::size_t i = 0; i < outer; ++i) put_row(row[i], k, &i, width, false, out);
+      for (std::size_t i = 0; i < outer; ++i) put_row(row[i], k, &i, width, out);
     }
     return out.base64();
   }
 
-  // Single numbers per frame, as float64.
-  std::string pack_numbers() const {
-    ByteWriter out(count_ * 8);
-    for (std::size_t k = 0; k < count_; ++k) out.put_float64(checked(node_.value()[k], k, nullptr, nullptr));
-    return out.base64();
-  }
-
+  // Single numbers per frame.
   std::vector<double> numbers() const {
     std::vector<double> out(count_);
     for (std::size_t k = 0; k < count_; ++k) out[k] = checked(node_.value()[k], k, nullptr, nullptr);
@@ -84,18 +78,11 @@ class ColumnReader {
   }
 
  private:
-  void put_row(const json& row, std::size_t k, const std::size_t* i, std::size_t width, bool as_float64,
-               ByteWriter& out) const {
+  void put_row(const json& row, std::size_t k, const std::size_t* i, std::size_t width, ByteWriter& out) const {
     if (!row.is_array() || row.size() != width) {
       element(k, i).fail("must be an array of " + std::to_string(width) + " numbers");
     }
-    for (std::size_t j = 0; j < width; ++j) {
-      const double value = checked(row[j], k, i, &j);
-      if (as_float64)
-        out.put_float64(value);
-      else
-        out.put_float32(value);
-    }
+    for (std::size_t j = 0; j < width; ++j) out.put_float32(checked(row[j], k, i, &j));
   }
 
   double checked(const json& value, std::size_t k, const std::size_t* i, const std::size_t* j) const {
@@ -115,6 +102,13 @@ class ColumnReader {
   JsonNode node_;
   std::size_t count_;
 };
+
+// Base64 of the values as little-endian float64.
+std::string pack_float64(const std::vector<double>& values) {
+  ByteWriter out(values.size() * 8);
+  for (const double value : values) out.put_float64(value);
+  return out.base64();
+}
 
 RunListing read_listing(const JsonNode& root, std::size_t robot_count) {
   const JsonNode summary = root.at("summary");
@@ -157,8 +151,7 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
   if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
   const auto count = static_cast<std::size_t>(count_value);
 
-  const ColumnReader t(frames, "t", count);
-  const std::vector<double> times = t.numbers();
+  const std::vector<double> times = ColumnReader(frames, "t", count).numbers();
   for (std::size_t k = 1; k < count; ++k) {
     if (!(times[k] > times[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
   }
@@ -174,9 +167,9 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
       {"frames",
        {
            {"count", count},
-           {"t", t.pack_numbers()},
-           {"payload_position", ColumnReader(frames, "payload_position", count).pack_rows(3, false)},
-           {"payload_orientation", ColumnReader(frames, "payload_orientation", count).pack_rows(4, false)},
+           {"t", pack_float64(times)},
+           {"payload_position", ColumnReader(frames, "payload_position", count).pack_rows(3)},
+           {"payload_orientation", ColumnReader(frames, "payload_orientation", count).pack_rows(4)},
            {"robot_positions", ColumnReader(frames, "robot_positions", count).pack_nested_rows(robot_count, 3)},
        }},
   };
