@@ -14,6 +14,7 @@ add_library(cotransport_core
   trajectory/regression.cpp
   common/atomic_file.cpp
   common/json_node.cpp
+  common/number_text.cpp
   common/rotation.cpp
 )
 target_include_directories(cotransport_core PUBLIC ${PROJECT_SOURCE_DIR})

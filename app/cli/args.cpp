@@ -1,8 +1,9 @@
 #include "app/cli/args.h"
 
-#include <cmath>
 #include <iostream>
 #include <sstream>
+
+#include "app/common/number_text.h"
 
 namespace cot::cli {
 
@@ -60,8 +61,10 @@ std::string ArgParser::help() const {
   if (!specs_.empty()) out << "\noptions:\n";
   for (const auto& s : specs_) {
     std::string left = "  " + s.name + (s.metavar.empty() ? "" : " " + s.metavar);
-    if (left.size() < 26) left.resize(26, ' ');
-    else left += "\n" + std::string(26, ' ');
+    if (left.size() < 26)
+      left.resize(26, ' ');
+    else
+      left += "\n" + std::string(26, ' ');
     out << left << s.help << "\n";
   }
   out << "  --help                  show this help\n";
@@ -69,16 +72,9 @@ std::string ArgParser::help() const {
 }
 
 double parse_number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value))
-    throw UsageError(option + " must be a number, got '" + text + "'");
-  return value;
+  const auto value = parse_finite_double(text);
+  if (!value) throw UsageError(option + " must be a number, got '" + text + "'");
+  return *value;
 }
 
 }  // namespace cot::cli

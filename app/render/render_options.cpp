@@ -1,7 +1,8 @@
 #include "app/render/render_options.h"
 
-#include <cmath>
 #include <stdexcept>
+
+#include "app/common/number_text.h"
 
 namespace cot::render {
 namespace {
@@ -13,16 +14,10 @@ std::invalid_argument bad(const std::string& name, const std::string& value, con
 // Reads `text` as a whole number in [low, high]; errors quote `shown`, the
 // option's whole value.
 int parse_int(const std::string& name, const std::string& text, const std::string& shown, int low, int high) {
-  std::size_t used = 0;
-  long parsed = 0;
-  try {
-    parsed = std::stol(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || parsed < low || parsed > high)
+  const auto parsed = parse_long(text);
+  if (!parsed || *parsed < low || *parsed > high)
     throw bad(name, shown, "a whole number from " + std::to_string(low) + " to " + std::to_string(high));
-  return static_cast<int>(parsed);
+  return static_cast<int>(*parsed);
 }
 
 }  // namespace
@@ -64,16 +59,9 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
   } else if (name == "--fps") {
     options.fps = parse_int(name, value, value, 1, 240);
   } else if (name == "--speed") {
-    std::size_t used = 0;
-    double speed = 0.0;
-    try {
-      speed = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size() || !std::isfinite(speed) || speed <= 0.0)
-      throw bad(name, value, "a positive number");
-    options.speed = speed;
+    const auto speed = parse_finite_double(value);
+    if (!speed || *speed <= 0.0) throw bad(name, value, "a positive number");
+    options.speed = *speed;
   } else if (name == "--camera") {
     if (value == "overview")
       options.camera = CameraMode::kOverview;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "app/common/number_text.h"
+
 namespace cot {
 
 namespace {
@@ -13,14 +15,9 @@ namespace {
 // Resolves one face corner ("7", "7/2", "7//3", "-1/2/3") to a 0-based index.
 int corner_index(const std::string& token, int vertex_count) {
   const std::string head = token.substr(0, token.find('/'));
-  std::size_t used = 0;
-  long index = 0;
-  try {
-    index = std::stol(head, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != head.size()) throw std::runtime_error("bad face corner '" + token + "'");
+  const auto parsed = parse_long(head);
+  if (!parsed) throw std::runtime_error("bad face corner '" + token + "'");
+  const long index = *parsed;
   const long resolved = index < 0 ? vertex_count + index : index - 1;
   if (index == 0 || resolved < 0 || resolved >= vertex_count)
     throw std::runtime_error("face corner '" + token + "' refers to a vertex that does not exist (" +

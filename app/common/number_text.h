@@ -1,0 +1,15 @@
+#pragma once
+// Numbers read from text that must be a number and nothing else: command-line
+// values, OBJ indices. Callers word their own errors.
+
+#include <optional>
+#include <string>
+
+namespace cot {
+
+// `text` as a finite double, or nullopt when it is not one in full ("3x", "", "inf").
+std::optional<double> parse_finite_double(const std::string& text);
+// `text` as a whole number, or nullopt when it is not one in full.
+std::optional<long> parse_long(const std::string& text);
+
+}  // namespace cot
