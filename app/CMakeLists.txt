@@ -7,12 +7,16 @@ add_library(cotransport_core
   scenario/obj_mesh.cpp
   scenario/scenario.cpp
   scenario/scenario_file.cpp
+  simulation/robot_sensor.cpp
+  simulation/robot_actuator.cpp
+  simulation/robot_stack.cpp
   simulation/simulate.cpp
   trajectory/trajectory.cpp
   trajectory/theory.cpp
   trajectory/trajectory_json.cpp
   trajectory/regression.cpp
   common/atomic_file.cpp
+  common/random.cpp
   common/json_node.cpp
   common/number_text.cpp
   common/rotation.cpp

@@ -51,6 +51,7 @@ struct BodyState {
   Eigen::Vector3d v_WC = Eigen::Vector3d::Zero();  // velocity of C, world frame
   Eigen::Vector3d w_W = Eigen::Vector3d::Zero();   // angular velocity, world frame
 
+  bool is_finite() const { return X_WP.matrix().allFinite() && v_WC.allFinite() && w_W.allFinite(); }
   Eigen::Vector3d com_position(const BodySpec& spec) const { return X_WP * spec.p_PC_P; }
   // Velocity of the body-fixed point currently at p_W.
   Eigen::Vector3d point_velocity(const BodySpec& spec, const Eigen::Vector3d& p_W) const {

@@ -76,7 +76,8 @@ RigidMass combine(const std::vector<RigidMass>& bodies) {
 
 MassProperties compute_mass_properties(const Shape& shape, double payload_mass,
                                        const std::optional<Mat3>& inertia_override, double robot_mass,
-                                       const std::vector<Vec3>& robot_positions) {
+                                       const std::vector<Vec3>& robot_positions,
+                                       const std::vector<Mat3>& robot_inertias) {
   std::vector<RigidMass> parts;
   for (const auto& leaf : flatten(shape, payload_mass))
     parts.push_back(transformed(primitive_mass(leaf.shape, leaf.mass), leaf.X_PS));
@@ -85,7 +86,8 @@ MassProperties compute_mass_properties(const Shape& shape, double payload_mass,
   if (inertia_override) out.payload.inertia = *inertia_override;
 
   std::vector<RigidMass> system{out.payload};
-  for (const auto& p : robot_positions) system.push_back({robot_mass, p, Mat3::Zero()});
+  for (std::size_t i = 0; i < robot_positions.size(); ++i)
+    system.push_back({robot_mass, robot_positions[i], robot_inertias.empty() ? Mat3::Zero() : robot_inertias[i]});
   out.system = combine(system);
   return out;
 }

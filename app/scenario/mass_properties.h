@@ -30,16 +30,19 @@ struct MeshMoments {
 };
 MeshMoments mesh_moments(const TriangleMesh& mesh);
 
-// The payload, and the payload with the robots as point masses (the paper's
-// model), both in the payload frame P.
+// The payload, and the payload with the robots (point masses, the paper's
+// model, unless they have an inertia of their own), both in the payload frame P.
 struct MassProperties {
   RigidMass payload;  // com = O, inertia about O
   RigidMass system;   // com = C, inertia about C (the paper's J, Eq. 1)
 };
 
 // `inertia_override` replaces the payload's computed inertia about O.
+// `robot_inertias`: each robot's own inertia about its centre in P's axes,
+// one per robot, or empty for point-mass robots.
 MassProperties compute_mass_properties(const Shape& shape, double payload_mass,
                                        const std::optional<Mat3>& inertia_override, double robot_mass,
-                                       const std::vector<Vec3>& robot_positions);
+                                       const std::vector<Vec3>& robot_positions,
+                                       const std::vector<Mat3>& robot_inertias = {});
 
 }  // namespace cot

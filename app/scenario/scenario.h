@@ -1,6 +1,7 @@
 #pragma once
 // A scenario as loaded and validated: plain data, SI units.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -25,6 +26,32 @@ struct PayloadSpec {
 struct RobotSpec {
   Vec3 position = Vec3::Zero();  // payload frame
   std::optional<Vec3> grip;      // payload frame
+  // The robot's frame B_i relative to P, roll, pitch, yaw; [0, 0, 0] when
+  // absent (kept optional so that a file without it echoes as it was).
+  std::optional<Vec3> orientation;
+};
+
+// Robot effects (docs/scenario-format.md, "Robot effects"): every one is off
+// when its key is absent, and the run is then the paper's ideal model.
+struct RobotInertia {
+  enum class Kind { kPoint, kCube, kMoments };
+  Kind kind = Kind::kPoint;
+  Vec3 moments = Vec3::Zero();  // kMoments: principal moments about the robot centre, robot frame
+};
+
+struct SensingSpec {
+  double position_noise = 0.0;  // σ per axis, m
+  double velocity_noise = 0.0;  // σ per axis, m/s
+  double delay = 0.0;           // s, a whole number of physics steps
+  std::uint64_t seed = 0;
+};
+
+enum class FaultMode { kOff, kStuck };
+
+struct FaultSpec {
+  std::size_t robot = 0;  // index into Scenario::robots
+  double time = 0.0;      // s; acts from the first control update at or after it
+  FaultMode mode = FaultMode::kOff;
 };
 
 struct SimulationSpec {
@@ -49,16 +76,27 @@ struct Scenario {
   PayloadSpec payload;
   double robot_mass = 0.0;
   double robot_size = 0.0;
+  RobotInertia robot_inertia;
+  std::optional<Vec3> thrust_limit;  // N along the robot's own x, y, z
+  std::optional<SensingSpec> sensing;
   std::vector<RobotSpec> robots;
   controllers::ControllerConfig controller;
+  std::optional<double> control_rate;  // Hz; absent: every physics step
+  std::vector<FaultSpec> faults;
   Vec3 target = Vec3::Zero();
   SimulationSpec simulation;
   std::optional<ExpectSpec> expect;
 
   std::vector<Vec3> robot_positions() const;
+  // R_PB_i: robot i's frame in the payload frame.
+  Mat3 robot_rotation(std::size_t i) const;
+  // Robot i's own inertia about its centre, in the payload frame's axes
+  // (zero for point robots).
+  Mat3 robot_inertia_P(std::size_t i) const;
 };
 
-// The payload's and the whole team's mass properties (robots as point masses).
+// The payload's and the whole team's mass properties (robots as point masses
+// plus, with `robot.inertia`, their own inertia about their centres).
 MassProperties compute_mass_properties(const Scenario& scenario);
 
 }  // namespace cot

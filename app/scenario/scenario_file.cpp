@@ -31,8 +31,8 @@ class Loader {
 
   Scenario load(const json& document) {
     const JsonNode root(document, "", file_);
-    root.expect_object(
-        {"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation", "expect"});
+    root.expect_object({"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation",
+                        "faults", "expect"});
     Scenario s;
     s.source = source_;
     const JsonNode format = root.at("format");
@@ -41,25 +41,36 @@ class Loader {
     s.title = root.find("title") ? root.at("title").string() : s.name;
 
     const JsonNode robot = root.at("robot");
-    robot.expect_object({"mass", "size"});
+    robot.expect_object({"mass", "size", "inertia", "thrust_limit", "sensing"});
     s.robot_mass = robot.at("mass").positive();
     s.robot_size = robot.at("size").positive();
+    if (auto inertia = robot.find("inertia")) s.robot_inertia = parse_robot_inertia(*inertia);
+    if (auto limit = robot.find("thrust_limit")) s.thrust_limit = limit->positive_vec3();
 
     const JsonNode robots = root.at("robots");
     if (robots.array_size() == 0) robots.fail("must list at least one robot");
     for (std::size_t i = 0; i < robots.array_size(); ++i) {
       const JsonNode r = robots.element(i);
-      r.expect_object({"position", "grip"});
+      r.expect_object({"position", "grip", "orientation"});
       RobotSpec spec;
       spec.position = r.at("position").vec3();
       if (auto grip = r.find("grip")) spec.grip = grip->vec3();
+      if (auto orientation = r.find("orientation")) spec.orientation = orientation->vec3();
       s.robots.push_back(spec);
     }
 
     s.payload = parse_payload(root.at("payload"));
-    s.controller = parse_controller(root.at("controller"));
+    const JsonNode controller = root.at("controller");
+    s.controller = parse_controller(controller);
     s.target = root.at("target").vec3();
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
+    // Rates and delays are checked against the timestep, so after it.
+    if (auto rate = controller.find("rate")) {
+      s.control_rate = rate->positive();
+      whole_steps(*rate, 1.0 / *s.control_rate, s.simulation.timestep, "its period 1/rate");
+    }
+    if (auto sensing = robot.find("sensing")) s.sensing = parse_sensing(*sensing, s.simulation.timestep);
+    if (auto faults = root.find("faults")) s.faults = parse_faults(*faults, s.robots.size());
     if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
     return s;
   }
@@ -208,8 +219,76 @@ class Loader {
     if (!node.value().is_object()) node.fail("must be an object");
     const JsonNode type = node.at("type");
     if (type.string() != "pd") type.fail("must be \"pd\"");
-    node.expect_object({"type", "kp", "kd"});
+    node.expect_object({"type", "kp", "kd", "rate"});
     return controllers::PdGains{node.at("kp").positive(), node.at("kd").positive()};
+  }
+
+  static RobotInertia parse_robot_inertia(const JsonNode& node) {
+    if (node.value().is_string()) {
+      const std::string kind = node.string();
+      if (kind == "point") return {RobotInertia::Kind::kPoint, Vec3::Zero()};
+      if (kind == "cube") return {RobotInertia::Kind::kCube, Vec3::Zero()};
+      node.fail("must be \"point\", \"cube\" or [Ixx, Iyy, Izz]");
+    }
+    if (!node.value().is_array()) node.fail("must be \"point\", \"cube\" or [Ixx, Iyy, Izz]");
+    const Vec3 moments = node.positive_vec3();
+    // Any real body has I1 + I2 >= I3 for its principal moments.
+    if (moments.sum() - moments.maxCoeff() < moments.maxCoeff() * (1.0 - 1e-9))
+      node.fail("is not a physical inertia: principal moments violate I1 + I2 >= I3");
+    return {RobotInertia::Kind::kMoments, moments};
+  }
+
+  // `seconds` must be a whole number (>= 1 for a period) of physics steps,
+  // within 1e-9 relative: the loop counts steps, never adds times.
+  static void whole_steps(const JsonNode& node, double seconds, double timestep, const char* what) {
+    const double steps = seconds / timestep;
+    const double whole = std::round(steps);
+    if (std::abs(steps - whole) > 1e-9 * std::max(steps, 1.0))
+      node.fail(std::string("must make ") + what + " a whole number of physics steps (" + json(seconds).dump() +
+                " s is " + json(steps).dump() + " steps of simulation.timestep " + json(timestep).dump() + " s)");
+  }
+
+  static std::uint64_t non_negative_integer(const JsonNode& node) {
+    const double x = node.non_negative();
+    if (x != std::floor(x) || x > 9007199254740992.0) node.fail("must be a whole number from 0 to 2^53");
+    return static_cast<std::uint64_t>(x);
+  }
+
+  static SensingSpec parse_sensing(const JsonNode& node, double timestep) {
+    node.expect_object({"position_noise", "velocity_noise", "delay", "seed"});
+    SensingSpec s;
+    if (auto sigma = node.find("position_noise")) s.position_noise = sigma->non_negative();
+    if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->non_negative();
+    if (auto delay = node.find("delay")) {
+      s.delay = delay->non_negative();
+      whole_steps(*delay, s.delay, timestep, "it");
+    }
+    if (auto seed = node.find("seed")) s.seed = non_negative_integer(*seed);
+    return s;
+  }
+
+  static std::vector<FaultSpec> parse_faults(const JsonNode& node, std::size_t robot_count) {
+    std::vector<FaultSpec> faults;
+    for (std::size_t j = 0; j < node.array_size(); ++j) {
+      const JsonNode f = node.element(j);
+      f.expect_object({"robot", "time", "mode"});
+      FaultSpec fault;
+      const JsonNode robot = f.at("robot");
+      fault.robot = static_cast<std::size_t>(non_negative_integer(robot));
+      if (fault.robot >= robot_count)
+        robot.fail("must name a robot from 0 to " + std::to_string(robot_count - 1) + " (robots has " +
+                   std::to_string(robot_count) + ")");
+      for (const auto& earlier : faults)
+        if (earlier.robot == fault.robot) robot.fail("names a robot that already has a fault (one fault per robot)");
+      fault.time = f.at("time").non_negative();
+      const JsonNode mode = f.at("mode");
+      const std::string m = mode.string();
+      if (m == "off") fault.mode = FaultMode::kOff;
+      else if (m == "stuck") fault.mode = FaultMode::kStuck;
+      else mode.fail("must be \"off\" or \"stuck\"");
+      faults.push_back(fault);
+    }
+    return faults;
   }
 
   static SimulationSpec parse_simulation(const JsonNode& node, std::size_t robot_count) {
@@ -302,21 +381,49 @@ ordered_json scenario_to_json(const Scenario& s) {
   for (const auto& r : s.robots) {
     ordered_json robot = {{"position", vec_json(r.position)}};
     if (r.grip) robot["grip"] = vec_json(*r.grip);
+    if (r.orientation) robot["orientation"] = vec_json(*r.orientation);
     robots.push_back(robot);
   }
+  // Effect keys are echoed only when the file has them, so that a scenario
+  // without effects gives the bytes it gave before they existed.
+  ordered_json robot = {{"mass", s.robot_mass}, {"size", s.robot_size}};
+  switch (s.robot_inertia.kind) {
+    case RobotInertia::Kind::kPoint:
+      break;
+    case RobotInertia::Kind::kCube:
+      robot["inertia"] = "cube";
+      break;
+    case RobotInertia::Kind::kMoments:
+      robot["inertia"] = vec_json(s.robot_inertia.moments);
+      break;
+  }
+  if (s.thrust_limit) robot["thrust_limit"] = vec_json(*s.thrust_limit);
+  if (s.sensing)
+    robot["sensing"] = {{"position_noise", s.sensing->position_noise},
+                        {"velocity_noise", s.sensing->velocity_noise},
+                        {"delay", s.sensing->delay},
+                        {"seed", s.sensing->seed}};
   const auto& pd = std::get<controllers::PdGains>(s.controller);
+  ordered_json controller = {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}};
+  if (s.control_rate) controller["rate"] = *s.control_rate;
   ordered_json out = {{"format", kScenarioFormat},
                       {"name", s.name},
                       {"title", s.title},
                       {"payload", payload},
-                      {"robot", {{"mass", s.robot_mass}, {"size", s.robot_size}}},
+                      {"robot", robot},
                       {"robots", robots},
-                      {"controller", {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}}},
+                      {"controller", controller},
                       {"target", vec_json(s.target)},
                       {"simulation",
                        {{"duration", s.simulation.duration},
                         {"timestep", s.simulation.timestep},
                         {"output_rate", s.simulation.output_rate}}}};
+  if (!s.faults.empty()) {
+    ordered_json faults = ordered_json::array();
+    for (const auto& f : s.faults)
+      faults.push_back({{"robot", f.robot}, {"time", f.time}, {"mode", f.mode == FaultMode::kOff ? "off" : "stuck"}});
+    out["faults"] = faults;
+  }
   if (s.expect) {
     ordered_json e = {{"final_error_norm", s.expect->final_error_norm}, {"tolerance", s.expect->tolerance}};
     if (s.expect->settled) e["settled"] = *s.expect->settled;

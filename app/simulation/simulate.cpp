@@ -2,15 +2,14 @@
 
 #include <cmath>
 
+#include "app/common/json_node.h"
+#include "app/simulation/robot_stack.h"
 #include "app/trajectory/theory.h"
 #include "physics/rigid_assembly.h"
 
 namespace cot {
 
 namespace {
-
-controllers::Vector3 to_array(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 to_vec(const controllers::Vector3& a) { return {a[0], a[1], a[2]}; }
 
 Eigen::Isometry3d pose(const Vec3& position, const Vec3& rpy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -73,13 +72,19 @@ physics::BodySpec body_spec(const Scenario& scenario, const MassProperties& mass
     geometry->payload_parts.push_back(drawing_part(leaf));
   }
   const Vec3 half_cube = Vec3::Constant(0.5 * scenario.robot_size);
-  for (const auto& robot : scenario.robots) {
-    spec.parts.push_back({physics::CollisionBox{half_cube}, Eigen::Isometry3d(Eigen::Translation3d(robot.position))});
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    const RobotSpec& robot = scenario.robots[i];
+    Eigen::Isometry3d X_PB = Eigen::Isometry3d::Identity();
+    X_PB.linear() = scenario.robot_rotation(i);
+    X_PB.translation() = robot.position;
+    spec.parts.push_back({physics::CollisionBox{half_cube}, X_PB});
     geometry->robot_positions.push_back(robot.position);
     geometry->robot_grips.push_back(robot.grip);
+    geometry->robot_orientations.push_back(Eigen::Quaterniond(X_PB.linear()).normalized());
   }
   geometry->payload_com = mass.payload.com;
   geometry->robot_size = scenario.robot_size;
+  geometry->thrust_limit = scenario.thrust_limit;
   return spec;
 }
 
@@ -111,6 +116,65 @@ class FrameSchedule {
   long long next_frame_ = 0;
 };
 
+long long whole_steps(double seconds, double timestep) { return std::llround(seconds / timestep); }
+
+std::vector<std::string> effects_in_force(const Scenario& scenario) {
+  std::vector<std::string> names;
+  if (scenario.robot_inertia.kind != RobotInertia::Kind::kPoint) names.push_back("robot_inertia");
+  if (scenario.thrust_limit) names.push_back("thrust_limit");
+  if (scenario.control_rate && whole_steps(1.0 / *scenario.control_rate, scenario.simulation.timestep) > 1)
+    names.push_back("control_rate");
+  if (scenario.sensing && scenario.sensing->delay > 0.0) names.push_back("sensing_delay");
+  if (scenario.sensing && (scenario.sensing->position_noise > 0.0 || scenario.sensing->velocity_noise > 0.0))
+    names.push_back("sensing_noise");
+  if (!scenario.faults.empty()) names.push_back("faults");
+  return names;
+}
+
+void record_robot_effects(const std::vector<RobotStack>& robots, Trajectory* tr) {
+  std::vector<Vec3> commanded;
+  std::vector<std::uint8_t> states, clipped;
+  for (const auto& robot : robots) {
+    commanded.push_back(robot.commanded_W());
+    states.push_back(static_cast<std::uint8_t>(robot.actuator().state()));
+    clipped.push_back(robot.actuator().clipped() ? 1 : 0);
+  }
+  tr->robot_commanded_forces.push_back(std::move(commanded));
+  tr->robot_states.push_back(std::move(states));
+  tr->robot_clipped.push_back(std::move(clipped));
+}
+
+// What the theory needs that the frames do not hold.
+TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const std::vector<RobotStack>& robots,
+                     bool effects) {
+  TeamModel model;
+  const auto& pd = std::get<controllers::PdGains>(scenario.controller);
+  model.kp = pd.kp;
+  model.kd = pd.kd;
+  model.mass = mass.system.mass;
+  model.com = mass.system.com;
+  model.inertia = mass.system.inertia;
+  model.robot_orientations_P.reserve(robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) model.robot_orientations_P.push_back(scenario.robot_rotation(i));
+  model.thrust_limit = scenario.thrust_limit;
+  model.noisy = scenario.sensing && (scenario.sensing->position_noise > 0.0 || scenario.sensing->velocity_noise > 0.0);
+  model.duration = scenario.simulation.duration;
+  if (!effects) return model;
+  EffectsSummary e;
+  e.in_force = effects_in_force(scenario);
+  for (const auto& fault : scenario.faults) {
+    const auto& actuator = robots[fault.robot].actuator();
+    e.faults.push_back({fault.robot, fault.mode == FaultMode::kOff ? "off" : "stuck", fault.time, actuator.fault_time()});
+  }
+  for (const auto& robot : robots) {
+    const ThrustRecord& r = robot.record();
+    e.robots.push_back({r.peak_B, r.updates ? static_cast<double>(r.clipped) / static_cast<double>(r.updates) : 0.0,
+                        r.impulse});
+  }
+  model.effects = std::move(e);
+  return model;
+}
+
 }  // namespace
 
 long long step_count(const SimulationSpec& simulation) {
@@ -126,52 +190,55 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   tr.target = scenario.target;
   physics::RigidAssembly body(body_spec(scenario, mass, &tr.geometry), initial_state(scenario.payload, mass));
 
-  const std::size_t n = scenario.robots.size();
-  std::vector<std::unique_ptr<controllers::Controller>> robot_controllers;
-  for (std::size_t i = 0; i < n; ++i) robot_controllers.push_back(make_controller(scenario.controller));
-  const auto* pd = std::get_if<controllers::PdGains>(&scenario.controller);
-
   const double dt = scenario.simulation.timestep;
+  const long long period = scenario.control_rate ? whole_steps(1.0 / *scenario.control_rate, dt) : 1;
+  const long long delay = scenario.sensing ? whole_steps(scenario.sensing->delay, dt) : 0;
+  const std::size_t n = scenario.robots.size();
+  std::vector<RobotStack> robots;
+  robots.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) robots.emplace_back(i, scenario, make_controller(scenario.controller), delay);
+  const bool effects = !effects_in_force(scenario).empty();
+
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);
-  std::vector<Vec3> x(n), u(n);
+  std::vector<Vec3> x(n), f(n);
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
     const physics::BodyState state = body.state();
+    if (!state.is_finite())
+      throw InputError(scenario.source.string() + ": the simulated state stopped being finite at t = " +
+                       std::to_string(t) + " s (step " + std::to_string(step) +
+                       "): the values in the file make the motion blow up; lower simulation.timestep, the gains "
+                       "or the initial speeds");
+    const Eigen::Matrix3d R = state.X_WP.linear();
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = state.X_WP * scenario.robots[i].position;
-      controllers::RobotSensing sensing;
-      sensing.time = t;
-      sensing.position = to_array(x[i]);
-      sensing.velocity = to_array(state.point_velocity(body.spec(), x[i]));
-      sensing.target = to_array(scenario.target);
-      u[i] = to_vec(robot_controllers[i]->compute(sensing));
+      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]));
     }
+    if (step % period == 0)
+      for (auto& robot : robots) robot.control(t, scenario.target, R);
+    const double step_length = step < steps ? dt : 0.0;
+    for (std::size_t i = 0; i < n; ++i) f[i] = robots[i].step_force(R, step_length);
 
     if (schedule.due(step)) {
-      const Eigen::Matrix3d R = state.X_WP.linear();
       Eigen::Quaterniond q(R);
       if (!tr.payload_orientation.empty() && q.dot(tr.payload_orientation.back()) < 0.0) q.coeffs() = -q.coeffs();
       const Vec3 O_W = state.X_WP * mass.payload.com;
-      const Vec3 w_P = R.transpose() * state.w_W;
-      Vec3 offsets = Vec3::Zero();
-      for (const auto& xi : x) offsets += xi - scenario.target;
       tr.t.push_back(t);
       tr.payload_position.push_back(O_W);
       tr.payload_orientation.push_back(q);
       tr.payload_velocity.push_back(state.point_velocity(body.spec(), O_W));
-      tr.payload_angular_velocity.push_back(w_P);
+      tr.payload_angular_velocity.push_back(R.transpose() * state.w_W);
       tr.robot_positions.push_back(x);
-      tr.robot_forces.push_back(u);
-      tr.lyapunov.push_back(pd ? lyapunov_pd(pd->kp, n, offsets, mass.system.mass, state.v_WC, w_P, mass.system.inertia)
-                               : std::nan(""));
+      tr.robot_forces.push_back(f);
+      if (effects) record_robot_effects(robots, &tr);
     }
     if (step == steps) break;
-    for (std::size_t i = 0; i < n; ++i) body.apply_force(u[i], x[i]);
+    for (std::size_t i = 0; i < n; ++i) body.apply_force(f[i], x[i]);
     body.step(dt);
   }
   tr.summary.steps = steps;
-  summarize(&tr, settle_rule);
+  summarize(&tr, settle_rule, team_model(scenario, mass, robots, effects));
   return tr;
 }
 

@@ -28,14 +28,57 @@ struct Settling {
   std::optional<double> time;
 };
 
+// The ideal-model rule (docs/trajectory-format.md): at rest at the last frame,
+// the active robots' centroid on the target, then the band test backwards.
 Settling assess_settling(const Trajectory& trajectory, const SettleRule& rule);
+
+// Share of the run's time, at its end, over which noisy runs are judged.
+inline constexpr double kNoiseWindowShare = 0.25;
+
+// The rule for runs with sensing noise, which never come to rest: over the
+// final window, the mean of e_o in its first half and in its second half
+// must agree within `position_band` (and the mean rotation within
+// `angle_band`), and the active robots' mean centroid must be within
+// `position_band` of the target, so a drifting or swinging payload is not
+// settled. Settling time: the earliest frame from which e_o stays within
+// max(position_band, 4·σ) of the window's mean.
+Settling assess_noisy_settling(const Trajectory& trajectory, const SettleRule& rule, NoiseStatistics* statistics);
+
+// The closed loop of Eqs. (2)–(4) linearized about the equilibrium at
+// attitude R_WP: the slowest decay time constant (1 / −Re λ, s) of the modes
+// that are mostly translation and of those mostly rotation; infinity for an
+// undamped or growing mode. Zero eigenvalues (orientation is neutral: every
+// attitude is an equilibrium) are not modes that decay and are left out.
+struct DecayTimes {
+  double translation = 0.0;
+  double rotation = 0.0;
+};
+DecayTimes slowest_decay(const std::vector<Vec3>& active_robots_C, const Mat3& R_WP, double mass, const Mat3& J_C,
+                         double kp, double kd);
 
 // Teams for which the paper's LaSalle argument does not give convergence:
 // with one robot or all robots on one line, rotation about that line is not
 // damped (Q of Eq. 20 is only semidefinite).
 std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_P);
 
-// Fills trajectory->summary from its frames and geometry.
-void summarize(Trajectory* trajectory, const SettleRule& rule);
+// What the theory needs beyond the frames and the geometry.
+struct TeamModel {
+  double kp = 0.0;
+  double kd = 0.0;
+  double mass = 0.0;                      // whole system
+  Vec3 com = Vec3::Zero();                // C in P
+  Mat3 inertia = Mat3::Zero();            // about C, P's axes
+  std::vector<Mat3> robot_orientations_P; // R_PB_i
+  std::optional<Vec3> thrust_limit;
+  bool noisy = false;
+  double duration = 0.0;  // the run's simulated length (s)
+  // The effects in force, faults and thrust records from the step loop;
+  // empty for the ideal model. summarize() adds the prediction and noise.
+  std::optional<EffectsSummary> effects;
+};
+
+// Fills trajectory->summary (and the lyapunov column) from its frames, its
+// geometry and `model`.
+void summarize(Trajectory* trajectory, const SettleRule& rule, const TeamModel& model);
 
 }  // namespace cot

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +34,9 @@ struct TeamGeometry {
   double robot_size = 0.0;            // cube edge
   std::vector<Vec3> robot_positions;  // robot centres in P
   std::vector<std::optional<Vec3>> robot_grips;
+  // Robot frames B_i in P; identity unless the scenario turns them.
+  std::vector<Eigen::Quaterniond> robot_orientations;
+  std::optional<Vec3> thrust_limit;  // N per axis of each robot's own frame
 };
 
 // Thresholds of the settling rule, documented in docs/trajectory-format.md.
@@ -44,11 +48,53 @@ struct SettleRule {
   double angle_band = 1e-3;      // settling band around the final orientation (rad)
 };
 
+// What a robot's thrusters do; frames store it as this integer.
+enum class RobotState : std::uint8_t { kActive = 0, kOff = 1, kStuck = 2 };
+
+// Robot effects over a run (docs/trajectory-format.md, `summary.effects`);
+// present only when the scenario has an effect in force.
+struct RobotThrust {
+  Vec3 peak_force = Vec3::Zero();  // largest |f| per axis of the robot's own frame (N)
+  double clipped_share = 0.0;      // share of its active control updates the limit clipped
+  double impulse = 0.0;            // ∫|f| dt over the run (N·s)
+};
+
+struct FaultEvent {
+  std::size_t robot = 0;
+  std::string mode;               // "off" or "stuck"
+  double time = 0.0;              // as the scenario asked
+  std::optional<double> acted_at; // the control update it took effect at; empty if after the run
+};
+
+// Statistics of e_o over the final window: the last kNoiseWindowShare of the
+// run's time (docs/trajectory-format.md).
+struct NoiseStatistics {
+  double window_start = 0.0;
+  double window_end = 0.0;
+  Vec3 error_mean = Vec3::Zero();
+  double error_mean_norm = 0.0;  // |mean e_o|
+  Vec3 error_std = Vec3::Zero(); // per axis
+};
+
+struct EffectsSummary {
+  // Names of the effects in force: "robot_inertia", "thrust_limit",
+  // "control_rate", "sensing_delay", "sensing_noise", "faults".
+  std::vector<std::string> in_force;
+  // Which prediction summary.predicted_error is, or why there is none.
+  std::string prediction;
+  std::vector<FaultEvent> faults;
+  std::vector<RobotThrust> robots;
+  std::optional<NoiseStatistics> noise;
+};
+
 struct Summary {
   Vec3 final_error = Vec3::Zero();  // e_o = x_o - x_d at the last frame
   double final_error_norm = 0.0;
-  Vec3 predicted_error = Vec3::Zero();    // e_o* = -(1/N) R_final ρ_o
-  double predicted_error_norm = 0.0;      // |ρ_o| / N
+  // Whether the theory predicts the final error. Without robot effects it
+  // always does; with a stuck robot, or every robot off, it does not.
+  bool has_prediction = true;
+  Vec3 predicted_error = Vec3::Zero();    // e_o* = -(1/N) R_final ρ_o (active robots only after `off` faults)
+  double predicted_error_norm = 0.0;      // |ρ_o| / N (likewise)
   Vec3 rho_o = Vec3::Zero();              // Σ r_{i,o}, payload frame
   Vec3 final_orientation = Vec3::Zero();  // roll, pitch, yaw
   bool settled = false;
@@ -56,6 +102,7 @@ struct Summary {
   SettleRule settle_rule;               // the thresholds that decided `settled`
   std::vector<std::string> warnings;
   long long steps = 0;  // physics steps taken
+  std::optional<EffectsSummary> effects;
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].
@@ -71,8 +118,14 @@ struct Trajectory {
   std::vector<Vec3> payload_velocity;                   // of O, world
   std::vector<Vec3> payload_angular_velocity;           // payload frame
   std::vector<std::vector<Vec3>> robot_positions;       // [frame][robot], world
-  std::vector<std::vector<Vec3>> robot_forces;          // [frame][robot], world
+  std::vector<std::vector<Vec3>> robot_forces;          // [frame][robot], world, as applied
   std::vector<double> lyapunov;                         // V, Eq. (16)
+  // With robot effects only (empty otherwise): what each controller asked for
+  // (world), each robot's RobotState as an integer, and whether the thrust it
+  // held at that frame was clipped.
+  std::vector<std::vector<Vec3>> robot_commanded_forces;
+  std::vector<std::vector<std::uint8_t>> robot_states;
+  std::vector<std::vector<std::uint8_t>> robot_clipped;
 
   Summary summary;
 

@@ -28,15 +28,35 @@ ordered_json mat(const Eigen::Matrix3d& m) {
 }
 ordered_json quat(const Eigen::Quaterniond& q) { return ordered_json::array({q.x(), q.y(), q.z(), q.w()}); }
 
+ordered_json effects_json(const EffectsSummary& e) {
+  ordered_json faults = ordered_json::array();
+  for (const auto& f : e.faults)
+    faults.push_back({{"robot", f.robot},
+                      {"mode", f.mode},
+                      {"time", f.time},
+                      {"acted_at", f.acted_at ? ordered_json(*f.acted_at) : ordered_json(nullptr)}});
+  ordered_json robots = ordered_json::array();
+  for (const auto& r : e.robots)
+    robots.push_back({{"peak_force", vec(r.peak_force)}, {"clipped_share", r.clipped_share}, {"impulse", r.impulse}});
+  ordered_json out = {{"in_force", e.in_force}, {"prediction", e.prediction}, {"faults", faults}, {"robots", robots}};
+  if (e.noise)
+    out["noise"] = {{"window", ordered_json::array({e.noise->window_start, e.noise->window_end})},
+                    {"error_mean", vec(e.noise->error_mean)},
+                    {"error_mean_norm", e.noise->error_mean_norm},
+                    {"error_std", vec(e.noise->error_std)}};
+  return out;
+}
+
 ordered_json summary_json(const Trajectory& tr) {
   const Summary& s = tr.summary;
-  return {{"robot_count", tr.robot_count()},
+  const auto or_null = [&](const ordered_json& value) { return s.has_prediction ? value : ordered_json(nullptr); };
+  ordered_json out = {{"robot_count", tr.robot_count()},
           {"steps", s.steps},
           {"final_time", tr.t.back()},
           {"final_error", vec(s.final_error)},
           {"final_error_norm", s.final_error_norm},
-          {"predicted_error", vec(s.predicted_error)},
-          {"predicted_error_norm", s.predicted_error_norm},
+          {"predicted_error", or_null(vec(s.predicted_error))},
+          {"predicted_error_norm", or_null(s.predicted_error_norm)},
           {"rho_o", vec(s.rho_o)},
           {"final_orientation", vec(s.final_orientation)},
           {"settled", s.settled},
@@ -48,6 +68,8 @@ ordered_json summary_json(const Trajectory& tr) {
             {"position_band", s.settle_rule.position_band},
             {"angle_band", s.settle_rule.angle_band}}},
           {"warnings", s.warnings}};
+  if (s.effects) out["effects"] = effects_json(*s.effects);
+  return out;
 }
 
 ordered_json rigid_mass_json(const RigidMass& m) {
@@ -97,11 +119,18 @@ ordered_json geometry_json(const TeamGeometry& g) {
     parts.push_back(part);
   }
   ordered_json robots = ordered_json::array();
-  for (std::size_t i = 0; i < g.robot_positions.size(); ++i)
-    robots.push_back({{"position", vec(g.robot_positions[i])},
-                      {"grip", g.robot_grips[i] ? vec(*g.robot_grips[i]) : ordered_json(nullptr)}});
-  return {
+  for (std::size_t i = 0; i < g.robot_positions.size(); ++i) {
+    ordered_json robot = {{"position", vec(g.robot_positions[i])},
+                          {"grip", g.robot_grips[i] ? vec(*g.robot_grips[i]) : ordered_json(nullptr)}};
+    // Only turned robots carry an orientation, so that other files keep their bytes.
+    const Eigen::Quaterniond& q = g.robot_orientations[i];
+    if (q.coeffs() != Eigen::Quaterniond::Identity().coeffs()) robot["orientation"] = quat(q);
+    robots.push_back(robot);
+  }
+  ordered_json out = {
       {"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
+  if (g.thrust_limit) out["thrust_limit"] = vec(*g.thrust_limit);
+  return out;
 }
 
 // Frames are most of a run's output. They are written straight into one
@@ -186,6 +215,21 @@ std::string frames_text(const Trajectory& tr) {
   };
   robots("robot_positions", tr.robot_positions);
   robots("robot_forces", tr.robot_forces);
+  if (!tr.robot_states.empty()) {
+    const auto flags = [&](const char* key, const std::vector<std::vector<std::uint8_t>>& column) {
+      w.column(key, count, [&](std::size_t k) {
+        w.text() += '[';
+        for (std::size_t i = 0; i < column[k].size(); ++i) {
+          if (i) w.text() += ',';
+          w.text() += static_cast<char>('0' + column[k][i]);
+        }
+        w.text() += ']';
+      });
+    };
+    robots("robot_commanded_forces", tr.robot_commanded_forces);
+    flags("robot_states", tr.robot_states);
+    flags("robot_clipped", tr.robot_clipped);
+  }
   w.column(
       "lyapunov", count,
       [&](std::size_t k) {

@@ -1,0 +1,41 @@
+#include "app/simulation/robot_sensor.h"
+
+namespace cot {
+
+RobotSensor::RobotSensor(const SensingSpec& spec, long long delay_steps, std::size_t robot_index)
+    : history_(static_cast<std::size_t>(delay_steps) + 1),
+      position_sigma_(spec.position_noise),
+      velocity_sigma_(spec.velocity_noise),
+      random_({spec.seed, robot_index}) {}
+
+void RobotSensor::observe(const Vec3& position, const Vec3& velocity) {
+  history_[static_cast<std::size_t>(observed_ % static_cast<long long>(history_.size()))] = {position, velocity};
+  ++observed_;
+}
+
+controllers::RobotSensing RobotSensor::sense(double time, const Vec3& target) {
+  const long long delay = static_cast<long long>(history_.size()) - 1;
+  const long long newest = observed_ - 1;
+  // Before t = delay the ring has not wrapped: slot 0 still holds the initial state.
+  const long long index = newest >= delay ? (newest - delay) % static_cast<long long>(history_.size()) : 0;
+  const Sample& s = history_[static_cast<std::size_t>(index)];
+  const Vec3 position = noisy(s.position, position_sigma_);
+  const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
+  controllers::RobotSensing sensing;
+  sensing.time = time;
+  sensing.position = {position.x(), position.y(), position.z()};
+  sensing.velocity = {velocity.x(), velocity.y(), velocity.z()};
+  sensing.target = {target.x(), target.y(), target.z()};
+  return sensing;
+}
+
+Vec3 RobotSensor::noisy(const Vec3& value, double sigma) {
+  // No draws at σ = 0: the stream and the sums stay exactly those of the ideal model.
+  if (sigma == 0.0) return value;
+  const double nx = random_.normal();
+  const double ny = random_.normal();
+  const double nz = random_.normal();
+  return value + sigma * Vec3(nx, ny, nz);
+}
+
+}  // namespace cot

@@ -1,0 +1,40 @@
+#pragma once
+// Stage 1 of a robot's stack: what robot i senses of itself. The true state
+// goes through a delay line (the state from `delay` ago; the initial state
+// before t = delay) and gets white Gaussian noise, drawn afresh at each
+// control update from the robot's own stream (seed, robot index).
+
+#include <cstddef>
+#include <vector>
+
+#include "app/common/random.h"
+#include "app/scenario/scenario.h"
+#include "controllers/controller.h"
+
+namespace cot {
+
+class RobotSensor {
+ public:
+  // `delay_steps`: the delay as a whole number of physics steps.
+  RobotSensor(const SensingSpec& spec, long long delay_steps, std::size_t robot_index);
+
+  // Every physics step, first: the robot's true position and velocity (world).
+  void observe(const Vec3& position, const Vec3& velocity);
+  // At a control update, after this step's observe(): what the controller gets.
+  controllers::RobotSensing sense(double time, const Vec3& target);
+
+ private:
+  struct Sample {
+    Vec3 position;
+    Vec3 velocity;
+  };
+  Vec3 noisy(const Vec3& value, double sigma);
+
+  std::vector<Sample> history_;  // ring of the last delay_steps + 1 states
+  long long observed_ = 0;
+  double position_sigma_;
+  double velocity_sigma_;
+  Random random_;
+};
+
+}  // namespace cot

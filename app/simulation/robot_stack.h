@@ -1,0 +1,51 @@
+#pragma once
+// One robot as the step loop sees it, built per robot index:
+//   sensing (delay, noise) → controller (sees only its RobotSensing) →
+//   actuator (robot frame, clipping, zero-order hold, faults).
+// The stack also keeps the robot's thrust record (peaks, clipping, impulse).
+
+#include <memory>
+
+#include "app/simulation/robot_actuator.h"
+#include "app/simulation/robot_sensor.h"
+#include "controllers/controller.h"
+
+namespace cot {
+
+// What a robot's thrusters did over a run.
+struct ThrustRecord {
+  Vec3 peak_B = Vec3::Zero();  // largest |f| per axis of the robot's frame (N)
+  long long updates = 0;       // control updates while active
+  long long clipped = 0;       // of those, how many the limit clipped
+  double impulse = 0.0;        // ∫|f| dt (N·s)
+};
+
+class RobotStack {
+ public:
+  // `R_PB`: the robot's frame in the payload frame. `delay_steps`: the
+  // sensing delay in physics steps.
+  RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
+             long long delay_steps);
+
+  // Every physics step, first: the robot's true state (world frame).
+  void observe(const Vec3& position, const Vec3& velocity) { sensor_.observe(position, velocity); }
+  // A control update at `time`, with the payload's attitude R_WP now.
+  void control(double time, const Vec3& target, const Mat3& R_WP);
+  // The world force for the step of length `dt` that starts now (dt = 0 for
+  // the last frame, which no step follows).
+  Vec3 step_force(const Mat3& R_WP, double dt);
+
+  const Vec3& commanded_W() const { return commanded_W_; }
+  const RobotActuator& actuator() const { return actuator_; }
+  const ThrustRecord& record() const { return record_; }
+
+ private:
+  Mat3 R_PB_;
+  RobotSensor sensor_;
+  std::unique_ptr<controllers::Controller> controller_;
+  RobotActuator actuator_;
+  Vec3 commanded_W_ = Vec3::Zero();
+  ThrustRecord record_;
+};
+
+}  // namespace cot
