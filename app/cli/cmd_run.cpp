@@ -16,6 +16,34 @@ namespace cot::cli {
 
 namespace {
 
+void print_effects(const EffectsSummary& e, const TeamGeometry& geometry) {
+  std::string names;
+  for (const auto& name : e.in_force) names += (names.empty() ? "" : ", ") + name;
+  std::printf("  effects         %s\n", names.c_str());
+  std::printf("  prediction      %s\n", e.prediction.c_str());
+  if (e.noise)
+    std::printf("  noise           mean |e_o| = %.6f m, sd [%.2e, %.2e, %.2e] m over t = %.4g..%.4g s\n",
+                e.noise->error_mean_norm, e.noise->error_std.x(), e.noise->error_std.y(), e.noise->error_std.z(),
+                e.noise->window_start, e.noise->window_end);
+  std::printf("  thrust          robot  peak |f| x, y, z (N)       %s clipped  impulse (N s)\n",
+              geometry.thrust_limit ? "limit x, y, z (N)        " : "");
+  for (std::size_t i = 0; i < e.robots.size(); ++i) {
+    const RobotThrust& r = e.robots[i];
+    std::printf("                  %5zu  %7.4f %7.4f %7.4f  ", i, r.peak_force.x(), r.peak_force.y(), r.peak_force.z());
+    if (geometry.thrust_limit)
+      std::printf("  %7.4f %7.4f %7.4f", geometry.thrust_limit->x(), geometry.thrust_limit->y(),
+                  geometry.thrust_limit->z());
+    std::printf("  %6.1f %%  %9.4g\n", 100.0 * r.clipped_share, r.impulse);
+  }
+  for (const auto& f : e.faults) {
+    if (f.acted_at)
+      std::printf("  fault           robot %zu %s from t = %.6g s\n", f.robot, f.mode.c_str(), *f.acted_at);
+    else
+      std::printf("  fault           robot %zu %s at t = %.6g s: after the end of the run\n", f.robot, f.mode.c_str(),
+                  f.time);
+  }
+}
+
 void print_summary(const CompletedRun& run, const std::filesystem::path& trajectory_file) {
   const Summary& s = run.trajectory.summary;
   std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
@@ -24,8 +52,10 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
               controllers::describe(run.scenario.controller).c_str());
   std::printf("  final error     |e_o|  = %.9f m  [%.6f, %.6f, %.6f]\n", s.final_error_norm, s.final_error.x(),
               s.final_error.y(), s.final_error.z());
-  std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
-              std::abs(s.final_error_norm - s.predicted_error_norm));
+  if (s.has_prediction)
+    std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
+                std::abs(s.final_error_norm - s.predicted_error_norm));
+  if (s.effects) print_effects(*s.effects, run.trajectory.geometry);
   if (s.settled)
     std::printf("  settled         yes, from t = %.3f s\n", *s.settling_time);
   else

@@ -24,7 +24,9 @@ inline constexpr double kTheoryTolerance = 1e-6;
 
 // A run that has not settled cannot be held to the equilibrium of the
 // theory: the theory check then fails, unless the scenario expects
-// `settled: false`, in which case it is not made.
+// `settled: false`, in which case it is not made. Nor is it made where the
+// theory predicts nothing exact: a stuck robot, no active robot, or sensing
+// noise (then `expect.final_error_norm` holds the final window's mean).
 std::vector<Check> check_run(const Trajectory& trajectory, const std::optional<ExpectSpec>& expect,
                              double theory_tolerance = kTheoryTolerance);
 
