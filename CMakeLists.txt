@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.22)
+cmake_minimum_required(VERSION 3.24)
 project(cotransport VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -20,7 +20,11 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(Bullet::Bullet ALIAS PkgConfig::BULLET)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The layers are static libraries, and the renderer's are linked into a
+# module that `cotransport` opens at run time (docs/architecture.md).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
+include(cmake/layers.cmake)
 add_subdirectory(controllers)
 add_subdirectory(physics)
 add_subdirectory(app)
@@ -29,3 +33,6 @@ if(COTRANSPORT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# After every target exists: what each layer links, for the boundary test.
+cotransport_write_layer_links()

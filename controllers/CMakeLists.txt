@@ -5,3 +5,4 @@ add_library(cotransport_controllers
   pd_controller.cpp
 )
 target_include_directories(cotransport_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+cotransport_layer(cotransport_controllers)

@@ -10,16 +10,17 @@ add_executable(core_tests
   simulation_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
+  trajectory_reader_test.cpp
   atomic_file_test.cpp
 )
-target_link_libraries(core_tests PRIVATE cotransport_core GTest::gtest_main)
+target_link_libraries(core_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
 add_executable(cli_tests cli_test.cpp)
-target_link_libraries(cli_tests PRIVATE GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
@@ -33,5 +34,15 @@ add_subdirectory(render)
 # Benchmark, not a test: the cost of a run against bare Bullet stepping the
 # same body. See docs/benchmarks.md.
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)
-target_link_libraries(bench_simulation PRIVATE cotransport_core Bullet::Bullet)
+target_link_libraries(bench_simulation PRIVATE cotransport_simulation cotransport_physics Bullet::Bullet)
 target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
+
+# The boundaries the layers' CMakeLists.txt promise (docs/architecture.md).
+find_program(COTRANSPORT_READELF NAMES readelf REQUIRED)
+add_test(NAME layer_links_no_bullet
+  COMMAND ${CMAKE_COMMAND}
+    -DLINKS_DIR=${PROJECT_BINARY_DIR}/layer_links
+    -DRENDER_MODULE=$<TARGET_FILE:cotransport_render_module>
+    -DREADELF=${COTRANSPORT_READELF}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layer_links.cmake)
+set_tests_properties(layer_links_no_bullet PROPERTIES LABELS core)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 namespace cot {
@@ -47,10 +48,38 @@ TEST_F(AtomicFileTest, WritesWholeFilesAndLeavesNothingOnFailure) {
 }
 
 TEST_F(AtomicFileTest, TemporaryKeepsTheExtensionAndIsHidden) {
-  const fs::path t = temporary_path_for(dir_ / "run.mp4");
+  const fs::path t = create_temporary_for(dir_ / "run.mp4");
   EXPECT_EQ(t.parent_path(), dir_);
   EXPECT_EQ(t.extension(), ".mp4");
   EXPECT_EQ(t.filename().string()[0], '.');
+  EXPECT_TRUE(fs::is_regular_file(t));
+  EXPECT_NE(create_temporary_for(dir_ / "run.mp4"), t);  // each one new
+}
+
+// The probe's defect 6: temporaries had predictable names and were opened
+// without O_EXCL, so a link planted under the name was written through.
+TEST_F(AtomicFileTest, APlantedLinkIsNeverWrittenThrough) {
+  const fs::path outside = dir_ / "outside.txt";
+  std::ofstream(outside) << "precious";
+  const std::string pid = std::to_string(::getpid());
+  for (const std::string& name : {".run.partial-" + pid + ".json", ".run.partial-" + pid + "-x.json"})
+    fs::create_symlink(outside, dir_ / name);
+  write_text_atomically(dir_ / "run.json", "{}");
+  std::ifstream in(outside);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious");
+  std::ifstream run(dir_ / "run.json");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(run), {}), "{}");
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "run.json") && !fs::is_symlink(dir_ / "run.json"));
+}
+
+// The probe's defect 10: "cannot write file" gave no reason.
+TEST_F(AtomicFileTest, AFailedWriteSaysWhy) {
+  try {
+    write_text_atomically(dir_ / "missing" / "run.json", "{}");
+    FAIL() << "wrote into a missing folder";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No such file or directory"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(AtomicFileTest, RemovesOnlyTemporariesOfEndedProcesses) {

@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace {
@@ -19,8 +22,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result cotransport(const std::string& args) {
-  const std::string command = std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
+// `environment` is put before the command, e.g. "LD_DEBUG=libs ".
+Result cotransport(const std::string& args, const std::string& environment = "") {
+  const std::string command = environment + std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer{};
@@ -108,6 +112,154 @@ TEST_F(CliTest, VerifyFailsOnAWrongExpectation) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("expect.final_error_norm failed"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("verify: 1 of 1 scenarios failed"), std::string::npos) << r.output;
+}
+
+// The shared libraries a command loaded, as the dynamic loader reports them
+// at run time (LD_DEBUG=libs: one "calling init" line per library).
+std::string loaded_libraries(const std::string& args) {
+  return cotransport(args + " 3>&1 1>/dev/null 2>&3 | grep 'calling init'", "LD_DEBUG=libs ").output;
+}
+
+bool loads_a_renderer_library(const std::string& loaded) {
+  for (const char* library : {"libopencv", "libEGL", "libGL", "libavformat", "libavcodec", "cotransport-render"})
+    if (loaded.find(library) != std::string::npos) return true;
+  return false;
+}
+
+TEST_F(CliTest, CommandsThatDrawNothingLoadNoRenderer) {
+  const std::string help = loaded_libraries("--help");
+  ASSERT_NE(help.find("libstdc++"), std::string::npos) << "LD_DEBUG reported nothing:\n" << help;
+  EXPECT_FALSE(loads_a_renderer_library(help)) << help;
+  const std::string run =
+      loaded_libraries("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out " + dir_.string());
+  EXPECT_FALSE(loads_a_renderer_library(run)) << run;
+  EXPECT_TRUE(fs::exists(dir_ / "index.html"));
+  // The check sees the renderer when it is loaded: plots need OpenCV, not EGL.
+  const std::string plots = loaded_libraries(
+      "render " + (dir_ / "paper-1-cylinder-4-symmetric.trajectory.json").string() + " --no-video --plots");
+  EXPECT_TRUE(loads_a_renderer_library(plots)) << plots;
+}
+
+TEST_F(CliTest, VersionAndExitCodesInTheHelp) {
+  const Result version = cotransport("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.output.rfind("cotransport ", 0), 0u) << version.output;
+  const Result help = cotransport("--help");
+  for (const char* line : {"0  ok", "1  a check failed", "2  bad input or usage", "3  the environment"})
+    EXPECT_NE(help.output.find(line), std::string::npos) << line;
+}
+
+TEST_F(CliTest, VerifyJsonGivesEachCheckWithItsNumbers) {
+  const Result r = cotransport("verify --json " + scenario("paper-2-box-4-asymmetric") + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json doc = nlohmann::json::parse(r.output);
+  EXPECT_EQ(doc["format"], "cotransport.verify/1");
+  EXPECT_EQ(doc["passed"], true);
+  const nlohmann::json& run = doc["scenarios"].at(0);
+  EXPECT_EQ(run["name"], "paper-2-box-4-asymmetric");
+  EXPECT_EQ(run["passed"], true);
+  const nlohmann::json& theory = run["checks"].at(0);
+  EXPECT_EQ(theory["name"], "theory");
+  EXPECT_EQ(theory["passed"], true);
+  EXPECT_EQ(theory["tolerance"], 1e-6);
+  EXPECT_EQ(theory["value"], run["final_error_norm"]);
+  EXPECT_EQ(theory["expected"], run["predicted_error_norm"]);
+  for (const auto& check : run["checks"])
+    for (const char* key : {"name", "passed", "value", "expected", "tolerance", "detail"})
+      EXPECT_TRUE(check.contains(key)) << key << " in " << check.dump();
+}
+
+// The probe's defect 12: the second run silently replaced the first.
+TEST_F(CliTest, TwoScenariosOfOneNameAreBadInputNamingBoth) {
+  std::ifstream in(scenario("paper-3-box-6-asymmetric"));
+  const fs::path copy = write("copy.json", std::string(std::istreambuf_iterator<char>(in), {}));
+  const fs::path out = dir_ / "out";
+  const Result r = cotransport("run " + scenario("paper-3-box-6-asymmetric") + " " + copy.string() +
+                               " --no-video --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(copy.string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(scenario("paper-3-box-6-asymmetric")), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// The probe's defect 10: an output folder that cannot be written was exit 1 with no reason.
+TEST_F(CliTest, AnOutputFolderThatCannotBeMadeExitsThreeWithTheReason) {
+  const fs::path file = write("file", "not a folder");
+  const Result r =
+      cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out " + (file / "out").string());
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("Not a directory"), std::string::npos) << r.output;
+}
+
+class CliTrajectoryTest : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    const Result r = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out " +
+                                 (dir_ / "runs").string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    document_ = nlohmann::json::parse(std::ifstream(dir_ / "runs" / "paper-1-cylinder-4-symmetric.trajectory.json"));
+  }
+  // The run's file with one change, in a folder of its own.
+  fs::path broken(const std::function<void(nlohmann::json&)>& change, const std::string& folder) const {
+    nlohmann::json doc = document_;
+    change(doc);
+    fs::create_directories(dir_ / folder);
+    const fs::path file = dir_ / folder / "broken.trajectory.json";
+    std::ofstream(file) << doc.dump();
+    return file;
+  }
+  nlohmann::json document_;
+};
+
+// The probe's defect 1: `render` took file names from the trajectory's name unchecked.
+TEST_F(CliTrajectoryTest, RenderRefusesANameThatLeavesTheFolder) {
+  for (const char* name : {"../../evil", "/tmp/cotransport-evil"}) {
+    const fs::path file = broken([&](nlohmann::json& d) { d["name"] = name; }, "evil/a/b");
+    const Result r =
+        cotransport("render " + file.string() + " --no-video --plots --out " + (dir_ / "evil/a/b").string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(file.string() + ": name: must be 1 to 100 letters"), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "evil.position.png"));
+  EXPECT_FALSE(fs::exists("/tmp/cotransport-evil.position.png"));
+}
+
+// The probe's defect 11: render and site accepted different files, and site
+// left its viewer behind when it refused one. Now both read them with one
+// reader: render refuses with exit 2 and the key path, site leaves the run
+// out with the same message and lists the rest.
+TEST_F(CliTrajectoryTest, RenderAndSiteReadTrajectoriesAlike) {
+  const std::pair<std::function<void(nlohmann::json&)>, std::string> cases[] = {
+      {[](nlohmann::json& d) { d["frames"]["t"][2] = d["frames"]["t"][1]; }, "frames.t[2]"},
+      {[](nlohmann::json& d) { d["summary"]["robot_count"] = 7; }, "summary.robot_count"},
+      {[](nlohmann::json& d) { d["frames"]["robot_forces"][1].erase(0); }, "frames.robot_forces[1]"},
+      {[](nlohmann::json& d) {
+         d["frames"]["payload_orientation"][0] = {0, 0, 0, 3};
+       },
+       "frames.payload_orientation[0]"},
+      {[](nlohmann::json& d) { d["frames"]["count"] = 1e300; }, "frames.count"},
+  };
+  int i = 0;
+  for (const auto& [change, key] : cases) {
+    const std::string folder = "case-" + std::to_string(i++);
+    const fs::path file = broken(change, folder);
+    const Result render = cotransport("render " + file.string() + " --no-video --plots");
+    EXPECT_EQ(render.exit_code, 2) << render.output;
+    const std::string message = file.string() + ": " + key + ": ";
+    EXPECT_NE(render.output.find(message), std::string::npos) << render.output;
+    const Result site = cotransport("site " + (dir_ / folder).string());
+    EXPECT_EQ(site.exit_code, 0) << site.output;
+    EXPECT_NE(site.output.find("warning: site: left out " + message), std::string::npos) << site.output;
+    EXPECT_NE(site.output.find("site: 0 runs listed"), std::string::npos) << site.output;
+  }
+}
+
+TEST_F(CliTest, SiteOfNoFolderExitsTwoAndWritesNothing) {
+  const fs::path file = write("file", "not a folder");
+  const Result r = cotransport("site " + file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }
 
 }  // namespace

@@ -8,7 +8,13 @@
 
 namespace cot::cli {
 
-enum ExitCode : int { kExitOk = 0, kExitCheckFailed = 1, kExitBadInput = 2 };
+// The process exit codes (README, `cotransport --help`).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitCheckFailed = 1,  // a check of `verify` failed
+  kExitBadInput = 2,     // bad input or usage: the message names the file, the key and the value
+  kExitFailed = 3,       // the environment or an internal step failed: no EGL display, an I/O error, the encoder
+};
 
 class UsageError : public std::runtime_error {
  public:

@@ -8,8 +8,8 @@
 #include "app/cli/commands.h"
 #include "app/cli/render_args.h"
 #include "app/cli/scenario_runs.h"
+#include "app/cli/site_report.h"
 #include "app/common/atomic_file.h"
-#include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {
@@ -54,20 +54,23 @@ int run_command(const std::vector<std::string>& args) {
   const render::RenderOptions render_options = render_args.options();
 
   const auto scenarios = load_scenarios(files);
-  std::filesystem::create_directories(out_dir);
+  create_output_folder(out_dir);
   remove_stale_temporaries(out_dir);
+  SiteResult site;
   for (const auto& scenario : scenarios) {
     const CompletedRun run = simulate_scenario(scenario);
     print_warnings(run);
     const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
     print_summary(run, trajectory_file);
     render_and_report(run.trajectory, out_dir, render_options);
-    if (standalone) write_standalone(trajectory_file, standalone_path_for(trajectory_file));
+    // The folder's site lists every run in it, these and earlier ones; this
+    // run goes in from memory, as its file would read back.
+    const TrajectoryDocument written{trajectory_as_written(run.trajectory),
+                                     trajectory_header_json(run.trajectory, run.scenario, run.mass)};
+    site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
+    print_skipped(site);
   }
-  // The folder's site lists every run in it, these and earlier ones.
-  const std::size_t listed = write_site(out_dir);
-  std::printf("site: %zu run%s listed in %s\n", listed, listed == 1 ? "" : "s",
-              (std::filesystem::path(out_dir) / "index.html").string().c_str());
+  print_site(site, out_dir);
   return kExitOk;
 }
 

@@ -29,9 +29,16 @@ const std::vector<Subcommand>& subcommands() {
 }
 
 void print_usage(std::ostream& out) {
-  out << "usage: cotransport COMMAND [options]\n\ncommands:\n";
-  for (const auto& c : subcommands()) out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
-  out << "\n'cotransport COMMAND --help' describes a command.\n";
+  out << "usage: cotransport COMMAND [options]\n       cotransport --version\n\ncommands:\n";
+  for (const auto& c : subcommands())
+    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  out << "\n'cotransport COMMAND --help' describes a command.\n"
+         "\nexit codes:\n"
+         "  0  ok\n"
+         "  1  a check failed (verify)\n"
+         "  2  bad input or usage: the message names the file, the key and the bad value\n"
+         "  3  the environment or an internal step failed: no EGL display, a file that cannot be\n"
+         "     written (the message gives the system's reason), the video encoder\n";
 }
 
 }  // namespace
@@ -44,6 +51,10 @@ int main(int argc, char** argv) {
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage(std::cout);
+    return cot::cli::kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "cotransport " << COTRANSPORT_VERSION << "\n";
     return cot::cli::kExitOk;
   }
   for (const auto& c : subcommands()) {
@@ -59,7 +70,7 @@ int main(int argc, char** argv) {
       return cot::cli::kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "cotransport " << c.name << ": " << e.what() << "\n";
-      return cot::cli::kExitCheckFailed;
+      return cot::cli::kExitFailed;
     }
   }
   std::cerr << "cotransport: unknown command '" << args[0] << "'\n";

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/render/render_options.h"
+#include "app/render/render_client.h"
 
 namespace cot::cli {
 namespace {
@@ -38,8 +38,8 @@ render::RenderOptions RenderArgs::options() const {
 }
 
 void render_and_report(const Trajectory& trajectory, const std::string& out_dir, const render::RenderOptions& options) {
-  if (!render::needs_rendering(options) && !options.plots) return;
-  const render::RenderResult result = render::render_trajectory(trajectory, out_dir, options);
+  if (!render::renders_anything(options)) return;
+  const render::RenderResult result = render::render_in_module(trajectory, out_dir, options);
   if (!result.video_codec.empty())
     std::printf("  video           %s, %lld frames in %.1f s\n", result.video_codec.c_str(), result.frames,
                 result.seconds);

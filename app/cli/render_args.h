@@ -6,7 +6,8 @@
 #include <string>
 
 #include "app/cli/args.h"
-#include "app/render/render.h"
+#include "app/render/render_options.h"
+#include "app/trajectory/trajectory.h"
 
 namespace cot::cli {
 
@@ -26,7 +27,8 @@ class RenderArgs {
   std::map<std::string, bool> flags_;
 };
 
-// Renders what `options` ask for and prints one line per file written.
+// Renders what `options` ask for, through the render module, and prints one
+// line per file written.
 void render_and_report(const Trajectory& trajectory, const std::string& out_dir, const render::RenderOptions& options);
 
 }  // namespace cot::cli

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "app/common/json_node.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 
@@ -10,7 +11,15 @@ namespace cot::cli {
 
 std::vector<Scenario> load_scenarios(const std::vector<std::string>& files) {
   std::vector<Scenario> scenarios;
-  for (const auto& file : files) scenarios.push_back(load_scenario(file));
+  for (const auto& file : files) {
+    Scenario scenario = load_scenario(file);
+    // Each name becomes the run's files: the second would overwrite the first.
+    for (const auto& earlier : scenarios)
+      if (earlier.name == scenario.name)
+        throw InputError(file + ": name: \"" + scenario.name + "\" is also the name of " + earlier.source.string() +
+                         " (two runs of one command cannot share a name)");
+    scenarios.push_back(std::move(scenario));
+  }
   return scenarios;
 }
 
@@ -23,7 +32,8 @@ CompletedRun simulate_scenario(const Scenario& scenario) {
 }
 
 void print_warnings(const CompletedRun& run) {
-  for (const auto& w : run.trajectory.summary.warnings) std::cerr << "warning: " << run.scenario.name << ": " << w << "\n";
+  for (const auto& w : run.trajectory.summary.warnings)
+    std::cerr << "warning: " << run.scenario.name << ": " << w << "\n";
 }
 
 }  // namespace cot::cli

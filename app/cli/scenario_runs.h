@@ -17,7 +17,8 @@ struct CompletedRun {
   double wall_seconds = 0.0;
 };
 
-// @throws InputError for the first file that is not a valid scenario.
+// @throws InputError for the first file that is not a valid scenario, or
+// that has the name of one before it.
 std::vector<Scenario> load_scenarios(const std::vector<std::string>& files);
 
 CompletedRun simulate_scenario(const Scenario& scenario);

@@ -1,12 +1,15 @@
 #include "app/common/atomic_file.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <cctype>
 #include <cerrno>
-#include <fstream>
+#include <cstring>
+#include <random>
 #include <stdexcept>
+#include <string>
 #include <system_error>
 
 namespace cot {
@@ -15,7 +18,7 @@ namespace {
 
 constexpr const char* kPartialMarker = ".partial-";
 
-// The process id in a temporary name made by temporary_path_for, or 0.
+// The process id in a temporary name made by create_temporary_for, or 0.
 long writer_pid(const std::string& file_name) {
   if (file_name.empty() || file_name[0] != '.') return 0;
   const auto marker = file_name.rfind(kPartialMarker);
@@ -23,15 +26,44 @@ long writer_pid(const std::string& file_name) {
   const std::size_t digits = marker + std::string_view(kPartialMarker).size();
   std::size_t end = digits;
   while (end < file_name.size() && std::isdigit(static_cast<unsigned char>(file_name[end]))) ++end;
-  if (end == digits || (end < file_name.size() && file_name[end] != '.')) return 0;
+  if (end == digits || (end < file_name.size() && file_name[end] != '.' && file_name[end] != '-')) return 0;
   return std::stol(file_name.substr(digits, end - digits));
+}
+
+[[noreturn]] void fail(const std::filesystem::path& file, const std::string& what, int error) {
+  throw std::runtime_error(file.string() + ": " + what + ": " + std::strerror(error));
+}
+
+// Removes `path` if it is there; for clean-up after a failure, which must not throw.
+void remove_quietly(const std::filesystem::path& path) {
+  std::error_code ignored;
+  std::filesystem::remove(path, ignored);
+}
+
+// Opens a new temporary for `target`, created by this call alone; returns
+// its descriptor and sets `path`.
+int open_temporary(const std::filesystem::path& target, std::filesystem::path& path) {
+  static std::mt19937_64 random{std::random_device{}()};
+  static constexpr char kLetters[] = "abcdefghijklmnopqrstuvwxyz0123456789";
+  int error = EEXIST;
+  for (int attempt = 0; attempt < 100 && error == EEXIST; ++attempt) {
+    std::string tag(8, 'x');
+    for (char& c : tag) c = kLetters[random() % (sizeof kLetters - 1)];
+    path = target.parent_path() / ("." + target.stem().string() + kPartialMarker + std::to_string(::getpid()) + "-" +
+                                   tag + target.extension().string());
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd >= 0) return fd;
+    error = errno;
+  }
+  fail(target, "cannot create a temporary file beside it", error);
 }
 
 }  // namespace
 
-std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
-  const std::string stem = "." + target.stem().string() + kPartialMarker + std::to_string(::getpid());
-  return target.parent_path() / (stem + target.extension().string());
+std::filesystem::path create_temporary_for(const std::filesystem::path& target) {
+  std::filesystem::path path;
+  ::close(open_temporary(target, path));
+  return path;
 }
 
 int remove_stale_temporaries(const std::filesystem::path& folder) {
@@ -46,28 +78,44 @@ int remove_stale_temporaries(const std::filesystem::path& folder) {
   return removed;
 }
 
+void create_output_folder(const std::filesystem::path& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw std::runtime_error(folder.string() + ": cannot create folder: " + error.message());
+  if (!std::filesystem::is_directory(folder, error)) throw std::runtime_error(folder.string() + ": not a folder");
+}
+
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write) {
-  const auto temporary = temporary_path_for(target);
+  const auto temporary = create_temporary_for(target);
   try {
     write(temporary);
     std::error_code error;
     std::filesystem::rename(temporary, target, error);
     if (error) throw std::runtime_error(target.string() + ": cannot move finished file into place: " + error.message());
   } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
+    remove_quietly(temporary);
     throw;
   }
 }
 
 void write_text_atomically(const std::filesystem::path& target, std::string_view content) {
-  write_atomically(target, [&](const std::filesystem::path& temporary) {
-    std::ofstream out(temporary, std::ios::binary);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) throw std::runtime_error(target.string() + ": cannot write file");
-  });
+  std::filesystem::path temporary;
+  const int fd = open_temporary(target, temporary);
+  int error = 0;
+  for (std::size_t done = 0; done < content.size() && error == 0;) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (errno != EINTR)
+      error = errno;
+  }
+  if (::close(fd) != 0 && error == 0) error = errno;  // a full disk may only show here (NFS, quotas)
+  if (error == 0 && ::rename(temporary.c_str(), target.c_str()) != 0) error = errno;
+  if (error != 0) {
+    remove_quietly(temporary);
+    fail(target, "cannot write file", error);
+  }
 }
 
 }  // namespace cot

@@ -1,6 +1,9 @@
 #pragma once
 // Outputs appear whole or not at all: write beside the target under a
 // temporary name, then rename over it (atomic within one file system).
+// Temporaries are created exclusively (O_CREAT | O_EXCL | O_NOFOLLOW, under a
+// name no other process can guess in advance), so a file or link planted
+// under that name is never written through.
 
 #include <filesystem>
 #include <functional>
@@ -8,22 +11,32 @@
 
 namespace cot {
 
-// Calls `write(temporary_path)`, then renames the temporary file to `target`.
-// If `write` throws, the temporary file is removed and the exception passes on.
+// Calls `write(temporary_path)` with a new empty file of its own beside
+// `target`, then renames it to `target`. If `write` throws, the temporary
+// file is removed and the exception passes on.
+// @throws std::runtime_error naming the file and the system's reason when
+// the temporary cannot be created or moved into place.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& temporary)>& write);
 
 // Writes `content` to `target` atomically.
-// @throws std::runtime_error naming the file when it cannot be written.
+// @throws std::runtime_error naming the file and the system's reason (a full
+// disk, a folder that cannot be written) when it cannot be written.
 void write_text_atomically(const std::filesystem::path& target, std::string_view content);
 
-// The temporary name used for `target`: same folder, hidden, same extension
-// (so that writers that pick a format by extension, like OpenCV, still work).
-std::filesystem::path temporary_path_for(const std::filesystem::path& target);
+// Creates a new empty temporary file for `target` and returns its path: same
+// folder, hidden, same extension (so that writers that pick a format by
+// extension, like OpenCV, still work), marked with this process's id.
+// @throws std::runtime_error naming the folder and the system's reason.
+std::filesystem::path create_temporary_for(const std::filesystem::path& target);
 
 // Removes temporaries in `folder` left by a process that no longer runs (one
 // killed mid-write cannot clean up after itself); returns how many.
 // Temporaries of live processes, and every other file, are left alone.
 int remove_stale_temporaries(const std::filesystem::path& folder);
+
+// Creates `folder` and its parents when missing.
+// @throws std::runtime_error naming the folder and the system's reason.
+void create_output_folder(const std::filesystem::path& folder);
 
 }  // namespace cot

@@ -1,6 +1,6 @@
 # Headless rendering: trajectory → video, snapshot and plots. Reads only the
-# trajectory (app/trajectory), never the simulator. EGL and OpenGL stay in
-# here; OpenCV draws the overlay and plots and drives the encoder.
+# trajectory layer, never the simulator. EGL and OpenGL stay in here; OpenCV
+# draws the overlay and plots and drives the encoder.
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
@@ -8,11 +8,14 @@ find_package(Threads REQUIRED)
 # what OpenCV's FFmpeg backend links anyway.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
 
-# The video's sidecar (video_sidecar.h): the renderer writes it and the site
-# reads it, so it is a library of its own, without the renderer's dependencies.
-add_library(cotransport_video_sidecar video_sidecar.cpp)
-target_include_directories(cotransport_video_sidecar PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cotransport_video_sidecar PUBLIC cotransport_core)
+# What the command line needs of the renderer without loading it: the
+# options, and the loader of the render module (render_module.h).
+add_library(cotransport_render_client
+  render_options.cpp
+  render_client.cpp
+)
+target_link_libraries(cotransport_render_client PUBLIC cotransport_trajectory cotransport_common PRIVATE ${CMAKE_DL_LIBS})
+cotransport_layer(cotransport_render_client)
 
 add_library(cotransport_render
   egl_context.cpp
@@ -32,9 +35,20 @@ add_library(cotransport_render
   progress_bar.cpp
   frame_pipeline.cpp
   render.cpp
-  render_options.cpp
 )
-target_include_directories(cotransport_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cotransport_render
-  PUBLIC cotransport_core cotransport_video_sidecar Eigen3::Eigen opencv_core opencv_imgproc opencv_videoio
+  PUBLIC cotransport_render_client cotransport_trajectory cotransport_common Eigen3::Eigen
+         opencv_core opencv_imgproc opencv_videoio
   PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Threads::Threads)
+cotransport_layer(cotransport_render)
+
+# The module `cotransport` opens to render, beside the executable. Only its
+# entry point is exported (--exclude-libs): the layers it holds copies of
+# stay its own, and never bind to the executable's.
+add_library(cotransport_render_module MODULE render_module.cpp)
+target_link_libraries(cotransport_render_module PRIVATE cotransport_render)
+target_link_options(cotransport_render_module PRIVATE LINKER:--no-undefined LINKER:--exclude-libs,ALL)
+set_target_properties(cotransport_render_module PROPERTIES
+  OUTPUT_NAME cotransport-render
+  PREFIX ""
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -9,7 +9,8 @@
 #include "app/render/frame_schedule.h"
 #include "app/render/plots.h"
 #include "app/render/progress_bar.h"
-#include "app/render/video_sidecar.h"
+#include "app/render/video_encoder.h"
+#include "app/trajectory/video_sidecar.h"
 
 namespace cot::render {
 namespace {
@@ -49,8 +50,6 @@ std::vector<std::filesystem::path> finish_video(VideoEncoder& encoder, const std
 }
 
 }  // namespace
-
-bool needs_rendering(const RenderOptions& options) { return options.video || options.snapshot; }
 
 RenderResult render_trajectory(const Trajectory& trajectory, const std::filesystem::path& out_dir,
                                const RenderOptions& options) {

@@ -22,6 +22,10 @@ int parse_int(const std::string& name, const std::string& text, const std::strin
 
 }  // namespace
 
+bool needs_rendering(const RenderOptions& options) { return options.video || options.snapshot; }
+
+bool renders_anything(const RenderOptions& options) { return needs_rendering(options) || options.plots; }
+
 const std::vector<RenderOptionSpec>& render_option_specs() {
   static const std::vector<RenderOptionSpec> specs = {
       {"--no-video", "", "do not write the video"},

@@ -1,15 +1,59 @@
 #pragma once
-// The render options as command-line options, in one place, so that
-// `cotransport run` and `cotransport render` take the same set. The command
-// line parser declares each spec and passes what it read to
-// apply_render_option().
+// What to render, and the render options as command-line options, in one
+// place, so that `cotransport run` and `cotransport render` take the same
+// set. The command line parser declares each spec and passes what it read to
+// apply_render_option(). Nothing here needs OpenGL, EGL or OpenCV: the
+// command line links this, and opens the renderer itself only to render
+// (render_module.h).
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "app/render/render.h"
+#include "app/render/camera.h"
+#include "app/render/video_codec.h"
 
 namespace cot::render {
+
+struct RenderOptions {
+  // Write <name>.mp4 (H.264), or <name>.webm (VP9) when H.264 is unavailable,
+  // and beside it <name>.video.json, its frame schedule (app/trajectory/video_sidecar.h).
+  bool video = true;
+  // Write the last frame as <name>.png (the paper's snapshot figures).
+  bool snapshot = false;
+  // Write <name>.position.png, <name>.orientation.png and <name>.error.png.
+  bool plots = false;
+  // Frame size in pixels; both even, as yuv420p needs.
+  int width = 1280;
+  int height = 720;
+  // Video frames per second.
+  int fps = 30;
+  // Simulated seconds per second of video: a 200 s run plays in 20 s.
+  double speed = 10.0;
+  CameraMode camera = CameraMode::kOverview;
+  // Multisampling: samples per pixel (1 turns it off).
+  int samples = 4;
+  VideoCodec codec = VideoCodec::kAuto;
+  // EGL device index; -1 picks $COTRANSPORT_EGL_DEVICE when set, else the
+  // first display that works (see egl_context.h).
+  int egl_device = -1;
+  // No device line, no progress bar, no notes on stderr.
+  bool quiet = false;
+};
+
+struct RenderResult {
+  std::vector<std::filesystem::path> written;  // every file made, in order
+  std::string device;                          // EglContext::description(), empty when no GL was needed
+  std::string video_codec;                     // "H.264 in MP4", "VP9 in WebM", or empty
+  long long frames = 0;                        // video frames written
+  double seconds = 0.0;                        // wall time of the video
+};
+
+// Whether these options need an OpenGL context (video or snapshot).
+bool needs_rendering(const RenderOptions& options);
+
+// Whether these options ask for any file at all (video, snapshot or plots).
+bool renders_anything(const RenderOptions& options);
 
 struct RenderOptionSpec {
   std::string name;     // "--size"

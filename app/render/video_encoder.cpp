@@ -23,8 +23,8 @@ const Choice kVp9{".webm", "VP90", "VP9 in WebM", "vp9"};
 // The writer's own file, distinct from the one write_atomically uses for
 // the remuxed result.
 std::filesystem::path encoding_path_for(const std::filesystem::path& target) {
-  return temporary_path_for(target.parent_path() /
-                            (target.stem().string() + ".encoding" + target.extension().string()));
+  return create_temporary_for(target.parent_path() /
+                              (target.stem().string() + ".encoding" + target.extension().string()));
 }
 
 void remove_quietly(const std::filesystem::path& path) {

@@ -12,13 +12,9 @@
 #include <opencv2/videoio.hpp>
 #include <string>
 
-namespace cot::render {
+#include "app/render/video_codec.h"
 
-enum class VideoCodec {
-  kAuto,  // H.264 in MP4, else VP9 in WebM
-  kH264,  // H.264 in MP4 only
-  kVp9,   // VP9 in WebM only
-};
+namespace cot::render {
 
 class VideoEncoder {
  public:

@@ -35,4 +35,5 @@ add_library(cotransport_site
   packed_trajectory.cpp
   ${embedded_viewer_cpp}
 )
-target_link_libraries(cotransport_site PUBLIC cotransport_core PRIVATE cotransport_video_sidecar)
+target_link_libraries(cotransport_site PUBLIC cotransport_trajectory cotransport_common)
+cotransport_layer(cotransport_site)

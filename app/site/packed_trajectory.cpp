@@ -1,19 +1,14 @@
 #include "app/site/packed_trajectory.h"
 
-#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <vector>
-
-#include "app/common/json_node.h"
 
 namespace cot {
 
 using nlohmann::json;
 
 namespace {
-
-constexpr const char* kTrajectoryFormat = "cotransport.trajectory/1";
 
 // Little-endian bytes of the values, whatever the machine's byte order.
 class ByteWriter {
@@ -39,69 +34,18 @@ class ByteWriter {
   std::vector<unsigned char> bytes_;
 };
 
-// Reads one column of `frames` with `count` rows. The hot loops check the
-// values directly; only a failure builds a key path for the message.
-class ColumnReader {
- public:
-  ColumnReader(const JsonNode& frames, const char* key, std::size_t count) : node_(frames.at(key)), count_(count) {
-    if (node_.array_size() != count) {
-      node_.fail("must have frames.count = " + std::to_string(count) + " entries (has " +
-                 std::to_string(node_.value().size()) + ")");
-    }
-  }
+// Base64 of `count` rows of `width` numbers each, as little-endian float32;
+// `row(k, out)` puts row k.
+template <class PutRow>
+std::string pack_rows(std::size_t count, std::size_t width, PutRow&& row) {
+  ByteWriter out(count * width * 4);
+  for (std::size_t k = 0; k < count; ++k) row(k, out);
+  return out.base64();
+}
 
-  // Rows of `width` numbers, as float32.
-  std::string pack_rows(std::size_t width) const {
-    ByteWriter out(count_ * width * 4);
-    for (std::size_t k = 0; k < count_; ++k) put_row(node_.value()[k], k, nullptr, width, out);
-    return out.base64();
-  }
-
-  // Rows of `outer` rows of `width` numbers (robots × xyz), as float32.
-  std::string pack_nested_rows(std::size_t outer, std::size_t width) const {
-    ByteWriter out(count_ * outer * width * 4);
-    for (std::size_t k = 0; k < count_; ++k) {
-      const json& row = node_.value()[k];
-      if (!row.is_array() || row.size() != outer) {
-        node_.element(k).fail("must be an array of " + std::to_string(outer) + " entries, one per robot");
-      }
-      for (std::size_t i = 0; i < outer; ++i) put_row(row[i], k, &i, width, out);
-    }
-    return out.base64();
-  }
-
-  // Single numbers per frame.
-  std::vector<double> numbers() const {
-    std::vector<double> out(count_);
-    for (std::size_t k = 0; k < count_; ++k) out[k] = checked(node_.value()[k], k, nullptr, nullptr);
-    return out;
-  }
-
- private:
-  void put_row(const json& row, std::size_t k, const std::size_t* i, std::size_t width, ByteWriter& out) const {
-    if (!row.is_array() || row.size() != width) {
-      element(k, i).fail("must be an array of " + std::to_string(width) + " numbers");
-    }
-    for (std::size_t j = 0; j < width; ++j) out.put_float32(checked(row[j], k, i, &j));
-  }
-
-  double checked(const json& value, std::size_t k, const std::size_t* i, const std::size_t* j) const {
-    if (value.is_number()) {
-      const double x = value.get<double>();
-      if (std::isfinite(x)) return x;
-    }
-    const JsonNode node = element(k, i);
-    (j ? node.element(*j) : node).fail("must be a finite number");
-  }
-
-  JsonNode element(std::size_t k, const std::size_t* i) const {
-    JsonNode node = node_.element(k);
-    return i ? node.element(*i) : node;
-  }
-
-  JsonNode node_;
-  std::size_t count_;
-};
+void put_vec3(const Vec3& v, ByteWriter& out) {
+  for (int c = 0; c < 3; ++c) out.put_float32(v[c]);
+}
 
 // Base64 of the values as little-endian float64.
 std::string pack_float64(const std::vector<double>& values) {
@@ -110,67 +54,48 @@ std::string pack_float64(const std::vector<double>& values) {
   return out.base64();
 }
 
-RunListing read_listing(const JsonNode& root, std::size_t robot_count) {
-  const JsonNode summary = root.at("summary");
+// The run list shows the final time as the summary has it (full precision),
+// not as the last frame's rounded t.
+RunListing read_listing(const TrajectoryDocument& doc) {
+  const Trajectory& tr = doc.trajectory;
   RunListing listing;
-  listing.name = root.at("name").string();
-  listing.title = root.at("title").string();
-  const double n = summary.at("robot_count").number();
-  if (n != static_cast<double>(robot_count)) {
-    summary.at("robot_count")
-        .fail("must equal the number of robots in geometry.robots (" + std::to_string(robot_count) + ")");
-  }
-  listing.robot_count = static_cast<int>(robot_count);
-  listing.final_time = summary.at("final_time").number();
-  listing.final_error_norm = summary.at("final_error_norm").non_negative();
-  listing.predicted_error_norm = summary.at("predicted_error_norm").non_negative();
-  listing.settled = summary.at("settled").boolean();
-  const JsonNode settling_time = summary.at("settling_time");
-  if (!settling_time.value().is_null()) listing.settling_time = settling_time.number();
+  listing.name = tr.name;
+  listing.title = tr.title;
+  listing.robot_count = static_cast<int>(tr.robot_count());
+  listing.final_time = doc.header.at("summary").at("final_time").get<double>();
+  listing.final_error_norm = tr.summary.final_error_norm;
+  listing.predicted_error_norm = tr.summary.predicted_error_norm;
+  listing.settled = tr.summary.settled;
+  listing.settling_time = tr.summary.settling_time;
   return listing;
 }
 
 }  // namespace
 
-PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_file) {
-  const std::string file = trajectory_file.string();
-  const json doc = read_json_file(file);
-  const JsonNode root(doc, "", file);
-  if (!doc.is_object()) root.fail("must be a JSON object (a cotransport trajectory)");
-  const JsonNode format = root.at("format");
-  if (!format.value().is_string() || format.value().get<std::string>() != kTrajectoryFormat) {
-    format.fail(std::string("must be \"") + kTrajectoryFormat + "\" (not a trajectory of this version)");
-  }
-
-  const std::size_t robot_count = root.at("geometry").at("robots").array_size();
+PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
+  const Trajectory& tr = doc.trajectory;
+  const std::size_t count = tr.frame_count();
+  const std::size_t robots = tr.robot_count();
   PackedTrajectory packed;
-  packed.listing = read_listing(root, robot_count);
-
-  const JsonNode frames = root.at("frames");
-  const double count_value = frames.at("count").number();
-  if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
-  const auto count = static_cast<std::size_t>(count_value);
-
-  const std::vector<double> times = ColumnReader(frames, "t", count).numbers();
-  for (std::size_t k = 1; k < count; ++k) {
-    if (!(times[k] > times[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
-  }
-
-  // Everything but the frames, which are packed below (copying them first would double the memory).
-  json trajectory = json::object();
-  for (const auto& item : doc.items()) {
-    if (item.key() != "frames") trajectory[item.key()] = item.value();
-  }
+  packed.listing = read_listing(doc);
   packed.document = {
       {"format", kPackedTrajectoryFormat},
-      {"trajectory", std::move(trajectory)},
+      {"trajectory", doc.header},
       {"frames",
        {
            {"count", count},
-           {"t", pack_float64(times)},
-           {"payload_position", ColumnReader(frames, "payload_position", count).pack_rows(3)},
-           {"payload_orientation", ColumnReader(frames, "payload_orientation", count).pack_rows(4)},
-           {"robot_positions", ColumnReader(frames, "robot_positions", count).pack_nested_rows(robot_count, 3)},
+           {"t", pack_float64(tr.t)},
+           {"payload_position",
+            pack_rows(count, 3, [&](std::size_t k, ByteWriter& out) { put_vec3(tr.payload_position[k], out); })},
+           {"payload_orientation", pack_rows(count, 4,
+                                             [&](std::size_t k, ByteWriter& out) {
+                                               const auto& q = tr.payload_orientation[k];  // [x, y, z, w]
+                                               for (int c = 0; c < 4; ++c) out.put_float32(q.coeffs()[c]);
+                                             })},
+           {"robot_positions", pack_rows(count, robots * 3,
+                                         [&](std::size_t k, ByteWriter& out) {
+                                           for (const Vec3& p : tr.robot_positions[k]) put_vec3(p, out);
+                                         })},
        }},
   };
   return packed;

@@ -6,10 +6,11 @@
 // arrays of the trajectory file, and read by the browser without a parse of
 // every number.
 
-#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+
+#include "app/trajectory/trajectory_reader.h"
 
 namespace cot {
 
@@ -32,9 +33,8 @@ struct PackedTrajectory {
   RunListing listing;
 };
 
-// Reads a cotransport.trajectory/1 file and packs it.
-// @throws InputError naming the file and the field when it is not a valid trajectory.
-PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_file);
+// Packs a trajectory as read (trajectory_reader.h), or as a run wrote it.
+PackedTrajectory pack_trajectory(const TrajectoryDocument& trajectory);
 
 // `document` as JSON text that can sit inside <script type="application/json">:
 // every '<' is written as \u003c (it only occurs inside strings), so no text

@@ -1,6 +1,15 @@
 #include "app/site/site.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -8,9 +17,10 @@
 
 #include "app/common/atomic_file.h"
 #include "app/common/json_node.h"
-#include "app/render/video_sidecar.h"
+#include "app/common/run_name.h"
 #include "app/site/embedded_viewer.h"
 #include "app/site/packed_trajectory.h"
+#include "app/trajectory/video_sidecar.h"
 
 namespace cot {
 
@@ -56,11 +66,11 @@ std::string run_stem(const fs::path& trajectory_file) {
   return name.substr(0, name.size() - kTrajectorySuffix.size());
 }
 
-bool is_trajectory_file(const fs::directory_entry& entry) {
-  const std::string name = entry.path().filename().string();
-  return entry.is_regular_file() && name.size() > kTrajectorySuffix.size() &&
+// A trajectory file's name, and not hidden: a temporary file of an atomic write in progress.
+bool is_trajectory_name(const std::string& name) {
+  return name.size() > kTrajectorySuffix.size() &&
          name.compare(name.size() - kTrajectorySuffix.size(), kTrajectorySuffix.size(), kTrajectorySuffix) == 0 &&
-         name[0] != '.';  // hidden: a temporary file of an atomic write in progress
+         name[0] != '.';
 }
 
 std::vector<fs::path> trajectory_files(const fs::path& folder) {
@@ -68,7 +78,7 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
   if (!fs::is_directory(folder, error)) throw InputError(folder.string() + ": not a folder");
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(folder)) {
-    if (is_trajectory_file(entry)) files.push_back(entry.path());
+    if (entry.is_regular_file() && is_trajectory_name(entry.path().filename().string())) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -104,7 +114,7 @@ bool older_than(const fs::path& file, const fs::path& reference) {
 // stale data: a run simulated again, or a video rendered again with another schedule.
 bool standalone_out_of_date(const fs::path& trajectory_file) {
   const fs::path page = standalone_path_for(trajectory_file);
-  const fs::path sidecar = render::video_sidecar_path(trajectory_file.parent_path(), run_stem(trajectory_file));
+  const fs::path sidecar = video_sidecar_path(trajectory_file.parent_path(), run_stem(trajectory_file));
   return older_than(page, trajectory_file) || older_than(page, sidecar);
 }
 
@@ -122,12 +132,13 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
   const std::string stem = run_stem(trajectory_file);
   RunVideo video;
   std::error_code error;
-  const fs::path sidecar = render::video_sidecar_path(folder, stem);
+  const fs::path sidecar = video_sidecar_path(folder, stem);
   if (fs::is_regular_file(sidecar, error)) {
-    const render::VideoSchedule schedule = render::read_video_sidecar(sidecar);
-    if (fs::is_regular_file(folder / schedule.file, error)) {
+    const VideoSchedule schedule = read_video_sidecar(sidecar);
+    // The index links to it: a plain file name of the folder, like the run's own.
+    if (is_valid_run_name(schedule.file) && fs::is_regular_file(folder / schedule.file, error)) {
       video.file = schedule.file;
-      video.schedule = render::video_schedule_json(schedule);
+      video.schedule = video_schedule_json(schedule);
       return video;
     }
   }
@@ -140,8 +151,8 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
 
 // The packed run with its video's schedule (null when it has none), which
 // the viewer needs to follow the video.
-PackedTrajectory pack_run(const fs::path& trajectory_file, const RunVideo& video) {
-  PackedTrajectory packed = pack_trajectory_file(trajectory_file);
+PackedTrajectory pack_run(const TrajectoryDocument& run, const RunVideo& video) {
+  PackedTrajectory packed = pack_trajectory(run);
   packed.document["video_schedule"] = video.schedule;
   return packed;
 }
@@ -165,6 +176,89 @@ ordered_json manifest_entry(const RunListing& listing, const fs::path& trajector
   };
 }
 
+// Writes the run's packed data (and its standalone page, when asked for or
+// out of date) and returns its entry in the run list.
+// @throws InputError when its file name is not a run name, or its video sidecar is not valid.
+ordered_json write_run_files(const fs::path& folder, const TrajectoryDocument& run, const fs::path& trajectory_file,
+                             const SiteOptions& options) {
+  const std::string stem = run_stem(trajectory_file);
+  // The stem names the run's files and the index links to them.
+  if (!is_valid_run_name(stem)) throw InputError(trajectory_file.string() + ": file name: " + kRunNameRule);
+  const RunVideo video = find_run_video(trajectory_file);
+  const PackedTrajectory packed = pack_run(run, video);
+  write_text_atomically(folder / (stem + ".packed.json"), json_for_script_element(packed.document));
+  if (options.standalone || (!is_reserved(stem) && standalone_out_of_date(trajectory_file)))
+    write_text_atomically(standalone_path_for(trajectory_file), standalone_page(packed.document));
+  return manifest_entry(packed.listing, trajectory_file, video);
+}
+
+// The viewer, then the run list: written last, so the list never names a run
+// whose files are not there yet.
+void write_run_list(const fs::path& folder, const ordered_json& runs) {
+  for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded(name));
+  const ordered_json manifest = {{"format", kManifestFormat}, {"runs", runs}};
+  const std::string manifest_text = manifest.dump(2, ' ', false, json::error_handler_t::replace);
+  write_text_atomically(folder / "runs.json", manifest_text + "\n");
+  const std::string inlined =
+      "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
+  write_text_atomically(folder / "index.html", insert_at_marker(embedded("index.html"), kManifestMarker, inlined));
+}
+
+// An exclusive lock on a folder for as long as it lives (flock on the folder
+// itself, so nothing is left behind): one process at a time changes its run list.
+class FolderLock {
+ public:
+  explicit FolderLock(const fs::path& folder) : fd_(::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) throw std::runtime_error(folder.string() + ": cannot open folder: " + std::strerror(errno));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd_);
+      throw std::runtime_error(folder.string() + ": cannot lock folder: " + std::strerror(error));
+    }
+  }
+  ~FolderLock() { ::close(fd_); }  // closing releases the lock
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+// The entries of the folder's runs.json, or nothing when it is missing or
+// not a run list this build writes (then the site is rebuilt whole).
+std::optional<ordered_json> read_run_list(const fs::path& folder) {
+  std::error_code error;
+  if (!fs::is_regular_file(folder / "runs.json", error)) return std::nullopt;
+  try {
+    std::ifstream in(folder / "runs.json", std::ios::binary);
+    const ordered_json manifest = ordered_json::parse(in);
+    if (!manifest.is_object() || manifest.value("format", "") != kManifestFormat) return std::nullopt;
+    const ordered_json& runs = manifest.at("runs");
+    if (!runs.is_array()) return std::nullopt;
+    for (const auto& entry : runs)
+      if (!entry.is_object() || !entry.contains("trajectory") || !entry["trajectory"].is_string()) return std::nullopt;
+    return runs;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+SiteResult rebuild_site(const fs::path& folder, const SiteOptions& options) {
+  SiteResult result;
+  ordered_json runs = ordered_json::array();
+  for (const auto& file : trajectory_files(folder)) {
+    try {
+      runs.push_back(write_run_files(folder, read_trajectory_document(file), file, options));
+    } catch (const InputError& e) {
+      result.skipped.push_back(e.what());
+    }
+  }
+  write_run_list(folder, runs);
+  result.listed = runs.size();
+  return result;
+}
+
 }  // namespace
 
 fs::path standalone_path_for(const fs::path& trajectory_file) {
@@ -176,33 +270,37 @@ fs::path standalone_path_for(const fs::path& trajectory_file) {
   return trajectory_file.parent_path() / (stem + ".html");
 }
 
-void write_standalone(const fs::path& trajectory_file, const fs::path& out_html) {
-  write_text_atomically(out_html, standalone_page(pack_run(trajectory_file, find_run_video(trajectory_file)).document));
+SiteResult write_site(const fs::path& folder, const SiteOptions& options) {
+  std::error_code error;
+  if (!fs::is_directory(folder, error)) throw InputError(folder.string() + ": not a folder");
+  const FolderLock lock(folder);
+  return rebuild_site(folder, options);
 }
 
-std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
-  const std::vector<fs::path> files = trajectory_files(folder);
-  for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded(name));
-
+SiteResult update_site(const fs::path& folder, const TrajectoryDocument& run, const fs::path& trajectory_file,
+                       const SiteOptions& options) {
+  // Packed outside the lock: it is the slow part, and only this run's files.
+  const ordered_json entry = write_run_files(folder, run, trajectory_file, options);
+  const FolderLock lock(folder);
+  std::optional<ordered_json> listed = read_run_list(folder);
+  if (!listed) return rebuild_site(folder, options);
+  const std::string name = trajectory_file.filename().string();
   ordered_json runs = ordered_json::array();
-  for (const auto& file : files) {
-    const RunVideo video = find_run_video(file);
-    const PackedTrajectory packed = pack_run(file, video);
-    write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.document));
-    if (options.standalone || (!is_reserved(run_stem(file)) && standalone_out_of_date(file))) {
-      write_text_atomically(standalone_path_for(file), standalone_page(packed.document));
-    }
-    runs.push_back(manifest_entry(packed.listing, file, video));
+  for (auto& other : *listed) {
+    const std::string other_name = other["trajectory"].get<std::string>();
+    std::error_code error;
+    // Another run's entry stays while its trajectory is there, as rebuilding would find it.
+    if (other_name != name && is_trajectory_name(other_name) && is_valid_run_name(run_stem(other_name)) &&
+        fs::is_regular_file(folder / other_name, error))
+      runs.push_back(std::move(other));
   }
-
-  // Written last, so the list never names a run whose files are not there yet.
-  const ordered_json manifest = {{"format", kManifestFormat}, {"runs", runs}};
-  const std::string manifest_text = manifest.dump(2, ' ', false, json::error_handler_t::replace);
-  write_text_atomically(folder / "runs.json", manifest_text + "\n");
-  const std::string inlined =
-      "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
-  write_text_atomically(folder / "index.html", insert_at_marker(embedded("index.html"), kManifestMarker, inlined));
-  return files.size();
+  runs.push_back(entry);
+  // In file-name order, as write_site lists them.
+  std::sort(runs.begin(), runs.end(), [](const ordered_json& a, const ordered_json& b) {
+    return a["trajectory"].get<std::string>() < b["trajectory"].get<std::string>();
+  });
+  write_run_list(folder, runs);
+  return SiteResult{runs.size(), {}};
 }
 
 }  // namespace cot

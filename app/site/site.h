@@ -1,10 +1,19 @@
 #pragma once
 // The browsable site of an output folder (docs/web-viewer.md): the web viewer,
-// the run list and, per run, the packed data the viewer loads. Everything is
-// rebuilt from the `*.trajectory.json` files in the folder alone.
+// the run list and, per run, the packed data the viewer loads.
+//
+// write_site() rebuilds it from the `*.trajectory.json` files in the folder;
+// update_site() adds or replaces one run that a command has in memory, and
+// costs the same however many runs the folder holds. Both hold an exclusive
+// lock on the folder while they change the run list, so commands running
+// side by side into one folder lose no entry.
 
 #include <cstddef>
 #include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/trajectory/trajectory_reader.h"
 
 namespace cot {
 
@@ -14,23 +23,35 @@ struct SiteOptions {
   bool standalone = false;
 };
 
-// Writes into `folder`: viewer.html, viewer.js, style.css; for every
-// `<name>.trajectory.json` there, `<name>.packed.json` (and `<name>.html`
-// when `options.standalone`, or when one older than the run or its video's
-// sidecar is there, so that none is left out of date); then runs.json and index.html listing every run. A run's
-// video comes with its schedule from `<name>.video.json` when that sidecar
-// names a file that is there. Returns the number of runs listed.
-// @throws InputError naming the file (and the field) when `folder`, a
-// trajectory or a video sidecar cannot be used.
-std::size_t write_site(const std::filesystem::path& folder, const SiteOptions& options = {});
+struct SiteResult {
+  std::size_t listed = 0;            // runs in runs.json
+  std::vector<std::string> skipped;  // one message per trajectory file left out, naming the file and the problem
+};
 
-// Writes `out_html`: one page holding the viewer and the run of
-// `trajectory_file`, with its video's schedule as write_site finds it.
-// @throws InputError naming the file when it is not a valid trajectory, or its
-// video sidecar is not valid.
-void write_standalone(const std::filesystem::path& trajectory_file, const std::filesystem::path& out_html);
+// Writes into `folder`: for every `<name>.trajectory.json` there that reads
+// as a trajectory (trajectory_reader.h) and whose <name> is a run name
+// (run_name.h), `<name>.packed.json` (and `<name>.html` when
+// `options.standalone`, or when one older than the run or its video's
+// sidecar is there, so that none is left out of date); then viewer.html,
+// viewer.js, style.css, runs.json and index.html listing those runs. Any
+// other trajectory file is left out, and said so in `skipped`: one bad file
+// never blocks the site. A run's video comes with its schedule from
+// `<name>.video.json` when that sidecar names a file that is there.
+// @throws InputError when `folder` is not a folder (nothing is written then).
+SiteResult write_site(const std::filesystem::path& folder, const SiteOptions& options = {});
+
+// Lists `run`, just written to `trajectory_file` in `folder`, in the folder's
+// site: its packed data (and standalone page, as write_site decides), then
+// runs.json with its entry added or replaced and entries whose trajectory
+// file is gone dropped, and index.html. A folder with no valid runs.json yet
+// gets write_site() instead.
+// @throws InputError when the run's name cannot be listed or its video
+// sidecar is not valid.
+SiteResult update_site(const std::filesystem::path& folder, const TrajectoryDocument& run,
+                       const std::filesystem::path& trajectory_file, const SiteOptions& options = {});
 
 // `<folder>/<name>.html` for `<folder>/<name>.trajectory.json`.
+// @throws InputError when <name> is one of the site's own pages.
 std::filesystem::path standalone_path_for(const std::filesystem::path& trajectory_file);
 
 }  // namespace cot

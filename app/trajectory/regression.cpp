@@ -23,7 +23,8 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
   const bool expects_unsettled = expect && expect->settled == false;
   if (!expects_unsettled) {
     const double diff = std::abs(s.final_error_norm - s.predicted_error_norm);
-    Check theory{"theory", s.settled && diff <= theory_tolerance, ""};
+    Check theory{"theory",        s.settled && diff <= theory_tolerance, "", s.final_error_norm, s.predicted_error_norm,
+                 theory_tolerance};
     theory.detail = s.settled ? format("|e_o| - |rho_o|/N = %.3g m (tolerance %.3g m)", diff, theory_tolerance)
                               : "not settled by the end of the run";
     checks.push_back(theory);
@@ -32,17 +33,21 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
     const double diff = std::abs(s.final_error_norm - expect->final_error_norm);
     checks.push_back({"expect.final_error_norm", diff <= expect->tolerance,
                       format("|e_o| = %.9g m, expected %.9g +- %.3g m", s.final_error_norm, expect->final_error_norm,
-                             expect->tolerance)});
+                             expect->tolerance),
+                      s.final_error_norm, expect->final_error_norm, expect->tolerance});
     if (expect->settled)
       checks.push_back({"expect.settled", s.settled == *expect->settled,
                         std::string("settled = ") + (s.settled ? "true" : "false") + ", expected " +
-                            (*expect->settled ? "true" : "false")});
+                            (*expect->settled ? "true" : "false"),
+                        s.settled, *expect->settled, nullptr});
     if (expect->settling_time_max) {
       const bool ok = s.settling_time && *s.settling_time <= *expect->settling_time_max;
       checks.push_back({"expect.settling_time_max", ok,
                         s.settling_time ? format("settling time %.4g s, at most %.4g s", *s.settling_time,
                                                  *expect->settling_time_max)
-                                        : "not settled"});
+                                        : "not settled",
+                        s.settling_time ? nlohmann::json(*s.settling_time) : nlohmann::json(nullptr),
+                        *expect->settling_time_max, nullptr});
     }
   }
   return checks;

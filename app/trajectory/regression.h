@@ -2,6 +2,7 @@
 // Regression checks of a finished run: against the theory and against the
 // scenario's own `expect` block.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,11 @@ struct Check {
   std::string name;  // "theory", "expect.final_error_norm", ...
   bool passed = false;
   std::string detail;  // numbers, for the table
+  // The same for programs (`verify --json`): what the run gave, what was
+  // expected of it, and how far it may be off (null where it does not apply).
+  nlohmann::json value;
+  nlohmann::json expected;
+  nlohmann::json tolerance;
 };
 
 // Default for the theory check: the final |e_o| must equal |ρ_o|/N this

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <optional>
 
 #include "app/common/atomic_file.h"
-#include "app/common/json_node.h"
 #include "app/scenario/scenario_file.h"
 
 namespace cot {
@@ -108,18 +108,27 @@ ordered_json geometry_json(const TeamGeometry& g) {
 // string, one line per column so the file stays readable and diffable, each
 // number rounded to a fixed count of decimals and printed exactly (0.3, not
 // 0.30000000000000004) with integer arithmetic, which keeps writing cheap.
+constexpr long long kPowers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+
+// x · 10^digits rounded to a whole number, which the file holds as that many
+// decimals; nothing beyond 64 bits, where it holds x's shortest round-trip form.
+std::optional<long long> fixed_decimals(double x, int digits) {
+  const double scaled = std::round(x * static_cast<double>(kPowers[digits]));
+  if (!(std::abs(scaled) < 9e18)) return std::nullopt;
+  return static_cast<long long>(scaled);
+}
+
 class FrameWriter {
  public:
   void number(double x, int digits) {
-    static const long long kPowers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
     const long long scale = kPowers[digits];
-    const double scaled = std::round(x * static_cast<double>(scale));
+    const std::optional<long long> fixed = fixed_decimals(x, digits);
     char buffer[40];
     char* end = buffer;
-    if (!(std::abs(scaled) < 9e18)) {  // beyond 64 bits: shortest round-trip form
+    if (!fixed) {
       end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
     } else {
-      long long n = static_cast<long long>(scaled);
+      long long n = *fixed;
       if (n < 0) {
         *end++ = '-';
         n = -n;
@@ -198,6 +207,19 @@ std::string frames_text(const Trajectory& tr) {
   return w.text() + "  }";
 }
 
+// What a reader of the file gets back for `x` written with `digits`: the
+// decimal n / 10^digits, which division of the two exact doubles rounds the
+// same way as parsing it (both give the nearest double). Adding 0.0 makes
+// -0.0 the "0" the file holds.
+double as_written(double x, int digits) {
+  const std::optional<long long> fixed = fixed_decimals(x, digits);
+  return fixed ? static_cast<double>(*fixed) / static_cast<double>(kPowers[digits]) + 0.0 : x;
+}
+
+Vec3 as_written(const Vec3& v) {
+  return {as_written(v.x(), kPositionDigits), as_written(v.y(), kPositionDigits), as_written(v.z(), kPositionDigits)};
+}
+
 // Pretty-prints objects one key per line but keeps arrays of numbers (and
 // arrays of those, like a 3x3 matrix) on one line: readable and short.
 std::string pretty(const ordered_json& value, int depth) {
@@ -224,18 +246,45 @@ std::string pretty(const ordered_json& value, int depth) {
 
 }  // namespace
 
+nlohmann::ordered_json trajectory_header_json(const Trajectory& tr, const Scenario& scenario,
+                                              const MassProperties& mass) {
+  return {
+      {"format", kTrajectoryFormat},
+      {"name", tr.name},
+      {"title", tr.title},
+      {"summary", summary_json(tr)},
+      {"scenario", scenario_to_json(scenario)},
+      {"mass_properties", {{"payload", rigid_mass_json(mass.payload)}, {"system", rigid_mass_json(mass.system)}}},
+      {"geometry", geometry_json(tr.geometry)},
+  };
+}
+
 std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario, const MassProperties& mass) {
-  const ordered_json mass_json = {{"payload", rigid_mass_json(mass.payload)}, {"system", rigid_mass_json(mass.system)}};
   std::string text = "{\n";
-  text += "  \"format\": " + json(kTrajectoryFormat).dump() + ",\n";
-  text += "  \"name\": " + json(tr.name).dump() + ",\n";
-  text += "  \"title\": " + json(tr.title).dump() + ",\n";
-  text += "  \"summary\": " + pretty(summary_json(tr), 1) + ",\n";
-  text += "  \"scenario\": " + pretty(scenario_to_json(scenario), 1) + ",\n";
-  text += "  \"mass_properties\": " + pretty(mass_json, 1) + ",\n";
-  text += "  \"geometry\": " + geometry_json(tr.geometry).dump() + ",\n";
+  const ordered_json header = trajectory_header_json(tr, scenario, mass);
+  for (const auto& item : header.items()) {
+    // The geometry (long lists of mesh vertices) on one line; the rest for people to read.
+    const std::string value = item.key() == "geometry" ? item.value().dump() : pretty(item.value(), 1);
+    text += "  " + json(item.key()).dump() + ": " + value + ",\n";
+  }
   text += "  \"frames\": " + frames_text(tr) + "\n";
   return text + "}\n";
+}
+
+Trajectory trajectory_as_written(const Trajectory& tr) {
+  Trajectory out = tr;
+  for (double& t : out.t) t = as_written(t, kTimeDigits);
+  for (auto* column : {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity})
+    for (Vec3& v : *column) v = as_written(v);
+  for (Eigen::Quaterniond& q : out.payload_orientation) {
+    for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
+    q.normalize();  // as the reader does
+  }
+  for (auto* column : {&out.robot_positions, &out.robot_forces})
+    for (auto& robots : *column)
+      for (Vec3& v : robots) v = as_written(v);
+  for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
+  return out;
 }
 
 std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir, const Trajectory& tr,
@@ -243,153 +292,6 @@ std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir
   const auto path = out_dir / (tr.name + ".trajectory.json");
   write_text_atomically(path, trajectory_file_text(tr, scenario, mass));
   return path;
-}
-
-namespace {
-
-std::vector<Vec3> vec3_list(const JsonNode& node) {
-  std::vector<Vec3> out;
-  for (std::size_t k = 0; k < node.array_size(); ++k) out.push_back(node.element(k).vec3());
-  return out;
-}
-
-// frames.<key>, which must hold one entry per frame.
-JsonNode frame_column(const JsonNode& frames, const char* key, std::size_t count) {
-  const JsonNode column = frames.at(key);
-  if (column.array_size() != count) column.fail("must have " + std::to_string(count) + " entries (frames.count)");
-  return column;
-}
-
-// frames.<key>[k] for every frame, each a list of one vector per robot.
-std::vector<std::vector<Vec3>> robot_column(const JsonNode& frames, const char* key, std::size_t count,
-                                            std::size_t robots) {
-  const JsonNode column = frame_column(frames, key, count);
-  std::vector<std::vector<Vec3>> out;
-  for (std::size_t k = 0; k < count; ++k) {
-    const JsonNode frame = column.element(k);
-    if (frame.array_size() != robots) frame.fail("must have one entry per robot (" + std::to_string(robots) + ")");
-    out.push_back(vec3_list(frame));
-  }
-  return out;
-}
-
-Eigen::Quaterniond quaternion(const JsonNode& node) {
-  if (node.array_size() != 4) node.fail("must be a quaternion [x, y, z, w]");
-  const Eigen::Quaterniond q(node.element(3).number(), node.element(0).number(), node.element(1).number(),
-                             node.element(2).number());
-  if (std::abs(q.norm() - 1.0) > 1e-6) node.fail("must be a unit quaternion");
-  return q.normalized();
-}
-
-PayloadPart read_part(const JsonNode& node) {
-  PayloadPart p;
-  const JsonNode type = node.at("type");
-  const std::string kind = type.string();
-  if (kind == "box") {
-    p.kind = PayloadPart::Kind::kBox;
-    p.size = node.at("size").positive_vec3();
-  } else if (kind == "sphere") {
-    p.kind = PayloadPart::Kind::kSphere;
-    p.radius = node.at("radius").positive();
-  } else if (kind == "cylinder") {
-    p.kind = PayloadPart::Kind::kCylinder;
-    p.radius = node.at("radius").positive();
-    p.length = node.at("length").positive();
-    const JsonNode axis = node.at("axis");
-    const std::string a = axis.string();
-    if (a != "x" && a != "y" && a != "z") axis.fail("must be \"x\", \"y\" or \"z\"");
-    p.axis = a[0] - 'x';
-  } else if (kind == "mesh") {
-    p.kind = PayloadPart::Kind::kMesh;
-    const JsonNode vertices = node.at("vertices");
-    p.vertices = vec3_list(vertices);
-    const JsonNode triangles = node.at("triangles");
-    for (std::size_t k = 0; k < triangles.array_size(); ++k) {
-      const JsonNode tri = triangles.element(k);
-      if (tri.array_size() != 3) tri.fail("must be 3 vertex indices");
-      std::array<int, 3> t{};
-      for (int c = 0; c < 3; ++c) {
-        const double index = tri.element(c).number();
-        if (index < 0 || index >= static_cast<double>(p.vertices.size()) || index != std::floor(index))
-          tri.element(c).fail("must be an index into vertices");
-        t[c] = static_cast<int>(index);
-      }
-      p.triangles.push_back(t);
-    }
-  } else {
-    type.fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\"");
-  }
-  p.position = node.at("position").vec3();
-  p.orientation = quaternion(node.at("orientation"));
-  return p;
-}
-
-}  // namespace
-
-Trajectory read_trajectory_file(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  const json document = read_json_file(name);
-  const JsonNode root(document, "", name);
-  const JsonNode format = root.at("format");
-  if (format.string() != kTrajectoryFormat) format.fail(std::string("must be \"") + kTrajectoryFormat + "\"");
-
-  Trajectory tr;
-  tr.name = root.at("name").string();
-  tr.title = root.at("title").string();
-  tr.target = root.at("scenario").at("target").vec3();
-
-  const JsonNode geometry = root.at("geometry");
-  tr.geometry.payload_com = geometry.at("payload_com").vec3();
-  tr.geometry.robot_size = geometry.at("robot_size").positive();
-  const JsonNode robots = geometry.at("robots");
-  if (robots.array_size() == 0) robots.fail("must list at least one robot");
-  for (std::size_t i = 0; i < robots.array_size(); ++i) {
-    const JsonNode robot = robots.element(i);
-    tr.geometry.robot_positions.push_back(robot.at("position").vec3());
-    const JsonNode grip = robot.at("grip");
-    tr.geometry.robot_grips.push_back(grip.value().is_null() ? std::nullopt : std::optional<Vec3>(grip.vec3()));
-  }
-  const JsonNode parts = geometry.at("payload_parts");
-  for (std::size_t i = 0; i < parts.array_size(); ++i) tr.geometry.payload_parts.push_back(read_part(parts.element(i)));
-
-  const JsonNode frames = root.at("frames");
-  const double count_value = frames.at("count").number();
-  if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
-  const auto count = static_cast<std::size_t>(count_value);
-  const JsonNode t = frame_column(frames, "t", count);
-  for (std::size_t k = 0; k < count; ++k) tr.t.push_back(t.element(k).number());
-  tr.payload_position = vec3_list(frame_column(frames, "payload_position", count));
-  tr.payload_velocity = vec3_list(frame_column(frames, "payload_velocity", count));
-  tr.payload_angular_velocity = vec3_list(frame_column(frames, "payload_angular_velocity", count));
-  const JsonNode orientation = frame_column(frames, "payload_orientation", count);
-  for (std::size_t k = 0; k < count; ++k) tr.payload_orientation.push_back(quaternion(orientation.element(k)));
-  tr.robot_positions = robot_column(frames, "robot_positions", count, tr.robot_count());
-  tr.robot_forces = robot_column(frames, "robot_forces", count, tr.robot_count());
-  const JsonNode lyapunov = frame_column(frames, "lyapunov", count);
-  for (std::size_t k = 0; k < count; ++k) {
-    const JsonNode v = lyapunov.element(k);
-    tr.lyapunov.push_back(v.value().is_null() ? std::nan("") : v.number());
-  }
-
-  const JsonNode summary = root.at("summary");
-  Summary& s = tr.summary;
-  s.steps = static_cast<long long>(summary.at("steps").non_negative());
-  s.final_error = summary.at("final_error").vec3();
-  s.final_error_norm = summary.at("final_error_norm").non_negative();
-  s.predicted_error = summary.at("predicted_error").vec3();
-  s.predicted_error_norm = summary.at("predicted_error_norm").non_negative();
-  s.rho_o = summary.at("rho_o").vec3();
-  s.final_orientation = summary.at("final_orientation").vec3();
-  s.settled = summary.at("settled").boolean();
-  const JsonNode settling_time = summary.at("settling_time");
-  if (!settling_time.value().is_null()) s.settling_time = settling_time.non_negative();
-  const JsonNode rule = summary.at("settle_rule");
-  s.settle_rule = {rule.at("speed").positive(), rule.at("angular_speed").positive(),
-                   rule.at("centroid_error").positive(), rule.at("position_band").positive(),
-                   rule.at("angle_band").positive()};
-  const JsonNode warnings = summary.at("warnings");
-  for (std::size_t i = 0; i < warnings.array_size(); ++i) s.warnings.push_back(warnings.element(i).string());
-  return tr;
 }
 
 }  // namespace cot

@@ -1,5 +1,6 @@
 #pragma once
-// The trajectory file, cotransport.trajectory/1 (docs/trajectory-format.md).
+// Writing the trajectory file, cotransport.trajectory/1
+// (docs/trajectory-format.md); trajectory_reader.h reads it.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -20,9 +21,14 @@ std::string trajectory_file_text(const Trajectory& trajectory, const Scenario& s
 std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir, const Trajectory& trajectory,
                                             const Scenario& scenario, const MassProperties& mass);
 
-// Reads what the renderer and the checks need back from a trajectory file
-// (name, title, target, geometry, frames, summary).
-// @throws InputError naming the file and the field for anything malformed.
-Trajectory read_trajectory_file(const std::filesystem::path& file);
+// Every key of the file but "frames", as trajectory_file_text writes them.
+nlohmann::ordered_json trajectory_header_json(const Trajectory& trajectory, const Scenario& scenario,
+                                              const MassProperties& mass);
+
+// `trajectory` as a reader of its file gets it back (trajectory_reader.h):
+// the frames rounded to the file's decimals, so that what is made from a run
+// in memory (the site's packed run) is what would be made from its file.
+// A new frame column is rounded here as it is written.
+Trajectory trajectory_as_written(const Trajectory& trajectory);
 
 }  // namespace cot

@@ -5,6 +5,11 @@
 // baseline the product is measured against. Usage:
 //   build/tests/bench_simulation [SCENARIO.json ...] [--repeat N]
 // Prints ns per physics step for each stage and the ratio whole-run / bare.
+//   build/tests/bench_simulation --bare SCENARIO.json
+// Steps the scenario's body with bare Bullet once and exits: the baseline
+// process to time a whole `cotransport run --no-video` process against
+// (docs/benchmarks.md). It reads the scenario with our loader, which takes
+// about a millisecond, to get the same body and forces.
 
 #include <btBulletDynamicsCommon.h>
 
@@ -84,12 +89,22 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
 int main(int argc, char** argv) {
   std::vector<std::string> files;
   int repeat = 5;
+  bool bare_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
+    else if (arg == "--bare")
+      bare_only = true;
     else
       files.push_back(arg);
+  }
+  if (bare_only) {
+    for (const auto& file : files) {
+      const cot::Scenario scenario = cot::load_scenario(file);
+      bare_bullet(scenario, cot::compute_mass_properties(scenario), cot::step_count(scenario.simulation));
+    }
+    return 0;
   }
   if (files.empty()) {
     const auto dir = std::filesystem::path(COTRANSPORT_SOURCE_DIR_FOR_BENCH) / "assets" / "scenarios";

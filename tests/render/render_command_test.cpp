@@ -1,4 +1,4 @@
-// `cotransport render` end to end: exit codes 0, 1 and 2, its files, and the
+// `cotransport render` end to end: exit codes 0, 2 and 3, its files, and the
 // site it brings up to date.
 
 #include <gtest/gtest.h>
@@ -51,9 +51,9 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   EXPECT_EQ(run["video_schedule"]["width"], 160);
   EXPECT_EQ(run["video_schedule"]["last_time"], 120.0);
 
-  // Rendering fails (exit 1) with the explanation; nothing half-written.
+  // Rendering fails (exit 3) with the explanation; nothing half-written.
   const Result no_device = cotransport("render " + trajectory + " --size 160x90 --egl-device 99 --out " + out + "/x");
-  EXPECT_EQ(no_device.exit_code, 1) << no_device.output;
+  EXPECT_EQ(no_device.exit_code, 3) << no_device.output;
   EXPECT_NE(no_device.output.find("--no-video"), std::string::npos) << no_device.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "x"));
 

@@ -12,7 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "app/render/render.h"
-#include "app/render/video_sidecar.h"
+#include "app/trajectory/video_sidecar.h"
 #include "tests/render/render_test_support.h"
 
 namespace cot::render {

@@ -3,12 +3,15 @@
 # - web_viewer_browser: the site of real runs in Debian's headless Chromium,
 #   driven by playwright-core from web/node_modules; skipped (exit 77) only
 #   when no Chromium is installed.
+# - web_index_links: the index page's links stay inside the site's folder.
 # - site_tests: the site export in C++, with the schedules of its videos.
 add_test(NAME web_viewer_units
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/trajectory.test.mjs)
 add_test(NAME web_viewer_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer.test.mjs)
-set_tests_properties(web_viewer_units PROPERTIES LABELS web TIMEOUT 60)
+add_test(NAME web_index_links
+  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
+set_tests_properties(web_viewer_units web_index_links PROPERTIES LABELS web TIMEOUT 60)
 set_tests_properties(web_viewer_browser PROPERTIES
   LABELS web
   TIMEOUT 600
@@ -16,7 +19,7 @@ set_tests_properties(web_viewer_browser PROPERTIES
   ENVIRONMENT "COTRANSPORT_BINARY=$<TARGET_FILE:cotransport>")
 
 add_executable(site_tests site_test.cpp)
-target_link_libraries(site_tests PRIVATE cotransport_site cotransport_video_sidecar GTest::gtest_main)
+target_link_libraries(site_tests PRIVATE cotransport_site cotransport_simulation GTest::gtest_main)
 target_compile_definitions(site_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(site_tests PROPERTIES LABELS web)
 

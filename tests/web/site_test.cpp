@@ -5,6 +5,7 @@
 #include "app/site/site.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -12,12 +13,13 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "app/common/json_node.h"
-#include "app/render/video_sidecar.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "app/trajectory/trajectory_json.h"
+#include "app/trajectory/video_sidecar.h"
 #include "tests/test_support.h"
 
 namespace cot {
@@ -100,7 +102,7 @@ TEST_F(SiteVideoTest, AStandalonePageOlderThanTheSidecarGetsTheNewSchedule) {
 
 TEST_F(SiteVideoTest, TheSidecarWritersOwnFormatIsReadBack) {
   write("test-box.mp4", "the video's bytes");
-  render::VideoSchedule schedule;
+  VideoSchedule schedule;
   schedule.file = "test-box.mp4";
   schedule.codec = "h264";
   schedule.width = 320;
@@ -109,7 +111,7 @@ TEST_F(SiteVideoTest, TheSidecarWritersOwnFormatIsReadBack) {
   schedule.frames = 31;
   schedule.first_time = 0.0;
   schedule.last_time = 1.0;
-  render::write_video_sidecar(render::video_sidecar_path(dir_, "test-box"), schedule);
+  write_video_sidecar(video_sidecar_path(dir_, "test-box"), schedule);
   write_site(dir_);
   EXPECT_EQ(listed_run()["video_schedule"], json::parse(kSchedule));
 }
@@ -170,14 +172,125 @@ TEST_F(SiteVideoTest, ABrokenSidecarIsRefusedNamingTheFileAndTheField) {
   };
   for (const auto& [text, problem] : cases) {
     write("test-box.video.json", text);
-    try {
-      write_site(dir_);
-      ADD_FAILURE() << "accepted " << text;
-    } catch (const InputError& error) {
-      EXPECT_EQ(std::string(error.what()).rfind(file + ": " + problem, 0), 0u)
-          << "message: " << error.what() << "\nexpected it to start with: " << file << ": " << problem;
-    }
+    const SiteResult site = write_site(dir_);
+    // The run is left out, and the message says why.
+    EXPECT_EQ(site.listed, 0u) << text;
+    ASSERT_EQ(site.skipped.size(), 1u) << text;
+    EXPECT_EQ(site.skipped[0].rfind(file + ": " + problem, 0), 0u)
+        << "message: " << site.skipped[0] << "\nexpected it to start with: " << file << ": " << problem;
   }
+}
+
+class SiteTest : public SiteVideoTest {
+ protected:
+  // A run of the test box named `name`, written into the folder; returns it as the run has it in memory.
+  TrajectoryDocument add_run(const std::string& name) const {
+    json doc = test::box_scenario();
+    doc["name"] = name;
+    const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+    const MassProperties mass = compute_mass_properties(scenario);
+    const Trajectory trajectory = simulate(scenario, mass);
+    write_trajectory_file(dir_, trajectory, scenario, mass);
+    return {trajectory_as_written(trajectory), json(trajectory_header_json(trajectory, scenario, mass))};
+  }
+  fs::path trajectory_file(const std::string& name) const { return dir_ / (name + ".trajectory.json"); }
+  std::vector<std::string> listed() const {
+    std::vector<std::string> names;
+    for (const auto& run : json::parse(std::ifstream(dir_ / "runs.json"))["runs"]) names.push_back(run["name"]);
+    return names;
+  }
+  std::string text_of(const std::string& name) const {
+    std::ifstream in(dir_ / name, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+};
+
+// The probe's defect 3: one bad file made every later `run` or `site` into the folder fail.
+TEST_F(SiteTest, OneBrokenTrajectoryDoesNotBlockTheSite) {
+  write("broken.trajectory.json", "{\"format\": \"cotransport.trajectory/1\", \"frames\": [-nan]}");
+  const SiteResult site = write_site(dir_);
+  EXPECT_EQ(site.listed, 1u);
+  ASSERT_EQ(site.skipped.size(), 1u);
+  EXPECT_EQ(site.skipped[0].rfind((dir_ / "broken.trajectory.json").string() + ": not valid JSON", 0), 0u)
+      << site.skipped[0];
+  EXPECT_EQ(listed(), std::vector<std::string>{"test-box"});
+  EXPECT_FALSE(fs::exists(dir_ / "broken.packed.json"));
+}
+
+// The probe's defect 5: the index linked to a file named `javascript:...`.
+TEST_F(SiteTest, ATrajectoryFileNamedOtherThanARunIsLeftOut) {
+  fs::copy_file(trajectory_file("test-box"),
+                dir_ / "javascript:document.body.setAttribute('data-pwned','9').trajectory.json");
+  const SiteResult site = write_site(dir_);
+  EXPECT_EQ(site.listed, 1u);
+  ASSERT_EQ(site.skipped.size(), 1u);
+  EXPECT_NE(site.skipped[0].find("file name: must be 1 to 100 letters"), std::string::npos) << site.skipped[0];
+  EXPECT_EQ(text_of("runs.json").find("javascript"), std::string::npos);
+}
+
+// `run` lists its run from memory: the same files as a rebuild from the trajectory files.
+TEST_F(SiteTest, AnUpdateFromMemoryWritesWhatARebuildWrites) {
+  write_site(dir_);
+  const TrajectoryDocument run = add_run("second");
+  update_site(dir_, run, trajectory_file("second"));
+  const std::string packed = text_of("second.packed.json");
+  const std::string list = text_of("runs.json");
+  const std::string index = text_of("index.html");
+  write_site(dir_);
+  EXPECT_EQ(text_of("second.packed.json"), packed);
+  EXPECT_EQ(text_of("runs.json"), list);
+  EXPECT_EQ(text_of("index.html"), index);
+}
+
+// An update reads no other trajectory: its cost does not grow with the folder.
+TEST_F(SiteTest, AnUpdateReadsNoOtherRun) {
+  write_site(dir_);
+  // Not a trajectory any more, but still listed: a rebuild would drop it with a warning.
+  write("test-box.trajectory.json", "not JSON");
+  const TrajectoryDocument run = add_run("second");
+  const SiteResult site = update_site(dir_, run, trajectory_file("second"));
+  EXPECT_TRUE(site.skipped.empty());
+  EXPECT_EQ(listed(), (std::vector<std::string>{"second", "test-box"}));
+  // A run whose file is gone leaves the list at the next update.
+  fs::remove(trajectory_file("test-box"));
+  update_site(dir_, run, trajectory_file("second"));
+  EXPECT_EQ(listed(), std::vector<std::string>{"second"});
+}
+
+TEST_F(SiteTest, AFolderWithoutARunListIsRebuiltWhole) {
+  const TrajectoryDocument run = add_run("second");
+  const SiteResult site = update_site(dir_, run, trajectory_file("second"));
+  EXPECT_EQ(site.listed, 2u);
+  EXPECT_EQ(listed(), (std::vector<std::string>{"second", "test-box"}));
+  for (const char* file : {"viewer.html", "viewer.js", "style.css", "index.html", "test-box.packed.json"})
+    EXPECT_TRUE(fs::exists(dir_ / file)) << file;
+}
+
+// Runs side by side into one folder (the probe ran 40) must not drop each other's entries.
+TEST_F(SiteTest, UpdatesSideBySideLoseNoRun) {
+  write_site(dir_);
+  constexpr int kRuns = 8;
+  std::vector<TrajectoryDocument> runs;
+  for (int i = 0; i < kRuns; ++i) runs.push_back(add_run("run-" + std::to_string(i)));
+  std::vector<pid_t> children;
+  for (int i = 0; i < kRuns; ++i) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      try {
+        update_site(dir_, runs[i], trajectory_file("run-" + std::to_string(i)));
+        ::_exit(0);
+      } catch (...) {
+        ::_exit(1);
+      }
+    }
+    children.push_back(child);
+  }
+  for (const pid_t child : children) {
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  EXPECT_EQ(listed().size(), static_cast<std::size_t>(kRuns + 1));
 }
 
 }  // namespace

@@ -403,13 +403,14 @@ describe('site written by cotransport', () => {
 });
 
 describe('cotransport site', () => {
-  test('rejects a broken trajectory with exit code 2, naming the file', () => {
+  test('leaves a broken trajectory out with a warning naming the file; exit 2 only for no folder', () => {
     const folder = mkdtempSync(join(tmpdir(), 'cotransport-bad-site-'));
     try {
       writeFileSync(join(folder, 'bad.trajectory.json'), JSON.stringify({ format: 'cotransport.trajectory/9' }));
       const result = spawnSync(BINARY, ['site', folder], { encoding: 'utf8' });
-      assert.equal(result.status, 2, result.stderr);
-      assert.match(result.stderr, /bad\.trajectory\.json: format: must be "cotransport\.trajectory\/1"/);
+      assert.equal(result.status, 0, result.stderr);
+      assert.match(result.stderr, /warning: site: left out .*bad\.trajectory\.json: format: must be "cotransport\.trajectory\/1"/);
+      assert.match(result.stdout, /site: 0 runs listed/);
       const missing = spawnSync(BINARY, ['site', join(folder, 'nowhere')], { encoding: 'utf8' });
       assert.equal(missing.status, 2);
       assert.match(missing.stderr, /nowhere: not a folder/);

@@ -86,9 +86,16 @@ function runRow(run) {
   return row;
 }
 
+// Links only into the site's folder: './' and every reserved character
+// percent-encoded, so no name (`javascript:…`, `//host/…`, `../…`) can make
+// the link go elsewhere or run script.
+export function fileHref(file) {
+  return './' + encodeURIComponent(file);
+}
+
 function fileLink(file, text) {
   const link = document.createElement('a');
-  link.href = encodeURI(file);
+  link.href = fileHref(file);
   link.textContent = text;
   return link;
 }

@@ -1,4 +1,4 @@
-#include "app/render/video_sidecar.h"
+#include "app/trajectory/video_sidecar.h"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 #include "app/common/atomic_file.h"
 #include "app/common/json_node.h"
 
-namespace cot::render {
+namespace cot {
 
 namespace {
 
@@ -81,4 +81,4 @@ VideoSchedule read_video_sidecar(const std::filesystem::path& sidecar_file) {
   return schedule;
 }
 
-}  // namespace cot::render
+}  // namespace cot

@@ -3,14 +3,14 @@
 // docs/rendering.md): the frame schedule the video was made with, so that a
 // viewer can show the video frame of any simulated time. The renderer writes
 // it once the video is in place; the site reads it. It needs nothing of the
-// renderer (no EGL, no OpenCV), so it is a library of its own that the site
-// links too.
+// renderer (no EGL, no OpenCV), so it belongs to the trajectory layer, which
+// both may use.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
-namespace cot::render {
+namespace cot {
 
 inline constexpr const char* kVideoSidecarFormat = "cotransport.video/1";
 
@@ -40,4 +40,4 @@ void write_video_sidecar(const std::filesystem::path& sidecar_file, const VideoS
 // @throws InputError naming the file and the field when it is not a valid cotransport.video/1.
 VideoSchedule read_video_sidecar(const std::filesystem::path& sidecar_file);
 
-}  // namespace cot::render
+}  // namespace cot

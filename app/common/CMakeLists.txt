@@ -1,0 +1,12 @@
+# The small shared pieces every layer may use: strict JSON reading, atomic
+# file output, whole-text numbers, rotation conventions.
+add_library(cotransport_common
+  atomic_file.cpp
+  json_node.cpp
+  number_text.cpp
+  run_name.cpp
+  rotation.cpp
+)
+target_include_directories(cotransport_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cotransport_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+cotransport_layer(cotransport_common)

@@ -1,0 +1,7 @@
+# The step loop, the only place where robots (controllers/) and the body
+# (physics/) meet.
+add_library(cotransport_simulation simulate.cpp)
+target_link_libraries(cotransport_simulation
+  PUBLIC cotransport_scenario cotransport_trajectory cotransport_controllers
+  PRIVATE cotransport_physics)
+cotransport_layer(cotransport_simulation)

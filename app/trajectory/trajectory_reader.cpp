@@ -1,0 +1,310 @@
+#include "app/trajectory/trajectory_reader.h"
+
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app/common/json_node.h"
+#include "app/common/run_name.h"
+#include "app/trajectory/trajectory_json.h"
+
+namespace cot {
+
+using nlohmann::json;
+
+namespace {
+
+// One entry of a frame column, frames.<key>[frame] or
+// frames.<key>[frame][robot]. Columns hold most of a file's numbers, so an
+// entry is checked on its raw value; its key path is built only for an error.
+class Cell {
+ public:
+  Cell(const json& value, const JsonNode& column, std::size_t frame, std::optional<std::size_t> robot)
+      : value_(value), column_(column), frame_(frame), robot_(robot) {}
+
+  const json& value() const { return value_; }
+
+  // A finite number: the cell itself, or its element `component`.
+  double number(std::optional<std::size_t> component = std::nullopt) const {
+    const json& v = component ? value_[*component] : value_;
+    if (v.is_number()) {
+      const double x = v.get<double>();
+      if (std::isfinite(x)) return x;
+    }
+    fail("must be a finite number", component);
+  }
+
+  // An array of exactly `size` numbers.
+  void expect_numbers(std::size_t size) const {
+    if (!value_.is_array() || value_.size() != size) fail("must be an array of " + std::to_string(size) + " numbers");
+  }
+
+  [[noreturn]] void fail(const std::string& problem, std::optional<std::size_t> component = std::nullopt) const {
+    const JsonNode entry = column_.element(frame_);
+    const JsonNode cell = robot_ ? entry.element(*robot_) : entry;
+    (component ? cell.element(*component) : cell).fail(problem);
+  }
+
+ private:
+  const json& value_;
+  const JsonNode& column_;
+  std::size_t frame_;
+  std::optional<std::size_t> robot_;
+};
+
+// A whole number in [low, high], as a count or an index must be.
+double whole_number(const JsonNode& node, double low, double high) {
+  const double x = node.number();
+  if (x < low || x > high || x != std::floor(x)) {
+    node.fail("must be a whole number from " + json(low).dump() + " to " + json(high).dump());
+  }
+  return x;
+}
+
+// A quaternion [x, y, z, w] may be off unit length by rounding (9 decimals).
+constexpr double kQuaternionNormTolerance = 1e-6;
+
+// The kinds of entry a column holds.
+double number(const Cell& cell) { return cell.number(); }
+
+double number_or_null(const Cell& cell) { return cell.value().is_null() ? std::nan("") : cell.number(); }
+
+Vec3 vec3(const Cell& cell) {
+  cell.expect_numbers(3);
+  return {cell.number(0), cell.number(1), cell.number(2)};
+}
+
+Eigen::Quaterniond unit_quaternion(const Cell& cell) {
+  cell.expect_numbers(4);
+  const Eigen::Quaterniond q(cell.number(3), cell.number(0), cell.number(1), cell.number(2));
+  if (!(std::abs(q.norm() - 1.0) <= kQuaternionNormTolerance)) cell.fail("must be a unit quaternion [x, y, z, w]");
+  return q.normalized();
+}
+
+// What a column reader needs: the frames object, the frame count, the robot count.
+struct FramesContext {
+  const JsonNode& frames;
+  std::size_t count;
+  std::size_t robots;
+};
+
+using ColumnReader = std::function<void(const JsonNode& column, const FramesContext&, Trajectory&)>;
+
+// A column with one entry per frame, read into `member`.
+template <class Element>
+ColumnReader per_frame(std::vector<Element> Trajectory::*member, Element (*read)(const Cell&)) {
+  return [member, read](const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+    std::vector<Element>& out = tr.*member;
+    out.reserve(frames.count);
+    for (std::size_t k = 0; k < frames.count; ++k) out.push_back(read(Cell(column.value()[k], column, k, {})));
+  };
+}
+
+// A column with, per frame, one entry per robot, read into `member`.
+template <class Element>
+ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, Element (*read)(const Cell&)) {
+  return [member, read](const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+    std::vector<std::vector<Element>>& out = tr.*member;
+    out.reserve(frames.count);
+    for (std::size_t k = 0; k < frames.count; ++k) {
+      const json& row = column.value()[k];
+      if (!row.is_array() || row.size() != frames.robots)
+        column.element(k).fail("must have one entry per robot (" + std::to_string(frames.robots) + ")");
+      std::vector<Element>& robots = out.emplace_back();
+      robots.reserve(frames.robots);
+      for (std::size_t i = 0; i < frames.robots; ++i) robots.push_back(read(Cell(row[i], column, k, i)));
+    }
+  };
+}
+
+struct FrameColumn {
+  const char* key;
+  ColumnReader read;
+};
+
+// Every column of `frames`, in the order written. A new column is one line.
+const std::vector<FrameColumn>& frame_columns() {
+  static const std::vector<FrameColumn> columns = {
+      {"t", per_frame(&Trajectory::t, number)},
+      {"payload_position", per_frame(&Trajectory::payload_position, vec3)},
+      {"payload_orientation", per_frame(&Trajectory::payload_orientation, unit_quaternion)},
+      {"payload_velocity", per_frame(&Trajectory::payload_velocity, vec3)},
+      {"payload_angular_velocity", per_frame(&Trajectory::payload_angular_velocity, vec3)},
+      {"robot_positions", per_robot(&Trajectory::robot_positions, vec3)},
+      {"robot_forces", per_robot(&Trajectory::robot_forces, vec3)},
+      {"lyapunov", per_frame(&Trajectory::lyapunov, number_or_null)},
+  };
+  return columns;
+}
+
+using SummaryReader = std::function<void(const JsonNode& value, Summary&)>;
+
+// A summary key read by one of JsonNode's checked getters into `member`.
+template <class Value>
+SummaryReader field(Value Summary::*member, Value (JsonNode::*read)() const) {
+  return [member, read](const JsonNode& node, Summary& s) { s.*member = (node.*read)(); };
+}
+
+struct SummaryKey {
+  const char* key;
+  SummaryReader read;
+};
+
+// Every key of `summary` that a Trajectory holds. A new key is one line.
+const std::vector<SummaryKey>& summary_keys() {
+  static const std::vector<SummaryKey> keys = {
+      {"steps", [](const JsonNode& n, Summary& s) { s.steps = static_cast<long long>(whole_number(n, 0, 9e15)); }},
+      {"final_error", field(&Summary::final_error, &JsonNode::vec3)},
+      {"final_error_norm", field(&Summary::final_error_norm, &JsonNode::non_negative)},
+      {"predicted_error", field(&Summary::predicted_error, &JsonNode::vec3)},
+      {"predicted_error_norm", field(&Summary::predicted_error_norm, &JsonNode::non_negative)},
+      {"rho_o", field(&Summary::rho_o, &JsonNode::vec3)},
+      {"final_orientation", field(&Summary::final_orientation, &JsonNode::vec3)},
+      {"settled", field(&Summary::settled, &JsonNode::boolean)},
+      {"settling_time",
+       [](const JsonNode& n, Summary& s) {
+         if (!n.value().is_null()) s.settling_time = n.non_negative();
+       }},
+      {"settle_rule",
+       [](const JsonNode& n, Summary& s) {
+         s.settle_rule = {n.at("speed").positive(), n.at("angular_speed").positive(), n.at("centroid_error").positive(),
+                          n.at("position_band").positive(), n.at("angle_band").positive()};
+       }},
+      {"warnings",
+       [](const JsonNode& n, Summary& s) {
+         for (std::size_t i = 0; i < n.array_size(); ++i) s.warnings.push_back(n.element(i).string());
+       }},
+  };
+  return keys;
+}
+
+// A geometry quaternion (not a frame column): the same rule as the frames'.
+Eigen::Quaterniond geometry_quaternion(const JsonNode& node) {
+  if (node.array_size() != 4) node.fail("must be a unit quaternion [x, y, z, w]");
+  const Eigen::Quaterniond q(node.element(3).number(), node.element(0).number(), node.element(1).number(),
+                             node.element(2).number());
+  if (!(std::abs(q.norm() - 1.0) <= kQuaternionNormTolerance)) node.fail("must be a unit quaternion [x, y, z, w]");
+  return q.normalized();
+}
+
+std::vector<Vec3> vec3_list(const JsonNode& node) {
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < node.array_size(); ++k) out.push_back(node.element(k).vec3());
+  return out;
+}
+
+PayloadPart read_part(const JsonNode& node) {
+  PayloadPart p;
+  const JsonNode type = node.at("type");
+  const std::string kind = type.string();
+  if (kind == "box") {
+    p.kind = PayloadPart::Kind::kBox;
+    p.size = node.at("size").positive_vec3();
+  } else if (kind == "sphere") {
+    p.kind = PayloadPart::Kind::kSphere;
+    p.radius = node.at("radius").positive();
+  } else if (kind == "cylinder") {
+    p.kind = PayloadPart::Kind::kCylinder;
+    p.radius = node.at("radius").positive();
+    p.length = node.at("length").positive();
+    const JsonNode axis = node.at("axis");
+    const std::string a = axis.string();
+    if (a != "x" && a != "y" && a != "z") axis.fail("must be \"x\", \"y\" or \"z\"");
+    p.axis = a[0] - 'x';
+  } else if (kind == "mesh") {
+    p.kind = PayloadPart::Kind::kMesh;
+    p.vertices = vec3_list(node.at("vertices"));
+    const JsonNode triangles = node.at("triangles");
+    for (std::size_t k = 0; k < triangles.array_size(); ++k) {
+      const JsonNode tri = triangles.element(k);
+      if (tri.array_size() != 3) tri.fail("must be 3 vertex indices");
+      std::array<int, 3> t{};
+      for (std::size_t c = 0; c < 3; ++c) {
+        const JsonNode index = tri.element(c);
+        if (p.vertices.empty()) index.fail("must be an index into vertices, which are empty");
+        t[c] = static_cast<int>(whole_number(index, 0, static_cast<double>(p.vertices.size() - 1)));
+      }
+      p.triangles.push_back(t);
+    }
+  } else {
+    type.fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\"");
+  }
+  p.position = node.at("position").vec3();
+  p.orientation = geometry_quaternion(node.at("orientation"));
+  return p;
+}
+
+TeamGeometry read_geometry(const JsonNode& geometry) {
+  TeamGeometry g;
+  g.payload_com = geometry.at("payload_com").vec3();
+  g.robot_size = geometry.at("robot_size").positive();
+  const JsonNode robots = geometry.at("robots");
+  if (robots.array_size() == 0) robots.fail("must list at least one robot");
+  for (std::size_t i = 0; i < robots.array_size(); ++i) {
+    const JsonNode robot = robots.element(i);
+    g.robot_positions.push_back(robot.at("position").vec3());
+    const JsonNode grip = robot.at("grip");
+    g.robot_grips.push_back(grip.value().is_null() ? std::nullopt : std::optional<Vec3>(grip.vec3()));
+  }
+  const JsonNode parts = geometry.at("payload_parts");
+  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_part(parts.element(i)));
+  return g;
+}
+
+void read_frames(const JsonNode& frames, Trajectory& tr) {
+  // 2^53: beyond it a double no longer holds every whole number.
+  const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
+  const FramesContext context{frames, count, tr.robot_count()};
+  for (const auto& column : frame_columns()) {
+    const JsonNode node = frames.at(column.key);
+    if (node.array_size() != count)
+      node.fail("must have frames.count = " + std::to_string(count) + " entries (has " +
+                std::to_string(node.value().size()) + ")");
+    column.read(node, context, tr);
+  }
+  for (std::size_t k = 1; k < count; ++k) {
+    if (!(tr.t[k] > tr.t[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
+  }
+}
+
+void read_summary(const JsonNode& summary, Trajectory& tr) {
+  const JsonNode robot_count = summary.at("robot_count");
+  if (robot_count.number() != static_cast<double>(tr.robot_count()))
+    robot_count.fail("must equal the number of robots in geometry.robots (" + std::to_string(tr.robot_count()) + ")");
+  summary.at("final_time").number();  // the site lists it from the file
+  for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
+}
+
+}  // namespace
+
+TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
+  const std::string file_name = file.string();
+  TrajectoryDocument doc;
+  doc.header = read_json_file(file_name);
+  const JsonNode root(doc.header, "", file_name);
+  if (!doc.header.is_object()) root.fail("must be a JSON object (a cotransport trajectory)");
+  const JsonNode format = root.at("format");
+  if (!format.value().is_string() || format.value().get<std::string>() != kTrajectoryFormat)
+    format.fail(std::string("must be \"") + kTrajectoryFormat + "\" (not a trajectory of this version)");
+
+  Trajectory& tr = doc.trajectory;
+  const JsonNode name = root.at("name");
+  tr.name = name.string();
+  if (!is_valid_run_name(tr.name)) name.fail(kRunNameRule);
+  tr.title = root.at("title").string();
+  tr.target = root.at("scenario").at("target").vec3();
+  tr.geometry = read_geometry(root.at("geometry"));
+  read_frames(root.at("frames"), tr);
+  read_summary(root.at("summary"), tr);
+  doc.header.erase("frames");  // read into the trajectory; a second copy would double the memory
+  return doc;
+}
+
+Trajectory read_trajectory_file(const std::filesystem::path& file) {
+  return std::move(read_trajectory_document(file).trajectory);
+}
+
+}  // namespace cot

@@ -1,0 +1,38 @@
+# CTest: the render and site layers link no Bullet, physics or simulation.
+# Reads the link closures CMake wrote at configure time
+# (cmake/layers.cmake: LINKS_DIR/<layer>.txt), and the NEEDED entries of the
+# render module as built (RENDER_MODULE), so that it fails whether someone
+# adds such a library to a layer's CMakeLists.txt or links it another way.
+#   cmake -DLINKS_DIR=... -DRENDER_MODULE=... -DREADELF=... -P check_layer_links.cmake
+set(forbidden "[Bb]ullet|cotransport_physics|cotransport_simulation")
+set(failures "")
+foreach(layer cotransport_render cotransport_render_client cotransport_site)
+  set(file ${LINKS_DIR}/${layer}.txt)
+  if(NOT EXISTS ${file})
+    message(FATAL_ERROR "${file} is missing: is ${layer} still declared with cotransport_layer()?")
+  endif()
+  file(STRINGS ${file} links)
+  foreach(link IN LISTS links)
+    if(link MATCHES "${forbidden}")
+      list(APPEND failures "${layer} links ${link}")
+    endif()
+  endforeach()
+endforeach()
+execute_process(COMMAND ${READELF} -d ${RENDER_MODULE} OUTPUT_VARIABLE dynamic RESULT_VARIABLE status)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "${READELF} -d ${RENDER_MODULE} failed")
+endif()
+string(REGEX MATCHALL "\\(NEEDED\\)[^\n]*" needed "${dynamic}")
+if(NOT needed)
+  message(FATAL_ERROR "${RENDER_MODULE} lists no NEEDED libraries: the check would pass for nothing")
+endif()
+foreach(entry IN LISTS needed)
+  if(entry MATCHES "[Bb]ullet")
+    list(APPEND failures "${RENDER_MODULE} needs ${entry}")
+  endif()
+endforeach()
+if(failures)
+  list(JOIN failures "\n  " text)
+  message(FATAL_ERROR "layers link what they may not use:\n  ${text}")
+endif()
+message(STATUS "render and site link no Bullet, physics or simulation")

@@ -1,0 +1,132 @@
+// The one trajectory reader: every check it makes, each with the key path it
+// names, and a run in memory that equals its file read back.
+
+#include "app/trajectory/trajectory_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <functional>
+
+#include "app/common/json_node.h"
+#include "app/scenario/scenario_file.h"
+#include "app/simulation/simulate.h"
+#include "app/trajectory/trajectory_json.h"
+#include "test_support.h"
+
+namespace cot {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+class TrajectoryReaderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("cotransport-reader-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::create_directories(dir_);
+    json doc = test::box_scenario();
+    doc["payload"]["shape"] = {{"type", "mesh"}, {"file", "../meshes/rock.obj"}, {"scale", 0.5}};
+    scenario_ = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+    mass_ = compute_mass_properties(scenario_);
+    trajectory_ = simulate(scenario_, mass_);
+    file_ = write_trajectory_file(dir_, trajectory_, scenario_, mass_);
+    document_ = json::parse(std::ifstream(file_));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // The message of reading the file with `change` made to it.
+  std::string problem_after(const std::function<void(json&)>& change) const {
+    json doc = document_;
+    change(doc);
+    const fs::path broken = dir_ / "broken.trajectory.json";
+    std::ofstream(broken) << doc.dump();
+    try {
+      read_trajectory_document(broken);
+    } catch (const InputError& e) {
+      const std::string prefix = broken.string() + ": ";
+      const std::string message = e.what();
+      return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : "(no file name) " + message;
+    }
+    return "(accepted)";
+  }
+
+  fs::path dir_;
+  Scenario scenario_;
+  MassProperties mass_;
+  Trajectory trajectory_;
+  fs::path file_;
+  json document_;
+};
+
+TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
+  const std::pair<std::function<void(json&)>, std::string> cases[] = {
+      {[](json& d) { d["format"] = "cotransport.trajectory/2"; }, "format: must be \"cotransport.trajectory/1\""},
+      // The probe's defect 1: a name that would put files outside the folder.
+      {[](json& d) { d["name"] = "../../evil"; }, "name: must be 1 to 100 letters"},
+      {[](json& d) { d["name"] = "/tmp/evil"; }, "name: must be 1 to 100 letters"},
+      {[](json& d) { d["name"] = ".hidden"; }, "name: must be 1 to 100 letters"},
+      // frames.count 1e300 was reported as "must have 0 entries".
+      {[](json& d) { d["frames"]["count"] = 1e300; }, "frames.count: must be a whole number from 1 to"},
+      {[](json& d) { d["frames"]["count"] = 2.5; }, "frames.count: must be a whole number from 1 to"},
+      {[](json& d) { d["frames"]["t"].erase(0); }, "frames.t: must have frames.count = 51 entries (has 50)"},
+      {[](json& d) { d["frames"]["t"][1] = d["frames"]["t"][0]; }, "frames.t[1]: must be later than the frame before"},
+      {[](json& d) { d["frames"]["payload_position"][3][1] = "x"; },
+       "frames.payload_position[3][1]: must be a finite number"},
+      {[](json& d) {
+         d["frames"]["payload_velocity"][2] = {1, 2};
+       },
+       "frames.payload_velocity[2]: must be an array of 3 numbers"},
+      {[](json& d) {
+         d["frames"]["payload_orientation"][4] = {0.0, 0.0, 0.0, 2.0};
+       },
+       "frames.payload_orientation[4]: must be a unit quaternion"},
+      {[](json& d) { d["frames"]["robot_forces"][5].erase(0); },
+       "frames.robot_forces[5]: must have one entry per robot (3)"},
+      {[](json& d) { d["frames"]["robot_positions"][6][2][0] = nullptr; },
+       "frames.robot_positions[6][2][0]: must be a finite number"},
+      {[](json& d) { d["frames"]["lyapunov"][0] = "high"; }, "frames.lyapunov[0]: must be a finite number"},
+      {[](json& d) { d["summary"]["robot_count"] = 4; },
+       "summary.robot_count: must equal the number of robots in geometry.robots (3)"},
+      {[](json& d) { d["summary"].erase("settled"); }, "summary.settled: missing required key"},
+      {[](json& d) { d["geometry"]["payload_parts"][0]["triangles"][0][1] = 100000; },
+       "geometry.payload_parts[0].triangles[0][1]: must be a whole number from 0 to"},
+      {[](json& d) {
+         d["geometry"]["payload_parts"][0]["orientation"] = {0.0, 0.0, 0.5, 0.5};
+       },
+       "geometry.payload_parts[0].orientation: must be a unit quaternion"},
+  };
+  for (const auto& [change, problem] : cases)
+    EXPECT_EQ(problem_after(change).rfind(problem, 0), 0u) << problem_after(change) << "\nexpected: " << problem;
+}
+
+TEST_F(TrajectoryReaderTest, NamesMayHoldDotsNotFirst) {
+  EXPECT_EQ(problem_after([](json& d) { d["name"] = "kp-0.5"; }), "(accepted)");
+  EXPECT_EQ(problem_after([](json& d) { d["name"] = ".."; }).rfind("name: must be", 0), 0u);
+}
+
+// A run in memory becomes the site's packed run without its file being read
+// again; that is the same only if it equals the file as read back.
+TEST_F(TrajectoryReaderTest, ARunAsWrittenEqualsItsFileReadBack) {
+  const TrajectoryDocument read = read_trajectory_document(file_);
+  const Trajectory written = trajectory_as_written(trajectory_);
+  const Trajectory& back = read.trajectory;
+  ASSERT_EQ(back.frame_count(), written.frame_count());
+  for (std::size_t k = 0; k < back.frame_count(); ++k) {
+    // Exact: the same doubles, bit for bit, or the packed bytes would differ.
+    ASSERT_EQ(back.t[k], written.t[k]) << k;
+    ASSERT_EQ(back.payload_position[k], written.payload_position[k]) << k;
+    ASSERT_EQ(back.payload_orientation[k].coeffs(), written.payload_orientation[k].coeffs()) << k;
+    ASSERT_EQ(back.payload_velocity[k], written.payload_velocity[k]) << k;
+    ASSERT_EQ(back.payload_angular_velocity[k], written.payload_angular_velocity[k]) << k;
+    ASSERT_EQ(back.robot_positions[k], written.robot_positions[k]) << k;
+    ASSERT_EQ(back.robot_forces[k], written.robot_forces[k]) << k;
+    ASSERT_EQ(back.lyapunov[k], written.lyapunov[k]) << k;
+  }
+  EXPECT_EQ(read.header, json(trajectory_header_json(trajectory_, scenario_, mass_)));
+  EXPECT_FALSE(read.header.contains("frames"));
+}
+
+}  // namespace
+}  // namespace cot
