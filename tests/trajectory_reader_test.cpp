@@ -70,7 +70,7 @@ TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
       // frames.count 1e300 was reported as "must have 0 entries".
       {[](json& d) { d["frames"]["count"] = 1e300; }, "frames.count: must be a whole number from 1 to"},
       {[](json& d) { d["frames"]["count"] = 2.5; }, "frames.count: must be a whole number from 1 to"},
-      {[](json& d) { d["frames"]["t"].erase(0); }, "frames.t: must have frames.count = 51 entries (has 50)"},
+      {[](json& d) { d["frames"]["t"].erase(0); }, "frames.t: must have frames.count = 31 entries (has 30)"},
       {[](json& d) { d["frames"]["t"][1] = d["frames"]["t"][0]; }, "frames.t[1]: must be later than the frame before"},
       {[](json& d) { d["frames"]["payload_position"][3][1] = "x"; },
        "frames.payload_position[3][1]: must be a finite number"},

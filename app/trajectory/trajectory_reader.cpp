@@ -59,7 +59,8 @@ class Cell {
 double whole_number(const JsonNode& node, double low, double high) {
   const double x = node.number();
   if (x < low || x > high || x != std::floor(x)) {
-    node.fail("must be a whole number from " + json(low).dump() + " to " + json(high).dump());
+    node.fail("must be a whole number from " + std::to_string(static_cast<long long>(low)) + " to " +
+              std::to_string(static_cast<long long>(high)));
   }
   return x;
 }

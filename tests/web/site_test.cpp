@@ -196,7 +196,8 @@ class SiteTest : public SiteVideoTest {
   fs::path trajectory_file(const std::string& name) const { return dir_ / (name + ".trajectory.json"); }
   std::vector<std::string> listed() const {
     std::vector<std::string> names;
-    for (const auto& run : json::parse(std::ifstream(dir_ / "runs.json"))["runs"]) names.push_back(run["name"]);
+    const json list = json::parse(std::ifstream(dir_ / "runs.json"));
+    for (const auto& run : list["runs"]) names.push_back(run["name"]);
     return names;
   }
   std::string text_of(const std::string& name) const {
