@@ -37,7 +37,6 @@ int render_command(const std::vector<std::string>& args) {
     const std::filesystem::path folder =
         out_dir.empty() ? trajectory_file.parent_path() : std::filesystem::path(out_dir);
     const std::filesystem::path target = folder.empty() ? "." : folder;
-    create_output_folder(target);
     remove_stale_temporaries(target);
     std::printf("%s:\n", runs[i].trajectory.name.c_str());
     render_and_report(runs[i].trajectory, target.string(), options);

@@ -204,7 +204,8 @@ std::string frames_text(const Trajectory& tr) {
           w.text() += "null";
       },
       true);
-  return w.text() + "  }";
+  w.text() += "  }";
+  return std::move(w.text());
 }
 
 // What a reader of the file gets back for `x` written with `digits`: the
@@ -267,8 +268,11 @@ std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario,
     const std::string value = item.key() == "geometry" ? item.value().dump() : pretty(item.value(), 1);
     text += "  " + json(item.key()).dump() + ": " + value + ",\n";
   }
-  text += "  \"frames\": " + frames_text(tr) + "\n";
-  return text + "}\n";
+  // Appended, not concatenated: the frames are megabytes, and each copy costs.
+  text += "  \"frames\": ";
+  text += frames_text(tr);
+  text += "\n}\n";
+  return text;
 }
 
 Trajectory trajectory_as_written(const Trajectory& tr) {
