@@ -1,6 +1,8 @@
 // cotransport: simulate, render and check teams of free-flying robots that
 // carry a payload in microgravity.
 
+#include <malloc.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -44,6 +46,15 @@ void print_usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A run builds and frees several strings and trees of megabytes (the
+  // trajectory's text, its packed form). glibc would map each from fresh
+  // pages and unmap it again, and the page faults cost more than the work
+  // (a fifth of a 200 s run --no-video, docs/benchmarks.md); kept on the heap,
+  // the pages are reused. A command is one short process, so nothing is lost
+  // by returning the memory only at exit.
+  constexpr int kHeapBytes = 1 << 30;
+  mallopt(M_MMAP_THRESHOLD, kHeapBytes);
+  mallopt(M_TRIM_THRESHOLD, kHeapBytes);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     print_usage(std::cerr);
