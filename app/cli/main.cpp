@@ -1,6 +1,8 @@
 // cotransport: simulate, render and check teams of free-flying robots that
 // carry a payload in microgravity.
 
+#include <malloc.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -29,14 +31,30 @@ const std::vector<Subcommand>& subcommands() {
 }
 
 void print_usage(std::ostream& out) {
-  out << "usage: cotransport COMMAND [options]\n\ncommands:\n";
-  for (const auto& c : subcommands()) out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
-  out << "\n'cotransport COMMAND --help' describes a command.\n";
+  out << "usage: cotransport COMMAND [options]\n       cotransport --version\n\ncommands:\n";
+  for (const auto& c : subcommands())
+    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  out << "\n'cotransport COMMAND --help' describes a command.\n"
+         "\nexit codes:\n"
+         "  0  ok\n"
+         "  1  a check failed (verify)\n"
+         "  2  bad input or usage: the message names the file, the key and the bad value\n"
+         "  3  the environment or an internal step failed: no EGL display, a file that cannot be\n"
+         "     written (the message gives the system's reason), the video encoder\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A run builds and frees several strings and trees of megabytes (the
+  // trajectory's text, its packed form). glibc would map each from fresh
+  // pages and unmap it again, and the page faults cost more than the work
+  // (a fifth of a 200 s run --no-video, docs/benchmarks.md); kept on the heap,
+  // the pages are reused. A command is one short process, so nothing is lost
+  // by returning the memory only at exit.
+  constexpr int kHeapBytes = 1 << 30;
+  mallopt(M_MMAP_THRESHOLD, kHeapBytes);
+  mallopt(M_TRIM_THRESHOLD, kHeapBytes);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     print_usage(std::cerr);
@@ -44,6 +62,10 @@ int main(int argc, char** argv) {
   }
   if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_usage(std::cout);
+    return cot::cli::kExitOk;
+  }
+  if (args[0] == "--version") {
+    std::cout << "cotransport " << COTRANSPORT_VERSION << "\n";
     return cot::cli::kExitOk;
   }
   for (const auto& c : subcommands()) {
@@ -59,7 +81,7 @@ int main(int argc, char** argv) {
       return cot::cli::kExitBadInput;
     } catch (const std::exception& e) {
       std::cerr << "cotransport " << c.name << ": " << e.what() << "\n";
-      return cot::cli::kExitCheckFailed;
+      return cot::cli::kExitFailed;
     }
   }
   std::cerr << "cotransport: unknown command '" << args[0] << "'\n";
