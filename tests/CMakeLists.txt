@@ -11,6 +11,7 @@ add_executable(core_tests
   reference_integrator.cpp
   trajectory_json_test.cpp
   atomic_file_test.cpp
+  json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
 )
 target_link_libraries(core_tests PRIVATE cotransport_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "app/scenario/obj_mesh.h"
 #include "test_support.h"
@@ -157,6 +158,20 @@ TEST(MassProperties, ShippedNonConvexMeshAgreesWithVoxelEstimate) {
   EXPECT_TRUE(near(voxels.com, exact.com, 2e-3));
   // The rock is not a symmetric body: its centre of mass is off the origin.
   EXPECT_GT(exact.com.norm(), 0.01);
+}
+
+// Mass properties are checked to be physical before the integrator sees them.
+TEST(MassProperties, InertiaProblemNamesWhatIsUnphysical) {
+  EXPECT_FALSE(inertia_problem(Vec3(1.0, 2.0, 2.5).asDiagonal()));
+  EXPECT_FALSE(inertia_problem(primitive_mass(BoxShape{Vec3(1.0, 2.0, 3.0)}, 5.0).inertia));
+  const auto problem = [](const Mat3& I) { return inertia_problem(I).value_or("none"); };
+  EXPECT_NE(problem(Vec3(1.0, -1.0, 1.0).asDiagonal()).find("not positive definite"), std::string::npos);
+  EXPECT_NE(problem(Vec3(1.0, 1.0, 3.0).asDiagonal()).find("I1 + I2 >= I3"), std::string::npos);
+  EXPECT_NE(problem(Vec3(1e-13, 1.0, 1.0).asDiagonal()).find("too far apart"), std::string::npos);
+  Mat3 skewed = Mat3::Identity();
+  skewed(0, 1) = 0.5;
+  EXPECT_NE(problem(skewed).find("not symmetric"), std::string::npos);
+  EXPECT_NE(problem(Vec3(1.0, std::nan(""), 1.0).asDiagonal()).find("not finite"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <fstream>
 
+#include "app/scenario/obj_mesh.h"
 #include "test_support.h"
 
 namespace cot {
@@ -125,10 +126,22 @@ TEST_F(ScenarioFileTest, RejectsWrongFormatAndNames) {
   json doc = test::box_scenario();
   doc["format"] = "cotransport.scenario/2";
   expect_error(doc, {"format", "cotransport.scenario/2"});
-  for (const std::string bad : {"../escape", "a/b", "", ".", "has space", "nul\u0001"}) {
+  for (const std::string& bad : std::vector<std::string>{"../escape", "a/b", "", ".", "..", "...", ".hidden",
+                                                         "has space", "nul\u0001", "a\\b", std::string(101, 'a')}) {
     doc = test::box_scenario();
     doc["name"] = bad;
     expect_error(doc, {"name:", "letters, digits"});
+  }
+}
+
+TEST_F(ScenarioFileTest, NamesMayHoldDotsAfterTheFirstCharacter) {
+  // Output files are <name>.trajectory.json and the like in the output
+  // folder: without '/' and a leading '.', no name can reach another folder
+  // or hide its files.
+  for (const std::string& good : std::vector<std::string>{"kp-0.5", "a.b.c", "x..y", "v1.", std::string(100, 'a')}) {
+    json doc = test::box_scenario();
+    doc["name"] = good;
+    EXPECT_EQ(load(doc).name, good);
   }
 }
 
@@ -165,9 +178,10 @@ TEST_F(ScenarioFileTest, RejectsWrongTypesRangesAndLengths) {
       {json::json_pointer("/controller/kd"), 0.0, {"controller.kd", "must be > 0"}},
       {json::json_pointer("/controller/type"), "pid", {"controller.type", "\"pid\""}},
       {json::json_pointer("/simulation/timestep"), 2.0, {"simulation.timestep", "<= simulation.duration"}},
-      {json::json_pointer("/simulation/duration"), 1e13, {"simulation.duration", "more than fits in memory"}},
+      {json::json_pointer("/simulation/duration"), 1e5, {"simulation.duration", "more than fits in memory"}},
       {json::json_pointer("/simulation/output_rate"), 1000.0, {"simulation.output_rate", "1 / simulation.timestep"}},
       {json::json_pointer("/payload/inertia"), {1.0, 1.0, 5.0}, {"payload.inertia", "I1 + I2 >= I3"}},
+      {json::json_pointer("/payload/inertia"), {1.0, 1.0, 1e-13}, {"payload.inertia", "too far apart"}},
       {json::json_pointer("/payload/inertia"), {{1, 0, 0}, {0.5, 1, 0}, {0, 0, 1}}, {"payload.inertia", "symmetric"}},
       {json::json_pointer("/payload/inertia"),
        {{1, 2, 0}, {2, 1, 0}, {0, 0, 1}},
@@ -188,10 +202,89 @@ TEST_F(ScenarioFileTest, RejectsWrongTypesRangesAndLengths) {
   }
 }
 
+// Probe defect 10: finite but extreme values used to pass the loader and
+// fail in physics ("inertia tensor is not symmetric/positive definite")
+// with no key; each is now refused at its key with the documented range.
+TEST_F(ScenarioFileTest, RejectsExtremeValuesAtTheirKeys) {
+  struct Case {
+    json::json_pointer pointer;
+    json value;
+    std::string expected;
+  };
+  const Case cases[] = {
+      {json::json_pointer("/robot/mass"), 1e308, "robot.mass: must be in [1e-06, 1e+09]"},
+      {json::json_pointer("/robot/mass"), 1e-300, "robot.mass: must be in [1e-06, 1e+09]"},
+      {json::json_pointer("/payload/mass"), 1e300, "payload.mass: must be in [1e-06, 1e+09]"},
+      {json::json_pointer("/payload/shape/size"),
+       {1e300, 1.0, 1.0},
+       "payload.shape.size[0]: must be in [1e-06, 10000]"},
+      {json::json_pointer("/payload/position"), {1e9, 0.0, 0.0}, "payload.position[0]: must be in [-1e+06, 1e+06]"},
+      {json::json_pointer("/target/2"), -1e15, "target[2]: must be in [-1e+06, 1e+06]"},
+      {json::json_pointer("/robots/1/position"), {1e9, 0.0, 0.0}, "robots[1].position[0]: must be in [-10000, 10000]"},
+      {json::json_pointer("/robots/0/grip/1"), 1e15, "robots[0].grip[1]: must be in [-10000, 10000]"},
+      {json::json_pointer("/payload/velocity"), {1e300, 0.0, 0.0}, "payload.velocity[0]: must be in [-10000, 10000]"},
+      {json::json_pointer("/payload/angular_velocity"),
+       {0.0, 1e4, 0.0},
+       "payload.angular_velocity[1]: must be in [-1000, 1000]"},
+      {json::json_pointer("/payload/orientation"),
+       {0.0, 1e300, 0.0},
+       "payload.orientation[1]: must be in [-1000, 1000]"},
+      {json::json_pointer("/payload/inertia"), {1e300, 1e300, 1e300}, "payload.inertia[0]: must be in [-1e+20, 1e+20]"},
+      {json::json_pointer("/controller/kp"), 1e308, "controller.kp: must be <= 1e+09"},
+      {json::json_pointer("/controller/kd"), 1e308, "controller.kd: must be <= 1e+09"},
+  };
+  for (const auto& c : cases) {
+    json doc = test::box_scenario();
+    doc["robots"][0]["grip"] = {0.6, 0.2, 0.0};
+    doc[c.pointer] = c.value;
+    expect_error(doc, {c.expected});
+  }
+  write("tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  json mesh_doc = test::box_scenario();
+  mesh_doc["payload"]["shape"] = {{"type", "mesh"}, {"file", "tet.obj"}, {"scale", 1e5}};
+  expect_error(mesh_doc, {"payload.shape.file", "vertex coordinate beyond ±10000 m once scaled"});
+  mesh_doc["payload"]["shape"]["scale"] = {1.0, 1e300, 1.0};
+  expect_error(mesh_doc, {"payload.shape.scale[1]: must be in [1e-06, 1e+06]"});
+
+  // In range, but together a team whose inertia the integrator cannot use:
+  // a heavy robot far out on a tiny payload, all robots on one line.
+  json doc = test::box_scenario();
+  doc["payload"]["shape"]["size"] = {1e-6, 1e-6, 1e-6};
+  doc["payload"]["mass"] = 1e-6;
+  doc["robot"]["mass"] = 1e9;
+  doc["robots"] = {{{"position", {1e4, 0, 0}}}, {{"position", {-1e4, 0, 0}}}};
+  expect_error(doc, {"robots: with robot.mass and the payload", "team inertia about C", "too far apart"});
+}
+
+TEST_F(ScenarioFileTest, RejectsTimingsWithNoSaneFrameSchedule) {
+  struct Case {
+    json simulation;
+    std::string expected;
+  };
+  const Case cases[] = {
+      // Probe defect 4: the frame schedule's step numbers overflowed.
+      {{{"duration", 10.0}, {"output_rate", 1e-17}}, "simulation.output_rate: must be >= 1 / simulation.duration"},
+      {{{"duration", 1e-300}, {"timestep", 1e-300}}, "simulation.timestep: must be in [1e-06, 1e+06]"},
+      // Probe defect 8: frame times, written to 1 ns, all rounded to 0.
+      {{{"duration", 1e-10}, {"timestep", 1e-10}}, "simulation.timestep: must be in [1e-06, 1e+06]"},
+      // 1e9 steps: the documented cap is 1e8.
+      {{{"duration", 1e5}, {"timestep", 1e-4}, {"output_rate", 1e-3}}, "simulation.duration: needs 1e+09 steps"},
+      {{{"duration", 1e7}}, "simulation.duration: must be <= 1e+06"},
+  };
+  for (const auto& c : cases) {
+    json doc = test::box_scenario();
+    doc["simulation"] = c.simulation;
+    expect_error(doc, {c.expected});
+  }
+  json doc = test::box_scenario();
+  doc["simulation"] = {{"duration", 1e-6}, {"timestep", 1e-6}, {"output_rate", 1e6}};
+  EXPECT_NO_THROW(load(doc));
+}
+
 TEST_F(ScenarioFileTest, RejectsNonFiniteNumbersAndBrokenJson) {
   std::string text = test::box_scenario().dump();
   text.replace(text.find("20.0"), 4, "1e999");
-  expect_error_text(text, {"must be finite", "1e999"});
+  expect_error_text(text, {"payload.mass: must be a number within double range", "1e999"});
   expect_error_text("{\"format\": ", {"not valid JSON"});
   expect_error_text("{\"a\": NaN}", {"not valid JSON"});
 }
@@ -209,6 +302,59 @@ TEST_F(ScenarioFileTest, RejectsMissingOpenAndEmptyMeshes) {
   write("bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2 9\n");
   doc["payload"]["shape"]["file"] = "bad.obj";
   expect_error(doc, {"payload.shape.file", "bad.obj:3", "does not exist"});
+}
+
+// Probe defect 9: /dev/zero was read until memory ran out.
+TEST_F(ScenarioFileTest, RejectsMeshFilesThatAreNotRegularOrTooLarge) {
+  json doc = test::box_scenario();
+  doc["payload"]["shape"] = {{"type", "mesh"}, {"file", "/dev/zero"}};
+  expect_error(doc, {"payload.shape.file", "not a regular file"});
+  doc["payload"]["shape"]["file"] = ".";
+  expect_error(doc, {"payload.shape.file", "not a regular file"});
+  const auto huge = write("huge.obj", "");
+  std::filesystem::resize_file(huge, kMaxMeshFileBytes + 1);  // sparse: costs no disk
+  doc["payload"]["shape"]["file"] = "huge.obj";
+  expect_error(doc, {"payload.shape.file", "more than the limit of " + std::to_string(kMaxMeshFileBytes)});
+}
+
+// An OBJ cube from (lo, lo, lo) to (hi, hi, hi), its vertices numbered from
+// `first`, faces wound outward or inward.
+std::string obj_cube(double lo, double hi, int first, bool outward) {
+  std::string text;
+  for (int i = 0; i < 8; ++i)
+    text += "v " + std::to_string(i & 1 ? hi : lo) + " " + std::to_string(i & 2 ? hi : lo) + " " +
+            std::to_string(i & 4 ? hi : lo) + "\n";
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    text += "f";
+    for (int k = 0; k < 4; ++k) text += " " + std::to_string(first + q[outward ? k : 3 - k]);
+    text += "\n";
+  }
+  return text;
+}
+
+// Probe defect 7: separate pieces wound differently gave a centre of mass
+// outside both and negative moments; overlapping pieces counted twice.
+TEST_F(ScenarioFileTest, MeshPiecesMustBoundOneSolid) {
+  json doc = test::box_scenario();
+  doc["payload"]["shape"] = {{"type", "mesh"}, {"file", "pieces.obj"}};
+  const auto load_pieces = [&](const std::string& obj) {
+    write("pieces.obj", obj);
+    return load(doc);
+  };
+  // Two separate outward cubes, and a cube with an inward cavity, are solids.
+  EXPECT_NEAR(volume(load_pieces(obj_cube(0, 1, 1, true) + obj_cube(2, 3, 9, true)).payload.shape), 2.0, 1e-12);
+  EXPECT_NEAR(volume(load_pieces(obj_cube(0, 3, 1, true) + obj_cube(1, 2, 9, false)).payload.shape), 26.0, 1e-12);
+  // The same, both wound inward, is turned outward as a whole.
+  EXPECT_NEAR(volume(load_pieces(obj_cube(0, 1, 1, false) + obj_cube(2, 3, 9, false)).payload.shape), 2.0, 1e-12);
+
+  write("pieces.obj", obj_cube(0, 2, 1, true) + obj_cube(3, 4, 9, false));
+  expect_error(doc, {"payload.shape.file", "the piece with vertex 9 is wound inward but lies inside no other piece"});
+  write("pieces.obj", obj_cube(0, 3, 1, true) + obj_cube(1, 2, 9, true));
+  expect_error(doc,
+               {"payload.shape.file", "the piece with vertex 9 lies inside another piece and is wound the same way"});
+  write("pieces.obj", obj_cube(0, 2, 1, true) + obj_cube(1, 3, 9, true));
+  expect_error(doc, {"payload.shape.file", "the piece with vertex 1 and the piece with vertex 9 cross each other"});
 }
 
 TEST_F(ScenarioFileTest, RejectsCompoundMassesThatDoNotAddUp) {

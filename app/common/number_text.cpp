@@ -1,6 +1,7 @@
 #include "app/common/number_text.h"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace cot {
@@ -33,6 +34,12 @@ std::optional<double> parse_finite_double(const std::string& text) {
 
 std::optional<long> parse_long(const std::string& text) {
   return parse_whole<long>(text, [](const std::string& s, std::size_t* used) { return std::stol(s, used); });
+}
+
+std::string short_number_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
 }
 
 }  // namespace cot

@@ -1,6 +1,8 @@
 #include "app/scenario/mass_properties.h"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 
 namespace cot {
 
@@ -11,7 +13,26 @@ Mat3 point_inertia(double mass, const Vec3& p) {
   return mass * (p.squaredNorm() * Mat3::Identity() - p * p.transpose());
 }
 
+std::string moments_text(const Vec3& m) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.6g, %.6g, %.6g", m(0), m(1), m(2));
+  return text;
+}
+
 }  // namespace
+
+std::optional<std::string> inertia_problem(const Mat3& inertia) {
+  if (!inertia.allFinite()) return "is not finite";
+  if (!inertia.isApprox(inertia.transpose(), 1e-12 * inertia.norm())) return "is not symmetric";
+  const Vec3 principal = Eigen::SelfAdjointEigenSolver<Mat3>(inertia).eigenvalues();  // ascending
+  const std::string moments = " (principal moments " + moments_text(principal) + ")";
+  if (!(principal(0) > 0.0)) return "is not positive definite" + moments;
+  if (principal(0) + principal(1) < principal(2) * (1.0 - 1e-9))
+    return "is not a physical inertia: principal moments violate I1 + I2 >= I3" + moments;
+  if (principal(0) < kMinPrincipalMomentRatio * principal(2))
+    return "has principal moments too far apart: the smallest is below 1e-12 of the largest" + moments;
+  return std::nullopt;
+}
 
 MeshMoments mesh_moments(const TriangleMesh& mesh) {
   // Covariance of the canonical tetrahedron (0, e1, e2, e3), ∫ x xᵀ dV / det.

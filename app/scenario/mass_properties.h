@@ -2,6 +2,7 @@
 // Exact mass properties from geometry at uniform density.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "app/scenario/shapes.h"
@@ -20,6 +21,15 @@ RigidMass primitive_mass(const PrimitiveShape& shape, double mass);
 RigidMass combine(const std::vector<RigidMass>& bodies);
 // A rigid body moved by X (its com and inertia re-expressed in the outer frame).
 RigidMass transformed(const RigidMass& body, const Eigen::Isometry3d& X);
+
+// Why `inertia` cannot be a rigid body's inertia tensor for the integrator:
+// not finite, not symmetric, a principal moment <= 0, principal moments
+// that break I1 + I2 >= I3 (every real mass distribution keeps it), or a
+// smallest moment below kMinPrincipalMomentRatio of the largest (the
+// eigen-decomposition's error, ~1e-16 of the largest, would swamp it);
+// nullopt when it can.
+inline constexpr double kMinPrincipalMomentRatio = 1e-12;
+std::optional<std::string> inertia_problem(const Mat3& inertia);
 
 // Volume, centroid and second moment ∫ x xᵀ dV of a closed, outward-oriented
 // triangle mesh, by the divergence theorem over origin-apex tetrahedra.

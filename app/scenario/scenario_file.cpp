@@ -1,11 +1,11 @@
 #include "app/scenario/scenario_file.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <regex>
 
 #include "app/common/json_node.h"
+#include "app/common/number_text.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
 
@@ -20,9 +20,28 @@ namespace {
 // memory (8 bytes each) nor in a JSON file (≈10 bytes each): ~1 GB.
 constexpr double kMaxRecordedValues = 1e8;
 
-Vec3 optional_vec3(const JsonNode& parent, const char* key) {
+// Ranges of what a scenario may give (docs/scenario-format.md, "Limits").
+// They keep every derived quantity (inertia m·r², V, forces) far from
+// overflow, and refuse here, naming the key, what would otherwise fail deep
+// in physics with no key.
+constexpr double kMinMass = 1e-6, kMaxMass = 1e9;      // kg
+constexpr double kMinLength = 1e-6, kMaxLength = 1e4;  // m: sizes, radii, positions in the payload frame
+constexpr double kMaxWorldCoordinate = 1e6;            // m: payload.position, target
+constexpr double kMaxAngle = 1e3;                      // rad: orientations
+constexpr double kMaxSpeed = 1e4;                      // m/s
+constexpr double kMaxAngularSpeed = 1e3;               // rad/s
+constexpr double kMaxGain = 1e9;                       // kp (N/m), kd (N·s/m)
+constexpr double kMaxInertiaEntry = 1e20;              // kg·m²
+constexpr double kMinMeshScale = 1e-6, kMaxMeshScale = 1e6;
+// Frame times are written to 1 ns; a microsecond step keeps frames apart.
+constexpr double kMinTimestep = 1e-6;  // s
+constexpr double kMaxDuration = 1e6;   // s
+constexpr double kMaxSteps = 1e8;
+
+// An optional vector whose elements lie within ±`max_abs`; zero when absent.
+Vec3 optional_vec3(const JsonNode& parent, const char* key, double max_abs) {
   const auto node = parent.find(key);
-  return node ? node->vec3() : Vec3::Zero();
+  return node ? node->vec3_in(-max_abs, max_abs) : Vec3::Zero();
 }
 
 class Loader {
@@ -42,8 +61,8 @@ class Loader {
 
     const JsonNode robot = root.at("robot");
     robot.expect_object({"mass", "size"});
-    s.robot_mass = robot.at("mass").positive();
-    s.robot_size = robot.at("size").positive();
+    s.robot_mass = robot.at("mass").number_in(kMinMass, kMaxMass);
+    s.robot_size = robot.at("size").number_in(kMinLength, kMaxLength);
 
     const JsonNode robots = root.at("robots");
     if (robots.array_size() == 0) robots.fail("must list at least one robot");
@@ -51,39 +70,51 @@ class Loader {
       const JsonNode r = robots.element(i);
       r.expect_object({"position", "grip"});
       RobotSpec spec;
-      spec.position = r.at("position").vec3();
-      if (auto grip = r.find("grip")) spec.grip = grip->vec3();
+      spec.position = r.at("position").vec3_in(-kMaxLength, kMaxLength);
+      if (auto grip = r.find("grip")) spec.grip = grip->vec3_in(-kMaxLength, kMaxLength);
       s.robots.push_back(spec);
     }
 
     s.payload = parse_payload(root.at("payload"));
     s.controller = parse_controller(root.at("controller"));
-    s.target = root.at("target").vec3();
+    s.target = root.at("target").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
     if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
+    check_team_inertia(s, robots);
     return s;
   }
 
  private:
   static std::string parse_name(const JsonNode& node) {
-    // The name becomes a file name: nothing that could leave the output folder.
-    static const std::regex kName("[A-Za-z0-9_-]{1,100}");
+    // The name becomes a file name: nothing that could leave the output
+    // folder (no '/', and no leading '.', so neither "." nor "..").
+    static const std::regex kName("[A-Za-z0-9_-][A-Za-z0-9._-]{0,99}");
     const std::string name = node.string();
-    if (!std::regex_match(name, kName)) node.fail("must be 1 to 100 letters, digits, '-' or '_'");
+    if (!std::regex_match(name, kName))
+      node.fail("must be 1 to 100 letters, digits, '-', '_' or '.', not starting with '.'");
     return name;
+  }
+
+  // Keys within their ranges can still combine into a team whose inertia
+  // the integrator cannot use (robots far out on a tiny payload): say so
+  // here, where a key can be named.
+  static void check_team_inertia(const Scenario& s, const JsonNode& robots) {
+    if (auto problem = inertia_problem(compute_mass_properties(s).system.inertia))
+      robots.fail("with robot.mass and the payload, these robot positions give a team inertia about C that " +
+                  *problem);
   }
 
   PayloadSpec parse_payload(const JsonNode& node) {
     node.expect_object({"shape", "mass", "inertia", "position", "orientation", "velocity", "angular_velocity"});
     PayloadSpec p;
     const JsonNode mass = node.at("mass");
-    p.mass = mass.positive();
+    p.mass = mass.number_in(kMinMass, kMaxMass);
     p.shape = parse_shape(node.at("shape"), p.mass, mass);
     if (auto inertia = node.find("inertia")) p.inertia = parse_inertia(*inertia);
-    p.position = node.at("position").vec3();
-    p.orientation = optional_vec3(node, "orientation");
-    p.velocity = optional_vec3(node, "velocity");
-    p.angular_velocity = optional_vec3(node, "angular_velocity");
+    p.position = node.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+    p.orientation = optional_vec3(node, "orientation", kMaxAngle);
+    p.velocity = optional_vec3(node, "velocity", kMaxSpeed);
+    p.angular_velocity = optional_vec3(node, "angular_velocity", kMaxAngularSpeed);
     return p;
   }
 
@@ -95,15 +126,16 @@ class Loader {
     const std::string type = type_node.string();
     if (type == "box") {
       node.expect_object({"type", "size"});
-      return BoxShape{node.at("size").positive_vec3()};
+      return BoxShape{node.at("size").vec3_in(kMinLength, kMaxLength)};
     }
     if (type == "sphere") {
       node.expect_object({"type", "radius"});
-      return SphereShape{node.at("radius").positive()};
+      return SphereShape{node.at("radius").number_in(kMinLength, kMaxLength)};
     }
     if (type == "cylinder") {
       node.expect_object({"type", "radius", "length", "axis"});
-      CylinderShape c{node.at("radius").positive(), node.at("length").positive(), 2};
+      CylinderShape c{node.at("radius").number_in(kMinLength, kMaxLength),
+                      node.at("length").number_in(kMinLength, kMaxLength), 2};
       if (auto axis = node.find("axis")) {
         const std::string a = axis->string();
         if (a != "x" && a != "y" && a != "z") axis->fail("must be \"x\", \"y\" or \"z\"");
@@ -127,7 +159,8 @@ class Loader {
     const JsonNode file = node.at("file");
     m.file = file.string();
     if (auto scale = node.find("scale"))
-      m.scale = scale->value().is_number() ? Vec3::Constant(scale->positive()) : scale->positive_vec3();
+      m.scale = scale->value().is_number() ? Vec3::Constant(scale->number_in(kMinMeshScale, kMaxMeshScale))
+                                           : scale->vec3_in(kMinMeshScale, kMaxMeshScale);
     const auto resolved = source_.parent_path() / m.file;
     try {
       m.mesh = read_obj(resolved);
@@ -136,7 +169,12 @@ class Loader {
     }
     if (auto problem = closed_surface_problem(m.mesh))
       file.fail("mesh " + resolved.string() + " is not a closed surface: " + *problem);
-    for (auto& v : m.mesh.vertices) v = v.cwiseProduct(m.scale);
+    for (auto& v : m.mesh.vertices) {
+      v = v.cwiseProduct(m.scale);
+      if (!(v.cwiseAbs().maxCoeff() <= kMaxLength))
+        file.fail("mesh " + resolved.string() + " has a vertex coordinate beyond ±" + short_number_text(kMaxLength) +
+                  " m once scaled");
+    }
     const double v = mesh_moments(m.mesh).volume;
     // Faces wound clockwise from outside give a negative volume: flip them.
     if (v < 0.0) flip_orientation(&m.mesh);
@@ -146,6 +184,9 @@ class Loader {
       return b;
     }();
     if (std::abs(v) <= 1e-9 * bounds.volume()) file.fail("mesh " + resolved.string() + " encloses no volume");
+    if (auto problem = pieces_problem(m.mesh)) file.fail("mesh " + resolved.string() + ": " + *problem);
+    if (auto problem = inertia_problem(primitive_mass(m, 1.0).inertia))
+      file.fail("mesh " + resolved.string() + " gives an inertia that " + *problem);
     return m;
   }
 
@@ -159,7 +200,7 @@ class Loader {
       part.expect_object({"shape", "position", "orientation", "mass"});
       if (auto m = part.find("mass")) {
         ++with_mass;
-        mass_sum += m->positive();
+        mass_sum += m->number_in(kMinMass, kMaxMass);
       }
     }
     if (with_mass != 0 && with_mass != parts.array_size())
@@ -173,8 +214,8 @@ class Loader {
     for (std::size_t i = 0; i < parts.array_size(); ++i) {
       const JsonNode part = parts.element(i);
       CompoundPart p;
-      p.position = part.at("position").vec3();
-      p.orientation = optional_vec3(part, "orientation");
+      p.position = part.at("position").vec3_in(-kMaxLength, kMaxLength);
+      p.orientation = optional_vec3(part, "orientation", kMaxAngle);
       const auto given_mass = part.find("mass");
       if (given_mass) p.mass = given_mass->number();
       // NaN: a part without a mass gets a share by volume, not known while parsing.
@@ -189,18 +230,14 @@ class Loader {
     Mat3 I = Mat3::Zero();
     const std::size_t n = node.array_size();
     if (n == 3 && node.element(0).value().is_number()) {
-      I = node.positive_vec3().asDiagonal();
+      I = node.vec3_in(-kMaxInertiaEntry, kMaxInertiaEntry).asDiagonal();
     } else if (n == 3) {
-      for (int r = 0; r < 3; ++r) I.row(r) = node.element(r).vec3().transpose();
-      if (!I.isApprox(I.transpose(), 1e-12 * I.norm())) node.fail("must be a symmetric 3x3 matrix");
+      for (int r = 0; r < 3; ++r) I.row(r) = node.element(r).vec3_in(-kMaxInertiaEntry, kMaxInertiaEntry).transpose();
     } else {
       node.fail("must be [Ixx, Iyy, Izz] or a 3x3 array");
     }
-    const Vec3 principal = Eigen::SelfAdjointEigenSolver<Mat3>(I).eigenvalues();
-    if (!(principal.minCoeff() > 0.0)) node.fail("must be positive definite");
-    // Any real body has I1 + I2 >= I3 for its principal moments.
-    if (principal(0) + principal(1) < principal(2) * (1.0 - 1e-9))
-      node.fail("is not a physical inertia: principal moments violate I1 + I2 >= I3");
+    if (auto problem = inertia_problem(I))
+      node.fail("must be a symmetric positive definite inertia, but it " + *problem);
     return I;
   }
 
@@ -209,24 +246,30 @@ class Loader {
     const JsonNode type = node.at("type");
     if (type.string() != "pd") type.fail("must be \"pd\"");
     node.expect_object({"type", "kp", "kd"});
-    return controllers::PdGains{node.at("kp").positive(), node.at("kd").positive()};
+    return controllers::PdGains{node.at("kp").positive_at_most(kMaxGain), node.at("kd").positive_at_most(kMaxGain)};
   }
 
   static SimulationSpec parse_simulation(const JsonNode& node, std::size_t robot_count) {
     node.expect_object({"duration", "timestep", "output_rate"});
     SimulationSpec s;
     const JsonNode duration = node.at("duration");
-    s.duration = duration.positive();
+    s.duration = duration.positive_at_most(kMaxDuration);
     if (auto dt = node.find("timestep")) {
-      s.timestep = dt->positive();
+      s.timestep = dt->number_in(kMinTimestep, kMaxDuration);
       if (s.timestep > s.duration) dt->fail("must be <= simulation.duration (" + json(s.duration).dump() + ")");
     }
+    if (s.duration / s.timestep > kMaxSteps)
+      duration.fail("needs " + short_number_text(std::ceil(s.duration / s.timestep)) +
+                    " steps of simulation.timestep, more than the limit of " + short_number_text(kMaxSteps));
     if (auto rate = node.find("output_rate")) {
       s.output_rate = rate->positive();
       if (s.output_rate * s.timestep > 1.0 + 1e-12)
         rate->fail("must be <= 1 / simulation.timestep (" + json(1.0 / s.timestep).dump() + ")");
+      // Below one frame per run the frame schedule's step numbers overflow.
+      if (s.output_rate * s.duration < 1.0)
+        rate->fail("must be >= 1 / simulation.duration (" + json(1.0 / s.duration).dump() +
+                   "): at least one frame between the first and the last");
     }
-    if (s.duration / s.timestep > 9.0e15) duration.fail("needs more steps than can be counted at this timestep");
     const double frames = std::floor(s.duration * s.output_rate) + 2.0;
     const double values = frames * (18.0 + 6.0 * static_cast<double>(robot_count));
     if (values > kMaxRecordedValues)
