@@ -42,8 +42,10 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
   bool start_object(std::size_t) override { return open(json::object()); }
   bool key(string_t& key) override {
     Level& level = levels_.back();
+    const auto [slot, is_new] = level.container->get_ref<json::object_t&>().emplace(key, nullptr);
     level.key = std::move(key);
-    if (level.container->contains(level.key)) fail("duplicate key (it appears earlier in the same object)");
+    if (!is_new) fail("duplicate key (it appears earlier in the same object)");
+    level.slot = &slot->second;
     return true;
   }
   bool end_object() override { return close(); }
@@ -58,7 +60,8 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
  private:
   struct Level {
     json* container;
-    std::string key;  // in an object, the key of the value being read
+    std::string key;       // in an object, the key of the value being read
+    json* slot = nullptr;  // and where that value goes
   };
 
   bool add(json value) {
@@ -66,11 +69,11 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
       document_ = std::move(value);
       return true;
     }
-    json& container = *levels_.back().container;
-    if (container.is_object())
-      container[levels_.back().key] = std::move(value);
+    Level& level = levels_.back();
+    if (level.container->is_object())
+      *level.slot = std::move(value);
     else
-      container.push_back(std::move(value));
+      level.container->push_back(std::move(value));
     return true;
   }
 
@@ -80,11 +83,11 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
     add(std::move(empty));
     json* opened = &document_;
     if (!levels_.empty()) {
-      json& parent = *levels_.back().container;
-      opened = parent.is_object() ? &parent[levels_.back().key] : &parent.back();
+      const Level& parent = levels_.back();
+      opened = parent.container->is_object() ? parent.slot : &parent.container->back();
     }
     // Pointers stay valid: a container grows only while it is the innermost.
-    levels_.push_back({opened, {}});
+    levels_.push_back({opened, {}, nullptr});
     return true;
   }
 
