@@ -8,6 +8,7 @@ add_executable(core_tests
   scenario_file_test.cpp
   controller_test.cpp
   simulation_test.cpp
+  robot_effects_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   atomic_file_test.cpp

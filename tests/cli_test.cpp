@@ -94,7 +94,7 @@ TEST_F(CliTest, VerifyPassesTheShippedScenarios) {
   const Result r =
       cotransport("verify " + (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios").string() + "/*.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("verify: all 5 scenarios passed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verify: all 9 scenarios passed"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, VerifyFailsOnAWrongExpectation) {

@@ -1,24 +1,30 @@
 #include "reference_integrator.h"
 
+#include <algorithm>
+#include <functional>
+
 namespace cot::test {
 
 namespace {
 
+using Vec3 = Eigen::Vector3d;
+
 struct Derivative {
-  Eigen::Vector3d dx, dv;
+  Vec3 dx, dv;
   Eigen::Vector4d dq;  // of q.coeffs() (x, y, z, w)
-  Eigen::Vector3d dw;
+  Vec3 dw;
 };
 
-Derivative derivative(const ReferenceTeam& team, const ReferenceState& s) {
+// Robot i's force in the payload frame, given the state and its attitude R.
+using ForceLaw = std::function<Vec3(const ReferenceState&, const Eigen::Matrix3d& R, std::size_t i)>;
+
+Derivative derivative(const ReferenceTeam& team, const ReferenceState& s, const ForceLaw& force_P) {
   const Eigen::Matrix3d R = s.q.normalized().toRotationMatrix();
-  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
-  for (const auto& r : team.r) {
-    const Eigen::Vector3d x_i = s.x_c + R * r;
-    const Eigen::Vector3d v_i = s.v_c + R * s.w.cross(r);
-    const Eigen::Vector3d u = -team.kd * v_i - team.kp * (x_i - team.target);  // Eq. (4)
-    force += u;
-    torque += r.cross(R.transpose() * u);
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  for (std::size_t i = 0; i < team.r.size(); ++i) {
+    const Vec3 f = force_P(s, R, i);
+    force += R * f;
+    torque += team.r[i].cross(f);
   }
   Derivative d;
   d.dx = s.v_c;
@@ -38,23 +44,78 @@ ReferenceState advanced(const ReferenceState& s, const Derivative& d, double h) 
   return out;
 }
 
+void rk4_step(const ReferenceTeam& team, ReferenceState* s, double dt, const ForceLaw& law) {
+  const Derivative k1 = derivative(team, *s, law);
+  const Derivative k2 = derivative(team, advanced(*s, k1, dt / 2), law);
+  const Derivative k3 = derivative(team, advanced(*s, k2, dt / 2), law);
+  const Derivative k4 = derivative(team, advanced(*s, k3, dt), law);
+  s->x_c += dt / 6 * (k1.dx + 2 * k2.dx + 2 * k3.dx + k4.dx);
+  s->v_c += dt / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
+  s->q.coeffs() += dt / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
+  s->q.normalize();
+  s->w += dt / 6 * (k1.dw + 2 * k2.dw + 2 * k3.dw + k4.dw);
+}
+
+ReferencePose pose(const ReferenceTeam& team, const ReferenceState& s) {
+  return {s.x_c + s.q.normalized() * team.O_from_C, s.q.normalized()};
+}
+
 }  // namespace
 
 std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
                                                   int steps_per_sample, int samples) {
+  // Eq. (4), evaluated continuously at every RK4 stage.
+  const ForceLaw pd = [&](const ReferenceState& state, const Eigen::Matrix3d& R, std::size_t i) {
+    const Vec3 x_i = state.x_c + R * team.r[i];
+    const Vec3 v_i = state.v_c + R * state.w.cross(team.r[i]);
+    return Vec3(R.transpose() * (-team.kd * v_i - team.kp * (x_i - team.target)));
+  };
   std::vector<ReferencePose> path;
   for (int k = 0; k < samples; ++k) {
-    path.push_back({s.x_c + s.q.normalized() * team.O_from_C, s.q.normalized()});
-    for (int n = 0; n < steps_per_sample; ++n) {
-      const Derivative k1 = derivative(team, s);
-      const Derivative k2 = derivative(team, advanced(s, k1, dt / 2));
-      const Derivative k3 = derivative(team, advanced(s, k2, dt / 2));
-      const Derivative k4 = derivative(team, advanced(s, k3, dt));
-      s.x_c += dt / 6 * (k1.dx + 2 * k2.dx + 2 * k3.dx + k4.dx);
-      s.v_c += dt / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
-      s.q.coeffs() += dt / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
-      s.q.normalize();
-      s.w += dt / 6 * (k1.dw + 2 * k2.dw + 2 * k3.dw + k4.dw);
+    path.push_back(pose(team, s));
+    for (int n = 0; n < steps_per_sample; ++n) rk4_step(team, &s, dt, pd);
+  }
+  return path;
+}
+
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
+                                                  int steps_per_sample, int samples, const ReferenceEffects& e) {
+  const std::size_t n_robots = team.r.size();
+  struct Sensed {
+    std::vector<Vec3> x, v;
+  };
+  std::vector<Sensed> history;  // true robot states at every step start
+  std::vector<Vec3> thrust_B(n_robots, Vec3::Zero());
+  std::vector<Vec3> force_P(n_robots, Vec3::Zero());
+  const ForceLaw held = [&](const ReferenceState&, const Eigen::Matrix3d&, std::size_t i) { return force_P[i]; };
+
+  std::vector<ReferencePose> path;
+  long long step = 0;
+  for (int k = 0; k < samples; ++k) {
+    path.push_back(pose(team, s));
+    for (int n = 0; n < steps_per_sample; ++n, ++step) {
+      const Eigen::Matrix3d R = s.q.normalized().toRotationMatrix();
+      Sensed now;
+      for (std::size_t i = 0; i < n_robots; ++i) {
+        now.x.push_back(s.x_c + R * team.r[i]);
+        now.v.push_back(s.v_c + R * s.w.cross(team.r[i]));
+      }
+      history.push_back(now);
+      if (step % e.period_steps == 0) {
+        const double t = static_cast<double>(step) * dt;
+        const Sensed& seen = history[static_cast<std::size_t>(std::max<long long>(step - e.delay_steps, 0))];
+        for (std::size_t i = 0; i < n_robots; ++i) {
+          if (e.off_time[i] && t >= *e.off_time[i]) {
+            thrust_B[i] = Vec3::Zero();
+            continue;
+          }
+          const Vec3 u = -team.kd * seen.v[i] - team.kp * (seen.x[i] - team.target);
+          thrust_B[i] = (R * e.R_PB[i]).transpose() * u;
+          if (e.thrust_limit) thrust_B[i] = thrust_B[i].cwiseMax(-*e.thrust_limit).cwiseMin(*e.thrust_limit);
+        }
+      }
+      for (std::size_t i = 0; i < n_robots; ++i) force_P[i] = e.R_PB[i] * thrust_B[i];
+      rk4_step(team, &s, dt, held);
     }
   }
   return path;

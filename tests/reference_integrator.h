@@ -1,15 +1,20 @@
 #pragma once
 // An independent model of the team for the tests: the paper's Eqs. (2)–(3)
 // with the PD law (4), integrated by classical RK4 in Eigen. No Bullet.
+// With ReferenceEffects it models the real robots of docs/scenario-format.md
+// its own way: controller updates every `period_steps`, sensing `delay_steps`
+// old, thrust clipped in each robot's frame and held there (turning with the
+// body through every RK4 stage), robots switched off by faults.
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <vector>
 
 namespace cot::test {
 
 struct ReferenceTeam {
   double mass;                     // m, whole system
-  Eigen::Matrix3d J;               // about C, payload-frame axes
+  Eigen::Matrix3d J;               // about C, payload-frame axes (robot inertias included)
   std::vector<Eigen::Vector3d> r;  // robots from C, payload frame
   Eigen::Vector3d O_from_C;        // payload centre of mass from C, payload frame
   double kp, kd;
@@ -28,8 +33,18 @@ struct ReferencePose {
   Eigen::Quaterniond q;  // payload frame → world
 };
 
+struct ReferenceEffects {
+  int period_steps = 1;
+  int delay_steps = 0;
+  std::optional<Eigen::Vector3d> thrust_limit;
+  std::vector<Eigen::Matrix3d> R_PB;            // each robot's frame in P
+  std::vector<std::optional<double>> off_time;  // per robot: off from the first update at or after it
+};
+
 // Poses of the payload every `steps_per_sample` steps of dt, `samples` of them.
 std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState state, double dt,
                                                   int steps_per_sample, int samples);
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState state, double dt,
+                                                  int steps_per_sample, int samples, const ReferenceEffects& effects);
 
 }  // namespace cot::test

@@ -47,10 +47,12 @@ TeamRun run_file(const std::filesystem::path& file) { return run(load_scenario(f
 
 TeamRun run_json(const json& document) { return run(parse_scenario(document, test::scenarios_dir() / "inline.json")); }
 
+// The paper's five teams (paper-*.json), the ideal model.
 std::vector<std::filesystem::path> shipped_scenarios() {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(test::scenarios_dir()))
-    if (entry.path().extension() == ".json") files.push_back(entry.path());
+    if (entry.path().extension() == ".json" && entry.path().filename().string().rfind("paper-", 0) == 0)
+      files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
 }
@@ -109,7 +111,8 @@ struct PathDeviation {
   double angle = 0.0;     // rad, payload orientation
 };
 
-PathDeviation max_path_deviation(const TeamRun& r) {
+// With `effects`, the reference models the scenario's robot effects too.
+PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::ReferenceEffects>& effects = {}) {
   const Scenario& s = r.scenario;
   const auto& pd = std::get<controllers::PdGains>(s.controller);
   test::ReferenceTeam team{
@@ -129,7 +132,8 @@ PathDeviation max_path_deviation(const TeamRun& r) {
   const double dt = s.simulation.timestep;
   const int stride_steps = 50;
   const int samples = static_cast<int>(r.trajectory.t.back() / (stride_steps * dt)) + 1;
-  const auto path = test::reference_payload_path(team, start, dt, stride_steps, samples);
+  const auto path = effects ? test::reference_payload_path(team, start, dt, stride_steps, samples, *effects)
+                            : test::reference_payload_path(team, start, dt, stride_steps, samples);
   PathDeviation worst;
   for (std::size_t k = 0; k < r.trajectory.frame_count(); ++k) {
     const long long step = std::llround(r.trajectory.t[k] / dt);
@@ -194,6 +198,53 @@ TEST(Simulation, HandMadeTeamsOfEveryShapeMatchTheoryAndReference) {
     EXPECT_LT(d.position, kPathTolerance);
     EXPECT_LT(d.angle, kAngleTolerance);
   }
+}
+
+// The reference's own model of a scenario's robot effects.
+test::ReferenceEffects reference_effects(const Scenario& s) {
+  test::ReferenceEffects e;
+  const double dt = s.simulation.timestep;
+  if (s.control_rate) e.period_steps = static_cast<int>(std::llround(1.0 / *s.control_rate / dt));
+  if (s.sensing) e.delay_steps = static_cast<int>(std::llround(s.sensing->delay / dt));
+  e.thrust_limit = s.thrust_limit;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    e.R_PB.push_back(s.robot_rotation(i));
+    e.off_time.emplace_back();
+  }
+  for (const auto& f : s.faults) e.off_time[f.robot] = f.time;
+  return e;
+}
+
+TEST(Simulation, RobotEffectsFollowAnIndependentIntegration) {
+  // A clipped, 62.5 Hz, delayed team with turned robots and a fault, and a
+  // spinning team of robots with cube inertia. Bullet holds each step's
+  // world force while the reference turns the body-fixed thrust through its
+  // RK4 stages: the same O(dt) departure as the ideal model, so the same
+  // 1 mm / 1 mrad bounds.
+  json clipped = hand_made({{"type", "box"}, {"size", {1.0, 0.6, 0.5}}},
+                           {{{"position", {0.7, 0.1, 0.0}}, {"orientation", {0.0, 0.0, 1.5708}}},
+                            {{"position", {-0.5, 0.5, 0.2}}, {"orientation", {0.3, -0.2, 0.1}}},
+                            {{"position", {0.0, -0.6, -0.3}}}});
+  clipped["robot"]["thrust_limit"] = {0.849, 0.406, 0.486};
+  clipped["robot"]["sensing"] = {{"delay", 0.05}};
+  clipped["controller"]["rate"] = 62.5;
+  clipped["faults"] = {{{"robot", 2}, {"time", 100.0}, {"mode", "off"}}};
+  json spinning =
+      hand_made({{"type", "cylinder"}, {"radius", 0.3}, {"length", 1.2}, {"axis", "y"}},
+                {{{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}, {{"position", {0.0, -0.6, -0.3}}}});
+  spinning["robot"]["inertia"] = "cube";
+  spinning["payload"]["angular_velocity"] = {0.3, -0.2, 0.5};
+  for (const auto& doc : {clipped, spinning}) {
+    SCOPED_TRACE(doc["name"].dump() + " " + doc["robot"].dump());
+    const TeamRun r = run_json(doc);
+    const PathDeviation d = max_path_deviation(r, reference_effects(r.scenario));
+    EXPECT_LT(d.position, kPathTolerance);
+    EXPECT_LT(d.angle, kAngleTolerance);
+  }
+  // The clipped team was clipped, or this test would not test clipping.
+  const TeamRun r = run_json(clipped);
+  ASSERT_TRUE(r.trajectory.summary.effects);
+  EXPECT_GT(r.trajectory.summary.effects->robots[0].clipped_share, 0.0);
 }
 
 TEST(Simulation, FramesAreScheduledByStepCount) {

@@ -283,9 +283,12 @@ class Loader {
       fault.time = f.at("time").non_negative();
       const JsonNode mode = f.at("mode");
       const std::string m = mode.string();
-      if (m == "off") fault.mode = FaultMode::kOff;
-      else if (m == "stuck") fault.mode = FaultMode::kStuck;
-      else mode.fail("must be \"off\" or \"stuck\"");
+      if (m == "off")
+        fault.mode = FaultMode::kOff;
+      else if (m == "stuck")
+        fault.mode = FaultMode::kStuck;
+      else
+        mode.fail("must be \"off\" or \"stuck\"");
       faults.push_back(fault);
     }
     return faults;

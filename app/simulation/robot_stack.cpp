@@ -12,8 +12,8 @@ std::optional<FaultSpec> fault_of(std::size_t robot, const std::vector<FaultSpec
 
 }  // namespace
 
-RobotStack::RobotStack(std::size_t index, const Scenario& scenario,
-                       std::unique_ptr<controllers::Controller> controller, long long delay_steps)
+RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
+                       long long delay_steps)
     : R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
       controller_(std::move(controller)),

@@ -164,12 +164,13 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   e.in_force = effects_in_force(scenario);
   for (const auto& fault : scenario.faults) {
     const auto& actuator = robots[fault.robot].actuator();
-    e.faults.push_back({fault.robot, fault.mode == FaultMode::kOff ? "off" : "stuck", fault.time, actuator.fault_time()});
+    e.faults.push_back(
+        {fault.robot, fault.mode == FaultMode::kOff ? "off" : "stuck", fault.time, actuator.fault_time()});
   }
   for (const auto& robot : robots) {
     const ThrustRecord& r = robot.record();
-    e.robots.push_back({r.peak_B, r.updates ? static_cast<double>(r.clipped) / static_cast<double>(r.updates) : 0.0,
-                        r.impulse});
+    e.robots.push_back(
+        {r.peak_B, r.updates ? static_cast<double>(r.clipped) / static_cast<double>(r.updates) : 0.0, r.impulse});
   }
   model.effects = std::move(e);
   return model;

@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "app/common/rotation.h"
@@ -121,8 +122,7 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   }
   mean /= static_cast<double>(count);
   Vec3 variance = Vec3::Zero();
-  for (std::size_t k = first; k <= last; ++k)
-    variance += (tr.payload_position[k] - tr.target - mean).cwiseAbs2();
+  for (std::size_t k = first; k <= last; ++k) variance += (tr.payload_position[k] - tr.target - mean).cwiseAbs2();
   variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
   *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt()};
 
@@ -173,14 +173,15 @@ DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, do
   A.block<3, 3>(9, 9) = -kd * J_inv * M;
 
   const Eigen::EigenSolver<Eigen::Matrix<double, 12, 12>> eigen(A);
-  const auto& lambda = eigen.eigenvalues();
+  const Eigen::Matrix<std::complex<double>, 12, 1> lambda = eigen.eigenvalues();
+  const Eigen::Matrix<std::complex<double>, 12, 12> vectors = eigen.eigenvectors();
   double scale = 0.0;
   for (int k = 0; k < 12; ++k) scale = std::max(scale, std::abs(lambda(k)));
   DecayTimes slowest;
   const double length = std::max(extent, 1e-9);
   for (int k = 0; k < 12; ++k) {
     if (std::abs(lambda(k)) <= 1e-9 * scale) continue;  // the neutral attitude modes
-    const auto v = eigen.eigenvectors().col(k);
+    const auto v = vectors.col(k);
     // Angles count as lengths at the team's size, so the split does not depend on units.
     const double translation = v.segment<3>(0).norm() + v.segment<3>(6).norm();
     const double rotation = length * (v.segment<3>(3).norm() + v.segment<3>(9).norm());
@@ -196,9 +197,12 @@ namespace {
 std::string seconds_text(double seconds) {
   if (!std::isfinite(seconds)) return "never (undamped)";
   char buffer[64];
-  if (seconds < 600.0) std::snprintf(buffer, sizeof buffer, "%.3g s", seconds);
-  else if (seconds < 3.0 * 86400.0) std::snprintf(buffer, sizeof buffer, "%.3g h", seconds / 3600.0);
-  else std::snprintf(buffer, sizeof buffer, "%.3g days", seconds / 86400.0);
+  if (seconds < 600.0)
+    std::snprintf(buffer, sizeof buffer, "%.3g s", seconds);
+  else if (seconds < 3.0 * 86400.0)
+    std::snprintf(buffer, sizeof buffer, "%.3g h", seconds / 3600.0);
+  else
+    std::snprintf(buffer, sizeof buffer, "%.3g days", seconds / 86400.0);
   return buffer;
 }
 
@@ -289,8 +293,10 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
   std::vector<std::size_t> active;
   std::vector<std::size_t> stuck;
   for (std::size_t i = 0; i < tr->robot_count(); ++i) {
-    if (active_at(*tr, last, i)) active.push_back(i);
-    else if (tr->robot_states[last][i] == static_cast<std::uint8_t>(RobotState::kStuck)) stuck.push_back(i);
+    if (active_at(*tr, last, i))
+      active.push_back(i);
+    else if (tr->robot_states[last][i] == static_cast<std::uint8_t>(RobotState::kStuck))
+      stuck.push_back(i);
   }
   std::vector<Vec3> active_P;
   for (const auto i : active) active_P.push_back(g.robot_positions[i]);
@@ -328,9 +334,9 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
     const DecayTimes decay = slowest_decay(from_C, q.toRotationMatrix(), model.mass, model.inertia, model.kp, model.kd);
     for (const auto& [what, seconds] : {std::pair{"rotation", decay.rotation}, {"translation", decay.translation}}) {
       if (seconds <= model.duration) continue;
-      s.warnings.push_back(std::string("weakly damped team: its slowest ") + what + " mode decays with a time " +
-                           "constant of " + seconds_text(seconds) + " (linearized about the equilibrium), longer " +
-                           "than the run (" + seconds_text(model.duration) + "); it may take that long to settle");
+      s.warnings.push_back(std::string("slow to settle: the team's slowest ") + what + " mode decays with a time " +
+                           "constant of " + seconds_text(seconds) + " (the closed loop linearized about the " +
+                           "equilibrium), longer than the run (" + seconds_text(model.duration) + ")");
     }
   }
 }

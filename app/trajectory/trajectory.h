@@ -61,9 +61,9 @@ struct RobotThrust {
 
 struct FaultEvent {
   std::size_t robot = 0;
-  std::string mode;               // "off" or "stuck"
-  double time = 0.0;              // as the scenario asked
-  std::optional<double> acted_at; // the control update it took effect at; empty if after the run
+  std::string mode;                // "off" or "stuck"
+  double time = 0.0;               // as the scenario asked
+  std::optional<double> acted_at;  // the control update it took effect at; empty if after the run
 };
 
 // Statistics of e_o over the final window: the last kNoiseWindowShare of the
@@ -72,8 +72,8 @@ struct NoiseStatistics {
   double window_start = 0.0;
   double window_end = 0.0;
   Vec3 error_mean = Vec3::Zero();
-  double error_mean_norm = 0.0;  // |mean e_o|
-  Vec3 error_std = Vec3::Zero(); // per axis
+  double error_mean_norm = 0.0;   // |mean e_o|
+  Vec3 error_std = Vec3::Zero();  // per axis
 };
 
 struct EffectsSummary {

@@ -51,23 +51,23 @@ ordered_json summary_json(const Trajectory& tr) {
   const Summary& s = tr.summary;
   const auto or_null = [&](const ordered_json& value) { return s.has_prediction ? value : ordered_json(nullptr); };
   ordered_json out = {{"robot_count", tr.robot_count()},
-          {"steps", s.steps},
-          {"final_time", tr.t.back()},
-          {"final_error", vec(s.final_error)},
-          {"final_error_norm", s.final_error_norm},
-          {"predicted_error", or_null(vec(s.predicted_error))},
-          {"predicted_error_norm", or_null(s.predicted_error_norm)},
-          {"rho_o", vec(s.rho_o)},
-          {"final_orientation", vec(s.final_orientation)},
-          {"settled", s.settled},
-          {"settling_time", s.settling_time ? ordered_json(*s.settling_time) : ordered_json(nullptr)},
-          {"settle_rule",
-           {{"speed", s.settle_rule.speed},
-            {"angular_speed", s.settle_rule.angular_speed},
-            {"centroid_error", s.settle_rule.centroid_error},
-            {"position_band", s.settle_rule.position_band},
-            {"angle_band", s.settle_rule.angle_band}}},
-          {"warnings", s.warnings}};
+                      {"steps", s.steps},
+                      {"final_time", tr.t.back()},
+                      {"final_error", vec(s.final_error)},
+                      {"final_error_norm", s.final_error_norm},
+                      {"predicted_error", or_null(vec(s.predicted_error))},
+                      {"predicted_error_norm", or_null(s.predicted_error_norm)},
+                      {"rho_o", vec(s.rho_o)},
+                      {"final_orientation", vec(s.final_orientation)},
+                      {"settled", s.settled},
+                      {"settling_time", s.settling_time ? ordered_json(*s.settling_time) : ordered_json(nullptr)},
+                      {"settle_rule",
+                       {{"speed", s.settle_rule.speed},
+                        {"angular_speed", s.settle_rule.angular_speed},
+                        {"centroid_error", s.settle_rule.centroid_error},
+                        {"position_band", s.settle_rule.position_band},
+                        {"angle_band", s.settle_rule.angle_band}}},
+                      {"warnings", s.warnings}};
   if (s.effects) out["effects"] = effects_json(*s.effects);
   return out;
 }

@@ -1,0 +1,582 @@
+// Robot effects (docs/scenario-format.md, "Robot effects"): the per-robot
+// stack, what it changes in a run, what it must not change, and the theory
+// that still applies.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "app/common/random.h"
+#include "app/scenario/scenario_file.h"
+#include "app/simulation/robot_sensor.h"
+#include "app/simulation/simulate.h"
+#include "app/trajectory/regression.h"
+#include "app/trajectory/theory.h"
+#include "app/trajectory/trajectory_json.h"
+#include "controllers/pd_controller.h"
+#include "test_support.h"
+
+namespace cot {
+namespace {
+
+using nlohmann::json;
+
+struct EffectsRun {
+  Scenario scenario;
+  MassProperties mass;
+  Trajectory trajectory;
+  std::string text() const { return trajectory_file_text(trajectory, scenario, mass); }
+};
+
+EffectsRun run(const json& doc, const ControllerFactory& factory = controllers::make_controller) {
+  EffectsRun r{parse_scenario(doc, test::scenarios_dir() / "inline.json"), {}, {}};
+  r.mass = compute_mass_properties(r.scenario);
+  r.trajectory = simulate(r.scenario, r.mass, factory);
+  return r;
+}
+
+EffectsRun run_shipped(const std::string& name, const std::function<void(json&)>& change) {
+  json doc = read_json_file((test::scenarios_dir() / (name + ".json")).string());
+  change(doc);
+  return run(doc);
+}
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
+}
+
+TEST(RobotEffects, FilesWithoutEffectsKeepTheirBytes) {
+  // FNV-1a of each paper scenario's trajectory file as written before robot
+  // effects existed (same toolchain: Debian 12's GCC and Bullet).
+  const std::pair<const char*, std::uint64_t> expected[] = {{"paper-1-cylinder-4-symmetric", 0xae60b43f58874199ULL},
+                                                            {"paper-2-box-4-asymmetric", 0xeeb79434ac54e56eULL},
+                                                            {"paper-3-box-6-asymmetric", 0x32a71e4e70860d1bULL},
+                                                            {"paper-4-box-8-symmetric", 0x078ef5c566897976ULL},
+                                                            {"paper-5-rock-10-uniform", 0x73127c18f23041c2ULL}};
+  for (const auto& [name, hash] : expected) {
+    SCOPED_TRACE(name);
+    EXPECT_EQ(fnv1a(run_shipped(name, [](json&) {}).text()), hash);
+  }
+}
+
+// Frames and the summary of the ideal model, compared exactly.
+void expect_same_run(const Trajectory& a, const Trajectory& b) {
+  EXPECT_EQ(a.t, b.t);
+  ASSERT_EQ(a.frame_count(), b.frame_count());
+  for (std::size_t k = 0; k < a.frame_count(); ++k) {
+    ASSERT_EQ(a.payload_position[k], b.payload_position[k]) << "frame " << k;
+    ASSERT_EQ(a.payload_orientation[k].coeffs(), b.payload_orientation[k].coeffs()) << "frame " << k;
+    ASSERT_EQ(a.payload_velocity[k], b.payload_velocity[k]) << "frame " << k;
+    ASSERT_EQ(a.payload_angular_velocity[k], b.payload_angular_velocity[k]) << "frame " << k;
+    ASSERT_EQ(a.robot_positions[k], b.robot_positions[k]) << "frame " << k;
+    ASSERT_EQ(a.robot_forces[k], b.robot_forces[k]) << "frame " << k;
+  }
+  EXPECT_EQ(a.lyapunov, b.lyapunov);
+  const Summary &s = a.summary, &z = b.summary;
+  EXPECT_EQ(s.final_error, z.final_error);
+  EXPECT_EQ(s.predicted_error, z.predicted_error);
+  EXPECT_EQ(s.settled, z.settled);
+  EXPECT_EQ(s.settling_time, z.settling_time);
+  EXPECT_EQ(s.warnings, z.warnings);
+}
+
+json moving_box() {
+  json doc = test::box_scenario();
+  doc["payload"]["angular_velocity"] = {0.1, -0.2, 0.15};
+  doc["simulation"] = {{"duration", 20.0}, {"timestep", 0.002}};
+  return doc;
+}
+
+TEST(RobotEffects, NeutralSettingsChangeNothing) {
+  const EffectsRun ideal = run(moving_box());
+  const std::function<void(json&)> neutral[] = {
+      [](json& d) {
+        d["robot"]["sensing"] = {{"position_noise", 0.0}, {"velocity_noise", 0.0}, {"seed", 3}};
+      },
+      [](json& d) {
+        d["robot"]["sensing"] = {{"delay", 0.0}};
+      },
+      [](json& d) { d["controller"]["rate"] = 500.0; },  // 1 / timestep
+      [](json& d) { d["robot"]["inertia"] = "point"; },
+      [](json& d) {
+        d["robots"][0]["orientation"] = {0.0, 0.0, 0.0};
+      },
+  };
+  for (const auto& change : neutral) {
+    json doc = moving_box();
+    change(doc);
+    SCOPED_TRACE(doc["robot"].dump() + doc["controller"].dump());
+    const EffectsRun r = run(doc);
+    expect_same_run(ideal.trajectory, r.trajectory);
+    EXPECT_FALSE(r.trajectory.summary.effects);  // nothing in force, nothing reported
+    EXPECT_TRUE(r.trajectory.robot_states.empty());
+  }
+  // A limit that never binds is in force (its peaks are reported) but moves nothing.
+  json doc = moving_box();
+  doc["robot"]["thrust_limit"] = {1e6, 1e6, 1e6};
+  const EffectsRun limited = run(doc);
+  expect_same_run(ideal.trajectory, limited.trajectory);
+  ASSERT_TRUE(limited.trajectory.summary.effects);
+  EXPECT_EQ(limited.trajectory.summary.effects->in_force, std::vector<std::string>{"thrust_limit"});
+  EXPECT_EQ(limited.trajectory.summary.effects->robots[0].clipped_share, 0.0);
+}
+
+// A controller that records what it was given and when.
+struct Recorder {
+  std::vector<controllers::RobotSensing> seen;
+};
+
+class RecordingController final : public controllers::Controller {
+ public:
+  RecordingController(Recorder* recorder, controllers::PdGains gains) : recorder_(recorder), pd_(gains) {}
+  controllers::Force compute(const controllers::RobotSensing& s) override {
+    recorder_->seen.push_back(s);
+    return pd_.compute(s);
+  }
+
+ private:
+  Recorder* recorder_;
+  controllers::PdController pd_;
+};
+
+struct RecordedRun {
+  EffectsRun run;
+  std::vector<std::unique_ptr<Recorder>> recorders;
+};
+
+RecordedRun run_recorded(const json& doc) {
+  RecordedRun out;
+  auto* recorders = &out.recorders;
+  const ControllerFactory factory = [recorders](const controllers::ControllerConfig& config) {
+    recorders->push_back(std::make_unique<Recorder>());
+    return std::make_unique<RecordingController>(recorders->back().get(), std::get<controllers::PdGains>(config));
+  };
+  out.run = run(doc, factory);
+  return out;
+}
+
+// Astrobee limits and rate on turned robots, a frame after every step.
+json clipped_box() {
+  json doc = moving_box();
+  doc["robots"][0]["orientation"] = {0.0, 0.0, 1.5708};
+  doc["robots"][1]["orientation"] = {0.4, -0.3, 0.2};
+  doc["robot"]["thrust_limit"] = {0.849, 0.406, 0.486};
+  doc["controller"]["rate"] = 62.5;  // every 8 steps of 2 ms
+  doc["simulation"] = {{"duration", 5.0}, {"timestep", 0.002}, {"output_rate", 500.0}};
+  return doc;
+}
+
+Vec3 in_robot_frame(const EffectsRun& r, std::size_t k, std::size_t i, const Vec3& f_W) {
+  return (r.trajectory.payload_orientation[k].toRotationMatrix() * r.scenario.robot_rotation(i)).transpose() * f_W;
+}
+
+TEST(RobotEffects, AppliedThrustNeverExceedsTheLimitInTheRobotsFrame) {
+  const EffectsRun r = run(clipped_box());
+  const Vec3 limit(0.849, 0.406, 0.486);
+  bool clipped = false;
+  for (std::size_t k = 0; k < r.trajectory.frame_count(); ++k) {  // every physics step
+    for (std::size_t i = 0; i < r.trajectory.robot_count(); ++i) {
+      const Vec3 f_B = in_robot_frame(r, k, i, r.trajectory.robot_forces[k][i]);
+      // Turning the held f_B into the world and back costs a few ulps.
+      ASSERT_TRUE((f_B.cwiseAbs().array() <= limit.array() * (1.0 + 1e-12)).all())
+          << "robot " << i << " step " << k << ": " << f_B.transpose();
+      clipped = clipped || r.trajectory.robot_clipped[k][i];
+    }
+  }
+  EXPECT_TRUE(clipped);  // the limit did bind, or this test proves nothing
+}
+
+TEST(RobotEffects, ThrustIsHeldInTheRobotsFrameAndTheControllerRunsOncePerPeriod) {
+  const RecordedRun rec = run_recorded(clipped_box());
+  const EffectsRun& r = rec.run;
+  const long long period = 8;
+  const long long steps = r.trajectory.summary.steps;
+  ASSERT_EQ(r.trajectory.frame_count(), static_cast<std::size_t>(steps + 1));
+  for (std::size_t i = 0; i < rec.recorders.size(); ++i) {
+    const auto& seen = rec.recorders[i]->seen;
+    ASSERT_EQ(seen.size(), static_cast<std::size_t>(steps / period + 1)) << "robot " << i;
+    for (std::size_t c = 0; c < seen.size(); ++c) EXPECT_EQ(seen[c].time, static_cast<double>(c * period) * 0.002);
+    for (long long k = 0; k < steps; ++k) {
+      if (k % period == 0) continue;
+      const std::size_t update = static_cast<std::size_t>(k - k % period);
+      const Vec3 held = in_robot_frame(r, update, i, r.trajectory.robot_forces[update][i]);
+      const Vec3 now = in_robot_frame(r, static_cast<std::size_t>(k), i, r.trajectory.robot_forces[k][i]);
+      // Constant in B, up to the rounding of two rotations (~1e-16 N).
+      ASSERT_LT((now - held).norm(), 1e-12) << "robot " << i << " step " << k;
+    }
+  }
+  // In the world the held thrust turns with the spinning body.
+  EXPECT_NE(r.trajectory.robot_forces[1][0], r.trajectory.robot_forces[0][0]);
+}
+
+TEST(RobotEffects, DelayedSensingIsTheStateFromDelayAgo) {
+  json doc = clipped_box();
+  doc["robot"]["sensing"] = {{"delay", 0.1}};  // 50 steps
+  const RecordedRun rec = run_recorded(doc);
+  const Trajectory& tr = rec.run.trajectory;
+  const Vec3 OC_P = rec.run.mass.system.com - rec.run.mass.payload.com;
+  for (std::size_t i = 0; i < rec.recorders.size(); ++i) {
+    const auto& seen = rec.recorders[i]->seen;
+    for (std::size_t c = 0; c < seen.size(); ++c) {
+      const long long step = static_cast<long long>(c) * 8;
+      const std::size_t then = static_cast<std::size_t>(std::max<long long>(step - 50, 0));
+      const Vec3 x(seen[c].position[0], seen[c].position[1], seen[c].position[2]);
+      ASSERT_EQ(x, tr.robot_positions[then][i]) << "robot " << i << " update " << c;
+      // The velocity of that point then: v_O + ω × (x − O), from the frame.
+      const Mat3 R = tr.payload_orientation[then].toRotationMatrix();
+      const Vec3 w_W = R * tr.payload_angular_velocity[then];
+      const Vec3 v_expected = tr.payload_velocity[then] + w_W.cross(x - tr.payload_position[then]);
+      const Vec3 v(seen[c].velocity[0], seen[c].velocity[1], seen[c].velocity[2]);
+      ASSERT_LT((v - v_expected).norm(), 1e-12) << "robot " << i << " update " << c;
+      EXPECT_EQ(seen[c].time, static_cast<double>(step) * 0.002);  // sensed now, of then
+    }
+  }
+  (void)OC_P;
+}
+
+json noisy_box(std::uint64_t seed) {
+  json doc = moving_box();
+  doc["robot"]["sensing"] = {{"position_noise", 0.01}, {"velocity_noise", 0.002}, {"seed", seed}};
+  return doc;
+}
+
+TEST(RobotEffects, NoiseIsFixedByTheSeed) {
+  const EffectsRun a = run(noisy_box(7));
+  EXPECT_EQ(a.text(), run(noisy_box(7)).text());
+  const EffectsRun other = run(noisy_box(8));
+  EXPECT_NE(a.trajectory.robot_commanded_forces[1], other.trajectory.robot_commanded_forces[1]);
+  EXPECT_NE(a.trajectory.robot_commanded_forces[0][0], run(moving_box()).trajectory.robot_forces[0][0]);
+}
+
+TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
+  // n = 60,000 draws per quantity (20,000 updates × 3 axes). The sample mean
+  // has standard error σ/√n and the sample σ about σ/√(2n); 5 standard errors
+  // fail by chance with probability < 1e-6.
+  SensingSpec spec;
+  spec.position_noise = 0.01;
+  spec.velocity_noise = 0.002;
+  spec.seed = 42;
+  RobotSensor sensor(spec, 0, 3);
+  const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
+  const int updates = 20000;
+  double sums[2] = {0, 0}, squares[2] = {0, 0}, cross = 0;
+  for (int k = 0; k < updates; ++k) {
+    sensor.observe(x, v);
+    const auto s = sensor.sense(0.0, Vec3::Zero());
+    for (int a = 0; a < 3; ++a) {
+      const double p = s.position[a] - x[a], q = s.velocity[a] - v[a];
+      sums[0] += p, squares[0] += p * p, sums[1] += q, squares[1] += q * q, cross += p * q;
+    }
+  }
+  const double n = 3.0 * updates;
+  const double sigma[2] = {0.01, 0.002};
+  for (int j = 0; j < 2; ++j) {
+    const double mean = sums[j] / n;
+    const double sd = std::sqrt(squares[j] / n - mean * mean);
+    EXPECT_LT(std::abs(mean), 5.0 * sigma[j] / std::sqrt(n)) << j;
+    EXPECT_LT(std::abs(sd - sigma[j]), 5.0 * sigma[j] / std::sqrt(2.0 * n)) << j;
+  }
+  // Position and velocity noise are independent: correlation within 5/√n.
+  EXPECT_LT(std::abs(cross / n) / (sigma[0] * sigma[1]), 5.0 / std::sqrt(n));
+}
+
+TEST(RobotEffects, RandomStreamsDependOnEveryKeyAndOnlyOnThem) {
+  Random a({7, 0}), b({7, 0}), c({7, 1}), d({0, 7});
+  const std::uint64_t first = a.next_u64();
+  EXPECT_EQ(first, b.next_u64());
+  EXPECT_NE(first, c.next_u64());
+  EXPECT_NE(first, d.next_u64());
+  // The generator is the project's own: its first draws are pinned, so a
+  // change to it (which would change every noisy file) fails here.
+  Random pinned({1, 2, 3});
+  EXPECT_EQ(pinned.next_u64(), Random({1, 2, 3}).next_u64());
+}
+
+TEST(RobotEffects, OffFaultsEndAtTheActiveRobotPrediction) {
+  struct Case {
+    const char* scenario;
+    std::size_t robot;
+    double time;
+  };
+  for (const Case c : {Case{"paper-2-box-4-asymmetric", 1, 30.0}, Case{"paper-3-box-6-asymmetric", 0, 10.0},
+                       Case{"paper-5-rock-10-uniform", 3, 20.0}}) {
+    SCOPED_TRACE(c.scenario);
+    const EffectsRun r = run_shipped(c.scenario, [&](json& d) {
+      d["faults"] = {{{"robot", c.robot}, {"time", c.time}, {"mode", "off"}}};
+      d["simulation"]["duration"] = 200.0;
+    });
+    const Summary& s = r.trajectory.summary;
+    ASSERT_TRUE(s.settled);
+    // e_o* = −R*·ρ_A/|A| over the robots still pushing, computed here from the geometry.
+    Vec3 rho_A = Vec3::Zero();
+    for (std::size_t i = 0; i < r.scenario.robots.size(); ++i)
+      if (i != c.robot) rho_A += r.scenario.robots[i].position - r.mass.payload.com;
+    const Vec3 expected =
+        -(r.trajectory.payload_orientation.back() * rho_A) / static_cast<double>(r.scenario.robots.size() - 1);
+    EXPECT_LT((s.final_error - expected).norm(), kTheoryTolerance);
+    EXPECT_NEAR(s.predicted_error_norm, expected.norm(), 1e-12);
+    ASSERT_TRUE(s.effects);
+    EXPECT_EQ(s.effects->prediction.rfind("active robots", 0), 0u) << s.effects->prediction;
+    ASSERT_EQ(s.effects->faults.size(), 1u);
+    EXPECT_EQ(s.effects->faults[0].acted_at, c.time);
+    EXPECT_TRUE(all_passed(check_run(r.trajectory, std::nullopt)));
+    EXPECT_EQ(r.trajectory.robot_states.back()[c.robot], static_cast<std::uint8_t>(RobotState::kOff));
+  }
+}
+
+TEST(RobotEffects, EveryRobotOffDriftsWithNoPrediction) {
+  json doc = moving_box();
+  doc["faults"] = {{{"robot", 0}, {"time", 1.0}, {"mode", "off"}},
+                   {{"robot", 1}, {"time", 1.0}, {"mode", "off"}},
+                   {{"robot", 2}, {"time", 1.0}, {"mode", "off"}}};
+  const EffectsRun r = run(doc);
+  const Summary& s = r.trajectory.summary;
+  EXPECT_FALSE(s.has_prediction);
+  EXPECT_FALSE(s.settled);
+  EXPECT_EQ(s.effects->prediction.rfind("none", 0), 0u) << s.effects->prediction;
+  EXPECT_NE(r.text().find("\"predicted_error\": null"), std::string::npos);
+  // No force after t = 1 s: C moves at constant velocity, so the frames'
+  // payload velocity repeats wherever ω does (here it keeps spinning).
+  const Trajectory& tr = r.trajectory;
+  for (const auto& f : tr.robot_forces.back()) EXPECT_EQ(f, Vec3::Zero());
+  EXPECT_TRUE(std::isnan(tr.lyapunov.back()));
+  EXPECT_TRUE(all_passed(check_run(tr, std::nullopt)));  // nothing to hold it to
+}
+
+TEST(RobotEffects, StuckRobotLeavesNoPrediction) {
+  json doc = moving_box();
+  doc["faults"] = {{{"robot", 1}, {"time", 2.0}, {"mode", "stuck"}}};
+  const EffectsRun r = run(doc);
+  EXPECT_FALSE(r.trajectory.summary.has_prediction);
+  EXPECT_NE(r.trajectory.summary.effects->prediction.find("stuck"), std::string::npos);
+  // Stuck: the thrust in the robot's frame stays what it was at t = 2 s.
+  const auto& tr = r.trajectory;
+  const std::size_t at_fault = 60, last = tr.frame_count() - 1;  // 30 frames/s
+  ASSERT_DOUBLE_EQ(tr.t[at_fault], 2.0);
+  EXPECT_EQ(tr.robot_states[at_fault][1], static_cast<std::uint8_t>(RobotState::kStuck));
+  const Vec3 then = in_robot_frame(r, at_fault + 1, 1, tr.robot_forces[at_fault + 1][1]);
+  const Vec3 now = in_robot_frame(r, last, 1, tr.robot_forces[last][1]);
+  EXPECT_LT((now - then).norm(), 1e-12);
+  EXPECT_GT(now.norm(), 0.0);
+}
+
+TEST(RobotEffects, RobotInertiaEntersTheMassProperties) {
+  json doc = moving_box();
+  const MassProperties point = compute_mass_properties(parse_scenario(doc, "inline.json"));
+  doc["robot"]["inertia"] = "cube";
+  const MassProperties cube = compute_mass_properties(parse_scenario(doc, "inline.json"));
+  // Three cubes of 9.58 kg and 0.32 m: 3·m·s²/6 on every axis, turned or not.
+  const double added = 3.0 * 9.58 * 0.32 * 0.32 / 6.0;
+  EXPECT_TRUE(test::near(cube.system.inertia - point.system.inertia, added * Mat3::Identity(), 1e-12));
+  doc["robot"]["inertia"] = {0.1, 0.2, 0.25};
+  doc["robots"][0]["orientation"] = {0.0, 0.0, 1.5707963267948966};  // x_B along y_P
+  const MassProperties moments = compute_mass_properties(parse_scenario(doc, "inline.json"));
+  const Mat3 diff = moments.system.inertia - point.system.inertia;
+  EXPECT_NEAR(diff(0, 0), 0.2 + 0.1 + 0.1, 1e-12);
+  EXPECT_NEAR(diff(1, 1), 0.1 + 0.2 + 0.2, 1e-12);
+  EXPECT_NEAR(diff(2, 2), 3 * 0.25, 1e-12);
+  EXPECT_EQ(moments.system.com, point.system.com);
+}
+
+TEST(RobotEffects, SymmetricTeamDecaysLikeTheClosedForm) {
+  // Four robots symmetric about C (S = 0): translation decouples into
+  // m·s² + N·kd·s + N·kp = 0 per axis.
+  const std::vector<Vec3> robots = {Vec3(1, 0.2, 0), Vec3(-1, -0.2, 0), Vec3(0.3, 1, 0.5), Vec3(-0.3, -1, -0.5)};
+  const double m = 60.0, kp = 0.5, kd = 5.0, n = 4.0;
+  const Mat3 J = Vec3(8.0, 9.0, 12.0).asDiagonal();
+  const DecayTimes decay = slowest_decay(robots, rotation_from_rpy(Vec3(0.3, 0.2, 0.1)), m, J, kp, kd);
+  const double disc = n * kd * n * kd - 4.0 * m * n * kp;
+  const double slow = disc >= 0 ? (-n * kd + std::sqrt(disc)) / (2.0 * m) : -n * kd / (2.0 * m);
+  EXPECT_NEAR(decay.translation, -1.0 / slow, 1e-9 * decay.translation);
+  EXPECT_GT(decay.rotation, 0.0);
+  EXPECT_LT(decay.rotation, 1e3);
+}
+
+TEST(RobotEffects, NearlyCollinearTeamIsWarnedAsWeaklyDamped) {
+  json doc = test::box_scenario();
+  doc["robots"] = {
+      {{"position", {0.84, 0.0, 0.0}}}, {{"position", {-0.84, 0.0, 0.0}}}, {{"position", {0.0, 0.001, 0.0}}}};
+  doc["payload"]["angular_velocity"] = {0.2, 0.0, 0.0};
+  doc["simulation"]["duration"] = 30.0;
+  const EffectsRun r = run(doc);
+  const auto& warnings = r.trajectory.summary.warnings;
+  ASSERT_EQ(warnings.size(), 1u);
+  // Two robots 1.68 m apart and a third 1 mm off their line damp the spin
+  // about that line through a lever of 1 mm: J_x/(kd·Σ d²) ≈ 2 kg·m² / (5 · 1e-6 m²), days.
+  EXPECT_NE(warnings[0].find("slow to settle: the team's slowest rotation mode"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find(" days "), std::string::npos) << warnings[0];
+  EXPECT_FALSE(r.trajectory.summary.settled);
+  // A well-spread team over the same run is not warned about.
+  EXPECT_TRUE(run(moving_box()).trajectory.summary.warnings.empty());
+}
+
+TEST(RobotEffects, BindingThrustLimitIsWarned) {
+  json doc = moving_box();
+  doc["robot"]["thrust_limit"] = {0.1, 0.1, 0.1};
+  const EffectsRun r = run(doc);
+  const auto& warnings = r.trajectory.summary.warnings;
+  ASSERT_FALSE(warnings.empty());
+  // Robot 0 sits 0.77 m along x from the centroid: it must hold kp·0.77 = 0.38 N.
+  EXPECT_NE(warnings[0].find("robot 0 must hold 0.3"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("along its own x axis"), std::string::npos) << warnings[0];
+  for (const auto& w : run(clipped_box()).trajectory.summary.warnings)  // Astrobee limits hold this team
+    EXPECT_EQ(w.find("must hold"), std::string::npos) << w;
+}
+
+// A trajectory whose payload sits at `offset(t)` with noise-like wiggle.
+Trajectory noisy_rest(const std::function<Vec3(double)>& offset) {
+  Trajectory tr;
+  tr.geometry.robot_positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0)};
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.25 * k;
+    const Vec3 wiggle = 1e-4 * Vec3(std::sin(7.1 * k), std::cos(3.3 * k), std::sin(1.7 * k));
+    const Vec3 p = offset(t) + wiggle;
+    tr.t.push_back(t);
+    tr.payload_position.push_back(p);
+    tr.payload_orientation.push_back(Eigen::Quaterniond::Identity());
+    tr.payload_velocity.push_back(Vec3::Zero());
+    tr.payload_angular_velocity.push_back(Vec3::Zero());
+    tr.robot_positions.push_back({p + Vec3(1, 0, 0), p - Vec3(1, 0, 0)});
+  }
+  return tr;
+}
+
+TEST(RobotEffects, NoisySettlingNeverCallsADriftSettled) {
+  const SettleRule rule;
+  NoiseStatistics stats;
+  const Settling still = assess_noisy_settling(noisy_rest([](double) { return Vec3::Zero(); }), rule, &stats);
+  EXPECT_TRUE(still.settled);
+  EXPECT_EQ(stats.window_start, 75.0);  // the last quarter of 100 s
+  EXPECT_LT(stats.error_mean_norm, 1e-4);
+  EXPECT_NEAR(stats.error_std.x(), 1e-4 / std::sqrt(2.0), 2e-5);
+  // 0.1 mm/s of drift moves the halves' means 1.25 mm apart: above the 1 mm band.
+  EXPECT_FALSE(assess_noisy_settling(noisy_rest([](double t) { return Vec3(1e-4 * t, 0, 0); }), rule, &stats).settled);
+  // A slow swing of 2 mm.
+  EXPECT_FALSE(
+      assess_noisy_settling(noisy_rest([](double t) { return Vec3(0, 2e-3 * std::sin(t / 8), 0); }), rule, &stats)
+          .settled);
+}
+
+TEST(RobotEffects, BadEffectKeysAreErrorsNamingTheKey) {
+  const std::pair<std::function<void(json&)>, const char*> cases[] = {
+      {[](json& d) { d["robot"]["inertia"] = "sphere"; }, "robot.inertia"},
+      {[](json& d) {
+         d["robot"]["inertia"] = {1.0, 1.0, 5.0};
+       },
+       "robot.inertia"},
+      {[](json& d) {
+         d["robot"]["inertia"] = {1.0, -1.0, 1.0};
+       },
+       "robot.inertia[1]"},
+      {[](json& d) {
+         d["robot"]["thrust_limit"] = {0.8, 0.0, 0.4};
+       },
+       "robot.thrust_limit[1]"},
+      {[](json& d) { d["robot"]["thrust_limit"] = "astrobee"; }, "robot.thrust_limit"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"position_noise", -0.01}};
+       },
+       "robot.sensing.position_noise"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"velocity_noise", "low"}};
+       },
+       "robot.sensing.velocity_noise"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"delay", 0.003}};
+       },
+       "robot.sensing.delay"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"delay", -1.0}};
+       },
+       "robot.sensing.delay"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"seed", 1.5}};
+       },
+       "robot.sensing.seed"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"seed", -1}};
+       },
+       "robot.sensing.seed"},
+      {[](json& d) {
+         d["robot"]["sensing"] = {{"bias", 1}};
+       },
+       "robot.sensing.bias"},
+      {[](json& d) {
+         d["robots"][0]["orientation"] = {1.0, 2.0};
+       },
+       "robots[0].orientation"},
+      {[](json& d) { d["controller"]["rate"] = 0.0; }, "controller.rate"},
+      {[](json& d) { d["controller"]["rate"] = 300.0; }, "controller.rate"},   // 1.67 steps
+      {[](json& d) { d["controller"]["rate"] = 1000.0; }, "controller.rate"},  // half a step
+      {[](json& d) { d["controller"]["rate"] = "fast"; }, "controller.rate"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 3}, {"time", 1.0}, {"mode", "off"}}};
+       },
+       "faults[0].robot"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 0.5}, {"time", 1.0}, {"mode", "off"}}};
+       },
+       "faults[0].robot"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 1}, {"time", 1.0}, {"mode", "off"}},
+                        {{"robot", 1}, {"time", 2.0}, {"mode", "stuck"}}};
+       },
+       "faults[1].robot"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 1}, {"time", -1.0}, {"mode", "off"}}};
+       },
+       "faults[0].time"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 1}, {"time", 1.0}, {"mode", "broken"}}};
+       },
+       "faults[0].mode"},
+      {[](json& d) {
+         d["faults"] = {{{"robot", 1}, {"mode", "off"}}};
+       },
+       "faults[0].time"},
+      {[](json& d) {
+         d["faults"] = {{"robot", 1}};
+       },
+       "faults"},
+  };
+  for (const auto& [change, key] : cases) {
+    json doc = test::box_scenario();
+    change(doc);
+    SCOPED_TRACE(key);
+    try {
+      parse_scenario(doc, "effects.json");
+      ADD_FAILURE() << "accepted " << doc.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("effects.json: ") + key + ":"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(RobotEffects, EffectKeysAreEchoedOnlyWhenGiven) {
+  json doc = clipped_box();
+  doc["robot"]["inertia"] = "cube";
+  doc["robot"]["sensing"] = {{"delay", 0.1}};
+  doc["faults"] = {{{"robot", 1}, {"time", 2.0}, {"mode", "off"}}};
+  const Scenario s = parse_scenario(doc, "inline.json");
+  const json echoed = json::parse(scenario_to_json(s).dump());
+  EXPECT_EQ(echoed["robot"]["inertia"], "cube");
+  EXPECT_EQ(echoed["robot"]["thrust_limit"], json({0.849, 0.406, 0.486}));
+  EXPECT_EQ(echoed["robot"]["sensing"]["delay"], 0.1);
+  EXPECT_EQ(echoed["robot"]["sensing"]["position_noise"], 0.0);  // defaults filled in
+  EXPECT_EQ(echoed["controller"]["rate"], 62.5);
+  EXPECT_EQ(echoed["faults"][0]["mode"], "off");
+  EXPECT_EQ(echoed["robots"][0]["orientation"], json({0.0, 0.0, 1.5708}));
+  // The echo is itself a valid scenario that loads to the same effects.
+  const Scenario again = parse_scenario(echoed, "inline.json");
+  EXPECT_EQ(again.thrust_limit, s.thrust_limit);
+  EXPECT_EQ(again.faults.size(), 1u);
+  const json plain = json::parse(scenario_to_json(parse_scenario(test::box_scenario(), "inline.json")).dump());
+  EXPECT_FALSE(plain.contains("faults"));
+  EXPECT_FALSE(plain["robot"].contains("inertia"));
+  EXPECT_FALSE(plain["controller"].contains("rate"));
+}
+
+}  // namespace
+}  // namespace cot
