@@ -12,6 +12,7 @@
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "app/trajectory/trajectory_json.h"
+#include "app/trajectory/trajectory_reader.h"
 #include "test_support.h"
 
 namespace cot {
