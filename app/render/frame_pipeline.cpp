@@ -6,9 +6,9 @@
 #include <mutex>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <thread>
 
 #include "app/render/bounded_queue.h"
+#include "app/render/joining_thread.h"
 #include "app/render/overlay.h"
 #include "app/render/pixel_readback.h"
 #include "app/render/scene_renderer.h"
@@ -96,40 +96,44 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
     free_images.close();
   };
 
-  std::thread reader([&] {
-    try {
-      reader_context.make_current();
-      while (auto job = drawn.pop()) {
-        auto image = free_images.pop();
-        if (!image) break;
-        const auto busy = Clock::now();
-        readback.finish(job->slot, [&](const cv::Mat& rgba) { cv::cvtColor(rgba, *image, cv::COLOR_RGBA2BGR); });
-        times.readback += seconds_since(busy);
-        free_slots.push(job->slot);
-        if (!read.push({job->index, std::move(*image), std::move(job->state), job->camera})) break;
-      }
-      reader_context.release_current();
-    } catch (...) {
-      reader_context.release_current();
-      error.capture();
-      stop_all();
-    }
-  });
+  JoiningThread reader(
+      [&] {
+        try {
+          reader_context.make_current();
+          while (auto job = drawn.pop()) {
+            auto image = free_images.pop();
+            if (!image) break;
+            const auto busy = Clock::now();
+            readback.finish(job->slot, [&](const cv::Mat& rgba) { cv::cvtColor(rgba, *image, cv::COLOR_RGBA2BGR); });
+            times.readback += seconds_since(busy);
+            free_slots.push(job->slot);
+            if (!read.push({job->index, std::move(*image), std::move(job->state), job->camera})) break;
+          }
+          reader_context.release_current();
+        } catch (...) {
+          reader_context.release_current();
+          error.capture();
+          stop_all();
+        }
+      },
+      stop_all);
 
-  std::thread output([&] {
-    try {
-      while (auto frame = read.pop()) {
-        const auto busy = Clock::now();
-        if (overlay) overlay->draw(frame->bgr, frame->state, frame->camera);
-        consume(frame->bgr, frame->index);
-        times.output += seconds_since(busy);
-        free_images.push(std::move(frame->bgr));
-      }
-    } catch (...) {
-      error.capture();
-      stop_all();
-    }
-  });
+  JoiningThread output(
+      [&] {
+        try {
+          while (auto frame = read.pop()) {
+            const auto busy = Clock::now();
+            if (overlay) overlay->draw(frame->bgr, frame->state, frame->camera);
+            consume(frame->bgr, frame->index);
+            times.output += seconds_since(busy);
+            free_images.push(std::move(frame->bgr));
+          }
+        } catch (...) {
+          error.capture();
+          stop_all();
+        }
+      },
+      stop_all);
 
   try {
     for (long long index = 0; index < schedule.count && !error.failed(); ++index) {

@@ -5,7 +5,14 @@
 // the trajectory's first and last states, and a video always has exactly
 // `count` frames.
 
+#include "app/common/json_node.h"
+
 namespace cot::render {
+
+// The most frames one video may have: an hour at 30 frames/s is 108 000, and
+// a hundred thousand frames take about half an hour to render on two cores.
+// More is a mistyped --speed or --fps (or frames 1e6 s apart), not a video.
+inline constexpr long long kMaxVideoFrames = 100'000;
 
 struct FrameSchedule {
   long long count = 1;
@@ -17,7 +24,8 @@ struct FrameSchedule {
 
 // count = round((t_last − t_first) · fps / speed) + 1, so that the video
 // lasts (t_last − t_first)/speed seconds to within half a frame.
-// @throws std::invalid_argument for fps ≤ 0, speed ≤ 0 or t_last < t_first.
+// @throws std::invalid_argument for fps ≤ 0, speed ≤ 0 or t_last < t_first;
+// InputError naming --speed and --fps for more than kMaxVideoFrames frames.
 FrameSchedule schedule_frames(double first_time, double last_time, int fps, double speed);
 
 }  // namespace cot::render

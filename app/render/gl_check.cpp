@@ -34,20 +34,17 @@ std::string info_log(GLuint object, PFNGLGETSHADERIVPROC get_parameter, PFNGLGET
   return log.data();
 }
 
-GLuint compile_shader(const char* name, GLenum stage, const std::string& source) {
-  const GLuint shader = glCreateShader(stage);
-  if (shader == 0) throw std::runtime_error(std::string(name) + ": glCreateShader failed");
+GlShader compile_shader(const char* name, GLenum stage, const std::string& source) {
+  GlShader shader(glCreateShader(stage));
+  if (!shader) throw std::runtime_error(std::string(name) + ": glCreateShader failed");
   const char* text = source.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
+  glShaderSource(shader.get(), 1, &text, nullptr);
+  glCompileShader(shader.get());
   GLint ok = GL_FALSE;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    const std::string log = info_log(shader, glGetShaderiv, glGetShaderInfoLog);
-    glDeleteShader(shader);
+  glGetShaderiv(shader.get(), GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE)
     throw std::runtime_error(std::string(name) + (stage == GL_VERTEX_SHADER ? " vertex" : " fragment") +
-                             " shader does not compile: " + log);
-  }
+                             " shader does not compile: " + info_log(shader.get(), glGetShaderiv, glGetShaderInfoLog));
   return shader;
 }
 
@@ -61,28 +58,19 @@ void check_gl(const char* what) {
   throw std::runtime_error(std::string("OpenGL error after ") + what + ": " + gl_error_name(error) + " (" + code + ")");
 }
 
-GLuint link_program(const char* name, const std::string& vertex_source, const std::string& fragment_source) {
-  const GLuint vertex = compile_shader(name, GL_VERTEX_SHADER, vertex_source);
-  GLuint fragment = 0;
-  try {
-    fragment = compile_shader(name, GL_FRAGMENT_SHADER, fragment_source);
-  } catch (...) {
-    glDeleteShader(vertex);
-    throw;
-  }
-  const GLuint program = glCreateProgram();
-  glAttachShader(program, vertex);
-  glAttachShader(program, fragment);
-  glLinkProgram(program);
-  glDeleteShader(vertex);
-  glDeleteShader(fragment);
+GlProgram link_program(const char* name, const std::string& vertex_source, const std::string& fragment_source) {
+  const GlShader vertex = compile_shader(name, GL_VERTEX_SHADER, vertex_source);
+  const GlShader fragment = compile_shader(name, GL_FRAGMENT_SHADER, fragment_source);
+  GlProgram program(glCreateProgram());
+  if (!program) throw std::runtime_error(std::string(name) + ": glCreateProgram failed");
+  glAttachShader(program.get(), vertex.get());
+  glAttachShader(program.get(), fragment.get());
+  glLinkProgram(program.get());
   GLint ok = GL_FALSE;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    const std::string log = info_log(program, glGetProgramiv, glGetProgramInfoLog);
-    glDeleteProgram(program);
-    throw std::runtime_error(std::string(name) + " program does not link: " + log);
-  }
+  glGetProgramiv(program.get(), GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE)
+    throw std::runtime_error(std::string(name) +
+                             " program does not link: " + info_log(program.get(), glGetProgramiv, glGetProgramInfoLog));
   check_gl(name);
   return program;
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/render/gl.h"
+#include "app/render/gl_object.h"
 
 namespace cot::render {
 
@@ -14,7 +15,7 @@ void check_gl(const char* what);
 
 // Compiles and links a program from GLSL sources.
 // @throws std::runtime_error with the compiler's or linker's log.
-GLuint link_program(const char* name, const std::string& vertex_source, const std::string& fragment_source);
+GlProgram link_program(const char* name, const std::string& vertex_source, const std::string& fragment_source);
 
 // Looks up a uniform that the program must have.
 // @throws std::runtime_error naming the program and the uniform.

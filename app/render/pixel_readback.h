@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/render/gl.h"
+#include "app/render/gl_object.h"
 
 namespace cot::render {
 
@@ -18,8 +19,7 @@ class PixelReadback {
   // Creates `buffers` pixel buffers for RGBA frames of `width`×`height`, on
   // the current (render) context.
   PixelReadback(int width, int height, int buffers);
-  // On the render context, after the reading thread is done.
-  ~PixelReadback();
+  // Destroy on the render context, after the reading thread is done.
   PixelReadback(const PixelReadback&) = delete;
   PixelReadback& operator=(const PixelReadback&) = delete;
 
@@ -37,8 +37,8 @@ class PixelReadback {
 
  private:
   int width_, height_;
-  std::vector<GLuint> pbos_;
-  std::vector<GLsync> fences_;
+  std::vector<GlBuffer> pbos_;
+  std::vector<GlFence> fences_;  // the read started in each buffer, empty when none is
 };
 
 }  // namespace cot::render

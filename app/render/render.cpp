@@ -55,6 +55,11 @@ bool needs_rendering(const RenderOptions& options) { return options.video || opt
 RenderResult render_trajectory(const Trajectory& trajectory, const std::filesystem::path& out_dir,
                                const RenderOptions& options) {
   validate(options, trajectory);
+  // Without a video only the last frame is drawn. Scheduled first: a video
+  // too long to make is bad input, found before anything opens.
+  const FrameSchedule schedule =
+      options.video ? schedule_frames(trajectory.t.front(), trajectory.t.back(), options.fps, options.speed)
+                    : FrameSchedule{1, trajectory.t.back(), trajectory.t.back()};
   RenderResult result;
   if (needs_rendering(options)) {
     const EglContext context = EglContext::open(options.egl_device);
@@ -72,9 +77,6 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     settings.height = options.height;
     settings.samples = options.samples;
     settings.camera = options.camera;
-    const FrameSchedule full = schedule_frames(trajectory.t.front(), trajectory.t.back(), options.fps, options.speed);
-    // Without a video only the last frame is drawn.
-    const FrameSchedule schedule = options.video ? full : FrameSchedule{1, full.last_time, full.last_time};
 
     std::optional<VideoEncoder> encoder;
     if (options.video) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/render/gl_check.h"
+#include "app/render/gl_object.h"
 #include "app/render/scene_mesh.h"
 
 namespace cot::render {
@@ -128,7 +129,8 @@ std::string hex(GLenum value) {
 }
 
 struct Buffer {
-  GLuint vao = 0, vbo = 0;
+  GlVertexArray vao;
+  GlBuffer vbo;
   GLsizei vertices = 0;
 };
 
@@ -137,11 +139,9 @@ struct Buffer {
 Buffer upload_vertices(const std::vector<float>& data, std::initializer_list<int> attribute_sizes, const char* what) {
   int floats_per_vertex = 0;
   for (const int size : attribute_sizes) floats_per_vertex += size;
-  Buffer b;
-  glGenVertexArrays(1, &b.vao);
-  glGenBuffers(1, &b.vbo);
-  glBindVertexArray(b.vao);
-  glBindBuffer(GL_ARRAY_BUFFER, b.vbo);
+  Buffer b{make_vertex_array(), make_buffer(), 0};
+  glBindVertexArray(b.vao.get());
+  glBindBuffer(GL_ARRAY_BUFFER, b.vbo.get());
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
   const GLsizei stride = floats_per_vertex * sizeof(float);
   GLuint location = 0;
@@ -217,7 +217,7 @@ SceneLayout scene_layout(const Trajectory& trajectory) {
 }
 
 struct SceneRenderer::Resources {
-  GLuint lit = 0, line = 0;
+  GlProgram lit, line;
   struct {
     GLint model, normal_matrix, view_projection, color, eye, key, fill;
   } lit_uniforms{};
@@ -226,21 +226,10 @@ struct SceneRenderer::Resources {
   } line_uniforms{};
   Buffer payload, cube, cylinder, path, grid, axes, target_line;
   double dash_length = 0.1;
-  GLuint draw_fbo = 0, color_rb = 0, depth_rb = 0;
-  GLuint resolve_fbo = 0, resolve_rb = 0;  // only when multisampling
-
-  ~Resources() {
-    for (Buffer* b : {&payload, &cube, &cylinder, &path, &grid, &axes, &target_line}) {
-      glDeleteBuffers(1, &b->vbo);
-      glDeleteVertexArrays(1, &b->vao);
-    }
-    glDeleteProgram(lit);
-    glDeleteProgram(line);
-    glDeleteFramebuffers(1, &draw_fbo);
-    glDeleteFramebuffers(1, &resolve_fbo);
-    const GLuint renderbuffers[3] = {color_rb, depth_rb, resolve_rb};
-    glDeleteRenderbuffers(3, renderbuffers);
-  }
+  GlFramebuffer draw_fbo;
+  GlRenderbuffer color_rb, depth_rb;
+  GlFramebuffer resolve_fbo;  // only when multisampling
+  GlRenderbuffer resolve_rb;
 };
 
 SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height, int samples)
@@ -251,17 +240,19 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
       gl_(std::make_unique<Resources>()) {
   Resources& r = *gl_;
   r.lit = link_program("lit", kLitVertex, kLitFragment);
-  r.lit_uniforms = {uniform_location(r.lit, "lit", "u_model"),
-                    uniform_location(r.lit, "lit", "u_normal_matrix"),
-                    uniform_location(r.lit, "lit", "u_view_projection"),
-                    uniform_location(r.lit, "lit", "u_color"),
-                    uniform_location(r.lit, "lit", "u_eye"),
-                    uniform_location(r.lit, "lit", "u_key"),
-                    uniform_location(r.lit, "lit", "u_fill")};
+  const GLuint lit = r.lit.get();
+  r.lit_uniforms = {uniform_location(lit, "lit", "u_model"),
+                    uniform_location(lit, "lit", "u_normal_matrix"),
+                    uniform_location(lit, "lit", "u_view_projection"),
+                    uniform_location(lit, "lit", "u_color"),
+                    uniform_location(lit, "lit", "u_eye"),
+                    uniform_location(lit, "lit", "u_key"),
+                    uniform_location(lit, "lit", "u_fill")};
   r.line = link_program("line", kLineVertex, kLineFragment);
-  r.line_uniforms = {uniform_location(r.line, "line", "u_view_projection"),
-                     uniform_location(r.line, "line", "u_viewport"), uniform_location(r.line, "line", "u_half_width"),
-                     uniform_location(r.line, "line", "u_color"), uniform_location(r.line, "line", "u_dash")};
+  const GLuint line = r.line.get();
+  r.line_uniforms = {uniform_location(line, "line", "u_view_projection"), uniform_location(line, "line", "u_viewport"),
+                     uniform_location(line, "line", "u_half_width"), uniform_location(line, "line", "u_color"),
+                     uniform_location(line, "line", "u_dash")};
 
   r.payload = upload_mesh(payload_mesh(trajectory.geometry.payload_parts));
   r.cube = upload_mesh(box_mesh(Vec3::Ones()));
@@ -311,16 +302,16 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
     throw std::runtime_error("multisampling: " + std::to_string(samples) +
                              " samples asked for, the driver offers 1 to " + std::to_string(std::max(1, max_samples)));
   const GLsizei draw_samples = samples > 1 ? samples : 0;
-  glGenFramebuffers(1, &r.draw_fbo);
-  glGenRenderbuffers(1, &r.color_rb);
-  glGenRenderbuffers(1, &r.depth_rb);
-  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
-  glBindRenderbuffer(GL_RENDERBUFFER, r.color_rb);
+  r.draw_fbo = make_framebuffer();
+  r.color_rb = make_renderbuffer();
+  r.depth_rb = make_renderbuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo.get());
+  glBindRenderbuffer(GL_RENDERBUFFER, r.color_rb.get());
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_RGBA8, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.color_rb);
-  glBindRenderbuffer(GL_RENDERBUFFER, r.depth_rb);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.color_rb.get());
+  glBindRenderbuffer(GL_RENDERBUFFER, r.depth_rb.get());
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, draw_samples, GL_DEPTH_COMPONENT24, width, height);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.depth_rb);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, r.depth_rb.get());
   check_gl("creating the multisampled framebuffer");
   const std::string size = std::to_string(width) + "x" + std::to_string(height);
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
@@ -328,12 +319,12 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
     throw std::runtime_error("multisampled framebuffer " + size + " with " + std::to_string(samples) +
                              " samples is incomplete: status " + hex(status));
   if (draw_samples > 0) {
-    glGenFramebuffers(1, &r.resolve_fbo);
-    glGenRenderbuffers(1, &r.resolve_rb);
-    glBindFramebuffer(GL_FRAMEBUFFER, r.resolve_fbo);
-    glBindRenderbuffer(GL_RENDERBUFFER, r.resolve_rb);
+    r.resolve_fbo = make_framebuffer();
+    r.resolve_rb = make_renderbuffer();
+    glBindFramebuffer(GL_FRAMEBUFFER, r.resolve_fbo.get());
+    glBindRenderbuffer(GL_RENDERBUFFER, r.resolve_rb.get());
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.resolve_rb);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, r.resolve_rb.get());
     check_gl("creating the resolve framebuffer");
     const GLenum resolve_status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (resolve_status != GL_FRAMEBUFFER_COMPLETE)
@@ -368,7 +359,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   Resources& r = *gl_;
   // The whole buffer is cleared: on llvmpipe a full clear takes a fast path
   // that a scissored one misses.
-  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo.get());
   glViewport(0, 0, width_, height_);
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -381,7 +372,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   const Eigen::Matrix4f view_projection = (flip * camera.projection() * camera.view()).cast<float>();
 
   // Lines: grid, axes, target drop line, and the path so far.
-  glUseProgram(r.line);
+  glUseProgram(r.line.get());
   glUniformMatrix4fv(r.line_uniforms.view_projection, 1, GL_FALSE, view_projection.data());
   glUniform2f(r.line_uniforms.viewport, 0.5f * static_cast<float>(width_), 0.5f * static_cast<float>(height_));
   const float pixel = static_cast<float>(height_) / 720.0f;  // line widths scale with the frame
@@ -390,7 +381,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     glUniform3fv(r.line_uniforms.color, 1, color.data());
     glUniform1f(r.line_uniforms.half_width, std::max(0.5f, half_width * pixel));
     glUniform1f(r.line_uniforms.dash, dash);
-    glBindVertexArray(b.vao);
+    glBindVertexArray(b.vao.get());
     glDrawArrays(GL_TRIANGLES, first, count);
   };
   draw_lines(r.grid, 0, r.grid.vertices, kGrid, 0.6f, 0.0f);
@@ -401,7 +392,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
                static_cast<float>(r.dash_length));
 
   // Solids.
-  glUseProgram(r.lit);
+  glUseProgram(r.lit.get());
   glUniformMatrix4fv(r.lit_uniforms.view_projection, 1, GL_FALSE, view_projection.data());
   const Vec3 forward = (camera.look_at - camera.eye).normalized();
   const Vec3 right = forward.cross(Vec3::UnitZ()).normalized();
@@ -418,7 +409,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     glUniformMatrix4fv(r.lit_uniforms.model, 1, GL_FALSE, m.data());
     glUniformMatrix3fv(r.lit_uniforms.normal_matrix, 1, GL_FALSE, normal_matrix.data());
     glUniform3fv(r.lit_uniforms.color, 1, color.data());
-    glBindVertexArray(b.vao);
+    glBindVertexArray(b.vao.get());
     glDrawArrays(GL_TRIANGLES, 0, b.vertices);
   };
   draw_solid(r.payload, Eigen::Affine3d(state.X_WP.matrix()), kPayload);
@@ -448,15 +439,15 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   }
   check_gl("drawing the scene");
 
-  if (r.resolve_fbo != 0) {
+  if (r.resolve_fbo) {
     // Resolving costs in proportion to area, and on a CPU rasterizer it is
     // the largest part of a frame: only the part of the frame the scene can
     // reach is resolved. Rows are stored top-down (the image is drawn upside
     // down), so a rect counted from the top is also counted from OpenGL's
     // window origin.
     const PixelRect rect = content_rect(camera);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo.get());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo.get());
     if (!(rect == resolved_)) {
       // Outside the new rect the resolved image must be background.
       glClear(GL_COLOR_BUFFER_BIT);
@@ -464,10 +455,10 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     }
     const int x1 = rect.x + rect.width, y1 = rect.y + rect.height;
     glBlitFramebuffer(rect.x, rect.y, x1, y1, rect.x, rect.y, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo.get());
     check_gl("resolving the multisampled framebuffer");
   } else {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo.get());
   }
 }
 

@@ -7,6 +7,7 @@
 extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/error.h>
+#include <libavutil/log.h>
 }
 
 namespace cot::render {
@@ -34,6 +35,10 @@ struct PacketFree {
 }  // namespace
 
 long long remux_for_streaming(const std::filesystem::path& source, const std::filesystem::path& destination) {
+  // Errors come back as values and are thrown; libav's notes ("Starting
+  // second pass: moving the moov atom...") are not for the user. OpenCV's
+  // FFmpeg backend sets the same level, but the GStreamer one never loads it.
+  av_log_set_level(AV_LOG_ERROR);
   AVFormatContext* raw_input = nullptr;
   if (const int e = avformat_open_input(&raw_input, source.c_str(), nullptr, nullptr); e < 0)
     throw av_failure(source, "opening for remux", e);

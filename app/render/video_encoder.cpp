@@ -1,5 +1,7 @@
 #include "app/render/video_encoder.h"
 
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <system_error>
 #include <vector>
@@ -10,15 +12,18 @@
 namespace cot::render {
 namespace {
 
+// One way to write the video: a container, a codec and the backend that encodes it.
 struct Choice {
   const char* extension;
-  const char* fourcc;
   const char* name;
   const char* codec_id;
+  const char* backend_name;
+  bool planar_input;
 };
 
-const Choice kH264{".mp4", "avc1", "H.264 in MP4", "h264"};
-const Choice kVp9{".webm", "VP90", "VP9 in WebM", "vp9"};
+const Choice kGStreamerH264{".mp4", "H.264 in MP4", "h264", "GStreamer x264enc", true};
+const Choice kFfmpegH264{".mp4", "H.264 in MP4", "h264", "FFmpeg", false};
+const Choice kFfmpegVp9{".webm", "VP9 in WebM", "vp9", "FFmpeg", false};
 
 // The writer's own file, distinct from the one write_atomically uses for
 // the remuxed result.
@@ -32,38 +37,86 @@ void remove_quietly(const std::filesystem::path& path) {
   std::filesystem::remove(path, ignored);
 }
 
+// A value in double quotes for gst_parse_launch, which takes \" and \\ inside.
+std::string gst_quoted(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// x264 at preset veryfast, constant quality 23 (what FFmpeg's libx264 uses
+// by default) and a key frame at least every 12 frames (what OpenCV's FFmpeg
+// writer sets, so that the viewer's seeks decode few frames). OpenCV's
+// GStreamer writer feeds BGR or GRAY8 only, and videoconvert's BGR to I420
+// costs more than the encoder saves, so frames go in as I420 already,
+// announced as GRAY8 1.5 times as tall (the same bytes), and capssetter
+// says what they are.
+std::string x264_pipeline(const std::filesystem::path& file, cv::Size size, int fps) {
+  const std::string caps = "video/x-raw,format=I420,width=" + std::to_string(size.width) +
+                           ",height=" + std::to_string(size.height) + ",framerate=" + std::to_string(fps) + "/1";
+  return "appsrc ! capssetter replace=true caps=" + gst_quoted(caps) +
+         " ! x264enc speed-preset=veryfast pass=qual quantizer=23 key-int-max=12"
+         " ! video/x-h264,profile=high ! mp4mux ! filesink location=" +
+         gst_quoted(file.string());
+}
+
+bool open_writer(cv::VideoWriter& writer, const Choice& choice, const std::filesystem::path& file, cv::Size size,
+                 int fps) {
+  // OpenCV logs on stderr each backend or element that is missing (as an
+  // error, with an exception's text); a missing one is a fallback here, not
+  // something to tell the user, and when every choice fails the exception
+  // below names them all.
+  const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  bool opened = false;
+  if (choice.planar_input) {
+    opened = writer.open(x264_pipeline(file, size, fps), cv::CAP_GSTREAMER, 0, fps,
+                         cv::Size(size.width, size.height * 3 / 2), false);
+  } else {
+    const char* f = choice.codec_id == std::string("vp9") ? "VP90" : "avc1";
+    // No hardware acceleration: the same bytes on every machine, and no
+    // probing of VA-API devices that may print errors.
+    const std::vector<int> parameters = {cv::VIDEOWRITER_PROP_HW_ACCELERATION, cv::VIDEO_ACCELERATION_NONE};
+    opened = writer.open(file.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(f[0], f[1], f[2], f[3]), fps, size,
+                         parameters);
+  }
+  cv::utils::logging::setLogLevel(level);
+  return opened && writer.isOpened();
+}
+
 }  // namespace
 
-VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int fps, VideoCodec codec) : size_(size) {
+VideoEncoder::VideoEncoder(const std::filesystem::path& stem, cv::Size size, int fps, VideoCodec codec,
+                           H264Backend backend)
+    : size_(size) {
   if (size.width <= 0 || size.height <= 0 || size.width % 2 != 0 || size.height % 2 != 0)
     throw std::invalid_argument("video size must be positive and even (yuv420p), got " + std::to_string(size.width) +
                                 "x" + std::to_string(size.height));
   std::vector<Choice> choices;
-  if (codec != VideoCodec::kVp9) choices.push_back(kH264);
-  if (codec != VideoCodec::kH264) choices.push_back(kVp9);
+  if (codec != VideoCodec::kVp9) {
+    if (backend != H264Backend::kFfmpeg) choices.push_back(kGStreamerH264);
+    if (backend != H264Backend::kGStreamer) choices.push_back(kFfmpegH264);
+  }
+  if (codec != VideoCodec::kH264) choices.push_back(kFfmpegVp9);
   std::string tried;
-  for (std::size_t i = 0; i < choices.size(); ++i) {
-    const Choice& choice = choices[i];
+  for (const Choice& choice : choices) {
     target_ = stem.string() + choice.extension;
     encoding_ = encoding_path_for(target_);
-    const auto& f = choice.fourcc;
-    // No hardware acceleration: the same bytes on every machine, and no
-    // probing of VA-API devices that may print errors.
-    const std::vector<int> parameters = {cv::VIDEOWRITER_PROP_HW_ACCELERATION, cv::VIDEO_ACCELERATION_NONE};
-    if (writer_.open(encoding_.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc(f[0], f[1], f[2], f[3]), fps, size,
-                     parameters) &&
-        writer_.isOpened()) {
+    if (open_writer(writer_, choice, encoding_, size, fps)) {
       codec_name_ = choice.name;
       codec_id_ = choice.codec_id;
-      fell_back_ = codec == VideoCodec::kAuto && i > 0;
+      backend_name_ = choice.backend_name;
+      planar_input_ = choice.planar_input;
+      fell_back_ = codec == VideoCodec::kAuto && codec_id_ != "h264";
       return;
     }
     remove_quietly(encoding_);
-    tried += std::string(tried.empty() ? "" : "; ") + choice.name + " (fourcc " + f + ")";
+    tried += std::string(tried.empty() ? "" : "; ") + choice.name + " through " + choice.backend_name;
   }
   throw std::runtime_error("cannot open a video writer for " + stem.string() + ": tried " + tried +
-                           " through OpenCV's FFmpeg backend; is OpenCV built with FFmpeg, and FFmpeg with libx264 "
-                           "or libvpx?");
+                           "; is OpenCV built with FFmpeg, and FFmpeg with libx264 or libvpx?");
 }
 
 VideoEncoder::~VideoEncoder() {
@@ -76,7 +129,12 @@ void VideoEncoder::write(const cv::Mat& bgr) {
     throw std::invalid_argument("video frame must be " + std::to_string(size_.width) + "x" +
                                 std::to_string(size_.height) + " BGR, got " + std::to_string(bgr.cols) + "x" +
                                 std::to_string(bgr.rows) + " of type " + std::to_string(bgr.type()));
-  writer_.write(bgr);
+  if (planar_input_) {
+    cv::cvtColor(bgr, planar_, cv::COLOR_BGR2YUV_I420);
+    writer_.write(planar_);
+  } else {
+    writer_.write(bgr);
+  }
   ++frames_;
 }
 

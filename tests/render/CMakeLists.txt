@@ -14,6 +14,7 @@ add_executable(render_tests
   video_encoder_test.cpp
   plots_test.cpp
   render_command_test.cpp
+  pipeline_test.cpp
 )
 target_link_libraries(render_tests PRIVATE cotransport_render opencv_imgcodecs OpenGL::OpenGL GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE
@@ -27,3 +28,16 @@ gtest_discover_tests(render_tests PROPERTIES LABELS render)
 # alone. See docs/benchmarks.md.
 add_executable(bench_render bench_render.cpp)
 target_link_libraries(bench_render PRIVATE cotransport_render)
+
+# The video benchmark's baseline: the same box team rendered by MuJoCo 2.2
+# and encoded by OpenCV. Built only where MuJoCo is installed (Debian's
+# libmujoco-dev). Found by hand: Debian's mujocoConfig.cmake names an include
+# folder (libqhull_r) that the package does not install, which fails the
+# generate step. See docs/benchmarks.md.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  add_executable(bench_mujoco_render ${PROJECT_SOURCE_DIR}/tests/benchmarks/bench_mujoco_render.cpp)
+  target_include_directories(bench_mujoco_render PRIVATE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(bench_mujoco_render PRIVATE ${MUJOCO_LIBRARY} OpenGL::EGL opencv_core opencv_imgproc opencv_videoio)
+endif()

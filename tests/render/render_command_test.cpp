@@ -20,8 +20,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result cotransport(const std::string& args) {
-  const std::string command = std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
+// `environment`: "NAME=value ..." put before the command.
+Result cotransport_with_environment(const std::string& environment, const std::string& args) {
+  const std::string command = environment + " " + std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   std::string output;
   std::array<char, 4096> buffer{};
@@ -29,6 +30,8 @@ Result cotransport(const std::string& args) {
   const int status = ::pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
+
+Result cotransport(const std::string& args) { return cotransport_with_environment("", args); }
 
 using RenderCommandTest = test::EglTest;
 
@@ -42,6 +45,7 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
 
   const Result ok = cotransport("render " + trajectory + " --size 160x90 --fps 5 --snapshot --quiet");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(ok.output.find("moov atom"), std::string::npos) << "libav's notes reach the user: " << ok.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "paper-1-cylinder-4-symmetric.mp4")) << ok.output;
   EXPECT_TRUE(std::filesystem::exists(dir.path() / "paper-1-cylinder-4-symmetric.png")) << ok.output;
   // The folder's site (written by `run`) now passes the new video's schedule to the viewer.
@@ -61,8 +65,44 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   std::ofstream(dir.path() / "broken.trajectory.json") << "{\"format\": \"something else\"}";
   EXPECT_EQ(cotransport("render " + out + "/broken.trajectory.json").exit_code, 2);
   EXPECT_EQ(cotransport("render " + trajectory + " --size 161x90").exit_code, 2);
+  // A video of more than 100 000 frames: 120 s at 1e-9x would be 3.6e12.
+  const Result endless = cotransport("render " + trajectory + " --speed 1e-9 --out " + out + "/endless");
+  EXPECT_EQ(endless.exit_code, 2) << endless.output;
+  EXPECT_NE(endless.output.find("--speed 1e-09 and --fps 30 make a video of 3.6e+12 frames"), std::string::npos)
+      << endless.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "endless"));
   EXPECT_EQ(cotransport("render").exit_code, 2);
   EXPECT_EQ(cotransport("render --help").exit_code, 0);
+}
+
+// Without GStreamer's x264enc (here: GStreamer finds no plugins at all) the
+// video still comes, from OpenCV's FFmpeg writer, with nothing on stderr
+// about the missing plugin.
+TEST_F(RenderCommandTest, FallsBackToFfmpegWithoutGStreamer) {
+  const test::ScratchDir dir;
+  const std::string out = dir.path().string();
+  const std::string scenario =
+      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
+  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
+  std::filesystem::create_directories(dir.path() / "no-plugins");
+  const std::string no_plugins = (dir.path() / "no-plugins").string();
+  const Result result = cotransport("render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 " +
+                                    "--fps 5 --quiet --out " + out + "/video");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  const Result fallback = cotransport_with_environment(
+      "GST_PLUGIN_SYSTEM_PATH_1_0=" + no_plugins + " GST_PLUGIN_PATH_1_0=" + no_plugins +
+          " GST_REGISTRY_1_0=" + no_plugins + "/registry.bin",
+      "render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 --fps 5 --quiet --out " + out +
+          "/fallback");
+  EXPECT_EQ(fallback.exit_code, 0) << fallback.output;
+  EXPECT_EQ(fallback.output.rfind("paper-1-cylinder-4-symmetric:\n  video           H.264 in MP4, 61 frames in ", 0), 0)
+      << fallback.output;
+  const auto video = dir.path() / "fallback" / "paper-1-cylinder-4-symmetric.mp4";
+  EXPECT_EQ(test::probe_video(video)["nb_read_frames"], "61");  // 120 s at 10x and 5 fps
+  EXPECT_NE(test::x264_options(video).find(" subme=7 "), std::string::npos) << "not FFmpeg's x264 at medium";
+  EXPECT_NE(test::x264_options(dir.path() / "video" / "paper-1-cylinder-4-symmetric.mp4").find(" subme=2 "),
+            std::string::npos)
+      << "with its plugins GStreamer should have encoded";
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -86,6 +88,17 @@ inline std::map<std::string, std::string> probe_video(const std::filesystem::pat
   }
   ::pclose(pipe);
   return fields;
+}
+
+// The options x264 writes into the stream it encodes ("cabac=1 ref=1 ...
+// subme=2 ... keyint=12 ..."), which tell its preset; empty when there are none.
+inline std::string x264_options(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto start = bytes.find("options: ");
+  if (start == std::string::npos) return "";
+  const auto end = bytes.find('\0', start);
+  return bytes.substr(start, end == std::string::npos ? std::string::npos : end - start);
 }
 
 }  // namespace cot::test

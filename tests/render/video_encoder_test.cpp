@@ -35,6 +35,55 @@ TEST(VideoEncoder, FinishPutsTheWholeFileInPlace) {
   EXPECT_EQ(test::probe_video(dir.path() / "clip.mp4")["nb_read_frames"], "5");
 }
 
+// x264's options, written into every stream it makes, tell which preset
+// encoded it: veryfast searches motion at subme=2, medium (FFmpeg's) at 7.
+TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
+  const test::ScratchDir dir;
+  std::optional<VideoEncoder> encoder;
+  try {
+    encoder.emplace(dir.path() / "clip", cv::Size(64, 48), 30, VideoCodec::kH264, H264Backend::kGStreamer);
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "GStreamer with x264enc (gstreamer1.0-plugins-ugly) is not installed: " << e.what();
+  }
+  EXPECT_EQ(encoder->backend_name(), "GStreamer x264enc");
+  for (int i = 0; i < 5; ++i) encoder->write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
+  const auto video = encoder->finish();
+  const auto probe = test::probe_video(video);
+  EXPECT_EQ(probe.at("codec_name"), "h264");
+  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
+  EXPECT_EQ(probe.at("nb_read_frames"), "5");
+  const std::string options = test::x264_options(video);
+  EXPECT_NE(options.find(" subme=2 "), std::string::npos) << options;
+  EXPECT_NE(options.find(" keyint=12 "), std::string::npos) << options;
+  // The default picks it too.
+  EXPECT_EQ(VideoEncoder(dir.path() / "other", cv::Size(64, 48), 30, VideoCodec::kAuto).backend_name(),
+            "GStreamer x264enc");
+}
+
+TEST(VideoEncoder, FfmpegWritesTheSameKindOfFileAtMedium) {
+  const test::ScratchDir dir;
+  VideoEncoder encoder(dir.path() / "clip", cv::Size(64, 48), 30, VideoCodec::kH264, H264Backend::kFfmpeg);
+  EXPECT_EQ(encoder.backend_name(), "FFmpeg");
+  for (int i = 0; i < 5; ++i) encoder.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
+  const auto video = encoder.finish();
+  const auto probe = test::probe_video(video);
+  EXPECT_EQ(probe.at("codec_name"), "h264");
+  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
+  EXPECT_EQ(probe.at("nb_read_frames"), "5");
+  const std::string options = test::x264_options(video);
+  EXPECT_NE(options.find(" subme=7 "), std::string::npos) << options;
+}
+
+TEST(VideoEncoder, GStreamerTakesFolderNamesWithQuotesAndSpaces) {
+  const test::ScratchDir dir;
+  const auto folder = dir.path() / "a \"b\" \\ c ! d";
+  std::filesystem::create_directories(folder);
+  VideoEncoder encoder(folder / "clip", cv::Size(64, 48), 30, VideoCodec::kH264);
+  for (int i = 0; i < 3; ++i) encoder.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
+  EXPECT_EQ(encoder.finish(), folder / "clip.mp4");
+  EXPECT_EQ(test::folder_entries(folder), std::vector<std::string>{"clip.mp4"});
+}
+
 TEST(VideoEncoder, RejectsOddSizesAndWrongFrames) {
   const test::ScratchDir dir;
   EXPECT_THROW(VideoEncoder(dir.path() / "clip", cv::Size(63, 48), 30, VideoCodec::kAuto), std::invalid_argument);

@@ -1,0 +1,85 @@
+#pragma once
+// OpenGL objects as move-only owners: each deletes its object when it goes
+// out of scope, so a constructor that throws half-way (a shader that does
+// not compile, a framebuffer that is incomplete) leaks nothing, and no
+// object can be deleted twice. Deleting needs the context that made the
+// object (or one sharing with it) current, as every GL call does.
+//
+//   GlBuffer vbo = make_buffer();
+//   glBindBuffer(GL_ARRAY_BUFFER, vbo.get());
+
+#include <utility>
+
+#include "app/render/gl.h"
+
+namespace cot::render {
+
+template <typename Handle, void (*Delete)(Handle)>
+class GlObject {
+ public:
+  GlObject() = default;
+  explicit GlObject(Handle handle) : handle_(handle) {}
+  ~GlObject() { reset(); }
+  GlObject(GlObject&& other) noexcept : handle_(std::exchange(other.handle_, Handle{})) {}
+  GlObject& operator=(GlObject&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, Handle{});
+    }
+    return *this;
+  }
+  GlObject(const GlObject&) = delete;
+  GlObject& operator=(const GlObject&) = delete;
+
+  Handle get() const { return handle_; }
+  explicit operator bool() const { return handle_ != Handle{}; }
+  // Deletes the object now; empty afterwards.
+  void reset() {
+    if (handle_ != Handle{}) Delete(std::exchange(handle_, Handle{}));
+  }
+
+ private:
+  Handle handle_{};
+};
+
+namespace gl_delete {
+inline void buffer(GLuint id) { glDeleteBuffers(1, &id); }
+inline void vertex_array(GLuint id) { glDeleteVertexArrays(1, &id); }
+inline void framebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+inline void renderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void program(GLuint id) { glDeleteProgram(id); }
+inline void shader(GLuint id) { glDeleteShader(id); }
+inline void sync(GLsync fence) { glDeleteSync(fence); }
+}  // namespace gl_delete
+
+using GlBuffer = GlObject<GLuint, gl_delete::buffer>;
+using GlVertexArray = GlObject<GLuint, gl_delete::vertex_array>;
+using GlFramebuffer = GlObject<GLuint, gl_delete::framebuffer>;
+using GlRenderbuffer = GlObject<GLuint, gl_delete::renderbuffer>;
+using GlProgram = GlObject<GLuint, gl_delete::program>;
+using GlShader = GlObject<GLuint, gl_delete::shader>;
+using GlFence = GlObject<GLsync, gl_delete::sync>;
+
+// New, empty objects (glGen*).
+inline GlBuffer make_buffer() {
+  GLuint id = 0;
+  glGenBuffers(1, &id);
+  return GlBuffer(id);
+}
+inline GlVertexArray make_vertex_array() {
+  GLuint id = 0;
+  glGenVertexArrays(1, &id);
+  return GlVertexArray(id);
+}
+inline GlFramebuffer make_framebuffer() {
+  GLuint id = 0;
+  glGenFramebuffers(1, &id);
+  return GlFramebuffer(id);
+}
+inline GlRenderbuffer make_renderbuffer() {
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  return GlRenderbuffer(id);
+}
+
+}  // namespace cot::render
