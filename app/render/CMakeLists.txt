@@ -14,7 +14,16 @@ add_library(cotransport_video_sidecar video_sidecar.cpp)
 target_include_directories(cotransport_video_sidecar PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cotransport_video_sidecar PUBLIC cotransport_core)
 
+# One look for the video and the web viewer (app/render/look.h): web/look.json
+# is compiled in here and bundled into the viewer by web/build.mjs. Read at
+# configure time; editing it reconfigures.
+set(look_json ${PROJECT_SOURCE_DIR}/web/look.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${look_json})
+file(READ ${look_json} COTRANSPORT_LOOK_JSON)
+configure_file(look_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/render/look_json.h @ONLY)
+
 add_library(cotransport_render
+  look.cpp
   egl_context.cpp
   gl_check.cpp
   frame_schedule.cpp
@@ -34,7 +43,8 @@ add_library(cotransport_render
   render.cpp
   render_options.cpp
 )
-target_include_directories(cotransport_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(cotransport_render PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cotransport_render
   PUBLIC cotransport_core cotransport_video_sidecar Eigen3::Eigen opencv_core opencv_imgproc opencv_videoio
   PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Threads::Threads)

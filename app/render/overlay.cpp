@@ -5,13 +5,15 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "app/render/look.h"
+
 namespace cot::render {
 namespace {
 
 const cv::Scalar kInk(40, 40, 40);
-const cv::Scalar kErrorColour(40, 40, 200);      // BGR: red, like the path
-const cv::Scalar kPredictedColour(60, 140, 30);  // BGR: green, like the target
-const cv::Scalar kTargetColour(50, 128, 26);
+
+// A look colour as OpenCV's BGR.
+cv::Scalar bgr_of(const Colour& c) { return cv::Scalar(255.0 * c.z(), 255.0 * c.y(), 255.0 * c.x()); }
 
 std::string format(const char* pattern, double value) {
   char text[64];
@@ -50,7 +52,7 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
   predicted.x = {trajectory.t.front(), trajectory.t.back()};
   predicted.y = {level, level};
-  predicted.color = kPredictedColour;
+  predicted.color = bgr_of(look().target);
   predicted.thickness = 1.5;
   predicted.dash = 6.0;
   inset_axes_.draw_series(inset_background_, predicted);
@@ -58,7 +60,7 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   const double font = 0.4 * scale_;
   const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
   draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
-            kPredictedColour);
+            bgr_of(look().target));
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }
 
@@ -90,12 +92,12 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   ChartSeries error;
   error.x = history_.time;
   error.y = history_.error_norm;
-  error.color = kErrorColour;
+  error.color = bgr_of(look().path);
   error.thickness = 2.0;
   inset_axes_.draw_series(inset, error, static_cast<long>(state.path_frames));
   const cv::Point2d now = inset_axes_.to_pixel(state.time, std::max(state.error_norm, history_.axis_low));
   if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
-    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), kErrorColour, cv::FILLED, cv::LINE_AA);
+    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), bgr_of(look().path), cv::FILLED, cv::LINE_AA);
 
   // Target marker: a ring and a cross, drawn over everything so it shows
   // even when the payload covers it.
@@ -104,11 +106,13 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
     const cv::Point2d c(target.x(), target.y());
     const double r = 9 * scale_;
     const int thickness = std::max(1, static_cast<int>(std::lround(2 * scale_)));
-    cv::circle(bgr, c, static_cast<int>(r), kTargetColour, thickness, cv::LINE_AA);
-    cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), kTargetColour, thickness, cv::LINE_AA);
-    cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), kTargetColour, thickness, cv::LINE_AA);
+    cv::circle(bgr, c, static_cast<int>(r), bgr_of(look().target), thickness, cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), bgr_of(look().target), thickness,
+             cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), bgr_of(look().target), thickness,
+             cv::LINE_AA);
     draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)), 0.5 * scale_,
-              kTargetColour, std::max(1, thickness - 1));
+              bgr_of(look().target), std::max(1, thickness - 1));
   }
 
   // Axis names at the tips of the triad, and the grid spacing.

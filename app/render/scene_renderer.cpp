@@ -10,20 +10,11 @@
 
 #include "app/render/gl_check.h"
 #include "app/render/gl_object.h"
+#include "app/render/look.h"
 #include "app/render/scene_mesh.h"
 
 namespace cot::render {
 namespace {
-
-// Colours, linear RGB, after the paper's figures.
-const Eigen::Vector3f kBackground(0.965f, 0.970f, 0.980f);
-const Eigen::Vector3f kPayload(0.56f, 0.78f, 0.96f);
-const Eigen::Vector3f kRobot(0.60f, 0.60f, 0.62f);
-const Eigen::Vector3f kArm(0.07f, 0.07f, 0.07f);
-const Eigen::Vector3f kPath(0.86f, 0.08f, 0.08f);
-const Eigen::Vector3f kGrid(0.80f, 0.82f, 0.86f);
-const Eigen::Vector3f kTargetLine(0.10f, 0.50f, 0.20f);
-const Eigen::Vector3f kAxis[3] = {{0.72f, 0.36f, 0.36f}, {0.34f, 0.60f, 0.34f}, {0.34f, 0.44f, 0.76f}};
 
 const char* const kLitVertex = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
@@ -204,7 +195,7 @@ SceneLayout scene_layout(const Trajectory& trajectory) {
   SceneLayout layout;
   const Vec3 size = bounds.sizes();
   const double extent = std::max({size.x(), size.y(), 1e-3});
-  layout.grid_spacing = nice_step(extent / 6.0);
+  layout.grid_spacing = nice_step(extent / look().grid_cells);
   const double s = layout.grid_spacing;
   layout.floor_height = bounds.min().z();  // the lowest the team's bounding sphere ever reaches
   layout.grid =
@@ -261,7 +252,7 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   LineBuilder path;
   path.polyline(trajectory.payload_position);
   r.path = path.upload();
-  r.dash_length = 0.012 * std::max(scene_bounds(trajectory).diagonal().norm(), 1e-3);
+  r.dash_length = look().path_dash * std::max(scene_bounds(trajectory).diagonal().norm(), 1e-3);
 
   const SceneLayout& l = layout_;
   LineBuilder grid;
@@ -361,7 +352,8 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   // that a scissored one misses.
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo.get());
   glViewport(0, 0, width_, height_);
-  glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1.0f);
+  const Look& l = look();
+  glClearColor(l.background.x(), l.background.y(), l.background.z(), 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
@@ -384,11 +376,13 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     glBindVertexArray(b.vao.get());
     glDrawArrays(GL_TRIANGLES, first, count);
   };
-  draw_lines(r.grid, 0, r.grid.vertices, kGrid, 0.6f, 0.0f);
-  for (int i = 0; i < 3; ++i) draw_lines(r.axes, 6 * i, 6, kAxis[i], 1.5f, 0.0f);
-  draw_lines(r.target_line, 0, r.target_line.vertices, kTargetLine, 1.0f, static_cast<float>(0.6 * r.dash_length));
+  const auto half = [](double width) { return static_cast<float>(0.5 * width); };
+  draw_lines(r.grid, 0, r.grid.vertices, l.grid, half(l.grid_width), 0.0f);
+  for (int i = 0; i < 3; ++i) draw_lines(r.axes, 6 * i, 6, l.axes[i], half(l.axes_width), 0.0f);
+  draw_lines(r.target_line, 0, r.target_line.vertices, l.target, half(l.target_width),
+             static_cast<float>(0.6 * r.dash_length));
   if (state.path_frames > 1)
-    draw_lines(r.path, 0, static_cast<GLsizei>(6 * (state.path_frames - 1)), kPath, 1.6f,
+    draw_lines(r.path, 0, static_cast<GLsizei>(6 * (state.path_frames - 1)), l.path, half(l.path_width),
                static_cast<float>(r.dash_length));
 
   // Solids.
@@ -412,7 +406,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     glBindVertexArray(b.vao.get());
     glDrawArrays(GL_TRIANGLES, 0, b.vertices);
   };
-  draw_solid(r.payload, Eigen::Affine3d(state.X_WP.matrix()), kPayload);
+  draw_solid(r.payload, Eigen::Affine3d(state.X_WP.matrix()), l.payload);
   const auto& geometry = trajectory_.geometry;
   const Eigen::Matrix3d R_WP = state.X_WP.linear();
   const double size = geometry.robot_size;
@@ -420,7 +414,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     const Vec3& centre = state.robot_positions[i];
     Eigen::Affine3d cube = Eigen::Affine3d::Identity();
     cube.translate(centre).rotate(R_WP).scale(size);
-    draw_solid(r.cube, cube, kRobot);
+    draw_solid(r.cube, cube, l.robot);
     if (i >= geometry.robot_grips.size() || !geometry.robot_grips[i]) continue;
     // The arm: a rod from the robot's centre to its grip point, and a small
     // gripper block there.
@@ -430,12 +424,12 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
       Eigen::Affine3d arm = Eigen::Affine3d::Identity();
       arm.translate(0.5 * (centre + grip))
           .rotate(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), reach))
-          .scale(Vec3(0.07 * size, 0.07 * size, reach.norm()));
-      draw_solid(r.cylinder, arm, kArm);
+          .scale(Vec3(l.arm_radius * size, l.arm_radius * size, reach.norm()));
+      draw_solid(r.cylinder, arm, l.arm);
     }
     Eigen::Affine3d gripper = Eigen::Affine3d::Identity();
-    gripper.translate(grip).rotate(R_WP).scale(0.22 * size);
-    draw_solid(r.cube, gripper, kArm);
+    gripper.translate(grip).rotate(R_WP).scale(l.gripper_edge * size);
+    draw_solid(r.cube, gripper, l.gripper);
   }
   check_gl("drawing the scene");
 

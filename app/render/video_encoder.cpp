@@ -47,9 +47,9 @@ std::string gst_quoted(const std::string& text) {
   return quoted + "\"";
 }
 
-// x264 at preset veryfast, constant quality 23 (what FFmpeg's libx264 uses
-// by default) and a key frame at least every 12 frames (what OpenCV's FFmpeg
-// writer sets, so that the viewer's seeks decode few frames). OpenCV's
+// x264 at preset veryfast, with what FFmpeg's libx264 uses by default
+// otherwise: constant quality 23, a key frame at least every 250 frames
+// (x264's own default; one every 12 made files 7 times larger). OpenCV's
 // GStreamer writer feeds BGR or GRAY8 only, and videoconvert's BGR to I420
 // costs more than the encoder saves, so frames go in as I420 already,
 // announced as GRAY8 1.5 times as tall (the same bytes), and capssetter
@@ -58,7 +58,7 @@ std::string x264_pipeline(const std::filesystem::path& file, cv::Size size, int 
   const std::string caps = "video/x-raw,format=I420,width=" + std::to_string(size.width) +
                            ",height=" + std::to_string(size.height) + ",framerate=" + std::to_string(fps) + "/1";
   return "appsrc ! capssetter replace=true caps=" + gst_quoted(caps) +
-         " ! x264enc speed-preset=veryfast pass=qual quantizer=23 key-int-max=12"
+         " ! x264enc speed-preset=veryfast pass=qual quantizer=23"
          " ! video/x-h264,profile=high ! mp4mux ! filesink location=" +
          gst_quoted(file.string());
 }

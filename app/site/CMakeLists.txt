@@ -24,6 +24,7 @@ add_custom_command(
     ${web_dir}/src/scene.js
     ${web_dir}/src/plots.js
     ${web_dir}/src/facts.js
+    ${web_dir}/look.json
   COMMENT "Bundling the web viewer (web/build.mjs)"
   VERBATIM)
 # The generated file holds the viewer as long string literals, past the

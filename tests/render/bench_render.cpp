@@ -3,9 +3,9 @@
 //
 //   bench_render [FRAMES]     (default 240)
 //
-// For each size (1280x720, 640x480): the pipeline writing an H.264 MP4; the
-// pipeline with no encoder (frames kept in memory); the encoder alone on
-// those kept frames. The scene is the MuJoCo comparison's: a box payload,
+// For each size (1280x720, 640x480): the pipeline writing an H.264 MP4
+// through each encoder backend; the pipeline with no encoder (frames kept
+// in memory); each encoder alone on those kept frames. The scene is the MuJoCo comparison's: a box payload,
 // four robot cubes, 4x multisampling.
 
 #include <sys/resource.h>
@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/render/egl_context.h"
@@ -43,7 +44,7 @@ class Stopwatch {
  public:
   void report(const char* what, long long frames) const {
     const double wall = seconds_since(wall_start_), cpu = cpu_seconds() - cpu_start_;
-    std::printf("  %-44s %7.1f frames/s  (%lld frames in %.2f s; CPU %.1f ms/frame)\n", what, frames / wall, frames,
+    std::printf("  %-52s %7.1f frames/s  (%lld frames in %.2f s; CPU %.1f ms/frame)\n", what, frames / wall, frames,
                 wall, 1e3 * cpu / frames);
   }
 
@@ -51,6 +52,10 @@ class Stopwatch {
   Clock::time_point wall_start_ = Clock::now();
   double cpu_start_ = cpu_seconds();
 };
+
+// Both ways to H.264 (video_encoder.h): the default and its fallback.
+const std::pair<H264Backend, const char*> kBackends[] = {{H264Backend::kGStreamer, "GStreamer x264 veryfast"},
+                                                         {H264Backend::kFfmpeg, "FFmpeg x264 medium"}};
 
 void bench_size(const EglContext& context, const cot::Trajectory& trajectory, int width, int height, long long frames,
                 const std::filesystem::path& dir) {
@@ -62,13 +67,13 @@ void bench_size(const EglContext& context, const cot::Trajectory& trajectory, in
   const FrameSchedule schedule{frames, trajectory.t.front(), trajectory.t.back()};
   const std::filesystem::path stem = dir / ("bench-" + std::to_string(width));
 
-  {
+  for (const auto& [backend, name] : kBackends) {
     const Stopwatch watch;
-    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
+    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264, backend);
     const PipelineTimes times = render_frames(context, trajectory, settings, schedule,
                                               [&](const cv::Mat& bgr, long long) { encoder.write(bgr); });
     encoder.finish();
-    watch.report("end to end (draw, readback, overlay, encode)", frames);
+    watch.report(("end to end, " + std::string(name)).c_str(), frames);
     std::printf("    busy per frame: draw+read start %.2f ms, readback+convert %.2f ms, overlay+encode %.2f ms\n",
                 1e3 * times.draw / frames, 1e3 * times.readback / frames, 1e3 * times.output / frames);
   }
@@ -81,12 +86,12 @@ void bench_size(const EglContext& context, const cot::Trajectory& trajectory, in
                   [&](const cv::Mat& bgr, long long) { kept.push_back(bgr.clone()); });
     watch.report("pipeline without encoder (frames kept)", frames);
   }
-  {
+  for (const auto& [backend, name] : kBackends) {
     const Stopwatch watch;
-    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264);
+    VideoEncoder encoder(stem, cv::Size(width, height), 30, VideoCodec::kH264, backend);
     for (const auto& frame : kept) encoder.write(frame);
     encoder.finish();
-    watch.report("encoder alone, same frames (H.264, remux)", frames);
+    watch.report(("encoder alone, same frames, " + std::string(name)).c_str(), frames);
   }
 }
 

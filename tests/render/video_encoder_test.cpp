@@ -54,7 +54,7 @@ TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
   EXPECT_EQ(probe.at("nb_read_frames"), "5");
   const std::string options = test::x264_options(video);
   EXPECT_NE(options.find(" subme=2 "), std::string::npos) << options;
-  EXPECT_NE(options.find(" keyint=12 "), std::string::npos) << options;
+  EXPECT_NE(options.find(" crf=23.0 "), std::string::npos) << options;
   // The default picks it too.
   EXPECT_EQ(VideoEncoder(dir.path() / "other", cv::Size(64, 48), 30, VideoCodec::kAuto).backend_name(),
             "GStreamer x264enc");

@@ -1,24 +1,26 @@
-// The 3D scene, drawn as in the paper's figures: payload light blue in its
-// real shape, robots as gray cubes, black arms from each robot centre to its
-// grip point, the payload centre of mass path as a red dashed line, and the
-// target. Data stay Z-up; one rotation at the scene root turns them into
-// three.js's Y-up world.
+// The 3D scene, drawn as the video draws it (one look for both: web/look.json,
+// see docs/rendering.md#one-look): payload light blue in its real shape,
+// robots as gray cubes, black arms from each robot centre to its grip point
+// with a gripper block there, the payload centre of mass path as a dashed
+// line, a grid on a floor under the run, an x/y/z triad and a dashed drop
+// line at the foot of the target, and the target as a ring and cross drawn
+// over everything. Data stay Z-up; one rotation at the scene root turns them
+// into three.js's Y-up world.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import look from '../look.json' with { type: 'json' };
 import { locateFrame, makeFrameCursor } from './playback.js';
 
-const PAYLOAD_COLOR = 0x9ad0ec;
-const ROBOT_COLOR = 0x8c8c8c;
-const ARM_COLOR = 0x111111;
-const BACKGROUND = 0xffffff;
+// The target marker's size as the video draws it: ring radius 9 pixels at 720 rows, arms 1.7 radii.
+const TARGET_RING_FRACTION = 9 / 720;
 
 export class Scene3D {
   // `runs` with one path colour each (CSS colour strings).
   constructor(canvas, runs, pathColors) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
     this.renderer.setPixelRatio(window.devicePixelRatio);
-    this.renderer.setClearColor(BACKGROUND);
+    this.renderer.setClearColor(look.background);
     this.scene = new THREE.Scene();
     this.root = new THREE.Group();
     this.root.rotation.x = -Math.PI / 2;  // data Z-up → three.js Y-up, once
@@ -32,27 +34,51 @@ export class Scene3D {
     this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], i === 0 ? 1 : 0.45, this.root));
     const bounds = new THREE.Box3();
     for (const view of this.runViews) bounds.union(view.bounds);
-    this.addGridAndAxes(bounds);
-
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+    this.addFloorAndTargets(runs);
+
     this.controls = new OrbitControls(this.camera, canvas);
     this.frameCamera(bounds);
     this.dirty = true;
     this.controls.addEventListener('change', () => { this.dirty = true; });
   }
 
-  addGridAndAxes(bounds) {
+  // As the video's scene_layout(): the floor at the lowest point the team
+  // reaches, a grid of a round step over the run's extent, the triad and the
+  // drop line at the foot of the (first) target.
+  addFloorAndTargets(runs) {
+    const bounds = new THREE.Box3();
+    for (const run of runs) bounds.union(sceneBounds(run));
     const size = bounds.getSize(new THREE.Vector3());
-    const extent = Math.max(size.x, size.y, size.z, 1);
-    const cell = niceStep(extent / 8);
-    const divisions = Math.ceil((extent * 1.3) / cell / 2) * 2;
-    const grid = new THREE.GridHelper(cell * divisions, divisions, 0xb0b0b0, 0xdedede);
-    grid.rotation.x = Math.PI / 2;  // GridHelper lies in its own XZ plane; put it in the data's XY plane
-    const center = bounds.getCenter(new THREE.Vector3());
-    grid.position.set(snap(center.x, cell), snap(center.y, cell), 0);
-    this.root.add(grid);
-    const axes = new THREE.AxesHelper(cell * 2);  // x red, y green, z blue
-    this.root.add(axes);
+    const step = niceStepAtMost(Math.max(size.x, size.y, 1e-3) / look.floor.cells);
+    const floor = bounds.min.z;
+    const low = [Math.floor(bounds.min.x / step) * step, Math.floor(bounds.min.y / step) * step];
+    const high = [Math.ceil(bounds.max.x / step) * step, Math.ceil(bounds.max.y / step) * step];
+    const points = [];
+    for (let i = 0; i <= Math.round((high[0] - low[0]) / step); i++) {
+      const x = low[0] + i * step;
+      points.push(x, low[1], floor, x, high[1], floor);
+    }
+    for (let j = 0; j <= Math.round((high[1] - low[1]) / step); j++) {
+      const y = low[1] + j * step;
+      points.push(low[0], y, floor, high[0], y, floor);
+    }
+    this.root.add(lineSegments(points, new THREE.LineBasicMaterial({ color: look.floor.grid_color })));
+
+    const target = runs[0].target;
+    for (let axis = 0; axis < 3; axis++) {
+      const tip = [target[0], target[1], floor];
+      tip[axis] += step;
+      this.root.add(lineSegments([target[0], target[1], floor, ...tip], new THREE.LineBasicMaterial({ color: look.axes.colors[axis] })));
+    }
+    const dash = look.path.dash * Math.max(size.length(), 1e-3) * 0.6;
+    for (const run of runs) {
+      const [x, y, z] = run.target;
+      const drop = lineSegments([x, y, floor, x, y, z], new THREE.LineDashedMaterial({ color: look.target.color, dashSize: dash * 0.55, gapSize: dash * 0.45 }));
+      drop.computeLineDistances();
+      this.root.add(drop);
+      this.root.add(targetMarker(run.target, this.camera.fov));
+    }
   }
 
   frameCamera(bounds) {
@@ -118,13 +144,13 @@ class RunView {
 
     this.payload = new THREE.Group();
     const payloadMaterial = new THREE.MeshLambertMaterial({
-      color: PAYLOAD_COLOR, transparent: payloadOpacity < 1, opacity: payloadOpacity, depthWrite: payloadOpacity === 1 });
+      color: look.payload.color, transparent: payloadOpacity < 1, opacity: payloadOpacity, depthWrite: payloadOpacity === 1 });
     for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial));
     root.add(this.payload);
 
     // Identical robots share one geometry and one material.
     const robotGeometry = new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size);
-    const robotMaterial = new THREE.MeshLambertMaterial({ color: ROBOT_COLOR });
+    const robotMaterial = new THREE.MeshLambertMaterial({ color: look.robot.color });
     this.robots = geometry.robots.map(() => {
       const mesh = new THREE.Mesh(robotGeometry, robotMaterial);
       root.add(mesh);
@@ -133,15 +159,21 @@ class RunView {
 
     // Arms: a unit cylinder along Y, stretched between robot centre and grip each frame.
     const armGeometry = new THREE.CylinderGeometry(1, 1, 1, 8);
-    const armMaterial = new THREE.MeshLambertMaterial({ color: ARM_COLOR });
-    const armRadius = geometry.robot_size * 0.06;
+    const armMaterial = new THREE.MeshLambertMaterial({ color: look.arm.color });
+    const armRadius = geometry.robot_size * look.arm.radius;
+    // The gripper: a small block at the grip point, turning with the payload.
+    const gripperEdge = geometry.robot_size * look.gripper.edge;
+    const gripperGeometry = new THREE.BoxGeometry(gripperEdge, gripperEdge, gripperEdge);
+    const gripperMaterial = new THREE.MeshLambertMaterial({ color: look.gripper.color });
     this.arms = [];
     geometry.robots.forEach((robot, i) => {
       if (robot.grip === null) return;
       const mesh = new THREE.Mesh(armGeometry, armMaterial);
       mesh.scale.set(armRadius, 1, armRadius);
       root.add(mesh);
-      this.arms.push({ mesh, robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) });
+      const gripper = new THREE.Mesh(gripperGeometry, gripperMaterial);
+      root.add(gripper);
+      this.arms.push({ mesh, gripper, robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) });
     });
 
     // The path of O, thinned to what shows: a settling payload leaves thousands of
@@ -152,18 +184,15 @@ class RunView {
     pathGeometry.setAttribute('position', new THREE.BufferAttribute(thinPath(run.position, extent / 2000), 3));
     pathGeometry.computeBoundingBox();
     this.bounds = pathGeometry.boundingBox.clone();
-    const dash = extent / 120;
-    const path = new THREE.Line(pathGeometry, new THREE.LineDashedMaterial({ color: pathColor, dashSize: dash, gapSize: dash * 0.8 }));
+    // Dashes as the video's: a length of look.path.dash × the diagonal of the run's bounds, 55 % drawn.
+    const dash = look.path.dash * sceneBounds(run).getSize(new THREE.Vector3()).length();
+    const path = new THREE.Line(pathGeometry, new THREE.LineDashedMaterial({ color: pathColor, dashSize: dash * 0.55, gapSize: dash * 0.45 }));
     path.computeLineDistances();
     root.add(path);
 
-    const targetSize = geometry.robot_size * 0.6;
-    const target = new THREE.Mesh(new THREE.OctahedronGeometry(targetSize / 2), new THREE.MeshBasicMaterial({ color: pathColor, wireframe: true }));
-    target.position.fromArray(run.target);
-    root.add(target);
-    this.bounds.expandByPoint(target.position);
+    this.bounds.expandByPoint(new THREE.Vector3().fromArray(run.target));
     // Room for the payload and robots around the path.
-    this.bounds.expandByScalar(payloadRadius(geometry) + geometry.robot_size);
+    this.bounds.expandByScalar(teamRadius(geometry));
 
     // Scratch objects for setTime, allocated once.
     this.q0 = new THREE.Quaternion();
@@ -203,6 +232,8 @@ class RunView {
       arm.mesh.position.addVectors(start, grip).multiplyScalar(0.5);
       arm.mesh.scale.y = Math.max(length, 1e-9);
       if (length > 0) arm.mesh.quaternion.setFromUnitVectors(this.up, axis.divideScalar(length));
+      arm.gripper.position.copy(grip);
+      arm.gripper.quaternion.copy(q);
     }
   }
 }
@@ -235,21 +266,69 @@ function makePartMesh(part, material) {
   return mesh;
 }
 
-// Distance from the payload frame origin that holds every part, for framing the camera.
-function payloadRadius(geometry) {
-  let radius = 0;
+// As the video's team_radius(): a sphere about O that holds the payload and
+// the robots in any orientation.
+function teamRadius(geometry) {
   const com = new THREE.Vector3().fromArray(geometry.payload_com);
-  for (const robot of geometry.robots) radius = Math.max(radius, com.distanceTo(new THREE.Vector3().fromArray(robot.position)));
+  let radius = 0;
   for (const part of geometry.payload_parts) {
-    const centre = com.distanceTo(new THREE.Vector3().fromArray(part.position));
     let reach = 0;
     if (part.type === 'box') reach = Math.hypot(...part.size) / 2;
     if (part.type === 'sphere') reach = part.radius;
     if (part.type === 'cylinder') reach = Math.hypot(part.radius, part.length / 2);
     if (part.type === 'mesh') for (const v of part.vertices) reach = Math.max(reach, Math.hypot(...v));
-    radius = Math.max(radius, centre + reach);
+    radius = Math.max(radius, com.distanceTo(new THREE.Vector3().fromArray(part.position)) + reach);
   }
+  const halfDiagonal = (Math.sqrt(3) / 2) * geometry.robot_size;
+  for (const robot of geometry.robots) radius = Math.max(radius, com.distanceTo(new THREE.Vector3().fromArray(robot.position)) + halfDiagonal);
   return radius;
+}
+
+// As the video's scene_bounds(): the target and the team's sphere at every frame.
+function sceneBounds(run) {
+  const bounds = new THREE.Box3(new THREE.Vector3().fromArray(run.target), new THREE.Vector3().fromArray(run.target));
+  const radius = teamRadius(run.geometry);
+  const p = new THREE.Vector3();
+  for (let i = 0; i < run.position.length; i += 3) {
+    p.fromArray(run.position, i);
+    bounds.expandByPoint(p.clone().subScalar(radius));
+    bounds.expandByPoint(p.clone().addScalar(radius));
+  }
+  return bounds;
+}
+
+function lineSegments(points, material) {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
+  return new THREE.LineSegments(geometry, material);
+}
+
+// The target as the video marks it: a ring and a cross of a fixed size on
+// screen, drawn over everything (at steady state the payload covers it).
+function targetMarker(position, fov) {
+  const pixels = 128;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = pixels;
+  const context = canvas.getContext('2d');
+  const centre = pixels / 2, ring = pixels / 2 / 1.7;
+  context.strokeStyle = look.target.color;
+  context.lineWidth = (look.target.width / (2 * 1.7 * 9)) * pixels;
+  context.beginPath();
+  context.arc(centre, centre, ring - context.lineWidth / 2, 0, 2 * Math.PI);
+  context.moveTo(0, centre);
+  context.lineTo(pixels, centre);
+  context.moveTo(centre, 0);
+  context.lineTo(centre, pixels);
+  context.stroke();
+  const material = new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false, sizeAttenuation: false });
+  const sprite = new THREE.Sprite(material);
+  sprite.renderOrder = 1;
+  // Without size attenuation a sprite's scale is in view units at distance 1:
+  // the view's height there is 2·tan(fov/2).
+  const size = 2 * 1.7 * TARGET_RING_FRACTION * 2 * Math.tan(THREE.MathUtils.degToRad(fov / 2));
+  sprite.scale.set(size, size, 1);
+  sprite.position.fromArray(position);
+  return sprite;
 }
 
 // The diagonal of the box around the points (xyz, flat).
@@ -285,13 +364,9 @@ function thinPath(points, minStep) {
   return kept.slice(0, n * 3);
 }
 
-// 1, 2 or 5 times a power of ten, at least `value`.
-function niceStep(value) {
+// As the video's nice_step(): the largest 1, 2 or 5 times a power of ten that is at most `value`.
+function niceStepAtMost(value) {
   const power = 10 ** Math.floor(Math.log10(value));
-  for (const m of [1, 2, 5, 10]) if (m * power >= value) return m * power;
-  return 10 * power;
-}
-
-function snap(value, step) {
-  return Math.round(value / step) * step;
+  for (const m of [5, 2, 1]) if (m * power <= value) return m * power;
+  return power;
 }

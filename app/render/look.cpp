@@ -1,0 +1,73 @@
+#include "app/render/look.h"
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "app/common/json_node.h"
+#include "app/render/look_json.h"  // generated: kLookJson, the text of web/look.json
+
+namespace cot::render {
+namespace {
+
+Colour colour(const JsonNode& node) {
+  const std::string text = node.string();
+  const bool hex =
+      text.size() == 7 && text[0] == '#' && text.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos;
+  if (!hex) node.fail("must be a colour \"#rrggbb\", got \"" + text + "\"");
+  const long value = std::strtol(text.c_str() + 1, nullptr, 16);
+  return Colour(static_cast<float>((value >> 16) & 0xff), static_cast<float>((value >> 8) & 0xff),
+                static_cast<float>(value & 0xff)) /
+         255.0f;
+}
+
+}  // namespace
+
+Look parse_look(const std::string& json_text, const std::string& name) {
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(name + ": not JSON: " + e.what());
+  }
+  const JsonNode root(value, "", name);
+  root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target"});
+  if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
+  root.at("payload").expect_object({"color"});
+  root.at("robot").expect_object({"color"});
+  root.at("arm").expect_object({"color", "radius"});
+  root.at("gripper").expect_object({"color", "edge"});
+  root.at("path").expect_object({"color", "dash", "width"});
+  root.at("floor").expect_object({"grid_color", "cells", "width"});
+  root.at("axes").expect_object({"colors", "width"});
+  root.at("target").expect_object({"color", "width"});
+  Look look;
+  look.background = colour(root.at("background"));
+  look.payload = colour(root.at("payload").at("color"));
+  look.robot = colour(root.at("robot").at("color"));
+  look.arm = colour(root.at("arm").at("color"));
+  look.arm_radius = root.at("arm").at("radius").positive();
+  look.gripper = colour(root.at("gripper").at("color"));
+  look.gripper_edge = root.at("gripper").at("edge").non_negative();
+  look.path = colour(root.at("path").at("color"));
+  look.path_dash = root.at("path").at("dash").positive();
+  look.path_width = root.at("path").at("width").positive();
+  const JsonNode floor = root.at("floor");
+  look.grid = colour(floor.at("grid_color"));
+  look.grid_cells = static_cast<int>(floor.at("cells").positive());
+  if (look.grid_cells != floor.at("cells").number()) floor.at("cells").fail("must be a whole number");
+  look.grid_width = floor.at("width").positive();
+  const JsonNode axes = root.at("axes").at("colors");
+  if (axes.array_size() != 3) axes.fail("must hold 3 colours (x, y, z)");
+  for (std::size_t i = 0; i < 3; ++i) look.axes[i] = colour(axes.element(i));
+  look.axes_width = root.at("axes").at("width").positive();
+  look.target = colour(root.at("target").at("color"));
+  look.target_width = root.at("target").at("width").positive();
+  return look;
+}
+
+const Look& look() {
+  static const Look compiled = parse_look(kLookJson, "web/look.json");
+  return compiled;
+}
+
+}  // namespace cot::render

@@ -1,0 +1,44 @@
+#pragma once
+// How a scene is drawn: colours, the arm's and gripper's sizes, the path's
+// dashes, the floor grid and line widths. One description, web/look.json,
+// serves the video (compiled in, see app/render/CMakeLists.txt) and the web
+// viewer (bundled by web/build.mjs into web/src/scene.js), so a run looks
+// the same in both. The keys are described in docs/rendering.md#one-look.
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+
+namespace cot::render {
+
+// A colour as the file writes it ("#rrggbb"), as 0..1 per channel.
+using Colour = Eigen::Vector3f;
+
+struct Look {
+  Colour background;
+  Colour payload;
+  Colour robot;
+  Colour arm;
+  double arm_radius = 0.0;  // × the robot's edge
+  Colour gripper;
+  double gripper_edge = 0.0;  // × the robot's edge
+  Colour path;
+  double path_dash = 0.0;   // × the diagonal of the run's bounds
+  double path_width = 0.0;  // pixels at 720 rows, in scale with the frame
+  Colour grid;
+  int grid_cells = 0;  // the grid's step is the largest 1, 2 or 5 × 10^k that fits this many times across the run
+  double grid_width = 0.0;
+  std::array<Colour, 3> axes;  // x, y, z
+  double axes_width = 0.0;
+  Colour target;
+  double target_width = 0.0;
+};
+
+// The compiled-in web/look.json, read once.
+const Look& look();
+
+// Reads a look from JSON text; `name` names it in errors.
+// @throws InputError naming the key when a value is missing or malformed.
+Look parse_look(const std::string& json_text, const std::string& name);
+
+}  // namespace cot::render
