@@ -61,25 +61,15 @@ using GlShader = GlObject<GLuint, gl_delete::shader>;
 using GlFence = GlObject<GLsync, gl_delete::sync>;
 
 // New, empty objects (glGen*).
-inline GlBuffer make_buffer() {
+template <typename Object, void (*Generate)(GLsizei, GLuint*)>
+Object generate_object() {
   GLuint id = 0;
-  glGenBuffers(1, &id);
-  return GlBuffer(id);
+  Generate(1, &id);
+  return Object(id);
 }
-inline GlVertexArray make_vertex_array() {
-  GLuint id = 0;
-  glGenVertexArrays(1, &id);
-  return GlVertexArray(id);
-}
-inline GlFramebuffer make_framebuffer() {
-  GLuint id = 0;
-  glGenFramebuffers(1, &id);
-  return GlFramebuffer(id);
-}
-inline GlRenderbuffer make_renderbuffer() {
-  GLuint id = 0;
-  glGenRenderbuffers(1, &id);
-  return GlRenderbuffer(id);
-}
+inline GlBuffer make_buffer() { return generate_object<GlBuffer, glGenBuffers>(); }
+inline GlVertexArray make_vertex_array() { return generate_object<GlVertexArray, glGenVertexArrays>(); }
+inline GlFramebuffer make_framebuffer() { return generate_object<GlFramebuffer, glGenFramebuffers>(); }
+inline GlRenderbuffer make_renderbuffer() { return generate_object<GlRenderbuffer, glGenRenderbuffers>(); }
 
 }  // namespace cot::render

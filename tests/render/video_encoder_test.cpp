@@ -35,6 +35,18 @@ TEST(VideoEncoder, FinishPutsTheWholeFileInPlace) {
   EXPECT_EQ(test::probe_video(dir.path() / "clip.mp4")["nb_read_frames"], "5");
 }
 
+// Writes five frames and checks the H.264 file they make; returns x264's
+// options from it.
+std::string x264_options_of_clip(VideoEncoder& encoder) {
+  for (int i = 0; i < 5; ++i) encoder.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
+  const auto video = encoder.finish();
+  const auto probe = test::probe_video(video);
+  EXPECT_EQ(probe.at("codec_name"), "h264");
+  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
+  EXPECT_EQ(probe.at("nb_read_frames"), "5");
+  return test::x264_options(video);
+}
+
 // x264's options, written into every stream it makes, tell which preset
 // encoded it: veryfast searches motion at subme=2, medium (FFmpeg's) at 7.
 TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
@@ -46,13 +58,7 @@ TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
     GTEST_SKIP() << "GStreamer with x264enc (gstreamer1.0-plugins-ugly) is not installed: " << e.what();
   }
   EXPECT_EQ(encoder->backend_name(), "GStreamer x264enc");
-  for (int i = 0; i < 5; ++i) encoder->write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
-  const auto video = encoder->finish();
-  const auto probe = test::probe_video(video);
-  EXPECT_EQ(probe.at("codec_name"), "h264");
-  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
-  EXPECT_EQ(probe.at("nb_read_frames"), "5");
-  const std::string options = test::x264_options(video);
+  const std::string options = x264_options_of_clip(*encoder);
   EXPECT_NE(options.find(" subme=2 "), std::string::npos) << options;
   EXPECT_NE(options.find(" crf=23.0 "), std::string::npos) << options;
   // The default picks it too.
@@ -64,13 +70,7 @@ TEST(VideoEncoder, FfmpegWritesTheSameKindOfFileAtMedium) {
   const test::ScratchDir dir;
   VideoEncoder encoder(dir.path() / "clip", cv::Size(64, 48), 30, VideoCodec::kH264, H264Backend::kFfmpeg);
   EXPECT_EQ(encoder.backend_name(), "FFmpeg");
-  for (int i = 0; i < 5; ++i) encoder.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(i * 40, 80, 160)));
-  const auto video = encoder.finish();
-  const auto probe = test::probe_video(video);
-  EXPECT_EQ(probe.at("codec_name"), "h264");
-  EXPECT_EQ(probe.at("pix_fmt"), "yuv420p");
-  EXPECT_EQ(probe.at("nb_read_frames"), "5");
-  const std::string options = test::x264_options(video);
+  const std::string options = x264_options_of_clip(encoder);
   EXPECT_NE(options.find(" subme=7 "), std::string::npos) << options;
 }
 
