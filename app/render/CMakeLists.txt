@@ -17,7 +17,16 @@ add_library(cotransport_render_client
 target_link_libraries(cotransport_render_client PUBLIC cotransport_trajectory cotransport_common PRIVATE ${CMAKE_DL_LIBS})
 cotransport_layer(cotransport_render_client)
 
+# One look for the video and the web viewer (app/render/look.h): web/look.json
+# is compiled in here and bundled into the viewer by web/build.mjs. Read at
+# configure time; editing it reconfigures.
+set(look_json ${PROJECT_SOURCE_DIR}/web/look.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${look_json})
+file(READ ${look_json} COTRANSPORT_LOOK_JSON)
+configure_file(look_json.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/app/render/look_json.h @ONLY)
+
 add_library(cotransport_render
+  look.cpp
   egl_context.cpp
   gl_check.cpp
   frame_schedule.cpp
@@ -36,6 +45,7 @@ add_library(cotransport_render
   frame_pipeline.cpp
   render.cpp
 )
+target_include_directories(cotransport_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(cotransport_render
   PUBLIC cotransport_render_client cotransport_trajectory cotransport_common Eigen3::Eigen
          opencv_core opencv_imgproc opencv_videoio
