@@ -26,8 +26,8 @@ int verify_command(const std::vector<std::string>& args) {
   if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
 
   const auto scenarios = load_scenarios(files);
-  std::printf("%-34s %3s %14s %14s %10s %9s  %s\n", "scenario", "N", "|e_o| (m)", "|e_o*| (m)", "diff (m)",
-              "settled", "result");
+  std::printf("%-34s %3s %14s %14s %10s %9s  %s\n", "scenario", "N", "|e_o| (m)", "|e_o*| (m)", "diff (m)", "settled",
+              "result");
   int failures = 0;
   for (const auto& scenario : scenarios) {
     const CompletedRun run = simulate_scenario(scenario);
@@ -37,16 +37,20 @@ int verify_command(const std::vector<std::string>& args) {
     const bool passed = all_passed(checks);
     failures += passed ? 0 : 1;
     char settled[32];
-    if (s.settled) std::snprintf(settled, sizeof settled, "%.1f s", *s.settling_time);
-    else std::snprintf(settled, sizeof settled, "no");
+    if (s.settled)
+      std::snprintf(settled, sizeof settled, "%.1f s", *s.settling_time);
+    else
+      std::snprintf(settled, sizeof settled, "no");
     std::printf("%-34s %3zu %14.9f %14.9f %10.2e %9s  %s\n", scenario.name.c_str(), run.trajectory.robot_count(),
                 s.final_error_norm, s.predicted_error_norm, std::abs(s.final_error_norm - s.predicted_error_norm),
                 settled, passed ? "PASS" : "FAIL");
     for (const auto& c : checks)
       if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
   }
-  if (failures == 0) std::printf("verify: all %zu scenarios passed\n", scenarios.size());
-  else std::printf("verify: %d of %zu scenarios failed\n", failures, scenarios.size());
+  if (failures == 0)
+    std::printf("verify: all %zu scenarios passed\n", scenarios.size());
+  else
+    std::printf("verify: %d of %zu scenarios failed\n", failures, scenarios.size());
   return failures == 0 ? kExitOk : kExitCheckFailed;
 }
 

@@ -30,7 +30,8 @@ const std::vector<Subcommand>& subcommands() {
 
 void print_usage(std::ostream& out) {
   out << "usage: cotransport COMMAND [options]\n\ncommands:\n";
-  for (const auto& c : subcommands()) out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  for (const auto& c : subcommands())
+    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
   out << "\n'cotransport COMMAND --help' describes a command.\n";
 }
 

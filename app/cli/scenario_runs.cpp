@@ -23,7 +23,8 @@ CompletedRun simulate_scenario(const Scenario& scenario) {
 }
 
 void print_warnings(const CompletedRun& run) {
-  for (const auto& w : run.trajectory.summary.warnings) std::cerr << "warning: " << run.scenario.name << ": " << w << "\n";
+  for (const auto& w : run.trajectory.summary.warnings)
+    std::cerr << "warning: " << run.scenario.name << ": " << w << "\n";
 }
 
 }  // namespace cot::cli
