@@ -10,7 +10,7 @@ packages=(
   libbullet-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
   libopencv-dev ffmpeg libavformat-dev libavcodec-dev libavutil-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  chromium
+  chromium clang-format
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 

@@ -28,6 +28,10 @@ gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 add_subdirectory(web)
 
+# Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
+add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(clang_format PROPERTIES LABELS style SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 add_subdirectory(render)
 
 # Benchmark, not a test: the cost of a run against bare Bullet stepping the

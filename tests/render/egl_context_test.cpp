@@ -1,5 +1,6 @@
 #include "app/render/egl_context.h"
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -95,6 +96,21 @@ TEST(EglContextErrors, NoEglDriverGivesTheFullExplanation) {
         }
       },
       ::testing::ExitedWithCode(3), "cannot open an OpenGL 3.3 core context through EGL");
+}
+
+// .ci/run sets COTRANSPORT_REQUIRE_ALL_TESTS=1: there, a machine without EGL
+// fails the render tests instead of skipping them.
+TEST(EglTestSkipPolicy, MissingEglFailsWhereAllTestsAreRequired) {
+  const char* before = std::getenv("COTRANSPORT_REQUIRE_ALL_TESTS");
+  const std::string saved = before ? before : "";
+  ::setenv("COTRANSPORT_REQUIRE_ALL_TESTS", "1", 1);
+  EXPECT_FATAL_FAILURE(test::skip_for_missing("no EGL display: made up"), "COTRANSPORT_REQUIRE_ALL_TESTS is set");
+  ::setenv("COTRANSPORT_REQUIRE_ALL_TESTS", "0", 1);
+  EXPECT_FALSE(test::all_tests_required());
+  if (before)
+    ::setenv("COTRANSPORT_REQUIRE_ALL_TESTS", saved.c_str(), 1);
+  else
+    ::unsetenv("COTRANSPORT_REQUIRE_ALL_TESTS");
 }
 
 }  // namespace

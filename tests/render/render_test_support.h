@@ -1,7 +1,7 @@
 #pragma once
 // Shared helpers for the render tests: hand-made trajectories (no
-// simulator), a fixture that skips when no EGL display opens, a scratch
-// folder per test, and ffprobe.
+// simulator), a fixture that skips when no EGL display opens (fails in CI),
+// a scratch folder per test, and ffprobe.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -25,15 +26,32 @@ namespace cot::test {
 
 inline std::filesystem::path render_data_dir() { return COTRANSPORT_RENDER_TEST_DATA; }
 
+// True where every test must run rather than skip: COTRANSPORT_REQUIRE_ALL_TESTS
+// set to anything but "" or "0" (.ci/run sets it to 1).
+inline bool all_tests_required() {
+  const char* value = std::getenv("COTRANSPORT_REQUIRE_ALL_TESTS");
+  return value != nullptr && std::string(value) != "" && std::string(value) != "0";
+}
+
+// Skips the current test because this machine lacks `missing`, or, where
+// all tests are required, fails it: CI must never pass a test it did not run.
+// Called from SetUp, either way the test body does not run.
+inline void skip_for_missing(const std::string& missing) {
+  if (all_tests_required()) {
+    GTEST_FAIL() << missing << " (COTRANSPORT_REQUIRE_ALL_TESTS is set, so this test may not skip)";
+  }
+  GTEST_SKIP() << missing;
+}
+
 // Opens an EGL context for each test, or skips the test when this machine
-// has no EGL display at all (CI runners without Mesa).
+// has no EGL display at all (a developer machine without Mesa).
 class EglTest : public ::testing::Test {
  protected:
   void SetUp() override {
     try {
       context_.emplace(render::EglContext::open(-1));
     } catch (const render::EglUnavailableError& e) {
-      GTEST_SKIP() << "no EGL display: " << e.what();
+      skip_for_missing(std::string("no EGL display: ") + e.what());
     }
   }
   std::optional<render::EglContext> context_;

@@ -18,14 +18,25 @@ export function findChromium() {
 }
 
 // The Chromium executable for a browser test; when none is installed the test
-// exits 77, which its CTest SKIP_RETURN_CODE reports as skipped.
+// skips (see skipTest).
 export function findChromiumOrSkip() {
   const path = findChromium();
-  if (!path) {
-    console.log('SKIP: no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
-    process.exit(77);
-  }
+  if (!path) skipTest('no Chromium found (install Debian\'s chromium, or set COTRANSPORT_CHROMIUM)');
   return path;
+}
+
+// Ends a test that this machine cannot run: exit 77, which its CTest
+// SKIP_RETURN_CODE reports as skipped, or exit 1 (a failure) where
+// COTRANSPORT_REQUIRE_ALL_TESTS is set to anything but "" or "0", as .ci/run
+// sets it: CI must never pass a test it did not run.
+export function skipTest(reason) {
+  const required = process.env.COTRANSPORT_REQUIRE_ALL_TESTS;
+  if (required && required !== '0') {
+    console.error(`FAIL: ${reason} (COTRANSPORT_REQUIRE_ALL_TESTS is set, so this test may not skip)`);
+    process.exit(1);
+  }
+  console.log(`SKIP: ${reason}`);
+  process.exit(77);
 }
 
 // Resolves to { browser context, close() }; every launch gets a fresh profile folder.

@@ -5,6 +5,7 @@
 //   node --test tests/web/trajectory.test.mjs
 
 import { test } from 'node:test';
+import { spawnSync } from 'node:child_process';
 import assert from 'node:assert/strict';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -227,4 +228,19 @@ test('the test server answers range requests, as a <video> needs', async () => {
     await server.close();
     rmSync(folder, { recursive: true, force: true });
   }
+});
+
+test('a browser test that cannot run skips (exit 77), but fails where COTRANSPORT_REQUIRE_ALL_TESTS is set', () => {
+  const browserModule = new URL('./browser.mjs', import.meta.url).href;
+  const skip = (required) => spawnSync(process.execPath,
+    ['--input-type=module', '-e', `import { skipTest } from ${JSON.stringify(browserModule)}; skipTest('made up');`],
+    { env: { ...process.env, COTRANSPORT_REQUIRE_ALL_TESTS: required }, encoding: 'utf8' });
+  for (const required of ['', '0']) {
+    const result = skip(required);
+    assert.equal(result.status, 77, result.stderr);
+    assert.match(result.stdout, /SKIP: made up/);
+  }
+  const result = skip('1');
+  assert.equal(result.status, 1);
+  assert.match(result.stderr, /FAIL: made up \(COTRANSPORT_REQUIRE_ALL_TESTS is set/);
 });
