@@ -17,6 +17,7 @@ add_custom_command(
     ${web_dir}/style.css
     ${web_dir}/src/main.js
     ${web_dir}/src/viewer.js
+    ${web_dir}/src/run_loading.js
     ${web_dir}/src/index_page.js
     ${web_dir}/src/trajectory.js
     ${web_dir}/src/playback.js

@@ -1,8 +1,11 @@
 #include "app/site/packed_trajectory.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "app/common/json_node.h"
@@ -18,25 +21,28 @@ constexpr const char* kTrajectoryFormat = "cotransport.trajectory/1";
 // Little-endian bytes of the values, whatever the machine's byte order.
 class ByteWriter {
  public:
-  explicit ByteWriter(std::size_t reserve) { bytes_.reserve(reserve); }
+  explicit ByteWriter(std::size_t size) { bytes_.reserve(size); }
 
-  void put_float32(double value) {
-    const float f = static_cast<float>(value);
+  void put_float32(float value) {
     std::uint32_t bits;
-    std::memcpy(&bits, &f, sizeof bits);
-    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+    std::memcpy(&bits, &value, sizeof bits);
+    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<char>(bits >> (8 * i)));
   }
 
   void put_float64(double value) {
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof bits);
-    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<char>(bits >> (8 * i)));
   }
 
-  std::string base64() const { return base64_encode(bytes_.data(), bytes_.size()); }
+  void put_float32s(const std::vector<float>& values, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) put_float32(values[i]);
+  }
+
+  std::string take() { return std::move(bytes_); }
 
  private:
-  std::vector<unsigned char> bytes_;
+  std::string bytes_;
 };
 
 // Reads one column of `frames` with `count` rows. The hot loops check the
@@ -51,15 +57,17 @@ class ColumnReader {
   }
 
   // Rows of `width` numbers, as float32.
-  std::string pack_rows(std::size_t width) const {
-    ByteWriter out(count_ * width * 4);
+  std::vector<float> rows(std::size_t width) const {
+    std::vector<float> out;
+    out.reserve(count_ * width);
     for (std::size_t k = 0; k < count_; ++k) put_row(node_.value()[k], k, nullptr, width, out);
-    return out.base64();
+    return out;
   }
 
   // Rows of `outer` rows of `width` numbers (robots × xyz), as float32.
-  std::string pack_nested_rows(std::size_t outer, std::size_t width) const {
-    ByteWriter out(count_ * outer * width * 4);
+  std::vector<float> nested_rows(std::size_t outer, std::size_t width) const {
+    std::vector<float> out;
+    out.reserve(count_ * outer * width);
     for (std::size_t k = 0; k < count_; ++k) {
       const json& row = node_.value()[k];
       if (!row.is_array() || row.size() != outer) {
@@ -67,7 +75,7 @@ class ColumnReader {
       }
       for (std::size_t i = 0; i < outer; ++i) put_row(row[i], k, &i, width, out);
     }
-    return out.base64();
+    return out;
   }
 
   // Single numbers per frame.
@@ -78,11 +86,11 @@ class ColumnReader {
   }
 
  private:
-  void put_row(const json& row, std::size_t k, const std::size_t* i, std::size_t width, ByteWriter& out) const {
+  void put_row(const json& row, std::size_t k, const std::size_t* i, std::size_t width, std::vector<float>& out) const {
     if (!row.is_array() || row.size() != width) {
       element(k, i).fail("must be an array of " + std::to_string(width) + " numbers");
     }
-    for (std::size_t j = 0; j < width; ++j) out.put_float32(checked(row[j], k, i, &j));
+    for (std::size_t j = 0; j < width; ++j) out.push_back(static_cast<float>(checked(row[j], k, i, &j)));
   }
 
   double checked(const json& value, std::size_t k, const std::size_t* i, const std::size_t* j) const {
@@ -103,11 +111,37 @@ class ColumnReader {
   std::size_t count_;
 };
 
-// Base64 of the values as little-endian float64.
-std::string pack_float64(const std::vector<double>& values) {
-  ByteWriter out(values.size() * 8);
-  for (const double value : values) out.put_float64(value);
-  return out.base64();
+// The frames' columns, checked: counts, finite numbers, increasing times.
+ViewerFrames read_viewer_frames(const JsonNode& root, std::size_t robot_count) {
+  const JsonNode frames = root.at("frames");
+  const double count_value = frames.at("count").number();
+  if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
+  ViewerFrames out;
+  out.count = static_cast<std::size_t>(count_value);
+  out.robot_count = robot_count;
+  out.t = ColumnReader(frames, "t", out.count).numbers();
+  for (std::size_t k = 1; k < out.count; ++k) {
+    if (!(out.t[k] > out.t[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
+  }
+  out.payload_position = ColumnReader(frames, "payload_position", out.count).rows(3);
+  out.payload_orientation = ColumnReader(frames, "payload_orientation", out.count).rows(4);
+  out.robot_positions = ColumnReader(frames, "robot_positions", out.count).nested_rows(robot_count, 3);
+  return out;
+}
+
+// The box around the payload's positions, {"min": [x, y, z], "max": [x, y, z]}:
+// the viewer frames its camera with it before all frames have arrived.
+json position_range(const ViewerFrames& frames) {
+  std::array<float, 3> low, high;
+  low.fill(std::numeric_limits<float>::infinity());
+  high.fill(-std::numeric_limits<float>::infinity());
+  for (std::size_t k = 0; k < frames.count; ++k) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      low[j] = std::min(low[j], frames.payload_position[k * 3 + j]);
+      high[j] = std::max(high[j], frames.payload_position[k * 3 + j]);
+    }
+  }
+  return {{"min", low}, {"max", high}};
 }
 
 RunListing read_listing(const JsonNode& root, std::size_t robot_count) {
@@ -145,35 +179,45 @@ PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_fi
   const std::size_t robot_count = root.at("geometry").at("robots").array_size();
   PackedTrajectory packed;
   packed.listing = read_listing(root, robot_count);
+  const ViewerFrames frames = read_viewer_frames(root, robot_count);
+  packed.frames = pack_frames(frames);
 
-  const JsonNode frames = root.at("frames");
-  const double count_value = frames.at("count").number();
-  if (count_value < 1 || count_value != std::floor(count_value)) frames.at("count").fail("must be a whole number >= 1");
-  const auto count = static_cast<std::size_t>(count_value);
-
-  const std::vector<double> times = ColumnReader(frames, "t", count).numbers();
-  for (std::size_t k = 1; k < count; ++k) {
-    if (!(times[k] > times[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
-  }
-
-  // Everything but the frames, which are packed below (copying them first would double the memory).
   json trajectory = json::object();
   for (const auto& item : doc.items()) {
     if (item.key() != "frames") trajectory[item.key()] = item.value();
   }
-  packed.document = {
+  packed.header = {
       {"format", kPackedTrajectoryFormat},
       {"trajectory", std::move(trajectory)},
       {"frames",
        {
-           {"count", count},
-           {"t", pack_float64(times)},
-           {"payload_position", ColumnReader(frames, "payload_position", count).pack_rows(3)},
-           {"payload_orientation", ColumnReader(frames, "payload_orientation", count).pack_rows(4)},
-           {"robot_positions", ColumnReader(frames, "robot_positions", count).pack_nested_rows(robot_count, 3)},
+           {"count", frames.count},
+           {"block_frames", kPackedBlockFrames},
+           {"bytes", packed.frames.size()},
+           {"payload_position_range", position_range(frames)},
        }},
   };
   return packed;
+}
+
+std::string pack_frames(const ViewerFrames& frames) {
+  const std::size_t robot_values = frames.robot_count * 3;
+  ByteWriter out(frames.count * (8 + 4 * (3 + 4 + robot_values)));
+  for (std::size_t begin = 0; begin < frames.count; begin += kPackedBlockFrames) {
+    const std::size_t end = std::min(begin + kPackedBlockFrames, frames.count);
+    for (std::size_t k = begin; k < end; ++k) out.put_float64(frames.t[k]);
+    out.put_float32s(frames.payload_position, begin * 3, end * 3);
+    out.put_float32s(frames.payload_orientation, begin * 4, end * 4);
+    out.put_float32s(frames.robot_positions, begin * robot_values, end * robot_values);
+  }
+  return out.take();
+}
+
+std::string packed_script_elements(const PackedTrajectory& packed) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(packed.frames.data());
+  return "<script type=\"application/json\" id=\"cotransport-run\">" + json_for_script_element(packed.header) +
+         "</script>\n<script type=\"application/octet-stream\" id=\"cotransport-frames\">" +
+         base64_encode(bytes, packed.frames.size()) + "</script>";
 }
 
 std::string json_for_script_element(const json& document) {

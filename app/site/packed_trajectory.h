@@ -1,19 +1,32 @@
 #pragma once
-// The packed trajectory, cotransport.packed-trajectory/1 (docs/web-viewer.md):
-// a trajectory file's facts with only the columns the web viewer draws, as
-// base64 little-endian floats. It is what the site serves for each run and
-// what a standalone page inlines: several times smaller than the nested
-// arrays of the trajectory file, and read by the browser without a parse of
-// every number.
+// The packed trajectory, cotransport.packed-trajectory/2 (docs/web-viewer.md):
+// what the web viewer draws of a run, quick to fetch and to read. Two parts:
+// - a small JSON header: the trajectory's facts without its frames, the
+//   frame count and the layout of the frames;
+// - the frames as binary little-endian floats, in blocks of
+//   kPackedBlockFrames frames, each block holding its frames' columns, so
+//   that the viewer draws the first frame as soon as the first block has
+//   arrived, however long the run.
+// The site serves them as <name>.packed.json and <name>.packed.bin; a
+// standalone page inlines the header and the frames as base64.
+//
+// Reading and checking the trajectory file's frames is kept apart from
+// laying out their bytes (pack_frames, from ViewerFrames).
 
+#include <cstddef>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace cot {
 
-inline constexpr const char* kPackedTrajectoryFormat = "cotransport.packed-trajectory/1";
+inline constexpr const char* kPackedTrajectoryFormat = "cotransport.packed-trajectory/2";
+// Frames per block: 1024 frames of a 10-robot run are 160 kB, a fraction of
+// a second of any run at 30 Hz. Even, so that every block starts on an
+// 8-byte boundary and its float64 times can be read in place.
+inline constexpr std::size_t kPackedBlockFrames = 1024;
 
 // What the site's run list shows of one run (from the trajectory's summary).
 struct RunListing {
@@ -27,14 +40,35 @@ struct RunListing {
   std::optional<double> settling_time;
 };
 
+// The columns the viewer draws, frame after frame.
+struct ViewerFrames {
+  std::size_t count = 0;
+  std::size_t robot_count = 0;
+  std::vector<double> t;                   // count, increasing
+  std::vector<float> payload_position;     // count × 3
+  std::vector<float> payload_orientation;  // count × 4 (x, y, z, w)
+  std::vector<float> robot_positions;      // count × robot_count × 3
+};
+
 struct PackedTrajectory {
-  nlohmann::json document;  // cotransport.packed-trajectory/1
+  nlohmann::json header;  // cotransport.packed-trajectory/2 without frames.file, which the writer sets
+  std::string frames;     // the frame blocks (pack_frames)
   RunListing listing;
 };
 
 // Reads a cotransport.trajectory/1 file and packs it.
 // @throws InputError naming the file and the field when it is not a valid trajectory.
 PackedTrajectory pack_trajectory_file(const std::filesystem::path& trajectory_file);
+
+// The frame blocks: for each block of up to kPackedBlockFrames frames, its
+// times (float64), payload positions, payload orientations and robot
+// positions (float32), each column whole before the next.
+std::string pack_frames(const ViewerFrames& frames);
+
+// The packed run as a standalone page inlines it: the header in
+// <script type="application/json" id="cotransport-run"> and the frames as
+// base64 in <script type="application/octet-stream" id="cotransport-frames">.
+std::string packed_script_elements(const PackedTrajectory& packed);
 
 // `document` as JSON text that can sit inside <script type="application/json">:
 // every '<' is written as \u003c (it only occurs inside strings), so no text

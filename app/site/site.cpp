@@ -74,10 +74,8 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
   return files;
 }
 
-std::string standalone_page(const json& packed_document) {
-  const std::string data = "<script type=\"application/json\" id=\"cotransport-run\">" +
-                           json_for_script_element(packed_document) + "</script>";
-  return insert_at_marker(embedded("standalone.html"), kRunMarker, data);
+std::string standalone_page(const PackedTrajectory& packed) {
+  return insert_at_marker(embedded("standalone.html"), kRunMarker, packed_script_elements(packed));
 }
 
 bool is_reserved(const std::string& stem) {
@@ -139,10 +137,11 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
 }
 
 // The packed run with its video's schedule (null when it has none), which
-// the viewer needs to follow the video.
+// the viewer needs to follow the video, and the name of its frames file.
 PackedTrajectory pack_run(const fs::path& trajectory_file, const RunVideo& video) {
   PackedTrajectory packed = pack_trajectory_file(trajectory_file);
-  packed.document["video_schedule"] = video.schedule;
+  packed.header["video_schedule"] = video.schedule;
+  packed.header["frames"]["file"] = run_stem(trajectory_file) + ".packed.bin";
   return packed;
 }
 
@@ -177,7 +176,7 @@ fs::path standalone_path_for(const fs::path& trajectory_file) {
 }
 
 void write_standalone(const fs::path& trajectory_file, const fs::path& out_html) {
-  write_text_atomically(out_html, standalone_page(pack_run(trajectory_file, find_run_video(trajectory_file)).document));
+  write_text_atomically(out_html, standalone_page(pack_run(trajectory_file, find_run_video(trajectory_file))));
 }
 
 std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
@@ -188,9 +187,11 @@ std::size_t write_site(const fs::path& folder, const SiteOptions& options) {
   for (const auto& file : files) {
     const RunVideo video = find_run_video(file);
     const PackedTrajectory packed = pack_run(file, video);
-    write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.document));
+    // The frames first: a header never names frames that are not there yet.
+    write_text_atomically(folder / packed.header["frames"]["file"].get<std::string>(), packed.frames);
+    write_text_atomically(folder / (run_stem(file) + ".packed.json"), json_for_script_element(packed.header));
     if (options.standalone || (!is_reserved(run_stem(file)) && standalone_out_of_date(file))) {
-      write_text_atomically(standalone_path_for(file), standalone_page(packed.document));
+      write_text_atomically(standalone_path_for(file), standalone_page(packed));
     }
     runs.push_back(manifest_entry(packed.listing, file, video));
   }

@@ -1,10 +1,12 @@
 // A small static file server for the browser tests and the benchmark:
 // 127.0.0.1 only, GET and HEAD, and HTTP range requests (a <video> seeks
 // with `Range: bytes=a-b`, and some browsers refuse to play without them).
+// A test can hold a file back after its first bytes (hold), to see what a
+// page does with part of a file.
 
 import { createServer } from 'node:http';
 import { createReadStream, promises as fs } from 'node:fs';
-import { extname, join, normalize, sep } from 'node:path';
+import { basename, extname, join, normalize, sep } from 'node:path';
 
 const TYPES = {
   '.html': 'text/html; charset=utf-8',
@@ -17,10 +19,13 @@ const TYPES = {
   '.png': 'image/png',
 };
 
-// Serves `root` on 127.0.0.1 at a free port; resolves to { url, close() }.
+// Serves `root` on 127.0.0.1 at a free port; resolves to { url, hold(), close() }.
+// hold(name, bytes) makes the next whole-file GET of the file `name` stop
+// after its first `bytes` bytes until the returned release() is called.
 export async function serveFolder(root) {
+  const holds = new Map();
   const server = createServer((request, response) => {
-    handle(root, request, response).catch((error) => {
+    handle(root, request, response, holds).catch((error) => {
       if (!response.headersSent) response.writeHead(500, { 'Content-Type': 'text/plain' });
       response.end(String(error.message));
     });
@@ -32,11 +37,17 @@ export async function serveFolder(root) {
   const { port } = server.address();
   return {
     url: `http://127.0.0.1:${port}/`,
+    hold: (name, bytes) => {
+      let release;
+      const released = new Promise((resolve) => { release = resolve; });
+      holds.set(name, { bytes, released });
+      return release;
+    },
     close: () => new Promise((resolve) => { server.closeAllConnections(); server.close(resolve); }),
   };
 }
 
-async function handle(root, request, response) {
+async function handle(root, request, response, holds) {
   if (request.method !== 'GET' && request.method !== 'HEAD') {
     response.writeHead(405, { Allow: 'GET, HEAD' });
     response.end();
@@ -60,7 +71,7 @@ async function handle(root, request, response) {
     response.end();
     return;
   }
-  const [start, end] = range ?? [0, stat.size - 1];
+  let [start, end] = range ?? [0, stat.size - 1];
   const status = range ? 206 : 200;
   if (range) headers['Content-Range'] = `bytes ${start}-${end}/${stat.size}`;
   headers['Content-Length'] = String(stat.size === 0 ? 0 : end - start + 1);
@@ -69,7 +80,22 @@ async function handle(root, request, response) {
     response.end();
     return;
   }
+  const hold = range ? undefined : holds.get(basename(path));
+  if (hold && hold.bytes <= end) {
+    holds.delete(basename(path));
+    await pipeBytes(path, start, hold.bytes - 1, response, { end: false });
+    await hold.released;
+    start = hold.bytes;
+  }
   createReadStream(path, { start, end }).pipe(response);
+}
+
+function pipeBytes(path, start, end, response, options) {
+  return new Promise((resolve, reject) => {
+    const stream = createReadStream(path, { start, end });
+    stream.once('end', resolve).once('error', reject);
+    stream.pipe(response, options);
+  });
 }
 
 // The file under `root` for a URL path, or null if the path would leave `root`.

@@ -1,5 +1,5 @@
 // Unit tests of the viewer's pure modules (no browser): reading trajectory
-// and packed documents, time lookup, the play clock and the video that
+// files and packed runs (whole, and streamed in pieces), time lookup, the play clock and the video that
 // follows it; and the test server's range requests.
 //
 //   node --test tests/web/trajectory.test.mjs
@@ -10,28 +10,40 @@ import assert from 'node:assert/strict';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { parseRunText, runFromDocument, eulerFromQuaternion, PACKED_FORMAT } from '../../web/src/trajectory.js';
+import { parseRunText, runFromDocument, runFromPacked, eulerFromQuaternion, PackedRunReader, PACKED_FORMAT } from '../../web/src/trajectory.js';
 import { locateFrame, makeFrameCursor, frameIndexAt, PlayClock } from '../../web/src/playback.js';
 import { playbackRateFor, videoFrameAt, videoTimeAt, videoTimeOfFrame, VideoFollower } from '../../web/src/video_sync.js';
 import { makeTrajectory } from './fixture.mjs';
 import { parseRange, serveFolder } from './static_server.mjs';
 
-const base64Of = (typed) => Buffer.from(typed.buffer, typed.byteOffset, typed.byteLength).toString('base64');
-
-// The packed form of a trajectory document, as the site writes it.
-function packedOf(doc) {
+// The packed form of a trajectory document, laid out as app/site/packed_trajectory.cpp
+// writes it (blocks of `blockFrames` frames, each column whole in its block):
+// { header, bytes }.
+function packedOf(doc, blockFrames = 4) {
   const { frames, ...facts } = doc;
-  return {
+  const robots = doc.geometry.robots.length;
+  const parts = [];
+  for (let begin = 0; begin < frames.count; begin += blockFrames) {
+    const end = Math.min(begin + blockFrames, frames.count);
+    const rows = (column) => column.slice(begin, end).flat(2);
+    parts.push(Buffer.from(Float64Array.from(frames.t.slice(begin, end)).buffer));
+    for (const column of [frames.payload_position, frames.payload_orientation, frames.robot_positions]) {
+      parts.push(Buffer.from(Float32Array.from(rows(column)).buffer));
+    }
+  }
+  const bytes = new Uint8Array(Buffer.concat(parts));
+  const xyz = (j) => frames.payload_position.map((p) => Math.fround(p[j]));
+  const header = {
     format: PACKED_FORMAT,
     trajectory: facts,
     frames: {
-      count: frames.count,
-      t: base64Of(Float64Array.from(frames.t)),
-      payload_position: base64Of(Float32Array.from(frames.payload_position.flat())),
-      payload_orientation: base64Of(Float32Array.from(frames.payload_orientation.flat())),
-      robot_positions: base64Of(Float32Array.from(frames.robot_positions.flat(2))),
+      count: frames.count, block_frames: blockFrames, bytes: bytes.length, file: 'x.packed.bin',
+      payload_position_range: { min: [0, 1, 2].map((j) => Math.min(...xyz(j))), max: [0, 1, 2].map((j) => Math.max(...xyz(j))) },
     },
+    video_schedule: null,
   };
+  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots)));
+  return { header, bytes };
 }
 
 // A video made of 21 frames at 10 fps for simulated times 0 to 20 s: one simulated
@@ -51,17 +63,53 @@ test('a trajectory becomes flat typed arrays, frame by frame as in the file', ()
   assert.ok(Math.abs(run.errorNorm[0] - Math.hypot(...doc.frames.payload_position[0])) < 1e-6);
 });
 
-test('the packed form reads back to the same run', () => {
+test('the packed form reads back to the same run, whole or streamed in pieces of any size', () => {
   const doc = makeTrajectory({ robots: 2, frames: 25 });
   const full = runFromDocument(structuredClone(doc), 'x.json');
-  const packed = packedOf(doc);
-  const run = runFromDocument(packed, 'x.packed.json');
+  const { header, bytes } = packedOf(doc);
+  const whole = runFromPacked(header, bytes, 'x.packed.json');
   for (const column of ['t', 'position', 'orientation', 'robots', 'euler', 'errorNorm']) {
-    assert.deepEqual([...run[column]], [...full[column]], column);
+    assert.deepEqual([...whole[column]], [...full[column]], column);
   }
-  packed.frames.robot_positions = base64Of(new Float32Array(3));
-  assert.throws(() => runFromDocument(packed, 'x.packed.json'),
-    /x\.packed\.json: frames\.robot_positions holds 12 bytes, expected 600/);
+  assert.deepEqual(whole.positionRange, full.positionRange);
+  assert.equal(whole.loadedCount, 25);
+
+  // 7-byte pieces: a block is read as soon as its last byte is in, never before.
+  const reader = new PackedRunReader(header, 'x.packed.json');
+  const blockBytes = 4 * (8 + 4 * (3 + 4 + 3 * 2));
+  assert.equal(reader.run.loadedCount, 0);
+  for (let at = 0; at < bytes.length; at += 7) {
+    const loaded = reader.push(bytes.subarray(at, at + 7));
+    const received = Math.min(at + 7, bytes.length);
+    assert.equal(loaded, received === bytes.length ? 25 : Math.floor(received / blockBytes) * 4);
+    for (const column of ['t', 'position', 'euler']) {
+      const width = column === 't' ? 1 : 3;
+      assert.deepEqual([...reader.run[column].subarray(0, loaded * width)], [...full[column].subarray(0, loaded * width)], column);
+    }
+  }
+  assert.equal(reader.finish(), reader.run);
+});
+
+test('a packed run whose header and frames disagree is refused, naming the file and the field', () => {
+  const doc = makeTrajectory({ robots: 2, frames: 25 });
+  const { header, bytes } = packedOf(doc);
+  assert.throws(() => runFromPacked(header, bytes.subarray(0, bytes.length - 4), 'x.packed.json'),
+    /x\.packed\.json: the frames hold 1496 bytes, expected frames\.bytes = 1500/);
+  assert.throws(() => runFromPacked(header, new Uint8Array(bytes.length + 1), 'x.packed.json'),
+    /x\.packed\.json: the frames hold more than the 1500 bytes that frames\.bytes gives/);
+  const edited = (change) => { const copy = structuredClone(header); change(copy); return () => runFromPacked(copy, bytes, 'x.packed.json'); };
+  assert.throws(edited((h) => { h.frames.bytes = 1000; }), /frames\.bytes is 1000, expected 1500 \(25 frames of 60 bytes\)/);
+  assert.throws(edited((h) => { h.frames.block_frames = 3; }), /frames\.block_frames is 3, expected an even number/);
+  assert.throws(edited((h) => { delete h.frames.payload_position_range; }), /frames\.payload_position_range is missing/);
+  assert.throws(edited((h) => { h.format = 'cotransport.packed-trajectory/1'; }), /expected "cotransport\.packed-trajectory\/2"/);
+  assert.throws(edited((h) => { delete h.trajectory.summary; }), /x\.packed\.json: trajectory\.summary is missing/);
+  // Time must increase across a block's boundary too (frame 4 starts the second block).
+  const late = structuredClone(doc);
+  late.frames.t[4] = late.frames.t[3];
+  const packedLate = packedOf(late);
+  assert.throws(() => runFromPacked(packedLate.header, packedLate.bytes, 'x.packed.json'), /frames\.t is not increasing at frame 4/);
+  // A header alone, opened as if it were a trajectory file, says where its frames are.
+  assert.throws(() => runFromDocument(header, 'x.packed.json'), /x\.packed\.json: is the header of a packed run, whose frames are in "x\.packed\.bin"/);
 });
 
 test('bad documents are refused with the file, the field and the value', () => {
@@ -83,12 +131,14 @@ test('bad documents are refused with the file, the field and the value', () => {
 });
 
 test('a packed run carries its video\'s schedule; a bad one is refused naming the field', () => {
-  const packed = packedOf(makeTrajectory({ frames: 5 }));
-  assert.equal(runFromDocument(packed, 'x.packed.json').videoSchedule, null);  // written before schedules existed
+  const { header: packed, bytes } = packedOf(makeTrajectory({ frames: 5 }));
+  const read = () => runFromPacked(packed, bytes, 'x.packed.json');
+  delete packed.video_schedule;
+  assert.equal(read().videoSchedule, null);
   packed.video_schedule = null;
-  assert.equal(runFromDocument(packed, 'x.packed.json').videoSchedule, null);
+  assert.equal(read().videoSchedule, null);
   packed.video_schedule = SCHEDULE_JSON;
-  assert.deepEqual(runFromDocument(packed, 'x.packed.json').videoSchedule, SCHEDULE);
+  assert.deepEqual(read().videoSchedule, SCHEDULE);
   assert.equal(runFromDocument(makeTrajectory({ frames: 5 }), 'x.json').videoSchedule, null);
 
   const cases = [
@@ -99,7 +149,7 @@ test('a packed run carries its video\'s schedule; a bad one is refused naming th
   ];
   for (const [change, expected] of cases) {
     packed.video_schedule = { ...SCHEDULE_JSON, ...change };
-    assert.throws(() => runFromDocument(packed, 'x.packed.json'), expected);
+    assert.throws(read, expected);
   }
 });
 

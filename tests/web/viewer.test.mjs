@@ -16,6 +16,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { findChromiumOrSkip, launchChromium } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
 import { makeTrajectory } from './fixture.mjs';
+import { runFromDocument, runFromPacked } from '../../web/src/trajectory.js';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
@@ -170,6 +171,67 @@ describe('site written by cotransport', () => {
     assert.equal(await page.evaluate(() => window.cotransportViewer.runs.map((run) => run.name).join(',')),
       `${SCENARIOS[0]},${SCENARIOS[2]}`);
     assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('the packed run (header and frames file) reads back as the trajectory file does', () => {
+    for (const name of SCENARIOS) {
+      const header = JSON.parse(readFileSync(join(site, packed(name)), 'utf8'));
+      assert.equal(header.frames.file, `${name}.packed.bin`);
+      const run = runFromPacked(header, new Uint8Array(readFileSync(join(site, header.frames.file))), name);
+      const reference = runFromDocument(trajectory(name), name);
+      for (const column of ['t', 'position', 'orientation', 'robots', 'euler', 'errorNorm']) {
+        assert.deepEqual(run[column], reference[column], `${name}: ${column}`);
+      }
+      assert.deepEqual(run.positionRange, reference.positionRange, `${name}: positionRange`);
+    }
+  });
+
+  test('a run opened from the index draws its first frame before the rest of its frames arrive', async () => {
+    const name = SCENARIOS[0];
+    const doc = trajectory(name);
+    const header = JSON.parse(readFileSync(join(site, packed(name)), 'utf8'));
+    const frameBytes = header.frames.bytes / header.frames.count;
+    assert.ok(header.frames.count > 2 * header.frames.block_frames, 'the run has too few frames for this test');
+    // The server sends the first block and a bit, then waits.
+    const release = server.hold(header.frames.file, header.frames.block_frames * frameBytes + 100);
+    const page = await open(server.url + 'index.html');
+    await page.getByRole('link', { name: doc.title, exact: true }).click();
+    await page.waitForSelector('body[data-first-frame], body[data-error]', { timeout: LOAD_TIMEOUT_MS });
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.equal(await page.getAttribute('body', 'data-ready'), null, 'ready before its frames arrived');
+    assert.equal(await page.evaluate(() => window.cotransportViewer.primary.loadedCount), header.frames.block_frames);
+    assert.ok(await pixelsUnlike(page, '#scene') > 2000, 'the first frame is all background');
+    assertClose(await page.evaluate(() => window.cotransportViewer.payloadPosition(0)), doc.frames.payload_position[0], 1e-5,
+      'payload at frame 0');
+    assert.ok(await page.locator('#play').isDisabled(), 'Play is offered before the run has arrived');
+    assert.equal(await page.textContent('#time-readout'), `loading ${header.frames.count} frames…`);
+
+    release();
+    await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
+    assert.ok(await page.locator('#play').isEnabled());
+    assert.equal(await page.locator('.plot').count(), 3);
+    const last = header.frames.count - 1;
+    await page.evaluate((k) => window.cotransportViewer.seekFrame(k), last);
+    assertClose((await state(page)).position, doc.frames.payload_position[last], 1e-5, 'payload at the last frame');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('without WebGL the page says so in data-error', async () => {
+    const page = await chromium.context.newPage();
+    await page.addInitScript(() => {
+      const getContext = HTMLCanvasElement.prototype.getContext;
+      HTMLCanvasElement.prototype.getContext = function (type, ...rest) {
+        return type.startsWith('webgl') ? null : getContext.call(this, type, ...rest);
+      };
+    });
+    await page.goto(viewerUrl(packed(SCENARIOS[0])));
+    await page.waitForSelector('body[data-error], body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
+    const error = await page.getAttribute('body', 'data-error');
+    assert.match(error ?? '', /^WebGL cannot start in this browser, and the 3D scene needs it \(.*Error creating WebGL context\.\)/);
+    assert.equal(await page.textContent('#message'), error);
+    assert.equal(await page.getAttribute('body', 'data-first-frame'), null);
     await page.close();
   });
 
@@ -394,10 +456,16 @@ describe('site written by cotransport', () => {
     await page.setInputFiles('#file-input', join(site, 'other-version.json'));
     await page.waitForSelector('body[data-error]');
     assert.match(await page.textContent('#message'), /^other-version\.json: format is/);
+    // A packed run's header needs its frames file picked with it.
     await page.setInputFiles('#file-input', join(site, packed(SCENARIOS[0])));
+    await page.waitForFunction(() => /frames are in/.test(document.body.dataset.error ?? ''));
+    assert.equal(await page.textContent('#message'),
+      `${packed(SCENARIOS[0])}: a packed run's frames are in "${SCENARIOS[0]}.packed.bin": open that file with it, or the run's .trajectory.json`);
+    await page.setInputFiles('#file-input', [join(site, packed(SCENARIOS[0])), join(site, `${SCENARIOS[0]}.packed.bin`)]);
     await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
     assert.equal(await page.getAttribute('body', 'data-error'), null);
     assert.ok(await page.locator('#message').isHidden());
+    assert.equal(await page.textContent('#run-title'), trajectory(SCENARIOS[0]).title);
     await page.close();
   });
 });

@@ -79,6 +79,12 @@ export class Scene3D {
     this.dirty = true;
   }
 
+  // Draws each run's path through all of its frames loaded so far.
+  updatePaths() {
+    for (const view of this.runViews) view.updatePath();
+    this.dirty = true;
+  }
+
   // Poses every run at simulated time `time`.
   setTime(time) {
     for (const view of this.runViews) view.setTime(time);
@@ -144,18 +150,15 @@ class RunView {
       this.arms.push({ mesh, robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) });
     });
 
-    // The path of O, thinned to what shows: a settling payload leaves thousands of
-    // points within a pixel of each other, and every segment costs a software
-    // renderer time on every frame drawn.
-    const extent = Math.max(extentOf(run.position), 0.5);
-    const pathGeometry = new THREE.BufferGeometry();
-    pathGeometry.setAttribute('position', new THREE.BufferAttribute(thinPath(run.position, extent / 2000), 3));
-    pathGeometry.computeBoundingBox();
-    this.bounds = pathGeometry.boundingBox.clone();
-    const dash = extent / 120;
-    const path = new THREE.Line(pathGeometry, new THREE.LineDashedMaterial({ color: pathColor, dashSize: dash, gapSize: dash * 0.8 }));
-    path.computeLineDistances();
-    root.add(path);
+    // The path of O through the frames loaded so far (updatePath). The camera
+    // is framed on the run's whole range of positions, known before its frames.
+    const { min, max } = run.positionRange;
+    this.bounds = new THREE.Box3(new THREE.Vector3().fromArray(min), new THREE.Vector3().fromArray(max));
+    this.extent = Math.max(this.bounds.getSize(new THREE.Vector3()).length(), 0.5);
+    const dash = this.extent / 120;
+    this.path = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineDashedMaterial({ color: pathColor, dashSize: dash, gapSize: dash * 0.8 }));
+    root.add(this.path);
+    this.updatePath();
 
     const targetSize = geometry.robot_size * 0.6;
     const target = new THREE.Mesh(new THREE.OctahedronGeometry(targetSize / 2), new THREE.MeshBasicMaterial({ color: pathColor, wireframe: true }));
@@ -175,6 +178,18 @@ class RunView {
     this.armAxis = new THREE.Vector3();
     this.up = new THREE.Vector3(0, 1, 0);
     this.setTime(0);
+  }
+
+  // Draws the path through the frames loaded so far, thinned to what shows:
+  // a settling payload leaves thousands of points within a pixel of each
+  // other, and every segment costs a software renderer time on every frame drawn.
+  updatePath() {
+    const { run } = this;
+    const points = thinPath(run.position.subarray(0, run.loadedCount * 3), this.extent / 2000);
+    this.path.geometry.dispose();
+    this.path.geometry = new THREE.BufferGeometry();
+    this.path.geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
+    this.path.computeLineDistances();
   }
 
   setTime(time) {
@@ -250,18 +265,6 @@ function payloadRadius(geometry) {
     radius = Math.max(radius, centre + reach);
   }
   return radius;
-}
-
-// The diagonal of the box around the points (xyz, flat).
-function extentOf(points) {
-  const low = [Infinity, Infinity, Infinity], high = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < points.length; i += 3) {
-    for (let j = 0; j < 3; j++) {
-      low[j] = Math.min(low[j], points[i + j]);
-      high[j] = Math.max(high[j], points[i + j]);
-    }
-  }
-  return Math.hypot(high[0] - low[0], high[1] - low[1], high[2] - low[2]);
 }
 
 // The points (xyz, flat) with each one closer than `minStep` to the last kept

@@ -3,76 +3,172 @@
 // 36,000-frame run stays cheap to hold and to play).
 //
 // Two inputs give the same Run:
-// - `cotransport.trajectory/1` (docs/trajectory-format.md), frames as nested arrays;
-// - `cotransport.packed-trajectory/1` (docs/web-viewer.md): the same facts with
-//   only the drawn columns, packed as base64 little-endian floats. The site
-//   serves it beside each trajectory and a standalone page inlines it; it is
-//   several times smaller and quicker to read than the nested arrays. It may
+// - `cotransport.trajectory/1` (docs/trajectory-format.md), frames as nested
+//   arrays, read whole (runFromDocument);
+// - `cotransport.packed-trajectory/2` (docs/web-viewer.md): a small JSON
+//   header with the facts, and the drawn columns as binary floats in blocks
+//   of frames, read as the bytes arrive (PackedRunReader), so that the first
+//   frame can be drawn before the rest of the run is in. The site serves it
+//   beside each trajectory and a standalone page inlines it. Its header may
 //   carry `video_schedule`, the schedule of the run's rendered video, which
 //   becomes `run.videoSchedule` (null when there is none, and for a
 //   trajectory file).
+//
+// A Run's arrays have room for every frame from the start; `run.loadedCount`
+// frames of them are filled (all, once the run is complete).
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
-export const PACKED_FORMAT = 'cotransport.packed-trajectory/1';
+export const PACKED_FORMAT = 'cotransport.packed-trajectory/2';
 
 // A file the viewer cannot show; the message names the file and the field.
 export class RunFormatError extends Error {
   name = 'RunFormatError';
 }
 
-// Parses `text` (the contents of `source`, a file name or URL) into a Run.
-export function parseRunText(text, source) {
-  let doc;
+// Parses `text` (the contents of `source`, a file name or URL) as JSON.
+export function parseJson(text, source) {
   try {
-    doc = JSON.parse(text);
+    return JSON.parse(text);
   } catch (error) {
     throw new RunFormatError(`${source}: not valid JSON (${error.message})`);
   }
-  return runFromDocument(doc, source);
 }
 
+// Parses `text` (a trajectory file's contents) into a Run.
+export function parseRunText(text, source) {
+  return runFromDocument(parseJson(text, source), source);
+}
+
+// A cotransport.trajectory/1 document as a complete Run.
 export function runFromDocument(doc, source) {
-  const fail = (message) => { throw new RunFormatError(`${source}: ${message}`); };
+  const fail = failIn(source);
   if (doc === null || typeof doc !== 'object' || Array.isArray(doc)) {
     fail('not a cotransport trajectory (expected a JSON object with "format": "' + TRAJECTORY_FORMAT + '")');
   }
   const format = doc.format;
-  if (format === PACKED_FORMAT) return runFromPacked(doc, fail);
   if (format === TRAJECTORY_FORMAT) return runFromTrajectory(doc, fail);
+  if (format === PACKED_FORMAT) {
+    fail(`is the header of a packed run, whose frames are in ${JSON.stringify(doc.frames?.file ?? 'another file')}: open the two together, or the run's .trajectory.json`);
+  }
   if (typeof format === 'string' && format.startsWith('cotransport.trajectory/')) {
     fail(`format is "${format}"; this viewer reads "${TRAJECTORY_FORMAT}" only`);
   }
   fail(`not a cotransport trajectory: "format" is ${JSON.stringify(format) ?? 'missing'}, expected "${TRAJECTORY_FORMAT}"`);
 }
 
+// True when `doc` is a packed run's header (read it with PackedRunReader).
+export function isPackedHeader(doc) {
+  return doc?.format === PACKED_FORMAT;
+}
+
+const failIn = (source) => (message) => { throw new RunFormatError(`${source}: ${message}`); };
+
 function runFromTrajectory(doc, fail) {
   const facts = readFacts(doc, fail);
   const frames = requireObject(doc.frames, 'frames', fail);
   const count = requireCount(frames.count, 'frames.count', fail);
   const robotCount = facts.geometry.robots.length;
-  return finishRun({ ...facts, videoSchedule: null }, {
-    count,
+  const position = flattenColumn(frames.payload_position, 'frames.payload_position', count, [3], Float32Array, fail);
+  const run = makeRun({ ...facts, videoSchedule: null }, count, robotCount, rangeOf(position), {
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
-    position: flattenColumn(frames.payload_position, 'frames.payload_position', count, [3], Float32Array, fail),
+    position,
     orientation: flattenColumn(frames.payload_orientation, 'frames.payload_orientation', count, [4], Float32Array, fail),
     robots: flattenColumn(frames.robot_positions, 'frames.robot_positions', count, [robotCount, 3], Float32Array, fail),
-  }, fail);
+  });
+  deriveFrames(run, 0, count, fail);
+  run.loadedCount = count;
+  return run;
 }
 
-function runFromPacked(doc, fail) {
-  const trajectory = requireObject(doc.trajectory, 'trajectory', fail);
-  const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
-  const videoSchedule = readVideoSchedule(doc.video_schedule, fail);
-  const frames = requireObject(doc.frames, 'frames', fail);
-  const count = requireCount(frames.count, 'frames.count', fail);
-  const robotCount = facts.geometry.robots.length;
-  return finishRun({ ...facts, videoSchedule }, {
-    count,
-    t: decodeColumn(frames.t, 'frames.t', count, Float64Array, fail),
-    position: decodeColumn(frames.payload_position, 'frames.payload_position', count * 3, Float32Array, fail),
-    orientation: decodeColumn(frames.payload_orientation, 'frames.payload_orientation', count * 4, Float32Array, fail),
-    robots: decodeColumn(frames.robot_positions, 'frames.robot_positions', count * robotCount * 3, Float32Array, fail),
-  }, fail);
+// Reads a packed run: the header at once, the frames block by block as their
+// bytes arrive (push), so that a viewer can draw the first frames of `run`
+// while the rest is on its way.
+export class PackedRunReader {
+  constructor(header, source) {
+    const fail = failIn(source);
+    this.fail = fail;
+    if (!isPackedHeader(header)) fail(`not a packed run: "format" is ${JSON.stringify(header?.format) ?? 'missing'}, expected "${PACKED_FORMAT}"`);
+    const trajectory = requireObject(header.trajectory, 'trajectory', fail);
+    const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
+    const videoSchedule = readVideoSchedule(header.video_schedule, fail);
+    const frames = requireObject(header.frames, 'frames', fail);
+    const count = requireCount(frames.count, 'frames.count', fail);
+    const blockFrames = requireCount(frames.block_frames, 'frames.block_frames', fail);
+    if (blockFrames % 2 !== 0) fail(`frames.block_frames is ${blockFrames}, expected an even number (blocks start on 8-byte boundaries)`);
+    const range = requireObject(frames.payload_position_range, 'frames.payload_position_range', fail);
+    const robotCount = facts.geometry.robots.length;
+    // t as float64, then position (3), orientation (4) and robots (N × 3) as float32.
+    this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount);
+    const bytes = frames.bytes;
+    if (bytes !== count * this.frameBytes) {
+      fail(`frames.bytes is ${describe(bytes)}, expected ${count * this.frameBytes} (${count} frames of ${this.frameBytes} bytes)`);
+    }
+    // The frames file's name, for a served run; a standalone page has its frames inline.
+    this.file = frames.file === undefined ? null : requireString(frames.file, 'frames.file', fail);
+    this.blockFrames = blockFrames;
+    this.bytes = new Uint8Array(bytes);
+    this.received = 0;
+    this.run = makeRun({ ...facts, videoSchedule }, count, robotCount, {
+      min: requireVector(range.min, 'frames.payload_position_range.min', 3, fail),
+      max: requireVector(range.max, 'frames.payload_position_range.max', 3, fail),
+    }, {
+      t: new Float64Array(count),
+      position: new Float32Array(count * 3),
+      orientation: new Float32Array(count * 4),
+      robots: new Float32Array(count * robotCount * 3),
+    });
+  }
+
+  // Takes the next bytes of the frames (a Uint8Array) and fills every block
+  // that is now whole; returns run.loadedCount.
+  push(chunk) {
+    if (this.received + chunk.length > this.bytes.length) {
+      this.fail(`the frames hold more than the ${this.bytes.length} bytes that frames.bytes gives`);
+    }
+    this.bytes.set(chunk, this.received);
+    this.received += chunk.length;
+    const { run, blockFrames, frameBytes } = this;
+    for (;;) {
+      const begin = run.loadedCount;
+      const n = Math.min(blockFrames, run.count - begin);
+      // Every block before this one holds blockFrames frames.
+      const start = begin * frameBytes;
+      if (n === 0 || this.received < start + n * frameBytes) break;
+      this.readBlock(begin, n, start);
+    }
+    return run.loadedCount;
+  }
+
+  // Fails unless every frame has arrived; returns the complete run.
+  finish() {
+    if (this.received !== this.bytes.length) {
+      this.fail(`the frames hold ${this.received} bytes, expected frames.bytes = ${this.bytes.length}`);
+    }
+    return this.run;
+  }
+
+  readBlock(begin, n, start) {
+    const { run } = this;
+    const buffer = this.bytes.buffer;
+    let at = start;
+    const take = (ArrayType, column, width) => {
+      column.set(new ArrayType(buffer, at, n * width), begin * width);
+      at += n * width * ArrayType.BYTES_PER_ELEMENT;
+    };
+    take(Float64Array, run.t, 1);
+    take(Float32Array, run.position, 3);
+    take(Float32Array, run.orientation, 4);
+    take(Float32Array, run.robots, run.robotCount * 3);
+    deriveFrames(run, begin, begin + n, this.fail);
+    run.loadedCount = begin + n;
+  }
+}
+
+// A packed run whose frames are all in `bytes` (a Uint8Array), as a complete Run.
+export function runFromPacked(header, bytes, source) {
+  const reader = new PackedRunReader(header, source);
+  reader.push(bytes);
+  return reader.finish();
 }
 
 // The fixed part of a run: what the facts panel shows and the scene is built from.
@@ -152,23 +248,26 @@ function checkPart(part, path, fail) {
   }
 }
 
-// Adds what the plots show and the viewer needs to look up time quickly.
-function finishRun(facts, samples, fail) {
-  const { count, t } = samples;
-  for (let k = 1; k < count; k++) {
-    if (!(t[k] > t[k - 1])) fail(`frames.t is not increasing at frame ${k} (${t[k - 1]} then ${t[k]})`);
-  }
-  const euler = new Float32Array(count * 3);
-  const errorNorm = new Float32Array(count);
-  const [tx, ty, tz] = facts.target;
-  const { position, orientation } = samples;
-  for (let k = 0; k < count; k++) {
+// A Run with room for `count` frames, none of them filled yet.
+function makeRun(facts, count, robotCount, positionRange, samples) {
+  return { ...facts, count, robotCount, positionRange, ...samples,
+    euler: new Float32Array(count * 3), errorNorm: new Float32Array(count), loadedCount: 0 };
+}
+
+// Checks the times of frames [begin, end) and adds what the plots show:
+// Euler angles (roll and yaw unwrapped from the frame before) and |e_o|.
+function deriveFrames(run, begin, end, fail) {
+  const { t, position, orientation, euler, errorNorm } = run;
+  const [tx, ty, tz] = run.target;
+  for (let k = begin; k < end; k++) {
+    if (k > 0 && !(t[k] > t[k - 1])) fail(`frames.t is not increasing at frame ${k} (${t[k - 1]} then ${t[k]})`);
     eulerFromQuaternion(orientation, k * 4, euler, k * 3);
+    if (k > 0) {
+      for (const axis of [0, 2]) euler[k * 3 + axis] = unwrapped(euler[k * 3 + axis], euler[(k - 1) * 3 + axis]);
+    }
     const dx = position[k * 3] - tx, dy = position[k * 3 + 1] - ty, dz = position[k * 3 + 2] - tz;
     errorNorm[k] = Math.sqrt(dx * dx + dy * dy + dz * dz);
   }
-  unwrapAngles(euler, count);
-  return { ...facts, ...samples, robotCount: facts.geometry.robots.length, euler, errorNorm };
 }
 
 // [roll φ, pitch θ, yaw ψ] of R = Rz(ψ)·Ry(θ)·Rx(φ) from the quaternion [x, y, z, w].
@@ -179,19 +278,23 @@ export function eulerFromQuaternion(q, offset, out, outOffset) {
   out[outOffset + 2] = Math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
 }
 
-// Removes the 2π jumps of roll and yaw between consecutive frames, so that a
-// payload turning past ±π draws a continuous curve, as in the paper's figures.
-function unwrapAngles(euler, count) {
-  for (const axis of [0, 2]) {
-    let offset = 0;
-    for (let k = 1; k < count; k++) {
-      const raw = euler[k * 3 + axis] + offset;
-      const step = raw - euler[(k - 1) * 3 + axis];
-      if (step > Math.PI) offset -= 2 * Math.PI;
-      else if (step < -Math.PI) offset += 2 * Math.PI;
-      euler[k * 3 + axis] += offset;
+// The angle `angle` moved by whole turns to be nearest `previous`: removes
+// the 2π jumps of roll and yaw between consecutive frames, so that a payload
+// turning past ±π draws a continuous curve, as in the paper's figures.
+function unwrapped(angle, previous) {
+  return angle + 2 * Math.PI * Math.round((previous - angle) / (2 * Math.PI));
+}
+
+// The box around the points (xyz, flat): { min: [x, y, z], max: [x, y, z] }.
+function rangeOf(points) {
+  const min = [Infinity, Infinity, Infinity], max = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < points.length; i += 3) {
+    for (let j = 0; j < 3; j++) {
+      min[j] = Math.min(min[j], points[i + j]);
+      max[j] = Math.max(max[j], points[i + j]);
     }
   }
+  return { min, max };
 }
 
 // Copies nested arrays of `count` rows, each of shape `inner`, into one typed array.
@@ -228,25 +331,17 @@ function checkedNumber(value, path, fail) {
   return value;
 }
 
-function decodeColumn(text, path, length, ArrayType, fail) {
-  if (typeof text !== 'string') fail(`${path} is not a base64 string`);
-  let bytes;
+// Standard base64 (a standalone page's inlined frames) as bytes.
+export function decodeBase64(text, source) {
   try {
-    bytes = decodeBase64(text);
+    if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);
+    const binary = atob(text);
+    const bytes = new Uint8Array(binary.length);
+    for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
+    return bytes;
   } catch (error) {
-    fail(`${path} is not valid base64 (${error.message})`);
+    throw new RunFormatError(`${source}: the inlined frames are not valid base64 (${error.message})`);
   }
-  const expected = length * ArrayType.BYTES_PER_ELEMENT;
-  if (bytes.length !== expected) fail(`${path} holds ${bytes.length} bytes, expected ${expected}`);
-  return new ArrayType(bytes.buffer, bytes.byteOffset, length);
-}
-
-function decodeBase64(text) {
-  if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);
-  const binary = atob(text);
-  const bytes = new Uint8Array(binary.length);
-  for (let i = 0; i < binary.length; i++) bytes[i] = binary.charCodeAt(i);
-  return bytes;
 }
 
 function requireObject(value, path, fail) {

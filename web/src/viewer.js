@@ -2,10 +2,13 @@
 // `?run=<url>` once or more, a picked file, or dropped files), then shows them
 // in one 3D scene with playback controls, plots and the facts table.
 //
-// `<body data-ready>` is set once a run's first frame is drawn and
-// `<body data-error="...">` when loading failed, for tests and benchmarks.
+// For tests and benchmarks, <body> gets `data-first-frame` once the scene's
+// first frame is drawn (a streamed run: before the rest has arrived),
+// `data-ready` once every frame is in and the page is whole (plots, controls),
+// and `data-error="..."` when loading failed.
 
-import { parseRunText, runFromDocument, RunFormatError } from './trajectory.js';
+import { RunFormatError } from './trajectory.js';
+import { runsFromEmbedded, runsFromFiles, runsFromUrls } from './run_loading.js';
 import { PlayClock, frameIndexAt } from './playback.js';
 import { Scene3D } from './scene.js';
 import { Plots, formatNumber } from './plots.js';
@@ -14,41 +17,57 @@ import { VideoFollower } from './video_sync.js';
 
 const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 60];
-const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
 
 export function startViewer() {
   const page = findElements();
   let shown = null;  // the Display now on the page
+  let loads = 0;  // loads started; only the latest may change the page
 
-  const show = (runs, videos) => {
+  const show = (runs) => {
     shown?.dispose();
-    shown = null;
+    shown = null;  // stays null if the new one cannot start (no WebGL)
     clearMessage(page);
-    shown = new Display(page, runs, videos);
+    shown = new Display(page, runs);
+    return shown;
   };
   const fail = (error) => {
     shown?.dispose();
     shown = null;
-    showMessage(page, error instanceof RunFormatError ? error.message : `Unexpected error: ${error.message}`);
+    const explained = error instanceof RunFormatError || error instanceof WebGLUnavailableError;
+    showMessage(page, explained ? error.message : `Unexpected error: ${error.message}`);
     document.body.dataset.error = page.message.textContent;
   };
-  const load = (promise) => promise.then(({ runs, videos }) => show(runs, videos)).catch(fail);
+  // `loader(onFirstFrames)` resolves to { runs, videos }; it may call
+  // onFirstFrames(runs) earlier, with runs whose first frames are in.
+  const load = async (loader) => {
+    const id = ++loads;
+    const latest = () => id === loads;
+    try {
+      let display = null;
+      const { runs, videos } = await loader((runs) => { if (latest()) display = show(runs); });
+      if (!latest()) return;
+      (display ?? show(runs)).complete(videos);
+    } catch (error) {
+      if (latest()) fail(error);
+    }
+  };
 
   page.fileInput.addEventListener('change', () => {
-    if (page.fileInput.files.length > 0) load(runsFromFiles([...page.fileInput.files]));
+    const files = [...page.fileInput.files];
+    if (files.length > 0) load(() => runsFromFiles(files));
     page.fileInput.value = '';
   });
-  listenForDrops(page, (files) => load(runsFromFiles(files)));
+  listenForDrops(page, (files) => load(() => runsFromFiles(files)));
 
   const embedded = document.getElementById('cotransport-run');
   if (embedded) {
     page.indexLink.hidden = true;  // a standalone file has no site around it
-    load(runsFromEmbedded(embedded));
+    load(() => runsFromEmbedded(embedded, document.getElementById('cotransport-frames')));
     return;
   }
   const urls = new URLSearchParams(location.search).getAll('run');
   if (urls.length > 0) {
-    load(runsFromUrls(urls));
+    load((onFirstFrames) => runsFromUrls(urls, onFirstFrames));
   } else {
     showMessage(page, 'No run chosen: open a trajectory file (button above, or drop it on the page), or pick runs on the index page.', 'info');
   }
@@ -78,51 +97,76 @@ function findElements() {
 }
 
 // One set of runs on the page, with its scene, plots and listeners; dispose()
-// takes it all down so that another file can be opened. `videos` are the
-// videos to try beside the run, in order, each `{ url, schedule }`; a video
-// with a schedule follows the clock (video_sync.js), one without plays on its own.
+// takes it all down so that another file can be opened. It is built as soon
+// as the runs' first frames are in, and draws the first frame; complete()
+// adds what needs every frame (the path, the plots, the controls, the video).
 class Display {
-  constructor(page, runs, videos) {
+  constructor(page, runs) {
     this.page = page;
     this.runs = runs;
     this.primary = runs[0];
     this.listeners = [];
-    const colors = runs.map((_, i) => RUN_COLORS[i % RUN_COLORS.length]);
-    const duration = Math.max(...runs.map((run) => run.t[run.count - 1]));
-    this.clock = new PlayClock(duration);
+    this.colors = runs.map((_, i) => RUN_COLORS[i % RUN_COLORS.length]);
+    this.clock = null;  // set by complete()
+    this.plots = null;  // set by complete()
     this.lastWallTime = null;
     this.frameScheduled = false;
     this.videoFollower = null;  // set once a video with a schedule has loaded
     this.onFrame = (now) => this.frame(now);
+    this.scene = startScene(page.canvas, runs, this.colors);
+    performance.mark('cotransport:scene-built');
 
     document.title = runs.map((run) => run.title).join(' vs ') + ' · cotransport';
     page.title.textContent = runs.map((run) => run.title).join('  vs  ');
     page.main.hidden = false;
     page.main.classList.toggle('compare', runs.length > 1);
-    fillLegend(page.legend, runs, colors);
-    fillFacts(page.facts, runs, colors);
-    this.showVideo(videos);
+    fillLegend(page.legend, runs, this.colors);
+    fillFacts(page.facts, runs, this.colors);
+    this.enableControls(false);
+    page.readout.textContent = `loading ${this.primary.count} frames…`;
 
-    this.scene = new Scene3D(page.canvas, runs, colors);
-    performance.mark('cotransport:scene-built');
-    this.plots = new Plots(page.plots, runs, colors, (time) => this.seek(time));
-    performance.mark('cotransport:plots-built');
-    this.setUpControls();
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(page.sceneBox);
     this.resize();
     this.listen(this.scene.controls, 'change', () => this.requestDraw());
-
-    this.applyTime();
     this.scene.renderIfDirty();
     performance.mark('cotransport:first-frame-drawn');
-    // Mark ready once the browser has had a frame to present the drawing.
-    requestAnimationFrame(() => {
-      if (this.disposed) return;
+    this.afterNextPaint(() => {
+      document.body.dataset.firstFrame = '';
+      performance.mark('cotransport:first-frame');
+    });
+    window.cotransportViewer = this;  // for tests and the browser console
+  }
+
+  // Every frame of every run is in: draw the whole path, the plots, and start
+  // the controls and the video.
+  complete(videos) {
+    const { page, runs } = this;
+    this.scene.updatePaths();
+    const duration = Math.max(...runs.map((run) => run.t[run.count - 1]));
+    this.clock = new PlayClock(duration);
+    this.showVideo(videos);
+    this.plots = new Plots(page.plots, runs, this.colors, (time) => this.seek(time));
+    performance.mark('cotransport:plots-built');
+    this.setUpControls();
+    this.enableControls(true);
+    this.applyTime();
+    this.scene.renderIfDirty();
+    this.afterNextPaint(() => {
       document.body.dataset.ready = '';
       performance.mark('cotransport:ready');
     });
-    window.cotransportViewer = this;  // for tests and the browser console
+  }
+
+  // Calls `then` once the browser has had a frame to present what was drawn.
+  afterNextPaint(then) {
+    requestAnimationFrame(() => {
+      if (!this.disposed) then();
+    });
+  }
+
+  enableControls(enabled) {
+    for (const control of [this.page.play, this.page.scrubber, this.page.speed, this.page.loop]) control.disabled = !enabled;
   }
 
   setUpControls() {
@@ -227,6 +271,10 @@ class Display {
   frame(now) {
     this.frameScheduled = false;
     if (this.disposed) return;
+    if (!this.clock) {  // still loading: only the camera can move
+      this.scene.renderIfDirty();
+      return;
+    }
     const wallSeconds = this.lastWallTime === null ? 0 : Math.min((now - this.lastWallTime) / 1000, 0.1);
     if (this.clock.advance(wallSeconds)) {
       this.applyTime();
@@ -244,7 +292,7 @@ class Display {
   resize() {
     const { clientWidth, clientHeight } = this.page.sceneBox;
     this.scene.resize(clientWidth, clientHeight);
-    this.plots.resize();
+    this.plots?.resize();
     this.requestDraw();
   }
 
@@ -288,7 +336,7 @@ class Display {
     const canvas = this.page.canvas.cloneNode(false);
     this.page.canvas.replaceWith(canvas);
     this.page.canvas = canvas;
-    this.plots.destroy();
+    this.plots?.destroy();
     const video = this.page.video;
     video.onerror = null;
     video.onloadedmetadata = null;
@@ -298,8 +346,23 @@ class Display {
     video.hidden = true;
     this.page.main.hidden = true;
     delete document.body.dataset.ready;
+    delete document.body.dataset.firstFrame;
     if (window.cotransportViewer === this) delete window.cotransportViewer;
   }
+}
+
+// The 3D scene, or an error that says why there can be none.
+function startScene(canvas, runs, colors) {
+  try {
+    return new Scene3D(canvas, runs, colors);
+  } catch (error) {
+    throw new WebGLUnavailableError(`WebGL cannot start in this browser, and the 3D scene needs it (${error.message}). ` +
+      'Enable hardware acceleration or WebGL in the browser\'s settings; headless Chromium needs --use-angle=swiftshader --enable-unsafe-swiftshader.');
+  }
+}
+
+class WebGLUnavailableError extends Error {
+  name = 'WebGLUnavailableError';
 }
 
 function fillLegend(legend, runs, colors) {
@@ -313,82 +376,6 @@ function fillLegend(legend, runs, colors) {
     item.append(swatch, document.createTextNode(run.title));
     legend.append(item);
   });
-}
-
-async function runsFromUrls(urls) {
-  const runs = await Promise.all(urls.map(async (url) => {
-    const text = await fetchText(url);
-    performance.mark('cotransport:fetched');
-    return parseRunText(text, url);
-  }));
-  performance.mark('cotransport:parsed');
-  // A video is shown for a single run only: with several, which one would it be?
-  let videos = [];
-  if (runs.length === 1) {
-    const runUrl = new URL(urls[0], location.href);
-    videos = videosBeside(runs[0], runUrl, runStem(decodeURIComponent(runUrl.pathname.split('/').pop())));
-  }
-  return { runs, videos };
-}
-
-// The videos to try for a run whose files are in the folder of `folderUrl`:
-// the one its schedule names, else `<stem>.mp4` or `<stem>.webm`, which play
-// on their own.
-function videosBeside(run, folderUrl, stem) {
-  const beside = (name) => new URL(encodeURIComponent(name), folderUrl).href;
-  const schedule = run.videoSchedule;
-  if (schedule) return [{ url: beside(schedule.file), schedule }];
-  return VIDEO_EXTENSIONS.map((ext) => ({ url: beside(stem + ext), schedule: null }));
-}
-
-async function fetchText(url) {
-  let response;
-  try {
-    response = await fetch(url);
-  } catch (error) {
-    const hint = location.protocol === 'file:'
-      ? '; a page opened from disk cannot fetch files: serve this folder (for example `python3 -m http.server`) or open the run\'s standalone .html file'
-      : '';
-    throw new RunFormatError(`${url}: cannot be fetched (${error.message})${hint}`);
-  }
-  if (!response.ok) throw new RunFormatError(`${url}: HTTP ${response.status} ${response.statusText}`);
-  return response.text();
-}
-
-// `a.trajectory.json` (or `a.packed.json`) → `a`.
-function runStem(fileName) {
-  return fileName.replace(/(\.trajectory|\.packed)?\.json$/, '');
-}
-
-async function runsFromFiles(files) {
-  const trajectories = files.filter((file) => !VIDEO_EXTENSIONS.some((ext) => file.name.endsWith(ext)));
-  if (trajectories.length === 0) throw new RunFormatError('No trajectory file among the files opened (expected a .json file)');
-  const runs = await Promise.all(trajectories.map(async (file) => parseRunText(await file.text(), file.name)));
-  let videos = [];
-  if (runs.length === 1) {
-    // As on a site: the video the run's schedule names follows the clock;
-    // without it, one of the run's name plays on its own.
-    const schedule = runs[0].videoSchedule;
-    const named = files.find((file) => file.name === schedule?.file);
-    const stem = runStem(trajectories[0].name);
-    videos = named
-      ? [{ url: URL.createObjectURL(named), schedule }]
-      : files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext))
-        .map((file) => ({ url: URL.createObjectURL(file), schedule: null }));
-  }
-  return { runs, videos };
-}
-
-async function runsFromEmbedded(script) {
-  const source = decodeURIComponent(location.pathname.split('/').pop() || 'this page');
-  let doc;
-  try {
-    doc = JSON.parse(script.textContent);
-  } catch (error) {
-    throw new RunFormatError(`${source}: the inlined run is not valid JSON (${error.message})`);
-  }
-  const run = runFromDocument(doc, source);
-  return { runs: [run], videos: videosBeside(run, location.href, run.name) };
 }
 
 function listenForDrops(page, onFiles) {

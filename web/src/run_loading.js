@@ -1,0 +1,137 @@
+// Where the viewer's runs come from: URLs (`?run=`, streamed), files picked
+// or dropped, or the run a standalone page inlines. Each loader resolves to
+// `{ runs, videos }` once every run is complete; `videos` are the videos to
+// try beside a single run, in order, each `{ url, schedule }`.
+//
+// A packed run served by URL arrives block by block: runsFromUrls calls
+// `onFirstFrames(runs)` once every run has its first frames (run.loadedCount
+// > 0), so that the page draws the first frame while the rest is on its way.
+// The other loaders have the whole run at once and do not call it.
+
+import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
+
+const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
+// A packed run's frames file, picked or dropped with its header.
+const FRAMES_EXTENSION = '.bin';
+
+export async function runsFromUrls(urls, onFirstFrames) {
+  const runs = new Array(urls.length);
+  let started = 0;
+  const firstFramesOf = (i, run) => {
+    runs[i] = run;
+    if (++started === urls.length) onFirstFrames([...runs]);
+  };
+  await Promise.all(urls.map((url, i) => runFromUrl(url, (run) => firstFramesOf(i, run))));
+  performance.mark('cotransport:frames-in');
+  // A video is shown for a single run only: with several, which one would it be?
+  let videos = [];
+  if (runs.length === 1) {
+    const runUrl = new URL(urls[0], location.href);
+    videos = videosBeside(runs[0], runUrl, runStem(decodeURIComponent(runUrl.pathname.split('/').pop())));
+  }
+  return { runs, videos };
+}
+
+// A trajectory file, read whole, or a packed run's header and then its frames,
+// read as they stream in.
+async function runFromUrl(url, onFirstFrames) {
+  const doc = parseJson(await (await fetchOrFail(url)).text(), url);
+  performance.mark('cotransport:header-fetched');
+  if (!isPackedHeader(doc)) {
+    const run = runFromDocument(doc, url);
+    onFirstFrames(run);
+    return run;
+  }
+  const reader = new PackedRunReader(doc, url);
+  if (reader.file === null) throw new RunFormatError(`${url}: frames.file is missing (the name of the run's frames file)`);
+  // Encoded whole: the frames file is always beside its header, whatever its name holds.
+  const framesUrl = new URL(encodeURIComponent(reader.file), new URL(url, location.href)).href;
+  const response = await fetchOrFail(framesUrl);
+  let announced = false;
+  if (response.body) {
+    const stream = response.body.getReader();
+    for (let part = await stream.read(); !part.done; part = await stream.read()) {
+      if (reader.push(part.value) > 0 && !announced) {
+        announced = true;
+        performance.mark('cotransport:first-frames-in');
+        onFirstFrames(reader.run);
+      }
+    }
+  }
+  return reader.finish();
+}
+
+// The videos to try for a run whose files are in the folder of `folderUrl`:
+// the one its schedule names, else `<stem>.mp4` or `<stem>.webm`, which play
+// on their own.
+function videosBeside(run, folderUrl, stem) {
+  const beside = (name) => new URL(encodeURIComponent(name), folderUrl).href;
+  const schedule = run.videoSchedule;
+  if (schedule) return [{ url: beside(schedule.file), schedule }];
+  return VIDEO_EXTENSIONS.map((ext) => ({ url: beside(stem + ext), schedule: null }));
+}
+
+async function fetchOrFail(url) {
+  let response;
+  try {
+    response = await fetch(url);
+  } catch (error) {
+    const hint = location.protocol === 'file:'
+      ? '; a page opened from disk cannot fetch files: serve this folder (for example `python3 -m http.server`) or open the run\'s standalone .html file'
+      : '';
+    throw new RunFormatError(`${url}: cannot be fetched (${error.message})${hint}`);
+  }
+  if (!response.ok) throw new RunFormatError(`${url}: HTTP ${response.status} ${response.statusText}`);
+  return response;
+}
+
+// `a.trajectory.json` (or `a.packed.json`) → `a`.
+function runStem(fileName) {
+  return fileName.replace(/(\.trajectory|\.packed)?\.json$/, '');
+}
+
+// Files picked or dropped: trajectory files, packed headers with their frames
+// files, and videos.
+export async function runsFromFiles(files) {
+  const isVideo = (file) => VIDEO_EXTENSIONS.some((ext) => file.name.endsWith(ext));
+  const isFrames = (file) => file.name.endsWith(FRAMES_EXTENSION);
+  const documents = files.filter((file) => !isVideo(file) && !isFrames(file));
+  if (documents.length === 0) throw new RunFormatError('No trajectory file among the files opened (expected a .json file)');
+  const runs = await Promise.all(documents.map(async (file) => {
+    const doc = parseJson(await file.text(), file.name);
+    if (!isPackedHeader(doc)) return runFromDocument(doc, file.name);
+    const framesName = doc.frames?.file;
+    const frames = files.find((other) => other.name === framesName);
+    if (!frames) {
+      throw new RunFormatError(`${file.name}: a packed run's frames are in ${JSON.stringify(framesName)}: open that file with it, or the run's .trajectory.json`);
+    }
+    return runFromPacked(doc, new Uint8Array(await frames.arrayBuffer()), file.name);
+  }));
+  let videos = [];
+  if (runs.length === 1) {
+    // As on a site: the video the run's schedule names follows the clock;
+    // without it, one of the run's name plays on its own.
+    const schedule = runs[0].videoSchedule;
+    const named = files.find((file) => file.name === schedule?.file);
+    const stem = runStem(documents[0].name);
+    videos = named
+      ? [{ url: URL.createObjectURL(named), schedule }]
+      : files.filter((file) => VIDEO_EXTENSIONS.some((ext) => file.name === stem + ext))
+        .map((file) => ({ url: URL.createObjectURL(file), schedule: null }));
+  }
+  return { runs, videos };
+}
+
+// A standalone page: the packed run's header and its frames as base64, inlined.
+export async function runsFromEmbedded(headerScript, framesScript) {
+  const source = decodeURIComponent(location.pathname.split('/').pop() || 'this page');
+  let header;
+  try {
+    header = JSON.parse(headerScript.textContent);
+  } catch (error) {
+    throw new RunFormatError(`${source}: the inlined run is not valid JSON (${error.message})`);
+  }
+  if (!framesScript) throw new RunFormatError(`${source}: the page has no inlined frames (script#cotransport-frames)`);
+  const run = runFromPacked(header, decodeBase64(framesScript.textContent, source), source);
+  return { runs: [run], videos: videosBeside(run, location.href, run.name) };
+}
