@@ -35,7 +35,7 @@ export async function runsFromUrls(urls, onFirstFrames) {
 // A trajectory file, read whole, or a packed run's header and then its frames,
 // read as they stream in.
 async function runFromUrl(url, onFirstFrames) {
-  const doc = parseJson(await (await fetchOrFail(url)).text(), url);
+  const doc = parseJson(await (await fetchOrFail(url, takeEarlyRequest(url))).text(), url);
   performance.mark('cotransport:header-fetched');
   if (!isPackedHeader(doc)) {
     const run = runFromDocument(doc, url);
@@ -71,10 +71,21 @@ function videosBeside(run, folderUrl, stem) {
   return VIDEO_EXTENSIONS.map((ext) => ({ url: beside(stem + ext), schedule: null }));
 }
 
-async function fetchOrFail(url) {
+// The request for `url` that viewer.html started before this script ran, if
+// any; each is taken once (a run opened again is fetched again).
+function takeEarlyRequest(url) {
+  const requests = window.cotransportRequests;
+  const request = requests?.get(url);
+  requests?.delete(url);
+  return request;
+}
+
+// The response to `request` (by default a new fetch of `url`), or an error
+// naming the URL.
+async function fetchOrFail(url, request = undefined) {
   let response;
   try {
-    response = await fetch(url);
+    response = await (request ?? fetch(url));
   } catch (error) {
     const hint = location.protocol === 'file:'
       ? '; a page opened from disk cannot fetch files: serve this folder (for example `python3 -m http.server`) or open the run\'s standalone .html file'

@@ -158,11 +158,14 @@ class Display {
     });
   }
 
-  // Calls `then` once the browser has had a frame to present what was drawn.
+  // Calls `then` once the browser has presented what was drawn: at the start
+  // of the frame after the one that showed it (a first requestAnimationFrame
+  // runs before that frame's paint, which for a software renderer is when
+  // most of the drawing happens).
   afterNextPaint(then) {
-    requestAnimationFrame(() => {
+    requestAnimationFrame(() => requestAnimationFrame(() => {
       if (!this.disposed) then();
-    });
+    }));
   }
 
   enableControls(enabled) {
@@ -289,8 +292,13 @@ class Display {
     }
   }
 
+  // Fits the scene and the plots to the page. Only on a change of size:
+  // resizing the canvas clears it, and a software renderer takes long to draw
+  // it again (the observer's first call comes after the first frame is drawn).
   resize() {
     const { clientWidth, clientHeight } = this.page.sceneBox;
+    if (this.size?.width === clientWidth && this.size?.height === clientHeight) return;
+    this.size = { width: clientWidth, height: clientHeight };
     this.scene.resize(clientWidth, clientHeight);
     this.plots?.resize();
     this.requestDraw();
