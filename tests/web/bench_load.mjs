@@ -12,8 +12,15 @@
 //   COTRANSPORT_BINARY=build/cotransport node tests/web/bench_load.mjs [--repeats 5] [--baseline OTHER_BINARY]
 //
 // --baseline runs the same cases, in the same browser, on a site written by
-// another build (say, of the main branch); a viewer that has no
-// data-first-frame counts its data-ready as its first frame.
+// another build (say, of the main branch).
+//
+// Times are to when the browser has presented the drawing (with a software
+// renderer most of the drawing happens at that paint): this viewer marks
+// first-frame and ready once a frame has passed after the present. An older
+// viewer, with no data-first-frame, set data-ready one frame before its
+// present; for it the benchmark notes when the frame after the next one
+// starts (two requestAnimationFrame callbacks) after data-ready appears, and
+// counts that as both its first frame and its ready.
 
 import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
@@ -97,16 +104,19 @@ async function timeCase(label, load, measurePlayback = false) {
   for (let i = 0; i < REPEATS; i++) {
     const { page, start } = await load();
     await page.waitForSelector('body[data-ready], body[data-error]', { timeout: 60_000 });
+    await page.waitForFunction(() => typeof window.benchPresented.ready === 'number' || 'error' in document.body.dataset);
     last = await page.evaluate(() => ({
       error: document.body.dataset.error,
       origin: performance.timeOrigin,
+      presented: window.benchPresented,
       marks: Object.fromEntries(performance.getEntriesByType('mark').map((m) => [m.name.replace('cotransport:', ''), m.startTime])),
     }));
     if (last.error) throw new Error(`${label}: ${last.error}`);
-    // Milliseconds from `start` (epoch ms) to a mark of this page.
-    const since = (mark) => last.origin + last.marks[mark] - start;
-    firstFrames.push(since('first-frame' in last.marks ? 'first-frame' : 'ready'));
-    readies.push(since('ready'));
+    // Milliseconds from `start` (epoch ms) to a time of this page.
+    const since = (time) => last.origin + time - start;
+    const marked = 'first-frame' in last.marks;
+    firstFrames.push(since(marked ? last.marks['first-frame'] : last.presented.ready));
+    readies.push(since(marked ? last.marks.ready : last.presented.ready));
     last.offset = last.origin - start;
     if (measurePlayback && i === REPEATS - 1) console.log(`${label}: playback ${await playbackRate(page)} frames/s drawn`);
     await page.close();
@@ -121,11 +131,30 @@ function summary(times) {
   return `median ${Math.round(sorted[sorted.length >> 1])} ms (${Math.round(sorted[0])}–${Math.round(sorted[sorted.length - 1])})`;
 }
 
+// A new tab that notes, in window.benchPresented.ready, when the frame after
+// the one that follows <body data-ready> starts (see above).
+async function newPage() {
+  const page = await chromium.context.newPage();
+  await page.addInitScript(() => {
+    window.benchPresented = {};
+    const notePresented = () => {
+      if (!('ready' in document.body.dataset) || 'ready' in window.benchPresented) return;
+      window.benchPresented.ready = null;
+      requestAnimationFrame(() => requestAnimationFrame(() => { window.benchPresented.ready = performance.now(); }));
+    };
+    document.addEventListener('DOMContentLoaded', () => {
+      new MutationObserver(notePresented).observe(document.body, { attributes: true });
+      notePresented();
+    });
+  });
+  return page;
+}
+
 // Opens the index, then clicks the run's title as a user does; `start` is the click.
 async function openFromIndex(siteUrl, name) {
-  const page = await chromium.context.newPage();
+  const page = await newPage();
   await page.goto(`${siteUrl}index.html`);
-  await page.waitForSelector('body[data-ready]');
+  await page.waitForFunction(() => typeof window.benchPresented.ready === 'number');
   const start = await page.evaluate((packed) => {
     const link = [...document.querySelectorAll('#runs a')].find((a) => a.getAttribute('href') === `viewer.html?run=${packed}`);
     const now = performance.timeOrigin + performance.now();
@@ -138,7 +167,7 @@ async function openFromIndex(siteUrl, name) {
 
 // Opens `url` directly; `start` is the navigation's start.
 async function openPage(url) {
-  const page = await chromium.context.newPage();
+  const page = await newPage();
   await page.goto(url);
   return { page, start: await page.evaluate(() => performance.timeOrigin) };
 }

@@ -44,7 +44,10 @@ export async function launchChromium(executablePath) {
   const { chromium } = require('playwright-core');
   const profile = mkdtempSync(join(tmpdir(), 'cotransport-chromium-'));
   const args = [
-    '--headless', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    // WebGL and compositing both in SwiftShader, as a browser with a GPU does
+    // both on it. Not --disable-gpu: its software compositor reads every
+    // WebGL frame back, and its first present took 0.7-1.2 s longer here.
+    '--headless', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
     '--disable-quic', '--no-first-run', '--disable-background-networking',
     '--disable-component-update', '--disable-sync',
     // Files opened from file:// may read other local files only with this; the standalone test
