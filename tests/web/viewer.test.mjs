@@ -211,6 +211,7 @@ describe('site written by cotransport', () => {
     await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
     assert.ok(await page.locator('#play').isEnabled());
     assert.equal(await page.locator('.plot').count(), 3);
+    assert.match(await page.textContent('#facts'), new RegExp(`Simulated time${doc.frames.t[header.frames.count - 1]} s`));
     const last = header.frames.count - 1;
     await page.evaluate((k) => window.cotransportViewer.seekFrame(k), last);
     assertClose((await state(page)).position, doc.frames.payload_position[last], 1e-5, 'payload at the last frame');

@@ -99,7 +99,8 @@ function findElements() {
 // One set of runs on the page, with its scene, plots and listeners; dispose()
 // takes it all down so that another file can be opened. It is built as soon
 // as the runs' first frames are in, and draws the first frame; complete()
-// adds what needs every frame (the path, the plots, the controls, the video).
+// adds what needs every frame (the path, the facts, the plots, the controls,
+// the video).
 class Display {
   constructor(page, runs) {
     this.page = page;
@@ -121,7 +122,6 @@ class Display {
     page.main.hidden = false;
     page.main.classList.toggle('compare', runs.length > 1);
     fillLegend(page.legend, runs, this.colors);
-    fillFacts(page.facts, runs, this.colors);
     this.enableControls(false);
     page.readout.textContent = `loading ${this.primary.count} frames…`;
 
@@ -143,6 +143,7 @@ class Display {
   complete(videos) {
     const { page, runs } = this;
     this.scene.updatePaths();
+    fillFacts(page.facts, runs, this.colors);  // it gives the last frame's time
     const duration = Math.max(...runs.map((run) => run.t[run.count - 1]));
     this.clock = new PlayClock(duration);
     this.showVideo(videos);
