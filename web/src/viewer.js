@@ -46,7 +46,10 @@ export function startViewer() {
       let display = null;
       const { runs, videos } = await loader((runs) => { if (latest()) display = show(runs); });
       if (!latest()) return;
-      (display ?? show(runs)).complete(videos);
+      display ??= show(runs);
+      // The first frame goes on screen before the work that needs every frame.
+      await display.firstFramePresented;
+      if (latest()) display.complete(videos);
     } catch (error) {
       if (latest()) fail(error);
     }
@@ -131,10 +134,11 @@ class Display {
     this.listen(this.scene.controls, 'change', () => this.requestDraw());
     this.scene.renderIfDirty();
     performance.mark('cotransport:first-frame-drawn');
-    this.afterNextPaint(() => {
+    this.firstFramePresented = new Promise((resolve) => this.afterNextPaint(() => {
       document.body.dataset.firstFrame = '';
       performance.mark('cotransport:first-frame');
-    });
+      resolve();
+    }));
     window.cotransportViewer = this;  // for tests and the browser console
   }
 
