@@ -11,7 +11,7 @@ packages=(
   libopencv-dev ffmpeg libavformat-dev libavcodec-dev libavutil-dev
   gstreamer1.0-plugins-ugly gstreamer1.0-plugins-good
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  chromium
+  chromium clang-format
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 

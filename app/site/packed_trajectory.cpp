@@ -1,7 +1,11 @@
 #include "app/site/packed_trajectory.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 namespace cot {
@@ -13,45 +17,63 @@ namespace {
 // Little-endian bytes of the values, whatever the machine's byte order.
 class ByteWriter {
  public:
-  explicit ByteWriter(std::size_t reserve) { bytes_.reserve(reserve); }
+  explicit ByteWriter(std::size_t size) { bytes_.reserve(size); }
 
-  void put_float32(double value) {
-    const float f = static_cast<float>(value);
+  void put_float32(float value) {
     std::uint32_t bits;
-    std::memcpy(&bits, &f, sizeof bits);
-    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+    std::memcpy(&bits, &value, sizeof bits);
+    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<char>(bits >> (8 * i)));
   }
 
   void put_float64(double value) {
     std::uint64_t bits;
     std::memcpy(&bits, &value, sizeof bits);
-    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<char>(bits >> (8 * i)));
   }
 
-  std::string base64() const { return base64_encode(bytes_.data(), bytes_.size()); }
+  void put_float32s(const std::vector<float>& values, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) put_float32(values[i]);
+  }
+
+  std::string take() { return std::move(bytes_); }
 
  private:
-  std::vector<unsigned char> bytes_;
+  std::string bytes_;
 };
 
-// Base64 of `count` rows of `width` numbers each, as little-endian float32;
-// `row(k, out)` puts row k.
-template <class PutRow>
-std::string pack_rows(std::size_t count, std::size_t width, PutRow&& row) {
-  ByteWriter out(count * width * 4);
-  for (std::size_t k = 0; k < count; ++k) row(k, out);
-  return out.base64();
+// The columns the viewer draws, from a trajectory as read or as a run wrote it.
+ViewerFrames viewer_frames(const Trajectory& tr) {
+  ViewerFrames out;
+  out.count = tr.frame_count();
+  out.robot_count = tr.robot_count();
+  out.t = tr.t;
+  out.payload_position.reserve(out.count * 3);
+  out.payload_orientation.reserve(out.count * 4);
+  out.robot_positions.reserve(out.count * out.robot_count * 3);
+  const auto put = [](const auto& values, int size, std::vector<float>& column) {
+    for (int c = 0; c < size; ++c) column.push_back(static_cast<float>(values[c]));
+  };
+  for (std::size_t k = 0; k < out.count; ++k) {
+    put(tr.payload_position[k], 3, out.payload_position);
+    put(tr.payload_orientation[k].coeffs(), 4, out.payload_orientation);  // [x, y, z, w]
+    for (const Vec3& p : tr.robot_positions[k]) put(p, 3, out.robot_positions);
+  }
+  return out;
 }
 
-void put_vec3(const Vec3& v, ByteWriter& out) {
-  for (int c = 0; c < 3; ++c) out.put_float32(v[c]);
-}
-
-// Base64 of the values as little-endian float64.
-std::string pack_float64(const std::vector<double>& values) {
-  ByteWriter out(values.size() * 8);
-  for (const double value : values) out.put_float64(value);
-  return out.base64();
+// The box around the payload's positions, {"min": [x, y, z], "max": [x, y, z]}:
+// the viewer frames its camera with it before all frames have arrived.
+json position_range(const ViewerFrames& frames) {
+  std::array<float, 3> low, high;
+  low.fill(std::numeric_limits<float>::infinity());
+  high.fill(-std::numeric_limits<float>::infinity());
+  for (std::size_t k = 0; k < frames.count; ++k) {
+    for (std::size_t j = 0; j < 3; ++j) {
+      low[j] = std::min(low[j], frames.payload_position[k * 3 + j]);
+      high[j] = std::max(high[j], frames.payload_position[k * 3 + j]);
+    }
+  }
+  return {{"min", low}, {"max", high}};
 }
 
 // The run list shows the final time as the summary has it (full precision),
@@ -64,7 +86,8 @@ RunListing read_listing(const TrajectoryDocument& doc) {
   listing.robot_count = static_cast<int>(tr.robot_count());
   listing.final_time = doc.header.at("summary").at("final_time").get<double>();
   listing.final_error_norm = tr.summary.final_error_norm;
-  listing.predicted_error_norm = tr.summary.predicted_error_norm;
+  // No prediction (robot effects: a stuck robot, none active) is listed as null.
+  listing.predicted_error_norm = tr.summary.has_prediction ? tr.summary.predicted_error_norm : std::nan("");
   listing.settled = tr.summary.settled;
   listing.settling_time = tr.summary.settling_time;
   return listing;
@@ -73,32 +96,42 @@ RunListing read_listing(const TrajectoryDocument& doc) {
 }  // namespace
 
 PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
-  const Trajectory& tr = doc.trajectory;
-  const std::size_t count = tr.frame_count();
-  const std::size_t robots = tr.robot_count();
   PackedTrajectory packed;
   packed.listing = read_listing(doc);
-  packed.document = {
+  const ViewerFrames frames = viewer_frames(doc.trajectory);
+  packed.frames = pack_frames(frames);
+  packed.header = {
       {"format", kPackedTrajectoryFormat},
       {"trajectory", doc.header},
       {"frames",
        {
-           {"count", count},
-           {"t", pack_float64(tr.t)},
-           {"payload_position",
-            pack_rows(count, 3, [&](std::size_t k, ByteWriter& out) { put_vec3(tr.payload_position[k], out); })},
-           {"payload_orientation", pack_rows(count, 4,
-                                             [&](std::size_t k, ByteWriter& out) {
-                                               const auto& q = tr.payload_orientation[k];  // [x, y, z, w]
-                                               for (int c = 0; c < 4; ++c) out.put_float32(q.coeffs()[c]);
-                                             })},
-           {"robot_positions", pack_rows(count, robots * 3,
-                                         [&](std::size_t k, ByteWriter& out) {
-                                           for (const Vec3& p : tr.robot_positions[k]) put_vec3(p, out);
-                                         })},
+           {"count", frames.count},
+           {"block_frames", kPackedBlockFrames},
+           {"bytes", packed.frames.size()},
+           {"payload_position_range", position_range(frames)},
        }},
   };
   return packed;
+}
+
+std::string pack_frames(const ViewerFrames& frames) {
+  const std::size_t robot_values = frames.robot_count * 3;
+  ByteWriter out(frames.count * (8 + 4 * (3 + 4 + robot_values)));
+  for (std::size_t begin = 0; begin < frames.count; begin += kPackedBlockFrames) {
+    const std::size_t end = std::min(begin + kPackedBlockFrames, frames.count);
+    for (std::size_t k = begin; k < end; ++k) out.put_float64(frames.t[k]);
+    out.put_float32s(frames.payload_position, begin * 3, end * 3);
+    out.put_float32s(frames.payload_orientation, begin * 4, end * 4);
+    out.put_float32s(frames.robot_positions, begin * robot_values, end * robot_values);
+  }
+  return out.take();
+}
+
+std::string packed_script_elements(const PackedTrajectory& packed) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(packed.frames.data());
+  return "<script type=\"application/json\" id=\"cotransport-run\">" + json_for_script_element(packed.header) +
+         "</script>\n<script type=\"application/octet-stream\" id=\"cotransport-frames\">" +
+         base64_encode(bytes, packed.frames.size()) + "</script>";
 }
 
 std::string json_for_script_element(const json& document) {

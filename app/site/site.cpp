@@ -84,10 +84,8 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
   return files;
 }
 
-std::string standalone_page(const json& packed_document) {
-  const std::string data = "<script type=\"application/json\" id=\"cotransport-run\">" +
-                           json_for_script_element(packed_document) + "</script>";
-  return insert_at_marker(embedded("standalone.html"), kRunMarker, data);
+std::string standalone_page(const PackedTrajectory& packed) {
+  return insert_at_marker(embedded("standalone.html"), kRunMarker, packed_script_elements(packed));
 }
 
 bool is_reserved(const std::string& stem) {
@@ -150,10 +148,11 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
 }
 
 // The packed run with its video's schedule (null when it has none), which
-// the viewer needs to follow the video.
-PackedTrajectory pack_run(const TrajectoryDocument& run, const RunVideo& video) {
+// the viewer needs to follow the video, and the name of its frames file.
+PackedTrajectory pack_run(const TrajectoryDocument& run, const fs::path& trajectory_file, const RunVideo& video) {
   PackedTrajectory packed = pack_trajectory(run);
-  packed.document["video_schedule"] = video.schedule;
+  packed.header["video_schedule"] = video.schedule;
+  packed.header["frames"]["file"] = run_stem(trajectory_file) + ".packed.bin";
   return packed;
 }
 
@@ -185,10 +184,12 @@ ordered_json write_run_files(const fs::path& folder, const TrajectoryDocument& r
   // The stem names the run's files and the index links to them.
   if (!is_valid_run_name(stem)) throw InputError(trajectory_file.string() + ": file name: " + kRunNameRule);
   const RunVideo video = find_run_video(trajectory_file);
-  const PackedTrajectory packed = pack_run(run, video);
-  write_text_atomically(folder / (stem + ".packed.json"), json_for_script_element(packed.document));
+  const PackedTrajectory packed = pack_run(run, trajectory_file, video);
+  // The frames first: a header never names frames that are not there yet.
+  write_text_atomically(folder / packed.header["frames"]["file"].get<std::string>(), packed.frames);
+  write_text_atomically(folder / (stem + ".packed.json"), json_for_script_element(packed.header));
   if (options.standalone || (!is_reserved(stem) && standalone_out_of_date(trajectory_file)))
-    write_text_atomically(standalone_path_for(trajectory_file), standalone_page(packed.document));
+    write_text_atomically(standalone_path_for(trajectory_file), standalone_page(packed));
   return manifest_entry(packed.listing, trajectory_file, video);
 }
 
