@@ -35,6 +35,10 @@ class ByteWriter {
     for (std::size_t i = begin; i < end; ++i) put_float32(values[i]);
   }
 
+  void put_bytes(const std::vector<std::uint8_t>& values, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) bytes_.push_back(static_cast<char>(values[i]));
+  }
+
   std::string take() { return std::move(bytes_); }
 
  private:
@@ -57,6 +61,15 @@ ViewerFrames viewer_frames(const Trajectory& tr) {
     put(tr.payload_position[k], 3, out.payload_position);
     put(tr.payload_orientation[k].coeffs(), 4, out.payload_orientation);  // [x, y, z, w]
     for (const Vec3& p : tr.robot_positions[k]) put(p, 3, out.robot_positions);
+  }
+  if (tr.robot_states.empty()) return out;
+  out.robot_forces.reserve(out.count * out.robot_count * 3);
+  out.robot_states.reserve(out.count * out.robot_count);
+  out.robot_clipped.reserve(out.count * out.robot_count);
+  for (std::size_t k = 0; k < out.count; ++k) {
+    for (const Vec3& f : tr.robot_forces[k]) put(f, 3, out.robot_forces);
+    out.robot_states.insert(out.robot_states.end(), tr.robot_states[k].begin(), tr.robot_states[k].end());
+    out.robot_clipped.insert(out.robot_clipped.end(), tr.robot_clipped[k].begin(), tr.robot_clipped[k].end());
   }
   return out;
 }
@@ -111,18 +124,27 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
            {"payload_position_range", position_range(frames)},
        }},
   };
+  // Only with effects, so that a run without them keeps its header's bytes.
+  if (frames.has_robot_effects()) packed.header["frames"]["robot_effects"] = true;
   return packed;
 }
 
 std::string pack_frames(const ViewerFrames& frames) {
-  const std::size_t robot_values = frames.robot_count * 3;
-  ByteWriter out(frames.count * (8 + 4 * (3 + 4 + robot_values)));
+  const std::size_t robots = frames.robot_count;
+  const std::size_t robot_values = robots * 3;
+  const bool effects = frames.has_robot_effects();
+  const std::size_t frame_bytes = 8 + 4 * (3 + 4 + robot_values) + (effects ? 4 * robot_values + 2 * robots : 0);
+  ByteWriter out(frames.count * frame_bytes);
   for (std::size_t begin = 0; begin < frames.count; begin += kPackedBlockFrames) {
     const std::size_t end = std::min(begin + kPackedBlockFrames, frames.count);
     for (std::size_t k = begin; k < end; ++k) out.put_float64(frames.t[k]);
     out.put_float32s(frames.payload_position, begin * 3, end * 3);
     out.put_float32s(frames.payload_orientation, begin * 4, end * 4);
     out.put_float32s(frames.robot_positions, begin * robot_values, end * robot_values);
+    if (!effects) continue;
+    out.put_float32s(frames.robot_forces, begin * robot_values, end * robot_values);
+    out.put_bytes(frames.robot_states, begin * robots, end * robots);
+    out.put_bytes(frames.robot_clipped, begin * robots, end * robots);
   }
   return out.take();
 }

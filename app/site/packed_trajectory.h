@@ -14,6 +14,7 @@
 // laying out their bytes (pack_frames, from ViewerFrames).
 
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -25,9 +26,11 @@ namespace cot {
 
 inline constexpr const char* kPackedTrajectoryFormat = "cotransport.packed-trajectory/2";
 // Frames per block: 1024 frames of a 10-robot run are 160 kB, a fraction of
-// a second of any run at 30 Hz. Even, so that every block starts on an
-// 8-byte boundary and its float64 times can be read in place.
+// a second of any run at 30 Hz. A multiple of 4, so that every block starts
+// on an 8-byte boundary (also after a run's one-byte robot state and clipped
+// columns) and its float64 times can be read in place.
 inline constexpr std::size_t kPackedBlockFrames = 1024;
+static_assert(kPackedBlockFrames % 4 == 0, "blocks of uint8 columns must end on 8-byte boundaries");
 
 // What the site's run list shows of one run (from the trajectory's summary).
 struct RunListing {
@@ -49,6 +52,13 @@ struct ViewerFrames {
   std::vector<float> payload_position;     // count × 3
   std::vector<float> payload_orientation;  // count × 4 (x, y, z, w)
   std::vector<float> robot_positions;      // count × robot_count × 3
+  // With robot effects only (empty otherwise, and then not packed, so that a
+  // run without effects keeps its bytes): the applied forces (world, N), each
+  // robot's RobotState and whether its thrust was clipped.
+  std::vector<float> robot_forces;                // count × robot_count × 3
+  std::vector<std::uint8_t> robot_states;         // count × robot_count
+  std::vector<std::uint8_t> robot_clipped;        // count × robot_count, 0 or 1
+  bool has_robot_effects() const { return !robot_states.empty(); }
 };
 
 struct PackedTrajectory {
@@ -62,7 +72,8 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& trajectory);
 
 // The frame blocks: for each block of up to kPackedBlockFrames frames, its
 // times (float64), payload positions, payload orientations and robot
-// positions (float32), each column whole before the next.
+// positions (float32), and with robot effects the robot forces (float32),
+// states and clipped flags (uint8), each column whole before the next.
 std::string pack_frames(const ViewerFrames& frames);
 
 // The packed run as a standalone page inlines it: the header in

@@ -9,9 +9,12 @@ const BOX = [1.2, 0.8, 0.4];
 const ROBOT_SIZE = 0.32;
 
 // Options: name, title, robots (N), frames (K), rate (Hz), start ([x, y, z] of O at t = 0),
-// meshPart (also give the payload a small mesh part on top, to draw a mesh).
+// meshPart (also give the payload a small mesh part on top, to draw a mesh),
+// effects (robot effects as docs/trajectory-format.md writes them: a thrust
+// limit the forces are clipped to, robot 1 turned in the payload, and robot 0
+// off from the middle frame; see addEffects).
 export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots = 4, frames = 301, rate = 30,
-  start = [2.0, 1.5, 1.0], meshPart = true } = {}) {
+  start = [2.0, 1.5, 1.0], meshPart = true, effects = false } = {}) {
   const timestep = 0.002;
   const stepsPerFrame = Math.round(1 / (rate * timestep));
   const robotPoints = robotLayout(robots);
@@ -46,7 +49,7 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
   const last = columns.payload_position[frames - 1];
   const finalError = last.map((v, j) => v - target[j]);
   const norm = (v) => Math.hypot(...v);
-  return {
+  const doc = {
     format: 'cotransport.trajectory/1',
     name,
     title,
@@ -86,6 +89,59 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
     },
     frames: { count: frames, ...columns },
   };
+  if (effects) addEffects(doc);
+  return doc;
+}
+
+// The thrust limit (N, per axis of each robot's frame) of a run with effects.
+export const FIXTURE_THRUST_LIMIT = [0.8, 0.4, 0.5];
+// Robot 1's frame in the payload: a quarter turn about z, [x, y, z, w].
+export const FIXTURE_ROBOT_TURN = [0, 0, Math.SQRT1_2, Math.SQRT1_2];
+
+// Adds robot effects to `doc`: its forces, as commanded, clipped per axis of
+// each robot's own frame to FIXTURE_THRUST_LIMIT (marked clipped where that
+// changed them); robot 1 turned by FIXTURE_ROBOT_TURN; robot 0 off (state 1,
+// no force) from the middle frame on; and the summary of those effects.
+function addEffects(doc) {
+  const { frames, geometry } = doc;
+  const limit = FIXTURE_THRUST_LIMIT;
+  geometry.thrust_limit = limit;
+  geometry.robots[1].orientation = FIXTURE_ROBOT_TURN;
+  const faultFrame = Math.floor(frames.count / 2);
+  const faultTime = frames.t[faultFrame];
+  frames.robot_commanded_forces = frames.robot_forces;
+  frames.robot_forces = [];
+  frames.robot_states = [];
+  frames.robot_clipped = [];
+  for (let k = 0; k < frames.count; k++) {
+    const q = frames.payload_orientation[k];
+    const states = [], clipped = [], applied = [];
+    frames.robot_commanded_forces[k].forEach((force, i) => {
+      const off = i === 0 && k >= faultFrame;
+      const turn = geometry.robots[i].orientation ?? [0, 0, 0, 1];
+      // f_B = R_PBᵀ·R_WPᵀ·f_W, clipped, and back: f_W = R_WP·R_PB·f_B.
+      const inRobot = rotate(conjugate(turn), rotate(conjugate(q), force));
+      const held = inRobot.map((v, j) => Math.max(-limit[j], Math.min(limit[j], v)));
+      const wasClipped = held.some((v, j) => v !== inRobot[j]);
+      states.push(off ? 1 : 0);
+      clipped.push(!off && wasClipped ? 1 : 0);
+      applied.push(off ? [0, 0, 0] : rotate(q, rotate(turn, held)).map((v) => round(v, 6)));
+    });
+    frames.robot_forces.push(applied);
+    frames.robot_states.push(states);
+    frames.robot_clipped.push(clipped);
+  }
+  const robots = geometry.robots.length;
+  doc.summary.effects = {
+    in_force: ['thrust_limit', 'faults'],
+    prediction: 'active robots (1 off)',
+    faults: [{ robot: 0, mode: 'off', time: faultTime, acted_at: faultTime }],
+    robots: Array.from({ length: robots }, (_, i) => ({ peak_force: limit.map((v) => v * (i + 1) / robots), clipped_share: 0.25 * i, impulse: 3.5 + i })),
+  };
+}
+
+function conjugate([x, y, z, w]) {
+  return [-x, -y, -z, w];
 }
 
 export function writeTrajectory(path, options) {

@@ -13,15 +13,17 @@ import { join } from 'node:path';
 import { parseRunText, runFromDocument, runFromPacked, eulerFromQuaternion, PackedRunReader, PACKED_FORMAT } from '../../web/src/trajectory.js';
 import { locateFrame, makeFrameCursor, frameIndexAt, PlayClock } from '../../web/src/playback.js';
 import { playbackRateFor, videoFrameAt, videoTimeAt, videoTimeOfFrame, VideoFollower } from '../../web/src/video_sync.js';
-import { makeTrajectory } from './fixture.mjs';
+import { makeTrajectory, FIXTURE_THRUST_LIMIT } from './fixture.mjs';
+import { faultMarks, robotFrameThrust, thrustLimit } from '../../web/src/effects.js';
 import { parseRange, serveFolder } from './static_server.mjs';
 
 // The packed form of a trajectory document, laid out as app/site/packed_trajectory.cpp
-// writes it (blocks of `blockFrames` frames, each column whole in its block):
-// { header, bytes }.
+// writes it (blocks of `blockFrames` frames, each column whole in its block;
+// with robot effects, their columns after the robot positions): { header, bytes }.
 function packedOf(doc, blockFrames = 4) {
   const { frames, ...facts } = doc;
   const robots = doc.geometry.robots.length;
+  const effects = frames.robot_states !== undefined;
   const parts = [];
   for (let begin = 0; begin < frames.count; begin += blockFrames) {
     const end = Math.min(begin + blockFrames, frames.count);
@@ -29,6 +31,10 @@ function packedOf(doc, blockFrames = 4) {
     parts.push(Buffer.from(Float64Array.from(frames.t.slice(begin, end)).buffer));
     for (const column of [frames.payload_position, frames.payload_orientation, frames.robot_positions]) {
       parts.push(Buffer.from(Float32Array.from(rows(column)).buffer));
+    }
+    if (effects) {
+      parts.push(Buffer.from(Float32Array.from(rows(frames.robot_forces)).buffer));
+      for (const column of [frames.robot_states, frames.robot_clipped]) parts.push(Buffer.from(Uint8Array.from(rows(column))));
     }
   }
   const bytes = new Uint8Array(Buffer.concat(parts));
@@ -39,10 +45,11 @@ function packedOf(doc, blockFrames = 4) {
     frames: {
       count: frames.count, block_frames: blockFrames, bytes: bytes.length, file: 'x.packed.bin',
       payload_position_range: { min: [0, 1, 2].map((j) => Math.min(...xyz(j))), max: [0, 1, 2].map((j) => Math.max(...xyz(j))) },
+      ...(effects ? { robot_effects: true } : {}),
     },
     video_schedule: null,
   };
-  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots)));
+  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots) + (effects ? 12 * robots + 2 * robots : 0)));
   return { header, bytes };
 }
 
@@ -89,6 +96,81 @@ test('the packed form reads back to the same run, whole or streamed in pieces of
   }
   assert.equal(reader.finish(), reader.run);
 });
+
+test('a run with robot effects packs its forces, states and clipped flags, read back whole or streamed', () => {
+  const doc = makeTrajectory({ robots: 3, frames: 30, effects: true });
+  const full = runFromDocument(structuredClone(doc), 'x.json');
+  assert.deepEqual([...full.effects.states.subarray(29 * 3, 30 * 3)], doc.frames.robot_states[29]);
+  assert.deepEqual([...full.effects.forces.subarray((7 * 3 + 2) * 3, (7 * 3 + 2) * 3 + 3)], doc.frames.robot_forces[7][2].map(Math.fround));
+  assert.ok(full.effects.clipped.some((v) => v === 1) && full.effects.clipped.some((v) => v === 0), 'the fixture clips some frames, not all');
+  const { header, bytes } = packedOf(doc);
+  const whole = runFromPacked(header, bytes, 'x.packed.json');
+  for (const column of ['forces', 'states', 'clipped']) assert.deepEqual([...whole.effects[column]], [...full.effects[column]], column);
+
+  // 7-byte pieces: the effect columns of a block are in as soon as its last byte is.
+  const reader = new PackedRunReader(header, 'x.packed.json');
+  const blockBytes = 4 * (8 + 4 * (3 + 4 + 3 * 3) + 12 * 3 + 2 * 3);
+  for (let at = 0; at < bytes.length; at += 7) {
+    const loaded = reader.push(bytes.subarray(at, at + 7));
+    const received = Math.min(at + 7, bytes.length);
+    assert.equal(loaded, received === bytes.length ? 30 : Math.floor(received / blockBytes) * 4);
+    for (const [column, width] of [['forces', 9], ['states', 3], ['clipped', 3]]) {
+      assert.deepEqual([...reader.run.effects[column].subarray(0, loaded * width)], [...full.effects[column].subarray(0, loaded * width)], column);
+    }
+  }
+  reader.finish();
+
+  // Without effects: no effect columns, and the frames keep the layout they had before effects.
+  const plain = makeTrajectory({ robots: 3, frames: 30 });
+  const packedPlain = packedOf(plain);
+  assert.equal(packedPlain.header.frames.robot_effects, undefined);
+  assert.equal(runFromPacked(packedPlain.header, packedPlain.bytes, 'y.packed.json').effects, null);
+  assert.equal(runFromDocument(plain, 'y.json').effects, null);
+
+  // A header that says effects but frames without them, and the other way round.
+  const edited = (change, frames = bytes) => { const copy = structuredClone(header); change(copy); return () => runFromPacked(copy, frames, 'x.packed.json'); };
+  assert.throws(edited((h) => { delete h.frames.robot_effects; }), /frames\.bytes is 3420, expected 2160 \(30 frames of 72 bytes\)/);
+  assert.throws(edited((h) => { h.frames.robot_effects = 'yes'; }), /frames\.robot_effects is "yes", expected true or false/);
+  assert.throws(edited((h) => { h.frames.block_frames = 6; }), /frames\.block_frames is 6, expected a multiple of 4/);
+  assert.throws(edited((h) => { h.frames.bytes = 2160; }), /frames\.bytes is 2160, expected 3420 \(30 frames of 114 bytes\)/);
+});
+
+test('a robot\'s thrust in its own frame stays within its limits; faults are marked where they acted', () => {
+  const doc = makeTrajectory({ robots: 3, frames: 40, effects: true });
+  const run = runFromDocument(doc, 'x.json');
+  assert.deepEqual(thrustLimit(run), FIXTURE_THRUST_LIMIT);
+  // The fixture clips f_B to the limit and writes f_W with 6 decimals; float32 adds ~1e-7.
+  const tolerance = 1e-5;
+  let reachedLimit = false;
+  for (let i = 0; i < 3; i++) {
+    const columns = robotFrameThrust(run, i);
+    for (let k = 0; k < run.count; k++) {
+      for (let j = 0; j < 3; j++) {
+        const value = columns[j][k];
+        assert.ok(Math.abs(value) <= FIXTURE_THRUST_LIMIT[j] + tolerance, `robot ${i} frame ${k} f_${'xyz'[j]} = ${value}`);
+        if (run.effects.clipped[k * 3 + i] === 1 && Math.abs(Math.abs(value) - FIXTURE_THRUST_LIMIT[j]) < tolerance) reachedLimit = true;
+      }
+    }
+  }
+  assert.ok(reachedLimit, 'no clipped frame is at its limit');
+  // Robot 1 is turned a quarter turn about z in the payload: its own x is the payload's y.
+  const turned = { ...run, count: 1, orientation: Float32Array.of(0, 0, 0, 1),
+    effects: { forces: Float32Array.of(0, 0, 0, 0.3, -0.2, 0.1, 0, 0, 0) } };
+  const f = robotFrameThrust(turned, 1).map((column) => column[0]);
+  assertClose(f, [-0.2, -0.3, 0.1], 1e-7, 'f_B of the turned robot');
+
+  const middle = doc.frames.t[20];
+  assert.deepEqual(faultMarks(run), [{ robot: 0, mode: 'off', time: middle }]);
+  assert.deepEqual([...run.effects.states.subarray(19 * 3, 21 * 3)], [0, 0, 0, 1, 0, 0]);
+  // A fault asked for after the run's end never acted: nothing to mark.
+  run.summary.effects.faults.push({ robot: 2, mode: 'stuck', time: 99, acted_at: null });
+  assert.equal(faultMarks(run).length, 1);
+  assert.deepEqual(faultMarks(runFromDocument(makeTrajectory({ frames: 5 }), 'y.json')), []);
+});
+
+function assertClose(actual, expected, tolerance, what) {
+  actual.forEach((value, i) => assert.ok(Math.abs(value - expected[i]) <= tolerance, `${what}[${i}]: ${value} vs ${expected[i]}`));
+}
 
 test('a packed run whose header and frames disagree is refused, naming the file and the field', () => {
   const doc = makeTrajectory({ robots: 2, frames: 25 });

@@ -1,7 +1,9 @@
 // The facts panel: one table row per fact, one column per run. Every value
-// comes from the file and goes in as text.
+// comes from the file and goes in as text; a list of values as a list.
+// Runs with robot effects add theirs (docs/trajectory-format.md, `summary.effects`).
 
 import { formatNumber, formatMetres } from './plots.js';
+import { faultMarks, thrustLimit } from './effects.js';
 
 const FACTS = [
   ['Name', (run) => run.name],
@@ -18,6 +20,31 @@ const FACTS = [
   ['Frames', (run) => String(run.count)],
 ];
 
+// Rows for runs with robot effects; '—' in the column of a run without.
+const EFFECT_FACTS = [
+  ['Effects in force', (effects) => effects.in_force.join(', ') || 'none'],
+  ['Prediction', (effects) => String(effects.prediction)],
+  ['Thrust limit (robot frame)', (effects, run) => {
+    const limit = thrustLimit(run);
+    return limit ? `x ${newtons(limit[0])}, y ${newtons(limit[1])}, z ${newtons(limit[2])}` : 'none';
+  }],
+  ['Faults', (effects) => (effects.faults.length === 0 ? 'none' : effects.faults.map(describeFault))],
+  ['Sensing noise, final window', (effects) => (effects.noise ? describeNoise(effects.noise) : 'none')],
+];
+
+// Per robot: peak |f| per axis of its own frame against its limit, the
+// share of its control updates clipped, the impulse, and its fault.
+function robotFacts(effects, run, i) {
+  const thrust = effects.robots[i];
+  if (!thrust) return '—';
+  const limit = thrustLimit(run);
+  const peak = thrust.peak_force.map((value, j) => `${'xyz'[j]} ${newtons(value)}${limit ? ` of ${formatNumber(limit[j])}` : ''}`);
+  const facts = [`peak |f|: ${peak.join(', ')}`, `clipped: ${formatNumber(100 * thrust.clipped_share)} % of updates`,
+    `impulse ∫|f| dt: ${formatNumber(thrust.impulse)} N·s`];
+  for (const fault of faultMarks(run)) if (fault.robot === i) facts.push(`${fault.mode} from ${seconds(fault.time)}`);
+  return facts;
+}
+
 export function fillFacts(table, runs, runColors) {
   table.replaceChildren();
   if (runs.length > 1) {
@@ -31,32 +58,52 @@ export function fillFacts(table, runs, runColors) {
     });
   }
   const body = table.createTBody();
-  for (const [label, valueOf] of FACTS) {
+  const addRow = (label, valueOf) => {
     const row = body.insertRow();
+    row.dataset.fact = label;
     const th = document.createElement('th');
     th.textContent = label;
     row.append(th);
-    for (const run of runs) row.insertCell().textContent = valueOf(run);
+    for (const run of runs) fillCell(row.insertCell(), valueOf(run));
+  };
+  for (const [label, valueOf] of FACTS) addRow(label, valueOf);
+  addRow('Warnings', (run) => {
+    const list = Array.isArray(run.summary.warnings) ? run.summary.warnings.map(String) : [];
+    return list.length === 0 ? 'none' : list;
+  });
+  if (!runs.some((run) => run.summary.effects)) return;
+  const ofEffects = (valueOf) => (run) => (run.summary.effects ? valueOf(run.summary.effects, run) : '—');
+  for (const [label, valueOf] of EFFECT_FACTS) addRow(label, ofEffects(valueOf));
+  const robots = Math.max(...runs.map((run) => (run.summary.effects ? run.robotCount : 0)));
+  for (let i = 0; i < robots; i++) addRow(`Robot ${i} thrust`, ofEffects((effects, run) => robotFacts(effects, run, i)));
+}
+
+// A value as text, or a list of values as a list.
+function fillCell(cell, value) {
+  if (!Array.isArray(value)) {
+    cell.textContent = value;
+    return;
   }
-  const warnings = body.insertRow();
-  const th = document.createElement('th');
-  th.textContent = 'Warnings';
-  warnings.append(th);
-  for (const run of runs) {
-    const cell = warnings.insertCell();
-    const list = Array.isArray(run.summary.warnings) ? run.summary.warnings : [];
-    if (list.length === 0) {
-      cell.textContent = 'none';
-      continue;
-    }
-    const ul = document.createElement('ul');
-    for (const warning of list) {
-      const li = document.createElement('li');
-      li.textContent = String(warning);
-      ul.append(li);
-    }
-    cell.append(ul);
+  const ul = document.createElement('ul');
+  for (const item of value) {
+    const li = document.createElement('li');
+    li.textContent = item;
+    ul.append(li);
   }
+  cell.append(ul);
+}
+
+// "robot 2 off at 60 s" (and when it acted, where that is another time).
+function describeFault(fault) {
+  const asked = `robot ${fault.robot} ${fault.mode} at ${seconds(fault.time)}`;
+  if (typeof fault.acted_at !== 'number') return `${asked}: after the run's end, never acted`;
+  return fault.acted_at === fault.time ? asked : `${asked} (acted at ${seconds(fault.acted_at)})`;
+}
+
+function describeNoise(noise) {
+  const [start, end] = noise.window;
+  return [`window ${seconds(start)} to ${seconds(end)}`, `|mean e_o| ${formatMetres(noise.error_mean_norm)}`,
+    `mean e_o (${noise.error_mean.map(formatNumber).join(', ')}) m`, `σ of e_o (${noise.error_std.map(formatNumber).join(', ')}) m`];
 }
 
 // Gains in the order the paper writes them; others follow as given.
@@ -75,6 +122,10 @@ function describeController(controller) {
 
 function kilograms(value) {
   return typeof value === 'number' ? `${formatNumber(value)} kg` : '—';
+}
+
+function newtons(value) {
+  return `${formatNumber(value)} N`;
 }
 
 function seconds(value) {

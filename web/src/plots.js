@@ -1,8 +1,12 @@
 // The paper's figures: payload position (x, y, z) and orientation (φ, θ, ψ)
-// against time, and |e_o| with the level the theory predicts. Each plot has a
-// time cursor that follows playback; a click on a plot seeks there.
+// against time, and |e_o| with the level the theory predicts; for a run with
+// robot effects, each robot's thrust in its own frame against its limits.
+// Each plot has a time cursor that follows playback, and the times the runs'
+// faults acted as dashed lines; a click on a plot seeks there.
 
 import uPlot from 'uplot';
+import look from '../look.json' with { type: 'json' };
+import { faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
 // Compared runs differ by line style on the component plots.
@@ -14,6 +18,8 @@ export class Plots {
   constructor(container, runs, runColors, onSeek) {
     this.container = container;
     this.charts = [];
+    // Every run's faults, marked on every plot.
+    this.faults = runs.flatMap(faultMarks);
     const compare = runs.length > 1;
     const label = (run, text) => (compare ? `${text} · ${run.title}` : text);
     const x = sharedTime(runs);
@@ -27,12 +33,38 @@ export class Plots {
       componentSeries(['x', 'y', 'z']), x, onSeek);
     this.addChart('Payload orientation', 'rad', aligned((run) => componentColumns(run.euler, run.count)),
       componentSeries(['φ (roll)', 'θ (pitch)', 'ψ (yaw)']), x, onSeek);
+    // No predicted level where the theory predicts none (robot effects).
+    const predicted = (run) => run.summary.predicted_error_norm;
     this.addChart('Position error |e_o| and predicted |e_o*|', 'm',
-      aligned((run) => [run.errorNorm, new Float32Array(run.count).fill(run.summary.predicted_error_norm)]),
+      aligned((run) => [run.errorNorm, ...(predicted(run) === null ? [] : [new Float32Array(run.count).fill(predicted(run))])]),
       runs.flatMap((run, r) => [
         { label: label(run, '|e_o|'), stroke: runColors[r] },
-        { label: label(run, `predicted ${formatMetres(run.summary.predicted_error_norm)}`), stroke: runColors[r], dash: [6, 4] },
+        ...(predicted(run) === null ? [] : [
+          { label: label(run, `predicted ${formatMetres(predicted(run))}`), stroke: runColors[r], dash: [6, 4] }]),
       ]), x, onSeek);
+
+    // Per robot, f_B against ±limit per axis (dashed, the axis's colour).
+    runs.forEach((run, r) => {
+      if (!run.effects) return;
+      const limit = thrustLimit(run);
+      const dash = RUN_DASHES[r % RUN_DASHES.length];
+      for (let i = 0; i < run.robotCount; i++) {
+        const columns = robotFrameThrust(run, i);
+        const series = ['x', 'y', 'z'].map((axis, j) => ({ label: label(run, `f_${axis}`), stroke: COMPONENT_COLORS[j], dash }));
+        if (limit) {
+          for (const sign of [1, -1]) {
+            limit.forEach((value, j) => {
+              columns.push(new Float32Array(run.count).fill(sign * value));
+              series.push({ label: label(run, `${sign > 0 ? '+' : '−'}limit ${'xyz'[j]} ${formatNumber(value)} N`),
+                stroke: COMPONENT_COLORS[j], dash: [5, 4], width: 1 });
+            });
+          }
+        }
+        const chart = this.addChart(`Robot ${i} thrust in its own frame${limit ? ', against its limits' : ''}`, 'N',
+          alignColumns([run], x, () => columns), series, x, onSeek);
+        Object.assign(chart, { kind: 'thrust', run: r, robot: i, limit });
+      }
+    });
   }
 
   addChart(title, unit, columns, series, x, onSeek) {
@@ -51,7 +83,7 @@ export class Plots {
       series: [{ label: 't (s)' }, ...series.map((s) => ({ width: 1.5, spanGaps: true, ...s }))],
       cursor: { drag: { x: true, y: false } },
       legend: { live: true },
-      hooks: { setScale: [() => this.placeCursor(chart)] },
+      hooks: { setScale: [() => this.placeCursor(chart)], draw: [(u) => drawFaultMarks(u, this.faults)] },
     };
     const u = new uPlot(options, [x, ...columns], box);
     const line = document.createElement('div');
@@ -60,6 +92,7 @@ export class Plots {
     Object.assign(chart, { u, line });
     listenForClicks(u, onSeek);
     this.charts.push(chart);
+    return chart;
   }
 
   plotWidth() {
@@ -90,6 +123,25 @@ export class Plots {
     for (const chart of this.charts) chart.u.destroy();
     this.container.replaceChildren();
   }
+}
+
+// The faults' times as dashed vertical lines in their state's colour.
+function drawFaultMarks(u, faults) {
+  if (faults.length === 0) return;
+  const { ctx, bbox } = u;
+  ctx.save();
+  ctx.lineWidth = 2 * uPlot.pxRatio;
+  ctx.setLineDash([6 * uPlot.pxRatio, 4 * uPlot.pxRatio]);
+  for (const fault of faults) {
+    const left = u.valToPos(fault.time, 'x', true);
+    if (left < bbox.left || left > bbox.left + bbox.width) continue;
+    ctx.strokeStyle = fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color;
+    ctx.beginPath();
+    ctx.moveTo(left, bbox.top);
+    ctx.lineTo(left, bbox.top + bbox.height);
+    ctx.stroke();
+  }
+  ctx.restore();
 }
 
 // A click (not a drag, which zooms) on the plot area seeks to the time under it.
@@ -151,8 +203,9 @@ function sameValues(a, b) {
   return true;
 }
 
+// null (no prediction) reads "none".
 export function formatMetres(value) {
-  return `${formatNumber(value)} m`;
+  return value === null ? 'none' : `${formatNumber(value)} m`;
 }
 
 // Four significant digits; exponent form for very small or large values.

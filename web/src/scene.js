@@ -5,12 +5,16 @@
 // line, a grid on a floor under the run, an x/y/z triad and a dashed drop
 // line at the foot of the target, and the target as a ring and cross drawn
 // over everything. Data stay Z-up; one rotation at the scene root turns them
-// into three.js's Y-up world.
+// into three.js's Y-up world. A run with robot effects also gets a thrust
+// arrow on every robot (the applied force from its centre, look.thrust's
+// scale; clipped ones in the warning colour), and failed robots take the
+// colour of their state (look.failed) from the frame their fault acted.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import look from '../look.json' with { type: 'json' };
 import { locateFrame, makeFrameCursor } from './playback.js';
+import { ROBOT_STATES } from './effects.js';
 
 // The target marker's size as the video draws it: ring radius 9 pixels at 720 rows, arms 1.7 radii.
 const TARGET_RING_FRACTION = 9 / 720;
@@ -138,6 +142,27 @@ export class Scene3D {
   payloadPosition(i) {
     return this.runViews[i].payload.position.toArray();
   }
+
+  // Run `i`'s thrust arrows and robot states as drawn now, for tests: per
+  // robot { state, length (m), clipped, color, tip } with `tip`, the arrow's
+  // end, in canvas pixels from the top left; [] for a run without effects.
+  thrustArrows(i) {
+    const view = this.runViews[i];
+    if (!view.arrows) return [];
+    const canvas = this.renderer.domElement;
+    this.root.updateMatrixWorld();
+    return view.arrows.map((arrow, r) => {
+      const tip = arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0)).project(this.camera);
+      return {
+        state: ROBOT_STATES[view.states[r]] ?? 'active',
+        length: arrow.length,
+        visible: arrow.group.visible,
+        clipped: arrow.clipped,
+        color: '#' + arrow.shaft.material.color.getHexString(),
+        tip: [(tip.x + 1) / 2 * canvas.clientWidth, (1 - tip.y) / 2 * canvas.clientHeight],
+      };
+    });
+  }
 }
 
 // One run's objects in the scene.
@@ -154,9 +179,11 @@ class RunView {
     for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial));
     root.add(this.payload);
 
-    // Identical robots share one geometry and one material.
+    // Identical robots share one geometry and one material per state.
     const robotGeometry = new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size);
     const robotMaterial = new THREE.MeshLambertMaterial({ color: look.robot.color });
+    this.stateMaterials = [robotMaterial, new THREE.MeshLambertMaterial({ color: look.failed.off_color }),
+      new THREE.MeshLambertMaterial({ color: look.failed.stuck_color })];
     this.robots = geometry.robots.map(() => {
       const mesh = new THREE.Mesh(robotGeometry, robotMaterial);
       root.add(mesh);
@@ -206,7 +233,59 @@ class RunView {
     this.gripWorld = new THREE.Vector3();
     this.armAxis = new THREE.Vector3();
     this.up = new THREE.Vector3(0, 1, 0);
+    this.force = new THREE.Vector3();
+    this.arrows = run.effects ? this.makeArrows(root) : null;
+    this.states = new Uint8Array(run.robotCount);
     this.setTime(0);
+  }
+
+  // One arrow per robot: a unit shaft and a head along Y, laid along the
+  // force each frame. Unlit, so that its colour reads the same from any side.
+  makeArrows(root) {
+    const size = this.run.geometry.robot_size;
+    this.shaftRadius = size * 0.05;
+    this.headRadius = size * 0.13;
+    this.headLength = size * 0.35;
+    const shaftGeometry = new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
+    const headGeometry = new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
+    this.arrowMaterials = [new THREE.MeshBasicMaterial({ color: look.thrust.color }),
+      new THREE.MeshBasicMaterial({ color: look.thrust.clipped_color })];
+    return this.robots.map(() => {
+      const group = new THREE.Group();
+      const shaft = new THREE.Mesh(shaftGeometry, this.arrowMaterials[0]);
+      const head = new THREE.Mesh(headGeometry, this.arrowMaterials[0]);
+      group.add(shaft, head);
+      root.add(group);
+      return { group, shaft, head, length: 0, clipped: false };
+    });
+  }
+
+  // The arrows and robot colours of frame `k`: thrust is held between frames
+  // (zero-order hold), so the frame at or before the time, never a blend.
+  setEffects(k) {
+    const { run } = this;
+    const n = run.robotCount;
+    const { forces, states, clipped } = run.effects;
+    for (let i = 0; i < n; i++) {
+      const state = states[k * n + i];
+      this.states[i] = state;
+      this.robots[i].material = this.stateMaterials[state] ?? this.stateMaterials[0];
+      const arrow = this.arrows[i];
+      const force = this.force.fromArray(forces, (k * n + i) * 3);
+      arrow.length = force.length() * look.thrust.scale_m_per_N;
+      arrow.clipped = clipped[k * n + i] === 1;
+      arrow.group.visible = arrow.length > 1e-6;
+      if (!arrow.group.visible) continue;
+      const material = this.arrowMaterials[arrow.clipped ? 1 : 0];
+      arrow.shaft.material = arrow.head.material = material;
+      // A short arrow is all head, drawn to scale.
+      const head = Math.min(this.headLength, arrow.length);
+      arrow.shaft.scale.set(this.shaftRadius, Math.max(arrow.length - head, 1e-9), this.shaftRadius);
+      arrow.head.scale.set(this.headRadius, head, this.headRadius);
+      arrow.head.position.y = arrow.length;
+      arrow.group.position.copy(this.robots[i].position);
+      arrow.group.quaternion.setFromUnitVectors(this.up, force.divideScalar(force.length()));
+    }
   }
 
   // Draws the path through the frames loaded so far, thinned to what shows:
@@ -250,6 +329,7 @@ class RunView {
       arm.gripper.position.copy(grip);
       arm.gripper.quaternion.copy(q);
     }
+    if (this.arrows) this.setEffects(a);
   }
 }
 

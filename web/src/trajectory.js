@@ -16,6 +16,11 @@
 //
 // A Run's arrays have room for every frame from the start; `run.loadedCount`
 // frames of them are filled (all, once the run is complete).
+//
+// A run with robot effects (docs/scenario-format.md, "Robot effects") also
+// has `run.effects` = { forces (N × 3 per frame, applied, world, N), states
+// (N per frame: 0 active, 1 off, 2 stuck), clipped (N per frame, 0 or 1) };
+// without effects it is null.
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
 export const PACKED_FORMAT = 'cotransport.packed-trajectory/2';
@@ -69,11 +74,18 @@ function runFromTrajectory(doc, fail) {
   const count = requireCount(frames.count, 'frames.count', fail);
   const robotCount = facts.geometry.robots.length;
   const position = flattenColumn(frames.payload_position, 'frames.payload_position', count, [3], Float32Array, fail);
+  // The effect columns come together (docs/trajectory-format.md): robot_states says whether there are any.
+  const effects = frames.robot_states === undefined ? null : {
+    forces: flattenColumn(frames.robot_forces, 'frames.robot_forces', count, [robotCount, 3], Float32Array, fail),
+    states: flattenColumn(frames.robot_states, 'frames.robot_states', count, [robotCount], Uint8Array, fail),
+    clipped: flattenColumn(frames.robot_clipped, 'frames.robot_clipped', count, [robotCount], Uint8Array, fail),
+  };
   const run = makeRun({ ...facts, videoSchedule: null }, count, robotCount, rangeOf(position), {
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
     position,
     orientation: flattenColumn(frames.payload_orientation, 'frames.payload_orientation', count, [4], Float32Array, fail),
     robots: flattenColumn(frames.robot_positions, 'frames.robot_positions', count, [robotCount, 3], Float32Array, fail),
+    effects,
   });
   deriveFrames(run, 0, count, fail);
   run.loadedCount = count;
@@ -97,8 +109,14 @@ export class PackedRunReader {
     if (blockFrames % 2 !== 0) fail(`frames.block_frames is ${blockFrames}, expected an even number (blocks start on 8-byte boundaries)`);
     const range = requireObject(frames.payload_position_range, 'frames.payload_position_range', fail);
     const robotCount = facts.geometry.robots.length;
-    // t as float64, then position (3), orientation (4) and robots (N × 3) as float32.
-    this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount);
+    // Absent in runs without robot effects (and in files written before effects existed).
+    const robotEffects = frames.robot_effects ?? false;
+    if (typeof robotEffects !== 'boolean') fail(`frames.robot_effects is ${describe(robotEffects)}, expected true or false`);
+    // One-byte columns: a block must still end on an 8-byte boundary.
+    if (robotEffects && blockFrames % 4 !== 0) fail(`frames.block_frames is ${blockFrames}, expected a multiple of 4 (a run with robot effects has one-byte columns)`);
+    // t as float64, then position (3), orientation (4) and robots (N × 3) as
+    // float32; with effects, forces (N × 3) as float32, states (N) and clipped (N) as uint8.
+    this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount) + (robotEffects ? 4 * 3 * robotCount + 2 * robotCount : 0);
     const bytes = frames.bytes;
     if (bytes !== count * this.frameBytes) {
       fail(`frames.bytes is ${describe(bytes)}, expected ${count * this.frameBytes} (${count} frames of ${this.frameBytes} bytes)`);
@@ -116,6 +134,11 @@ export class PackedRunReader {
       position: new Float32Array(count * 3),
       orientation: new Float32Array(count * 4),
       robots: new Float32Array(count * robotCount * 3),
+      effects: robotEffects ? {
+        forces: new Float32Array(count * robotCount * 3),
+        states: new Uint8Array(count * robotCount),
+        clipped: new Uint8Array(count * robotCount),
+      } : null,
     });
   }
 
@@ -159,6 +182,11 @@ export class PackedRunReader {
     take(Float32Array, run.position, 3);
     take(Float32Array, run.orientation, 4);
     take(Float32Array, run.robots, run.robotCount * 3);
+    if (run.effects) {
+      take(Float32Array, run.effects.forces, run.robotCount * 3);
+      take(Uint8Array, run.effects.states, run.robotCount);
+      take(Uint8Array, run.effects.clipped, run.robotCount);
+    }
     deriveFrames(run, begin, begin + n, this.fail);
     run.loadedCount = begin + n;
   }
@@ -190,7 +218,8 @@ function readFacts(doc, fail) {
   }
   geometry.payload_parts.forEach((part, i) => checkPart(part, `geometry.payload_parts[${i}]`, fail));
   requireVector(scenario.target, 'scenario.target', 3, fail);
-  requireNumber(summary.predicted_error_norm, 'summary.predicted_error_norm', fail);
+  // null where the theory predicts nothing (robot effects: a stuck robot, or none active).
+  if (summary.predicted_error_norm !== null) requireNumber(summary.predicted_error_norm, 'summary.predicted_error_norm', fail);
   requireNumber(summary.final_error_norm, 'summary.final_error_norm', fail);
   return {
     name: requireString(doc.name, 'name', fail),

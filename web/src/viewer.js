@@ -14,6 +14,8 @@ import { Scene3D } from './scene.js';
 import { Plots, formatNumber } from './plots.js';
 import { fillFacts } from './facts.js';
 import { VideoFollower } from './video_sync.js';
+import { faultMarks, thrustLimit } from './effects.js';
+import look from '../look.json' with { type: 'json' };
 
 const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 60];
@@ -87,6 +89,8 @@ function findElements() {
     canvas: byId('scene'),
     sceneBox: byId('scene-box'),
     legend: byId('legend'),
+    effectsKey: byId('effects-key'),
+    faultMarks: byId('fault-marks'),
     play: byId('play'),
     scrubber: byId('scrubber'),
     readout: byId('time-readout'),
@@ -125,6 +129,7 @@ class Display {
     page.main.hidden = false;
     page.main.classList.toggle('compare', runs.length > 1);
     fillLegend(page.legend, runs, this.colors);
+    fillEffectsKey(page.effectsKey, runs);
     this.enableControls(false);
     page.readout.textContent = `loading ${this.primary.count} frames…`;
 
@@ -145,7 +150,7 @@ class Display {
   // Every frame of every run is in: draw the whole path, the plots, and start
   // the controls and the video.
   complete(videos) {
-    const { page, runs } = this;
+    const { page, runs, primary } = this;
     this.scene.updatePaths();
     fillFacts(page.facts, runs, this.colors);  // it gives the last frame's time
     const duration = Math.max(...runs.map((run) => run.t[run.count - 1]));
@@ -154,6 +159,7 @@ class Display {
     this.plots = new Plots(page.plots, runs, this.colors, (time) => this.seek(time));
     performance.mark('cotransport:plots-built');
     this.setUpControls();
+    markFaults(page.faultMarks, runs, (time) => frameIndexAt(primary.t, time) / Math.max(primary.count - 1, 1));
     this.enableControls(true);
     this.applyTime();
     this.scene.renderIfDirty();
@@ -340,6 +346,11 @@ class Display {
     return this.scene.payloadPosition(i);
   }
 
+  // Run `i`'s thrust arrows and robot states as drawn now (for tests; see Scene3D.thrustArrows).
+  thrustArrows(i = 0) {
+    return this.scene.thrustArrows(i);
+  }
+
   dispose() {
     this.disposed = true;
     for (const remove of this.listeners) remove();
@@ -350,6 +361,7 @@ class Display {
     this.page.canvas.replaceWith(canvas);
     this.page.canvas = canvas;
     this.plots?.destroy();
+    this.page.faultMarks.replaceChildren();
     const video = this.page.video;
     video.onerror = null;
     video.onloadedmetadata = null;
@@ -389,6 +401,42 @@ function fillLegend(legend, runs, colors) {
     item.append(swatch, document.createTextNode(run.title));
     legend.append(item);
   });
+}
+
+// What the colours of a run with robot effects mean, and the arrows' scale.
+function fillEffectsKey(key, runs) {
+  key.replaceChildren();
+  const withEffects = runs.filter((run) => run.effects);
+  key.hidden = withEffects.length === 0;
+  const modes = new Set(withEffects.flatMap(faultMarks).map((fault) => fault.mode));
+  const entries = [[look.thrust.color, `thrust, ${formatNumber(look.thrust.scale_m_per_N)} m per N`]];
+  if (withEffects.some(thrustLimit)) entries.push([look.thrust.clipped_color, 'thrust clipped by the limit']);
+  if (modes.has('off')) entries.push([look.failed.off_color, 'robot off']);
+  if (modes.has('stuck')) entries.push([look.failed.stuck_color, 'robot stuck']);
+  for (const [color, text] of entries) {
+    const item = document.createElement('div');
+    const swatch = document.createElement('span');
+    swatch.className = 'swatch';
+    swatch.style.background = color;
+    item.append(swatch, document.createTextNode(text));
+    key.append(item);
+  }
+}
+
+// Each fault's time on the slider, at `fraction(time)` of its length.
+function markFaults(container, runs, fraction) {
+  container.replaceChildren();
+  for (const run of runs) {
+    for (const fault of faultMarks(run)) {
+      const mark = document.createElement('div');
+      mark.className = 'fault-mark';
+      mark.dataset.time = String(fault.time);
+      mark.title = `${runs.length > 1 ? run.title + ': ' : ''}robot ${fault.robot} ${fault.mode} at ${formatNumber(fault.time)} s`;
+      mark.style.left = `${100 * fraction(fault.time)}%`;
+      mark.style.background = fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color;
+      container.append(mark);
+    }
+  }
 }
 
 function listenForDrops(page, onFiles) {
