@@ -3,16 +3,20 @@
 # - web_viewer_browser: the site of real runs in Debian's headless Chromium,
 #   driven by playwright-core from web/node_modules; skipped (exit 77) only
 #   when no Chromium is installed.
+# - web_viewer_effects_browser: robot effects in the viewer, on two shipped
+#   Astrobee runs; skipped as web_viewer_browser is.
 # - web_index_links: the index page's links stay inside the site's folder.
 # - site_tests: the site export in C++, with the schedules of its videos.
 add_test(NAME web_viewer_units
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/trajectory.test.mjs)
 add_test(NAME web_viewer_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer.test.mjs)
+add_test(NAME web_viewer_effects_browser
+  COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_effects.test.mjs)
 add_test(NAME web_index_links
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
 set_tests_properties(web_viewer_units web_index_links PROPERTIES LABELS web TIMEOUT 60)
-set_tests_properties(web_viewer_browser PROPERTIES
+set_tests_properties(web_viewer_browser web_viewer_effects_browser PROPERTIES
   LABELS web
   TIMEOUT 600
   SKIP_RETURN_CODE 77

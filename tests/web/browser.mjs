@@ -1,6 +1,7 @@
 // Starts Debian's Chromium headless through playwright-core (never a
 // downloaded browser), with WebGL in software (SwiftShader) and none of the
-// background traffic that a closed network refuses.
+// background traffic that a closed network refuses; and what the browser
+// tests do with its pages.
 
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -67,4 +68,60 @@ export async function launchChromium(executablePath) {
       rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+// How long a page may take to load its runs.
+export const LOAD_TIMEOUT_MS = 30_000;
+
+// Opens `url` in `context` and waits until the page is ready or has failed (or for `until`);
+// collects script errors for the test to check.
+export async function openPage(context, url, until = 'body[data-ready], body[data-error]') {
+  const page = await context.newPage();
+  const errors = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  page.scriptErrors = errors;
+  await page.goto(url);
+  await page.waitForSelector(until, { timeout: LOAD_TIMEOUT_MS });
+  return page;
+}
+
+// A pixel counts as different when its R, G and B differ by more than this in
+// sum: screenshots of the same picture round colours by a few levels, while
+// anything drawn differs from the white background by far more (the faintest,
+// the grid's 0xdedede lines, by 99).
+const PIXEL_DIFFERENCE = 24;
+
+// Pixels of the screenshot `png` that differ from `reference`: another
+// screenshot of the same size, or one colour [r, g, b]. The browser decodes both.
+export function pixelsDiffering(page, png, reference) {
+  return countPixels(page, png, reference, false);
+}
+
+// Pixels of the screenshot `png` within PIXEL_DIFFERENCE of the colour [r, g, b].
+export function pixelsNear(page, png, colour) {
+  return countPixels(page, png, colour, true);
+}
+
+async function countPixels(page, png, reference, near) {
+  const other = Buffer.isBuffer(reference) ? reference.toString('base64') : reference;
+  return page.evaluate(async ([a, b, threshold, near]) => {
+    const decode = async (base64) => {
+      const image = new Image();
+      image.src = 'data:image/png;base64,' + base64;
+      await image.decode();
+      const canvas = new OffscreenCanvas(image.width, image.height);
+      const context = canvas.getContext('2d');
+      context.drawImage(image, 0, 0);
+      return context.getImageData(0, 0, image.width, image.height).data;
+    };
+    const x = await decode(a);
+    const y = typeof b === 'string' ? await decode(b) : null;
+    let count = 0;
+    for (let i = 0; i < x.length; i += 4) {
+      const [r, g, bl] = y ? [y[i], y[i + 1], y[i + 2]] : b;
+      const differs = Math.abs(x[i] - r) + Math.abs(x[i + 1] - g) + Math.abs(x[i + 2] - bl) > threshold;
+      if (differs !== near) count++;
+    }
+    return count;
+  }, [png.toString('base64'), other, PIXEL_DIFFERENCE, near]);
 }

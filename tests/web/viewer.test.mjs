@@ -13,7 +13,7 @@ import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSy
 import { tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
-import { findChromiumOrSkip, launchChromium } from './browser.mjs';
+import { LOAD_TIMEOUT_MS, findChromiumOrSkip, launchChromium, openPage, pixelsDiffering } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
 import { makeTrajectory } from './fixture.mjs';
 import { runFromDocument, runFromPacked } from '../../web/src/trajectory.js';
@@ -27,7 +27,6 @@ const MARKUP_TITLE = '<img src=x onerror="window.__injected=1"></script><script>
 // with a sidecar written as if the renderer had made it from this run.
 const SYNCED = 'synced';
 const SYNCED_TITLE = 'Video that follows the clock';
-const LOAD_TIMEOUT_MS = 30_000;
 
 const chromiumPath = findChromiumOrSkip();
 
@@ -69,54 +68,13 @@ after(async () => {
   if (site) rmSync(site, { recursive: true, force: true });
 });
 
-// Opens `url` and waits until the page is ready or has failed (or for `until`);
-// collects script errors for the test to check.
-async function open(url, until = 'body[data-ready], body[data-error]') {
-  const page = await chromium.context.newPage();
-  const errors = [];
-  page.on('pageerror', (error) => errors.push(error.message));
-  page.scriptErrors = errors;
-  await page.goto(url);
-  await page.waitForSelector(until, { timeout: LOAD_TIMEOUT_MS });
-  return page;
-}
+const open = (url, until) => openPage(chromium.context, url, until);
 
 // The viewer with no run chosen shows a hint instead.
 const NO_RUN_HINT = '#message.info';
 const viewerUrl = (...runs) => server.url + 'viewer.html?' + runs.map((r) => 'run=' + encodeURIComponent(r)).join('&');
 const packed = (name) => `${name}.packed.json`;
 const trajectory = (name) => JSON.parse(readFileSync(join(site, `${name}.trajectory.json`), 'utf8'));
-
-// A pixel counts as different when its R, G and B differ by more than this in
-// sum: screenshots of the same picture round colours by a few levels, while
-// anything drawn differs from the white background by far more (the faintest,
-// the grid's 0xdedede lines, by 99).
-const PIXEL_DIFFERENCE = 24;
-
-// Pixels of the screenshot `png` that differ from `reference`: another
-// screenshot of the same size, or one colour [r, g, b]. The browser decodes both.
-async function pixelsDiffering(page, png, reference) {
-  const other = Buffer.isBuffer(reference) ? reference.toString('base64') : reference;
-  return page.evaluate(async ([a, b, threshold]) => {
-    const decode = async (base64) => {
-      const image = new Image();
-      image.src = 'data:image/png;base64,' + base64;
-      await image.decode();
-      const canvas = new OffscreenCanvas(image.width, image.height);
-      const context = canvas.getContext('2d');
-      context.drawImage(image, 0, 0);
-      return context.getImageData(0, 0, image.width, image.height).data;
-    };
-    const x = await decode(a);
-    const y = typeof b === 'string' ? await decode(b) : null;
-    let count = 0;
-    for (let i = 0; i < x.length; i += 4) {
-      const [r, g, bl] = y ? [y[i], y[i + 1], y[i + 2]] : b;
-      if (Math.abs(x[i] - r) + Math.abs(x[i + 1] - g) + Math.abs(x[i + 2] - bl) > threshold) count++;
-    }
-    return count;
-  }, [png.toString('base64'), other, PIXEL_DIFFERENCE]);
-}
 
 // Pixels of an element's screenshot that differ from `background`.
 async function pixelsUnlike(page, selector, background = [255, 255, 255]) {
