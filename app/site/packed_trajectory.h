@@ -55,9 +55,9 @@ struct ViewerFrames {
   // With robot effects only (empty otherwise, and then not packed, so that a
   // run without effects keeps its bytes): the applied forces (world, N), each
   // robot's RobotState and whether its thrust was clipped.
-  std::vector<float> robot_forces;                // count × robot_count × 3
-  std::vector<std::uint8_t> robot_states;         // count × robot_count
-  std::vector<std::uint8_t> robot_clipped;        // count × robot_count, 0 or 1
+  std::vector<float> robot_forces;          // count × robot_count × 3
+  std::vector<std::uint8_t> robot_states;   // count × robot_count
+  std::vector<std::uint8_t> robot_clipped;  // count × robot_count, 0 or 1
   bool has_robot_effects() const { return !robot_states.empty(); }
 };
 

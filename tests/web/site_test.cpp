@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -18,7 +19,9 @@
 #include "app/common/json_node.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/site/packed_trajectory.h"
 #include "app/trajectory/trajectory_json.h"
+#include "app/trajectory/trajectory_reader.h"
 #include "app/trajectory/video_sidecar.h"
 #include "tests/test_support.h"
 
@@ -292,6 +295,57 @@ TEST_F(SiteTest, UpdatesSideBySideLoseNoRun) {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   }
   EXPECT_EQ(listed().size(), static_cast<std::size_t>(kRuns + 1));
+}
+
+// The packed frames of a run with robot effects carry its applied forces,
+// states and clipped flags after the robot positions; a run without effects
+// is laid out as before effects existed, and its header has no robot_effects.
+TEST(PackedTrajectoryTest, RobotEffectColumnsFollowTheRobotPositionsOnlyWithEffects) {
+  const fs::path dir = fs::temp_directory_path() / ("cotransport-packed-effects-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto packed_run = [&](const json& doc) {
+    const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+    const MassProperties mass = compute_mass_properties(scenario);
+    const TrajectoryDocument read =
+        read_trajectory_document(write_trajectory_file(dir, simulate(scenario, mass), scenario, mass));
+    return std::make_pair(read.trajectory, pack_trajectory(read));
+  };
+  const auto [plain_run, plain] = packed_run(test::box_scenario());
+  const std::size_t robots = plain_run.robot_count();
+  const std::size_t frames = plain_run.frame_count();
+  EXPECT_FALSE(plain.header["frames"].contains("robot_effects"));
+  EXPECT_EQ(plain.frames.size(), frames * (8 + 4 * (3 + 4 + 3 * robots)));
+
+  json doc = test::box_scenario();
+  doc["robot"]["thrust_limit"] = {0.3, 0.2, 0.25};
+  doc["faults"] = {{{"robot", 2}, {"time", 0.5}, {"mode", "stuck"}}};
+  const auto with_effects = packed_run(doc);
+  fs::remove_all(dir);
+  const Trajectory& run = with_effects.first;
+  const PackedTrajectory& packed = with_effects.second;
+  EXPECT_EQ(packed.header["frames"]["robot_effects"], true);
+  const std::size_t frame_bytes = 8 + 4 * (3 + 4 + 3 * robots) + 4 * 3 * robots + 2 * robots;
+  ASSERT_EQ(packed.frames.size(), frames * frame_bytes);
+  ASSERT_LE(frames, kPackedBlockFrames);  // one block: its columns at offsets of `frames` rows
+  const std::size_t forces_at = frames * (8 + 4 * (3 + 4 + 3 * robots));
+  const std::size_t states_at = forces_at + frames * 4 * 3 * robots;
+  const std::size_t clipped_at = states_at + frames * robots;
+  const auto byte = [&](std::size_t at) { return static_cast<std::uint8_t>(packed.frames[at]); };
+  bool some_clipped = false;
+  for (std::size_t k = 0; k < frames; ++k) {
+    for (std::size_t i = 0; i < robots; ++i) {
+      ASSERT_EQ(byte(states_at + k * robots + i), run.robot_states[k][i]) << k << ", " << i;
+      ASSERT_EQ(byte(clipped_at + k * robots + i), run.robot_clipped[k][i]) << k << ", " << i;
+      some_clipped = some_clipped || run.robot_clipped[k][i] == 1;
+      for (std::size_t j = 0; j < 3; ++j) {
+        float force;
+        std::memcpy(&force, packed.frames.data() + forces_at + 4 * ((k * robots + i) * 3 + j), sizeof force);
+        ASSERT_EQ(force, static_cast<float>(run.robot_forces[k][i][j])) << k << ", " << i << ", " << j;
+      }
+    }
+  }
+  EXPECT_TRUE(some_clipped) << "the limit never clipped: the test shows nothing";
+  EXPECT_EQ(run.robot_states.back()[2], static_cast<std::uint8_t>(RobotState::kStuck));
 }
 
 }  // namespace

@@ -60,7 +60,8 @@ async function showFrame(page, k) {
   }), k);
 }
 
-const sceneShot = (page) => page.locator('#scene').screenshot();
+// The scene without the key over it (whose swatches hold the arrows' colours).
+const sceneShot = (page) => page.locator('#scene').screenshot({ style: '#effects-key { visibility: hidden; }' });
 
 describe('robot effects in the viewer', () => {
   test('the limits run: thrust plots with limit lines, arrows drawn, clipped ones in the warning colour', async () => {
@@ -150,8 +151,9 @@ describe('robot effects in the viewer', () => {
     lineCounts.forEach((count, i) => assert.ok(count > 100, `plot ${i}: ${count} pixels of the fault line`));
 
     // The failed robot: off from the fault's frame, and drawn so. The camera
-    // looks at it from outside the team, following it, so that only the robot's
-    // colour (and its arrow) can change between frames.
+    // looks at it from outside the team, following it, and the arrows (drawn
+    // over everything) are hidden, so that only the robot's colour can change
+    // between frames.
     const lookAtRobot = () => page.evaluate((i) => new Promise((resolve) => {
       const { scene } = window.cotransportViewer;
       const view = scene.runViews[0];
@@ -160,6 +162,7 @@ describe('robot effects in the viewer', () => {
       scene.camera.position.copy(robotAt).addScaledVector(outward, 1.2);
       scene.controls.target.copy(robotAt);
       scene.controls.update();
+      for (const arrow of view.arrows) arrow.group.visible = false;  // until the next seek
       scene.dirty = true;
       scene.renderIfDirty();
       requestAnimationFrame(() => requestAnimationFrame(resolve));

@@ -7,7 +7,7 @@
 // over everything. Data stay Z-up; one rotation at the scene root turns them
 // into three.js's Y-up world. A run with robot effects also gets a thrust
 // arrow on every robot (the applied force from its centre, look.thrust's
-// scale; clipped ones in the warning colour), and failed robots take the
+// scale, drawn over the solids; clipped ones in the warning colour), and failed robots take the
 // colour of their state (look.failed) from the frame their fault acted.
 
 import * as THREE from 'three';
@@ -240,7 +240,8 @@ class RunView {
   }
 
   // One arrow per robot: a unit shaft and a head along Y, laid along the
-  // force each frame. Unlit, so that its colour reads the same from any side.
+  // force each frame. Unlit, so that its colour reads the same from any side,
+  // and drawn over the solids, so that no thrust is hidden.
   makeArrows(root) {
     const size = this.run.geometry.robot_size;
     this.shaftRadius = size * 0.05;
@@ -248,12 +249,14 @@ class RunView {
     this.headLength = size * 0.35;
     const shaftGeometry = new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
     const headGeometry = new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
-    this.arrowMaterials = [new THREE.MeshBasicMaterial({ color: look.thrust.color }),
-      new THREE.MeshBasicMaterial({ color: look.thrust.clipped_color })];
+    this.arrowMaterials = [look.thrust.color, look.thrust.clipped_color].map((color) =>
+      new THREE.MeshBasicMaterial({ color, depthTest: false }));
     return this.robots.map(() => {
       const group = new THREE.Group();
       const shaft = new THREE.Mesh(shaftGeometry, this.arrowMaterials[0]);
       const head = new THREE.Mesh(headGeometry, this.arrowMaterials[0]);
+      // Over the solids: near equilibrium the robots push into the payload.
+      shaft.renderOrder = head.renderOrder = 1;
       group.add(shaft, head);
       root.add(group);
       return { group, shaft, head, length: 0, clipped: false };
