@@ -7,6 +7,8 @@ import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { createRequire } from 'node:module';
+import { after, before } from 'node:test';
+import { serveFolder } from './static_server.mjs';
 
 // playwright-core is installed under web/ (npm ci --prefix web).
 const require = createRequire(new URL('../../web/package.json', import.meta.url));
@@ -68,6 +70,25 @@ export async function launchChromium(executablePath) {
       rmSync(profile, { recursive: true, force: true });
     },
   };
+}
+
+// A site for the tests of one file: before them, a fresh folder that
+// `prepare(folder)` fills, served on 127.0.0.1, and Chromium; after them, all
+// gone. Returns { site, server, chromium }, filled in before the first test.
+export function siteInChromium(chromiumPath, prepare) {
+  const state = { site: null, server: null, chromium: null };
+  before(async () => {
+    state.site = mkdtempSync(join(tmpdir(), 'cotransport-site-'));
+    await prepare(state.site);
+    state.server = await serveFolder(state.site);
+    state.chromium = await launchChromium(chromiumPath);
+  });
+  after(async () => {
+    await state.chromium?.close();
+    await state.server?.close();
+    if (state.site) rmSync(state.site, { recursive: true, force: true });
+  });
+  return state;
 }
 
 // How long a page may take to load its runs.

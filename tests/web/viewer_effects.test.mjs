@@ -8,15 +8,13 @@
 //
 // Exits 77 (CTest's "skipped") when no Chromium is installed, and only then.
 
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { findChromiumOrSkip, launchChromium, openPage, pixelsDiffering, pixelsNear } from './browser.mjs';
-import { serveFolder } from './static_server.mjs';
+import { findChromiumOrSkip, openPage, pixelsDiffering, pixelsNear, siteInChromium } from './browser.mjs';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
@@ -28,28 +26,13 @@ const LOOK = JSON.parse(readFileSync(join(SOURCE, 'web', 'look.json'), 'utf8'));
 // run's scene covers hundreds of pixels, its antialiased edges some more.
 const ARROW_PIXELS = 50;
 
-const chromiumPath = findChromiumOrSkip();
-
-let site;
-let server;
-let chromium;
-
-before(async () => {
-  site = mkdtempSync(join(tmpdir(), 'cotransport-effects-site-'));
+const served = siteInChromium(findChromiumOrSkip(), (site) => {
   const scenarios = [LIMITS, FAULT].map((name) => join(SOURCE, 'assets', 'scenarios', `${name}.json`));
   execFileSync(BINARY, ['run', ...scenarios, '--no-video', '--out', site], { stdio: 'pipe' });
-  server = await serveFolder(site);
-  chromium = await launchChromium(chromiumPath);
 });
 
-after(async () => {
-  await chromium?.close();
-  await server?.close();
-  if (site) rmSync(site, { recursive: true, force: true });
-});
-
-const trajectory = (name) => JSON.parse(readFileSync(join(site, `${name}.trajectory.json`), 'utf8'));
-const openRun = (name) => openPage(chromium.context, `${server.url}viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`);
+const trajectory = (name) => JSON.parse(readFileSync(join(served.site, `${name}.trajectory.json`), 'utf8'));
+const openRun = (name) => openPage(served.chromium.context, `${served.server.url}viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`);
 const rgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
 
 // Seeks to frame `k` and resolves once the scene has drawn it.
