@@ -94,6 +94,26 @@ TEST_F(CliTest, BadScenarioExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The probe's defect 3: kd = 1e5 on a 2 ms step makes the motion blow up;
+// the run wrote -nan tokens into a file it then could not read back.
+TEST_F(CliTest, ARunThatStopsBeingFiniteExitsTwoAndWritesNothing) {
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
+  doc["controller"]["kd"] = 100000;
+  doc["simulation"]["duration"] = 10;
+  const fs::path file = write("blow-up.json", doc.dump());
+  const fs::path out = dir_ / "out";
+  const Result r = cotransport("run " + file.string() + " --no-video --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(file.string() + ": the simulated state stopped being finite at t = "), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out / "paper-2-box-4-asymmetric.trajectory.json"));
+  // The folder stays usable: a good run into it afterwards lists one run.
+  const Result good =
+      cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out " + out.string());
+  EXPECT_EQ(good.exit_code, 0) << good.output;
+  EXPECT_NE(good.output.find("site: 1 run listed"), std::string::npos) << good.output;
+}
+
 TEST_F(CliTest, VerifyPassesTheShippedScenarios) {
   const Result r =
       cotransport("verify " + (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios").string() + "/*.json");

@@ -89,6 +89,21 @@ json moving_box() {
   return doc;
 }
 
+TEST(Simulation, ReportsProgressUpToTheLastStep) {
+  json doc = moving_box();  // 10,000 steps
+  const Scenario scenario = parse_scenario(doc, "inline.json");
+  std::vector<long long> seen;
+  const Trajectory tr = simulate(scenario, compute_mass_properties(scenario), controllers::make_controller, {},
+                                 [&](long long done, long long total) {
+                                   EXPECT_EQ(total, 10000);
+                                   seen.push_back(done);
+                                 });
+  ASSERT_EQ(seen.size(), 4u);  // 0, 4096, 8192 and the last
+  EXPECT_EQ(seen.front(), 0);
+  EXPECT_EQ(seen.back(), 10000);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+}
+
 TEST(RobotEffects, NeutralSettingsChangeNothing) {
   const EffectsRun ideal = run(moving_box());
   const std::function<void(json&)> neutral[] = {
@@ -453,6 +468,10 @@ TEST(RobotEffects, NoisySettlingNeverCallsADriftSettled) {
   EXPECT_NEAR(stats.error_std.x(), 1e-4 / std::sqrt(2.0), 2e-5);
   // 0.1 mm/s of drift moves the halves' means 1.25 mm apart: above the 1 mm band.
   EXPECT_FALSE(assess_noisy_settling(noisy_rest([](double t) { return Vec3(1e-4 * t, 0, 0); }), rule, &stats).settled);
+  // Still spinning at 0.02 rad/s.
+  Trajectory spinning = noisy_rest([](double) { return Vec3::Zero(); });
+  for (auto& w : spinning.payload_angular_velocity) w = Vec3(0, 0, 0.02);
+  EXPECT_FALSE(assess_noisy_settling(spinning, rule, &stats).settled);
   // A slow swing of 2 mm.
   EXPECT_FALSE(
       assess_noisy_settling(noisy_rest([](double t) { return Vec3(0, 2e-3 * std::sin(t / 8), 0); }), rule, &stats)

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/common/json_node.h"
+#include "app/common/progress_bar.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 
@@ -26,7 +27,11 @@ std::vector<Scenario> load_scenarios(const std::vector<std::string>& files) {
 CompletedRun simulate_scenario(const Scenario& scenario) {
   const auto start = std::chrono::steady_clock::now();
   CompletedRun run{scenario, compute_mass_properties(scenario), {}, 0.0};
-  run.trajectory = simulate(run.scenario, run.mass);
+  // A bar on a terminal for runs long enough to wait for (about a second and more).
+  ProgressBar bar(step_count(scenario.simulation), step_count(scenario.simulation) >= 200000,
+                  "simulate " + scenario.name, "steps");
+  run.trajectory = simulate(run.scenario, run.mass, controllers::make_controller, {},
+                            [&](long long done, long long) { bar.update(done); });
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
 }

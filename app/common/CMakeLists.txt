@@ -4,6 +4,7 @@ add_library(cotransport_common
   atomic_file.cpp
   json_node.cpp
   number_text.cpp
+  progress_bar.cpp
   random.cpp
   run_name.cpp
   rotation.cpp

@@ -43,10 +43,17 @@ std::uint64_t Random::next_u64() {
 double Random::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
 double Random::normal() {
+  if (has_spare_normal_) {
+    has_spare_normal_ = false;
+    return spare_normal_;
+  }
   constexpr double kTwoPi = 6.283185307179586476925286766559;
   const double u1 = 1.0 - uniform();  // (0, 1]: the logarithm stays finite
   const double u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(kTwoPi * u2);
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  spare_normal_ = radius * std::sin(kTwoPi * u2);
+  has_spare_normal_ = true;
+  return radius * std::cos(kTwoPi * u2);
 }
 
 }  // namespace cot

@@ -8,8 +8,9 @@
 // SplitMix64 from a list of integer keys, e.g. {seed, robot index}: streams
 // with different keys are independent for any practical purpose.
 // Uniform doubles take the top 53 bits; normal draws use the Box–Muller
-// transform (one draw per pair of uniforms, the sine half discarded, so a
-// draw never depends on how many were taken before in another stream).
+// transform, both halves: each pair of uniforms gives a cosine draw, and the
+// sine draw is kept for the next call. A stream's draws depend only on its
+// keys and how many were taken from it before.
 
 #include <array>
 #include <cstdint>
@@ -30,6 +31,8 @@ class Random {
 
  private:
   std::array<std::uint64_t, 4> state_{};
+  double spare_normal_ = 0.0;
+  bool has_spare_normal_ = false;
 };
 
 }  // namespace cot

@@ -41,7 +41,6 @@ add_library(cotransport_render
   plots.cpp
   stream_remux.cpp
   video_encoder.cpp
-  progress_bar.cpp
   frame_pipeline.cpp
   render.cpp
 )

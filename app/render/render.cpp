@@ -5,10 +5,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "app/common/progress_bar.h"
 #include "app/render/frame_pipeline.h"
 #include "app/render/frame_schedule.h"
 #include "app/render/plots.h"
-#include "app/render/progress_bar.h"
 #include "app/render/video_encoder.h"
 #include "app/trajectory/video_sidecar.h"
 

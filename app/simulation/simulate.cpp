@@ -184,7 +184,7 @@ long long step_count(const SimulationSpec& simulation) {
 }
 
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const ControllerFactory& make_controller,
-                    const SettleRule& settle_rule) {
+                    const SettleRule& settle_rule, const StepProgress& progress) {
   Trajectory tr;
   tr.name = scenario.name;
   tr.title = scenario.title;
@@ -234,6 +234,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       tr.robot_forces.push_back(f);
       if (effects) record_robot_effects(robots, &tr);
     }
+    if (progress && (step % kProgressSteps == 0 || step == steps)) progress(step, steps);
     if (step == steps) break;
     for (std::size_t i = 0; i < n; ++i) body.apply_force(f[i], x[i]);
     body.step(dt);

@@ -25,9 +25,15 @@ using ControllerFactory = std::function<std::unique_ptr<controllers::Controller>
 // the run covers at least `duration`.
 long long step_count(const SimulationSpec& simulation);
 
+// Told (steps done, steps in all) every kProgressSteps steps and at the end.
+using StepProgress = std::function<void(long long done, long long total)>;
+inline constexpr long long kProgressSteps = 4096;
+
 // Runs the scenario to its end. `make_controller` is called once per robot.
+// @throws InputError naming the scenario's file when the simulated state
+// stops being finite (values that make the motion blow up).
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass,
                     const ControllerFactory& make_controller = controllers::make_controller,
-                    const SettleRule& settle_rule = {});
+                    const SettleRule& settle_rule = {}, const StepProgress& progress = {});
 
 }  // namespace cot

@@ -46,12 +46,6 @@ std::optional<Vec3> active_centroid(const Trajectory& tr, std::size_t k) {
   return sum / static_cast<double>(count);
 }
 
-// Rotation vector (axis·angle) taking `from` to `to`, in the world frame.
-Vec3 rotation_vector(const Eigen::Quaterniond& from, const Eigen::Quaterniond& to) {
-  const Eigen::AngleAxisd delta(to * from.conjugate());
-  return delta.angle() * delta.axis();
-}
-
 }  // namespace
 
 Settling assess_settling(const Trajectory& tr, const SettleRule& rule) {
@@ -104,16 +98,16 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   const std::size_t count = last - first + 1;
   const std::size_t middle = first + count / 2;
 
-  Vec3 mean = Vec3::Zero(), halves[2] = {Vec3::Zero(), Vec3::Zero()}, turns[2] = {Vec3::Zero(), Vec3::Zero()};
+  Vec3 mean = Vec3::Zero(), halves[2] = {Vec3::Zero(), Vec3::Zero()};
+  double angular_speed = 0.0;
   Vec3 centroid = Vec3::Zero();
   std::size_t centroid_frames = 0, in_half[2] = {0, 0};
-  const Eigen::Quaterniond& reference = tr.payload_orientation[first];
   for (std::size_t k = first; k <= last; ++k) {
     const Vec3 e = tr.payload_position[k] - tr.target;
     const int h = k < middle ? 0 : 1;
     mean += e;
     halves[h] += e;
-    turns[h] += rotation_vector(reference, tr.payload_orientation[k]);
+    angular_speed += tr.payload_angular_velocity[k].norm();
     ++in_half[h];
     if (const auto c = active_centroid(tr, k)) {
       centroid += *c;
@@ -129,7 +123,7 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   if (count < 4 || in_half[0] == 0 || in_half[1] == 0 || centroid_frames == 0) return {};
   const double n0 = static_cast<double>(in_half[0]), n1 = static_cast<double>(in_half[1]);
   const bool steady = (halves[0] / n0 - halves[1] / n1).norm() <= rule.position_band &&
-                      (turns[0] / n0 - turns[1] / n1).norm() <= rule.angle_band &&
+                      angular_speed / static_cast<double>(count) <= kNoisyAngularSpeedFactor * rule.angular_speed &&
                       (centroid / static_cast<double>(centroid_frames) - tr.target).norm() <= rule.position_band;
   if (!steady) return {};
   const double band = std::max(rule.position_band, 4.0 * stats->error_std.norm());

@@ -34,14 +34,20 @@ Settling assess_settling(const Trajectory& trajectory, const SettleRule& rule);
 
 // Share of the run's time, at its end, over which noisy runs are judged.
 inline constexpr double kNoiseWindowShare = 0.25;
+// Noise jitters ω by about 2e-4 rad/s on the shipped noisy team; a payload
+// still spinning at 1e-2 rad/s is not settled.
+inline constexpr double kNoisyAngularSpeedFactor = 100.0;
 
 // The rule for runs with sensing noise, which never come to rest: over the
 // final window, the mean of e_o in its first half and in its second half
-// must agree within `position_band` (and the mean rotation within
-// `angle_band`), and the active robots' mean centroid must be within
-// `position_band` of the target, so a drifting or swinging payload is not
-// settled. Settling time: the earliest frame from which e_o stays within
-// max(position_band, 4·σ) of the window's mean.
+// must agree within `position_band`, the active robots' mean centroid must
+// be within `position_band` of the target, and the mean |ω| must be at most
+// kNoisyAngularSpeedFactor·`angular_speed`, so a drifting, swinging or
+// spinning payload is not settled. The attitude itself is not held still:
+// the PD law has no attitude stiffness (every attitude is an equilibrium),
+// so noise makes it wander (about 2 mrad in 30 s on the shipped noisy team)
+// without moving |e_o*| = |ρ_o|/N. Settling time: the earliest frame from
+// which e_o stays within max(position_band, 4·σ) of the window's mean.
 Settling assess_noisy_settling(const Trajectory& trajectory, const SettleRule& rule, NoiseStatistics* statistics);
 
 // The closed loop of Eqs. (2)–(4) linearized about the equilibrium at

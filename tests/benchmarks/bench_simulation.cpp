@@ -5,6 +5,9 @@
 // baseline the product is measured against. Usage:
 //   build/tests/bench_simulation [SCENARIO.json ...] [--repeat N]
 // Prints ns per physics step for each stage and the ratio whole-run / bare.
+//   build/tests/bench_simulation --effects [SCENARIO.json ...]
+// Prints simulate()'s ns per step with no robot effects, with all of them at a
+// 62.5 Hz controller and with all of them at the physics rate, and the ratios.
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -84,18 +87,47 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
   world.removeRigidBody(&body);
 }
 
+// The cost per step of the robot effects: simulate() of a scenario as
+// shipped, with every effect on at a 62.5 Hz controller, and with every
+// effect on at the physics rate (the stack's worst case), in one process.
+void effects_cost(const std::string& file, int repeat) {
+  const nlohmann::json ideal = cot::read_json_file(file);
+  nlohmann::json all_on = ideal;
+  all_on["robot"]["inertia"] = "cube";
+  all_on["robot"]["thrust_limit"] = {0.849, 0.406, 0.486};
+  all_on["robot"]["sensing"] = {{"position_noise", 0.01}, {"velocity_noise", 0.002}, {"delay", 0.1}, {"seed", 7}};
+  all_on["faults"] = {{{"robot", 1}, {"time", 0.5 * ideal["simulation"]["duration"].get<double>()}, {"mode", "off"}}};
+  nlohmann::json every_step = all_on;
+  all_on["controller"]["rate"] = 62.5;
+  std::printf("%-34s %10s %8s\n", "effects (simulate only)", "ns/step", "ratio");
+  double base = 0.0;
+  for (const auto& [label, doc] : {std::pair<const char*, const nlohmann::json&>{"none (as shipped)", ideal},
+                                   {"all, controller at 62.5 Hz", all_on},
+                                   {"all, controller every step", every_step}}) {
+    const cot::Scenario scenario = cot::parse_scenario(doc, file);
+    const cot::MassProperties mass = cot::compute_mass_properties(scenario);
+    const double seconds = best_seconds(repeat, [&] { cot::simulate(scenario, mass); });
+    const double ns = 1e9 * seconds / static_cast<double>(cot::step_count(scenario.simulation));
+    if (base == 0.0) base = ns;
+    std::printf("%-34s %10.0f %8.2f\n", label, ns, ns / base);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> files;
   int repeat = 5;
   bool bare_only = false;
+  bool effects = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
       repeat = std::stoi(argv[++i]);
     else if (arg == "--bare")
       bare_only = true;
+    else if (arg == "--effects")
+      effects = true;
     else
       files.push_back(arg);
   }
@@ -109,6 +141,10 @@ int main(int argc, char** argv) {
   if (files.empty()) {
     const auto dir = std::filesystem::path(COTRANSPORT_SOURCE_DIR_FOR_BENCH) / "assets" / "scenarios";
     files = {(dir / "paper-2-box-4-asymmetric.json").string(), (dir / "paper-5-rock-10-uniform.json").string()};
+  }
+  if (effects) {
+    for (const auto& file : files) effects_cost(file, repeat);
+    return 0;
   }
   const auto out_dir = std::filesystem::temp_directory_path() / "cotransport-bench";
   std::filesystem::create_directories(out_dir);

@@ -1,16 +1,17 @@
-#include "app/render/progress_bar.h"
+#include "app/common/progress_bar.h"
 
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 
-namespace cot::render {
+namespace cot {
 
-ProgressBar::ProgressBar(long long total, bool enabled, std::string label)
+ProgressBar::ProgressBar(long long total, bool enabled, std::string label, std::string unit)
     : total_(std::max(1LL, total)),
       shown_(enabled && isatty(STDERR_FILENO) == 1),
       label_(std::move(label)),
+      unit_(std::move(unit)),
       start_(Clock::now()),
       last_draw_(start_) {}
 
@@ -32,9 +33,9 @@ void ProgressBar::update(long long done) {
   char bar[kWidth + 1];
   for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '-';
   bar[kWidth] = '\0';
-  std::fprintf(stderr, "\r%s [%s] %lld/%lld frames  %.1f frames/s  %d:%02d left ", label_.c_str(), bar, done, total_,
-               rate, static_cast<int>(left) / 60, static_cast<int>(left) % 60);
+  std::fprintf(stderr, "\r%s [%s] %lld/%lld %s  %.1f %s/s  %d:%02d left ", label_.c_str(), bar, done, total_,
+               unit_.c_str(), rate, unit_.c_str(), static_cast<int>(left) / 60, static_cast<int>(left) % 60);
   std::fflush(stderr);
 }
 
-}  // namespace cot::render
+}  // namespace cot
