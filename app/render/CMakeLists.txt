@@ -37,6 +37,7 @@ add_library(cotransport_render
   pixel_readback.cpp
   chart.cpp
   error_history.cpp
+  effects_overlay.cpp
   overlay.cpp
   plots.cpp
   stream_remux.cpp

@@ -26,6 +26,8 @@ struct PipelineSettings {
   int samples = 4;
   CameraMode camera = CameraMode::kOverview;
   bool overlay = true;  // off for tests that look at the bare scene
+  // Thrust arrows on an ideal run too (a run with effects always has them).
+  bool thrust_arrows = false;
 };
 
 // Busy time of each stage, in seconds, waits excluded.

@@ -30,7 +30,8 @@ Look parse_look(const std::string& json_text, const std::string& name) {
     throw InputError(name + ": not JSON: " + e.what());
   }
   const JsonNode root(value, "", name);
-  root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target"});
+  root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target", "thrust",
+                      "failed"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});
@@ -40,6 +41,8 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   root.at("floor").expect_object({"grid_color", "cells", "width"});
   root.at("axes").expect_object({"colors", "width"});
   root.at("target").expect_object({"color", "width"});
+  root.at("thrust").expect_object({"color", "clipped_color", "scale_m_per_N", "width", "head"});
+  root.at("failed").expect_object({"off_color", "stuck_color"});
   Look look;
   look.background = colour(root.at("background"));
   look.payload = colour(root.at("payload").at("color"));
@@ -62,7 +65,27 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   look.axes_width = root.at("axes").at("width").positive();
   look.target = colour(root.at("target").at("color"));
   look.target_width = root.at("target").at("width").positive();
+  const JsonNode thrust = root.at("thrust");
+  look.thrust = colour(thrust.at("color"));
+  look.thrust_clipped = colour(thrust.at("clipped_color"));
+  look.thrust_scale = thrust.at("scale_m_per_N").positive();
+  look.thrust_width = thrust.at("width").positive();
+  look.thrust_head = thrust.at("head").positive();
+  look.robot_off = colour(root.at("failed").at("off_color"));
+  look.robot_stuck = colour(root.at("failed").at("stuck_color"));
   return look;
+}
+
+const Colour& robot_colour(const Look& look, RobotState state) {
+  switch (state) {
+    case RobotState::kOff:
+      return look.robot_off;
+    case RobotState::kStuck:
+      return look.robot_stuck;
+    case RobotState::kActive:
+      break;
+  }
+  return look.robot;
 }
 
 const Look& look() {

@@ -9,6 +9,8 @@
 #include <array>
 #include <string>
 
+#include "app/trajectory/trajectory.h"
+
 namespace cot::render {
 
 // A colour as the file writes it ("#rrggbb"), as 0..1 per channel.
@@ -32,7 +34,21 @@ struct Look {
   double axes_width = 0.0;
   Colour target;
   double target_width = 0.0;
+  // Thrust arrows: the applied force from a robot's centre, scale_m_per_N
+  // metres long per newton; clipped ones (the thrust limit cut them) in
+  // their own colour.
+  Colour thrust;
+  Colour thrust_clipped;
+  double thrust_scale = 0.0;  // m per N
+  double thrust_width = 0.0;  // pixels at 720 rows
+  double thrust_head = 0.0;   // arrow head length, pixels at 720 rows
+  // Robots whose thrusters failed, from their fault time on.
+  Colour robot_off;
+  Colour robot_stuck;
 };
+
+// The colour a robot is drawn in, by what its thrusters do.
+const Colour& robot_colour(const Look& look, RobotState state);
 
 // The compiled-in web/look.json, read once.
 const Look& look();

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <string>
+#include <vector>
 
 #include "app/render/look.h"
 
@@ -11,9 +12,6 @@ namespace cot::render {
 namespace {
 
 const cv::Scalar kInk(40, 40, 40);
-
-// A look colour as OpenCV's BGR.
-cv::Scalar bgr_of(const Colour& c) { return cv::Scalar(255.0 * c.z(), 255.0 * c.y(), 255.0 * c.x()); }
 
 std::string format(const char* pattern, double value) {
   char text[64];
@@ -36,7 +34,7 @@ cv::Rect inset_rect(cv::Size size) {
 
 }  // namespace
 
-Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size)
+Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, bool thrust_arrows)
     : trajectory_(trajectory),
       layout_(layout),
       size_(size),
@@ -45,7 +43,8 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
       inset_(inset_rect(size)),
       inset_axes_(cv::Rect(0, 0, inset_.width, inset_.height), trajectory.t.front(),
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
-                  history_.axis_low, history_.axis_high, true, 0.75 * scale_, "|e_o| (m)", "t (s)", "") {
+                  history_.axis_low, history_.axis_high, true, 0.75 * scale_, "|e_o| (m)", "t (s)", ""),
+      effects_(trajectory, thrust_arrows) {
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
   ChartSeries predicted;
@@ -55,12 +54,15 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   predicted.color = bgr_of(look().target);
   predicted.thickness = 1.5;
   predicted.dash = 6.0;
-  inset_axes_.draw_series(inset_background_, predicted);
-  const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
-  const double font = 0.4 * scale_;
-  const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
-  draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
-            bgr_of(look().target));
+  if (trajectory.summary.has_prediction) {
+    inset_axes_.draw_series(inset_background_, predicted);
+    const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
+    const double font = 0.4 * scale_;
+    const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
+    draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
+              bgr_of(look().target));
+  }
+  effects_.draw_fault_times(inset_background_, inset_axes_);
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }
 
@@ -70,21 +72,37 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   const int line = static_cast<int>(34 * scale_);
   const int left = static_cast<int>(18 * scale_);
 
-  // Text panel, top left, on a translucent white box so it reads over the scene.
-  const std::string lines[] = {
+  // Under the text, so that the panel stays readable.
+  effects_.draw_marks(bgr, state, camera, scale_);
+
+  // Text panel, top left, on a translucent white box so it reads over the
+  // scene; the effects' lines below, smaller.
+  std::vector<std::string> lines = {
       trajectory_.title.empty() ? trajectory_.name : trajectory_.title,
       format("t = %.1f s", state.time),
       "|e_o|  = " + metres(state.error_norm),
-      "|e_o*| = " + metres(trajectory_.summary.predicted_error_norm) + " (predicted)",
+      trajectory_.summary.has_prediction
+          ? "|e_o*| = " + metres(trajectory_.summary.predicted_error_norm) + " (predicted)"
+          : "|e_o*|: no prediction",
   };
-  int width = 0;
-  for (const auto& text : lines) width = std::max(width, text_size(text, font, bold).width);
-  const cv::Rect panel(left / 2, left / 2, std::min(width + left, size_.width - left), line * 4 + left / 2);
+  const std::size_t main_lines = lines.size();
+  for (auto& text : effects_.facts(state)) lines.push_back(std::move(text));
+  const double small = 0.75;  // the effects' lines: font and spacing
+  const auto font_of = [&](std::size_t i) { return i == 0 ? 1.1 * font : i < main_lines ? font : small * font; };
+  const auto weight_of = [&](std::size_t i) { return i == 0 ? bold : std::max(1, bold - 1); };
+  int width = 0, height = left / 2;
+  std::vector<int> baselines;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    width = std::max(width, text_size(lines[i], font_of(i), weight_of(i)).width);
+    height += i < main_lines ? line : static_cast<int>(small * line);
+    baselines.push_back(height - line / 4);
+  }
+  const cv::Rect panel(left / 2, left / 2, std::min(width + left, size_.width - left),
+                       std::min(height, size_.height - left));
   cv::Mat area = bgr(panel);
   area.convertTo(area, -1, 0.25, 255 * 0.75);
-  for (int i = 0; i < 4; ++i)
-    draw_text(bgr, lines[i], {left, left / 2 + line * (i + 1) - line / 4}, i == 0 ? 1.1 * font : font, kInk,
-              i == 0 ? bold : std::max(1, bold - 1));
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    draw_text(bgr, lines[i], {left, baselines[i]}, font_of(i), kInk, weight_of(i));
 
   // Inset: |e_o| so far, and a dot at now.
   cv::Mat inset = bgr(inset_);
@@ -126,6 +144,14 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   }
   draw_text(bgr, "grid " + format("%g", layout_.grid_spacing) + " m",
             {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk, 1);
+  if (effects_.arrows()) {
+    // The arrows' scale, and their two colours.
+    const cv::Point at(left, size_.height - static_cast<int>(40 * scale_));
+    const std::string label = thrust_scale_label() + ", ";
+    draw_text(bgr, label, at, 0.5 * scale_, bgr_of(look().thrust), 1);
+    draw_text(bgr, "clipped", {at.x + text_size(label, 0.5 * scale_).width, at.y}, 0.5 * scale_,
+              bgr_of(look().thrust_clipped), 1);
+  }
 }
 
 }  // namespace cot::render

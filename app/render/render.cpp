@@ -76,6 +76,7 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     settings.height = options.height;
     settings.samples = options.samples;
     settings.camera = options.camera;
+    settings.thrust_arrows = options.thrust_arrows;
 
     std::optional<VideoEncoder> encoder;
     if (options.video) {

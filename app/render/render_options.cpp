@@ -35,6 +35,7 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
       {"--fps", "N", "video frames per second (default 30)"},
       {"--speed", "X", "simulated seconds per video second (default 10: a 200 s run plays in 20 s)"},
       {"--camera", "MODE", "overview (fixed, framed on the whole run; default) or follow (moves with the payload)"},
+      {"--thrust-arrows", "", "draw thrust arrows on a run without robot effects too (a run with effects has them)"},
       {"--samples", "N", "multisampling, samples per pixel (default 4; 1 turns it off)"},
       {"--codec", "CODEC", "auto (H.264 in MP4, else VP9 in WebM; default), h264 or vp9"},
       {"--egl-device", "N", "EGL device to render on (default: $COTRANSPORT_EGL_DEVICE, else the first that works)"},
@@ -50,6 +51,8 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
     options.snapshot = true;
   } else if (name == "--plots") {
     options.plots = true;
+  } else if (name == "--thrust-arrows") {
+    options.thrust_arrows = true;
   } else if (name == "--quiet") {
     options.quiet = true;
   } else if (name == "--size") {

@@ -31,6 +31,9 @@ struct RenderOptions {
   // Simulated seconds per second of video: a 200 s run plays in 20 s.
   double speed = 10.0;
   CameraMode camera = CameraMode::kOverview;
+  // Thrust arrows on a run without robot effects too; a run with effects
+  // always has them (docs/rendering.md#robot-effects).
+  bool thrust_arrows = false;
   // Multisampling: samples per pixel (1 turns it off).
   int samples = 4;
   VideoCodec codec = VideoCodec::kAuto;

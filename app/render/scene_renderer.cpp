@@ -413,8 +413,8 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   for (std::size_t i = 0; i < state.robot_positions.size(); ++i) {
     const Vec3& centre = state.robot_positions[i];
     Eigen::Affine3d cube = Eigen::Affine3d::Identity();
-    cube.translate(centre).rotate(R_WP).scale(size);
-    draw_solid(r.cube, cube, l.robot);
+    cube.translate(centre).rotate(R_WP * robot_rotation(geometry, i)).scale(size);
+    draw_solid(r.cube, cube, robot_colour(l, state.robot_state(i)));
     if (i >= geometry.robot_grips.size() || !geometry.robot_grips[i]) continue;
     // The arm: a rod from the robot's centre to its grip point, and a small
     // gripper block there.

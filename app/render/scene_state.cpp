@@ -51,7 +51,18 @@ SceneState sample_scene(const Trajectory& trajectory, double time) {
   state.robot_positions.resize(r0.size());
   for (std::size_t i = 0; i < r0.size(); ++i) state.robot_positions[i] = (1.0 - s) * r0[i] + s * r1[i];
   state.error_norm = (state.p_WO - trajectory.target).norm();
+  const std::size_t held = k0;  // the frame at or before `time`
+  if (held < trajectory.robot_forces.size()) state.robot_forces = trajectory.robot_forces[held];
+  if (held < trajectory.robot_states.size())
+    for (const auto value : trajectory.robot_states[held]) state.robot_states.push_back(static_cast<RobotState>(value));
+  if (held < trajectory.robot_clipped.size())
+    for (const auto value : trajectory.robot_clipped[held]) state.robot_clipped.push_back(value != 0);
   return state;
+}
+
+Eigen::Matrix3d robot_rotation(const TeamGeometry& geometry, std::size_t i) {
+  if (i >= geometry.robot_orientations.size()) return Eigen::Matrix3d::Identity();
+  return geometry.robot_orientations[i].normalized().toRotationMatrix();
 }
 
 double team_radius(const Trajectory& trajectory) {

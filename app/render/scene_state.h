@@ -15,10 +15,24 @@ struct SceneState {
   Vec3 p_WO = Vec3::Zero();                                // payload centre of mass O
   std::vector<Vec3> robot_positions;                       // robot centres, world
   double error_norm = 0.0;                                 // |e_o| = |x_o − x_d|
+  // As recorded at the last frame at or before `time` (the force is held
+  // between control updates, a state changes at one): the applied force
+  // (world), and with robot effects each robot's state and whether its
+  // thrust was clipped (empty without effects).
+  std::vector<Vec3> robot_forces;
+  std::vector<RobotState> robot_states;
+  std::vector<bool> robot_clipped;
   // Frames [0, path_frames) of the trajectory lie at or before `time`: the
   // part of the centre-of-mass path drawn so far.
   std::size_t path_frames = 0;
+
+  RobotState robot_state(std::size_t i) const { return i < robot_states.size() ? robot_states[i] : RobotState::kActive; }
+  bool clipped(std::size_t i) const { return i < robot_clipped.size() && robot_clipped[i]; }
 };
+
+// Robot i's frame B_i in the payload frame P (identity unless the scenario
+// turns it).
+Eigen::Matrix3d robot_rotation(const TeamGeometry& geometry, std::size_t i);
 
 // Interpolates linearly between the two frames around `time` (positions
 // lerped, the orientation slerped), clamped to the trajectory's time span.

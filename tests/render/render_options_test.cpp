@@ -16,6 +16,7 @@ TEST(RenderOptions, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(o.speed, 10.0);
   EXPECT_EQ(o.samples, 4);
   EXPECT_EQ(o.egl_device, -1);
+  EXPECT_FALSE(o.thrust_arrows);
 }
 
 TEST(RenderOptions, ParsesEachOption) {
@@ -31,6 +32,7 @@ TEST(RenderOptions, ParsesEachOption) {
   apply_render_option(o, "--snapshot", "");
   apply_render_option(o, "--plots", "");
   apply_render_option(o, "--quiet", "");
+  apply_render_option(o, "--thrust-arrows", "");
   EXPECT_EQ(o.width, 640);
   EXPECT_EQ(o.height, 480);
   EXPECT_EQ(o.fps, 24);
@@ -40,7 +42,7 @@ TEST(RenderOptions, ParsesEachOption) {
   EXPECT_EQ(o.codec, VideoCodec::kVp9);
   EXPECT_EQ(o.egl_device, 1);
   EXPECT_FALSE(o.video);
-  EXPECT_TRUE(o.snapshot && o.plots && o.quiet);
+  EXPECT_TRUE(o.snapshot && o.plots && o.quiet && o.thrust_arrows);
 }
 
 TEST(RenderOptions, EverySpecIsUnderstood) {
