@@ -34,8 +34,7 @@ double pixels_per_metre(const Camera& camera, const Vec3& p, const cv::Size& siz
 
 // A shaft and a filled head; the head is `head` pixels long, or less on a
 // short arrow, so that a small force still reads as an arrow.
-void draw_arrow(cv::Mat& bgr, cv::Point2d from, cv::Point2d to, const cv::Scalar& colour, int thickness,
-                double head) {
+void draw_arrow(cv::Mat& bgr, cv::Point2d from, cv::Point2d to, const cv::Scalar& colour, int thickness, double head) {
   const cv::Point2d along = to - from;
   const double length = std::hypot(along.x, along.y);
   if (length < 1.0) return;

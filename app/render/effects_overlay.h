@@ -35,7 +35,7 @@ struct ThrustArrow {
 
 std::vector<ThrustArrow> thrust_arrows(const SceneState& state);
 
-// "thrust arrows: 1 N = 0.5 m".
+// "thrust arrows: 1 N = 1 m".
 std::string thrust_scale_label();
 
 // Text for the overlay: non-ASCII characters of the trajectory's prose

@@ -67,11 +67,10 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
   const auto start = Clock::now();
   const double aspect = static_cast<double>(settings.width) / settings.height;
   SceneRenderer renderer(trajectory, settings.width, settings.height, settings.samples);
-  const std::optional<Overlay> overlay = settings.overlay
-                                             ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
-                                                                      cv::Size(settings.width, settings.height),
-                                                                      settings.thrust_arrows)
-                                             : std::nullopt;
+  const std::optional<Overlay> overlay =
+      settings.overlay ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
+                                                cv::Size(settings.width, settings.height), settings.thrust_arrows)
+                       : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();
   const Camera overview = overview_camera(

@@ -30,8 +30,8 @@ Look parse_look(const std::string& json_text, const std::string& name) {
     throw InputError(name + ": not JSON: " + e.what());
   }
   const JsonNode root(value, "", name);
-  root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target", "thrust",
-                      "failed"});
+  root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target",
+                      "thrust", "failed"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});

@@ -26,7 +26,9 @@ struct SceneState {
   // part of the centre-of-mass path drawn so far.
   std::size_t path_frames = 0;
 
-  RobotState robot_state(std::size_t i) const { return i < robot_states.size() ? robot_states[i] : RobotState::kActive; }
+  RobotState robot_state(std::size_t i) const {
+    return i < robot_states.size() ? robot_states[i] : RobotState::kActive;
+  }
   bool clipped(std::size_t i) const { return i < robot_clipped.size() && robot_clipped[i]; }
 };
 

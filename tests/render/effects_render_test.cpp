@@ -38,8 +38,7 @@ struct Rendered {
   std::vector<SceneState> states;
 };
 
-Rendered render(const EglContext& context, const Trajectory& trajectory, const FrameSchedule& schedule,
-                bool overlay) {
+Rendered render(const EglContext& context, const Trajectory& trajectory, const FrameSchedule& schedule, bool overlay) {
   PipelineSettings settings;
   settings.width = kWidth;
   settings.height = kHeight;
@@ -141,7 +140,7 @@ TEST(EffectsOverlay, ArrowsOnRunsWithEffectsAndOnIdealRunsOnlyWhenAsked) {
   EXPECT_FALSE(draws_thrust_arrows(test::box_team_trajectory(), false));
   EXPECT_TRUE(draws_thrust_arrows(test::box_team_trajectory(), true));
   EXPECT_TRUE(draws_thrust_arrows(test::effects_team_trajectory(), false));
-  EXPECT_EQ(thrust_scale_label(), "thrust arrows: 1 N = 0.5 m") << "the look's scale changed: update docs/rendering.md";
+  EXPECT_EQ(thrust_scale_label(), "thrust arrows: 1 N = 1 m") << "the look's scale changed: update docs/rendering.md";
 }
 
 TEST(EffectsOverlay, ArrowsRunFromTheCentreAlongTheAppliedForceAtTheLookScale) {
