@@ -37,11 +37,11 @@ add_library(cotransport_render
   pixel_readback.cpp
   chart.cpp
   error_history.cpp
+  effects_overlay.cpp
   overlay.cpp
   plots.cpp
   stream_remux.cpp
   video_encoder.cpp
-  progress_bar.cpp
   frame_pipeline.cpp
   render.cpp
 )
