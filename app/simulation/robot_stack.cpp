@@ -13,8 +13,10 @@ std::optional<FaultSpec> fault_of(std::size_t robot, const std::vector<FaultSpec
 }  // namespace
 
 RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
-                       long long delay_steps)
-    : R_PB_(scenario.robot_rotation(index)),
+                       long long delay_steps, bool keep_record)
+    : turned_(scenario.robots.at(index).orientation.has_value()),
+      keep_record_(keep_record),
+      R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
       controller_(std::move(controller)),
       actuator_(scenario.thrust_limit, fault_of(index, scenario.faults)) {}
@@ -22,16 +24,16 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
   const controllers::Force u = controller_->compute(sensor_.sense(time, target));
   commanded_W_ = Vec3(u[0], u[1], u[2]);
-  actuator_.update(time, commanded_W_, R_WP * R_PB_);
-  if (actuator_.state() != RobotState::kActive) return;
+  actuator_.update(time, commanded_W_, attitude(R_WP));
+  if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;
   record_.peak_B = record_.peak_B.cwiseMax(actuator_.thrust_B().cwiseAbs());
 }
 
 Vec3 RobotStack::step_force(const Mat3& R_WP, double dt) {
-  const Vec3 f = actuator_.step_force(R_WP * R_PB_);
-  record_.impulse += f.norm() * dt;
+  const Vec3 f = actuator_.step_force(attitude(R_WP));
+  if (keep_record_) record_.impulse += f.norm() * dt;
   return f;
 }
 

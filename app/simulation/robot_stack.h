@@ -22,10 +22,11 @@ struct ThrustRecord {
 
 class RobotStack {
  public:
-  // `R_PB`: the robot's frame in the payload frame. `delay_steps`: the
-  // sensing delay in physics steps.
+  // `delay_steps`: the sensing delay in physics steps. `keep_record`: keep
+  // the thrust record (only runs with effects report it; the ideal model's
+  // loop skips the bookkeeping).
   RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
-             long long delay_steps);
+             long long delay_steps, bool keep_record);
 
   // Every physics step, first: the robot's true state (world frame).
   void observe(const Vec3& position, const Vec3& velocity) { sensor_.observe(position, velocity); }
@@ -40,6 +41,11 @@ class RobotStack {
   const ThrustRecord& record() const { return record_; }
 
  private:
+  // R_WB; most robots are not turned, and R_WP·I would cost 27 multiplications a step.
+  Mat3 attitude(const Mat3& R_WP) const { return turned_ ? Mat3(R_WP * R_PB_) : R_WP; }
+
+  bool turned_;
+  bool keep_record_;
   Mat3 R_PB_;
   RobotSensor sensor_;
   std::unique_ptr<controllers::Controller> controller_;

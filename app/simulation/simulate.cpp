@@ -195,10 +195,11 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   const long long period = scenario.control_rate ? whole_steps(1.0 / *scenario.control_rate, dt) : 1;
   const long long delay = scenario.sensing ? whole_steps(scenario.sensing->delay, dt) : 0;
   const std::size_t n = scenario.robots.size();
+  const bool effects = !effects_in_force(scenario).empty();
   std::vector<RobotStack> robots;
   robots.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) robots.emplace_back(i, scenario, make_controller(scenario.controller), delay);
-  const bool effects = !effects_in_force(scenario).empty();
+  for (std::size_t i = 0; i < n; ++i)
+    robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
 
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);
