@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -110,6 +111,55 @@ double nice_step(double raw) {
   for (const double f : {5.0, 2.0, 1.0})
     if (f * decade <= raw) return f * decade;
   return decade;
+}
+
+using PixelRect = SceneRenderer::PixelRect;
+
+// The pixels that the convex hull of `points` can cover through `camera`,
+// padded for lines, which reach a few pixels past their ends' projections;
+// none when a point is behind the camera (the hull's projection is then not
+// the points' bounding box).
+std::optional<PixelRect> projected_rect(const std::vector<Vec3>& points, const Camera& camera, int width, int height) {
+  double x0 = width, y0 = height, x1 = 0.0, y1 = 0.0;
+  for (const Vec3& p : points) {
+    const Eigen::Vector3d q = camera.project(p, width, height);
+    if (q.z() <= camera.near_plane) return std::nullopt;
+    x0 = std::min(x0, q.x());
+    y0 = std::min(y0, q.y());
+    x1 = std::max(x1, q.x());
+    y1 = std::max(y1, q.y());
+  }
+  const double pad = 4.0 * std::max(1.0, height / 720.0);
+  const int left = std::max(0, static_cast<int>(std::floor(x0 - pad)));
+  const int top = std::max(0, static_cast<int>(std::floor(y0 - pad)));
+  const int right = std::min(width, static_cast<int>(std::ceil(x1 + pad)));
+  const int bottom = std::min(height, static_cast<int>(std::ceil(y1 + pad)));
+  if (right <= left || bottom <= top) return PixelRect{};
+  return PixelRect{left, top, right - left, bottom - top};
+}
+
+bool is_empty(const PixelRect& r) { return r.width <= 0 || r.height <= 0; }
+
+// The smallest rect holding both.
+PixelRect united(const PixelRect& a, const PixelRect& b) {
+  if (is_empty(a)) return b;
+  if (is_empty(b)) return a;
+  const int left = std::min(a.x, b.x), top = std::min(a.y, b.y);
+  const int right = std::max(a.x + a.width, b.x + b.width), bottom = std::max(a.y + a.height, b.y + b.height);
+  return {left, top, right - left, bottom - top};
+}
+
+PixelRect intersected(const PixelRect& a, const PixelRect& b) {
+  const int left = std::max(a.x, b.x), top = std::max(a.y, b.y);
+  const int right = std::min(a.x + a.width, b.x + b.width), bottom = std::min(a.y + a.height, b.y + b.height);
+  if (right <= left || bottom <= top) return {};
+  return {left, top, right - left, bottom - top};
+}
+
+// The corners of the axis-aligned cube of half edge `half` about `centre`.
+void add_cube_corners(std::vector<Vec3>& points, const Vec3& centre, double half) {
+  for (int i = 0; i < 8; ++i)
+    points.push_back(centre + half * Vec3(i & 1 ? 1.0 : -1.0, i & 2 ? 1.0 : -1.0, i & 4 ? 1.0 : -1.0));
 }
 
 // "0x8CD6": OpenGL's headers write its enum values in hex.
@@ -245,7 +295,9 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
                      uniform_location(line, "line", "u_half_width"), uniform_location(line, "line", "u_color"),
                      uniform_location(line, "line", "u_dash")};
 
-  r.payload = upload_mesh(payload_mesh(trajectory.geometry.payload_parts));
+  const Mesh payload = payload_mesh(trajectory.geometry.payload_parts);
+  for (const Eigen::Vector3f& p : payload.positions) payload_box_.extend(p.cast<double>());
+  r.payload = upload_mesh(payload);
   r.cube = upload_mesh(box_mesh(Vec3::Ones()));
   r.cylinder = upload_mesh(cylinder_mesh(1.0, 1.0, 2, 16));
 
@@ -327,27 +379,49 @@ SceneRenderer::~SceneRenderer() = default;
 
 SceneRenderer::PixelRect SceneRenderer::content_rect(const Camera& camera) const {
   const PixelRect whole{0, 0, width_, height_};
-  double x0 = width_, y0 = height_, x1 = 0.0, y1 = 0.0;
-  for (const Vec3& p : extent_) {
-    const Eigen::Vector3d q = camera.project(p, width_, height_);
-    if (q.z() <= camera.near_plane) return whole;  // the hull's projection is not the points' bounding box
-    x0 = std::min(x0, q.x());
-    y0 = std::min(y0, q.y());
-    x1 = std::max(x1, q.x());
-    y1 = std::max(y1, q.y());
+  const std::optional<PixelRect> rect = projected_rect(extent_, camera, width_, height_);
+  return rect && !is_empty(*rect) ? *rect : whole;
+}
+
+std::vector<Vec3> SceneRenderer::moving_extent(const SceneState& state, std::size_t path_from) const {
+  std::vector<Vec3> points;
+  for (int i = 0; i < 8; ++i)
+    points.push_back(state.X_WP * payload_box_.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  const auto& geometry = trajectory_.geometry;
+  const double size = geometry.robot_size;
+  // Cubes about the robots and the grip points hold them in any orientation,
+  // the arms between them, and the gripper blocks or the arms' ends there.
+  const double gripper_reach = size * std::max(0.5 * std::sqrt(3.0) * look().gripper_edge, look().arm_radius);
+  for (std::size_t i = 0; i < state.robot_positions.size(); ++i) {
+    add_cube_corners(points, state.robot_positions[i], 0.5 * std::sqrt(3.0) * size);
+    if (i < geometry.robot_grips.size() && geometry.robot_grips[i])
+      add_cube_corners(points, state.X_WP * *geometry.robot_grips[i], gripper_reach);
   }
-  // Lines reach a few pixels past their ends' projections.
-  const double pad = 4.0 * std::max(1.0, height_ / 720.0);
-  const int left = std::max(0, static_cast<int>(std::floor(x0 - pad)));
-  const int top = std::max(0, static_cast<int>(std::floor(y0 - pad)));
-  const int right = std::min(width_, static_cast<int>(std::ceil(x1 + pad)));
-  const int bottom = std::min(height_, static_cast<int>(std::ceil(y1 + pad)));
-  if (right <= left || bottom <= top) return whole;
-  return {left, top, right - left, bottom - top};
+  for (std::size_t k = path_from; k < state.path_frames; ++k) points.push_back(trajectory_.payload_position[k]);
+  return points;
 }
 
 void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   Resources& r = *gl_;
+  // Upside down (see the header), so y is negated after projection.
+  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
+  flip(1, 1) = -1.0;
+  const Eigen::Matrix4d projected = flip * camera.projection() * camera.view();
+  const Eigen::Matrix4f view_projection = projected.cast<float>();
+
+  // What to draw and resolve: the part of the frame the scene can reach, or
+  // through an unchanged camera only what moved since the last frame. The
+  // resolve is most of the cost of a frame on llvmpipe, and a team in
+  // overview covers a small part of it. Without multisampling the drawn
+  // image is the one read back, and it is cleared whole.
+  const PixelRect content = content_rect(camera);
+  const bool same_view = r.resolve_fbo && drawn_ && drawn_->view_projection == projected && resolved_ == content &&
+                         state.path_frames >= drawn_->path_frames;
+  const std::size_t path_from = same_view && drawn_->path_frames > 0 ? drawn_->path_frames - 1 : 0;
+  const std::optional<PixelRect> moving = projected_rect(moving_extent(state, path_from), camera, width_, height_);
+  const PixelRect changed = same_view && moving ? intersected(united(*moving, drawn_->moving), content) : content;
+  drawn_ = Drawn{projected, moving ? *moving : content, state.path_frames};
+
   // The whole buffer is cleared: on llvmpipe a full clear takes a fast path
   // that a scissored one misses.
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo.get());
@@ -357,11 +431,10 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);
-
-  // Upside down (see the header), so y is negated after projection.
-  Eigen::Matrix4d flip = Eigen::Matrix4d::Identity();
-  flip(1, 1) = -1.0;
-  const Eigen::Matrix4f view_projection = (flip * camera.projection() * camera.view()).cast<float>();
+  // Rows are stored top-down (the image is drawn upside down), so a rect
+  // counted from the top is also counted from OpenGL's window origin.
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(changed.x, changed.y, changed.width, changed.height);
 
   // Lines: grid, axes, target drop line, and the path so far.
   glUseProgram(r.line.get());
@@ -431,24 +504,20 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     gripper.translate(grip).rotate(R_WP).scale(l.gripper_edge * size);
     draw_solid(r.cube, gripper, l.gripper);
   }
+  glDisable(GL_SCISSOR_TEST);
   check_gl("drawing the scene");
 
   if (r.resolve_fbo) {
-    // Resolving costs in proportion to area, and on a CPU rasterizer it is
-    // the largest part of a frame: only the part of the frame the scene can
-    // reach is resolved. Rows are stored top-down (the image is drawn upside
-    // down), so a rect counted from the top is also counted from OpenGL's
-    // window origin.
-    const PixelRect rect = content_rect(camera);
+    // Resolving costs in proportion to area: only what was drawn is resolved.
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.draw_fbo.get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo.get());
-    if (!(rect == resolved_)) {
+    if (!(content == resolved_)) {
       // Outside the new rect the resolved image must be background.
       glClear(GL_COLOR_BUFFER_BIT);
-      resolved_ = rect;
+      resolved_ = content;
     }
-    const int x1 = rect.x + rect.width, y1 = rect.y + rect.height;
-    glBlitFramebuffer(rect.x, rect.y, x1, y1, rect.x, rect.y, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    const int x1 = changed.x + changed.width, y1 = changed.y + changed.height;
+    glBlitFramebuffer(changed.x, changed.y, x1, y1, changed.x, changed.y, x1, y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo.get());
     check_gl("resolving the multisampled framebuffer");
   } else {

@@ -11,6 +11,7 @@
 // trajectory.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "app/render/camera.h"
@@ -44,6 +45,12 @@ class SceneRenderer {
   // as GL_READ_FRAMEBUFFER, rows top to bottom in memory order (the image is
   // drawn upside down so that OpenGL's bottom-up rows come out top-down
   // without a flip per frame), RGBA.
+  //
+  // Through the same camera as the frame before, only the part of the frame
+  // that can have changed is drawn and resolved (the team where it was and
+  // where it is, and the path drawn since); the rest of the resolved image
+  // is the previous frame's. Whatever draw() draws that moves must therefore
+  // lie inside moving_extent().
   void draw(const SceneState& state, const Camera& camera);
 
   const SceneLayout& layout() const { return layout_; }
@@ -55,6 +62,10 @@ class SceneRenderer {
   // The part of the frame that anything drawn can cover through `camera`
   // (the whole frame when some of the scene is behind the camera).
   PixelRect content_rect(const Camera& camera) const;
+  // Points whose convex hull holds everything of `state` that moves from
+  // frame to frame: the payload, the robots, their arms and grippers, and
+  // the path from frame `path_from` of the trajectory on.
+  std::vector<Vec3> moving_extent(const SceneState& state, std::size_t path_from) const;
   int width() const { return width_; }
   int height() const { return height_; }
 
@@ -63,8 +74,17 @@ class SceneRenderer {
   const Trajectory& trajectory_;
   int width_, height_;
   SceneLayout layout_;
-  std::vector<Vec3> extent_;  // points whose convex hull holds everything drawn
-  PixelRect resolved_;        // content_rect of the last resolve, outside which the resolved image is background
+  std::vector<Vec3> extent_;         // points whose convex hull holds everything drawn
+  Eigen::AlignedBox3d payload_box_;  // the payload's mesh, in its frame P
+  PixelRect resolved_;               // content_rect of the last resolve, outside which the resolved image is background
+  // The previous frame, to draw only what changed since: its camera, the
+  // part of the image its moving parts covered, and its path length.
+  struct Drawn {
+    Eigen::Matrix4d view_projection = Eigen::Matrix4d::Zero();
+    PixelRect moving;
+    std::size_t path_frames = 0;
+  };
+  std::optional<Drawn> drawn_;
   std::unique_ptr<Resources> gl_;
 };
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <stdexcept>
@@ -76,6 +77,57 @@ TEST_F(PipelineTest, RunsAgainAfterAFailure) {
   long long frames = 0;
   render_frames(*context_, trajectory, small_frames(), schedule, [&](const cv::Mat&, long long) { ++frames; });
   EXPECT_EQ(frames, 20);
+}
+
+// The box team moved off its straight line by 1.5 m sin(3πs) along z at
+// fraction s of the run: back on the line at s = 0, 1/3, 2/3 and 1.
+Trajectory looping(Trajectory trajectory) {
+  const double duration = trajectory.t.back() - trajectory.t.front();
+  for (std::size_t k = 0; k < trajectory.t.size(); ++k) {
+    const Vec3 off = 1.5 * std::sin(3.0 * M_PI * (trajectory.t[k] - trajectory.t.front()) / duration) * Vec3::UnitZ();
+    trajectory.payload_position[k] += off;
+    for (Vec3& robot : trajectory.robot_positions[k]) robot += off;
+  }
+  return trajectory;
+}
+
+TEST_F(PipelineTest, EachFrameIsExactlyASingleRenderAtItsTime) {
+  // Through an unchanged camera the renderer draws and resolves only what
+  // moved since the frame before (scene_renderer.h); anything it missed
+  // would leave a trail of the team, or a piece of it or of the path
+  // missing, in the frames after. The overview camera stays put, the follow
+  // camera moves every frame. In 40 frames the team moves by less than its
+  // size from one to the next; in 4 frames of the looping run it is on the
+  // straight line in each, and the path drawn in between is far from it.
+  const Trajectory straight = test::box_team_trajectory();
+  const Trajectory loops = looping(straight);
+  struct Case {
+    const Trajectory* trajectory;
+    CameraMode camera;
+    long long frames;
+    const char* name;
+  };
+  for (const Case& c : {Case{&straight, CameraMode::kOverview, 40, "overview, 40 frames"},
+                        Case{&loops, CameraMode::kOverview, 4, "overview, looping, 4 frames"},
+                        Case{&straight, CameraMode::kFollow, 40, "follow, 40 frames"}}) {
+    const FrameSchedule schedule{c.frames, c.trajectory->t.front(), c.trajectory->t.back()};
+    PipelineSettings settings = small_frames();
+    settings.camera = c.camera;
+    settings.overlay = false;
+    std::vector<cv::Mat> frames;
+    render_frames(*context_, *c.trajectory, settings, schedule,
+                  [&](const cv::Mat& bgr, long long) { frames.push_back(bgr.clone()); });
+    ASSERT_EQ(static_cast<long long>(frames.size()), schedule.count);
+    for (const long long k : {1LL, 2LL, c.frames / 2, c.frames - 1}) {
+      cv::Mat single;
+      render_frames(*context_, *c.trajectory, settings, FrameSchedule{1, schedule.time_of(k), schedule.time_of(k)},
+                    [&](const cv::Mat& bgr, long long) { bgr.copyTo(single); });
+      cv::Mat diff;
+      cv::absdiff(frames[static_cast<std::size_t>(k)], single, diff);
+      EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0)
+          << "frame " << k << " (" << c.name << ") differs from a render of its time alone";
+    }
+  }
 }
 
 // Per-channel absolute difference of two BGR images, after 2×2 averaging
