@@ -413,8 +413,8 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   // through an unchanged camera only what moved since the last frame. The
   // resolve is most of the cost of a frame on llvmpipe, and a team in
   // overview covers a small part of it. Without multisampling the drawn
-  // image is the one read back, and it is cleared whole.
-  const PixelRect content = content_rect(camera);
+  // image is the one read back, and it is drawn whole.
+  const PixelRect content = r.resolve_fbo ? content_rect(camera) : PixelRect{0, 0, width_, height_};
   const bool same_view = r.resolve_fbo && drawn_ && drawn_->view_projection == projected && resolved_ == content &&
                          state.path_frames >= drawn_->path_frames;
   const std::size_t path_from = same_view && drawn_->path_frames > 0 ? drawn_->path_frames - 1 : 0;
@@ -422,19 +422,21 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   const PixelRect changed = same_view && moving ? intersected(united(*moving, drawn_->moving), content) : content;
   drawn_ = Drawn{projected, moving ? *moving : content, state.path_frames};
 
-  // The whole buffer is cleared: on llvmpipe a full clear takes a fast path
-  // that a scissored one misses.
+  // Only the changed part is cleared, since only it is resolved: on
+  // llvmpipe a scissored clear costs about 2.5 times a whole one per pixel
+  // (a whole one takes a fast path), but the changed part of an overview
+  // is a small part of the frame.
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo.get());
   glViewport(0, 0, width_, height_);
   const Look& l = look();
   glClearColor(l.background.x(), l.background.y(), l.background.z(), 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDisable(GL_CULL_FACE);
   // Rows are stored top-down (the image is drawn upside down), so a rect
   // counted from the top is also counted from OpenGL's window origin.
   glEnable(GL_SCISSOR_TEST);
   glScissor(changed.x, changed.y, changed.width, changed.height);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
 
   // Lines: grid, axes, target drop line, and the path so far.
   glUseProgram(r.line.get());

@@ -13,6 +13,7 @@
 #include "app/render/bounded_queue.h"
 #include "app/render/frame_pipeline.h"
 #include "app/render/joining_thread.h"
+#include "app/render/look.h"
 #include "app/render/render.h"
 #include "tests/render/render_test_support.h"
 
@@ -99,20 +100,24 @@ TEST_F(PipelineTest, EachFrameIsExactlyASingleRenderAtItsTime) {
   // camera moves every frame. In 40 frames the team moves by less than its
   // size from one to the next; in 4 frames of the looping run it is on the
   // straight line in each, and the path drawn in between is far from it.
+  // Without multisampling the drawn image is the one read back.
   const Trajectory straight = test::box_team_trajectory();
   const Trajectory loops = looping(straight);
   struct Case {
     const Trajectory* trajectory;
     CameraMode camera;
     long long frames;
+    int samples;
     const char* name;
   };
-  for (const Case& c : {Case{&straight, CameraMode::kOverview, 40, "overview, 40 frames"},
-                        Case{&loops, CameraMode::kOverview, 4, "overview, looping, 4 frames"},
-                        Case{&straight, CameraMode::kFollow, 40, "follow, 40 frames"}}) {
+  for (const Case& c : {Case{&straight, CameraMode::kOverview, 40, 4, "overview, 40 frames"},
+                        Case{&loops, CameraMode::kOverview, 4, 4, "overview, looping, 4 frames"},
+                        Case{&straight, CameraMode::kFollow, 40, 4, "follow, 40 frames"},
+                        Case{&straight, CameraMode::kOverview, 10, 1, "overview, 10 frames, no multisampling"}}) {
     const FrameSchedule schedule{c.frames, c.trajectory->t.front(), c.trajectory->t.back()};
     PipelineSettings settings = small_frames();
     settings.camera = c.camera;
+    settings.samples = c.samples;
     settings.overlay = false;
     std::vector<cv::Mat> frames;
     render_frames(*context_, *c.trajectory, settings, schedule,
@@ -126,6 +131,13 @@ TEST_F(PipelineTest, EachFrameIsExactlyASingleRenderAtItsTime) {
       cv::absdiff(frames[static_cast<std::size_t>(k)], single, diff);
       EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0)
           << "frame " << k << " (" << c.name << ") differs from a render of its time alone";
+      // The corner is outside the scene, where only the clear colour goes.
+      const Colour& background = look().background;
+      const cv::Vec3b expected(static_cast<uchar>(std::lround(255 * background.z())),
+                               static_cast<uchar>(std::lround(255 * background.y())),
+                               static_cast<uchar>(std::lround(255 * background.x())));
+      EXPECT_EQ(frames[static_cast<std::size_t>(k)].at<cv::Vec3b>(0, 0), expected)
+          << "frame " << k << " (" << c.name << "): the corner is not the background";
     }
   }
 }
