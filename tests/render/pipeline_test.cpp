@@ -101,7 +101,14 @@ TEST_F(PipelineTest, EachFrameIsExactlyASingleRenderAtItsTime) {
   // size from one to the next; in 4 frames of the looping run it is on the
   // straight line in each, and the path drawn in between is far from it.
   // Without multisampling the drawn image is the one read back.
-  const Trajectory straight = test::box_team_trajectory();
+  // The robots push, in directions that turn as the team moves, so that
+  // whatever the video draws of the forces moves too.
+  Trajectory straight = test::box_team_trajectory();
+  for (std::size_t k = 0; k < straight.t.size(); ++k)
+    for (std::size_t i = 0; i < straight.robot_forces[k].size(); ++i) {
+      const double angle = 0.3 * static_cast<double>(k) + static_cast<double>(i);
+      straight.robot_forces[k][i] = Vec3(std::cos(angle), std::sin(angle), 0.5);
+    }
   const Trajectory loops = looping(straight);
   struct Case {
     const Trajectory* trajectory;
