@@ -9,16 +9,20 @@ RobotSensor::RobotSensor(const SensingSpec& spec, long long delay_steps, std::si
       random_({spec.seed, robot_index}) {}
 
 void RobotSensor::observe(const Vec3& position, const Vec3& velocity) {
-  history_[static_cast<std::size_t>(observed_ % static_cast<long long>(history_.size()))] = {position, velocity};
-  ++observed_;
+  history_[next_] = {position, velocity};
+  // Counted, not taken modulo the ring's size: a division per robot and step
+  // was a tenth of the loop's overhead.
+  if (++next_ == history_.size()) {
+    next_ = 0;
+    wrapped_ = true;
+  }
 }
 
 controllers::RobotSensing RobotSensor::sense(double time, const Vec3& target) {
-  const long long delay = static_cast<long long>(history_.size()) - 1;
-  const long long newest = observed_ - 1;
-  // Before t = delay the ring has not wrapped: slot 0 still holds the initial state.
-  const long long index = newest >= delay ? (newest - delay) % static_cast<long long>(history_.size()) : 0;
-  const Sample& s = history_[static_cast<std::size_t>(index)];
+  // The ring holds the last delay + 1 states; once full, the oldest (the
+  // state from `delay` ago) is the slot written next. Before t = delay it
+  // has not wrapped, and slot 0 still holds the initial state.
+  const Sample& s = history_[wrapped_ ? next_ : 0];
   const Vec3 position = noisy(s.position, position_sigma_);
   const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
   controllers::RobotSensing sensing;

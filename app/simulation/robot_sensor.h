@@ -31,7 +31,8 @@ class RobotSensor {
   Vec3 noisy(const Vec3& value, double sigma);
 
   std::vector<Sample> history_;  // ring of the last delay_steps + 1 states
-  long long observed_ = 0;
+  std::size_t next_ = 0;         // the slot observe() writes next
+  bool wrapped_ = false;         // every slot has been written
   double position_sigma_;
   double velocity_sigma_;
   Random random_;

@@ -24,7 +24,10 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
   const controllers::Force u = controller_->compute(sensor_.sense(time, target));
   commanded_W_ = Vec3(u[0], u[1], u[2]);
-  actuator_.update(time, commanded_W_, attitude(R_WP));
+  if (turned_)
+    actuator_.update(time, commanded_W_, R_WP * R_PB_);
+  else
+    actuator_.update(time, commanded_W_, R_WP);
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;
@@ -32,7 +35,7 @@ void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
 }
 
 Vec3 RobotStack::step_force(const Mat3& R_WP, double dt) {
-  const Vec3 f = actuator_.step_force(attitude(R_WP));
+  const Vec3 f = turned_ ? actuator_.step_force(R_WP * R_PB_) : actuator_.step_force(R_WP);
   if (keep_record_) record_.impulse += f.norm() * dt;
   return f;
 }

@@ -41,9 +41,8 @@ class RobotStack {
   const ThrustRecord& record() const { return record_; }
 
  private:
-  // R_WB; most robots are not turned, and R_WP·I would cost 27 multiplications a step.
-  Mat3 attitude(const Mat3& R_WP) const { return turned_ ? Mat3(R_WP * R_PB_) : R_WP; }
-
+  // Most robots are not turned: their R_WB is R_WP, without the 27
+  // multiplications of R_WP·I.
   bool turned_;
   bool keep_record_;
   Mat3 R_PB_;
