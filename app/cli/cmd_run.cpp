@@ -88,15 +88,16 @@ int run_command(const std::vector<std::string>& args) {
   remove_stale_temporaries(out_dir);
   SiteResult site;
   for (const auto& scenario : scenarios) {
-    const CompletedRun run = simulate_scenario(scenario);
+    CompletedRun run = simulate_scenario(scenario);
     print_warnings(run);
     const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
     print_summary(run, trajectory_file);
     render_and_report(run.trajectory, out_dir, render_options);
     // The folder's site lists every run in it, these and earlier ones; this
-    // run goes in from memory, as its file would read back.
-    const TrajectoryDocument written{trajectory_as_written(run.trajectory),
-                                     trajectory_header_json(run.trajectory, run.scenario, run.mass)};
+    // run goes in from memory, as its file would read back. Its last use:
+    // the header first, then the frames are rounded in place.
+    nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
+    const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
     site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
     print_skipped(site);
   }

@@ -319,8 +319,7 @@ std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario,
   return text;
 }
 
-Trajectory trajectory_as_written(const Trajectory& tr) {
-  Trajectory out = tr;
+Trajectory trajectory_as_written(Trajectory out) {
   for (double& t : out.t) t = as_written(t, kTimeDigits);
   for (auto* column : {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity})
     for (Vec3& v : *column) v = as_written(v);

@@ -28,7 +28,8 @@ nlohmann::ordered_json trajectory_header_json(const Trajectory& trajectory, cons
 // `trajectory` as a reader of its file gets it back (trajectory_reader.h):
 // the frames rounded to the file's decimals, so that what is made from a run
 // in memory (the site's packed run) is what would be made from its file.
-// A new frame column is rounded here as it is written.
-Trajectory trajectory_as_written(const Trajectory& trajectory);
+// A new frame column is rounded here as it is written. Taken by value: a
+// caller done with its run moves it in and saves copying megabytes.
+Trajectory trajectory_as_written(Trajectory trajectory);
 
 }  // namespace cot
