@@ -47,6 +47,27 @@ TEST_F(AtomicFileTest, WritesWholeFilesAndLeavesNothingOnFailure) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // only a.json
 }
 
+TEST_F(AtomicFileTest, TextInPiecesIsWrittenWholeOrNotAtAll) {
+  write_text_atomically(dir_ / "p.json", [](const TextSink& sink) {
+    sink("{\"a\": ");
+    sink(std::string(1 << 20, '1'));  // a megabyte, as a trajectory's frames are
+    sink("}");
+  });
+  std::ifstream in(dir_ / "p.json");
+  const std::string text(std::istreambuf_iterator<char>(in), {});
+  EXPECT_EQ(text.size(), 6u + (1u << 20) + 1u);
+  EXPECT_EQ(text.substr(0, 6), "{\"a\": ");
+  // A producer that fails halfway leaves neither the file nor its temporary.
+  EXPECT_THROW(write_text_atomically(dir_ / "q.json",
+                                     [](const TextSink& sink) {
+                                       sink("{\"half\": ");
+                                       throw std::runtime_error("frames went bad");
+                                     }),
+               std::runtime_error);
+  EXPECT_FALSE(fs::exists(dir_ / "q.json"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // p.json alone
+}
+
 TEST_F(AtomicFileTest, TemporaryKeepsTheExtensionAndIsHidden) {
   const fs::path t = create_temporary_for(dir_ / "run.mp4");
   EXPECT_EQ(t.parent_path(), dir_);

@@ -99,16 +99,25 @@ void write_atomically(const std::filesystem::path& target,
   }
 }
 
-void write_text_atomically(const std::filesystem::path& target, std::string_view content) {
+void write_text_atomically(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce) {
   std::filesystem::path temporary;
   const int fd = open_temporary(target, temporary);
   int error = 0;
-  for (std::size_t done = 0; done < content.size() && error == 0;) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n > 0)
-      done += static_cast<std::size_t>(n);
-    else if (errno != EINTR)
-      error = errno;
+  const TextSink sink = [&](std::string_view piece) {
+    for (std::size_t done = 0; done < piece.size() && error == 0;) {
+      const ssize_t n = ::write(fd, piece.data() + done, piece.size() - done);
+      if (n > 0)
+        done += static_cast<std::size_t>(n);
+      else if (errno != EINTR)
+        error = errno;
+    }
+  };
+  try {
+    produce(sink);
+  } catch (...) {
+    ::close(fd);
+    remove_quietly(temporary);
+    throw;
   }
   if (::close(fd) != 0 && error == 0) error = errno;  // a full disk may only show here (NFS, quotas)
   if (error == 0 && ::rename(temporary.c_str(), target.c_str()) != 0) error = errno;
@@ -116,6 +125,10 @@ void write_text_atomically(const std::filesystem::path& target, std::string_view
     remove_quietly(temporary);
     fail(target, "cannot write file", error);
   }
+}
+
+void write_text_atomically(const std::filesystem::path& target, std::string_view content) {
+  write_text_atomically(target, [&](const TextSink& sink) { sink(content); });
 }
 
 }  // namespace cot

@@ -24,6 +24,12 @@ void write_atomically(const std::filesystem::path& target,
 // disk, a folder that cannot be written) when it cannot be written.
 void write_text_atomically(const std::filesystem::path& target, std::string_view content);
 
+// The same for text that `produce` hands to the sink piece by piece: for
+// outputs of megabytes, which then never sit whole in memory. If `produce`
+// throws, the temporary is removed and the exception passes on.
+using TextSink = std::function<void(std::string_view)>;
+void write_text_atomically(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce);
+
 // Creates a new empty temporary file for `target` and returns its path: same
 // folder, hidden, same extension (so that writers that pick a format by
 // extension, like OpenCV, still work), marked with this process's id.

@@ -149,6 +149,14 @@ std::optional<long long> fixed_decimals(double x, int digits) {
 
 class FrameWriter {
  public:
+  // With a sink, the text goes to it in pieces of about kPieceBytes.
+  explicit FrameWriter(const TextSink* sink = nullptr) : sink_(sink) {}
+  // Hands what is written so far to the sink (no-op without one).
+  void flush() {
+    if (!sink_) return;
+    (*sink_)(text_);
+    text_.clear();
+  }
   void number(double x, int digits) {
     const long long scale = kPowers[digits];
     const std::optional<long long> fixed = fixed_decimals(x, digits);
@@ -191,20 +199,21 @@ class FrameWriter {
     for (std::size_t k = 0; k < count; ++k) {
       if (k) text_ += ',';
       element(k);
+      if (sink_ && text_.size() >= kPieceBytes) flush();
     }
     text_ += last ? "]\n" : "],\n";
   }
   std::string& text() { return text_; }
 
  private:
+  static constexpr std::size_t kPieceBytes = 1 << 18;
+  const TextSink* sink_;
   std::string text_;
 };
 
-std::string frames_text(const Trajectory& tr) {
+// The frames object, into `w`.
+void write_frames(const Trajectory& tr, FrameWriter& w) {
   const std::size_t count = tr.frame_count();
-  FrameWriter w;
-  // About 10 bytes a number: reserve once rather than grow a megabyte string.
-  w.text().reserve(count * (18 + 6 * tr.robot_count()) * 10);
   w.text() += "{\n    \"count\": " + std::to_string(count) + ",\n";
   w.column("t", count, [&](std::size_t k) { w.number(tr.t[k], kTimeDigits); });
   w.column("payload_position", count, [&](std::size_t k) { w.vector(tr.payload_position[k]); });
@@ -249,7 +258,6 @@ std::string frames_text(const Trajectory& tr) {
       },
       true);
   w.text() += "  }";
-  return std::move(w.text());
 }
 
 // What a reader of the file gets back for `x` written with `digits`: the
@@ -304,18 +312,36 @@ nlohmann::ordered_json trajectory_header_json(const Trajectory& tr, const Scenar
   };
 }
 
-std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario, const MassProperties& mass) {
-  std::string text = "{\n";
+namespace {
+
+// The whole file, handed to `sink` in pieces: the header, then the frames.
+void write_trajectory_text(const Trajectory& tr, const Scenario& scenario, const MassProperties& mass,
+                           const TextSink* sink, std::string* text) {
+  FrameWriter w(sink);
+  w.text() = "{\n";
   const ordered_json header = trajectory_header_json(tr, scenario, mass);
   for (const auto& item : header.items()) {
     // The geometry (long lists of mesh vertices) on one line; the rest for people to read.
     const std::string value = item.key() == "geometry" ? item.value().dump() : pretty(item.value(), 1);
-    text += "  " + json(item.key()).dump() + ": " + value + ",\n";
+    w.text() += "  " + json(item.key()).dump() + ": " + value + ",\n";
   }
-  // Appended, not concatenated: the frames are megabytes, and each copy costs.
-  text += "  \"frames\": ";
-  text += frames_text(tr);
-  text += "\n}\n";
+  // Without a sink the frames are most of one string: reserve it once (about
+  // 10 bytes a number) rather than grow a megabyte string.
+  if (!sink) w.text().reserve(w.text().size() + tr.frame_count() * (18 + 6 * tr.robot_count()) * 10);
+  w.text() += "  \"frames\": ";
+  write_frames(tr, w);
+  w.text() += "\n}\n";
+  if (sink)
+    w.flush();
+  else
+    *text = std::move(w.text());
+}
+
+}  // namespace
+
+std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario, const MassProperties& mass) {
+  std::string text;
+  write_trajectory_text(tr, scenario, mass, nullptr, &text);
   return text;
 }
 
@@ -337,7 +363,9 @@ Trajectory trajectory_as_written(Trajectory out) {
 std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir, const Trajectory& tr,
                                             const Scenario& scenario, const MassProperties& mass) {
   const auto path = out_dir / (tr.name + ".trajectory.json");
-  write_text_atomically(path, trajectory_file_text(tr, scenario, mass));
+  // In pieces: the file is megabytes, and building it whole first costs a
+  // page fault for every 4 kB of it.
+  write_text_atomically(path, [&](const TextSink& sink) { write_trajectory_text(tr, scenario, mass, &sink, nullptr); });
   return path;
 }
 
