@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
+#include "app/common/run_name.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
 
@@ -97,12 +97,9 @@ class Loader {
 
  private:
   static std::string parse_name(const JsonNode& node) {
-    // The name becomes a file name: nothing that could leave the output
-    // folder (no '/', and no leading '.', so neither "." nor "..").
-    static const std::regex kName("[A-Za-z0-9_-][A-Za-z0-9._-]{0,99}");
+    // The name becomes file names: the one rule every command holds them to.
     const std::string name = node.string();
-    if (!std::regex_match(name, kName))
-      node.fail("must be 1 to 100 letters, digits, '-', '_' or '.', not starting with '.'");
+    if (!is_valid_run_name(name)) node.fail(kRunNameRule);
     return name;
   }
 
