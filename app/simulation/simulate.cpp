@@ -1,5 +1,6 @@
 #include "app/simulation/simulate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/common/json_node.h"
@@ -145,8 +146,9 @@ void record_robot_effects(const std::vector<RobotStack>& robots, Trajectory* tr)
 }
 
 // What the theory needs that the frames do not hold.
+// `in_force`: effects_in_force(scenario), empty for the ideal model.
 TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const std::vector<RobotStack>& robots,
-                     bool effects) {
+                     std::vector<std::string> in_force) {
   TeamModel model;
   const auto& pd = std::get<controllers::PdGains>(scenario.controller);
   model.kp = pd.kp;
@@ -157,11 +159,11 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   model.robot_orientations_P.reserve(robots.size());
   for (std::size_t i = 0; i < robots.size(); ++i) model.robot_orientations_P.push_back(scenario.robot_rotation(i));
   model.thrust_limit = scenario.thrust_limit;
-  model.noisy = scenario.sensing && (scenario.sensing->position_noise > 0.0 || scenario.sensing->velocity_noise > 0.0);
+  model.noisy = std::find(in_force.begin(), in_force.end(), "sensing_noise") != in_force.end();
   model.duration = scenario.simulation.duration;
-  if (!effects) return model;
+  if (in_force.empty()) return model;
   EffectsSummary e;
-  e.in_force = effects_in_force(scenario);
+  e.in_force = std::move(in_force);
   for (const auto& fault : scenario.faults) {
     const auto& actuator = robots[fault.robot].actuator();
     e.faults.push_back(
@@ -195,7 +197,8 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   const long long period = scenario.control_rate ? whole_steps(1.0 / *scenario.control_rate, dt) : 1;
   const long long delay = scenario.sensing ? whole_steps(scenario.sensing->delay, dt) : 0;
   const std::size_t n = scenario.robots.size();
-  const bool effects = !effects_in_force(scenario).empty();
+  std::vector<std::string> in_force = effects_in_force(scenario);
+  const bool effects = !in_force.empty();
   std::vector<RobotStack> robots;
   robots.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -241,7 +244,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     body.step(dt);
   }
   tr.summary.steps = steps;
-  summarize(&tr, settle_rule, team_model(scenario, mass, robots, effects));
+  summarize(&tr, settle_rule, team_model(scenario, mass, robots, std::move(in_force)));
   return tr;
 }
 
