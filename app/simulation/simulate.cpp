@@ -1,6 +1,5 @@
 #include "app/simulation/simulate.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "app/common/json_node.h"
@@ -156,10 +155,6 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   model.mass = mass.system.mass;
   model.com = mass.system.com;
   model.inertia = mass.system.inertia;
-  model.robot_orientations_P.reserve(robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) model.robot_orientations_P.push_back(scenario.robot_rotation(i));
-  model.thrust_limit = scenario.thrust_limit;
-  model.noisy = std::find(in_force.begin(), in_force.end(), "sensing_noise") != in_force.end();
   model.duration = scenario.simulation.duration;
   if (in_force.empty()) return model;
   EffectsSummary e;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -101,14 +102,13 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   Vec3 mean = Vec3::Zero(), halves[2] = {Vec3::Zero(), Vec3::Zero()};
   double angular_speed = 0.0;
   Vec3 centroid = Vec3::Zero();
-  std::size_t centroid_frames = 0, in_half[2] = {0, 0};
+  std::size_t centroid_frames = 0;
   for (std::size_t k = first; k <= last; ++k) {
     const Vec3 e = tr.payload_position[k] - tr.target;
     const int h = k < middle ? 0 : 1;
     mean += e;
     halves[h] += e;
     angular_speed += tr.payload_angular_velocity[k].norm();
-    ++in_half[h];
     if (const auto c = active_centroid(tr, k)) {
       centroid += *c;
       ++centroid_frames;
@@ -120,8 +120,8 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
   *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt()};
 
-  if (count < 4 || in_half[0] == 0 || in_half[1] == 0 || centroid_frames == 0) return {};
-  const double n0 = static_cast<double>(in_half[0]), n1 = static_cast<double>(in_half[1]);
+  if (count < 4 || centroid_frames == 0) return {};
+  const double n0 = static_cast<double>(middle - first), n1 = static_cast<double>(last + 1 - middle);
   const bool steady = (halves[0] / n0 - halves[1] / n1).norm() <= rule.position_band &&
                       angular_speed / static_cast<double>(count) <= kNoisyAngularSpeedFactor * rule.angular_speed &&
                       (centroid / static_cast<double>(centroid_frames) - tr.target).norm() <= rule.position_band;
@@ -205,21 +205,21 @@ const char* kAxisNames[] = {"x", "y", "z"};
 // At the predicted equilibrium robot i holds u_i* = −kp·R*·(p_i − p̄_A), in
 // its own frame −kp·R_PBᵀ·(p_i − p̄_A) whatever the attitude R*.
 std::vector<std::string> thrust_limit_warnings(const std::vector<std::size_t>& active, const TeamGeometry& g,
-                                               const TeamModel& model) {
+                                               double kp) {
   std::vector<std::string> warnings;
-  if (!model.thrust_limit || active.empty()) return warnings;
+  if (!g.thrust_limit || active.empty()) return warnings;
   Vec3 centroid = Vec3::Zero();
   for (const auto i : active) centroid += g.robot_positions[i];
   centroid /= static_cast<double>(active.size());
   for (const auto i : active) {
-    const Vec3 need = -model.kp * model.robot_orientations_P[i].transpose() * (g.robot_positions[i] - centroid);
+    const Vec3 need = -kp * (g.robot_orientations[i].conjugate() * (g.robot_positions[i] - centroid));
     for (int a = 0; a < 3; ++a) {
-      if (std::abs(need[a]) <= (*model.thrust_limit)[a]) continue;
+      if (std::abs(need[a]) <= (*g.thrust_limit)[a]) continue;
       char buffer[300];
       std::snprintf(buffer, sizeof buffer,
                     "robot %zu must hold %.4g N along its own %s axis at the predicted equilibrium, above its thrust "
                     "limit of %.4g N: the prediction is not guaranteed",
-                    i, std::abs(need[a]), kAxisNames[a], (*model.thrust_limit)[a]);
+                    i, std::abs(need[a]), kAxisNames[a], (*g.thrust_limit)[a]);
       warnings.push_back(buffer);
     }
   }
@@ -306,10 +306,12 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
   s.final_orientation = rpy_from_rotation(q.toRotationMatrix());
   s.settle_rule = rule;
   s.effects = model.effects;
-  if (s.effects) s.effects->prediction = prediction_text(*tr, active, stuck, model.noisy);
+  const bool noisy = s.effects && std::find(s.effects->in_force.begin(), s.effects->in_force.end(), "sensing_noise") !=
+                                      s.effects->in_force.end();
+  if (s.effects) s.effects->prediction = prediction_text(*tr, active, stuck, noisy);
 
   Settling settling;
-  if (model.noisy) {
+  if (noisy) {
     NoiseStatistics statistics;
     settling = assess_noisy_settling(*tr, rule, &statistics);
     if (s.effects) s.effects->noise = statistics;
@@ -321,7 +323,7 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
 
   s.warnings = team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
-  for (auto& w : thrust_limit_warnings(active, g, model)) s.warnings.push_back(std::move(w));
+  for (auto& w : thrust_limit_warnings(active, g, model.kp)) s.warnings.push_back(std::move(w));
   if (active.size() >= 2 && !degenerate) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);

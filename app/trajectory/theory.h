@@ -71,13 +71,10 @@ std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_
 struct TeamModel {
   double kp = 0.0;
   double kd = 0.0;
-  double mass = 0.0;                       // whole system
-  Vec3 com = Vec3::Zero();                 // C in P
-  Mat3 inertia = Mat3::Zero();             // about C, P's axes
-  std::vector<Mat3> robot_orientations_P;  // R_PB_i
-  std::optional<Vec3> thrust_limit;
-  bool noisy = false;
-  double duration = 0.0;  // the run's simulated length (s)
+  double mass = 0.0;            // whole system
+  Vec3 com = Vec3::Zero();      // C in P
+  Mat3 inertia = Mat3::Zero();  // about C, P's axes
+  double duration = 0.0;        // the run's simulated length (s)
   // The effects in force, faults and thrust records from the step loop;
   // empty for the ideal model. summarize() adds the prediction and noise.
   std::optional<EffectsSummary> effects;
