@@ -93,6 +93,23 @@ struct RigidAssembly::Bullet {
   }
 };
 
+BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
+                                const std::vector<Eigen::Vector3d>& forces_W,
+                                const std::vector<Eigen::Vector3d>& points_W) {
+  const Eigen::Vector3d x_C = state.com_position(spec);
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < forces_W.size(); ++k) {
+    force += forces_W[k];
+    torque += (points_W[k] - x_C).cross(forces_W[k]);
+  }
+  const Eigen::Matrix3d R = state.X_WP.linear();
+  const Eigen::Matrix3d I_W = R * spec.I_C_P * R.transpose();
+  BodyAccelerations out;
+  out.a_WC = force / spec.mass;
+  out.alpha_W = I_W.ldlt().solve(torque - state.w_W.cross(I_W * state.w_W));
+  return out;
+}
+
 RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
     : spec_(std::move(spec)), bullet_(std::make_unique<Bullet>()) {
   if (!(spec_.mass > 0.0)) throw std::invalid_argument("physics: mass must be > 0, got " + std::to_string(spec_.mass));

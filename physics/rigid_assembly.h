@@ -59,6 +59,19 @@ struct BodyState {
   }
 };
 
+// The body's accelerations under forces f_k applied at world points p_k, from
+// the Newton–Euler equations with the gyroscopic term:
+//   m·a_C = Σ f_k,   I_W·α + ω × I_W·ω = Σ (p_k − x_C) × f_k,   I_W = R·I_C_P·Rᵀ.
+// These are the continuous-time accelerations at `state`; Bullet's step
+// integrates the same equations (its gyroscopic term implicitly).
+struct BodyAccelerations {
+  Eigen::Vector3d a_WC = Eigen::Vector3d::Zero();     // of C, world frame
+  Eigen::Vector3d alpha_W = Eigen::Vector3d::Zero();  // angular, world frame
+};
+BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
+                                const std::vector<Eigen::Vector3d>& forces_W,
+                                const std::vector<Eigen::Vector3d>& points_W);
+
 class RigidAssembly {
  public:
   // @throws std::invalid_argument for a non-positive mass or an inertia that

@@ -9,6 +9,7 @@ add_executable(core_tests
   controller_test.cpp
   simulation_test.cpp
   robot_effects_test.cpp
+  loads_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   trajectory_reader_test.cpp

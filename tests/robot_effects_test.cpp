@@ -47,9 +47,26 @@ std::uint64_t fnv1a(const std::string& text) {
   return h;
 }
 
+// The file as it was before grip loads existed: without the load columns
+// (one line each, after all others) and without summary.loads (the last key
+// of the summary).
+std::string without_loads(std::string text) {
+  for (const char* key : {"grip_forces", "grip_moments", "internal_force"}) {
+    const std::size_t start = text.find(std::string("\n    \"") + key + "\": [");
+    if (start == std::string::npos) continue;
+    text.erase(start, text.find('\n', start + 1) - start);
+  }
+  const std::size_t frames_end = text.rfind("],\n  }");
+  if (frames_end != std::string::npos) text.erase(frames_end + 1, 1);  // lyapunov is the last column again
+  const std::size_t loads = text.find(",\n    \"loads\": {");
+  if (loads != std::string::npos) text.erase(loads, text.find("\n  },\n  \"scenario\"") - loads);
+  return text;
+}
+
 TEST(RobotEffects, FilesWithoutEffectsKeepTheirBytes) {
   // FNV-1a of each paper scenario's trajectory file as written before robot
-  // effects existed (same toolchain: Debian 12's GCC and Bullet).
+  // effects existed (same toolchain: Debian 12's GCC and Bullet), and before
+  // grip loads: the file with the load keys removed hashes to the old value.
   const std::pair<const char*, std::uint64_t> expected[] = {{"paper-1-cylinder-4-symmetric", 0xae60b43f58874199ULL},
                                                             {"paper-2-box-4-asymmetric", 0xeeb79434ac54e56eULL},
                                                             {"paper-3-box-6-asymmetric", 0x32a71e4e70860d1bULL},
@@ -57,7 +74,9 @@ TEST(RobotEffects, FilesWithoutEffectsKeepTheirBytes) {
                                                             {"paper-5-rock-10-uniform", 0x73127c18f23041c2ULL}};
   for (const auto& [name, hash] : expected) {
     SCOPED_TRACE(name);
-    EXPECT_EQ(fnv1a(run_shipped(name, [](json&) {}).text()), hash);
+    const std::string text = run_shipped(name, [](json&) {}).text();
+    ASSERT_NE(text.find("\"grip_forces\""), std::string::npos);
+    EXPECT_EQ(fnv1a(without_loads(text)), hash);
   }
 }
 

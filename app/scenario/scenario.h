@@ -67,6 +67,8 @@ struct ExpectSpec {
   double tolerance = 0.0;
   std::optional<bool> settled;
   std::optional<double> settling_time_max;
+  std::optional<double> max_grip_force;      // N, bound on every robot's peak |F_i|
+  std::optional<double> max_internal_force;  // N, bound on the peak ‖F_int‖
 };
 
 struct Scenario {

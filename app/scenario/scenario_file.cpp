@@ -350,7 +350,9 @@ class Loader {
                    "): at least one frame between the first and the last");
     }
     const double frames = std::floor(s.duration * s.output_rate) + 2.0;
-    const double values = frames * (18.0 + 6.0 * static_cast<double>(robot_count));
+    // Per frame: 18 numbers of the payload and V, 6 per robot (position,
+    // force) and 6 more with its grip loads, and the internal force.
+    const double values = frames * (19.0 + 12.0 * static_cast<double>(robot_count));
     if (values > kMaxRecordedValues)
       duration.fail("would record " + json(frames).dump() + " frames of " + std::to_string(robot_count) +
                     " robots, more than fits in memory; shorten the run or lower simulation.output_rate");
@@ -358,12 +360,15 @@ class Loader {
   }
 
   static ExpectSpec parse_expect(const JsonNode& node) {
-    node.expect_object({"final_error_norm", "tolerance", "settled", "settling_time_max"});
+    node.expect_object(
+        {"final_error_norm", "tolerance", "settled", "settling_time_max", "max_grip_force", "max_internal_force"});
     ExpectSpec e;
     e.final_error_norm = node.at("final_error_norm").non_negative();
     e.tolerance = node.at("tolerance").positive();
     if (auto settled = node.find("settled")) e.settled = settled->boolean();
     if (auto t = node.find("settling_time_max")) e.settling_time_max = t->positive();
+    if (auto f = node.find("max_grip_force")) e.max_grip_force = f->positive();
+    if (auto f = node.find("max_internal_force")) e.max_internal_force = f->positive();
     return e;
   }
 
@@ -471,6 +476,8 @@ ordered_json scenario_to_json(const Scenario& s) {
     ordered_json e = {{"final_error_norm", s.expect->final_error_norm}, {"tolerance", s.expect->tolerance}};
     if (s.expect->settled) e["settled"] = *s.expect->settled;
     if (s.expect->settling_time_max) e["settling_time_max"] = *s.expect->settling_time_max;
+    if (s.expect->max_grip_force) e["max_grip_force"] = *s.expect->max_grip_force;
+    if (s.expect->max_internal_force) e["max_internal_force"] = *s.expect->max_internal_force;
     out["expect"] = e;
   }
   return out;

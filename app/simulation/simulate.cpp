@@ -4,6 +4,7 @@
 
 #include "app/common/json_node.h"
 #include "app/simulation/robot_stack.h"
+#include "app/trajectory/loads.h"
 #include "app/trajectory/theory.h"
 #include "physics/rigid_assembly.h"
 
@@ -144,11 +145,29 @@ void record_robot_effects(const std::vector<RobotStack>& robots, Trajectory* tr)
   tr->robot_clipped.push_back(std::move(clipped));
 }
 
+// Where each robot holds the payload, in P: its `grip`, else the point of
+// the payload's surface nearest to its centre.
+LoadsModel grip_points(const Scenario& scenario) {
+  LoadsModel model;
+  for (const auto& robot : scenario.robots) {
+    model.grip_points_P.push_back(robot.grip ? *robot.grip : robot.position);
+    model.grip_point_sources.push_back(robot.grip ? "scenario" : "robot centre");
+  }
+  return model;
+}
+
+GripLoads grip_loads(const Scenario& scenario, const MassProperties& mass, const LoadsModel& grips) {
+  std::vector<Mat3> inertia;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
+  return GripLoads(scenario.robot_mass, std::move(inertia), grips.grip_points_P, mass.payload.com);
+}
+
 // What the theory needs that the frames do not hold.
 // `in_force`: effects_in_force(scenario), empty for the ideal model.
 TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const std::vector<RobotStack>& robots,
-                     std::vector<std::string> in_force) {
+                     std::vector<std::string> in_force, LoadsModel loads) {
   TeamModel model;
+  model.loads = std::move(loads);
   const auto& pd = std::get<controllers::PdGains>(scenario.controller);
   model.kp = pd.kp;
   model.kd = pd.kd;
@@ -156,6 +175,11 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   model.com = mass.system.com;
   model.inertia = mass.system.inertia;
   model.duration = scenario.simulation.duration;
+  if (scenario.sensing) {
+    model.force_noise = std::hypot(pd.kp * scenario.sensing->position_noise, pd.kd * scenario.sensing->velocity_noise);
+    model.control_lag = scenario.sensing->delay;
+  }
+  model.control_lag += scenario.control_rate ? 1.0 / *scenario.control_rate : scenario.simulation.timestep;
   if (in_force.empty()) return model;
   EffectsSummary e;
   e.in_force = std::move(in_force);
@@ -201,6 +225,10 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
 
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);
+  LoadsModel grips = grip_points(scenario);
+  const GripLoads loads = grip_loads(scenario, mass, grips);
+  grips.grasp_rank = loads.grasp().rank();
+  grips.grasp_case = loads.grasp().case_text();
   std::vector<Vec3> x(n), f(n);
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -232,6 +260,9 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       tr.robot_positions.push_back(x);
       tr.robot_forces.push_back(f);
       if (effects) record_robot_effects(robots, &tr);
+      // The forces f of this frame act during the step from this state.
+      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, f, x);
+      loads.record({state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W}, x, f, &tr);
     }
     if (progress && (step % kProgressSteps == 0 || step == steps)) progress(step, steps);
     if (step == steps) break;
@@ -239,7 +270,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     body.step(dt);
   }
   tr.summary.steps = steps;
-  summarize(&tr, settle_rule, team_model(scenario, mass, robots, std::move(in_force)));
+  summarize(&tr, settle_rule, team_model(scenario, mass, robots, std::move(in_force), std::move(grips)));
   return tr;
 }
 

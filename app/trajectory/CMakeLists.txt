@@ -4,6 +4,7 @@
 add_library(cotransport_trajectory
   trajectory.cpp
   theory.cpp
+  loads.cpp
   trajectory_json.cpp
   trajectory_reader.cpp
   regression.cpp

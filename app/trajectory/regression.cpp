@@ -15,6 +15,60 @@ std::string format(const char* pattern, Numbers... numbers) {
   return buffer;
 }
 
+// The worst robot's peak |F_i| (by its index).
+std::size_t most_loaded(const LoadsSummary& loads) {
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < loads.robots.size(); ++i)
+    if (loads.robots[i].peak_grip_force > loads.robots[worst].peak_grip_force) worst = i;
+  return worst;
+}
+
+// The steady-state grip forces against their prediction (made like the
+// theory check: only for a prediction, and failed when the run has not
+// settled unless the scenario expects that), and the scenario's load bounds.
+std::vector<Check> load_checks(const LoadsSummary& loads, const std::optional<ExpectSpec>& expect, bool settled,
+                               bool expects_unsettled) {
+  std::vector<Check> checks;
+  const bool predicted = std::all_of(loads.robots.begin(), loads.robots.end(),
+                                     [](const RobotLoads& r) { return r.predicted_grip_force.has_value(); });
+  if (predicted && !expects_unsettled) {
+    // The robot furthest off relative to its own tolerance speaks for the team.
+    std::size_t worst = 0;
+    double worst_ratio = -1.0;
+    for (std::size_t i = 0; i < loads.robots.size(); ++i) {
+      const RobotLoads& r = loads.robots[i];
+      const double ratio = (r.final_grip_force - *r.predicted_grip_force).norm() / *r.steady_state_tolerance;
+      if (ratio > worst_ratio) {
+        worst = i;
+        worst_ratio = ratio;
+      }
+    }
+    const RobotLoads& r = loads.robots[worst];
+    const double off = (r.final_grip_force - *r.predicted_grip_force).norm();
+    Check check{"steady_state_grip_forces", settled && worst_ratio <= 1.0, "", off, 0.0, *r.steady_state_tolerance};
+    check.detail = settled ? format(
+                                 "robot %zu: |F_i - F_i*| = %.3g N (tolerance %.3g N), the most of any robot "
+                                 "relative to its tolerance",
+                                 worst, off, *r.steady_state_tolerance)
+                           : "not settled by the end of the run";
+    checks.push_back(check);
+  }
+  if (expect && expect->max_grip_force) {
+    const std::size_t i = most_loaded(loads);
+    const double peak = loads.robots[i].peak_grip_force;
+    checks.push_back({"expect.max_grip_force", peak <= *expect->max_grip_force,
+                      format("robot %zu: peak |F_i| = %.6g N at t = %.4g s, at most %.6g N", i, peak,
+                             loads.robots[i].peak_grip_force_time, *expect->max_grip_force),
+                      peak, *expect->max_grip_force, nullptr});
+  }
+  if (expect && expect->max_internal_force)
+    checks.push_back({"expect.max_internal_force", loads.peak_internal_force <= *expect->max_internal_force,
+                      format("peak |F_int| = %.6g N at t = %.4g s, at most %.6g N", loads.peak_internal_force,
+                             loads.peak_internal_force_time, *expect->max_internal_force),
+                      loads.peak_internal_force, *expect->max_internal_force, nullptr});
+  return checks;
+}
+
 }  // namespace
 
 std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpec>& expect, double theory_tolerance) {
@@ -56,6 +110,8 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
                         *expect->settling_time_max, nullptr});
     }
   }
+  if (s.loads)
+    for (auto& check : load_checks(*s.loads, expect, s.settled, expects_unsettled)) checks.push_back(std::move(check));
   return checks;
 }
 

@@ -33,6 +33,10 @@ inline constexpr double kTheoryTolerance = 1e-6;
 // `settled: false`, in which case it is not made. Nor is it made where the
 // theory predicts nothing exact: a stuck robot, no active robot, or sensing
 // noise (then `expect.final_error_norm` holds the final window's mean).
+// With summary.loads, `steady_state_grip_forces` holds every robot's final
+// grip force to its prediction within its steady_state_tolerance (the same
+// rule: made only where there is a prediction), and `expect.max_grip_force`
+// and `expect.max_internal_force` bound the peaks.
 std::vector<Check> check_run(const Trajectory& trajectory, const std::optional<ExpectSpec>& expect,
                              double theory_tolerance = kTheoryTolerance);
 

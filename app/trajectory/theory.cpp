@@ -204,32 +204,33 @@ const char* kAxisNames[] = {"x", "y", "z"};
 
 // At the predicted equilibrium robot i holds u_i* = −kp·R*·(p_i − p̄_A), in
 // its own frame −kp·R_PBᵀ·(p_i − p̄_A) whatever the attitude R*.
-std::vector<std::string> thrust_limit_warnings(const std::vector<std::size_t>& active, const TeamGeometry& g,
-                                               double kp) {
-  std::vector<std::string> warnings;
-  if (!g.thrust_limit || active.empty()) return warnings;
+struct BindingLimit {
+  std::size_t robot;
+  int axis;
+  double need;  // N, |u_i*| along that axis
+};
+std::vector<BindingLimit> binding_thrust_limits(const std::vector<std::size_t>& active, const TeamGeometry& g,
+                                                double kp) {
+  std::vector<BindingLimit> binding;
+  if (!g.thrust_limit || active.empty()) return binding;
   Vec3 centroid = Vec3::Zero();
   for (const auto i : active) centroid += g.robot_positions[i];
   centroid /= static_cast<double>(active.size());
   for (const auto i : active) {
     const Vec3 need = -kp * (g.robot_orientations[i].conjugate() * (g.robot_positions[i] - centroid));
-    for (int a = 0; a < 3; ++a) {
-      if (std::abs(need[a]) <= (*g.thrust_limit)[a]) continue;
-      char buffer[300];
-      std::snprintf(buffer, sizeof buffer,
-                    "robot %zu must hold %.4g N along its own %s axis at the predicted equilibrium, above its thrust "
-                    "limit of %.4g N: the prediction is not guaranteed",
-                    i, std::abs(need[a]), kAxisNames[a], (*g.thrust_limit)[a]);
-      warnings.push_back(buffer);
-    }
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(need[a]) > (*g.thrust_limit)[a]) binding.push_back({i, a, std::abs(need[a])});
   }
-  return warnings;
+  return binding;
 }
 
-std::string robot_list(const std::vector<std::size_t>& robots) {
-  std::string text;
-  for (const auto i : robots) text += (text.empty() ? "" : ", ") + std::to_string(i);
-  return text;
+std::string thrust_limit_warning(const BindingLimit& b, const TeamGeometry& g) {
+  char buffer[300];
+  std::snprintf(buffer, sizeof buffer,
+                "robot %zu must hold %.4g N along its own %s axis at the predicted equilibrium, above its thrust "
+                "limit of %.4g N: the prediction is not guaranteed",
+                b.robot, b.need, kAxisNames[b.axis], (*g.thrust_limit)[b.axis]);
+  return buffer;
 }
 
 std::string prediction_text(const Trajectory& tr, const std::vector<std::size_t>& active,
@@ -323,7 +324,8 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
 
   s.warnings = team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
-  for (auto& w : thrust_limit_warnings(active, g, model.kp)) s.warnings.push_back(std::move(w));
+  const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, model.kp);
+  for (const auto& b : binding) s.warnings.push_back(thrust_limit_warning(b, g));
   if (active.size() >= 2 && !degenerate) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
@@ -335,6 +337,12 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
                            "equilibrium), longer than the run (" + seconds_text(model.duration) + ")");
     }
   }
+
+  if (tr->grip_forces.empty()) return;
+  SteadyStateInputs inputs{model.kp, model.kd, active, stuck, {}, model.force_noise, model.control_lag, rule, noisy};
+  for (const auto& b : binding)
+    if (inputs.binding.empty() || inputs.binding.back() != b.robot) inputs.binding.push_back(b.robot);
+  s.loads = summarize_loads(*tr, model.loads, inputs);
 }
 
 }  // namespace cot

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory.h"
 
 namespace cot {
@@ -78,6 +79,14 @@ struct TeamModel {
   // The effects in force, faults and thrust records from the step loop;
   // empty for the ideal model. summarize() adds the prediction and noise.
   std::optional<EffectsSummary> effects;
+  // The grip points and their grasp; summary.loads is written when the
+  // frames have grip loads.
+  LoadsModel loads;
+  // For the steady-state tolerance (docs/loads.md): σ of each axis of a
+  // robot's force from sensing noise, and the sensing delay plus the control
+  // period (s).
+  double force_noise = 0.0;
+  double control_lag = 0.0;
 };
 
 // Fills trajectory->summary (and the lyapunov column) from its frames, its

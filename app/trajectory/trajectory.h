@@ -87,6 +87,35 @@ struct EffectsSummary {
   std::optional<NoiseStatistics> noise;
 };
 
+// Grip loads over a run (docs/trajectory-format.md `summary.loads`,
+// docs/loads.md): per robot its peaks, its final grip force and the
+// steady-state prediction.
+struct RobotLoads {
+  double peak_grip_force = 0.0;  // max over frames of |F_i| (N)
+  double peak_grip_force_time = 0.0;
+  double peak_grip_moment = 0.0;  // max over frames of |M_i| (N·m)
+  double peak_grip_moment_time = 0.0;
+  Vec3 final_grip_force = Vec3::Zero();  // F_i at the last frame, world
+  // −kp·R_final·(p_i − p̄_A), world (zero for an `off` robot); empty where
+  // nothing is predicted, as is the tolerance the check holds F_i to (N).
+  std::optional<Vec3> predicted_grip_force;
+  std::optional<double> steady_state_tolerance;
+  double internal_share = 0.0;  // |F_int,i|² / ‖F_int‖² at the peak-internal-force frame
+};
+
+struct LoadsSummary {
+  std::vector<Vec3> grip_points;                // g_i in P
+  std::vector<std::string> grip_point_sources;  // "scenario" or "nearest surface point"
+  int grasp_rank = 0;                           // rank of the 6×3N grasp matrix
+  std::string grasp_case;                       // "full rank" or "degenerate: …"
+  std::vector<RobotLoads> robots;
+  double peak_internal_force = 0.0;  // max over frames of ‖F_int‖ (N)
+  double peak_internal_force_time = 0.0;
+  double final_internal_force = 0.0;
+  // The steady-state prediction used, or "none: …" and why.
+  std::string steady_state;
+};
+
 struct Summary {
   Vec3 final_error = Vec3::Zero();  // e_o = x_o - x_d at the last frame
   double final_error_norm = 0.0;
@@ -103,6 +132,8 @@ struct Summary {
   std::vector<std::string> warnings;
   long long steps = 0;  // physics steps taken
   std::optional<EffectsSummary> effects;
+  // Set for every new run; absent in files written before loads existed.
+  std::optional<LoadsSummary> loads;
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].
@@ -126,6 +157,11 @@ struct Trajectory {
   std::vector<std::vector<Vec3>> robot_commanded_forces;
   std::vector<std::vector<std::uint8_t>> robot_states;
   std::vector<std::vector<std::uint8_t>> robot_clipped;
+  // Grip loads (docs/loads.md), world: the force F_i each robot pushes into
+  // the payload and the moment M_i about its grip point, and ‖F_int‖.
+  std::vector<std::vector<Vec3>> grip_forces;
+  std::vector<std::vector<Vec3>> grip_moments;
+  std::vector<double> internal_force;
 
   Summary summary;
 

@@ -47,6 +47,31 @@ ordered_json effects_json(const EffectsSummary& e) {
   return out;
 }
 
+ordered_json loads_json(const LoadsSummary& l) {
+  const auto optional = [](const auto& value) { return value ? ordered_json(*value) : ordered_json(nullptr); };
+  ordered_json points = ordered_json::array();
+  for (const auto& g : l.grip_points) points.push_back(vec(g));
+  ordered_json robots = ordered_json::array();
+  for (const auto& r : l.robots)
+    robots.push_back(
+        {{"peak_grip_force", r.peak_grip_force},
+         {"peak_grip_force_time", r.peak_grip_force_time},
+         {"peak_grip_moment", r.peak_grip_moment},
+         {"peak_grip_moment_time", r.peak_grip_moment_time},
+         {"final_grip_force", vec(r.final_grip_force)},
+         {"predicted_grip_force", r.predicted_grip_force ? vec(*r.predicted_grip_force) : ordered_json(nullptr)},
+         {"steady_state_tolerance", optional(r.steady_state_tolerance)},
+         {"internal_share", r.internal_share}});
+  return {{"grip_points", points},
+          {"grip_point_sources", l.grip_point_sources},
+          {"grasp", {{"rank", l.grasp_rank}, {"case", l.grasp_case}}},
+          {"robots", robots},
+          {"peak_internal_force", l.peak_internal_force},
+          {"peak_internal_force_time", l.peak_internal_force_time},
+          {"final_internal_force", l.final_internal_force},
+          {"steady_state", l.steady_state}};
+}
+
 ordered_json summary_json(const Trajectory& tr) {
   const Summary& s = tr.summary;
   const auto or_null = [&](const ordered_json& value) { return s.has_prediction ? value : ordered_json(nullptr); };
@@ -69,6 +94,7 @@ ordered_json summary_json(const Trajectory& tr) {
                         {"angle_band", s.settle_rule.angle_band}}},
                       {"warnings", s.warnings}};
   if (s.effects) out["effects"] = effects_json(*s.effects);
+  if (s.loads) out["loads"] = loads_json(*s.loads);
   return out;
 }
 
@@ -248,6 +274,7 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
     flags("robot_states", tr.robot_states);
     flags("robot_clipped", tr.robot_clipped);
   }
+  const bool loads = !tr.grip_forces.empty();
   w.column(
       "lyapunov", count,
       [&](std::size_t k) {
@@ -256,7 +283,13 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
         else
           w.text() += "null";
       },
-      true);
+      !loads);
+  if (loads) {
+    robots("grip_forces", tr.grip_forces);
+    robots("grip_moments", tr.grip_moments);
+    w.column(
+        "internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); }, true);
+  }
   w.text() += "  }";
 }
 
@@ -327,7 +360,7 @@ void write_trajectory_text(const Trajectory& tr, const Scenario& scenario, const
   }
   // Without a sink the frames are most of one string: reserve it once (about
   // 10 bytes a number) rather than grow a megabyte string.
-  if (!sink) w.text().reserve(w.text().size() + tr.frame_count() * (18 + 6 * tr.robot_count()) * 10);
+  if (!sink) w.text().reserve(w.text().size() + tr.frame_count() * (19 + 12 * tr.robot_count()) * 10);
   w.text() += "  \"frames\": ";
   write_frames(tr, w);
   w.text() += "\n}\n";
@@ -353,10 +386,12 @@ Trajectory trajectory_as_written(Trajectory out) {
     for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
     q.normalize();  // as the reader does
   }
-  for (auto* column : {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces})
+  for (auto* column :
+       {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces, &out.grip_forces, &out.grip_moments})
     for (auto& robots : *column)
       for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
+  for (double& v : out.internal_force) v = as_written(v, kPositionDigits);
   return out;
 }
 

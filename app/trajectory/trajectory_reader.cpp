@@ -72,6 +72,12 @@ constexpr double kQuaternionNormTolerance = 1e-6;
 // The kinds of entry a column holds.
 double number(const Cell& cell) { return cell.number(); }
 
+double non_negative_number(const Cell& cell) {
+  const double x = cell.number();
+  if (x < 0.0) cell.fail("must be >= 0");
+  return x;
+}
+
 double number_or_null(const Cell& cell) { return cell.value().is_null() ? std::nan("") : cell.number(); }
 
 Vec3 vec3(const Cell& cell) {
@@ -130,10 +136,14 @@ ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, El
   };
 }
 
+// Which files have a column: all, or only those whose summary has
+// `effects` (robot effects in force) or `loads` (every run since loads).
+enum class Written { kAlways, kWithEffects, kWithLoads };
+
 struct FrameColumn {
   const char* key;
   ColumnReader read;
-  bool with_effects_only = false;  // written only when summary.effects is
+  Written written = Written::kAlways;
 };
 
 // Every column of `frames`, in the order written. A new column is one line.
@@ -146,10 +156,13 @@ const std::vector<FrameColumn>& frame_columns() {
       {"payload_angular_velocity", per_frame(&Trajectory::payload_angular_velocity, vec3)},
       {"robot_positions", per_robot(&Trajectory::robot_positions, vec3)},
       {"robot_forces", per_robot(&Trajectory::robot_forces, vec3)},
-      {"robot_commanded_forces", per_robot(&Trajectory::robot_commanded_forces, vec3), true},
-      {"robot_states", per_robot(&Trajectory::robot_states, small_whole<2>), true},
-      {"robot_clipped", per_robot(&Trajectory::robot_clipped, small_whole<1>), true},
+      {"robot_commanded_forces", per_robot(&Trajectory::robot_commanded_forces, vec3), Written::kWithEffects},
+      {"robot_states", per_robot(&Trajectory::robot_states, small_whole<2>), Written::kWithEffects},
+      {"robot_clipped", per_robot(&Trajectory::robot_clipped, small_whole<1>), Written::kWithEffects},
       {"lyapunov", per_frame(&Trajectory::lyapunov, number_or_null)},
+      {"grip_forces", per_robot(&Trajectory::grip_forces, vec3), Written::kWithLoads},
+      {"grip_moments", per_robot(&Trajectory::grip_moments, vec3), Written::kWithLoads},
+      {"internal_force", per_frame(&Trajectory::internal_force, non_negative_number), Written::kWithLoads},
   };
   return columns;
 }
@@ -251,6 +264,51 @@ EffectsSummary read_effects(const JsonNode& node, std::size_t robot_count) {
   return e;
 }
 
+LoadsSummary read_loads(const JsonNode& node, std::size_t robot_count) {
+  const auto per_robot = [&](const JsonNode& list) {
+    if (list.array_size() != robot_count)
+      list.fail("must have one entry per robot (" + std::to_string(robot_count) + ")");
+    return list;
+  };
+  const auto optional_vec3 = [](const JsonNode& n) {
+    return n.value().is_null() ? std::nullopt : std::optional<Vec3>(n.vec3());
+  };
+  LoadsSummary l;
+  const JsonNode points = per_robot(node.at("grip_points"));
+  const JsonNode sources = per_robot(node.at("grip_point_sources"));
+  for (std::size_t i = 0; i < robot_count; ++i) {
+    l.grip_points.push_back(points.element(i).vec3());
+    l.grip_point_sources.push_back(sources.element(i).string());
+  }
+  const JsonNode grasp = node.at("grasp");
+  l.grasp_rank = static_cast<int>(whole_number(grasp.at("rank"), 0, 6));
+  l.grasp_case = grasp.at("case").string();
+  const JsonNode robots = per_robot(node.at("robots"));
+  for (std::size_t i = 0; i < robot_count; ++i) {
+    const JsonNode r = robots.element(i);
+    RobotLoads loads;
+    loads.peak_grip_force = r.at("peak_grip_force").non_negative();
+    loads.peak_grip_force_time = r.at("peak_grip_force_time").non_negative();
+    loads.peak_grip_moment = r.at("peak_grip_moment").non_negative();
+    loads.peak_grip_moment_time = r.at("peak_grip_moment_time").non_negative();
+    loads.final_grip_force = r.at("final_grip_force").vec3();
+    loads.predicted_grip_force = optional_vec3(r.at("predicted_grip_force"));
+    const JsonNode tolerance = r.at("steady_state_tolerance");
+    if (tolerance.value().is_null() != !loads.predicted_grip_force)
+      tolerance.fail("must be null exactly when predicted_grip_force is");
+    if (loads.predicted_grip_force) loads.steady_state_tolerance = tolerance.positive();
+    const JsonNode share = r.at("internal_share");
+    loads.internal_share = share.non_negative();
+    if (loads.internal_share > 1.0 + 1e-12) share.fail("must be a share from 0 to 1");
+    l.robots.push_back(loads);
+  }
+  l.peak_internal_force = node.at("peak_internal_force").non_negative();
+  l.peak_internal_force_time = node.at("peak_internal_force_time").non_negative();
+  l.final_internal_force = node.at("final_internal_force").non_negative();
+  l.steady_state = node.at("steady_state").string();
+  return l;
+}
+
 // A geometry quaternion (not a frame column): the same rule as the frames'.
 Eigen::Quaterniond geometry_quaternion(const JsonNode& node) {
   if (node.array_size() != 4) node.fail("must be a unit quaternion [x, y, z, w]");
@@ -327,12 +385,14 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
   return g;
 }
 
-void read_frames(const JsonNode& frames, bool with_effects, Trajectory& tr) {
+void read_frames(const JsonNode& frames, Trajectory& tr) {
   // 2^53: beyond it a double no longer holds every whole number.
   const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
   const FramesContext context{frames, count, tr.robot_count()};
   for (const auto& column : frame_columns()) {
-    if (column.with_effects_only && !with_effects) continue;
+    if ((column.written == Written::kWithEffects && !tr.summary.effects) ||
+        (column.written == Written::kWithLoads && !tr.summary.loads))
+      continue;
     const JsonNode node = frames.at(column.key);
     if (node.array_size() != count)
       node.fail("must have frames.count = " + std::to_string(count) + " entries (has " +
@@ -351,6 +411,7 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
   summary.at("final_time").number();  // the site lists it from the file
   for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
   if (const auto effects = summary.find("effects")) tr.summary.effects = read_effects(*effects, tr.robot_count());
+  if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
 }
 
 }  // namespace
@@ -373,7 +434,7 @@ TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
   tr.target = root.at("scenario").at("target").vec3();
   tr.geometry = read_geometry(root.at("geometry"));
   read_summary(root.at("summary"), tr);
-  read_frames(root.at("frames"), tr.summary.effects.has_value(), tr);
+  read_frames(root.at("frames"), tr);
   doc.header.erase("frames");  // read into the trajectory; a second copy would double the memory
   return doc;
 }
