@@ -77,7 +77,8 @@ TEST_F(ScenarioFileTest, ReadsEveryOptionalField) {
   doc["payload"]["angular_velocity"] = {0.0, 0.3, 0.0};
   doc["robots"][0]["grip"] = {0.6, 0.2, 0.0};
   doc["simulation"]["output_rate"] = 10.0;
-  doc["expect"] = {{"final_error_norm", 0.1}, {"tolerance", 1e-6}, {"settled", true}, {"settling_time_max", 50.0}};
+  doc["expect"] = {{"final_error_norm", 0.1},   {"tolerance", 1e-6},     {"settled", true},
+                   {"settling_time_max", 50.0}, {"max_grip_force", 2.5}, {"max_internal_force", 4.0}};
   const Scenario s = load(doc);
   EXPECT_EQ(s.title, "<b>not markup</b>");
   ASSERT_TRUE(s.payload.inertia);
@@ -87,6 +88,9 @@ TEST_F(ScenarioFileTest, ReadsEveryOptionalField) {
   ASSERT_TRUE(s.expect);
   EXPECT_EQ(s.expect->settled, true);
   EXPECT_DOUBLE_EQ(*s.expect->settling_time_max, 50.0);
+  EXPECT_EQ(s.expect->max_grip_force, 2.5);
+  EXPECT_EQ(s.expect->max_internal_force, 4.0);
+  EXPECT_EQ(scenario_to_json(s)["expect"]["max_internal_force"], 4.0);
   // What we write back is a valid scenario that loads to the same thing.
   const Scenario again = load(json::parse(scenario_to_json(s).dump()));
   EXPECT_EQ(scenario_to_json(again).dump(), scenario_to_json(s).dump());
@@ -188,6 +192,15 @@ TEST_F(ScenarioFileTest, RejectsWrongTypesRangesAndLengths) {
        {"payload.inertia", "positive definite"}},
       {json::json_pointer("/expect"), {{"final_error_norm", 0.1}}, {"expect.tolerance", "missing"}},
       {json::json_pointer("/title"), 7, {"title", "must be a string"}},
+      {json::json_pointer("/expect"),
+       {{"final_error_norm", 0.1}, {"tolerance", 1e-6}, {"max_grip_force", -2.0}},
+       {"s.json", "expect.max_grip_force", "must be > 0", "-2"}},
+      {json::json_pointer("/expect"),
+       {{"final_error_norm", 0.1}, {"tolerance", 1e-6}, {"max_grip_force", 0.0}},
+       {"s.json", "expect.max_grip_force", "must be > 0"}},
+      {json::json_pointer("/expect"),
+       {{"final_error_norm", 0.1}, {"tolerance", 1e-6}, {"max_internal_force", "a lot"}},
+       {"s.json", "expect.max_internal_force", "must be a number", "\"a lot\""}},
   };
   for (const auto& c : cases) {
     json doc = test::box_scenario();

@@ -87,6 +87,14 @@ TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
       {[](json& d) { d["frames"]["robot_positions"][6][2][0] = nullptr; },
        "frames.robot_positions[6][2][0]: must be a finite number"},
       {[](json& d) { d["frames"]["lyapunov"][0] = "high"; }, "frames.lyapunov[0]: must be a finite number"},
+      {[](json& d) { d["frames"]["grip_forces"][3].erase(1); },
+       "frames.grip_forces[3]: must have one entry per robot (3)"},
+      {[](json& d) { d["frames"]["internal_force"][2] = -1.0; }, "frames.internal_force[2]: must be >= 0"},
+      {[](json& d) { d["frames"].erase("grip_moments"); }, "frames.grip_moments: missing required key"},
+      {[](json& d) { d["summary"]["loads"]["robots"].erase(0); },
+       "summary.loads.robots: must have one entry per robot (3)"},
+      {[](json& d) { d["summary"]["loads"]["grasp"]["rank"] = 7; },
+       "summary.loads.grasp.rank: must be a whole number from 0 to 6"},
       {[](json& d) { d["summary"]["robot_count"] = 4; },
        "summary.robot_count: must equal the number of robots in geometry.robots (3)"},
       {[](json& d) { d["summary"].erase("settled"); }, "summary.settled: missing required key"},
@@ -99,6 +107,16 @@ TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
   };
   for (const auto& [change, problem] : cases)
     EXPECT_EQ(problem_after(change).rfind(problem, 0), 0u) << problem_after(change) << "\nexpected: " << problem;
+}
+
+// Files written before grip loads existed have neither summary.loads nor
+// the load columns; they still read, and without loads.
+TEST_F(TrajectoryReaderTest, FilesWithoutLoadsRead) {
+  EXPECT_EQ(problem_after([](json& d) {
+              d["summary"].erase("loads");
+              for (const char* key : {"grip_forces", "grip_moments", "internal_force"}) d["frames"].erase(key);
+            }),
+            "(accepted)");
 }
 
 TEST_F(TrajectoryReaderTest, NamesMayHoldDotsNotFirst) {
@@ -123,7 +141,14 @@ TEST_F(TrajectoryReaderTest, ARunAsWrittenEqualsItsFileReadBack) {
     ASSERT_EQ(back.robot_positions[k], written.robot_positions[k]) << k;
     ASSERT_EQ(back.robot_forces[k], written.robot_forces[k]) << k;
     ASSERT_EQ(back.lyapunov[k], written.lyapunov[k]) << k;
+    ASSERT_EQ(back.grip_forces[k], written.grip_forces[k]) << k;
+    ASSERT_EQ(back.grip_moments[k], written.grip_moments[k]) << k;
+    ASSERT_EQ(back.internal_force[k], written.internal_force[k]) << k;
   }
+  ASSERT_TRUE(back.summary.loads);
+  EXPECT_EQ(back.summary.loads->robots[1].predicted_grip_force,
+            trajectory_.summary.loads->robots[1].predicted_grip_force);
+  EXPECT_EQ(back.summary.loads->grasp_case, trajectory_.summary.loads->grasp_case);
   EXPECT_EQ(read.header, json(trajectory_header_json(trajectory_, scenario_, mass_)));
   EXPECT_FALSE(read.header.contains("frames"));
 }

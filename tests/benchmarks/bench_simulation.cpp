@@ -8,6 +8,10 @@
 //   build/tests/bench_simulation --effects [SCENARIO.json ...]
 // Prints simulate()'s ns per step with no robot effects, with all of them at a
 // 62.5 Hz controller and with all of them at the physics rate, and the ratios.
+//   build/tests/bench_simulation --loads [SCENARIO.json ...]
+// Prints simulate()'s ns per step, the ns per step of its grip-load work
+// done again alone on the same run's frames, and what the run costs against
+// the same run without that work (docs/benchmarks.md, "Grip loads").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -26,6 +30,7 @@
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory_json.h"
 #include "physics/rigid_assembly.h"
 
@@ -113,6 +118,52 @@ void effects_cost(const std::string& file, int repeat) {
   }
 }
 
+// The cost per step of the grip loads. simulate() records them at every
+// frame (the body's accelerations, F_i, M_i and F_int) and summarizes them
+// once; that work is done again here on the run's own frames, in the same
+// process, and timed alone. simulate() without it takes the difference.
+void loads_cost(const std::string& file, int repeat) {
+  const cot::Scenario scenario = cot::load_scenario(file);
+  const cot::MassProperties mass = cot::compute_mass_properties(scenario);
+  const double sim = best_seconds(repeat, [&] { cot::simulate(scenario, mass); });
+  const cot::Trajectory run = cot::simulate(scenario, mass);
+  const cot::LoadsSummary& summary = *run.summary.loads;
+
+  cot::physics::BodySpec spec;
+  spec.mass = mass.system.mass;
+  spec.p_PC_P = mass.system.com;
+  spec.I_C_P = mass.system.inertia;
+  std::vector<cot::Mat3> inertia;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
+  const cot::LoadsModel model{summary.grip_points, summary.grip_point_sources, summary.grasp_rank, summary.grasp_case};
+  const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+  cot::SteadyStateInputs inputs;
+  inputs.kp = pd.kp;
+  inputs.kd = pd.kd;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) inputs.active.push_back(i);
+
+  cot::Trajectory again = run;
+  const double loads = best_seconds(repeat, [&] {
+    // Fresh columns, so that they grow as the run's do.
+    again.grip_forces = {};
+    again.grip_moments = {};
+    again.internal_force = {};
+    const cot::GripLoads grip(scenario.robot_mass, inertia, summary.grip_points, mass.payload.com);
+    for (std::size_t k = 0; k < run.frame_count(); ++k) {
+      cot::physics::BodyState state;
+      state.X_WP = run.payload_pose(k);
+      state.w_W = state.X_WP.linear() * run.payload_angular_velocity[k];
+      const auto acc = cot::physics::accelerations(spec, state, run.robot_forces[k], run.robot_positions[k]);
+      grip.record({state.X_WP, state.com_position(spec), acc.a_WC, acc.alpha_W, state.w_W}, run.robot_positions[k],
+                  run.robot_forces[k], &again);
+    }
+    cot::summarize_loads(again, model, inputs);
+  });
+  const double per_step = 1e9 / static_cast<double>(cot::step_count(scenario.simulation));
+  std::printf("%-28.28s %10.0f %10.1f %8.3f\n", scenario.name.c_str(), sim * per_step, loads * per_step,
+              sim / (sim - loads));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -120,6 +171,7 @@ int main(int argc, char** argv) {
   int repeat = 5;
   bool bare_only = false;
   bool effects = false;
+  bool loads = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
@@ -128,6 +180,8 @@ int main(int argc, char** argv) {
       bare_only = true;
     else if (arg == "--effects")
       effects = true;
+    else if (arg == "--loads")
+      loads = true;
     else
       files.push_back(arg);
   }
@@ -144,6 +198,11 @@ int main(int argc, char** argv) {
   }
   if (effects) {
     for (const auto& file : files) effects_cost(file, repeat);
+    return 0;
+  }
+  if (loads) {
+    std::printf("%-28s %10s %10s %8s\n", "scenario", "sim ns", "loads ns", "ratio");
+    for (const auto& file : files) loads_cost(file, repeat);
     return 0;
   }
   const auto out_dir = std::filesystem::temp_directory_path() / "cotransport-bench";
