@@ -5,6 +5,7 @@ include(GoogleTest)
 # meshes) are found through a configured path, never the working directory.
 add_executable(core_tests
   mass_properties_test.cpp
+  payload_surface_test.cpp
   scenario_file_test.cpp
   controller_test.cpp
   simulation_test.cpp

@@ -4,6 +4,7 @@ add_library(cotransport_scenario
   shapes.cpp
   mass_properties.cpp
   obj_mesh.cpp
+  payload_surface.cpp
   scenario.cpp
   scenario_file.cpp
 )

@@ -126,20 +126,22 @@ bool edges_cross_faces(const TriangleMesh& mesh, const Piece& a, const Piece& b)
   return false;
 }
 
-// The winding number of `piece` around `point`: the solid angle its faces
-// subtend (Van Oosterom and Strackee) over 4π; ±1 inside, 0 outside.
+// The signed solid angle triangle `t` subtends at `point` (Van Oosterom and
+// Strackee), positive where the point sees its counter-clockwise side.
+double solid_angle(const TriangleMesh& mesh, const std::array<int, 3>& t, const Vec3& point) {
+  const Vec3 a = mesh.vertices[t[0]] - point, b = mesh.vertices[t[1]] - point, c = mesh.vertices[t[2]] - point;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double numerator = a.dot(b.cross(c));
+  const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2.0 * std::atan2(numerator, denominator);
+}
+
+// The winding number of `piece` around `point`: ±1 inside, 0 outside.
 double winding_number(const TriangleMesh& mesh, const Piece& piece, const Vec3& point) {
   if (!piece.bounds.contains(point)) return 0.0;
-  double solid_angle = 0.0;
-  for (int i : piece.triangles) {
-    const auto& t = mesh.triangles[i];
-    const Vec3 a = mesh.vertices[t[0]] - point, b = mesh.vertices[t[1]] - point, c = mesh.vertices[t[2]] - point;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    const double numerator = a.dot(b.cross(c));
-    const double denominator = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
-    solid_angle += 2.0 * std::atan2(numerator, denominator);
-  }
-  return solid_angle / (4.0 * M_PI);
+  double sum = 0.0;
+  for (int i : piece.triangles) sum += solid_angle(mesh, mesh.triangles[i], point);
+  return sum / (4.0 * M_PI);
 }
 
 std::string piece_name(const Piece& piece) { return "the piece with vertex " + std::to_string(piece.first_vertex + 1); }
@@ -248,6 +250,12 @@ std::optional<std::string> pieces_problem(const TriangleMesh& mesh) {
              std::to_string(*enclosing) + ")";
   }
   return std::nullopt;
+}
+
+double winding_number(const TriangleMesh& mesh, const Vec3& point) {
+  double sum = 0.0;
+  for (const auto& t : mesh.triangles) sum += solid_angle(mesh, t, point);
+  return sum / (4.0 * M_PI);
 }
 
 void flip_orientation(TriangleMesh* mesh) {

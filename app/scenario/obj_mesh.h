@@ -33,6 +33,10 @@ std::optional<std::string> closed_surface_problem(const TriangleMesh& mesh);
 // at all. A piece wound inward inside an outward one is a cavity, and fine.
 std::optional<std::string> pieces_problem(const TriangleMesh& mesh);
 
+// The winding number of `mesh` around `point`: the solid angle its faces
+// subtend over 4π; 1 inside a closed, outward-oriented surface, 0 outside.
+double winding_number(const TriangleMesh& mesh, const Vec3& point);
+
 // Reverses every face, turning an inward-oriented surface outward.
 void flip_orientation(TriangleMesh* mesh);
 
