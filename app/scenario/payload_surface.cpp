@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "app/scenario/obj_mesh.h"
 
@@ -139,6 +140,184 @@ SurfacePoint nearest_surface_point(const Shape& shape, const Vec3& p_P) {
     }
   }
   return nearest;
+}
+
+namespace {
+
+using Patch = SurfaceSampler::Patch;
+
+// A point uniform in the unit disc, by rejection from the square (π/4 of
+// the pairs are kept), and never the centre, so that it has a direction.
+Eigen::Vector2d uniform_in_unit_disc(Random& random) {
+  while (true) {
+    const Eigen::Vector2d p(2.0 * random.uniform() - 1.0, 2.0 * random.uniform() - 1.0);
+    const double s = p.squaredNorm();
+    if (s > 0.0 && s < 1.0) return p;
+  }
+}
+
+SurfacePoint draw(const SurfaceSampler::Rectangle& r, Random& random) {
+  const double s = 2.0 * random.uniform() - 1.0, t = 2.0 * random.uniform() - 1.0;
+  return {r.centre + s * r.half_u + t * r.half_v, r.normal};
+}
+
+SurfacePoint draw(const SurfaceSampler::Triangle& t, Random& random) {
+  // sqrt(u) makes the density grow linearly away from a, as the triangle's
+  // width does (Osada et al. 2002, Eq. 1).
+  const double s = std::sqrt(random.uniform()), w = random.uniform();
+  return {t.a + s * (1.0 - w) * t.ab + s * w * t.ac, t.normal};
+}
+
+SurfacePoint draw(const SurfaceSampler::Disc& d, Random& random) {
+  const Eigen::Vector2d p = uniform_in_unit_disc(random);
+  return {d.centre + p.x() * d.u + p.y() * d.v, d.normal};
+}
+
+SurfacePoint draw(const SurfaceSampler::CylinderSide& c, Random& random) {
+  // A point uniform in the disc has a direction uniform in angle.
+  const Eigen::Vector2d p = uniform_in_unit_disc(random).normalized();
+  const Vec3 radial = p.x() * c.u + p.y() * c.v;
+  const double along = 2.0 * random.uniform() - 1.0;
+  return {c.centre + radial + along * c.half_axis, radial.normalized()};
+}
+
+SurfacePoint draw(const SurfaceSampler::Sphere& s, Random& random) {
+  // Marsaglia (1972): from a point (x, y) in the unit disc with r² = s,
+  // (2x√(1−s), 2y√(1−s), 1−2s) is uniform on the unit sphere.
+  const Eigen::Vector2d p = uniform_in_unit_disc(random);
+  const double r2 = p.squaredNorm(), k = 2.0 * std::sqrt(1.0 - r2);
+  const Vec3 radial = k * p.x() * s.u + k * p.y() * s.v + (1.0 - 2.0 * r2) * s.w;
+  return {s.centre + radial, radial.normalized()};
+}
+
+// The patches of a leaf placed at X_PS, each with its area.
+struct AreaPatch {
+  Patch patch;
+  double area = 0.0;
+};
+
+std::vector<AreaPatch> patches_of(const BoxShape& box, const Eigen::Isometry3d& X) {
+  const Mat3 R = X.linear();
+  const Vec3 half = 0.5 * box.size;
+  std::vector<AreaPatch> out;
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    for (const double side : {1.0, -1.0}) {
+      const Vec3 normal = side * R.col(k);
+      out.push_back({SurfaceSampler::Rectangle{X.translation() + half[k] * normal, half[i] * R.col(i),
+                                               half[j] * R.col(j), normal},
+                     4.0 * half[i] * half[j]});
+    }
+  }
+  return out;
+}
+
+std::vector<AreaPatch> patches_of(const SphereShape& sphere, const Eigen::Isometry3d& X) {
+  const Mat3 R = sphere.radius * X.linear();
+  return {{SurfaceSampler::Sphere{X.translation(), R.col(0), R.col(1), R.col(2)},
+           4.0 * M_PI * sphere.radius * sphere.radius}};
+}
+
+std::vector<AreaPatch> patches_of(const CylinderShape& cylinder, const Eigen::Isometry3d& X) {
+  const Mat3 R = X.linear();
+  const Vec3 axis = R.col(cylinder.axis);
+  const Vec3 u = cylinder.radius * R.col((cylinder.axis + 1) % 3), v = cylinder.radius * R.col((cylinder.axis + 2) % 3);
+  const Vec3 half_axis = 0.5 * cylinder.length * axis;
+  const double cap_area = M_PI * cylinder.radius * cylinder.radius;
+  return {
+      {SurfaceSampler::CylinderSide{X.translation(), u, v, half_axis}, 2.0 * M_PI * cylinder.radius * cylinder.length},
+      {SurfaceSampler::Disc{X.translation() + half_axis, u, v, axis}, cap_area},
+      {SurfaceSampler::Disc{X.translation() - half_axis, u, v, -axis}, cap_area}};
+}
+
+std::vector<AreaPatch> patches_of(const MeshShape& shape, const Eigen::Isometry3d& X) {
+  std::vector<AreaPatch> out;
+  for (const auto& t : shape.mesh.triangles) {
+    const Vec3 a = X * shape.mesh.vertices[t[0]];
+    const Vec3 ab = X * shape.mesh.vertices[t[1]] - a, ac = X * shape.mesh.vertices[t[2]] - a;
+    const Vec3 n = ab.cross(ac);
+    const double twice_area = n.norm();
+    if (twice_area > 0.0) out.push_back({SurfaceSampler::Triangle{a, ab, ac, n / twice_area}, 0.5 * twice_area});
+  }
+  return out;
+}
+
+// Whether `p_P` is inside `leaf` or on its surface.
+bool contains(const Primitive& leaf, const Vec3& p_P) {
+  const Vec3 p = leaf.X_PS.inverse() * p_P;
+  struct Visitor {
+    const Vec3& p;
+    bool operator()(const BoxShape& b) const { return (p.cwiseAbs() - 0.5 * b.size).maxCoeff() <= 0.0; }
+    bool operator()(const SphereShape& s) const { return p.norm() <= s.radius; }
+    bool operator()(const CylinderShape& c) const {
+      Vec3 radial = p;
+      radial[c.axis] = 0.0;
+      return radial.norm() <= c.radius && std::abs(p[c.axis]) <= 0.5 * c.length;
+    }
+    bool operator()(const MeshShape& m) const {
+      Eigen::AlignedBox3d bounds;
+      for (const auto& v : m.mesh.vertices) bounds.extend(v);
+      return bounds.contains(p) && winding_number(m.mesh, p) >= 0.5;
+    }
+  };
+  return std::visit(Visitor{p}, leaf.shape);
+}
+
+constexpr int kMaxCoveredDraws = 100000;
+
+}  // namespace
+
+SurfaceSampler::SurfaceSampler(const Shape& shape) : leaves_(flatten(shape, 1.0)) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < leaves_.size(); ++i) {
+    const auto patches = std::visit([&](const auto& s) { return patches_of(s, leaves_[i].X_PS); }, leaves_[i].shape);
+    for (const AreaPatch& p : patches) {
+      patches_.push_back(p.patch);
+      patch_leaf_.push_back(i);
+      cumulative_area_.push_back(sum += p.area);
+    }
+  }
+  if (patches_.empty()) throw std::invalid_argument("the payload's surface has no area");
+  // The square root of the area is a length of the payload's size; see kOnSurface.
+  covered_margin_ = kOnSurface * std::sqrt(area());
+}
+
+bool SurfaceSampler::on_outer_surface(const SurfacePoint& s, std::size_t leaf) const {
+  // Just outside the surface must be outside every other part, or the point
+  // is covered by it (overlapping parts, or faces pressed together). Where
+  // parts share a face the same way round (coplanar faces), just inside is
+  // inside both: the part listed first keeps that face.
+  const Vec3 outside = s.point + covered_margin_ * s.normal, inside = s.point - covered_margin_ * s.normal;
+  for (std::size_t j = 0; j < leaves_.size(); ++j) {
+    if (j == leaf) continue;
+    if (contains(leaves_[j], outside) || (j < leaf && contains(leaves_[j], inside))) return false;
+  }
+  return true;
+}
+
+SurfacePoint SurfaceSampler::sample(Random& random) const {
+  for (int draw_count = 0; draw_count < kMaxCoveredDraws; ++draw_count) {
+    const auto pick = std::upper_bound(cumulative_area_.begin(), cumulative_area_.end(), random.uniform() * area());
+    const std::size_t i = std::min<std::size_t>(pick - cumulative_area_.begin(), patches_.size() - 1);
+    const SurfacePoint s = std::visit([&](const auto& patch) { return draw(patch, random); }, patches_[i]);
+    if (leaves_.size() == 1 || on_outer_surface(s, patch_leaf_[i])) return s;
+  }
+  throw std::runtime_error("the payload's parts cover one another: " + std::to_string(kMaxCoveredDraws) +
+                           " points drawn on their surfaces in a row were all inside another part");
+}
+
+std::vector<RobotSpec> place_robots_on_surface(const SurfaceSampler& sampler, std::size_t count, double robot_size,
+                                               Random& random) {
+  std::vector<RobotSpec> robots;
+  robots.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const SurfacePoint s = sampler.sample(random);
+    RobotSpec robot;
+    robot.position = s.point + 0.5 * robot_size * s.normal;
+    robot.grip = s.point;
+    robots.push_back(robot);
+  }
+  return robots;
 }
 
 }  // namespace cot

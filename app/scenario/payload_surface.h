@@ -4,6 +4,12 @@
 // (random placements in campaigns). What each shape does, and how compounds
 // and non-convex meshes are treated: docs/payload-surface.md.
 
+#include <cstddef>
+#include <variant>
+#include <vector>
+
+#include "app/common/random.h"
+#include "app/scenario/scenario.h"
 #include "app/scenario/shapes.h"
 
 namespace cot {
@@ -19,5 +25,58 @@ struct SurfacePoint {
 // towards `p_P` at an edge, corner or rim (the only direction along which
 // `p_P` is reached). A compound gives the nearest over its parts.
 SurfacePoint nearest_surface_point(const Shape& shape, const Vec3& p_P);
+
+// Points drawn uniformly by area over the payload's surface: every face of a
+// box, a sphere, a cylinder's side and caps, a mesh's triangles, and a
+// compound's parts, where surface that lies inside another part is not
+// surface and is never drawn. Built once per shape; each draw picks a patch
+// (a face, a triangle, a cap...) from a cumulative area table, O(log
+// patches), then a point in it. Only the arithmetic and square roots of
+// IEEE 754 are used (no trigonometry, no std:: distributions), so one
+// Random stream gives the same points on every machine.
+class SurfaceSampler {
+ public:
+  explicit SurfaceSampler(const Shape& shape);
+
+  // The area of the parts' surfaces summed; where a compound's parts
+  // overlap, the covered surface (never drawn) is counted too.
+  double area() const { return cumulative_area_.back(); }
+
+  // @throws std::runtime_error for a compound whose parts cover one another
+  // so nearly completely that 100000 draws in a row were covered.
+  SurfacePoint sample(Random& random) const;
+
+  // The patches, in the payload frame.
+  struct Rectangle {
+    Vec3 centre, half_u, half_v, normal;  // half edges
+  };
+  struct Triangle {
+    Vec3 a, ab, ac, normal;
+  };
+  struct Disc {
+    Vec3 centre, u, v, normal;  // u, v: orthogonal radius vectors
+  };
+  struct CylinderSide {
+    Vec3 centre, u, v, half_axis;  // u, v: orthogonal radius vectors; half_axis: centre to a cap
+  };
+  struct Sphere {
+    Vec3 centre, u, v, w;  // orthogonal radius vectors
+  };
+  using Patch = std::variant<Rectangle, Triangle, Disc, CylinderSide, Sphere>;
+
+ private:
+  bool on_outer_surface(const SurfacePoint& s, std::size_t leaf) const;
+
+  std::vector<Primitive> leaves_;
+  std::vector<Patch> patches_;
+  std::vector<std::size_t> patch_leaf_;
+  std::vector<double> cumulative_area_;  // patches_[0..i] together
+  double covered_margin_ = 0.0;          // how far off the surface "inside another part" is tested
+};
+
+// `count` robots on the surface, drawn from `random` one after the other:
+// each centre robot_size/2 out along the normal, its grip the surface point.
+std::vector<RobotSpec> place_robots_on_surface(const SurfaceSampler& sampler, std::size_t count, double robot_size,
+                                               Random& random);
 
 }  // namespace cot
