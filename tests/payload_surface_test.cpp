@@ -321,6 +321,27 @@ TEST(SurfaceSampler, NonConvexMeshIsDrawnByAreaIncludingItsInnerWalls) {
   expect_draws_on_surface(shape, 2000);
 }
 
+TEST(SurfaceSampler, MeshCavityWallsAreNeverDrawn) {
+  // A 2 m cube with a 1 m cubic cavity (a second piece wound inward), and a
+  // 0.4 m cube floating in the cavity, which no robot reaches either.
+  TriangleMesh mesh = box_mesh(Vec3::Constant(2.0));
+  const auto add_piece = [&](TriangleMesh piece) {
+    const int offset = static_cast<int>(mesh.vertices.size());
+    mesh.vertices.insert(mesh.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+    for (auto t : piece.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  };
+  TriangleMesh cavity = box_mesh(Vec3::Ones());
+  flip_orientation(&cavity);
+  add_piece(cavity);
+  add_piece(box_mesh(Vec3::Constant(0.4)));
+  ASSERT_FALSE(closed_surface_problem(mesh));
+  ASSERT_FALSE(pieces_problem(mesh));
+  const SurfaceSampler sampler(MeshShape{"cavity.obj", Vec3::Ones(), mesh});
+  EXPECT_NEAR(sampler.area(), 24.0, kHand);
+  Random random({13});
+  for (int i = 0; i < 2000; ++i) ASSERT_NEAR(sampler.sample(random).point.cwiseAbs().maxCoeff(), 1.0, kHand);
+}
+
 TEST(SurfaceSampler, RockDrawsLieOnItsSurfaceWithOutwardNormals) {
   const MeshShape rock = loaded_rock();
   const SurfaceSampler sampler(rock);

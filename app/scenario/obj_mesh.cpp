@@ -252,6 +252,22 @@ std::optional<std::string> pieces_problem(const TriangleMesh& mesh) {
   return std::nullopt;
 }
 
+std::vector<int> outer_triangles(const TriangleMesh& mesh) {
+  const std::vector<Piece> pieces = pieces_of(mesh);
+  std::vector<int> outer;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    // Pieces do not cross (pieces_problem), so one vertex tells whether a
+    // piece lies inside another: the other's winding number is ±1 there.
+    const Vec3& point = mesh.vertices[mesh.triangles[pieces[i].triangles.front()][0]];
+    bool enclosed = false;
+    for (std::size_t j = 0; j < pieces.size() && !enclosed; ++j)
+      enclosed = j != i && std::abs(winding_number(mesh, pieces[j], point)) > 0.5;
+    if (!enclosed) outer.insert(outer.end(), pieces[i].triangles.begin(), pieces[i].triangles.end());
+  }
+  std::sort(outer.begin(), outer.end());
+  return outer;
+}
+
 double winding_number(const TriangleMesh& mesh, const Vec3& point) {
   double sum = 0.0;
   for (const auto& t : mesh.triangles) sum += solid_angle(mesh, t, point);

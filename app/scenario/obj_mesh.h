@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/scenario/shapes.h"
 
@@ -32,6 +33,11 @@ std::optional<std::string> closed_surface_problem(const TriangleMesh& mesh);
 // counted twice); nullopt when every point is inside the solid once or not
 // at all. A piece wound inward inside an outward one is a cavity, and fine.
 std::optional<std::string> pieces_problem(const TriangleMesh& mesh);
+
+// The indices of the triangles of `mesh` (a surface that pieces_problem
+// accepts) that face the space around the solid: those of the pieces inside
+// no other piece. A cavity's walls, and pieces inside a cavity, are left out.
+std::vector<int> outer_triangles(const TriangleMesh& mesh);
 
 // The winding number of `mesh` around `point`: the solid angle its faces
 // subtend over 4π; 1 inside a closed, outward-oriented surface, 0 outside.

@@ -232,7 +232,9 @@ std::vector<AreaPatch> patches_of(const CylinderShape& cylinder, const Eigen::Is
 
 std::vector<AreaPatch> patches_of(const MeshShape& shape, const Eigen::Isometry3d& X) {
   std::vector<AreaPatch> out;
-  for (const auto& t : shape.mesh.triangles) {
+  // A cavity's walls are surface too, but no robot reaches them.
+  for (const int i : outer_triangles(shape.mesh)) {
+    const auto& t = shape.mesh.triangles[i];
     const Vec3 a = X * shape.mesh.vertices[t[0]];
     const Vec3 ab = X * shape.mesh.vertices[t[1]] - a, ac = X * shape.mesh.vertices[t[2]] - a;
     const Vec3 n = ab.cross(ac);

@@ -26,10 +26,10 @@ struct SurfacePoint {
 // `p_P` is reached). A compound gives the nearest over its parts.
 SurfacePoint nearest_surface_point(const Shape& shape, const Vec3& p_P);
 
-// Points drawn uniformly by area over the payload's surface: every face of a
-// box, a sphere, a cylinder's side and caps, a mesh's triangles, and a
-// compound's parts, where surface that lies inside another part is not
-// surface and is never drawn. Built once per shape; each draw picks a patch
+// Points drawn uniformly by area over the payload's outer surface: every
+// face of a box, a sphere, a cylinder's side and caps, a mesh's triangles
+// (not a cavity's), and a compound's parts, where surface that lies inside
+// another part is not surface and is never drawn. Built once per shape; each draw picks a patch
 // (a face, a triangle, a cap...) from a cumulative area table, O(log
 // patches), then a point in it. Only the arithmetic and square roots of
 // IEEE 754 are used (no trigonometry, no std:: distributions), so one
@@ -38,8 +38,8 @@ class SurfaceSampler {
  public:
   explicit SurfaceSampler(const Shape& shape);
 
-  // The area of the parts' surfaces summed; where a compound's parts
-  // overlap, the covered surface (never drawn) is counted too.
+  // The area drawn from: the parts' outer surfaces summed. Where a
+  // compound's parts overlap, the covered surface (never drawn) counts too.
   double area() const { return cumulative_area_.back(); }
 
   // @throws std::runtime_error for a compound whose parts cover one another
