@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "app/scenario/obj_mesh.h"
+#include "box_mesh.h"
 #include "test_support.h"
 
 namespace cot {
@@ -19,17 +20,6 @@ using test::near;
 // Closed forms evaluated in double precision agree to rounding; 1e-12
 // relative leaves room for the summation order.
 constexpr double kExact = 1e-12;
-
-TriangleMesh unit_cube_mesh(const Vec3& size) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(
-        0.5 * Vec3((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(), (i & 4) ? size.z() : -size.z()));
-  // Outward, counter-clockwise faces of the cube with corner bits (x, y, z).
-  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  return m;
-}
 
 TEST(MassProperties, BoxMatchesClosedForm) {
   const RigidMass m = primitive_mass(BoxShape{Vec3(1.2, 0.8, 0.4)}, 20.0);
@@ -47,7 +37,7 @@ TEST(MassProperties, SphereAndCylinderMatchClosedForms) {
 
 TEST(MassProperties, MeshOfABoxEqualsTheBox) {
   const Vec3 size(1.2, 0.8, 0.4);
-  const TriangleMesh cube = unit_cube_mesh(size);
+  const TriangleMesh cube = test::box_mesh(size);
   ASSERT_FALSE(closed_surface_problem(cube));
   MeshShape mesh{"cube.obj", Vec3::Ones(), cube};
   EXPECT_NEAR(volume(PrimitiveShape(mesh)), size.prod(), kExact);
@@ -59,7 +49,7 @@ TEST(MassProperties, MeshOfABoxEqualsTheBox) {
 
 TEST(MassProperties, OffsetRotatedMeshGivesParallelAxisResult) {
   // The divergence theorem must not assume the origin is inside the solid.
-  TriangleMesh cube = unit_cube_mesh(Vec3(1.0, 2.0, 3.0));
+  TriangleMesh cube = test::box_mesh(Vec3(1.0, 2.0, 3.0));
   const Mat3 R = rotation_from_rpy(Vec3(0.3, -0.5, 1.1));
   const Vec3 offset(4.0, -2.0, 7.0);
   for (auto& v : cube.vertices) v = R * v + offset;

@@ -16,6 +16,7 @@
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
 #include "app/scenario/scenario_file.h"
+#include "box_mesh.h"
 #include "test_support.h"
 
 namespace cot {
@@ -32,17 +33,6 @@ void expect_surface_point(const Shape& shape, const Vec3& p, const Vec3& point, 
   const SurfacePoint s = nearest_surface_point(shape, p);
   EXPECT_TRUE(near(s.point, point, kHand));
   EXPECT_TRUE(near(s.normal, normal.normalized(), kHand));
-}
-
-TriangleMesh box_mesh(const Vec3& size) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.push_back(
-        0.5 * Vec3((i & 1) ? size.x() : -size.x(), (i & 2) ? size.y() : -size.y(), (i & 4) ? size.z() : -size.z()));
-  // Outward, counter-clockwise faces of the box with corner bits (x, y, z).
-  m.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
-                 {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
-  return m;
 }
 
 // The shipped rock as a scenario file loads it (scaled, oriented outward).
@@ -87,7 +77,7 @@ TEST(NearestSurfacePoint, CylinderSideCapRimAndInside) {
 TEST(NearestSurfacePoint, MeshOfABoxAgreesWithTheBox) {
   const Vec3 size(1.2, 0.8, 0.4);
   const Shape box = BoxShape{size};
-  const Shape mesh = MeshShape{"box.obj", Vec3::Ones(), box_mesh(size)};
+  const Shape mesh = MeshShape{"box.obj", Vec3::Ones(), test::box_mesh(size)};
   Random random({7});
   for (int i = 0; i < 2000; ++i) {
     // Inside and outside, one in eight inside.
@@ -324,16 +314,16 @@ TEST(SurfaceSampler, NonConvexMeshIsDrawnByAreaIncludingItsInnerWalls) {
 TEST(SurfaceSampler, MeshCavityWallsAreNeverDrawn) {
   // A 2 m cube with a 1 m cubic cavity (a second piece wound inward), and a
   // 0.4 m cube floating in the cavity, which no robot reaches either.
-  TriangleMesh mesh = box_mesh(Vec3::Constant(2.0));
+  TriangleMesh mesh = test::box_mesh(Vec3::Constant(2.0));
   const auto add_piece = [&](TriangleMesh piece) {
     const int offset = static_cast<int>(mesh.vertices.size());
     mesh.vertices.insert(mesh.vertices.end(), piece.vertices.begin(), piece.vertices.end());
     for (auto t : piece.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   };
-  TriangleMesh cavity = box_mesh(Vec3::Ones());
+  TriangleMesh cavity = test::box_mesh(Vec3::Ones());
   flip_orientation(&cavity);
   add_piece(cavity);
-  add_piece(box_mesh(Vec3::Constant(0.4)));
+  add_piece(test::box_mesh(Vec3::Constant(0.4)));
   ASSERT_FALSE(closed_surface_problem(mesh));
   ASSERT_FALSE(pieces_problem(mesh));
   const SurfaceSampler sampler(MeshShape{"cavity.obj", Vec3::Ones(), mesh});
