@@ -1,6 +1,8 @@
-// The payload's surface: nearest points by hand for every shape, a mesh of a
-// box against the box, the shipped non-convex rock as the loader loads it,
-// and a compound whose parts overlap.
+// The payload's surface (docs/payload-surface.md): nearest points by hand
+// for every shape, a mesh of a box against the box, the shipped non-convex
+// rock as the loader loads it, and compounds; draws uniform by area, per
+// face, per triangle group and per visible part, within binomial bounds;
+// determinism; robots placed on the surface.
 
 #include "app/scenario/payload_surface.h"
 
