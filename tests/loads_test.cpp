@@ -141,6 +141,22 @@ TEST(GripLoads, ThePayloadBalancesAtEveryFrame) {
   }
 }
 
+TEST(GripLoads, RobotsWithoutAGripHoldTheNearestSurfacePoint) {
+  // The test box (1.2 × 0.8 × 0.4 m) with robots at (0.84, 0.2, 0),
+  // (−0.84, 0, 0) and (0.3, 0.64, 0.1), none with a grip: the nearest points
+  // are on the ±x faces and the +y face.
+  json doc = test::box_scenario();
+  doc["robots"][1]["grip"] = {-0.6, 0.1, 0.0};
+  const LoadsRun r = run(doc);
+  const LoadsSummary& loads = *r.trajectory.summary.loads;
+  EXPECT_EQ(loads.grip_point_sources,
+            (std::vector<std::string>{"nearest surface point", "scenario", "nearest surface point"}));
+  EXPECT_TRUE(test::near(loads.grip_points[0], Vec3(0.6, 0.2, 0.0), 1e-15));
+  EXPECT_TRUE(test::near(loads.grip_points[1], Vec3(-0.6, 0.1, 0.0), 0.0));
+  EXPECT_TRUE(test::near(loads.grip_points[2], Vec3(0.3, 0.4, 0.1), 1e-15));
+  expect_payload_balance(r);
+}
+
 TEST(GripLoads, ASymmetricTeamPushedInALineFromRestInClosedForm) {
   // Four robots at ±x and ±y of a sphere, the target on the x axis: the
   // team is symmetric about O = C, so Σ (x_i − C) × u_i = 0 and the payload

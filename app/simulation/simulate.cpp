@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "app/common/json_node.h"
+#include "app/scenario/payload_surface.h"
 #include "app/simulation/robot_stack.h"
 #include "app/trajectory/loads.h"
 #include "app/trajectory/theory.h"
@@ -150,8 +151,9 @@ void record_robot_effects(const std::vector<RobotStack>& robots, Trajectory* tr)
 LoadsModel grip_points(const Scenario& scenario) {
   LoadsModel model;
   for (const auto& robot : scenario.robots) {
-    model.grip_points_P.push_back(robot.grip ? *robot.grip : robot.position);
-    model.grip_point_sources.push_back(robot.grip ? "scenario" : "robot centre");
+    model.grip_points_P.push_back(robot.grip ? *robot.grip
+                                             : nearest_surface_point(scenario.payload.shape, robot.position).point);
+    model.grip_point_sources.push_back(robot.grip ? "scenario" : "nearest surface point");
   }
   return model;
 }
