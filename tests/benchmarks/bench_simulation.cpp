@@ -11,7 +11,9 @@
 //   build/tests/bench_simulation --loads [SCENARIO.json ...]
 // Prints simulate()'s ns per step, the ns per step of its grip-load work
 // done again alone on the same run's frames, and what the run costs against
-// the same run without that work (docs/benchmarks.md, "Grip loads").
+// the same run without that work; then writing its file with and without the
+// load keys, and simulate + write against both without loads
+// (docs/benchmarks.md, "Grip loads").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -159,9 +161,23 @@ void loads_cost(const std::string& file, int repeat) {
     }
     cot::summarize_loads(again, model, inputs);
   });
+  // Writing the file: the load columns are about as many numbers as the
+  // robot columns. A trajectory without them is written as before loads.
+  cot::Trajectory without = run;
+  without.grip_forces = {};
+  without.grip_moments = {};
+  without.internal_force = {};
+  without.summary.loads.reset();
+  const auto out_dir = std::filesystem::temp_directory_path() / "cotransport-bench-loads";
+  std::filesystem::create_directories(out_dir);
+  const double write = best_seconds(repeat, [&] { cot::write_trajectory_file(out_dir, run, scenario, mass); });
+  const double write_without =
+      best_seconds(repeat, [&] { cot::write_trajectory_file(out_dir, without, scenario, mass); });
+  std::filesystem::remove_all(out_dir);
   const double per_step = 1e9 / static_cast<double>(cot::step_count(scenario.simulation));
-  std::printf("%-28.28s %10.0f %10.1f %8.3f\n", scenario.name.c_str(), sim * per_step, loads * per_step,
-              sim / (sim - loads));
+  std::printf("%-28.28s %10.0f %10.1f %8.3f %10.0f %10.0f %8.3f\n", scenario.name.c_str(), sim * per_step,
+              loads * per_step, sim / (sim - loads), write * per_step, write_without * per_step,
+              (sim + write) / (sim - loads + write_without));
 }
 
 }  // namespace
@@ -201,7 +217,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (loads) {
-    std::printf("%-28s %10s %10s %8s\n", "scenario", "sim ns", "loads ns", "ratio");
+    std::printf("%-28s %10s %10s %8s %10s %10s %8s\n", "scenario", "sim ns", "loads ns", "ratio", "write ns", "w/o ns",
+                "ratio");
     for (const auto& file : files) loads_cost(file, repeat);
     return 0;
   }
