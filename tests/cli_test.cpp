@@ -189,6 +189,29 @@ TEST_F(CliTest, VerifyJsonGivesEachCheckWithItsNumbers) {
       EXPECT_TRUE(check.contains(key)) << key << " in " << check.dump();
 }
 
+// The load checks of a scenario with load bounds (docs/loads.md): each
+// robot's final grip force against its steady state, and the bounds.
+TEST_F(CliTest, VerifyJsonGivesTheLoadChecks) {
+  const Result r = cotransport("verify --json " + scenario("astrobee-2-box-4-limits") + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json doc = nlohmann::json::parse(r.output);
+  const nlohmann::json& checks = doc["scenarios"].at(0)["checks"];
+  const auto check = [&](const std::string& name) {
+    for (const auto& c : checks)
+      if (c["name"] == name) return c;
+    ADD_FAILURE() << "no check " << name << " in " << checks.dump();
+    return nlohmann::json();
+  };
+  const nlohmann::json steady = check("steady_state_grip_forces");
+  EXPECT_EQ(steady["passed"], true);
+  EXPECT_EQ(steady["expected"], 0.0);
+  EXPECT_LT(steady["value"].get<double>(), steady["tolerance"].get<double>());
+  const nlohmann::json grip = check("expect.max_grip_force");
+  EXPECT_EQ(grip["expected"], 0.64);
+  EXPECT_LE(grip["value"].get<double>(), 0.64);
+  EXPECT_EQ(check("expect.max_internal_force")["expected"], 0.84);
+}
+
 // The probe's defect 12: the second run silently replaced the first.
 TEST_F(CliTest, TwoScenariosOfOneNameAreBadInputNamingBoth) {
   std::ifstream in(scenario("paper-3-box-6-asymmetric"));

@@ -229,8 +229,6 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   FrameSchedule schedule(scenario.simulation, steps);
   LoadsModel grips = grip_points(scenario);
   const GripLoads loads = grip_loads(scenario, mass, grips);
-  grips.grasp_rank = loads.grasp().rank();
-  grips.grasp_case = loads.grasp().case_text();
   std::vector<Vec3> x(n), f(n);
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;

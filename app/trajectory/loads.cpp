@@ -16,6 +16,14 @@ Mat3 cross_matrix(const Vec3& v) {
   return m;
 }
 
+// [R_WPᵀ·F_1; …; R_WPᵀ·F_N]: world forces stacked in P, as Grasp takes them.
+Eigen::VectorXd stacked_in_P(const Mat3& R_WP, const std::vector<Vec3>& forces_W) {
+  Eigen::VectorXd out(3 * static_cast<Eigen::Index>(forces_W.size()));
+  for (std::size_t i = 0; i < forces_W.size(); ++i)
+    out.segment<3>(3 * static_cast<Eigen::Index>(i)) = R_WP.transpose() * forces_W[i];
+  return out;
+}
+
 }  // namespace
 
 Grasp::Grasp(const std::vector<Vec3>& grip_points_P, const Vec3& payload_com_P) {
@@ -70,16 +78,14 @@ void GripLoads::record(const BodyMotion& m, const std::vector<Vec3>& x, const st
   const std::size_t n = x.size();
   const Mat3 R = m.X_WP.linear();
   std::vector<Vec3> forces(n), moments(n);
-  Eigen::VectorXd forces_P(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 r = x[i] - m.x_C;
     const Vec3 a = m.a_C + m.alpha.cross(r) + m.omega.cross(m.omega.cross(r));
     forces[i] = f[i] - robot_mass_ * a;
     const Mat3 J = R * robot_inertia_P_[i] * R.transpose();
     moments[i] = (x[i] - m.X_WP * grip_points_P_[i]).cross(forces[i]) - (J * m.alpha + m.omega.cross(J * m.omega));
-    forces_P.segment<3>(3 * static_cast<Eigen::Index>(i)) = R.transpose() * forces[i];
   }
-  tr->internal_force.push_back(grasp_.internal(forces_P).norm());
+  tr->internal_force.push_back(grasp_.internal(stacked_in_P(R, forces)).norm());
   tr->grip_forces.push_back(std::move(forces));
   tr->grip_moments.push_back(std::move(moments));
 }
@@ -91,8 +97,8 @@ namespace {
 // such vectors (F_i, and F_i − f_i for the m_r·a_i term).
 constexpr double kForceRounding = 3e-6;
 
-// The largest |v| of each axis of a robot's force from sensing noise is
-// taken as 6σ: a miss per component has probability 2e-9.
+// Sensing noise moves each axis of a robot's force by at most 6σ (a miss
+// per component has probability 2e-9).
 constexpr double kNoiseSigmas = 6.0;
 
 std::string steady_state_text(const Trajectory& tr, const SteadyStateInputs& in) {
@@ -115,8 +121,9 @@ LoadsSummary summarize_loads(const Trajectory& tr, const LoadsModel& model, cons
   LoadsSummary s;
   s.grip_points = model.grip_points_P;
   s.grip_point_sources = model.grip_point_sources;
-  s.grasp_rank = model.grasp_rank;
-  s.grasp_case = model.grasp_case;
+  const Grasp grasp(model.grip_points_P, tr.geometry.payload_com);
+  s.grasp_rank = grasp.rank();
+  s.grasp_case = grasp.case_text();
   const std::size_t n = tr.robot_count(), last = tr.frame_count() - 1;
   s.robots.resize(n);
   std::size_t peak = 0;  // the frame of the peak internal force
@@ -141,13 +148,9 @@ LoadsSummary summarize_loads(const Trajectory& tr, const LoadsModel& model, cons
   }
   s.final_internal_force = tr.internal_force[last];
 
-  // Shares at the peak frame: F_int again there, from the grasp of the grip points.
-  const Grasp grasp(model.grip_points_P, tr.geometry.payload_com);
-  const Mat3 R_peak = tr.payload_orientation[peak].toRotationMatrix();
-  Eigen::VectorXd forces_P(3 * n);
-  for (std::size_t i = 0; i < n; ++i)
-    forces_P.segment<3>(3 * static_cast<Eigen::Index>(i)) = R_peak.transpose() * tr.grip_forces[peak][i];
-  const Eigen::VectorXd internal = grasp.internal(forces_P);
+  // Shares at the peak frame: F_int again there.
+  const Eigen::VectorXd internal =
+      grasp.internal(stacked_in_P(tr.payload_orientation[peak].toRotationMatrix(), tr.grip_forces[peak]));
   const double total = internal.squaredNorm();
 
   s.steady_state = steady_state_text(tr, in);

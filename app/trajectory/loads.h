@@ -65,9 +65,6 @@ class GripLoads {
   GripLoads(double robot_mass, std::vector<Mat3> robot_inertia_P, std::vector<Vec3> grip_points_P,
             const Vec3& payload_com_P);
 
-  const Grasp& grasp() const { return grasp_; }
-  const std::vector<Vec3>& grip_points_P() const { return grip_points_P_; }
-
   // Appends one frame of grip_forces, grip_moments and internal_force to
   // `trajectory`, for robots at x (world) applying f (world).
   void record(const BodyMotion& motion, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
@@ -83,12 +80,11 @@ class GripLoads {
 // Robot indices as text, "0, 2, 3", for messages.
 std::string robot_list(const std::vector<std::size_t>& robots);
 
-// What summarize_loads needs beyond the frames.
+// Where the robots hold the payload: what summarize_loads needs beyond the
+// frames (it builds their Grasp again for the rank, the case and the shares).
 struct LoadsModel {
   std::vector<Vec3> grip_points_P;
-  std::vector<std::string> grip_point_sources;
-  int grasp_rank = 0;
-  std::string grasp_case;
+  std::vector<std::string> grip_point_sources;  // "scenario" or "nearest surface point"
 };
 
 // Why the steady state is or is not predicted, from the team at the end.

@@ -137,7 +137,7 @@ void loads_cost(const std::string& file, int repeat) {
   spec.I_C_P = mass.system.inertia;
   std::vector<cot::Mat3> inertia;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
-  const cot::LoadsModel model{summary.grip_points, summary.grip_point_sources, summary.grasp_rank, summary.grasp_case};
+  const cot::LoadsModel model{summary.grip_points, summary.grip_point_sources};
   const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
   cot::SteadyStateInputs inputs;
   inputs.kp = pd.kp;
