@@ -238,6 +238,37 @@ TEST(GripLoads, SteadyStateGripForcesOnEveryShippedScenario) {
   }
 }
 
+TEST(GripLoads, NoSteadyStateWhereNoneIsPredicted) {
+  const auto steady_state = [](const std::function<void(json&)>& change) {
+    json doc = test::box_scenario();
+    change(doc);
+    const LoadsRun r = run(doc);
+    const LoadsSummary& loads = *r.trajectory.summary.loads;
+    for (const auto& robot : loads.robots) {
+      EXPECT_FALSE(robot.predicted_grip_force);
+      EXPECT_FALSE(robot.steady_state_tolerance);
+    }
+    const auto checks = check_run(r.trajectory, std::nullopt);
+    EXPECT_TRUE(std::none_of(checks.begin(), checks.end(),
+                             [](const Check& c) { return c.name == "steady_state_grip_forces"; }));
+    return loads.steady_state;
+  };
+  EXPECT_EQ(steady_state([](json& d) {
+              d["faults"] = {{{"robot", 1}, {"time", 0.2}, {"mode", "stuck"}}};
+            }).rfind("none: robot 1 is stuck", 0),
+            0u);
+  EXPECT_EQ(steady_state([](json& d) {
+              d["faults"] = json::array();
+              for (int i = 0; i < 3; ++i) d["faults"].push_back({{"robot", i}, {"time", 0.2}, {"mode", "off"}});
+            }).rfind("none: every robot is off", 0),
+            0u);
+  // The box team needs about 0.3 N per robot at rest; 0.01 N cannot hold it.
+  EXPECT_EQ(steady_state([](json& d) {
+              d["robot"]["thrust_limit"] = {0.01, 0.01, 0.01};
+            }).rfind("none: the thrust limit of robot 0, 1, 2 binds", 0),
+            0u);
+}
+
 TEST(GripLoads, NoInternalForceWhenTheBodyNeedsEveryForce) {
   // Two robots on the x axis through O, both pushing +x with the same force:
   // their grip forces are equal and along the line, which is the least
