@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -311,6 +312,38 @@ TEST(SurfaceSampler, NonConvexMeshIsDrawnByAreaIncludingItsInnerWalls) {
   EXPECT_NEAR(static_cast<double>(near_corner) / top, corner_share,
               5.0 * std::sqrt(corner_share * (1.0 - corner_share) / top));
   expect_draws_on_surface(shape, 2000);
+}
+
+TEST(SurfaceSampler, RockTrianglesAreDrawnByArea) {
+  // The rock's 1280 triangles differ up to fourfold in area: those at or
+  // above the median area hold 0.574 of it. One triangle in 1280 drawn
+  // uniformly would give them 0.5 (37σ). A draw's triangle is the one whose
+  // normal it carries (the rock has no two faces in one plane).
+  const MeshShape rock = loaded_rock();
+  std::vector<Vec3> normals;
+  std::vector<double> areas;
+  for (const auto& t : rock.mesh.triangles) {
+    const Vec3& a = rock.mesh.vertices[t[0]];
+    const Vec3 n = (rock.mesh.vertices[t[1]] - a).cross(rock.mesh.vertices[t[2]] - a);
+    normals.push_back(n.normalized());
+    areas.push_back(0.5 * n.norm());
+  }
+  std::vector<double> sorted = areas;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  double large_area = 0.0, total_area = 0.0;
+  for (const double a : areas) {
+    total_area += a;
+    large_area += a >= median ? a : 0.0;
+  }
+  const auto counts = draw_groups(SurfaceSampler(rock), 14, [&](const SurfacePoint& s) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < normals.size(); ++i)
+      if (normals[i].dot(s.normal) > normals[best].dot(s.normal)) best = i;
+    EXPECT_GT(normals[best].dot(s.normal), 1.0 - 1e-12);
+    return areas[best] >= median ? "large" : "small";
+  });
+  EXPECT_TRUE(share_matches("triangles of at least the median area", counts.at("large"), large_area / total_area));
 }
 
 TEST(SurfaceSampler, MeshCavityWallsAreNeverDrawn) {

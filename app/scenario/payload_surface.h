@@ -42,6 +42,8 @@ class SurfaceSampler {
   // compound's parts overlap, the covered surface (never drawn) counts too.
   double area() const { return cumulative_area_.back(); }
 
+  // Const and without hidden state: one sampler can serve every worker
+  // thread, each drawing from its own Random.
   // @throws std::runtime_error for a compound whose parts cover one another
   // so nearly completely that 100000 draws in a row were covered.
   SurfacePoint sample(Random& random) const;
