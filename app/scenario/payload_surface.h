@@ -29,11 +29,11 @@ SurfacePoint nearest_surface_point(const Shape& shape, const Vec3& p_P);
 // Points drawn uniformly by area over the payload's outer surface: every
 // face of a box, a sphere, a cylinder's side and caps, a mesh's triangles
 // (not a cavity's), and a compound's parts, where surface that lies inside
-// another part is not surface and is never drawn. Built once per shape; each draw picks a patch
-// (a face, a triangle, a cap...) from a cumulative area table, O(log
-// patches), then a point in it. Only the arithmetic and square roots of
-// IEEE 754 are used (no trigonometry, no std:: distributions), so one
-// Random stream gives the same points on every machine.
+// another part is not surface and is never drawn. Built once per shape;
+// each draw picks a patch (a face, a triangle, a cap...) from a cumulative
+// area table, O(log patches), then a point in it. Only +, −, ×, ÷ and √ are
+// used (no trigonometry, no std:: distributions), so one Random stream
+// gives the same points on every machine that does not fuse multiply-adds.
 class SurfaceSampler {
  public:
   explicit SurfaceSampler(const Shape& shape);
