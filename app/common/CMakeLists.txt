@@ -1,7 +1,8 @@
 # The small shared pieces every layer may use: strict JSON reading, atomic
-# file output, whole-text numbers, rotation conventions.
+# file output and CSV tables, whole-text numbers, rotation conventions.
 add_library(cotransport_common
   atomic_file.cpp
+  csv.cpp
   json_node.cpp
   number_text.cpp
   progress_bar.cpp

@@ -1,5 +1,6 @@
 #include "app/common/number_text.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -34,6 +35,12 @@ std::optional<double> parse_finite_double(const std::string& text) {
 
 std::optional<long> parse_long(const std::string& text) {
   return parse_whole<long>(text, [](const std::string& s, std::size_t* used) { return std::stol(s, used); });
+}
+
+std::string round_trip_number_text(double x) {
+  char text[32];
+  // Without a format, to_chars writes the shortest text that reads back as x.
+  return std::string(text, std::to_chars(text, text + sizeof text, x).ptr);
 }
 
 std::string short_number_text(double x) {

@@ -1,7 +1,7 @@
 #pragma once
 // Numbers read from text that must be a number and nothing else: command-line
-// values, OBJ indices. Callers word their own errors. And limits written for
-// people in those errors.
+// values, OBJ indices. Callers word their own errors. And numbers written:
+// exactly, for files, or as limits for people in those errors.
 
 #include <optional>
 #include <string>
@@ -12,6 +12,10 @@ namespace cot {
 std::optional<double> parse_finite_double(const std::string& text);
 // `text` as a whole number, or nullopt when it is not one in full.
 std::optional<long> parse_long(const std::string& text);
+
+// `x` in shortest round-trip form: the shortest text that reads back as the
+// same double ("0.3", "0.30000000000000004", "1e-09", "-2", "inf", "nan").
+std::string round_trip_number_text(double x);
 
 // `x` in at most six significant digits as people write limits: "1e+06", "0.002".
 std::string short_number_text(double x);
