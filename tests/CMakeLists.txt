@@ -14,6 +14,7 @@ add_executable(core_tests
   trajectory_reader_test.cpp
   atomic_file_test.cpp
   csv_test.cpp
+  trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
 )
 target_link_libraries(core_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
@@ -22,7 +23,7 @@ target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
-add_executable(cli_tests cli_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -2,10 +2,7 @@
 // written.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -13,45 +10,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-// `environment` is put before the command, e.g. "LD_DEBUG=libs ".
-Result cotransport(const std::string& args, const std::string& environment = "") {
-  const std::string command = environment + std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cotransport-cli-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string scenario(const std::string& name) const {
-    return (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios" / (name + ".json")).string();
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  fs::path dir_;
-};
+using cot::test::CliTest;
+using cot::test::cotransport;
+using cot::test::Result;
 
 TEST_F(CliTest, HelpForEveryCommand) {
   EXPECT_EQ(cotransport("--help").exit_code, 0);

@@ -9,6 +9,7 @@ add_executable(cotransport
   cmd_verify.cpp
   cmd_site.cpp
   cmd_render.cpp
+  cmd_export.cpp
   render_args.cpp
   site_report.cpp
 )

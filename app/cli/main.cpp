@@ -26,6 +26,7 @@ const std::vector<Subcommand>& subcommands() {
        cot::cli::verify_command},
       {"site", "rebuild the web viewer site of an output folder from its trajectories", cot::cli::site_command},
       {"render", "render videos, snapshots and plots from trajectory files", cot::cli::render_command},
+      {"export", "write the frames of trajectory files as CSV tables", cot::cli::export_command},
   };
   return list;
 }

@@ -1,4 +1,4 @@
-# What a run produced and its files: the trajectory, its JSON form, the
+# What a run produced and its files: the trajectory, its JSON and CSV forms, the
 # theory checks, and the video sidecar that the renderer writes and the
 # site reads. Everything downstream of the simulation reads only this.
 add_library(cotransport_trajectory
@@ -6,6 +6,7 @@ add_library(cotransport_trajectory
   theory.cpp
   trajectory_json.cpp
   trajectory_reader.cpp
+  trajectory_csv.cpp
   regression.cpp
   video_sidecar.cpp
 )

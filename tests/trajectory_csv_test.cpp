@@ -1,0 +1,189 @@
+// The CSV export of a trajectory: its columns, their names, and numbers that
+// equal the trajectory's read back from its file.
+
+#include "app/trajectory/trajectory_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "app/common/rotation.h"
+#include "app/scenario/scenario_file.h"
+#include "app/simulation/simulate.h"
+#include "app/trajectory/trajectory_json.h"
+#include "app/trajectory/trajectory_reader.h"
+#include "test_support.h"
+
+namespace cot {
+namespace {
+
+namespace fs = std::filesystem;
+
+using Table = std::vector<std::vector<std::string>>;
+
+// The export splits into records at "\n" and fields at ",": none of its
+// fields needs quoting (names and numbers only), which this also checks.
+Table parse(const std::string& text) {
+  EXPECT_EQ(text.find('"'), std::string::npos) << "the export quoted a field";
+  Table table;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string>& fields = table.emplace_back();
+    std::size_t start = 0;
+    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+      fields.push_back(line.substr(start, comma - start));
+    fields.push_back(line.substr(start));
+  }
+  return table;
+}
+
+Table exported(const Trajectory& trajectory) {
+  std::ostringstream out;
+  write_trajectory_csv(out, trajectory);
+  return parse(out.str());
+}
+
+// Two robots, two frames, every number chosen by hand; no effects.
+Trajectory two_robot_trajectory() {
+  Trajectory tr;
+  tr.name = "hand-made";
+  tr.geometry.robot_positions = {Vec3(1, 0, 0), Vec3(-1, 0, 0)};
+  tr.t = {0.0, 0.5};
+  tr.payload_position = {Vec3(1, 2, 3), Vec3(0.1, 0.2, 0.3)};
+  tr.payload_orientation = {Eigen::Quaterniond::Identity(), Eigen::Quaterniond(0.6, 0.8, 0, 0)};
+  tr.payload_velocity = {Vec3(0, 0, 0), Vec3(-0.25, 0, 1e-6)};
+  tr.payload_angular_velocity = {Vec3(0, 0, 0), Vec3(0, 0, 0.125)};
+  tr.robot_positions = {{Vec3(2, 2, 3), Vec3(0, 2, 3)}, {Vec3(1.1, 0.2, 0.3), Vec3(-0.9, 0.2, 0.3)}};
+  tr.robot_forces = {{Vec3(-1, -2, -3), Vec3(1, 0, 0)}, {Vec3(0.5, 0, 0), Vec3(0, 0, 0)}};
+  tr.lyapunov = {7.5, std::nan("")};
+  return tr;
+}
+
+// One quantity per line.
+// clang-format off
+const std::vector<std::string> kTwoRobotHeader = {
+    "t_s",
+    "payload_position_x_m", "payload_position_y_m", "payload_position_z_m",
+    "payload_orientation_qx", "payload_orientation_qy", "payload_orientation_qz", "payload_orientation_qw",
+    "payload_roll_rad", "payload_pitch_rad", "payload_yaw_rad",
+    "payload_velocity_x_m_per_s", "payload_velocity_y_m_per_s", "payload_velocity_z_m_per_s",
+    "payload_angular_velocity_body_x_rad_per_s", "payload_angular_velocity_body_y_rad_per_s",
+    "payload_angular_velocity_body_z_rad_per_s",
+    "lyapunov_V_J",
+    "robot0_position_x_m", "robot0_position_y_m", "robot0_position_z_m",
+    "robot1_position_x_m", "robot1_position_y_m", "robot1_position_z_m",
+    "robot0_thrust_x_N", "robot0_thrust_y_N", "robot0_thrust_z_N",
+    "robot1_thrust_x_N", "robot1_thrust_y_N", "robot1_thrust_z_N",
+};
+// clang-format on
+
+TEST(TrajectoryCsvTest, NamesEveryColumnWithItsQuantityAxisAndUnit) {
+  const Trajectory tr = two_robot_trajectory();
+  EXPECT_EQ(trajectory_csv_header(tr), kTwoRobotHeader);
+  EXPECT_EQ(exported(tr).front(), kTwoRobotHeader);
+}
+
+TEST(TrajectoryCsvTest, WritesOneRowPerFrameWithNoValueForAMissingV) {
+  const Table table = exported(two_robot_trajectory());
+  ASSERT_EQ(table.size(), 3U);
+  std::vector<std::string> second = table[2];
+  const std::vector<std::string> angles(second.begin() + 8, second.begin() + 11);
+  second.erase(second.begin() + 8, second.begin() + 11);
+  EXPECT_EQ(second, (std::vector<std::string>{"0.5",  "0.1",   "0.2", "0.3", "0.8",   "0", "0",   "0.6", "-0.25",
+                                              "0",    "1e-06", "0",   "0",   "0.125", "",  "1.1", "0.2", "0.3",
+                                              "-0.9", "0.2",   "0.3", "0.5", "0",     "0", "0",   "0",   "0"}));
+  // Roll, pitch, yaw: q = (w 0.6, x 0.8) turns by 2·atan2(0.8, 0.6) about x.
+  // The angles pass through a rotation matrix, so within a few ulps (1e-12 rad).
+  EXPECT_NEAR(std::stod(angles[0]), 2 * std::atan2(0.8, 0.6), 1e-12);
+  EXPECT_NEAR(std::stod(angles[1]), 0.0, 1e-12);
+  EXPECT_NEAR(std::stod(angles[2]), 0.0, 1e-12);
+  EXPECT_EQ(table[1][17], "7.5");
+}
+
+TEST(TrajectoryCsvTest, TheRobotEffectsColumnsAppearWhereRecorded) {
+  Trajectory tr = two_robot_trajectory();
+  tr.robot_commanded_forces = tr.robot_forces;
+  tr.robot_states = {{0, 0}, {1, 2}};
+  tr.robot_clipped = {{0, 1}, {0, 0}};
+  const Table table = exported(tr);
+  std::vector<std::string> header = kTwoRobotHeader;
+  for (const char* name : {"robot0_commanded_thrust_x_N", "robot0_commanded_thrust_y_N", "robot0_commanded_thrust_z_N",
+                           "robot1_commanded_thrust_x_N", "robot1_commanded_thrust_y_N", "robot1_commanded_thrust_z_N",
+                           "robot0_state", "robot1_state", "robot0_clipped", "robot1_clipped"})
+    header.push_back(name);
+  EXPECT_EQ(table[0], header);
+  const std::vector<std::string> last_fields(table[2].end() - 4, table[2].end());
+  EXPECT_EQ(last_fields, (std::vector<std::string>{"1", "2", "0", "0"}));
+  EXPECT_EQ(table[1].back(), "1");  // robot1 clipped at frame 0
+}
+
+// A run written to its file and read back: every number of the export is the
+// reader's, exactly (the export prints the double it holds in shortest
+// round-trip form, so strtod gives that double back, no tolerance).
+TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
+  const fs::path dir = fs::temp_directory_path() / "cotransport-trajectory-csv-test";
+  fs::create_directories(dir);
+  nlohmann::json doc = test::box_scenario();
+  doc["faults"] = {{{"robot", 1}, {"time", 0.5}, {"mode", "off"}}};
+  doc["robot"]["thrust_limit"] = {0.3, 0.3, 0.3};
+  const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+  const MassProperties mass = compute_mass_properties(scenario);
+  const Trajectory tr = read_trajectory_file(write_trajectory_file(dir, simulate(scenario, mass), scenario, mass));
+  fs::remove_all(dir);
+
+  const Table table = exported(tr);
+  ASSERT_EQ(table.size(), tr.frame_count() + 1);
+  const std::vector<std::string>& header = table[0];
+  std::size_t checked = 0;
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(at, header.end()) << name;
+    ++checked;
+    return static_cast<std::size_t>(at - header.begin());
+  };
+  const auto value = [&](std::size_t k, const std::string& name) {
+    const std::string& field = table[k + 1].at(column(name));
+    return field.empty() ? std::nan("") : std::strtod(field.c_str(), nullptr);
+  };
+  const auto expect_vec3 = [&](std::size_t k, const std::string& prefix, const std::string& unit, const Vec3& v) {
+    const char* axes[] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(value(k, prefix + "_" + axes[c] + "_" + unit), v[c]) << prefix << " " << k;
+  };
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) {
+    checked = 0;
+    EXPECT_EQ(value(k, "t_s"), tr.t[k]);
+    expect_vec3(k, "payload_position", "m", tr.payload_position[k]);
+    const Eigen::Quaterniond& q = tr.payload_orientation[k];
+    EXPECT_EQ(value(k, "payload_orientation_qx"), q.x());
+    EXPECT_EQ(value(k, "payload_orientation_qy"), q.y());
+    EXPECT_EQ(value(k, "payload_orientation_qz"), q.z());
+    EXPECT_EQ(value(k, "payload_orientation_qw"), q.w());
+    const Vec3 rpy = rpy_from_rotation(q.toRotationMatrix());
+    EXPECT_EQ(value(k, "payload_roll_rad"), rpy.x());
+    EXPECT_EQ(value(k, "payload_pitch_rad"), rpy.y());
+    EXPECT_EQ(value(k, "payload_yaw_rad"), rpy.z());
+    expect_vec3(k, "payload_velocity", "m_per_s", tr.payload_velocity[k]);
+    expect_vec3(k, "payload_angular_velocity_body", "rad_per_s", tr.payload_angular_velocity[k]);
+    if (std::isnan(tr.lyapunov[k]))
+      EXPECT_TRUE(std::isnan(value(k, "lyapunov_V_J")));
+    else
+      EXPECT_EQ(value(k, "lyapunov_V_J"), tr.lyapunov[k]);
+    for (std::size_t i = 0; i < tr.robot_count(); ++i) {
+      const std::string robot = "robot" + std::to_string(i) + "_";
+      expect_vec3(k, robot + "position", "m", tr.robot_positions[k][i]);
+      expect_vec3(k, robot + "thrust", "N", tr.robot_forces[k][i]);
+      expect_vec3(k, robot + "commanded_thrust", "N", tr.robot_commanded_forces[k][i]);
+      EXPECT_EQ(value(k, robot + "state"), tr.robot_states[k][i]);
+      EXPECT_EQ(value(k, robot + "clipped"), tr.robot_clipped[k][i]);
+    }
+    // Every column was compared.
+    ASSERT_EQ(checked, header.size());
+  }
+  // The fault and the limit show in the export.
+  EXPECT_EQ(table.back()[column("robot1_state")], "1");
+}
+
+}  // namespace
+}  // namespace cot
