@@ -10,11 +10,11 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli_support.h"
+#include "csv_table.h"
 
 namespace {
 
@@ -38,36 +38,7 @@ std::vector<std::string> listing(const fs::path& folder) {
   return names;
 }
 
-// A CSV table of names and numbers, which need no quotes (checked).
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-
-  std::size_t column(const std::string& name) const {
-    const auto at = std::find(header.begin(), header.end(), name);
-    if (at == header.end()) ADD_FAILURE() << "no column " << name;
-    return static_cast<std::size_t>(at - header.begin());
-  }
-};
-
-Table read_table(const fs::path& file) {
-  const std::string text = file_text(file);
-  EXPECT_EQ(text.find('"'), std::string::npos) << file << " quotes a field";
-  Table table;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string> fields;
-    std::size_t start = 0;
-    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-      fields.push_back(line.substr(start, comma - start));
-    fields.push_back(line.substr(start));
-    if (table.header.empty())
-      table.header = fields;
-    else
-      table.rows.push_back(fields);
-  }
-  return table;
-}
+cot::test::CsvTable read_table(const fs::path& file) { return cot::test::parse_csv(file_text(file)); }
 
 class CliExportTest : public CliTest {
  protected:
@@ -93,7 +64,7 @@ class CliExportTest : public CliTest {
 // are rounded to 1e-9, so |q| is 1 within 1e-9 and each component moves by at
 // most that much; 2e-9 leaves room for the division's round-off. Returns how
 // many columns were compared.
-std::size_t expect_file_numbers(const Table& table, const json& frames, std::size_t robots) {
+std::size_t expect_file_numbers(const cot::test::CsvTable& table, const json& frames, std::size_t robots) {
   const std::size_t count = frames["count"].get<std::size_t>();
   EXPECT_EQ(table.rows.size(), count);
   std::vector<bool> compared(table.header.size(), false);
@@ -142,6 +113,15 @@ std::size_t expect_file_numbers(const Table& table, const json& frames, std::siz
   return table.header.size();
 }
 
+TEST_F(CliExportTest, IsListedAndHasHelp) {
+  EXPECT_NE(cotransport("--help").output.find("  export    write the frames"), std::string::npos);
+  const Result r = cotransport("export --help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("usage: cotransport export OUT/<name>.trajectory.json... --csv [--out DIR]"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST_F(CliExportTest, TheTableHoldsTheTrajectoryFilesNumbers) {
   const fs::path trajectory = run_short("paper-2-box-4-asymmetric", 4.0);
   const Result r = cotransport("export " + trajectory.string() + " --csv");
@@ -149,7 +129,7 @@ TEST_F(CliExportTest, TheTableHoldsTheTrajectoryFilesNumbers) {
   const fs::path csv = dir_ / "runs" / "paper-2-box-4-asymmetric.csv";
   EXPECT_NE(r.output.find(csv.string()), std::string::npos) << r.output;
   const json doc = json::parse(std::ifstream(trajectory));
-  const Table table = read_table(csv);
+  const cot::test::CsvTable table = read_table(csv);
   // 18 payload columns, then 3 position and 3 thrust columns for each of 4 robots.
   EXPECT_EQ(expect_file_numbers(table, doc["frames"], 4), 18U + 4 * 6);
   EXPECT_EQ(table.header.front(), "t_s");
@@ -163,7 +143,7 @@ TEST_F(CliExportTest, ARunWithRobotEffectsHasTheirColumns) {
   const Result r = cotransport("export " + trajectory.string() + " --csv --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json doc = json::parse(std::ifstream(trajectory));
-  const Table table = read_table(out / "astrobee-3-box-6-fault.csv");
+  const cot::test::CsvTable table = read_table(out / "astrobee-3-box-6-fault.csv");
   EXPECT_EQ(expect_file_numbers(table, doc["frames"], 6), 18U + 6 * (6 + 3 + 2));
   EXPECT_EQ(table.rows.front()[table.column("robot2_state")], "0");
   EXPECT_EQ(table.rows.back()[table.column("robot2_state")], "1");

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +13,7 @@
 #include "app/simulation/simulate.h"
 #include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/trajectory_reader.h"
+#include "csv_table.h"
 #include "test_support.h"
 
 namespace cot {
@@ -21,28 +21,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using Table = std::vector<std::vector<std::string>>;
-
-// The export splits into records at "\n" and fields at ",": none of its
-// fields needs quoting (names and numbers only), which this also checks.
-Table parse(const std::string& text) {
-  EXPECT_EQ(text.find('"'), std::string::npos) << "the export quoted a field";
-  Table table;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string>& fields = table.emplace_back();
-    std::size_t start = 0;
-    for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
-      fields.push_back(line.substr(start, comma - start));
-    fields.push_back(line.substr(start));
-  }
-  return table;
-}
-
-Table exported(const Trajectory& trajectory) {
+test::CsvTable exported(const Trajectory& trajectory) {
   std::ostringstream out;
   write_trajectory_csv(out, trajectory);
-  return parse(out.str());
+  return test::parse_csv(out.str());
 }
 
 // Two robots, two frames, every number chosen by hand; no effects.
@@ -82,13 +64,13 @@ const std::vector<std::string> kTwoRobotHeader = {
 TEST(TrajectoryCsvTest, NamesEveryColumnWithItsQuantityAxisAndUnit) {
   const Trajectory tr = two_robot_trajectory();
   EXPECT_EQ(trajectory_csv_header(tr), kTwoRobotHeader);
-  EXPECT_EQ(exported(tr).front(), kTwoRobotHeader);
+  EXPECT_EQ(exported(tr).header, kTwoRobotHeader);
 }
 
 TEST(TrajectoryCsvTest, WritesOneRowPerFrameWithNoValueForAMissingV) {
-  const Table table = exported(two_robot_trajectory());
-  ASSERT_EQ(table.size(), 3U);
-  std::vector<std::string> second = table[2];
+  const auto table = exported(two_robot_trajectory());
+  ASSERT_EQ(table.rows.size(), 2U);
+  std::vector<std::string> second = table.rows[1];
   const std::vector<std::string> angles(second.begin() + 8, second.begin() + 11);
   second.erase(second.begin() + 8, second.begin() + 11);
   EXPECT_EQ(second, (std::vector<std::string>{"0.5",  "0.1",   "0.2", "0.3", "0.8",   "0", "0",   "0.6", "-0.25",
@@ -99,7 +81,7 @@ TEST(TrajectoryCsvTest, WritesOneRowPerFrameWithNoValueForAMissingV) {
   EXPECT_NEAR(std::stod(angles[0]), 2 * std::atan2(0.8, 0.6), 1e-12);
   EXPECT_NEAR(std::stod(angles[1]), 0.0, 1e-12);
   EXPECT_NEAR(std::stod(angles[2]), 0.0, 1e-12);
-  EXPECT_EQ(table[1][17], "7.5");
+  EXPECT_EQ(table.rows[0][table.column("lyapunov_V_J")], "7.5");
 }
 
 TEST(TrajectoryCsvTest, TheRobotEffectsColumnsAppearWhereRecorded) {
@@ -107,16 +89,16 @@ TEST(TrajectoryCsvTest, TheRobotEffectsColumnsAppearWhereRecorded) {
   tr.robot_commanded_forces = tr.robot_forces;
   tr.robot_states = {{0, 0}, {1, 2}};
   tr.robot_clipped = {{0, 1}, {0, 0}};
-  const Table table = exported(tr);
+  const auto table = exported(tr);
   std::vector<std::string> header = kTwoRobotHeader;
   for (const char* name : {"robot0_commanded_thrust_x_N", "robot0_commanded_thrust_y_N", "robot0_commanded_thrust_z_N",
                            "robot1_commanded_thrust_x_N", "robot1_commanded_thrust_y_N", "robot1_commanded_thrust_z_N",
                            "robot0_state", "robot1_state", "robot0_clipped", "robot1_clipped"})
     header.push_back(name);
-  EXPECT_EQ(table[0], header);
-  const std::vector<std::string> last_fields(table[2].end() - 4, table[2].end());
+  EXPECT_EQ(table.header, header);
+  const std::vector<std::string> last_fields(table.rows[1].end() - 4, table.rows[1].end());
   EXPECT_EQ(last_fields, (std::vector<std::string>{"1", "2", "0", "0"}));
-  EXPECT_EQ(table[1].back(), "1");  // robot1 clipped at frame 0
+  EXPECT_EQ(table.rows[0].back(), "1");  // robot1 clipped at frame 0
 }
 
 // A run written to its file and read back: every number of the export is the
@@ -133,18 +115,12 @@ TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
   const Trajectory tr = read_trajectory_file(write_trajectory_file(dir, simulate(scenario, mass), scenario, mass));
   fs::remove_all(dir);
 
-  const Table table = exported(tr);
-  ASSERT_EQ(table.size(), tr.frame_count() + 1);
-  const std::vector<std::string>& header = table[0];
+  const auto table = exported(tr);
+  ASSERT_EQ(table.rows.size(), tr.frame_count());
   std::size_t checked = 0;
-  const auto column = [&](const std::string& name) {
-    const auto at = std::find(header.begin(), header.end(), name);
-    EXPECT_NE(at, header.end()) << name;
-    ++checked;
-    return static_cast<std::size_t>(at - header.begin());
-  };
   const auto value = [&](std::size_t k, const std::string& name) {
-    const std::string& field = table[k + 1].at(column(name));
+    ++checked;
+    const std::string& field = table.rows[k].at(table.column(name));
     return field.empty() ? std::nan("") : std::strtod(field.c_str(), nullptr);
   };
   const auto expect_vec3 = [&](std::size_t k, const std::string& prefix, const std::string& unit, const Vec3& v) {
@@ -179,10 +155,10 @@ TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
       EXPECT_EQ(value(k, robot + "clipped"), tr.robot_clipped[k][i]);
     }
     // Every column was compared.
-    ASSERT_EQ(checked, header.size());
+    ASSERT_EQ(checked, table.header.size());
   }
   // The fault and the limit show in the export.
-  EXPECT_EQ(table.back()[column("robot1_state")], "1");
+  EXPECT_EQ(table.rows.back()[table.column("robot1_state")], "1");
 }
 
 }  // namespace
