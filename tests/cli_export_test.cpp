@@ -96,10 +96,13 @@ std::size_t expect_file_numbers(const cot::test::CsvTable& table, const json& fr
     expect_vec3(k, "payload_velocity", "m_per_s", frames["payload_velocity"][k]);
     expect_vec3(k, "payload_angular_velocity_body", "rad_per_s", frames["payload_angular_velocity"][k]);
     expect_number(k, "lyapunov_V_J", frames["lyapunov"][k]);
+    expect_number(k, "internal_force_N", frames["internal_force"][k]);
     for (std::size_t i = 0; i < robots; ++i) {
       const std::string robot = "robot" + std::to_string(i) + "_";
       expect_vec3(k, robot + "position", "m", frames["robot_positions"][k][i]);
       expect_vec3(k, robot + "thrust", "N", frames["robot_forces"][k][i]);
+      expect_vec3(k, robot + "grip_force", "N", frames["grip_forces"][k][i]);
+      expect_vec3(k, robot + "grip_moment", "N_m", frames["grip_moments"][k][i]);
       if (!frames.contains("robot_states")) continue;
       expect_vec3(k, robot + "commanded_thrust", "N", frames["robot_commanded_forces"][k][i]);
       expect_number(k, robot + "state", frames["robot_states"][k][i]);
@@ -130,10 +133,11 @@ TEST_F(CliExportTest, TheTableHoldsTheTrajectoryFilesNumbers) {
   EXPECT_NE(r.output.find(csv.string()), std::string::npos) << r.output;
   const json doc = json::parse(std::ifstream(trajectory));
   const cot::test::CsvTable table = read_table(csv);
-  // 18 payload columns, then 3 position and 3 thrust columns for each of 4 robots.
-  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 4), 18U + 4 * 6);
+  // 18 payload columns; 3 each of position, thrust, grip force and grip
+  // moment for each of 4 robots; the internal force.
+  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 4), 18U + 4 * 12 + 1);
   EXPECT_EQ(table.header.front(), "t_s");
-  EXPECT_EQ(table.header.back(), "robot3_thrust_z_N");
+  EXPECT_EQ(table.header.back(), "internal_force_N");
 }
 
 TEST_F(CliExportTest, ARunWithRobotEffectsHasTheirColumns) {
@@ -144,7 +148,8 @@ TEST_F(CliExportTest, ARunWithRobotEffectsHasTheirColumns) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const json doc = json::parse(std::ifstream(trajectory));
   const cot::test::CsvTable table = read_table(out / "astrobee-3-box-6-fault.csv");
-  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 6), 18U + 6 * (6 + 3 + 2));
+  // With effects, also 3 commanded thrust columns, the state and the clipped flag per robot.
+  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 6), 18U + 6 * (12 + 3 + 2) + 1);
   EXPECT_EQ(table.rows.front()[table.column("robot2_state")], "0");
   EXPECT_EQ(table.rows.back()[table.column("robot2_state")], "1");
 }
@@ -212,15 +217,17 @@ expected = (["t_s"] + [f"payload_position_{a}_m" for a in axes]
             + [f"payload_velocity_{a}_m_per_s" for a in axes]
             + [f"payload_angular_velocity_body_{a}_rad_per_s" for a in axes] + ["lyapunov_V_J"]
             + [f"robot{i}_position_{a}_m" for i in range(10) for a in axes]
-            + [f"robot{i}_thrust_{a}_N" for i in range(10) for a in axes])
+            + [f"robot{i}_thrust_{a}_N" for i in range(10) for a in axes]
+            + [f"robot{i}_grip_force_{a}_N" for i in range(10) for a in axes]
+            + [f"robot{i}_grip_moment_{a}_N_m" for i in range(10) for a in axes] + ["internal_force_N"])
 assert header == expected, header
 assert len(frames) > 100 and all(len(r) == len(header) for r in frames)
-values = [float(v) for r in frames for v in r]
+values = [float(v) for r in frames for v in r if v != ""]  # empty: no value
 print(f"{len(frames)} rows of {len(header)} columns, last t = {frames[-1][0]}")
 )");
   const Result r = shell("python3 " + script.string() + " " + (dir_ / "paper-5-rock-10-uniform.csv").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("rows of 78 columns, last t = 150"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rows of 139 columns, last t = 150"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -153,7 +153,10 @@ TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
       expect_vec3(k, robot + "commanded_thrust", "N", tr.robot_commanded_forces[k][i]);
       EXPECT_EQ(value(k, robot + "state"), tr.robot_states[k][i]);
       EXPECT_EQ(value(k, robot + "clipped"), tr.robot_clipped[k][i]);
+      expect_vec3(k, robot + "grip_force", "N", tr.grip_forces[k][i]);
+      expect_vec3(k, robot + "grip_moment", "N_m", tr.grip_moments[k][i]);
     }
+    EXPECT_EQ(value(k, "internal_force_N"), tr.internal_force[k]);
     // Every column was compared.
     ASSERT_EQ(checked, table.header.size());
   }

@@ -95,6 +95,9 @@ const std::vector<Quantity>& quantities() {
       per_robot(&Trajectory::robot_commanded_forces, axes("commanded_thrust", "N"), vec3_fields),
       per_robot(&Trajectory::robot_states, {"state"}, whole_fields),
       per_robot(&Trajectory::robot_clipped, {"clipped"}, whole_fields),
+      per_robot(&Trajectory::grip_forces, axes("grip_force", "N"), vec3_fields),
+      per_robot(&Trajectory::grip_moments, axes("grip_moment", "N_m"), vec3_fields),
+      per_frame(&Trajectory::internal_force, {"internal_force_N"}, number_fields),
   };
   return list;
 }
