@@ -29,6 +29,15 @@ target_compile_definitions(cli_tests PRIVATE
 add_dependencies(cli_tests cotransport)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
+# Campaigns: the plan reader and trials in-process, the command end to end.
+add_executable(campaign_tests campaign_test.cpp)
+target_link_libraries(campaign_tests PRIVATE cotransport_campaign GTest::gtest_main)
+target_compile_definitions(campaign_tests PRIVATE
+  COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+add_dependencies(campaign_tests cotransport)
+gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
+
 add_subdirectory(web)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.

@@ -11,5 +11,6 @@ int run_command(const std::vector<std::string>& args);
 int verify_command(const std::vector<std::string>& args);
 int site_command(const std::vector<std::string>& args);
 int render_command(const std::vector<std::string>& args);
+int campaign_command(const std::vector<std::string>& args);
 
 }  // namespace cot::cli

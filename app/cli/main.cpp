@@ -26,6 +26,8 @@ const std::vector<Subcommand>& subcommands() {
        cot::cli::verify_command},
       {"site", "rebuild the web viewer site of an output folder from its trajectories", cot::cli::site_command},
       {"render", "render videos, snapshots and plots from trajectory files", cot::cli::render_command},
+      {"campaign", "run a plan's trials (sweeps, Monte Carlo) on every core or in shards; merge them",
+       cot::cli::campaign_command},
   };
   return list;
 }
@@ -37,7 +39,7 @@ void print_usage(std::ostream& out) {
   out << "\n'cotransport COMMAND --help' describes a command.\n"
          "\nexit codes:\n"
          "  0  ok\n"
-         "  1  a check failed (verify)\n"
+         "  1  a check failed (verify), or shards are missing (campaign merge)\n"
          "  2  bad input or usage: the message names the file, the key and the bad value\n"
          "  3  the environment or an internal step failed: no EGL display, a file that cannot be\n"
          "     written (the message gives the system's reason), the video encoder\n";

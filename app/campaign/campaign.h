@@ -1,0 +1,76 @@
+#pragma once
+// Running a campaign into its folder, in shards, and merging the shards
+// (docs/campaign-format.md, "Shards and resumption").
+//
+// The trials, in order (cell, then trial), are split into M shards of
+// consecutive trials; shard K of M holds trials [K·T/M, (K+1)·T/M) and is
+// written whole, atomically, to shards/shard-K-of-M.csv once its last trial
+// is done. campaign.json fixes M and the plan's hash when a folder is first
+// used, so that every later run, shard and merge of the folder agrees on
+// both; a run skips the shards whose files exist, which is how a killed run
+// resumes.
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/campaign/plan.h"
+
+namespace cot::campaign {
+
+inline constexpr const char* kStateFormat = "cotransport.campaign-state/1";
+// Trials per shard file of a run without --shard: what a killed run loses at
+// most per job.
+inline constexpr std::size_t kLocalShardTrials = 50;
+
+struct ShardId {
+  std::size_t index = 0;  // K, 0-based
+  std::size_t count = 1;  // M
+};
+
+// "K/M" as --shard gives it; nullopt unless 0 <= K < M.
+std::optional<ShardId> parse_shard(const std::string& text);
+
+// Hex digest of the plan's bytes, its base scenario's and the base
+// scenario's mesh files' (FNV-1a, 64 bits): what campaign.json keeps.
+std::string plan_hash(const Plan& plan);
+
+std::filesystem::path shard_file(const std::filesystem::path& folder, ShardId shard);
+
+struct RunOptions {
+  std::size_t jobs = 1;
+  std::optional<ShardId> shard;  // all shards when empty
+  bool progress = true;          // a bar on a terminal
+};
+
+struct RunReport {
+  std::size_t shard_count = 0;  // M of the folder
+  std::size_t shards_run = 0;
+  std::size_t shards_skipped = 0;  // complete already
+  std::size_t trials_run = 0;
+  double seconds = 0.0;
+};
+
+// Runs the plan's shards (one, or all) into `folder` on `options.jobs`
+// threads, each trial on one thread.
+// @throws InputError when the folder holds another plan's campaign, or
+// is split into another number of shards, or a generated scenario is not
+// valid; std::runtime_error when a file cannot be written.
+RunReport run_shards(const Plan& plan, const std::filesystem::path& folder, const RunOptions& options);
+
+struct MergeReport {
+  std::vector<std::filesystem::path> missing;  // shard files not there: nothing was written
+  std::size_t trials = 0;
+  std::size_t kept = 0;
+};
+
+// Joins the shards of `folder` into results.csv and summary.json, reruns the
+// kept trials into trials/ with the viewer site there. Missing shards are
+// reported, and nothing is written then.
+// @throws InputError when the folder is not a campaign folder, its plan or
+// base scenario changed, or a shard file is not one this plan writes.
+MergeReport merge_shards(const std::filesystem::path& folder);
+
+}  // namespace cot::campaign

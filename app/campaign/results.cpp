@@ -1,0 +1,170 @@
+#include "app/campaign/results.h"
+
+#include <algorithm>
+#include <charconv>
+#include <stdexcept>
+
+namespace cot::campaign {
+
+namespace {
+
+// The figures after the drawn values. Effect figures are empty for runs
+// without the effect, so that every trial of a plan has the same columns.
+const std::vector<std::string>& figure_columns() {
+  static const std::vector<std::string> columns = {
+      "N",
+      "final_error.0",
+      "final_error.1",
+      "final_error.2",
+      "final_error_norm",
+      "predicted_error_norm",
+      "settled",
+      "settling_time",
+      "max_peak_thrust",        // largest |f| on any robot axis (N), with robot effects
+      "max_clipped_share",      // largest share of a robot's updates the thrust limit clipped
+      "noise_error_mean_norm",  // |mean e_o| over the final window, with sensing noise
+  };
+  return columns;
+}
+
+// How many columns a drawn vector takes; 0 for a value in one column.
+std::size_t vector_elements(const Distribution& d) {
+  const auto numbers = [](const nlohmann::json& v) {
+    return v.is_array() && !v.empty() &&
+           std::all_of(v.begin(), v.end(), [](const nlohmann::json& x) { return x.is_number(); });
+  };
+  switch (d.kind) {
+    case Distribution::Kind::kRotation:
+      return 3;
+    case Distribution::Kind::kUniform:
+      return d.vector ? d.low.size() : 0;
+    case Distribution::Kind::kChoice: {
+      // Vectors of numbers, all of one length, expand like a uniform vector.
+      const std::size_t n = d.choices.front().size();
+      const bool vectors = std::all_of(d.choices.begin(), d.choices.end(),
+                                       [&](const nlohmann::json& c) { return numbers(c) && c.size() == n; });
+      return vectors ? n : 0;
+    }
+    default:
+      return 0;
+  }
+}
+
+std::string optional_field(const std::optional<double>& x) { return x ? number_field(*x) : std::string(); }
+
+}  // namespace
+
+std::string trial_name(const std::string& plan_name, std::size_t cell, std::size_t trial) {
+  return plan_name + "-c" + std::to_string(cell) + "-t" + std::to_string(trial);
+}
+
+const std::vector<std::string>& summarized_columns() {
+  static const std::vector<std::string> columns = {"final_error_norm", "predicted_error_norm", "settling_time",
+                                                   "max_peak_thrust",  "max_clipped_share",    "noise_error_mean_norm"};
+  return columns;
+}
+
+bool is_summarized_column(const std::string& name) {
+  const auto& columns = summarized_columns();
+  return std::find(columns.begin(), columns.end(), name) != columns.end();
+}
+
+std::string summarized_columns_text() {
+  std::string text;
+  for (const auto& c : summarized_columns()) text += (text.empty() ? "\"" : ", \"") + c + "\"";
+  return text;
+}
+
+std::vector<std::string> drawn_columns(const RandomKey& key) {
+  if (key.distribution.kind == Distribution::Kind::kSurface) return {};
+  const std::size_t elements = vector_elements(key.distribution);
+  if (elements == 0) return {key.path};
+  std::vector<std::string> columns;
+  for (std::size_t i = 0; i < elements; ++i) columns.push_back(key.path + "." + std::to_string(i));
+  return columns;
+}
+
+std::vector<std::string> result_columns(const Plan& plan) {
+  std::vector<std::string> columns = {"cell", "trial"};
+  for (const auto& g : plan.grid) columns.push_back(g.path);
+  for (const auto& r : plan.random)
+    for (auto& c : drawn_columns(r)) columns.push_back(std::move(c));
+  for (const auto& c : figure_columns()) columns.push_back(c);
+  return columns;
+}
+
+std::string number_field(double x) {
+  char buffer[32];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
+  return std::string(buffer, end);
+}
+
+std::string text_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string value_field(const nlohmann::json& value) {
+  if (value.is_number()) return number_field(value.get<double>());
+  if (value.is_string()) return text_field(value.get<std::string>());
+  return text_field(value.dump());
+}
+
+std::vector<std::string> figure_fields(const Trajectory& trajectory) {
+  const Summary& s = trajectory.summary;
+  std::optional<double> peak_thrust, clipped_share, noise;
+  if (s.effects) {
+    for (const auto& r : s.effects->robots) {
+      peak_thrust = std::max(peak_thrust.value_or(0.0), r.peak_force.maxCoeff());
+      clipped_share = std::max(clipped_share.value_or(0.0), r.clipped_share);
+    }
+    if (s.effects->noise) noise = s.effects->noise->error_mean_norm;
+  }
+  return {number_field(static_cast<double>(trajectory.robot_count())),
+          number_field(s.final_error.x()),
+          number_field(s.final_error.y()),
+          number_field(s.final_error.z()),
+          number_field(s.final_error_norm),
+          s.has_prediction ? number_field(s.predicted_error_norm) : std::string(),
+          s.settled ? "1" : "0",
+          optional_field(s.settling_time),
+          optional_field(peak_thrust),
+          optional_field(clipped_share),
+          optional_field(noise)};
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
+  return line + "\n";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        fields.back() += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c == '"' && fields.back().empty()) {
+      quoted = true;
+    } else {
+      fields.back() += c;
+    }
+  }
+  if (quoted) throw std::invalid_argument("a quoted field does not end");
+  return fields;
+}
+
+}  // namespace cot::campaign

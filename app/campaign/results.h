@@ -1,0 +1,51 @@
+#pragma once
+// The rows of results.csv and of the shard files (docs/campaign-format.md,
+// "results.csv"): which columns a plan gives, and one trial's row.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/campaign/plan.h"
+#include "app/trajectory/trajectory.h"
+
+namespace cot::campaign {
+
+// `<plan name>-c<cell>-t<trial>`: the name of a trial's scenario and, for a
+// kept trial, of its files.
+std::string trial_name(const std::string& plan_name, std::size_t cell, std::size_t trial);
+
+// The numeric result columns that summary.json summarizes per cell (and
+// that `keep.by` may name).
+const std::vector<std::string>& summarized_columns();
+bool is_summarized_column(const std::string& name);
+std::string summarized_columns_text();  // for messages
+
+// The plan's columns, in order: cell, trial, one per grid key, the drawn
+// values (vectors one column per element, `<key>.<i>`), then the figures of
+// the trial's summary.
+std::vector<std::string> result_columns(const Plan& plan);
+
+// The columns a drawn value of `key` gives: none for the surface placement,
+// one per element for vectors, one otherwise.
+std::vector<std::string> drawn_columns(const RandomKey& key);
+
+// The CSV text of one field: a number in shortest round-trip form, a string
+// quoted when it must be.
+std::string number_field(double x);
+std::string text_field(const std::string& text);
+// A grid or drawn value: a number as number_field, a string as text_field,
+// anything else as its compact JSON text.
+std::string value_field(const nlohmann::json& value);
+
+// The figures of a trial's summary, one field per figure column.
+std::vector<std::string> figure_fields(const Trajectory& trajectory);
+
+// One CSV line (with its newline) of `fields`, already field text.
+std::string csv_line(const std::vector<std::string>& fields);
+// The fields of one line written by csv_line (without its newline), unquoted.
+// @throws std::invalid_argument for a line csv_line cannot have written.
+std::vector<std::string> split_csv_line(const std::string& line);
+
+}  // namespace cot::campaign

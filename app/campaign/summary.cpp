@@ -1,0 +1,133 @@
+#include "app/campaign/summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "app/campaign/results.h"
+
+namespace cot::campaign {
+
+using nlohmann::ordered_json;
+
+namespace {
+
+ordered_json statistics(std::vector<double> values) {
+  ordered_json stats = {{"count", values.size()}};
+  const char* keys[] = {"mean", "median", "p5", "p95", "max"};
+  if (values.empty()) {
+    for (const char* key : keys) stats[key] = nullptr;
+    return stats;
+  }
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  stats["mean"] = sum / static_cast<double>(values.size());
+  stats["median"] = quantile(values, 0.5);
+  stats["p5"] = quantile(values, 0.05);
+  stats["p95"] = quantile(values, 0.95);
+  stats["max"] = values.back();
+  return stats;
+}
+
+ordered_json mean_or_null(const std::vector<double>& values) {
+  if (values.empty()) return nullptr;
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
+}  // namespace
+
+double quantile(const std::vector<double>& sorted, double q) {
+  const double position = q * static_cast<double>(sorted.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  if (below + 1 >= sorted.size()) return sorted.back();
+  return sorted[below] + (sorted[below + 1] - sorted[below]) * (position - static_cast<double>(below));
+}
+
+std::size_t ResultRows::column(const std::string& name) const {
+  const auto found = std::find(columns.begin(), columns.end(), name);
+  if (found == columns.end()) throw std::out_of_range("results.csv has no column " + name);
+  return static_cast<std::size_t>(found - columns.begin());
+}
+
+std::vector<double> ResultRows::numbers(const std::string& name, std::size_t begin, std::size_t end) const {
+  const std::size_t c = column(name);
+  std::vector<double> values;
+  for (std::size_t i = begin; i < end; ++i)
+    if (!rows[i][c].empty()) values.push_back(std::stod(rows[i][c]));
+  return values;
+}
+
+std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultRows& results) {
+  std::vector<KeptTrial> kept;
+  if (!plan.keep) return kept;
+  const std::size_t by = results.column(plan.keep->by);
+  for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
+    std::vector<KeptTrial> ranked;
+    for (std::size_t trial = 0; trial < plan.trials; ++trial) {
+      const std::string& field = results.rows[cell * plan.trials + trial][by];
+      if (!field.empty()) ranked.push_back({cell, trial, std::stod(field)});
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const KeptTrial& a, const KeptTrial& b) { return a.value > b.value; });
+    ranked.resize(std::min(ranked.size(), plan.keep->worst));
+    kept.insert(kept.end(), ranked.begin(), ranked.end());
+  }
+  return kept;
+}
+
+ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultRows& results,
+                          const std::vector<KeptTrial>& kept) {
+  ordered_json grid_keys = ordered_json::array();
+  for (const auto& g : plan.grid) grid_keys.push_back(g.path);
+  ordered_json cells = ordered_json::array();
+  for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
+    const std::size_t begin = cell * plan.trials, end = begin + plan.trials;
+    ordered_json grid = ordered_json::object();
+    const auto indices = plan.grid_indices(cell);
+    for (std::size_t k = 0; k < plan.grid.size(); ++k) grid[plan.grid[k].path] = plan.grid[k].values[indices[k]];
+    // N is the cell's when every trial has the same number of robots.
+    const std::vector<double> counts = results.numbers("N", begin, end);
+    const bool one_count = std::all_of(counts.begin(), counts.end(), [&](double n) { return n == counts.front(); });
+    const std::vector<double> settled = results.numbers("settled", begin, end);
+    ordered_json stats = ordered_json::object();
+    for (const auto& column : summarized_columns()) stats[column] = statistics(results.numbers(column, begin, end));
+    ordered_json kept_here = ordered_json::array();
+    for (const auto& k : kept) {
+      if (k.cell != cell) continue;
+      const std::string name = trial_name(plan.name, k.cell, k.trial);
+      kept_here.push_back({{"trial", k.trial},
+                           {"name", name},
+                           {"trajectory", "trials/" + name + ".trajectory.json"},
+                           // The link the trials' own index.html gives this run (web/src/index_page.js).
+                           {"viewer", "trials/viewer.html?run=" + name + ".packed.json"},
+                           {"by", plan.keep->by},
+                           {"value", k.value}});
+    }
+    cells.push_back(
+        {{"cell", cell},
+         {"grid", grid},
+         {"N", one_count && !counts.empty() ? ordered_json(static_cast<std::size_t>(counts.front()))
+                                            : ordered_json(nullptr)},
+         {"count", end - begin},
+         {"settled_fraction", mean_or_null(settled)},
+         {"stats", stats},
+         {"theory", {{"predicted_error_norm_mean", mean_or_null(results.numbers("predicted_error_norm", begin, end))}}},
+         {"kept", kept_here}});
+  }
+  ordered_json columns = ordered_json::array();
+  for (const auto& c : summarized_columns()) columns.push_back(c);
+  return {{"format", "cotransport.campaign-summary/1"},
+          {"name", plan.name},
+          {"title", plan.title},
+          {"seed", plan.seed},
+          {"trials", plan.trials},
+          {"plan_hash", plan_hash},
+          {"grid_keys", grid_keys},
+          {"columns", columns},
+          {"cells", cells}};
+}
+
+}  // namespace cot::campaign

@@ -1,0 +1,120 @@
+// cotransport campaign: run a plan's trials into a folder, on every core or
+// one shard at a time, and merge the shards (docs/campaign-format.md).
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "app/campaign/campaign.h"
+#include "app/campaign/plan.h"
+#include "app/cli/args.h"
+#include "app/cli/commands.h"
+#include "app/common/number_text.h"
+
+namespace cot::cli {
+
+namespace {
+
+int merge_and_report(const std::filesystem::path& folder, bool quiet) {
+  const campaign::MergeReport merged = campaign::merge_shards(folder);
+  if (!merged.missing.empty()) {
+    std::cerr << "cotransport campaign merge: " << merged.missing.size() << " shard"
+              << (merged.missing.size() == 1 ? " is" : "s are") << " missing, nothing was merged:\n";
+    for (const auto& file : merged.missing) std::cerr << "  " << file.string() << "\n";
+    return kExitCheckFailed;
+  }
+  if (quiet) return kExitOk;
+  std::printf("  results         %s (%zu trials)\n", (folder / "results.csv").string().c_str(), merged.trials);
+  std::printf("  summary         %s\n", (folder / "summary.json").string().c_str());
+  if (merged.kept != 0)
+    std::printf("  kept trials     %s (%zu runs)\n", (folder / "trials" / "index.html").string().c_str(), merged.kept);
+  return kExitOk;
+}
+
+int merge_command(const std::vector<std::string>& args) {
+  std::vector<std::string> folders;
+  bool quiet = false;
+  ArgParser parser("campaign merge DIR",
+                   "Joins DIR/shards/*.csv into DIR/results.csv and DIR/summary.json and runs the kept\n"
+                   "trials again into DIR/trials (with the viewer site there). Exits 1 naming the missing\n"
+                   "shards, writing nothing, when any is missing; 2 when DIR's plan or base scenario\n"
+                   "changed since its shards were written.");
+  parser.positionals(&folders, 1);
+  parser.flag("--quiet", &quiet, "print nothing but errors");
+  if (!parser.parse(args)) return kExitOk;
+  if (folders.size() != 1) throw UsageError("give one DIR, got " + std::to_string(folders.size()));
+  return merge_and_report(folders[0], quiet);
+}
+
+int run_plan_command(const std::vector<std::string>& args) {
+  std::vector<std::string> plans;
+  std::string out_dir, jobs_text, shard_text;
+  bool quiet = false;
+  ArgParser parser(
+      "campaign PLAN.json --out DIR [--jobs J] [--shard K/M] [--quiet]\n"
+      "       cotransport campaign merge DIR",
+      "Runs every trial of the plan (each a scenario with the plan's grid values and random\n"
+      "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
+      "(statistics per cell) and DIR/trials (the kept trials, for the viewer). Trials run on\n"
+      "--jobs threads and are written in shard files (DIR/shards), so a run that was stopped\n"
+      "resumes where it was. With --shard K/M it runs only shard K (0-based) of M and does not\n"
+      "merge: what one task of a cluster runs, before `campaign merge DIR`. A bad plan exits 2\n"
+      "naming the plan key, and writes nothing.");
+  parser.positionals(&plans, 1);
+  parser.option("--out", &out_dir, "DIR", "the campaign's folder (created if missing; required)");
+  parser.option("--jobs", &jobs_text, "J", "worker threads (default: every core)");
+  parser.option("--shard", &shard_text, "K/M", "run shard K of M only (0 <= K < M), and do not merge");
+  parser.flag("--quiet", &quiet, "no progress bar, print nothing but errors");
+  if (!parser.parse(args)) return kExitOk;
+  if (plans.size() != 1) throw UsageError("give one PLAN.json, got " + std::to_string(plans.size()));
+  if (out_dir.empty()) throw UsageError("--out DIR is required");
+
+  campaign::RunOptions options;
+  options.jobs = std::max(1u, std::thread::hardware_concurrency());
+  if (!jobs_text.empty()) {
+    const auto jobs = parse_long(jobs_text);
+    if (!jobs || *jobs < 1 || *jobs > 1024)
+      throw UsageError("--jobs: must be a whole number from 1 to 1024, got " + jobs_text);
+    options.jobs = static_cast<std::size_t>(*jobs);
+  }
+  if (!shard_text.empty()) {
+    options.shard = campaign::parse_shard(shard_text);
+    if (!options.shard) throw UsageError("--shard: must be K/M with 0 <= K < M, got " + shard_text);
+  }
+  options.progress = !quiet;
+
+  const campaign::Plan plan = campaign::load_plan(plans[0]);
+  const std::filesystem::path folder = out_dir;
+  const campaign::RunReport run = campaign::run_shards(plan, folder, options);
+  if (!quiet) {
+    std::printf("%s: %zu trials (%zu cells of %zu) in %zu shards\n", plan.name.c_str(), plan.trial_count(),
+                plan.cell_count(), plan.trials, run.shard_count);
+    if (run.shards_skipped != 0) std::printf("  skipped         %zu shards already complete\n", run.shards_skipped);
+    std::printf("  ran             %zu shards, %zu trials in %.1f s (%.1f trials/s, %zu jobs)\n", run.shards_run,
+                run.trials_run, run.seconds, run.seconds > 0 ? run.trials_run / run.seconds : 0.0, options.jobs);
+  }
+  if (options.shard) return kExitOk;
+  return merge_and_report(folder, quiet);
+}
+
+// `campaign VERB ...`; anything else is `campaign PLAN ...`.
+struct CampaignVerb {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+};
+
+const CampaignVerb kCampaignVerbs[] = {
+    {"merge", merge_command},
+};
+
+}  // namespace
+
+int campaign_command(const std::vector<std::string>& args) {
+  if (!args.empty())
+    for (const auto& verb : kCampaignVerbs)
+      if (args[0] == verb.name) return verb.run(std::vector<std::string>(args.begin() + 1, args.end()));
+  return run_plan_command(args);
+}
+
+}  // namespace cot::cli
