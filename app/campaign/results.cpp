@@ -1,8 +1,9 @@
 #include "app/campaign/results.h"
 
 #include <algorithm>
-#include <charconv>
 #include <stdexcept>
+
+#include "app/common/csv.h"
 
 namespace cot::campaign {
 
@@ -50,8 +51,6 @@ std::size_t vector_elements(const Distribution& d) {
   }
 }
 
-std::string optional_field(const std::optional<double>& x) { return x ? number_field(*x) : std::string(); }
-
 }  // namespace
 
 std::string trial_name(const std::string& plan_name, std::size_t cell, std::size_t trial) {
@@ -93,23 +92,10 @@ std::vector<std::string> result_columns(const Plan& plan) {
   return columns;
 }
 
-std::string number_field(double x) {
-  char buffer[32];
-  const auto end = std::to_chars(buffer, buffer + sizeof buffer, x).ptr;
-  return std::string(buffer, end);
-}
-
-std::string text_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (const char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 std::string value_field(const nlohmann::json& value) {
-  if (value.is_number()) return number_field(value.get<double>());
-  if (value.is_string()) return text_field(value.get<std::string>());
-  return text_field(value.dump());
+  if (value.is_number()) return csv_number(value.get<double>());
+  if (value.is_string()) return value.get<std::string>();
+  return value.dump();
 }
 
 std::vector<std::string> figure_fields(const Trajectory& trajectory) {
@@ -122,22 +108,22 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
     }
     if (s.effects->noise) noise = s.effects->noise->error_mean_norm;
   }
-  return {number_field(static_cast<double>(trajectory.robot_count())),
-          number_field(s.final_error.x()),
-          number_field(s.final_error.y()),
-          number_field(s.final_error.z()),
-          number_field(s.final_error_norm),
-          s.has_prediction ? number_field(s.predicted_error_norm) : std::string(),
+  return {std::to_string(trajectory.robot_count()),
+          csv_number(s.final_error.x()),
+          csv_number(s.final_error.y()),
+          csv_number(s.final_error.z()),
+          csv_number(s.final_error_norm),
+          s.has_prediction ? csv_number(s.predicted_error_norm) : std::string(),
           s.settled ? "1" : "0",
-          optional_field(s.settling_time),
-          optional_field(peak_thrust),
-          optional_field(clipped_share),
-          optional_field(noise)};
+          csv_number(s.settling_time),
+          csv_number(peak_thrust),
+          csv_number(clipped_share),
+          csv_number(noise)};
 }
 
 std::string csv_line(const std::vector<std::string>& fields) {
   std::string line;
-  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + fields[i];
+  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + csv_field(fields[i]);
   return line + "\n";
 }
 

@@ -31,18 +31,14 @@ std::vector<std::string> result_columns(const Plan& plan);
 // one per element for vectors, one otherwise.
 std::vector<std::string> drawn_columns(const RandomKey& key);
 
-// The CSV text of one field: a number in shortest round-trip form, a string
-// quoted when it must be.
-std::string number_field(double x);
-std::string text_field(const std::string& text);
-// A grid or drawn value: a number as number_field, a string as text_field,
-// anything else as its compact JSON text.
+// A grid or drawn value as a field: a number as csv_number writes it, a
+// string as it is, anything else as its compact JSON text.
 std::string value_field(const nlohmann::json& value);
 
 // The figures of a trial's summary, one field per figure column.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
 
-// One CSV line (with its newline) of `fields`, already field text.
+// One CSV line (with its newline) of `fields`, each quoted where needed.
 std::string csv_line(const std::vector<std::string>& fields);
 // The fields of one line written by csv_line (without its newline), unquoted.
 // @throws std::invalid_argument for a line csv_line cannot have written.

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "app/campaign/results.h"
+#include "app/common/csv.h"
 #include "app/common/json_node.h"
 #include "app/common/random.h"
 #include "app/common/rotation.h"
@@ -49,13 +50,13 @@ json draw(const Distribution& d, Random& random, std::vector<std::string>* field
       for (std::size_t i = 0; i < d.low.size(); ++i) {
         const double x = d.low[i] + (d.high[i] - d.low[i]) * random.uniform();
         values.push_back(x);
-        fields->push_back(number_field(x));
+        fields->push_back(csv_number(x));
       }
       return d.vector ? values : values[0];
     }
     case Distribution::Kind::kNormal: {
       const double x = d.mean + d.sd * random.normal();
-      fields->push_back(number_field(x));
+      fields->push_back(csv_number(x));
       return x;
     }
     case Distribution::Kind::kInteger: {
@@ -76,7 +77,7 @@ json draw(const Distribution& d, Random& random, std::vector<std::string>* field
     }
     case Distribution::Kind::kRotation: {
       const Vec3 rpy = uniform_rotation_rpy(random);
-      for (int i = 0; i < 3; ++i) fields->push_back(number_field(rpy[i]));
+      for (int i = 0; i < 3; ++i) fields->push_back(csv_number(rpy[i]));
       return vec_json(rpy);
     }
     case Distribution::Kind::kSurface:
