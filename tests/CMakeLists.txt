@@ -53,6 +53,12 @@ add_executable(bench_simulation benchmarks/bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE cotransport_simulation cotransport_physics Bullet::Bullet)
 target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
 
+# Benchmark, not a test: one campaign trial against a bare simulate() of the
+# same scenario; with bench_campaign.sh, trials/s for 1 and 2 jobs.
+add_executable(bench_campaign benchmarks/bench_campaign.cpp)
+target_link_libraries(bench_campaign PRIVATE cotransport_campaign)
+target_compile_definitions(bench_campaign PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
+
 # The boundaries the layers' CMakeLists.txt promise (docs/architecture.md).
 find_program(COTRANSPORT_READELF NAMES readelf REQUIRED)
 add_test(NAME layer_links_no_bullet

@@ -283,8 +283,9 @@ void set_key_path(json* document, const std::string& path, const json& value) {
     if (node->is_array()) {
       const bool digits = key.find_first_not_of("0123456789") == std::string::npos;
       if (!digits || key.size() > 9 || std::stoul(key) >= node->size())
-        throw std::invalid_argument(done + " is a list of " + std::to_string(node->size()) + "; \"" + key +
-                                    "\" must be an index from 0 to " + std::to_string(node->size() - 1));
+        throw std::invalid_argument(
+            done + " is a list of " + std::to_string(node->size()) + "; \"" + key + "\" is not " +
+            (node->empty() ? "an element of it" : "an index from 0 to " + std::to_string(node->size() - 1)));
       node = &(*node)[std::stoul(key)];
     } else if (node->is_object() || node->is_null()) {
       node = &(*node)[key];
