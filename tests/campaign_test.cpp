@@ -7,8 +7,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,8 @@
 #include "app/campaign/summary.h"
 #include "app/campaign/trial.h"
 #include "app/common/json_node.h"
+#include "app/common/random.h"
+#include "app/scenario/payload_surface.h"
 #include "app/scenario/scenario_file.h"
 
 namespace {
@@ -47,6 +51,18 @@ Result cotransport(const std::string& args) {
 std::string read_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The fields of a CSV line without quoted fields, empty ones included.
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> fields(1);
+  for (const char c : line) {
+    if (c == ',')
+      fields.emplace_back();
+    else
+      fields.back() += c;
+  }
+  return fields;
 }
 
 // A short run of the paper's box (2 s at dt 0.01): trials take milliseconds.
@@ -186,6 +202,72 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   EXPECT_TRUE(fs::exists(dir_ / "one" / kept["trajectory"].get<std::string>()));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / "viewer.html"));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / (kept["name"].get<std::string>() + ".packed.json")));
+}
+
+// The theory column of a cell is mean |ρ_o|/N over the cell's placements. An
+// independent Monte Carlo of the same sampler (another stream, 20000 teams)
+// estimates E|ρ_o|/N; the two agree within 4 standard errors of their
+// difference (both means of independent draws: SE² = var/n each), which a
+// correct pipeline fails with probability about 6e-5.
+TEST_F(CampaignTest, MeanPredictedErrorPerCellMatchesAnIndependentEstimate) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 300;
+  plan["grid"] = {{"robots.count", {3, 8}}};
+  plan["random"] = {{"robots", {{"surface", true}}}};
+  plan.erase("keep");
+  // The prediction is geometry alone: a run of one step gives it.
+  json scenario = short_box_scenario();
+  scenario["simulation"] = {{"duration", 0.01}, {"timestep", 0.01}, {"output_rate", 100.0}};
+  write("short-box.json", scenario.dump(2));
+  const Result r = cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json summary = json::parse(read_file(dir_ / "c" / "summary.json"));
+
+  const cot::Scenario base = cot::parse_scenario(scenario, dir_ / "short-box.json");
+  const cot::SurfaceSampler sampler(base.payload.shape);
+  const cot::Vec3 com = cot::compute_mass_properties(base).payload.com;
+  for (const json& cell : summary["cells"]) {
+    const auto n = cell["N"].get<std::size_t>();
+    const json& stats = cell["stats"]["predicted_error_norm"];
+    const double campaign_mean = cell["theory"]["predicted_error_norm_mean"].get<double>();
+    EXPECT_DOUBLE_EQ(campaign_mean, stats["mean"].get<double>());
+
+    // The cell's own spread, from its rows, for its standard error.
+    std::istringstream rows(read_file(dir_ / "c" / "results.csv"));
+    std::string line;
+    std::getline(rows, line);
+    const auto header = fields_of(line);
+    const auto column =
+        static_cast<std::size_t>(std::find(header.begin(), header.end(), "predicted_error_norm") - header.begin());
+    double sum_sq = 0.0;
+    std::size_t count = 0;
+    while (std::getline(rows, line)) {
+      const auto fields = fields_of(line);
+      if (std::stoul(fields[0]) != cell["cell"].get<std::size_t>()) continue;
+      const double x = std::stod(fields[column]);
+      sum_sq += (x - campaign_mean) * (x - campaign_mean);
+      ++count;
+    }
+    ASSERT_EQ(count, 300u);
+    const double campaign_se = std::sqrt(sum_sq / (count - 1) / count);
+
+    constexpr std::size_t kTeams = 20000;
+    cot::Random random({987654321, n});
+    double mc_sum = 0.0, mc_sum_sq = 0.0;
+    for (std::size_t i = 0; i < kTeams; ++i) {
+      cot::Vec3 rho = cot::Vec3::Zero();
+      for (const auto& robot : cot::place_robots_on_surface(sampler, n, base.robot_size, random))
+        rho += robot.position - com;
+      const double x = rho.norm() / static_cast<double>(n);
+      mc_sum += x;
+      mc_sum_sq += x * x;
+    }
+    const double mc_mean = mc_sum / kTeams;
+    const double mc_se = std::sqrt((mc_sum_sq / kTeams - mc_mean * mc_mean) / (kTeams - 1));
+    EXPECT_LE(std::abs(campaign_mean - mc_mean), 4.0 * std::hypot(campaign_se, mc_se))
+        << "N = " << n << ": campaign " << campaign_mean << " ± " << campaign_se << ", Monte Carlo " << mc_mean << " ± "
+        << mc_se;
+  }
 }
 
 TEST_F(CampaignTest, AKilledRunResumesToTheSameResults) {

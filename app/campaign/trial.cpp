@@ -16,18 +16,6 @@ namespace cot::campaign {
 
 using nlohmann::json;
 
-class SurfacePlacement {
- public:
-  explicit SurfacePlacement(Shape shape) : shape_(std::move(shape)) {}
-
-  std::vector<RobotSpec> place(std::size_t, double, Random&) const {
-    throw std::logic_error("surface placement comes with the surface sampler (app/scenario/payload_surface.h)");
-  }
-
- private:
-  Shape shape_;
-};
-
 namespace {
 
 json vec_json(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -140,23 +128,23 @@ TrialSetup TrialMaker::setup(std::size_t cell, std::size_t trial) const {
     if (surface_stream) {
       const std::size_t count = robot_count.value_or(plan_.base_scenario.at("robots").size());
       const std::string shape_key = document.at("payload").at("shape").dump();
-      std::shared_ptr<const SurfacePlacement> placement;
+      std::shared_ptr<const SurfaceSampler> sampler;
       {
-        std::lock_guard<std::mutex> lock(placements_mutex_);
-        const auto found = placements_.find(shape_key);
-        if (found != placements_.end()) placement = found->second;
+        std::lock_guard<std::mutex> lock(samplers_mutex_);
+        const auto found = samplers_.find(shape_key);
+        if (found != samplers_.end()) sampler = found->second;
       }
-      if (!placement) {
-        placement = std::make_shared<const SurfacePlacement>(payload_shape(document, plan_.scenario_file));
+      if (!sampler) {
+        sampler = std::make_shared<const SurfaceSampler>(payload_shape(document, plan_.scenario_file));
         // Shapes from grid values are few; ones drawn per trial are not kept.
         if (!random_keys_change_shape(plan_)) {
-          std::lock_guard<std::mutex> lock(placements_mutex_);
-          placements_.emplace(shape_key, placement);
+          std::lock_guard<std::mutex> lock(samplers_mutex_);
+          samplers_.emplace(shape_key, sampler);
         }
       }
       const double robot_size = document.at("robot").at("size").get<double>();
       json robots = json::array();
-      for (const RobotSpec& r : placement->place(count, robot_size, *surface_stream))
+      for (const RobotSpec& r : place_robots_on_surface(*sampler, count, robot_size, *surface_stream))
         robots.push_back({{"position", vec_json(r.position)}, {"grip", vec_json(r.grip.value_or(r.position))}});
       document["robots"] = robots;
     }

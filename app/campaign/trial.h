@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/campaign/plan.h"
+#include "app/scenario/payload_surface.h"
 #include "app/scenario/scenario.h"
 #include "app/trajectory/trajectory.h"
 
@@ -31,8 +32,6 @@ struct TrialRun {
   Trajectory trajectory;
   std::string row;  // its line of results.csv
 };
-
-class SurfacePlacement;
 
 // Makes the trials of one plan. Thread-safe: workers share one.
 class TrialMaker {
@@ -54,8 +53,8 @@ class TrialMaker {
   const Plan& plan_;
   // Surface samplers of the payload shapes the grid gives, made once each
   // by whichever trial needs one first.
-  mutable std::mutex placements_mutex_;
-  mutable std::map<std::string, std::shared_ptr<const SurfacePlacement>> placements_;
+  mutable std::mutex samplers_mutex_;
+  mutable std::map<std::string, std::shared_ptr<const SurfaceSampler>> samplers_;
 };
 
 }  // namespace cot::campaign

@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
   }
   const cot::campaign::Plan plan = cot::campaign::load_plan(plan_file);
   const cot::campaign::TrialMaker maker(plan);
-  std::printf("%s: first %zu trials of each of %zu cells, best of %d\n", plan.name.c_str(), trials,
-              plan.cell_count(), repeat);
+  std::printf("%s: first %zu trials of each of %zu cells, best of %d\n", plan.name.c_str(), trials, plan.cell_count(),
+              repeat);
   std::printf("%6s %10s %10s %8s\n", "cell", "trial ms", "bare ms", "ratio");
   double trial_sum = 0.0, bare_sum = 0.0;
   for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
