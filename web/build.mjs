@@ -1,7 +1,9 @@
 // Builds the distributable viewer from web/: one classic script (our ES
 // modules with three.js and uPlot bundled in, so that it also runs inlined in
 // a standalone page opened from file://, where module imports are blocked),
-// one style sheet, the two pages, and the standalone page template.
+// one style sheet, the two pages, and the standalone page template; and the
+// campaign report (docs/campaign-format.md#report): its page and its script,
+// with uPlot but not three.js, which it does not draw with.
 //
 //   node web/build.mjs --out DIR     writes the files into DIR (web/dist for a quick look)
 //   node web/build.mjs --cpp FILE    writes them as a C++ source for the cotransport binary
@@ -36,14 +38,14 @@ function parseArguments(argv) {
   return options;
 }
 
-async function bundleScript() {
+async function bundleScript(entryPoint) {
   if (!existsSync(join(WEB, 'node_modules', 'esbuild')) || !existsSync(join(WEB, 'node_modules', 'three'))) {
     fail(`${join(WEB, 'node_modules')} lacks esbuild or three: run \`npm ci --prefix web\` first`);
   }
   const esbuild = await import('esbuild');
   const result = await esbuild.build({
     absWorkingDir: WEB,
-    entryPoints: ['src/main.js'],
+    entryPoints: [entryPoint],
     bundle: true,
     format: 'iife',
     minify: true,
@@ -73,7 +75,8 @@ function replaceOnce(text, what, replacement, name) {
 }
 
 async function buildFiles() {
-  const script = await bundleScript();
+  const script = await bundleScript('src/main.js');
+  const reportScript = await bundleScript('src/report_main.js');
   const style = read('node_modules/uplot/dist/uPlot.min.css') + '\n' + read('style.css');
   const viewerPage = read('viewer.html');
   checkInlinable('the bundled viewer script', script);
@@ -86,6 +89,8 @@ async function buildFiles() {
     'viewer.js': script,
     'style.css': style,
     'standalone.html': standalone,
+    'report.html': read('report.html'),
+    'report.js': reportScript,
   };
 }
 

@@ -1,5 +1,6 @@
 # The web site export (docs/web-viewer.md): the run list, the packed runs the
-# viewer loads, standalone pages, and the viewer itself compiled in from web/.
+# viewer loads, standalone pages, and the viewer itself compiled in from web/;
+# and a campaign's report page (docs/campaign-format.md#report).
 # web/build.mjs bundles the viewer with three.js and uPlot from web/node_modules,
 # so the build needs Node.js and `npm ci --prefix web` first.
 find_program(COTRANSPORT_NODE node REQUIRED)
@@ -14,6 +15,7 @@ add_custom_command(
     ${web_dir}/package-lock.json
     ${web_dir}/index.html
     ${web_dir}/viewer.html
+    ${web_dir}/report.html
     ${web_dir}/style.css
     ${web_dir}/src/main.js
     ${web_dir}/src/viewer.js
@@ -25,6 +27,9 @@ add_custom_command(
     ${web_dir}/src/scene.js
     ${web_dir}/src/plots.js
     ${web_dir}/src/facts.js
+    ${web_dir}/src/report_main.js
+    ${web_dir}/src/report_page.js
+    ${web_dir}/src/report_data.js
     ${web_dir}/look.json
   COMMENT "Bundling the web viewer (web/build.mjs)"
   VERBATIM)
@@ -35,6 +40,7 @@ set_source_files_properties(${embedded_viewer_cpp} PROPERTIES COMPILE_OPTIONS -W
 add_library(cotransport_site
   site.cpp
   packed_trajectory.cpp
+  campaign_report.cpp
   ${embedded_viewer_cpp}
 )
 target_link_libraries(cotransport_site PUBLIC cotransport_trajectory cotransport_common)

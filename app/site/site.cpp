@@ -42,14 +42,6 @@ constexpr const char* kViewerFiles[] = {"viewer.html", "viewer.js", "style.css"}
 // Runs whose standalone page `<name>.html` would overwrite a page of the site.
 constexpr const char* kReservedRunNames[] = {"index", "viewer"};
 
-std::string_view embedded(std::string_view name) {
-  for (const auto& file : embedded_viewer_files()) {
-    if (file.name == name) return file.content;
-  }
-  // Only a build that left a file out of web/build.mjs gets here.
-  throw std::logic_error("the viewer built into this binary has no " + std::string(name));
-}
-
 // `page` with `marker` replaced by `content`.
 std::string insert_at_marker(std::string_view page, std::string_view marker, std::string_view content) {
   const auto at = page.find(marker);
@@ -85,7 +77,7 @@ std::vector<fs::path> trajectory_files(const fs::path& folder) {
 }
 
 std::string standalone_page(const PackedTrajectory& packed) {
-  return insert_at_marker(embedded("standalone.html"), kRunMarker, packed_script_elements(packed));
+  return insert_at_marker(embedded_viewer_file("standalone.html"), kRunMarker, packed_script_elements(packed));
 }
 
 bool is_reserved(const std::string& stem) {
@@ -196,13 +188,13 @@ ordered_json write_run_files(const fs::path& folder, const TrajectoryDocument& r
 // The viewer, then the run list: written last, so the list never names a run
 // whose files are not there yet.
 void write_run_list(const fs::path& folder, const ordered_json& runs) {
-  for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded(name));
+  for (const char* name : kViewerFiles) write_text_atomically(folder / name, embedded_viewer_file(name));
   const ordered_json manifest = {{"format", kManifestFormat}, {"runs", runs}};
   const std::string manifest_text = manifest.dump(2, ' ', false, json::error_handler_t::replace);
   write_text_atomically(folder / "runs.json", manifest_text + "\n");
   const std::string inlined =
       "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
-  write_text_atomically(folder / "index.html", insert_at_marker(embedded("index.html"), kManifestMarker, inlined));
+  write_text_atomically(folder / "index.html", insert_at_marker(embedded_viewer_file("index.html"), kManifestMarker, inlined));
 }
 
 // An exclusive lock on a folder for as long as it lives (flock on the folder
@@ -261,6 +253,14 @@ SiteResult rebuild_site(const fs::path& folder, const SiteOptions& options) {
 }
 
 }  // namespace
+
+std::string_view embedded_viewer_file(std::string_view name) {
+  for (const auto& file : embedded_viewer_files()) {
+    if (file.name == name) return file.content;
+  }
+  // Only a build that left a file out of web/build.mjs gets here.
+  throw std::logic_error("the viewer built into this binary has no " + std::string(name));
+}
 
 fs::path standalone_path_for(const fs::path& trajectory_file) {
   const std::string stem = run_stem(trajectory_file);

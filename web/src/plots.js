@@ -9,6 +9,8 @@ import look from '../look.json' with { type: 'json' };
 import { faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
+// One colour per run compared (the path's first), or per curve of the campaign report.
+export const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
 // Compared runs differ by line style on the component plots.
 const RUN_DASHES = [[], [8, 4], [2, 3], [12, 3, 3, 3], [4, 6], [1, 6]];
 const CLICK_SLOP_PX = 3;

@@ -11,13 +11,12 @@ import { RunFormatError } from './trajectory.js';
 import { runsFromEmbedded, runsFromFiles, runsFromUrls } from './run_loading.js';
 import { PlayClock, frameIndexAt } from './playback.js';
 import { Scene3D } from './scene.js';
-import { Plots, formatNumber } from './plots.js';
+import { Plots, RUN_COLORS, formatNumber } from './plots.js';
 import { fillFacts } from './facts.js';
 import { VideoFollower } from './video_sync.js';
 import { faultMarks, thrustLimit } from './effects.js';
 import look from '../look.json' with { type: 'json' };
 
-const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
 const SPEEDS = [0.25, 0.5, 1, 2, 5, 10, 30, 60];
 
 export function startViewer() {

@@ -1,0 +1,210 @@
+// Browser test of the campaign report (index.html of a campaign folder,
+// docs/campaign-format.md#report) in Debian's headless Chromium, on fixture
+// campaigns (campaign_fixture.mjs) whose report the binary writes: a sweep of
+// N × kp with a kept trial that the binary really ran, one cell with no
+// theory and no kept trials, N drawn per trial, and broken summaries.
+//
+//   COTRANSPORT_BINARY=build/cotransport COTRANSPORT_REPORT_WRITER=build/tests/web/write_campaign_report \
+//     node tests/web/campaign_report.test.mjs
+//
+// Exits 77 (CTest's "skipped") when no Chromium is installed, and only then.
+
+import { describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { copyFileSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { findChromiumOrSkip, openPage, pixelsDiffering, siteInChromium } from './browser.mjs';
+import { writeCampaign } from './campaign_fixture.mjs';
+import { formatNumber } from '../../web/src/plots.js';
+
+const HERE = dirname(fileURLToPath(import.meta.url));
+const SOURCE = resolve(HERE, '..', '..');
+const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
+const WRITER = process.env.COTRANSPORT_REPORT_WRITER ?? join(SOURCE, 'build', 'tests', 'web', 'write_campaign_report');
+const MARKUP_TITLE = 'N sweep <b>bold</b> <img src=x onerror="window.__injected=1">';
+const SWEEP_GRID = { 'robots.count': [2, 4, 6], 'controller.kp': [0.3, 0.5] };
+const TRIALS = 12;
+const KEPT = { cell: 0, trial: 3, name: 'sweep-c0-t3' };
+// A canvas of a drawn plot has thousands of non-white pixels (axes, grid,
+// curves); an empty one only its axes' few hundred.
+const DRAWN_PIXELS = 2000;
+
+const summaries = {};
+const served = siteInChromium(findChromiumOrSkip(), (root) => {
+  const folder = (name) => {
+    mkdirSync(join(root, name));
+    return join(root, name);
+  };
+  const sweep = folder('sweep');
+  summaries.sweep = writeCampaign(sweep, { name: 'sweep', title: MARKUP_TITLE, grid: SWEEP_GRID, trials: TRIALS,
+    kept: { [KEPT.cell]: [KEPT] } });
+  keptTrial(join(sweep, 'trials'), KEPT.name);
+  summaries.one = writeCampaign(folder('one-cell'), { name: 'one', title: 'One cell', trials: 7, theory: false,
+    columns: ['final_error_norm'] });
+  summaries.drawn = writeCampaign(folder('drawn-n'), { name: 'drawn', grid: { 'controller.kp': [0.3, 0.5] },
+    trials: 30, drawnN: [3, 5, 8] });
+  for (const name of ['sweep', 'one-cell', 'drawn-n']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
+  // Broken campaigns: the report's files with no summary.json, or one of another format.
+  for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
+    const broken = folder(name);
+    for (const file of ['index.html', 'report.js', 'style.css']) copyFileSync(join(sweep, file), join(broken, file));
+    copyFileSync(join(sweep, 'results.csv'), join(broken, 'results.csv'));
+    if (summary) writeFileSync(join(broken, 'summary.json'), summary);
+  }
+});
+
+// A kept trial as a campaign keeps one: a short real run of a paper scenario
+// under the kept name, with the viewer site of trials/.
+function keptTrial(trials, name) {
+  mkdirSync(trials);
+  const scenario = JSON.parse(readFileSync(join(SOURCE, 'assets', 'scenarios', 'paper-2-box-4-asymmetric.json'), 'utf8'));
+  Object.assign(scenario, { name, title: `Kept ${name}` });
+  scenario.simulation.duration = 5;
+  delete scenario.expect;
+  const file = join(trials, 'scenario.json');
+  writeFileSync(file, JSON.stringify(scenario));
+  execFileSync(BINARY, ['run', file, '--no-video', '--out', trials], { stdio: 'pipe' });
+  rmSync(file);
+  execFileSync(BINARY, ['site', trials], { stdio: 'pipe' });
+}
+
+const openReport = (name) => openPage(served.chromium.context, `${served.server.url}${name}/`);
+
+// The report's uPlot charts as data: series labels and data columns.
+const charts = (page) => page.evaluate(() => Object.fromEntries(Object.entries(window.cotransportReport.charts)
+  .filter(([, u]) => u).map(([name, u]) => [name, { labels: u.series.map((s) => s.label), data: u.data.map((c) => [...c]) }])));
+
+async function drawnPixels(page, selector) {
+  const shot = await page.locator(`${selector} canvas`).screenshot();
+  return pixelsDiffering(page, shot, [255, 255, 255]);
+}
+
+describe('the campaign report', () => {
+  test('a sweep of N × kp: ready, the title as text, error against N with theory and bands per kp', async () => {
+    const summary = summaries.sweep;
+    const page = await openReport('sweep');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.deepEqual(page.scriptErrors, []);
+    // The title shows literally and runs nothing.
+    assert.equal(await page.textContent('h1'), MARKUP_TITLE);
+    assert.equal(await page.locator('h1 b, h1 img').count(), 0);
+    assert.equal(await page.evaluate(() => window.__injected), undefined);
+    assert.equal(await page.title(), `${MARKUP_TITLE} · cotransport campaign`);
+
+    const { error } = await charts(page);
+    assert.deepEqual(error.data[0], [2, 4, 6]);
+    // Per kp: median, p5, p95, mean and the theory's curve.
+    assert.equal(error.labels.length, 1 + 2 * 5);
+    for (const kp of SWEEP_GRID['controller.kp']) {
+      const cells = summary.cells.filter((cell) => cell.grid['controller.kp'] === kp);
+      const curve = (what) => error.data[error.labels.indexOf(`controller.kp = ${kp}: ${what}`)];
+      assert.deepEqual(curve('median'), cells.map((cell) => cell.stats.final_error_norm.median));
+      assert.deepEqual(curve('p5'), cells.map((cell) => cell.stats.final_error_norm.p5));
+      assert.deepEqual(curve('p95'), cells.map((cell) => cell.stats.final_error_norm.p95));
+      assert.deepEqual(curve('theory, mean |ρ_o|/N'), cells.map((cell) => cell.theory.predicted_error_norm_mean));
+    }
+    // The legend names each curve.
+    assert.ok((await page.textContent('#error-plot .u-legend')).includes('controller.kp = 0.5: theory'));
+    assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
+    await page.close();
+  });
+
+  test('settled share and settling time per cell, and histograms that follow the pick', async () => {
+    const summary = summaries.sweep;
+    const page = await openReport('sweep');
+    const { settled, settling, histogram } = await charts(page);
+    assert.deepEqual(settled.data[1], summary.cells.map((cell) => cell.settled_fraction));
+    assert.deepEqual(settling.data[1], summary.cells.map((cell) => cell.stats.settling_time.median));
+    assert.deepEqual(settling.data[3], summary.cells.map((cell) => cell.stats.settling_time.p95));
+    assert.ok(await drawnPixels(page, '#settled-plot') > DRAWN_PIXELS);
+    assert.ok(await drawnPixels(page, '#settling-plot') > DRAWN_PIXELS);
+
+    const total = (chart) => chart.data[1].reduce((sum, v) => sum + v, 0);
+    assert.equal(total(histogram), TRIALS * summary.cells.length);
+    assert.ok(await drawnPixels(page, '#histogram-plot') > DRAWN_PIXELS);
+    await page.selectOption('#histogram-pick', 'cell:4');
+    assert.equal(total((await charts(page)).histogram), TRIALS);
+    await page.selectOption('#histogram-pick', 'N:4');
+    assert.equal(total((await charts(page)).histogram), 2 * TRIALS);  // two cells have N = 4
+    await page.close();
+  });
+
+  test('the statistics table holds summary.json\'s numbers', async () => {
+    const summary = summaries.sweep;
+    const page = await openReport('sweep');
+    const table = await page.evaluate(() => [...document.querySelectorAll('#stats tbody tr')].map((tr) => ({
+      cell: tr.dataset.cell, column: tr.dataset.column,
+      stats: Object.fromEntries([...tr.querySelectorAll('td[data-stat]')].map((td) => [td.dataset.stat, [td.dataset.value, td.textContent]])),
+    })));
+    assert.equal(table.length, summary.cells.length * summary.columns.length);
+    for (const cell of summary.cells) {
+      for (const column of summary.columns) {
+        const row = table.find((r) => r.cell === String(cell.cell) && r.column === column);
+        assert.ok(row, `a row for cell ${cell.cell}, ${column}`);
+        for (const [name, value] of Object.entries(cell.stats[column])) {
+          assert.equal(row.stats[name][0], String(value), `cell ${cell.cell} ${column} ${name}`);
+          assert.equal(row.stats[name][1], name === 'count' ? String(value) : formatNumber(value));
+        }
+      }
+    }
+    // Each cell's own figures.
+    const figures = await page.evaluate(() => [...document.querySelectorAll('#stats td[data-field]')].map((td) => [td.dataset.field, td.dataset.value]));
+    assert.deepEqual(figures, summary.cells.flatMap((cell) => [['cell', String(cell.cell)],
+      ...summary.grid_keys.map((key) => [`grid.${key}`, String(cell.grid[key])]),
+      ['N', String(cell.N)], ['count', String(cell.count)], ['settled_fraction', String(cell.settled_fraction)]]));
+    await page.close();
+  });
+
+  test('a kept trial\'s link opens it in the viewer, which becomes ready', async () => {
+    const page = await openReport('sweep');
+    const link = page.locator('#kept a', { hasText: `trial ${KEPT.trial}` });
+    assert.equal(await link.getAttribute('href'), summaries.sweep.cells[0].kept[0].viewer);
+    await Promise.all([page.waitForURL(/trials\/viewer\.html/), link.click()]);
+    await page.waitForSelector('body[data-ready], body[data-error]', { timeout: 30_000 });
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.equal(await page.evaluate(() => window.cotransportViewer.runs[0].name), KEPT.name);
+    await page.close();
+  });
+
+  test('one cell with no theory, no kept trials and one summarized column', async () => {
+    const summary = summaries.one;
+    const page = await openReport('one-cell');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.deepEqual(page.scriptErrors, []);
+    const { error, settled, settling, histogram } = await charts(page);
+    assert.deepEqual(error.data[0], [4]);
+    assert.deepEqual(error.labels, ['N', 'median', 'p5', 'p95', 'mean']);  // no theory curve
+    assert.deepEqual(error.data[1], [summary.cells[0].stats.final_error_norm.median]);
+    assert.deepEqual(settled.data[1], [summary.cells[0].settled_fraction]);
+    assert.equal(settling, undefined);
+    assert.equal(await page.textContent('#settling-plot .note'), 'No settling_time statistics to draw.');
+    assert.equal(histogram.labels[1], 'trials');  // no theory line
+    assert.match(await page.textContent('#kept'), /No trials were kept/);
+    assert.equal(await page.locator('#stats tbody tr').count(), 1);
+    await page.close();
+  });
+
+  test('N drawn per trial: one curve per cell, its points the trials of each N', async () => {
+    const page = await openReport('drawn-n');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    const { error } = await charts(page);
+    assert.deepEqual(error.data[0], [3, 5, 8]);
+    assert.equal(error.labels.length, 1 + 2 * 5);
+    assert.ok(error.labels.includes('controller.kp = 0.3: median'));
+    assert.ok(error.data[1].every((v) => v > 0));
+    await page.close();
+  });
+
+  test('a missing or invalid summary.json: data-error with a message naming it', async () => {
+    for (const [name, expected] of [['no-summary', /^summary\.json: cannot be fetched \(HTTP 404/],
+      ['bad-format', /^summary\.json: format is "cotransport\.campaign-summary\/9"; this report reads "cotransport\.campaign-summary\/1" only$/]]) {
+      const page = await openReport(name);
+      assert.match(await page.getAttribute('body', 'data-error') ?? '', expected, name);
+      assert.equal(await page.getAttribute('body', 'data-ready'), null);
+      assert.match(await page.textContent('#message'), expected);
+      await page.close();
+    }
+  });
+});
