@@ -13,6 +13,7 @@ add_executable(core_tests
   trajectory_json_test.cpp
   trajectory_reader_test.cpp
   atomic_file_test.cpp
+  csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
 )
 target_link_libraries(core_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
@@ -29,6 +30,15 @@ target_compile_definitions(cli_tests PRIVATE
 add_dependencies(cli_tests cotransport)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
+# Campaigns: the plan reader and trials in-process, the command end to end.
+add_executable(campaign_tests campaign_test.cpp)
+target_link_libraries(campaign_tests PRIVATE cotransport_campaign GTest::gtest_main)
+target_compile_definitions(campaign_tests PRIVATE
+  COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+add_dependencies(campaign_tests cotransport)
+gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
+
 add_subdirectory(web)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
@@ -42,6 +52,12 @@ add_subdirectory(render)
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE cotransport_simulation cotransport_physics Bullet::Bullet)
 target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
+
+# Benchmark, not a test: one campaign trial against a bare simulate() of the
+# same scenario; with bench_campaign.sh, trials/s for 1 and 2 jobs.
+add_executable(bench_campaign benchmarks/bench_campaign.cpp)
+target_link_libraries(bench_campaign PRIVATE cotransport_campaign)
+target_compile_definitions(bench_campaign PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
 
 # The boundaries the layers' CMakeLists.txt promise (docs/architecture.md).
 find_program(COTRANSPORT_READELF NAMES readelf REQUIRED)
