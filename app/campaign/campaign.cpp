@@ -17,6 +17,7 @@
 #include "app/common/number_text.h"
 #include "app/common/progress_bar.h"
 #include "app/scenario/scenario_file.h"
+#include "app/site/campaign_report.h"
 #include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
 
@@ -303,6 +304,7 @@ MergeReport merge_shards(const fs::path& folder) {
   report.kept = kept.size();
   write_text_atomically(folder / "results.csv", text);
   write_text_atomically(folder / "summary.json", summary_json(plan, hash, results, kept).dump(2) + "\n");
+  write_campaign_report(folder);
   return report;
 }
 

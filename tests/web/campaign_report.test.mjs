@@ -1,8 +1,9 @@
 // Browser test of the campaign report (index.html of a campaign folder,
-// docs/campaign-format.md#report) in Debian's headless Chromium, on fixture
-// campaigns (campaign_fixture.mjs) whose report the binary writes: a sweep of
-// N × kp with a kept trial that the binary really ran, one cell with no
-// theory and no kept trials, N drawn per trial, and broken summaries.
+// docs/campaign-format.md#report) in Debian's headless Chromium: a real tiny
+// campaign that the binary runs (two cells of kp, a kept trial each), and
+// fixture campaigns (campaign_fixture.mjs) whose report the binary writes: a
+// sweep of N × kp, one cell with no theory and no kept trials, N drawn per
+// trial, and broken summaries.
 //
 //   COTRANSPORT_BINARY=build/cotransport COTRANSPORT_REPORT_WRITER=build/tests/web/write_campaign_report \
 //     node tests/web/campaign_report.test.mjs
@@ -12,7 +13,7 @@
 import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { findChromiumOrSkip, openPage, pixelsDiffering, siteInChromium } from './browser.mjs';
@@ -23,13 +24,32 @@ const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
 const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
 const WRITER = process.env.COTRANSPORT_REPORT_WRITER ?? join(SOURCE, 'build', 'tests', 'web', 'write_campaign_report');
-const MARKUP_TITLE = 'N sweep <b>bold</b> <img src=x onerror="window.__injected=1">';
-const SWEEP_GRID = { 'robots.count': [2, 4, 6], 'controller.kp': [0.3, 0.5] };
+const MARKUP_TITLE = 'Tiny <b>bold</b> sweep <img src=x onerror="window.__injected=1">';
+const KP = [0.3, 0.5];
+const SWEEP_GRID = { 'robots.count': [2, 4, 6], 'controller.kp': KP };
 const TRIALS = 12;
-const KEPT = { cell: 0, trial: 3, name: 'sweep-c0-t3' };
 // A canvas of a drawn plot has thousands of non-white pixels (axes, grid,
 // curves); an empty one only its axes' few hundred.
 const DRAWN_PIXELS = 2000;
+
+// The real campaign: the paper's box for 2 s at dt 0.01 (trials take
+// milliseconds), placed and turned at random, the worst trial of each cell kept.
+const SHORT_BOX = {
+  format: 'cotransport.scenario/1', name: 'short-box',
+  payload: { shape: { type: 'box', size: [1.2, 0.8, 0.4] }, mass: 20.0, position: [2.0, 1.5, 1.0] },
+  robot: { mass: 9.58, size: 0.32 },
+  robots: [{ position: [0.84, 0.2, 0.0], grip: [0.6, 0.2, 0.0] }, { position: [-0.84, 0.0, 0.0], grip: [-0.6, 0.0, 0.0] },
+    { position: [0.3, 0.64, 0.0], grip: [0.3, 0.4, 0.0] }, { position: [0.0, -0.64, 0.1], grip: [0.0, -0.4, 0.1] }],
+  controller: { type: 'pd', kp: 0.5, kd: 5.0 },
+  target: [0.0, 0.0, 0.0],
+  simulation: { duration: 2.0, timestep: 0.01, output_rate: 10.0 },
+};
+const PLAN = {
+  format: 'cotransport.campaign/1', name: 'tiny', title: MARKUP_TITLE, scenario: 'short-box.json', seed: 3, trials: 6,
+  grid: { 'controller.kp': KP },
+  random: { 'payload.position': { uniform: [[1, 1, 0], [3, 2, 2]] }, 'payload.orientation': { rotation: 'uniform' } },
+  keep: { worst: 1, by: 'final_error_norm' },
+};
 
 const summaries = {};
 const served = siteInChromium(findChromiumOrSkip(), (root) => {
@@ -37,38 +57,25 @@ const served = siteInChromium(findChromiumOrSkip(), (root) => {
     mkdirSync(join(root, name));
     return join(root, name);
   };
-  const sweep = folder('sweep');
-  summaries.sweep = writeCampaign(sweep, { name: 'sweep', title: MARKUP_TITLE, grid: SWEEP_GRID, trials: TRIALS,
-    kept: { [KEPT.cell]: [KEPT] } });
-  keptTrial(join(sweep, 'trials'), KEPT.name);
+  const plans = folder('plans');
+  writeFileSync(join(plans, 'short-box.json'), JSON.stringify(SHORT_BOX));
+  writeFileSync(join(plans, 'tiny.json'), JSON.stringify(PLAN));
+  execFileSync(BINARY, ['campaign', join(plans, 'tiny.json'), '--out', join(root, 'real'), '--jobs', '2', '--quiet'], { stdio: 'pipe' });
+  summaries.real = JSON.parse(readFileSync(join(root, 'real', 'summary.json'), 'utf8'));
+
+  summaries.sweep = writeCampaign(folder('sweep'), { name: 'sweep', grid: SWEEP_GRID, trials: TRIALS });
   summaries.one = writeCampaign(folder('one-cell'), { name: 'one', title: 'One cell', trials: 7, theory: false,
     columns: ['final_error_norm'] });
-  summaries.drawn = writeCampaign(folder('drawn-n'), { name: 'drawn', grid: { 'controller.kp': [0.3, 0.5] },
+  summaries.drawn = writeCampaign(folder('drawn-n'), { name: 'drawn', grid: { 'controller.kp': KP },
     trials: 30, drawnN: [3, 5, 8] });
   for (const name of ['sweep', 'one-cell', 'drawn-n']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
   // Broken campaigns: the report's files with no summary.json, or one of another format.
   for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
     const broken = folder(name);
-    for (const file of ['index.html', 'report.js', 'style.css']) copyFileSync(join(sweep, file), join(broken, file));
-    copyFileSync(join(sweep, 'results.csv'), join(broken, 'results.csv'));
+    for (const file of ['index.html', 'report.js', 'style.css', 'results.csv']) copyFileSync(join(root, 'sweep', file), join(broken, file));
     if (summary) writeFileSync(join(broken, 'summary.json'), summary);
   }
 });
-
-// A kept trial as a campaign keeps one: a short real run of a paper scenario
-// under the kept name, with the viewer site of trials/.
-function keptTrial(trials, name) {
-  mkdirSync(trials);
-  const scenario = JSON.parse(readFileSync(join(SOURCE, 'assets', 'scenarios', 'paper-2-box-4-asymmetric.json'), 'utf8'));
-  Object.assign(scenario, { name, title: `Kept ${name}` });
-  scenario.simulation.duration = 5;
-  delete scenario.expect;
-  const file = join(trials, 'scenario.json');
-  writeFileSync(file, JSON.stringify(scenario));
-  execFileSync(BINARY, ['run', file, '--no-video', '--out', trials], { stdio: 'pipe' });
-  rmSync(file);
-  execFileSync(BINARY, ['site', trials], { stdio: 'pipe' });
-}
 
 const openReport = (name) => openPage(served.chromium.context, `${served.server.url}${name}/`);
 
@@ -82,9 +89,9 @@ async function drawnPixels(page, selector) {
 }
 
 describe('the campaign report', () => {
-  test('a sweep of N × kp: ready, the title as text, error against N with theory and bands per kp', async () => {
-    const summary = summaries.sweep;
-    const page = await openReport('sweep');
+  test('a real campaign: ready, the title as text, its plots drawn', async () => {
+    const summary = summaries.real;
+    const page = await openReport('real');
     assert.equal(await page.getAttribute('body', 'data-error'), null);
     assert.deepEqual(page.scriptErrors, []);
     // The title shows literally and runs nothing.
@@ -93,19 +100,41 @@ describe('the campaign report', () => {
     assert.equal(await page.evaluate(() => window.__injected), undefined);
     assert.equal(await page.title(), `${MARKUP_TITLE} · cotransport campaign`);
 
+    const { error, settled, histogram } = await charts(page);
+    assert.deepEqual(error.data[0], [4]);  // the base scenario's four robots
+    assert.equal(error.labels.length, 1 + KP.length * 5);  // per kp: median, p5, p95, mean, theory
+    for (const [c, kp] of KP.entries()) {
+      const curve = (what) => error.data[error.labels.indexOf(`controller.kp = ${kp}: ${what}`)];
+      assert.deepEqual(curve('median'), [summary.cells[c].stats.final_error_norm.median]);
+      assert.deepEqual(curve('theory, mean |ρ_o|/N'), [summary.cells[c].theory.predicted_error_norm_mean]);
+    }
+    assert.deepEqual(settled.data[1], summary.cells.map((cell) => cell.settled_fraction));
+    assert.equal(histogram.data[1].reduce((sum, v) => sum + v, 0), PLAN.trials * KP.length);
+    for (const plot of ['#error-plot', '#settled-plot', '#histogram-plot']) {
+      assert.ok(await drawnPixels(page, plot) > DRAWN_PIXELS, plot);
+    }
+    // Two seconds are too short to settle.
+    assert.equal(await page.textContent('#settling-plot .note'), 'No trial settled.');
+    await page.close();
+  });
+
+  test('a sweep of N × kp: error against N with theory and bands, one curve per kp, with a legend', async () => {
+    const summary = summaries.sweep;
+    const page = await openReport('sweep');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
     const { error } = await charts(page);
     assert.deepEqual(error.data[0], [2, 4, 6]);
-    // Per kp: median, p5, p95, mean and the theory's curve.
-    assert.equal(error.labels.length, 1 + 2 * 5);
-    for (const kp of SWEEP_GRID['controller.kp']) {
+    assert.equal(error.labels.length, 1 + KP.length * 5);
+    for (const kp of KP) {
       const cells = summary.cells.filter((cell) => cell.grid['controller.kp'] === kp);
       const curve = (what) => error.data[error.labels.indexOf(`controller.kp = ${kp}: ${what}`)];
-      assert.deepEqual(curve('median'), cells.map((cell) => cell.stats.final_error_norm.median));
-      assert.deepEqual(curve('p5'), cells.map((cell) => cell.stats.final_error_norm.p5));
-      assert.deepEqual(curve('p95'), cells.map((cell) => cell.stats.final_error_norm.p95));
+      for (const what of ['median', 'p5', 'p95', 'mean']) {
+        assert.deepEqual(curve(what), cells.map((cell) => cell.stats.final_error_norm[what]), what);
+      }
       assert.deepEqual(curve('theory, mean |ρ_o|/N'), cells.map((cell) => cell.theory.predicted_error_norm_mean));
     }
-    // The legend names each curve.
+    // The p5-p95 band of each curve.
+    assert.equal(await page.evaluate(() => window.cotransportReport.charts.error.bands.length), KP.length);
     assert.ok((await page.textContent('#error-plot .u-legend')).includes('controller.kp = 0.5: theory'));
     assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
     await page.close();
@@ -132,8 +161,8 @@ describe('the campaign report', () => {
   });
 
   test('the statistics table holds summary.json\'s numbers', async () => {
-    const summary = summaries.sweep;
-    const page = await openReport('sweep');
+    const summary = summaries.real;
+    const page = await openReport('real');
     const table = await page.evaluate(() => [...document.querySelectorAll('#stats tbody tr')].map((tr) => ({
       cell: tr.dataset.cell, column: tr.dataset.column,
       stats: Object.fromEntries([...tr.querySelectorAll('td[data-stat]')].map((td) => [td.dataset.stat, [td.dataset.value, td.textContent]])),
@@ -144,8 +173,8 @@ describe('the campaign report', () => {
         const row = table.find((r) => r.cell === String(cell.cell) && r.column === column);
         assert.ok(row, `a row for cell ${cell.cell}, ${column}`);
         for (const [name, value] of Object.entries(cell.stats[column])) {
-          assert.equal(row.stats[name][0], String(value), `cell ${cell.cell} ${column} ${name}`);
-          assert.equal(row.stats[name][1], name === 'count' ? String(value) : formatNumber(value));
+          assert.equal(row.stats[name][0], value === null ? '' : String(value), `cell ${cell.cell} ${column} ${name}`);
+          assert.equal(row.stats[name][1], value === null ? '—' : name === 'count' ? String(value) : formatNumber(value));
         }
       }
     }
@@ -158,13 +187,15 @@ describe('the campaign report', () => {
   });
 
   test('a kept trial\'s link opens it in the viewer, which becomes ready', async () => {
-    const page = await openReport('sweep');
-    const link = page.locator('#kept a', { hasText: `trial ${KEPT.trial}` });
-    assert.equal(await link.getAttribute('href'), summaries.sweep.cells[0].kept[0].viewer);
+    const kept = summaries.real.cells[1].kept[0];
+    const page = await openReport('real');
+    assert.equal(await page.locator('#kept a', { hasText: /^trial / }).count(), KP.length);
+    const link = page.locator('#kept a', { hasText: `trial ${kept.trial} (${kept.name})` });
+    assert.equal(await link.getAttribute('href'), kept.viewer);
     await Promise.all([page.waitForURL(/trials\/viewer\.html/), link.click()]);
     await page.waitForSelector('body[data-ready], body[data-error]', { timeout: 30_000 });
     assert.equal(await page.getAttribute('body', 'data-error'), null);
-    assert.equal(await page.evaluate(() => window.cotransportViewer.runs[0].name), KEPT.name);
+    assert.equal(await page.evaluate(() => window.cotransportViewer.runs[0].name), kept.name);
     await page.close();
   });
 
