@@ -29,6 +29,7 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet) {
   std::printf("  summary         %s\n", (folder / "summary.json").string().c_str());
   if (merged.kept != 0)
     std::printf("  kept trials     %s (%zu runs)\n", (folder / "trials" / "index.html").string().c_str(), merged.kept);
+  std::printf("  report          %s (serve the folder to open it)\n", (folder / "index.html").string().c_str());
   return kExitOk;
 }
 
@@ -37,7 +38,8 @@ int merge_command(const std::vector<std::string>& args) {
   bool quiet = false;
   ArgParser parser("campaign merge DIR",
                    "Joins DIR/shards/*.csv into DIR/results.csv and DIR/summary.json and runs the kept\n"
-                   "trials again into DIR/trials (with the viewer site there). Exits 1 naming the missing\n"
+                   "trials again into DIR/trials (with the viewer site there); DIR/index.html is the report\n"
+                   "page, with plots, for a browser (serve DIR). Exits 1 naming the missing\n"
                    "shards, writing nothing, when any is missing; 2 when DIR's plan or base scenario\n"
                    "changed since its shards were written.");
   parser.positionals(&folders, 1);
@@ -56,7 +58,8 @@ int run_plan_command(const std::vector<std::string>& args) {
       "       cotransport campaign merge DIR",
       "Runs every trial of the plan (each a scenario with the plan's grid values and random\n"
       "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
-      "(statistics per cell) and DIR/trials (the kept trials, for the viewer). Trials run on\n"
+      "(statistics per cell), DIR/index.html (the report page, with plots; serve DIR to open it)\n"
+      "and DIR/trials (the kept trials, for the viewer). Trials run on\n"
       "--jobs threads and are written in shard files (DIR/shards), so a run that was stopped\n"
       "resumes where it was. With --shard K/M it runs only shard K (0-based) of M and does not\n"
       "merge: what one task of a cluster runs, before `campaign merge DIR`. A bad plan exits 2\n"

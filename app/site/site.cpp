@@ -194,7 +194,8 @@ void write_run_list(const fs::path& folder, const ordered_json& runs) {
   write_text_atomically(folder / "runs.json", manifest_text + "\n");
   const std::string inlined =
       "<script type=\"application/json\" id=\"cotransport-manifest\">" + script_safe_json(manifest_text) + "</script>";
-  write_text_atomically(folder / "index.html", insert_at_marker(embedded_viewer_file("index.html"), kManifestMarker, inlined));
+  write_text_atomically(folder / "index.html",
+                        insert_at_marker(embedded_viewer_file("index.html"), kManifestMarker, inlined));
 }
 
 // An exclusive lock on a folder for as long as it lives (flock on the folder

@@ -137,6 +137,11 @@ describe('the campaign report', () => {
     assert.equal(await page.evaluate(() => window.cotransportReport.charts.error.bands.length), KP.length);
     assert.ok((await page.textContent('#error-plot .u-legend')).includes('controller.kp = 0.5: theory'));
     assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
+    // On logarithmic axes, the same curves.
+    await page.check('#error-log');
+    assert.deepEqual(await page.evaluate(() => ['x', 'y'].map((s) => window.cotransportReport.charts.error.scales[s].distr)), [3, 3]);
+    assert.deepEqual((await charts(page)).error.data, error.data);
+    assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
     await page.close();
   });
 

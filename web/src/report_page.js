@@ -60,7 +60,7 @@ class Report {
     document.getElementById('campaign-facts').textContent = factsLine(summary);
     // Shown before the plots are made, which take their width from it.
     document.getElementById('report').hidden = false;
-    this.errorPlot(document.getElementById('error-plot'));
+    this.errorPlot(document.getElementById('error-plot'), document.getElementById('error-log'));
     this.settledPlot(document.getElementById('settled-plot'));
     this.settlingPlot(document.getElementById('settling-plot'));
     this.histogramPicker(document.getElementById('histogram-pick'), document.getElementById('histogram-plot'));
@@ -69,15 +69,18 @@ class Report {
     window.addEventListener('resize', () => this.resize());
   }
 
-  errorPlot(box) {
+  // On logarithmic axes (a power law of N is a line) when asked and every value is positive.
+  errorPlot(box, logBox) {
     const { xs, curves } = errorCurves(this.summary, this.results.rows);
     if (!curves.some((curve) => curve.median.some((v) => v !== null))) {
+      logBox.disabled = true;
       note(box, 'No final_error_norm statistics to draw.');
       return;
     }
     const series = [];
     const data = [xs];
     const bands = [];
+    const whiskers = [];  // [p5, p95] series of each curve, drawn as whiskers where there is one N
     curves.forEach((curve, i) => {
       const color = RUN_COLORS[i % RUN_COLORS.length];
       const name = (what) => (curves.length === 1 ? what : `${curve.label}: ${what}`);
@@ -89,17 +92,27 @@ class Report {
         { label: name('mean'), stroke: color, paths: () => null, points: { show: true, size: 8, fill: '#fff' } });
       data.push(curve.median, curve.p5, curve.p95, curve.mean);
       bands.push({ series: [first + 2, first + 1], fill: withAlpha(color, 0.13) });
+      whiskers.push([first + 1, first + 2, color]);
       if (curve.theory.some((v) => v !== null)) {
-        series.push({ label: name('theory, mean |ρ_o|/N'), stroke: color, width: 1.5, dash: [6, 4] });
+        series.push({ label: name('theory, mean |ρ_o|/N'), stroke: color, width: 1.5, dash: [6, 4], points: { show: true, size: 5 } });
         data.push(curve.theory);
       }
     });
-    this.charts.error = makeChart(box, {
-      scales: { x: { time: false, range: paddedRange } },
-      axes: [{ label: 'N (robots)', splits: () => xs }, { label: 'final |e_o| (m)', size: 70 }],
-      series: [{ label: 'N' }, ...series.map((s) => ({ spanGaps: true, ...s }))],
-      bands,
-    }, data);
+    const positive = xs.every((x) => x > 0) && data.slice(1).every((column) => column.every((v) => v === null || v > 0));
+    logBox.disabled = !positive;
+    const draw = () => {
+      const log = positive && logBox.checked;
+      this.charts.error?.destroy();
+      this.charts.error = makeChart(box, {
+        scales: { x: { time: false, ...(log ? { distr: 3, range: ratioPaddedRange } : { range: paddedRange }) }, y: log ? { distr: 3 } : {} },
+        axes: [{ label: 'N (robots)', splits: () => xs, filter: (u, splits) => splits, values: (u, splits) => splits.map(String) }, { label: 'final |e_o| (m)', size: 70 }],
+        series: [{ label: 'N' }, ...series.map((s) => ({ spanGaps: true, ...s }))],
+        bands,
+        hooks: { draw: xs.length === 1 ? [(u) => whiskers.forEach(([low, high, color]) => drawWhiskers(u, low, high, color))] : [] },
+      }, data);
+    };
+    logBox.addEventListener('change', draw);
+    draw();
   }
 
   settledPlot(box) {
@@ -213,6 +226,11 @@ function withAlpha(hex, alpha) {
 function paddedRange(u, min, max) {
   const pad = Math.max(0.5, (max - min) * 0.05);
   return [min - pad, max + pad];
+}
+
+// The same on a logarithmic axis, which has no room below 0.
+function ratioPaddedRange(u, min, max) {
+  return [min / 1.15, max * 1.15];
 }
 
 // The x axis of a per-cell plot: one tick per cell, labelled with its grid values.
