@@ -27,26 +27,15 @@
 #include "app/common/random.h"
 #include "app/scenario/payload_surface.h"
 #include "app/scenario/scenario_file.h"
+#include "command_support.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result cotransport(const std::string& args) {
-  const std::string command = std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using cot::test::cotransport;
+using cot::test::Result;
 
 std::string read_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -13,25 +13,14 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "command_support.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-// `environment` is put before the command, e.g. "LD_DEBUG=libs ".
-Result cotransport(const std::string& args, const std::string& environment = "") {
-  const std::string command = environment + std::string(COTRANSPORT_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer{};
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using cot::test::cotransport;
+using cot::test::Result;
 
 class CliTest : public ::testing::Test {
  protected:

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <fstream>
+#include <functional>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -65,14 +65,6 @@ class Fnv1a {
   }
   std::uint64_t hash_ = 0xcbf29ce484222325ULL;
 };
-
-std::string file_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw InputError(file.string() + ": cannot read file");
-  return text.str();
-}
 
 FolderState read_state(const fs::path& folder) {
   const std::string file = state_file(folder).string();
@@ -137,7 +129,7 @@ struct ShardWork {
 // The rows of one shard file, checked against what the plan writes.
 std::vector<std::string> read_shard(const fs::path& file, const std::string& header, const Plan& plan,
                                     std::size_t begin, std::size_t end) {
-  std::istringstream in(file_bytes(file));
+  std::istringstream in(read_bytes(file));
   std::string line;
   if (!std::getline(in, line) || line + "\n" != header)
     throw InputError(file.string() + ": line 1: not the header of this plan's results");
@@ -153,6 +145,30 @@ std::vector<std::string> read_shard(const fs::path& file, const std::string& hea
     throw InputError(file.string() + ": has " + std::to_string(rows.size()) + " rows, the shard has " +
                      std::to_string(end - begin) + " trials");
   return rows;
+}
+
+// Calls work(i) for every i < count on `jobs` threads (this one among them),
+// taking the i in order; the first exception stops the others from taking
+// more and passes on once all have stopped.
+void parallel_for(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& work) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  std::mutex mutex;
+  std::exception_ptr error;
+  const auto worker = [&] {
+    try {
+      for (std::size_t i = next++; i < count && !failed; i = next++) work(i);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t j = 1; j < std::min(jobs, count); ++j) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 }  // namespace
@@ -173,7 +189,7 @@ std::string plan_hash(const Plan& plan) {
   std::vector<fs::path> meshes;
   mesh_files(parse_scenario(plan.base_scenario, plan.scenario_file).payload.shape, plan.scenario_file.parent_path(),
              &meshes);
-  for (const auto& mesh : meshes) hash.add(file_bytes(mesh));
+  for (const auto& mesh : meshes) hash.add(read_bytes(mesh));
   return hash.hex();
 }
 
@@ -218,37 +234,20 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
 
   const TrialMaker maker(plan);
   ProgressBar bar(static_cast<long long>(trials.size()), options.progress, "campaign " + plan.name, "trials");
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex mutex;  // guards the shards' counts, the bar and `error`
+  std::mutex mutex;  // guards the shards' counts and the bar
   std::size_t done = 0;
-  std::exception_ptr error;
-  const auto worker = [&] {
-    try {
-      for (std::size_t i = next++; i < trials.size() && !failed; i = next++) {
-        const auto [w, g] = trials[i];
-        ShardWork& shard = work[w];
-        shard.rows[g - shard.begin] = maker.run(g / plan.trials, g % plan.trials).row;
-        bool shard_done = false;
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          shard_done = --shard.remaining == 0;
-          bar.update(static_cast<long long>(++done));
-        }
-        if (shard_done) write_shard(shard);
-      }
-    } catch (...) {
+  parallel_for(trials.size(), options.jobs, [&](std::size_t i) {
+    const auto [w, g] = trials[i];
+    ShardWork& shard = work[w];
+    shard.rows[g - shard.begin] = maker.run(g / plan.trials, g % plan.trials).row;
+    bool shard_done = false;
+    {
       std::lock_guard<std::mutex> lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
+      shard_done = --shard.remaining == 0;
+      bar.update(static_cast<long long>(++done));
     }
-  };
-  const std::size_t jobs = std::max<std::size_t>(1, std::min(options.jobs, trials.size()));
-  std::vector<std::thread> threads;
-  for (std::size_t j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
+    if (shard_done) write_shard(shard);
+  });
 
   report.shards_run = work.size();
   report.trials_run = trials.size();
@@ -256,7 +255,7 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
   return report;
 }
 
-MergeReport merge_shards(const fs::path& folder) {
+MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
   const FolderState state = read_state(folder);
   const Plan plan = load_plan_copy(folder / "plan.json", state.plan_file);
   const std::string hash = plan_hash(plan);
@@ -290,15 +289,15 @@ MergeReport merge_shards(const fs::path& folder) {
     const fs::path trials = folder / "trials";
     create_output_folder(trials);
     const TrialMaker maker(plan);
-    for (const auto& k : kept) {
+    parallel_for(kept.size(), jobs, [&](std::size_t i) {
+      const KeptTrial& k = kept[i];
       const TrialRun run = maker.run(k.cell, k.trial);
-      const std::size_t g = k.cell * plan.trials + k.trial;
-      if (run.row != lines[g])
+      if (run.row != lines[k.cell * plan.trials + k.trial])
         throw std::runtime_error("cell " + std::to_string(k.cell) + ", trial " + std::to_string(k.trial) +
                                  " run again gives another row than its shard has (was the shard written by "
                                  "another build of cotransport?)");
       write_trajectory_file(trials, run.trajectory, run.setup.scenario, run.mass);
-    }
+    });
     write_site(trials);
   }
   report.kept = kept.size();

@@ -67,11 +67,11 @@ struct MergeReport {
 };
 
 // Joins the shards of `folder` into results.csv and summary.json, reruns the
-// kept trials into trials/ with the viewer site there, and writes the report
+// kept trials (on `jobs` threads) into trials/ with the viewer site there, and writes the report
 // page (index.html, site/campaign_report.h). Missing shards are
 // reported, and nothing is written then.
 // @throws InputError when the folder is not a campaign folder, its plan or
 // base scenario changed, or a shard file is not one this plan writes.
-MergeReport merge_shards(const std::filesystem::path& folder);
+MergeReport merge_shards(const std::filesystem::path& folder, std::size_t jobs);
 
 }  // namespace cot::campaign

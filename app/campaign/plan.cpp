@@ -23,14 +23,6 @@ constexpr double kMaxInteger = 9007199254740992.0;  // 2^53: every integer below
 constexpr double kMaxTrials = 1e9;                  // in all cells together
 constexpr double kMaxRobots = 1000.0;
 
-std::string read_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw InputError(file.string() + ": cannot read file");
-  return text.str();
-}
-
 std::int64_t whole_number(const JsonNode& node, double min, double max) {
   const double x = node.number_in(min, max);
   if (x != std::floor(x)) node.fail("must be a whole number, got " + node.value().dump());
@@ -270,6 +262,14 @@ Plan load_plan(const std::filesystem::path& file) { return PlanReader(file, file
 
 Plan load_plan_copy(const std::filesystem::path& copy, const std::filesystem::path& origin) {
   return PlanReader(copy, origin).read();
+}
+
+std::string read_bytes(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw InputError(file.string() + ": cannot read file");
+  return text.str();
 }
 
 void set_key_path(json* document, const std::string& path, const json& value) {

@@ -75,6 +75,9 @@ Plan load_plan(const std::filesystem::path& file);
 // `origin`, the plan file whose folder relative scenario paths start from.
 Plan load_plan_copy(const std::filesystem::path& copy, const std::filesystem::path& origin);
 
+// The bytes of `file`. @throws InputError naming it when it cannot be read.
+std::string read_bytes(const std::filesystem::path& file);
+
 // Sets `path` (dot-separated keys; a number indexes an array) in `document`
 // to `value`, creating missing objects on the way.
 // @throws std::invalid_argument describing the problem (a scalar or an array

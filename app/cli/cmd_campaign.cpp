@@ -16,8 +16,17 @@ namespace cot::cli {
 
 namespace {
 
-int merge_and_report(const std::filesystem::path& folder, bool quiet) {
-  const campaign::MergeReport merged = campaign::merge_shards(folder);
+// --jobs as given, or every core.
+std::size_t job_count(const std::string& text) {
+  if (text.empty()) return std::max(1u, std::thread::hardware_concurrency());
+  const auto jobs = parse_long(text);
+  if (!jobs || *jobs < 1 || *jobs > 1024)
+    throw UsageError("--jobs: must be a whole number from 1 to 1024, got " + text);
+  return static_cast<std::size_t>(*jobs);
+}
+
+int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_t jobs) {
+  const campaign::MergeReport merged = campaign::merge_shards(folder, jobs);
   if (!merged.missing.empty()) {
     std::cerr << "cotransport campaign merge: " << merged.missing.size() << " shard"
               << (merged.missing.size() == 1 ? " is" : "s are") << " missing, nothing was merged:\n";
@@ -35,18 +44,20 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet) {
 
 int merge_command(const std::vector<std::string>& args) {
   std::vector<std::string> folders;
+  std::string jobs_text;
   bool quiet = false;
-  ArgParser parser("campaign merge DIR",
+  ArgParser parser("campaign merge DIR [--jobs J] [--quiet]",
                    "Joins DIR/shards/*.csv into DIR/results.csv and DIR/summary.json and runs the kept\n"
                    "trials again into DIR/trials (with the viewer site there); DIR/index.html is the report\n"
                    "page, with plots, for a browser (serve DIR). Exits 1 naming the missing\n"
                    "shards, writing nothing, when any is missing; 2 when DIR's plan or base scenario\n"
                    "changed since its shards were written.");
   parser.positionals(&folders, 1);
+  parser.option("--jobs", &jobs_text, "J", "threads that rerun the kept trials (default: every core)");
   parser.flag("--quiet", &quiet, "print nothing but errors");
   if (!parser.parse(args)) return kExitOk;
   if (folders.size() != 1) throw UsageError("give one DIR, got " + std::to_string(folders.size()));
-  return merge_and_report(folders[0], quiet);
+  return merge_and_report(folders[0], quiet, job_count(jobs_text));
 }
 
 int run_plan_command(const std::vector<std::string>& args) {
@@ -74,13 +85,7 @@ int run_plan_command(const std::vector<std::string>& args) {
   if (out_dir.empty()) throw UsageError("--out DIR is required");
 
   campaign::RunOptions options;
-  options.jobs = std::max(1u, std::thread::hardware_concurrency());
-  if (!jobs_text.empty()) {
-    const auto jobs = parse_long(jobs_text);
-    if (!jobs || *jobs < 1 || *jobs > 1024)
-      throw UsageError("--jobs: must be a whole number from 1 to 1024, got " + jobs_text);
-    options.jobs = static_cast<std::size_t>(*jobs);
-  }
+  options.jobs = job_count(jobs_text);
   if (!shard_text.empty()) {
     options.shard = campaign::parse_shard(shard_text);
     if (!options.shard) throw UsageError("--shard: must be K/M with 0 <= K < M, got " + shard_text);
@@ -98,7 +103,7 @@ int run_plan_command(const std::vector<std::string>& args) {
                 run.trials_run, run.seconds, run.seconds > 0 ? run.trials_run / run.seconds : 0.0, options.jobs);
   }
   if (options.shard) return kExitOk;
-  return merge_and_report(folder, quiet);
+  return merge_and_report(folder, quiet, options.jobs);
 }
 
 // `campaign VERB ...`; anything else is `campaign PLAN ...`.
