@@ -367,6 +367,17 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
     EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.key_path << ": " << r.output;
     EXPECT_FALSE(fs::exists(dir_ / "bad")) << c.key_path;
   }
+
+  // Each value is valid alone, but not together: a fault on robot 3 of a
+  // cell with two robots. The run refuses it before writing anything.
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {{"robots.count", {4, 2}}, {"faults", {{{{"robot", 3}, {"time", 1.0}, {"mode", "off"}}}}}};
+  plan["random"] = {{"robots", {{"surface", true}}}};
+  const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("bad"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("plan.json: cell 1, trial 0 (robots.count = 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("faults[0].robot: must name a robot from 0 to 1"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
 }  // namespace

@@ -88,31 +88,36 @@ void check_same_plan(const FolderState& state, const std::string& hash, const fs
                      "\"): they changed since the folder's shards were written; use a new --out folder");
 }
 
-// The folder's shard count, after checking it holds this plan; a new folder
-// gets plan.json and campaign.json.
-std::size_t prepare_folder(const Plan& plan, const fs::path& folder, std::optional<std::size_t> shard_count) {
-  const std::string hash = plan_hash(plan);
-  if (fs::exists(state_file(folder))) {
-    const FolderState state = read_state(folder);
-    check_same_plan(state, hash, folder);
-    if (shard_count && *shard_count != state.shard_count)
-      throw InputError(state_file(folder).string() + ": shards: the folder is split into " +
-                       std::to_string(state.shard_count) + " shards, not " + std::to_string(*shard_count) +
-                       "; run --shard K/" + std::to_string(state.shard_count) + " or use a new --out folder");
-    return state.shard_count;
+// The folder's shard count, after checking that it holds this plan; for a
+// new folder, the one asked for or the local default. Writes nothing.
+std::size_t shard_count_for(const Plan& plan, const std::string& hash, const fs::path& folder,
+                            std::optional<std::size_t> asked) {
+  if (!fs::exists(state_file(folder))) {
+    const std::size_t total = plan.trial_count();
+    return asked.value_or((total + kLocalShardTrials - 1) / kLocalShardTrials);
   }
-  const std::size_t total = plan.trial_count();
-  const std::size_t count = shard_count.value_or((total + kLocalShardTrials - 1) / kLocalShardTrials);
+  const FolderState state = read_state(folder);
+  check_same_plan(state, hash, folder);
+  if (asked && *asked != state.shard_count)
+    throw InputError(state_file(folder).string() + ": shards: the folder is split into " +
+                     std::to_string(state.shard_count) + " shards, not " + std::to_string(*asked) + "; run --shard K/" +
+                     std::to_string(state.shard_count) + " or use a new --out folder");
+  return state.shard_count;
+}
+
+// A new folder gets plan.json and campaign.json, which fix its plan and
+// shard count.
+void start_folder(const Plan& plan, const std::string& hash, const fs::path& folder, std::size_t shard_count) {
+  if (fs::exists(state_file(folder))) return;
   create_output_folder(folder);
   write_text_atomically(folder / "plan.json", plan.text);
   const ordered_json state = {{"format", kStateFormat},
                               {"plan_hash", hash},
                               {"plan_file", fs::absolute(plan.file).lexically_normal().string()},
-                              {"shards", count},
+                              {"shards", shard_count},
                               {"cells", plan.cell_count()},
                               {"trials", plan.trials}};
   write_text_atomically(state_file(folder), state.dump(2) + "\n");
-  return count;
 }
 
 std::size_t shard_begin(std::size_t total, ShardId shard) { return total * shard.index / shard.count; }
@@ -200,10 +205,9 @@ fs::path shard_file(const fs::path& folder, ShardId shard) {
 RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   RunReport report;
-  report.shard_count =
-      prepare_folder(plan, folder, options.shard ? std::optional<std::size_t>(options.shard->count) : std::nullopt);
-  create_output_folder(folder / "shards");
-  remove_stale_temporaries(folder / "shards");
+  const std::string hash = plan_hash(plan);
+  report.shard_count = shard_count_for(plan, hash, folder,
+                                       options.shard ? std::optional<std::size_t>(options.shard->count) : std::nullopt);
 
   const std::size_t total = plan.trial_count();
   std::vector<ShardWork> work;
@@ -222,6 +226,21 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
   for (std::size_t w = 0; w < work.size(); ++w)
     for (std::size_t g = work[w].begin; g < work[w].begin + work[w].rows.size(); ++g) trials.emplace_back(w, g);
 
+  // The first trial of each cell to run is set up before anything is
+  // written, so that a combination of grid values the scenario refuses is
+  // bad input that leaves nothing behind (each trial is checked again as it
+  // runs: draws may be refused too).
+  const TrialMaker maker(plan);
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const std::size_t cell = trials[i].second / plan.trials;
+    if (i == 0 || trials[i - 1].second / plan.trials != cell) maker.setup(cell, trials[i].second % plan.trials);
+  }
+  start_folder(plan, hash, folder, report.shard_count);
+  create_output_folder(folder / "shards");
+  // What killed writers left. Not from a shard: on storage that cluster
+  // nodes share, a temporary's process id may be a live process elsewhere.
+  if (!options.shard) remove_stale_temporaries(folder / "shards");
+
   const std::string header = csv_line(result_columns(plan));
   const auto write_shard = [&](const ShardWork& shard) {
     std::string text = header;
@@ -232,7 +251,6 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
   for (const auto& shard : work)
     if (shard.rows.empty()) write_shard(shard);
 
-  const TrialMaker maker(plan);
   ProgressBar bar(static_cast<long long>(trials.size()), options.progress, "campaign " + plan.name, "trials");
   std::mutex mutex;  // guards the shards' counts and the bar
   std::size_t done = 0;
