@@ -178,8 +178,15 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "payload.orientation.0,payload.orientation.1,payload.orientation.2,controller.kd,"
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
-            "noise_error_mean_norm");
+            "noise_error_mean_norm,max_peak_grip_force,peak_internal_force");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
+  // Every trial records its grip loads: the last two figures are filled in.
+  const std::size_t row_start = results.find('\n') + 1;
+  const std::string first_row = results.substr(row_start, results.find('\n', row_start) - row_start);
+  const std::size_t last_comma = first_row.rfind(',');
+  const std::size_t second_last_comma = first_row.rfind(',', last_comma - 1);
+  EXPECT_GT(std::stod(first_row.substr(second_last_comma + 1)), 0.0) << first_row;
+  EXPECT_GT(std::stod(first_row.substr(last_comma + 1)), 0.0) << first_row;
 
   const json summary = json::parse(read_file(dir_ / "one" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);

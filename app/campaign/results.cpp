@@ -24,6 +24,8 @@ const std::vector<std::string>& figure_columns() {
       "max_peak_thrust",        // largest |f| on any robot axis (N), with robot effects
       "max_clipped_share",      // largest share of a robot's updates the thrust limit clipped
       "noise_error_mean_norm",  // |mean e_o| over the final window, with sensing noise
+      "max_peak_grip_force",    // largest peak |F_i| of any robot's grip (N)
+      "peak_internal_force",    // peak ‖F_int‖ over the run (N)
   };
   return columns;
 }
@@ -58,8 +60,9 @@ std::string trial_name(const std::string& plan_name, std::size_t cell, std::size
 }
 
 const std::vector<std::string>& summarized_columns() {
-  static const std::vector<std::string> columns = {"final_error_norm", "predicted_error_norm", "settling_time",
-                                                   "max_peak_thrust",  "max_clipped_share",    "noise_error_mean_norm"};
+  static const std::vector<std::string> columns = {
+      "final_error_norm",  "predicted_error_norm",  "settling_time",       "max_peak_thrust",
+      "max_clipped_share", "noise_error_mean_norm", "max_peak_grip_force", "peak_internal_force"};
   return columns;
 }
 
@@ -100,13 +103,17 @@ std::string value_field(const nlohmann::json& value) {
 
 std::vector<std::string> figure_fields(const Trajectory& trajectory) {
   const Summary& s = trajectory.summary;
-  std::optional<double> peak_thrust, clipped_share, noise;
+  std::optional<double> peak_thrust, clipped_share, noise, peak_grip, peak_internal;
   if (s.effects) {
     for (const auto& r : s.effects->robots) {
       peak_thrust = std::max(peak_thrust.value_or(0.0), r.peak_force.maxCoeff());
       clipped_share = std::max(clipped_share.value_or(0.0), r.clipped_share);
     }
     if (s.effects->noise) noise = s.effects->noise->error_mean_norm;
+  }
+  if (s.loads) {
+    for (const auto& r : s.loads->robots) peak_grip = std::max(peak_grip.value_or(0.0), r.peak_grip_force);
+    peak_internal = s.loads->peak_internal_force;
   }
   return {std::to_string(trajectory.robot_count()),
           csv_number(s.final_error.x()),
@@ -118,7 +125,9 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
           csv_number(s.settling_time),
           csv_number(peak_thrust),
           csv_number(clipped_share),
-          csv_number(noise)};
+          csv_number(noise),
+          csv_number(peak_grip),
+          csv_number(peak_internal)};
 }
 
 std::string csv_line(const std::vector<std::string>& fields) {
