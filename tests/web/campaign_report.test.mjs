@@ -15,7 +15,7 @@ import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { findChromiumOrSkip, openPage, pixelsDiffering, siteInChromium } from './browser.mjs';
 import { writeCampaign } from './campaign_fixture.mjs';
 import { formatNumber } from '../../web/src/plots.js';
@@ -233,7 +233,7 @@ describe('the campaign report', () => {
     await page.close();
   });
 
-  test('a missing or invalid summary.json: data-error with a message naming it', async () => {
+  test('a missing or invalid summary.json, or a page from disk: data-error with a message naming the file', async () => {
     for (const [name, expected] of [['no-summary', /^summary\.json: cannot be fetched \(HTTP 404/],
       ['bad-format', /^summary\.json: format is "cotransport\.campaign-summary\/9"; this report reads "cotransport\.campaign-summary\/1" only$/]]) {
       const page = await openReport(name);
@@ -242,5 +242,9 @@ describe('the campaign report', () => {
       assert.match(await page.textContent('#message'), expected);
       await page.close();
     }
+    // Opened from disk, where a page may not fetch: it says to serve the folder.
+    const fromDisk = await openPage(served.chromium.context, pathToFileURL(join(served.site, 'real', 'index.html')).href);
+    assert.match(await fromDisk.getAttribute('body', 'data-error'), /^summary\.json: cannot be fetched \(.*\): a page opened from disk cannot fetch files; serve this folder/);
+    await fromDisk.close();
   });
 });

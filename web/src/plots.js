@@ -129,15 +129,21 @@ export class Plots {
 
 // The faults' times as dashed vertical lines in their state's colour.
 function drawFaultMarks(u, faults) {
-  if (faults.length === 0) return;
+  drawDashedVerticals(u, faults.map((fault) => ({
+    x: fault.time, color: fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color })));
+}
+
+// A dashed vertical line across the plot at each mark's x ({x, color}) inside it.
+export function drawDashedVerticals(u, marks) {
+  if (marks.length === 0) return;
   const { ctx, bbox } = u;
   ctx.save();
   ctx.lineWidth = 2 * uPlot.pxRatio;
   ctx.setLineDash([6 * uPlot.pxRatio, 4 * uPlot.pxRatio]);
-  for (const fault of faults) {
-    const left = u.valToPos(fault.time, 'x', true);
+  for (const mark of marks) {
+    const left = u.valToPos(mark.x, 'x', true);
     if (left < bbox.left || left > bbox.left + bbox.width) continue;
-    ctx.strokeStyle = fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color;
+    ctx.strokeStyle = mark.color;
     ctx.beginPath();
     ctx.moveTo(left, bbox.top);
     ctx.lineTo(left, bbox.top + bbox.height);

@@ -6,7 +6,7 @@
 // the viewer of trials/. Text from the files goes in with textContent only.
 
 import uPlot from 'uplot';
-import { RUN_COLORS, formatNumber } from './plots.js';
+import { RUN_COLORS, drawDashedVerticals, formatNumber } from './plots.js';
 import {
   STAT_NAMES, columnStats, errorCurves, gridLabel, histogram, keptFileHref, keptViewerHref,
   parseResults, readSummary,
@@ -14,6 +14,7 @@ import {
 
 const PLOT_HEIGHT = 280;
 const BAR_COLOR = '#377eb8';
+const THEORY_COLOR = '#d62728';
 // Cell labels on an axis turn when there are more than this many.
 const UPRIGHT_CELL_LABELS = 8;
 
@@ -163,10 +164,10 @@ class Report {
     }
     const perN = document.createElement('optgroup');
     perN.label = 'one N';
-    const counts = [...new Set(rows.map((row) => row.N).filter((n) => n !== null && n !== undefined))].sort((a, b) => a - b);
-    for (const N of counts) perN.append(option(`N:${N}`, `N = ${N}`));
+    const robotCounts = [...new Set(rows.map((row) => row.N).filter((n) => n !== null && n !== undefined))].sort((a, b) => a - b);
+    for (const N of robotCounts) perN.append(option(`N:${N}`, `N = ${N}`));
     if (this.summary.cells.length > 1) select.append(perCell);
-    if (counts.length > 1) select.append(perN);
+    if (robotCounts.length > 1) select.append(perN);
     this.pickHistogram = (value) => {
       select.value = value;
       this.charts.histogram?.destroy();
@@ -178,7 +179,7 @@ class Report {
   }
 
   resize() {
-    for (const chart of Object.values(this.charts)) {
+    for (const chart of Object.values(this.charts).filter(Boolean)) {
       chart.setSize({ width: plotWidth(chart.root.parentElement), height: chart.height });
     }
   }
@@ -298,23 +299,8 @@ function histogramChart(box, rows) {
       stroke: BAR_COLOR, fill: withAlpha(BAR_COLOR, 0.6), paths: uPlot.paths.bars({ size: [1, Infinity], gap: 1 }),
       points: { show: false },
     }],
-    hooks: { draw: [(u) => drawTheoryLine(u, theory)] },
+    hooks: { draw: [(u) => drawDashedVerticals(u, theory === null ? [] : [{ x: theory, color: THEORY_COLOR }])] },
   }, [centres, counts]);
-}
-
-function drawTheoryLine(u, theory) {
-  if (theory === null) return;
-  const { ctx, bbox } = u;
-  ctx.save();
-  ctx.strokeStyle = '#d62728';
-  ctx.lineWidth = 2 * uPlot.pxRatio;
-  ctx.setLineDash([6 * uPlot.pxRatio, 4 * uPlot.pxRatio]);
-  const left = u.valToPos(theory, 'x', true);
-  ctx.beginPath();
-  ctx.moveTo(left, bbox.top);
-  ctx.lineTo(left, bbox.top + bbox.height);
-  ctx.stroke();
-  ctx.restore();
 }
 
 // One row per cell and summarized column; the cell's own figures span its rows.
