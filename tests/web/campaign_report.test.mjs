@@ -1,6 +1,7 @@
 // Browser test of the campaign report (index.html of a campaign folder,
 // docs/campaign-format.md#report) in Debian's headless Chromium: a real tiny
-// campaign that the binary runs (two cells of kp, a kept trial each), and
+// campaign that the binary runs (N × kp, robots placed at random on the
+// surface, a kept trial per cell), and
 // fixture campaigns (campaign_fixture.mjs) whose report the binary writes: a
 // sweep of N × kp, one cell with no theory and no kept trials, N drawn per
 // trial, and broken summaries.
@@ -33,7 +34,8 @@ const TRIALS = 12;
 const DRAWN_PIXELS = 2000;
 
 // The real campaign: the paper's box for 2 s at dt 0.01 (trials take
-// milliseconds), placed and turned at random, the worst trial of each cell kept.
+// milliseconds) with N robots placed at random on its surface, placed and
+// turned at random, the worst trial of each cell kept.
 const SHORT_BOX = {
   format: 'cotransport.scenario/1', name: 'short-box',
   payload: { shape: { type: 'box', size: [1.2, 0.8, 0.4] }, mass: 20.0, position: [2.0, 1.5, 1.0] },
@@ -46,8 +48,8 @@ const SHORT_BOX = {
 };
 const PLAN = {
   format: 'cotransport.campaign/1', name: 'tiny', title: MARKUP_TITLE, scenario: 'short-box.json', seed: 3, trials: 6,
-  grid: { 'controller.kp': KP },
-  random: { 'payload.position': { uniform: [[1, 1, 0], [3, 2, 2]] }, 'payload.orientation': { rotation: 'uniform' } },
+  grid: { 'robots.count': [2, 4], 'controller.kp': KP },
+  random: { robots: { surface: true }, 'payload.position': { uniform: [[1, 1, 0], [3, 2, 2]] }, 'payload.orientation': { rotation: 'uniform' } },
   keep: { worst: 1, by: 'final_error_norm' },
 };
 
@@ -101,15 +103,16 @@ describe('the campaign report', () => {
     assert.equal(await page.title(), `${MARKUP_TITLE} · cotransport campaign`);
 
     const { error, settled, histogram } = await charts(page);
-    assert.deepEqual(error.data[0], [4]);  // the base scenario's four robots
+    assert.deepEqual(error.data[0], PLAN.grid['robots.count']);
     assert.equal(error.labels.length, 1 + KP.length * 5);  // per kp: median, p5, p95, mean, theory
-    for (const [c, kp] of KP.entries()) {
+    for (const kp of KP) {
+      const cells = summary.cells.filter((cell) => cell.grid['controller.kp'] === kp);
       const curve = (what) => error.data[error.labels.indexOf(`controller.kp = ${kp}: ${what}`)];
-      assert.deepEqual(curve('median'), [summary.cells[c].stats.final_error_norm.median]);
-      assert.deepEqual(curve('theory, mean |ρ_o|/N'), [summary.cells[c].theory.predicted_error_norm_mean]);
+      assert.deepEqual(curve('median'), cells.map((cell) => cell.stats.final_error_norm.median));
+      assert.deepEqual(curve('theory, mean |ρ_o|/N'), cells.map((cell) => cell.theory.predicted_error_norm_mean));
     }
     assert.deepEqual(settled.data[1], summary.cells.map((cell) => cell.settled_fraction));
-    assert.equal(histogram.data[1].reduce((sum, v) => sum + v, 0), PLAN.trials * KP.length);
+    assert.equal(histogram.data[1].reduce((sum, v) => sum + v, 0), PLAN.trials * summary.cells.length);
     for (const plot of ['#error-plot', '#settled-plot', '#histogram-plot']) {
       assert.ok(await drawnPixels(page, plot) > DRAWN_PIXELS, plot);
     }
@@ -194,7 +197,7 @@ describe('the campaign report', () => {
   test('a kept trial\'s link opens it in the viewer, which becomes ready', async () => {
     const kept = summaries.real.cells[1].kept[0];
     const page = await openReport('real');
-    assert.equal(await page.locator('#kept a', { hasText: /^trial / }).count(), KP.length);
+    assert.equal(await page.locator('#kept a', { hasText: /^trial / }).count(), summaries.real.cells.length);
     const link = page.locator('#kept a', { hasText: `trial ${kept.trial} (${kept.name})` });
     assert.equal(await link.getAttribute('href'), kept.viewer);
     await Promise.all([page.waitForURL(/trials\/viewer\.html/), link.click()]);
