@@ -175,9 +175,14 @@ describe('the campaign report', () => {
       cell: tr.dataset.cell, column: tr.dataset.column,
       stats: Object.fromEntries([...tr.querySelectorAll('td[data-stat]')].map((td) => [td.dataset.stat, [td.dataset.value, td.textContent]])),
     })));
-    assert.equal(table.length, summary.cells.length * summary.columns.length);
+    // Columns with no value in any cell (here the robot effects' figures) are named below, not tabled.
+    const shown = summary.columns.filter((column) => summary.cells.some((cell) => cell.stats[column].count > 0));
+    const empty = summary.columns.filter((column) => !shown.includes(column));
+    assert.ok(shown.includes('final_error_norm') && empty.includes('max_peak_thrust'));
+    assert.equal(await page.textContent('#stats-empty'), `No values in any cell, so not shown: ${empty.join(', ')}.`);
+    assert.equal(table.length, summary.cells.length * shown.length);
     for (const cell of summary.cells) {
-      for (const column of summary.columns) {
+      for (const column of shown) {
         const row = table.find((r) => r.cell === String(cell.cell) && r.column === column);
         assert.ok(row, `a row for cell ${cell.cell}, ${column}`);
         for (const [name, value] of Object.entries(cell.stats[column])) {

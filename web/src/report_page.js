@@ -65,7 +65,7 @@ class Report {
     this.settledPlot(document.getElementById('settled-plot'));
     this.settlingPlot(document.getElementById('settling-plot'));
     this.histogramPicker(document.getElementById('histogram-pick'), document.getElementById('histogram-plot'));
-    fillStatsTable(document.getElementById('stats'), summary);
+    fillStatsTable(document.getElementById('stats'), document.getElementById('stats-empty'), summary);
     fillKept(document.getElementById('kept'), summary);
     window.addEventListener('resize', () => this.resize());
   }
@@ -139,7 +139,7 @@ class Report {
     const hidden = { paths: () => null, points: { show: false } };
     this.charts.settling = makeChart(box, {
       scales: { x: { time: false, range: () => [-0.5, cells.length - 0.5] } },
-      axes: [cellAxis(this.summary), { label: 'settling time (s), median and p5–p95', size: 60 }],
+      axes: [cellAxis(this.summary), { label: 'settling time (s)', size: 60 }],
       series: [{ label: 'cell' },
         { label: 'median', stroke: BAR_COLOR, paths: () => null, points: { show: true, size: 8, fill: BAR_COLOR } },
         { label: 'p5', stroke: BAR_COLOR, ...hidden },
@@ -303,9 +303,19 @@ function histogramChart(box, rows) {
   }, [centres, counts]);
 }
 
-// One row per cell and summarized column; the cell's own figures span its rows.
-function fillStatsTable(table, summary) {
+// One row per cell and summarized column; the cell's own figures span its
+// rows. Columns with no value in any cell (an effect no trial had) are named
+// below the table instead.
+function fillStatsTable(table, emptyNote, summary) {
   const keys = summary.grid_keys;
+  const listed = summary.columns.length ? summary.columns : Object.keys(summary.cells[0].stats);
+  const hasValues = (column) => summary.cells.some((cell) => (cell.stats[column]?.count ?? 0) > 0);
+  const shown = listed.filter(hasValues);
+  const empty = listed.filter((column) => !hasValues(column));
+  if (empty.length) {
+    emptyNote.textContent = `No values in any cell, so not shown: ${empty.join(', ')}.`;
+    emptyNote.hidden = false;
+  }
   const head = table.tHead.insertRow();
   for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', 'Column', ...STAT_NAMES]) {
     const th = document.createElement('th');
@@ -314,8 +324,7 @@ function fillStatsTable(table, summary) {
   }
   const body = table.tBodies[0];
   for (const cell of summary.cells) {
-    const listed = summary.columns.filter((column) => column in cell.stats);
-    const columns = listed.length ? listed : Object.keys(cell.stats);
+    const columns = shown.filter((column) => column in cell.stats);
     const rows = Math.max(columns.length, 1);
     const tr = body.insertRow();
     tr.dataset.cell = String(cell.cell);
