@@ -6,7 +6,7 @@
 // the viewer of trials/. Text from the files goes in with textContent only.
 
 import uPlot from 'uplot';
-import { RUN_COLORS, formatNumber } from './plots.js';
+import { RUN_COLORS, drawDashedVerticals, formatNumber } from './plots.js';
 import {
   STAT_NAMES, columnStats, errorCurves, gridLabel, histogram, keptFileHref, keptViewerHref,
   parseResults, readSummary,
@@ -14,6 +14,7 @@ import {
 
 const PLOT_HEIGHT = 280;
 const BAR_COLOR = '#377eb8';
+const THEORY_COLOR = '#d62728';
 // Cell labels on an axis turn when there are more than this many.
 const UPRIGHT_CELL_LABELS = 8;
 
@@ -64,7 +65,7 @@ class Report {
     this.settledPlot(document.getElementById('settled-plot'));
     this.settlingPlot(document.getElementById('settling-plot'));
     this.histogramPicker(document.getElementById('histogram-pick'), document.getElementById('histogram-plot'));
-    fillStatsTable(document.getElementById('stats'), summary);
+    fillStatsTable(document.getElementById('stats'), document.getElementById('stats-empty'), summary);
     fillKept(document.getElementById('kept'), summary);
     window.addEventListener('resize', () => this.resize());
   }
@@ -138,7 +139,7 @@ class Report {
     const hidden = { paths: () => null, points: { show: false } };
     this.charts.settling = makeChart(box, {
       scales: { x: { time: false, range: () => [-0.5, cells.length - 0.5] } },
-      axes: [cellAxis(this.summary), { label: 'settling time (s), median and p5–p95', size: 60 }],
+      axes: [cellAxis(this.summary), { label: 'settling time (s)', size: 60 }],
       series: [{ label: 'cell' },
         { label: 'median', stroke: BAR_COLOR, paths: () => null, points: { show: true, size: 8, fill: BAR_COLOR } },
         { label: 'p5', stroke: BAR_COLOR, ...hidden },
@@ -163,10 +164,10 @@ class Report {
     }
     const perN = document.createElement('optgroup');
     perN.label = 'one N';
-    const counts = [...new Set(rows.map((row) => row.N).filter((n) => n !== null && n !== undefined))].sort((a, b) => a - b);
-    for (const N of counts) perN.append(option(`N:${N}`, `N = ${N}`));
+    const robotCounts = [...new Set(rows.map((row) => row.N).filter((n) => n !== null && n !== undefined))].sort((a, b) => a - b);
+    for (const N of robotCounts) perN.append(option(`N:${N}`, `N = ${N}`));
     if (this.summary.cells.length > 1) select.append(perCell);
-    if (counts.length > 1) select.append(perN);
+    if (robotCounts.length > 1) select.append(perN);
     this.pickHistogram = (value) => {
       select.value = value;
       this.charts.histogram?.destroy();
@@ -178,7 +179,7 @@ class Report {
   }
 
   resize() {
-    for (const chart of Object.values(this.charts)) {
+    for (const chart of Object.values(this.charts).filter(Boolean)) {
       chart.setSize({ width: plotWidth(chart.root.parentElement), height: chart.height });
     }
   }
@@ -298,28 +299,23 @@ function histogramChart(box, rows) {
       stroke: BAR_COLOR, fill: withAlpha(BAR_COLOR, 0.6), paths: uPlot.paths.bars({ size: [1, Infinity], gap: 1 }),
       points: { show: false },
     }],
-    hooks: { draw: [(u) => drawTheoryLine(u, theory)] },
+    hooks: { draw: [(u) => drawDashedVerticals(u, theory === null ? [] : [{ x: theory, color: THEORY_COLOR }])] },
   }, [centres, counts]);
 }
 
-function drawTheoryLine(u, theory) {
-  if (theory === null) return;
-  const { ctx, bbox } = u;
-  ctx.save();
-  ctx.strokeStyle = '#d62728';
-  ctx.lineWidth = 2 * uPlot.pxRatio;
-  ctx.setLineDash([6 * uPlot.pxRatio, 4 * uPlot.pxRatio]);
-  const left = u.valToPos(theory, 'x', true);
-  ctx.beginPath();
-  ctx.moveTo(left, bbox.top);
-  ctx.lineTo(left, bbox.top + bbox.height);
-  ctx.stroke();
-  ctx.restore();
-}
-
-// One row per cell and summarized column; the cell's own figures span its rows.
-function fillStatsTable(table, summary) {
+// One row per cell and summarized column; the cell's own figures span its
+// rows. Columns with no value in any cell (an effect no trial had) are named
+// below the table instead.
+function fillStatsTable(table, emptyNote, summary) {
   const keys = summary.grid_keys;
+  const listed = summary.columns.length ? summary.columns : Object.keys(summary.cells[0].stats);
+  const hasValues = (column) => summary.cells.some((cell) => (cell.stats[column]?.count ?? 0) > 0);
+  const shown = listed.filter(hasValues);
+  const empty = listed.filter((column) => !hasValues(column));
+  if (empty.length) {
+    emptyNote.textContent = `No values in any cell, so not shown: ${empty.join(', ')}.`;
+    emptyNote.hidden = false;
+  }
   const head = table.tHead.insertRow();
   for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', 'Column', ...STAT_NAMES]) {
     const th = document.createElement('th');
@@ -328,8 +324,7 @@ function fillStatsTable(table, summary) {
   }
   const body = table.tBodies[0];
   for (const cell of summary.cells) {
-    const listed = summary.columns.filter((column) => column in cell.stats);
-    const columns = listed.length ? listed : Object.keys(cell.stats);
+    const columns = shown.filter((column) => column in cell.stats);
     const rows = Math.max(columns.length, 1);
     const tr = body.insertRow();
     tr.dataset.cell = String(cell.cell);
