@@ -64,7 +64,8 @@ int verify_command(const std::vector<std::string>& args) {
   bool as_json = false;
   ArgParser parser("verify SCENARIO.json... [options]",
                    "Simulates each scenario and checks that the final payload error equals the theory's\n"
-                   "|rho_o|/N (the run must have settled) and the scenario's `expect` values.\n"
+                   "|rho_o|/N (the run must have settled), that the final grip forces equal their steady\n"
+                   "state (docs/loads.md), and the scenario's `expect` values.\n"
                    "Prints a table, or with --json one cotransport.verify/1 document (README.md).\n"
                    "Exits 0 when every check passes, 1 when any fails, 2 on bad input.");
   parser.positionals(&files, 1);
