@@ -30,6 +30,7 @@ add_dependencies(cli_tests cotransport)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 add_subdirectory(web)
+add_subdirectory(slurm)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
 add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
