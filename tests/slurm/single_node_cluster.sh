@@ -7,11 +7,13 @@
 # `start` writes DIR/slurm.conf (this host as controller and only node, with
 # the CPUs and memory `slurmd -C` reports, one default partition `test`,
 # state and spool folders under DIR, the current user as SlurmUser, two free
-# ports, no accounting, no cgroups), starts munged with a key of its own and
-# slurmctld and slurmd in the foreground (-D) as background processes,
-# records their PIDs in DIR/pids, and returns once `sinfo` shows the node
-# idle. `stop` ends exactly those PIDs (TERM, then KILL after 10 s) and
-# nothing else. A failed `start` stops what it started before it exits.
+# ports, no accounting, no cgroups; a job whose dependency failed is
+# cancelled rather than left pending, so that a failed test ends), starts
+# munged with a key of its own and slurmctld and slurmd in the foreground
+# (-D) as background processes, records their PIDs in DIR/pids, and returns
+# once `sinfo` shows the node idle. `stop` ends exactly those PIDs (TERM,
+# then KILL after 10 s) and nothing else. A failed `start` stops what it
+# started before it exits.
 # Clients find the cluster through SLURM_CONF=DIR/slurm.conf.
 #
 # Test support only: the product never starts a cluster.
@@ -143,7 +145,7 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
-SchedulerParameters=batch_sched_delay=0
+SchedulerParameters=batch_sched_delay=0,kill_invalid_depend
 ReturnToService=2
 MpiDefault=none
 $node State=UNKNOWN

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# The Slurm path end to end: start a single-node cluster, run
+#   cotransport campaign slurm PLAN --out DIR --tasks 3 --submit
+# wait until the array and the merge have left the queue (polling squeue:
+# `sbatch --wait` polls far more slowly), and require DIR/results.csv to be
+# byte for byte the results.csv of a local run of the same plan.
+#
+#   campaign_slurm_test.sh COTRANSPORT PLAN WORK_DIR
+#
+# DIR has a space and a quote in its name, so that the scripts' quoting is
+# tried by bash and sbatch for real. Exits 77 (CTest's "skipped") where
+# slurmctld is not installed, except where COTRANSPORT_REQUIRE_ALL_TESTS is
+# set (as .ci/run sets it): then 1. On a failure it prints the jobs' state,
+# their logs and the daemons' logs.
+set -euo pipefail
+(($# == 3)) || {
+  echo "usage: $0 COTRANSPORT PLAN WORK_DIR" >&2
+  exit 2
+}
+cotransport=$1
+plan=$2
+work=$3
+here=$(cd "$(dirname "$0")" && pwd)
+cluster_helper=$here/single_node_cluster.sh
+
+skip() {
+  if [[ -n "${COTRANSPORT_REQUIRE_ALL_TESTS:-}" && "${COTRANSPORT_REQUIRE_ALL_TESTS}" != 0 ]]; then
+    echo "FAIL: $1 (COTRANSPORT_REQUIRE_ALL_TESTS is set, so this test may not skip)" >&2
+    exit 1
+  fi
+  echo "SKIP: $1"
+  exit 77
+}
+export PATH=$PATH:/usr/sbin:/sbin  # where Debian puts the daemons
+command -v slurmctld >/dev/null 2>&1 || skip "no slurmctld installed (Debian packages slurmctld slurmd slurm-client munge)"
+
+rm -rf "$work"
+mkdir -p "$work"
+cluster=$work/cluster
+local_dir=$work/local
+slurm_dir="$work/on slurm 'shared'"
+trap '"$cluster_helper" stop "$cluster"' EXIT
+
+fail() {
+  echo "FAIL: $1" >&2
+  echo "---- squeue" >&2
+  squeue >&2 || true
+  for id in ${array_id:-} ${merge_id:-}; do
+    echo "---- scontrol show job $id" >&2
+    scontrol show job "$id" >&2 || true
+  done
+  local log
+  for log in "$slurm_dir"/slurm/*.log "$cluster"/log/*; do
+    [ -f "$log" ] || continue
+    echo "---- $log" >&2
+    tail -n 30 "$log" >&2
+  done
+  exit 1
+}
+
+started=$(date +%s.%N)
+SLURM_CONF=$("$cluster_helper" start "$cluster")
+export SLURM_CONF
+echo "cluster up in $(echo "$(date +%s.%N) - $started" | bc) s: $(sinfo -h -o '%P %D node, %c CPUs, %T')"
+
+"$cotransport" campaign "$plan" --out "$local_dir" --jobs 2 >/dev/null || fail "the local campaign failed"
+
+submitted=$(date +%s.%N)
+output=$("$cotransport" campaign slurm "$plan" --out "$slurm_dir" --tasks 3 --submit) ||
+  fail "campaign slurm --submit failed: $output"
+echo "$output"
+array_id=$(sed -n 's/^submitted campaign.sbatch as job \([0-9]*\).*/\1/p' <<<"$output")
+merge_id=$(sed -n 's/^submitted merge.sbatch as job \([0-9]*\).*/\1/p' <<<"$output")
+[[ -n $array_id && -n $merge_id ]] || fail "campaign slurm printed no job ids"
+
+# The cluster is this test's alone, so an empty queue means both are done.
+for _ in $(seq 1200); do
+  squeue -h -o %i | grep -q . || break
+  sleep 0.1
+done
+! squeue -h -o %i | grep -q . || fail "the jobs were still queued after 120 s"
+echo "array and merge done in $(echo "$(date +%s.%N) - $submitted" | bc) s"
+
+merge_state=$(scontrol show job "$merge_id" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
+[ "$merge_state" = COMPLETED ] || fail "the merge job ended $merge_state"
+shards=$(find "$slurm_dir/shards" -name 'shard-*-of-3.csv' | wc -l)
+((shards == 3)) || fail "expected 3 shard files, found $shards"
+cmp "$local_dir/results.csv" "$slurm_dir/results.csv" ||
+  fail "results.csv from Slurm differs from the local run's"
+echo "results.csv from 3 Slurm shards equals the local run's ($(wc -l <"$local_dir/results.csv") lines)"
