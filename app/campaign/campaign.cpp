@@ -95,8 +95,8 @@ void check_same_plan(const FolderState& state, const std::string& hash, const fs
                      "\"): they changed since the folder's shards were written; use a new --out folder");
 }
 
-// The folder's shard count, after checking it holds this plan; a new folder
-// gets plan.json and campaign.json.
+}  // namespace
+
 std::size_t prepare_folder(const Plan& plan, const fs::path& folder, std::optional<std::size_t> shard_count) {
   const std::string hash = plan_hash(plan);
   if (fs::exists(state_file(folder))) {
@@ -121,6 +121,8 @@ std::size_t prepare_folder(const Plan& plan, const fs::path& folder, std::option
   write_text_atomically(state_file(folder), state.dump(2) + "\n");
   return count;
 }
+
+namespace {
 
 std::size_t shard_begin(std::size_t total, ShardId shard) { return total * shard.index / shard.count; }
 std::size_t shard_end(std::size_t total, ShardId shard) { return total * (shard.index + 1) / shard.count; }

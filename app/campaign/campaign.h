@@ -39,6 +39,15 @@ std::string plan_hash(const Plan& plan);
 
 std::filesystem::path shard_file(const std::filesystem::path& folder, ShardId shard);
 
+// Checks that `folder` holds this plan's campaign, split into `shard_count`
+// shards where given, and returns its shard count; a new folder gets
+// plan.json and campaign.json (with `shard_count`, or shards of
+// kLocalShardTrials trials). run_shards starts with it, and `campaign slurm`
+// calls it before writing its scripts, so a changed plan is refused there too.
+// @throws InputError as run_shards.
+std::size_t prepare_folder(const Plan& plan, const std::filesystem::path& folder,
+                           std::optional<std::size_t> shard_count);
+
 struct RunOptions {
   std::size_t jobs = 1;
   std::optional<ShardId> shard;  // all shards when empty

@@ -10,6 +10,7 @@ add_executable(cotransport
   cmd_site.cpp
   cmd_render.cpp
   cmd_campaign.cpp
+  cmd_campaign_slurm.cpp
   render_args.cpp
   site_report.cpp
 )

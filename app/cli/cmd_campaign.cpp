@@ -106,6 +106,7 @@ struct CampaignVerb {
 
 const CampaignVerb kCampaignVerbs[] = {
     {"merge", merge_command},
+    {"slurm", campaign_slurm_command},
 };
 
 }  // namespace

@@ -12,5 +12,6 @@ int verify_command(const std::vector<std::string>& args);
 int site_command(const std::vector<std::string>& args);
 int render_command(const std::vector<std::string>& args);
 int campaign_command(const std::vector<std::string>& args);
+int campaign_slurm_command(const std::vector<std::string>& args);  // `campaign slurm`
 
 }  // namespace cot::cli

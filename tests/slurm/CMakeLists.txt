@@ -7,3 +7,9 @@
 add_executable(slurm_scripts_tests slurm_scripts_test.cpp)
 target_link_libraries(slurm_scripts_tests PRIVATE cotransport_campaign GTest::gtest_main)
 gtest_discover_tests(slurm_scripts_tests PROPERTIES LABELS slurm)
+
+add_test(NAME campaign_slurm
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/campaign_slurm_test.sh
+    $<TARGET_FILE:cotransport> ${CMAKE_CURRENT_SOURCE_DIR}/small-plan.json ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
+# The script waits at most 120 s for the jobs; here they take seconds.
+set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)

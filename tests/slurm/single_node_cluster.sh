@@ -145,7 +145,8 @@ JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
-SchedulerParameters=batch_sched_delay=0,kill_invalid_depend
+SchedulerParameters=batch_sched_delay=0
+DependencyParameters=kill_invalid_depend
 ReturnToService=2
 MpiDefault=none
 $node State=UNKNOWN
