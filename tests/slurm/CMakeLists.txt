@@ -13,3 +13,12 @@ add_test(NAME campaign_slurm
     $<TARGET_FILE:cotransport> ${CMAKE_CURRENT_SOURCE_DIR}/small-plan.json ${CMAKE_CURRENT_BINARY_DIR}/campaign_slurm)
 # The script waits at most 120 s for the jobs; here they take seconds.
 set_tests_properties(campaign_slurm PROPERTIES LABELS "slurm;cli" SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The command without a cluster: a stand-in sbatch on PATH.
+add_executable(campaign_slurm_command_tests campaign_slurm_command_test.cpp)
+target_link_libraries(campaign_slurm_command_tests PRIVATE cotransport_campaign GTest::gtest_main)
+target_compile_definitions(campaign_slurm_command_tests PRIVATE
+  COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+add_dependencies(campaign_slurm_command_tests cotransport)
+gtest_discover_tests(campaign_slurm_command_tests PROPERTIES LABELS slurm)

@@ -5,13 +5,12 @@
 #include "app/campaign/slurm_scripts.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <fstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "tests/slurm/command_runner.h"
 
 namespace cot::campaign {
 namespace {
@@ -143,16 +142,10 @@ TEST(SlurmScripts, RefusesWhatABatchScriptCannotCarry) {
 // Runs `script` with bash in an environment like a Slurm task's and returns
 // what it printed.
 std::string run_in_bash(const fs::path& script, const std::string& environment) {
-  const std::string command = "env " + environment + " bash " + shell_quoted(script.string()) + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("popen failed: " + command);
-  std::string output;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) output.append(buffer, n);
-  const int status = ::pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command << "\n" << output;
-  return output;
+  const std::string command = "env " + environment + " bash " + shell_quoted(script.string());
+  const test::CommandResult result = test::run_shell(command);
+  EXPECT_EQ(result.exit_code, 0) << command << "\n" << result.output;
+  return result.output;
 }
 
 void write_file(const fs::path& file, const std::string& text) {
