@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian 12 machine lacks to build, run and test
 # cotransport: Debian packages (as root, or through sudo) and the web
-# viewer's npm packages (from web/package-lock.json).
+# viewer's npm packages (from web/package-lock.json). Slurm and munge are
+# for the tests only: the Slurm test starts a cluster of this one machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,6 +13,7 @@ packages=(
   gstreamer1.0-plugins-ugly gstreamer1.0-plugins-good
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang-format
+  slurmctld slurmd slurm-client munge
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 

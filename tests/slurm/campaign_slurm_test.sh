@@ -58,14 +58,17 @@ fail() {
   exit 1
 }
 
-started=$(date +%s.%N)
+# Milliseconds since $1 (a `date +%s%N`).
+elapsed() { echo "$((($(date +%s%N) - $1) / 1000000)) ms"; }
+
+started=$(date +%s%N)
 SLURM_CONF=$("$cluster_helper" start "$cluster")
 export SLURM_CONF
-echo "cluster up in $(echo "$(date +%s.%N) - $started" | bc) s: $(sinfo -h -o '%P %D node, %c CPUs, %T')"
+echo "cluster up in $(elapsed "$started"): $(sinfo -h -o '%P %D node, %c CPUs, %T')"
 
 "$cotransport" campaign "$plan" --out "$local_dir" --jobs 2 >/dev/null || fail "the local campaign failed"
 
-submitted=$(date +%s.%N)
+submitted=$(date +%s%N)
 output=$("$cotransport" campaign slurm "$plan" --out "$slurm_dir" --tasks 3 --submit) ||
   fail "campaign slurm --submit failed: $output"
 echo "$output"
@@ -79,7 +82,7 @@ for _ in $(seq 1200); do
   sleep 0.1
 done
 ! squeue -h -o %i | grep -q . || fail "the jobs were still queued after 120 s"
-echo "array and merge done in $(echo "$(date +%s.%N) - $submitted" | bc) s"
+echo "array and merge done in $(elapsed "$submitted")"
 
 merge_state=$(scontrol show job "$merge_id" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
 [ "$merge_state" = COMPLETED ] || fail "the merge job ended $merge_state"

@@ -50,13 +50,22 @@ stop_cluster() {
   rm -f "$pids_file"
 }
 
-# A TCP port nobody listens on, from the dynamic range; `taken` are ports
+# Whether any TCP socket of this machine has local port $1 (from the
+# kernel's tables, so that no tool beyond awk is needed).
+port_in_use() {
+  local hex
+  hex=$(printf '%04X' "$1")
+  awk -v port="$hex" 'FNR > 1 { split($2, local_address, ":"); if (local_address[2] == port) used = 1 }
+    END { exit !used }' /proc/net/tcp /proc/net/tcp6 2>/dev/null
+}
+
+# A TCP port no socket uses, from the dynamic range; `taken` are ports
 # already chosen in this run.
 free_port() {
   local port
   for _ in $(seq 200); do
     port=$((20000 + RANDOM % 40000))
-    if ! ss -Htan "( sport = :$port )" | grep -q . && [[ " ${taken:-} " != *" $port "* ]]; then
+    if ! port_in_use "$port" && [[ " ${taken:-} " != *" $port "* ]]; then
       taken="${taken:-} $port"
       echo "$port"
       return 0
@@ -76,7 +85,7 @@ show_logs() {
 }
 
 start_cluster() {
-  for tool in slurmctld slurmd sinfo munged mungekey ss; do
+  for tool in slurmctld slurmd sinfo munged mungekey; do
     command -v "$tool" >/dev/null 2>&1 || {
       echo "$tool not found (Debian packages slurmctld slurmd slurm-client munge)" >&2
       exit 3
