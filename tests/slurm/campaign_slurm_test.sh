@@ -3,7 +3,8 @@
 #   cotransport campaign slurm PLAN --out DIR --tasks 3 --submit
 # wait until the array and the merge have left the queue (polling squeue:
 # `sbatch --wait` polls far more slowly), and require DIR/results.csv to be
-# byte for byte the results.csv of a local run of the same plan.
+# byte for byte the results.csv of a local run of the same plan; then
+# delete one shard and resubmit that task alone, as the docs say.
 #
 #   campaign_slurm_test.sh COTRANSPORT PLAN WORK_DIR
 #
@@ -40,6 +41,7 @@ cluster=$work/cluster
 local_dir=$work/local
 slurm_dir="$work/on slurm 'shared'"
 trap '"$cluster_helper" stop "$cluster"' EXIT
+trap 'exit 1' INT TERM HUP  # so that the EXIT trap stops the cluster then too
 
 fail() {
   echo "FAIL: $1" >&2
@@ -76,18 +78,38 @@ array_id=$(sed -n 's/^submitted campaign.sbatch as job \([0-9]*\).*/\1/p' <<<"$o
 merge_id=$(sed -n 's/^submitted merge.sbatch as job \([0-9]*\).*/\1/p' <<<"$output")
 [[ -n $array_id && -n $merge_id ]] || fail "campaign slurm printed no job ids"
 
-# The cluster is this test's alone, so an empty queue means both are done.
-for _ in $(seq 1200); do
-  squeue -h -o %i | grep -q . || break
-  sleep 0.1
-done
-! squeue -h -o %i | grep -q . || fail "the jobs were still queued after 120 s"
-echo "array and merge done in $(elapsed "$submitted")"
+# The cluster is this test's alone, so an empty queue means the jobs are done.
+wait_for_queue() {
+  for _ in $(seq 1200); do
+    squeue -h -o %i | grep -q . || return 0
+    sleep 0.1
+  done
+  fail "the jobs were still queued after 120 s"
+}
 
-merge_state=$(scontrol show job "$merge_id" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
-[ "$merge_state" = COMPLETED ] || fail "the merge job ended $merge_state"
+# $1 the merge job's id: it completed, and results.csv is the local run's.
+check_results() {
+  local state
+  state=$(scontrol show job "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
+  [ "$state" = COMPLETED ] || fail "the merge job $1 ended $state"
+  cmp "$local_dir/results.csv" "$slurm_dir/results.csv" ||
+    fail "results.csv from Slurm differs from the local run's"
+}
+
+wait_for_queue
+echo "array and merge done in $(elapsed "$submitted")"
+check_results "$merge_id"
 shards=$(find "$slurm_dir/shards" -name 'shard-*-of-3.csv' | wc -l)
 ((shards == 3)) || fail "expected 3 shard files, found $shards"
-cmp "$local_dir/results.csv" "$slurm_dir/results.csv" ||
-  fail "results.csv from Slurm differs from the local run's"
 echo "results.csv from 3 Slurm shards equals the local run's ($(wc -l <"$local_dir/results.csv") lines)"
+
+# A lost shard, resubmitted as docs/campaign-format.md says: an array of
+# that task alone, and the merge after it.
+rm "$slurm_dir/shards/shard-1-of-3.csv" "$slurm_dir/results.csv"
+array_id=$(sbatch --parsable --array=1 "$slurm_dir/campaign.sbatch") || fail "resubmitting shard 1 failed"
+merge_id=$(sbatch --parsable --dependency=afterok:"$array_id" "$slurm_dir/merge.sbatch") ||
+  fail "resubmitting the merge failed"
+wait_for_queue
+[ -f "$slurm_dir/shards/shard-1-of-3.csv" ] || fail "the resubmitted task did not write shard 1 of 3"
+check_results "$merge_id"
+echo "shard 1 resubmitted alone: results.csv equals the local run's again"
