@@ -8,14 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-skip() {
-  if [[ -n "${COTRANSPORT_REQUIRE_ALL_TESTS:-}" && "${COTRANSPORT_REQUIRE_ALL_TESTS}" != 0 ]]; then
-    echo "FAIL: $1 (COTRANSPORT_REQUIRE_ALL_TESTS is set, so this test may not skip)" >&2
-    exit 1
-  fi
-  echo "SKIP: $1"
-  exit 77
-}
+source scripts/skip-test.sh
 
 command -v clang-format >/dev/null 2>&1 || skip "no clang-format installed (Debian package clang-format)"
 git rev-parse --is-inside-work-tree >/dev/null 2>&1 || skip "not a git checkout: no list of tracked files"

@@ -43,6 +43,15 @@ class CampaignSlurmCommand : public ::testing::Test {
     return cot::test::run_shell(environment + " " + shell_quoted(COTRANSPORT_BINARY) + " " + args);
   }
 
+  // `cotransport campaign slurm PLAN --out TEST_DIR/out OPTIONS`.
+  cot::test::CommandResult slurm(const std::string& options, const std::string& environment = "",
+                                 const fs::path& plan = kPlan) const {
+    return cotransport(
+        "campaign slurm " + shell_quoted(plan.string()) + " --out " + shell_quoted(out().string()) + " " + options,
+        environment);
+  }
+  fs::path out() const { return dir_ / "out"; }
+
   // A plan like small-plan.json in the test's folder (its scenario given by
   // an absolute path), with `change` applied.
   fs::path plan_copy(const std::function<void(nlohmann::ordered_json&)>& change) const {
@@ -100,65 +109,53 @@ TEST_F(CampaignSlurmCommand, WritesBothScriptsAndTheCampaignStateWithAbsolutePat
 
 TEST_F(CampaignSlurmCommand, ABadPlanExits2NamingTheKeyAndWritesNothing) {
   const fs::path plan = plan_copy([](nlohmann::ordered_json& p) { p["grid"]["controller.kq"] = {1}; });
-  const auto r = cotransport("campaign slurm " + shell_quoted(plan.string()) + " --out " +
-                             shell_quoted((dir_ / "out").string()) + " --tasks 2");
+  const auto r = slurm("--tasks 2", "", plan);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("grid.controller.kq"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  EXPECT_FALSE(fs::exists(out()));
 }
 
 TEST_F(CampaignSlurmCommand, BadOptionsExit2AndWriteNothing) {
-  const std::string start =
-      "campaign slurm " + shell_quoted(kPlan.string()) + " --out " + shell_quoted((dir_ / "out").string());
-  for (const char* options : {"", " --tasks 0", " --tasks 2.5", " --tasks 2 --time 1h", " --tasks 2 --cpus-per-task 0",
-                              " --tasks 2 --partition 'a b'"}) {
-    const auto r = cotransport(start + options);
+  for (const char* options : {"", "--tasks 0", "--tasks 2.5", "--tasks 2 --time 1h", "--tasks 2 --cpus-per-task 0",
+                              "--tasks 2 --partition 'a b'"}) {
+    const auto r = slurm(options);
     EXPECT_EQ(r.exit_code, 2) << options << "\n" << r.output;
   }
-  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  EXPECT_FALSE(fs::exists(out()));
 }
 
 TEST_F(CampaignSlurmCommand, AChangedPlanIsRefusedLikeAShardWouldRefuseIt) {
-  const std::string out = shell_quoted((dir_ / "out").string());
   const fs::path plan = plan_copy([](nlohmann::ordered_json&) {});
-  ASSERT_EQ(cotransport("campaign slurm " + shell_quoted(plan.string()) + " --out " + out + " --tasks 2").exit_code, 0);
-  const std::string scripts = read_file(dir_ / "out" / "campaign.sbatch");
+  ASSERT_EQ(slurm("--tasks 2", "", plan).exit_code, 0);
+  const std::string scripts = read_file(out() / "campaign.sbatch");
   plan_copy([](nlohmann::ordered_json& p) { p["seed"] = 6; });
-  const auto r = cotransport("campaign slurm " + shell_quoted(plan.string()) + " --out " + out + " --tasks 2");
+  const auto r = slurm("--tasks 2", "", plan);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("plan_hash"), std::string::npos) << r.output;
-  EXPECT_EQ(read_file(dir_ / "out" / "campaign.sbatch"), scripts);
+  EXPECT_EQ(read_file(out() / "campaign.sbatch"), scripts);
 }
 
 TEST_F(CampaignSlurmCommand, SubmitsTheArrayThenTheMergeAfterItSucceeds) {
-  const std::string path = fake_sbatch("if ((n == 1)); then echo 41; else echo '42;cluster'; fi");
-  const fs::path out = dir_ / "out";
-  const auto r = cotransport(
-      "campaign slurm " + shell_quoted(kPlan.string()) + " --out " + shell_quoted(out.string()) + " --tasks 3 --submit",
-      path);
+  const auto r = slurm("--tasks 3 --submit", fake_sbatch("if ((n == 1)); then echo 41; else echo '42;cluster'; fi"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("submitted campaign.sbatch as job 41 (array 0-2)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("submitted merge.sbatch as job 42 (after job 41 succeeds)"), std::string::npos) << r.output;
-  EXPECT_EQ(read_file(dir_ / "sbatch.log"), "--parsable " + (out / "campaign.sbatch").string() +
+  EXPECT_EQ(read_file(dir_ / "sbatch.log"), "--parsable " + (out() / "campaign.sbatch").string() +
                                                 "\n--parsable --dependency=afterok:41 " +
-                                                (out / "merge.sbatch").string() + "\n");
+                                                (out() / "merge.sbatch").string() + "\n");
 }
 
 TEST_F(CampaignSlurmCommand, WithoutSbatchOnPathItSaysSoAndExits3) {
-  const auto r = cotransport("campaign slurm " + shell_quoted(kPlan.string()) + " --out " +
-                                 shell_quoted((dir_ / "out").string()) + " --tasks 3 --submit",
-                             "PATH=" + shell_quoted((dir_ / "bin").string()));
+  const auto r = slurm("--tasks 3 --submit", "PATH=" + shell_quoted((dir_ / "bin").string()));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("sbatch not found on PATH"), std::string::npos) << r.output;
   // The scripts are written and can be submitted by hand elsewhere.
-  EXPECT_TRUE(fs::exists(dir_ / "out" / "campaign.sbatch"));
+  EXPECT_TRUE(fs::exists(out() / "campaign.sbatch"));
 }
 
 TEST_F(CampaignSlurmCommand, AFailedSubmissionExits3) {
-  const std::string path = fake_sbatch("echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1");
-  const auto r = cotransport("campaign slurm " + shell_quoted(kPlan.string()) + " --out " +
-                                 shell_quoted((dir_ / "out").string()) + " --tasks 3 --partition nope --submit",
-                             path);
+  const auto r = slurm("--tasks 3 --partition nope --submit",
+                       fake_sbatch("echo 'sbatch: error: invalid partition specified: nope' >&2; exit 1"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("invalid partition specified: nope"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("failed (exit status 1)"), std::string::npos) << r.output;
@@ -166,23 +163,16 @@ TEST_F(CampaignSlurmCommand, AFailedSubmissionExits3) {
 }
 
 TEST_F(CampaignSlurmCommand, AFailedMergeSubmissionNamesTheQueuedArray) {
-  const std::string path = fake_sbatch("if ((n == 1)); then echo 41; else exit 1; fi");
-  const fs::path out = dir_ / "out";
-  const auto r = cotransport(
-      "campaign slurm " + shell_quoted(kPlan.string()) + " --out " + shell_quoted(out.string()) + " --tasks 3 --submit",
-      path);
+  const auto r = slurm("--tasks 3 --submit", fake_sbatch("if ((n == 1)); then echo 41; else exit 1; fi"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("job 41 is queued: submit the merge by hand with sbatch --dependency=afterok:41 " +
-                          shell_quoted((out / "merge.sbatch").string())),
+                          shell_quoted((out() / "merge.sbatch").string())),
             std::string::npos)
       << r.output;
 }
 
 TEST_F(CampaignSlurmCommand, SbatchPrintingNoJobIdIsAnError) {
-  const std::string path = fake_sbatch("echo 'Submitted batch job 41'");
-  const auto r = cotransport("campaign slurm " + shell_quoted(kPlan.string()) + " --out " +
-                                 shell_quoted((dir_ / "out").string()) + " --tasks 3 --submit",
-                             path);
+  const auto r = slurm("--tasks 3 --submit", fake_sbatch("echo 'Submitted batch job 41'"));
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("printed no job id"), std::string::npos) << r.output;
 }

@@ -24,14 +24,7 @@ work=$3
 here=$(cd "$(dirname "$0")" && pwd)
 cluster_helper=$here/single_node_cluster.sh
 
-skip() {
-  if [[ -n "${COTRANSPORT_REQUIRE_ALL_TESTS:-}" && "${COTRANSPORT_REQUIRE_ALL_TESTS}" != 0 ]]; then
-    echo "FAIL: $1 (COTRANSPORT_REQUIRE_ALL_TESTS is set, so this test may not skip)" >&2
-    exit 1
-  fi
-  echo "SKIP: $1"
-  exit 77
-}
+source "$here/../../scripts/skip-test.sh"
 export PATH=$PATH:/usr/sbin:/sbin  # where Debian puts the daemons
 command -v slurmctld >/dev/null 2>&1 || skip "no slurmctld installed (Debian packages slurmctld slurmd slurm-client munge)"
 

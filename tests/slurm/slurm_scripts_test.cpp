@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/slurm/command_runner.h"
@@ -115,28 +117,21 @@ TEST(SlurmScripts, APercentInTheFolderIsNotAPattern) {
 }
 
 TEST(SlurmScripts, RefusesWhatABatchScriptCannotCarry) {
-  const auto refused = [](SlurmJob job) {
-    EXPECT_THROW(campaign_sbatch(job), std::invalid_argument);
-    EXPECT_THROW(merge_sbatch(job), std::invalid_argument);
+  const std::vector<std::pair<const char*, std::function<void(SlurmJob&)>>> changes = {
+      {"a newline in the folder", [](SlurmJob& j) { j.out = "/shared/two\nlines"; }},
+      {"a tab in the plan", [](SlurmJob& j) { j.plan = "/plans/tab\there.json"; }},
+      {"a backslash in the folder", [](SlurmJob& j) { j.out = "/shared/back\\slash"; }},
+      {"a newline in the partition", [](SlurmJob& j) { j.partition = "a\nb"; }},
+      {"a newline in the time", [](SlurmJob& j) { j.time_limit = "1:00\n"; }},
+      {"no tasks", [](SlurmJob& j) { j.tasks = 0; }},
+      {"no CPUs", [](SlurmJob& j) { j.cpus_per_task = 0; }},
   };
-  SlurmJob job = plain_job();
-  job.out = "/shared/two\nlines";
-  refused(job);
-  job = plain_job();
-  job.plan = "/plans/tab\there.json";
-  refused(job);
-  job = plain_job();
-  job.out = "/shared/back\\slash";
-  refused(job);
-  job = plain_job();
-  job.partition = "a\nb";
-  refused(job);
-  job = plain_job();
-  job.tasks = 0;
-  EXPECT_THROW(campaign_sbatch(job), std::invalid_argument);
-  job = plain_job();
-  job.cpus_per_task = 0;
-  EXPECT_THROW(campaign_sbatch(job), std::invalid_argument);
+  for (const auto& [what, change] : changes) {
+    SlurmJob job = plain_job();
+    change(job);
+    EXPECT_THROW(campaign_sbatch(job), std::invalid_argument) << what;
+    EXPECT_THROW(merge_sbatch(job), std::invalid_argument) << what;
+  }
 }
 
 // Runs `script` with bash in an environment like a Slurm task's and returns
