@@ -39,11 +39,15 @@ std::string output_pattern(const SlurmJob& job, std::string_view file_pattern) {
   return folder + "/" + std::string(file_pattern);
 }
 
+// As many trials at once as the CPUs Slurm gave the job (a shard's trials,
+// the merge's reruns of kept trials), not every core of a node it shares.
+constexpr const char* kJobsFromSlurm = " --jobs \"${SLURM_CPUS_PER_TASK:-1}\"";
+
 // The #SBATCH lines both jobs share, after the shebang and the comment.
-std::string directives(const SlurmJob& job, const std::string& name, std::string_view log_pattern, int cpus) {
+std::string directives(const SlurmJob& job, const std::string& name, std::string_view log_pattern) {
   std::string text = "#SBATCH --job-name=" + shell_quoted(name) + "\n";
   text += "#SBATCH --output=" + shell_quoted(output_pattern(job, log_pattern)) + "\n";
-  text += "#SBATCH --cpus-per-task=" + std::to_string(cpus) + "\n";
+  text += "#SBATCH --cpus-per-task=" + std::to_string(job.cpus_per_task) + "\n";
   if (job.partition) text += "#SBATCH --partition=" + shell_quoted(*job.partition) + "\n";
   if (job.time_limit) text += "#SBATCH --time=" + shell_quoted(*job.time_limit) + "\n";
   return text;
@@ -72,11 +76,11 @@ std::string campaign_sbatch(const SlurmJob& job) {
   text += "# Submit merge.sbatch with --dependency=afterok:<this job's id>. To rerun only missing shards:\n";
   text += "# sbatch --array=K1,K2,... campaign.sbatch (a shard that finished is skipped).\n";
   text += "#SBATCH --array=0-" + std::to_string(job.tasks - 1) + "\n";
-  text += directives(job, job.name, "shard-%a-%A.log", job.cpus_per_task);
+  text += directives(job, job.name, "shard-%a-%A.log");
   text += "set -euo pipefail\n";
   text += "exec " + shell_quoted(job.cotransport.string()) + " campaign " + shell_quoted(job.plan.string()) +
-          " --out " + shell_quoted(job.out.string()) + " --shard \"${SLURM_ARRAY_TASK_ID}/" + tasks +
-          "\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\"\n";
+          " --out " + shell_quoted(job.out.string()) + " --shard \"${SLURM_ARRAY_TASK_ID}/" + tasks + "\"" +
+          kJobsFromSlurm + "\n";
   return text;
 }
 
@@ -85,9 +89,10 @@ std::string merge_sbatch(const SlurmJob& job) {
   std::string text = "#!/bin/bash\n";
   text += "# Written by `cotransport campaign slurm`: merges the shards of campaign.sbatch into\n";
   text += "# results.csv, summary.json and the report. Submit with --dependency=afterok:<array job id>.\n";
-  text += directives(job, job.name + "-merge", "merge-%j.log", 1);
+  text += directives(job, job.name + "-merge", "merge-%j.log");
   text += "set -euo pipefail\n";
-  text += "exec " + shell_quoted(job.cotransport.string()) + " campaign merge " + shell_quoted(job.out.string()) + "\n";
+  text += "exec " + shell_quoted(job.cotransport.string()) + " campaign merge " + shell_quoted(job.out.string()) +
+          kJobsFromSlurm + "\n";
   return text;
 }
 

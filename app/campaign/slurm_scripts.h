@@ -5,8 +5,9 @@
 // - campaign.sbatch, an array job of `tasks` tasks; task K runs shard K of
 //   `tasks` (`cotransport campaign PLAN --out DIR --shard K/M`) on the CPUs
 //   Slurm gave it;
-// - merge.sbatch, the merge of the shards (`cotransport campaign merge DIR`),
-//   submitted to start once every task has succeeded (afterok).
+// - merge.sbatch, the merge of the shards (`cotransport campaign merge DIR`,
+//   which reruns the kept trials on its CPUs), submitted to start once every
+//   task has succeeded (afterok).
 //
 // Text only: writing and submitting them is the command line's part.
 

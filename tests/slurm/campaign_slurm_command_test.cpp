@@ -13,7 +13,7 @@
 #include <string>
 
 #include "app/campaign/slurm_scripts.h"
-#include "tests/slurm/command_runner.h"
+#include "tests/command_support.h"
 
 namespace {
 
@@ -38,17 +38,12 @@ class CampaignSlurmCommand : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // `cotransport ARGS` with `environment` before it (e.g. "PATH=...").
-  cot::test::CommandResult cotransport(const std::string& args, const std::string& environment = "") const {
-    return cot::test::run_shell(environment + " " + shell_quoted(COTRANSPORT_BINARY) + " " + args);
-  }
-
   // `cotransport campaign slurm PLAN --out TEST_DIR/out OPTIONS`.
-  cot::test::CommandResult slurm(const std::string& options, const std::string& environment = "",
-                                 const fs::path& plan = kPlan) const {
-    return cotransport(
+  cot::test::Result slurm(const std::string& options, const std::string& environment = "",
+                          const fs::path& plan = kPlan) const {
+    return cot::test::cotransport(
         "campaign slurm " + shell_quoted(plan.string()) + " --out " + shell_quoted(out().string()) + " " + options,
-        environment);
+        environment + " ");
   }
   fs::path out() const { return dir_ / "out"; }
 
@@ -80,9 +75,9 @@ class CampaignSlurmCommand : public ::testing::Test {
 
 TEST_F(CampaignSlurmCommand, WritesBothScriptsAndTheCampaignStateWithAbsolutePaths) {
   // Relative paths in, absolute paths out: the nodes start elsewhere.
-  const auto r = cot::test::run_shell("cd " + shell_quoted(kPlan.parent_path().string()) + " && " +
-                                      shell_quoted(COTRANSPORT_BINARY) + " campaign slurm small-plan.json --out " +
-                                      shell_quoted((dir_ / "a b").string()) + " --tasks 4 --cpus-per-task 2");
+  const auto r = cot::test::cotransport(
+      "campaign slurm small-plan.json --out " + shell_quoted((dir_ / "a b").string()) + " --tasks 4 --cpus-per-task 2",
+      "cd " + shell_quoted(kPlan.parent_path().string()) + " && ");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const fs::path out = dir_ / "a b";
   EXPECT_NE(r.output.find("sbatch --dependency=afterok:<its job id> " + shell_quoted((out / "merge.sbatch").string())),
@@ -102,8 +97,8 @@ TEST_F(CampaignSlurmCommand, WritesBothScriptsAndTheCampaignStateWithAbsolutePat
   const auto state = nlohmann::json::parse(read_file(out / "campaign.json"));
   EXPECT_EQ(state["shards"], 4);
   EXPECT_EQ(read_file(out / "plan.json"), read_file(kPlan));
-  const auto other_split =
-      cotransport("campaign " + shell_quoted(kPlan.string()) + " --out " + shell_quoted(out.string()) + " --shard 0/3");
+  const auto other_split = cot::test::cotransport("campaign " + shell_quoted(kPlan.string()) + " --out " +
+                                                  shell_quoted(out.string()) + " --shard 0/3");
   EXPECT_EQ(other_split.exit_code, 2) << other_split.output;
 }
 

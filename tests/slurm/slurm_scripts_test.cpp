@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "tests/slurm/command_runner.h"
+#include "tests/command_support.h"
 
 namespace cot::campaign {
 namespace {
@@ -92,9 +92,9 @@ TEST(SlurmScripts, PartitionTimeAndCpusWhereGiven) {
     EXPECT_TRUE(has_line(text, "#SBATCH --partition='short'")) << text;
     EXPECT_TRUE(has_line(text, "#SBATCH --time='00:30:00'")) << text;
   }
-  EXPECT_TRUE(has_line(campaign_sbatch(job), "#SBATCH --cpus-per-task=8"));
-  // The merge reads files and writes a few; one CPU is enough.
-  EXPECT_TRUE(has_line(merge_sbatch(job), "#SBATCH --cpus-per-task=1"));
+  // The merge reruns the kept trials on as many CPUs.
+  for (const std::string& text : {campaign_sbatch(job), merge_sbatch(job)})
+    EXPECT_TRUE(has_line(text, "#SBATCH --cpus-per-task=8")) << text;
 }
 
 TEST(SlurmScripts, MergeRunsCampaignMergeOnTheFolder) {
@@ -102,7 +102,9 @@ TEST(SlurmScripts, MergeRunsCampaignMergeOnTheFolder) {
   EXPECT_EQ(text.find("--array"), std::string::npos) << text;
   EXPECT_TRUE(has_line(text, "#SBATCH --job-name='box-n-sweep-merge'")) << text;
   EXPECT_TRUE(has_line(text, "#SBATCH --output='/shared/sweep/slurm/merge-%j.log'")) << text;
-  EXPECT_TRUE(has_line(text, "exec '/opt/cot/bin/cotransport' campaign merge '/shared/sweep'")) << text;
+  EXPECT_TRUE(has_line(
+      text, "exec '/opt/cot/bin/cotransport' campaign merge '/shared/sweep' --jobs \"${SLURM_CPUS_PER_TASK:-1}\""))
+      << text;
   // The dependency is the submitter's part (sbatch --dependency=afterok:<id>);
   // the script says so.
   EXPECT_NE(text.find("--dependency=afterok:<array job id>"), std::string::npos) << text;
@@ -138,7 +140,7 @@ TEST(SlurmScripts, RefusesWhatABatchScriptCannotCarry) {
 // what it printed.
 std::string run_in_bash(const fs::path& script, const std::string& environment) {
   const std::string command = "env " + environment + " bash " + shell_quoted(script.string());
-  const test::CommandResult result = test::run_shell(command);
+  const test::Result result = test::run_shell(command);
   EXPECT_EQ(result.exit_code, 0) << command << "\n" << result.output;
   return result.output;
 }
@@ -174,8 +176,8 @@ TEST(SlurmScripts, TheShellGetsThePathsBackWordForWord) {
   EXPECT_EQ(run_in_bash(folder / "campaign.sbatch", "SLURM_ARRAY_TASK_ID=0"),
             "[campaign]\n[" + job.plan.string() + "]\n[--out]\n[" + job.out.string() +
                 "]\n[--shard]\n[0/5]\n[--jobs]\n[1]\n");
-  EXPECT_EQ(run_in_bash(folder / "merge.sbatch", "SLURM_JOB_ID=9"),
-            "[campaign]\n[merge]\n[" + job.out.string() + "]\n");
+  EXPECT_EQ(run_in_bash(folder / "merge.sbatch", "SLURM_JOB_ID=9 SLURM_CPUS_PER_TASK=2"),
+            "[campaign]\n[merge]\n[" + job.out.string() + "]\n[--jobs]\n[2]\n");
   fs::remove_all(folder);
 }
 
