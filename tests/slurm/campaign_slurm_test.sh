@@ -3,8 +3,9 @@
 #   cotransport campaign slurm PLAN --out DIR --tasks 3 --submit
 # wait until the array and the merge have left the queue (polling squeue:
 # `sbatch --wait` polls far more slowly), and require DIR/results.csv to be
-# byte for byte the results.csv of a local run of the same plan; then
-# delete one shard and resubmit that task alone, as the docs say.
+# byte for byte the results.csv (and summary.json) of a local run of the
+# same plan; then delete one shard and resubmit that task alone, as the
+# docs say.
 #
 #   campaign_slurm_test.sh COTRANSPORT PLAN WORK_DIR
 #
@@ -87,6 +88,8 @@ check_results() {
   [ "$state" = COMPLETED ] || fail "the merge job $1 ended $state"
   cmp "$local_dir/results.csv" "$slurm_dir/results.csv" ||
     fail "results.csv from Slurm differs from the local run's"
+  cmp "$local_dir/summary.json" "$slurm_dir/summary.json" ||
+    fail "summary.json from Slurm differs from the local run's"
 }
 
 wait_for_queue
@@ -94,7 +97,7 @@ echo "array and merge done in $(elapsed "$submitted")"
 check_results "$merge_id"
 shards=$(find "$slurm_dir/shards" -name 'shard-*-of-3.csv' | wc -l)
 ((shards == 3)) || fail "expected 3 shard files, found $shards"
-echo "results.csv from 3 Slurm shards equals the local run's ($(wc -l <"$local_dir/results.csv") lines)"
+echo "results.csv and summary.json from 3 Slurm shards equal the local run's ($(wc -l <"$local_dir/results.csv") lines)"
 
 # A lost shard, resubmitted as docs/campaign-format.md says: an array of
 # that task alone, and the merge after it.
@@ -105,4 +108,4 @@ merge_id=$(sbatch --parsable --dependency=afterok:"$array_id" "$slurm_dir/merge.
 wait_for_queue
 [ -f "$slurm_dir/shards/shard-1-of-3.csv" ] || fail "the resubmitted task did not write shard 1 of 3"
 check_results "$merge_id"
-echo "shard 1 resubmitted alone: results.csv equals the local run's again"
+echo "shard 1 resubmitted alone: the results equal the local run's again"
