@@ -58,6 +58,7 @@ fs::path this_executable() {
 // ("<id>" or "<id>;<cluster>"). sbatch's messages go to our stderr.
 // @throws std::runtime_error when sbatch is not on PATH, fails, or prints no id.
 std::string submit(const std::vector<std::string>& args) {
+  std::cout.flush();  // what we printed comes before sbatch's messages
   std::vector<std::string> words = {"sbatch", "--parsable"};
   words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
