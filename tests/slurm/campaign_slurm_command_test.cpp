@@ -110,6 +110,19 @@ TEST_F(CampaignSlurmCommand, ABadPlanExits2NamingTheKeyAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out()));
 }
 
+// Each value is valid alone, but not together (a fault on robot 3 of a
+// cell of two robots): refused here, not by every task on the cluster.
+TEST_F(CampaignSlurmCommand, ACellTheScenarioRefusesExits2AndWritesNothing) {
+  const fs::path plan = plan_copy([](nlohmann::ordered_json& p) {
+    p["grid"] = {{"robots.count", {4, 2}}, {"faults", {{{{"robot", 3}, {"time", 1.0}, {"mode", "off"}}}}}};
+    p["random"] = {{"robots", {{"surface", true}}}};
+  });
+  const auto r = slurm("--tasks 2", "", plan);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("faults[0].robot: must name a robot from 0 to 1"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out()));
+}
+
 TEST_F(CampaignSlurmCommand, BadOptionsExit2AndWriteNothing) {
   for (const char* options : {"", "--tasks 0", "--tasks 2.5", "--tasks 2 --time 1h", "--tasks 2 --cpus-per-task 0",
                               "--tasks 2 --partition 'a b'"}) {
