@@ -31,10 +31,12 @@ command -v slurmctld >/dev/null 2>&1 || skip "no slurmctld installed (Debian pac
 
 rm -rf "$work"
 mkdir -p "$work"
-cluster=$work/cluster
+# The cluster's folder is short and under /tmp whatever WORK_DIR is: munged's
+# socket path must fit a Unix socket's 108 bytes.
+cluster=$(mktemp -d /tmp/cotransport-slurm.XXXXXX)
 local_dir=$work/local
 slurm_dir="$work/on slurm 'shared'"
-trap '"$cluster_helper" stop "$cluster"' EXIT
+trap '"$cluster_helper" stop "$cluster"; rm -rf "$cluster"' EXIT
 trap 'exit 1' INT TERM HUP  # so that the EXIT trap stops the cluster then too
 
 fail() {

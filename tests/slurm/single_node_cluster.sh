@@ -77,7 +77,7 @@ free_port() {
 
 show_logs() {
   local log
-  for log in "$dir"/log/*.log; do
+  for log in "$dir"/log/*; do
     [ -f "$log" ] || continue
     echo "---- $log" >&2
     tail -n 40 "$log" >&2
@@ -99,8 +99,10 @@ start_cluster() {
   trap 'stop_cluster; show_logs' EXIT
   mkdir -p "$dir/state" "$dir/spool" "$dir/log" "$dir/munge"
 
-  # munged refuses a socket folder others may write to, and a key others
-  # may read.
+  # munged refuses a socket folder others may write to, a key others may
+  # read, and a socket others cannot reach (every folder above it must be
+  # searchable by all; mktemp -d makes 700).
+  chmod go+x "$dir"
   chmod 711 "$dir/munge"
   mungekey -c -k "$dir/munge/munge.key"
   chmod 600 "$dir/munge/munge.key"
