@@ -66,7 +66,8 @@ int run_plan_command(const std::vector<std::string>& args) {
   bool quiet = false;
   ArgParser parser(
       "campaign PLAN.json --out DIR [--jobs J] [--shard K/M] [--quiet]\n"
-      "       cotransport campaign merge DIR",
+      "       cotransport campaign merge DIR\n"
+      "       cotransport campaign slurm PLAN.json --out DIR --tasks M [--submit]  (see campaign slurm --help)",
       "Runs every trial of the plan (each a scenario with the plan's grid values and random\n"
       "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
       "(statistics per cell), DIR/index.html (the report page, with plots; serve DIR to open it)\n"
