@@ -43,6 +43,7 @@ add_dependencies(campaign_tests cotransport)
 gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)
+add_subdirectory(slurm)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
 add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -178,6 +178,17 @@ void parallel_for(std::size_t count, std::size_t jobs, const std::function<void(
 
 }  // namespace
 
+std::size_t prepare_folder(const Plan& plan, const fs::path& folder, std::optional<std::size_t> shard_count) {
+  const std::string hash = plan_hash(plan);
+  const std::size_t count = shard_count_for(plan, hash, folder, shard_count);
+  // As run_shards does for the cells it runs: a grid combination the
+  // scenario refuses is bad input before anything is written.
+  const TrialMaker maker(plan);
+  for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) maker.setup(cell, 0);
+  start_folder(plan, hash, folder, count);
+  return count;
+}
+
 std::optional<ShardId> parse_shard(const std::string& text) {
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos) return std::nullopt;

@@ -39,6 +39,16 @@ std::string plan_hash(const Plan& plan);
 
 std::filesystem::path shard_file(const std::filesystem::path& folder, ShardId shard);
 
+// Checks that `folder` holds this plan's campaign, split into `shard_count`
+// shards where given, and that the first trial of every cell sets up; then
+// a new folder gets plan.json and campaign.json (with `shard_count`, or
+// shards of kLocalShardTrials trials). Returns the shard count. What
+// `campaign slurm` does before writing its scripts, so that a plan a shard
+// would refuse is refused there, before anything is submitted.
+// @throws InputError as run_shards, before anything is written.
+std::size_t prepare_folder(const Plan& plan, const std::filesystem::path& folder,
+                           std::optional<std::size_t> shard_count);
+
 struct RunOptions {
   std::size_t jobs = 1;
   std::optional<ShardId> shard;  // all shards when empty

@@ -11,6 +11,7 @@ add_executable(cotransport
   cmd_render.cpp
   cmd_export.cpp
   cmd_campaign.cpp
+  cmd_campaign_slurm.cpp
   render_args.cpp
   site_report.cpp
 )

@@ -13,5 +13,6 @@ int site_command(const std::vector<std::string>& args);
 int render_command(const std::vector<std::string>& args);
 int export_command(const std::vector<std::string>& args);
 int campaign_command(const std::vector<std::string>& args);
+int campaign_slurm_command(const std::vector<std::string>& args);  // `campaign slurm`
 
 }  // namespace cot::cli
