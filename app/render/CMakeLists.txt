@@ -38,6 +38,7 @@ add_library(cotransport_render
   chart.cpp
   error_history.cpp
   effects_overlay.cpp
+  loads_overlay.cpp
   overlay.cpp
   plots.cpp
   stream_remux.cpp

@@ -32,23 +32,28 @@ double pixels_per_metre(const Camera& camera, const Vec3& p, const cv::Size& siz
   return (b.head<2>() - a.head<2>()).norm();
 }
 
-// A shaft and a filled head; the head is `head` pixels long, or less on a
-// short arrow, so that a small force still reads as an arrow.
-void draw_arrow(cv::Mat& bgr, cv::Point2d from, cv::Point2d to, const cv::Scalar& colour, int thickness, double head) {
-  const cv::Point2d along = to - from;
-  const double length = std::hypot(along.x, along.y);
-  if (length < 1.0) return;
-  const cv::Point2d direction = along / length, across(-direction.y, direction.x);
-  const double h = std::min(head, 0.45 * length);
-  const cv::Point2d base = to - h * direction;
-  cv::line(bgr, from, base, colour, thickness, cv::LINE_AA);
-  const cv::Point corners[3] = {to, base + 0.5 * h * across, base - 0.5 * h * across};
-  cv::fillConvexPoly(bgr, corners, 3, colour, cv::LINE_AA);
-}
-
 }  // namespace
 
 cv::Scalar bgr_of(const Colour& c) { return cv::Scalar(255.0 * c.z(), 255.0 * c.y(), 255.0 * c.x()); }
+
+void draw_world_arrow(cv::Mat& bgr, const Camera& camera, const Vec3& from, const Vec3& to, const cv::Scalar& colour,
+                      int thickness, double head) {
+  const cv::Size size = bgr.size();
+  const Eigen::Vector3d a = camera.project(from, size.width, size.height);
+  const Eigen::Vector3d b = camera.project(to, size.width, size.height);
+  if (a.z() <= camera.near_plane || b.z() <= camera.near_plane) return;
+  const cv::Point2d start = pixel(a), along = pixel(b) - start;
+  const double length = std::hypot(along.x, along.y);
+  if (length < 1.0) return;
+  // The head is `head` pixels long, or less on a short arrow, so that a small
+  // force still reads as an arrow.
+  const cv::Point2d direction = along / length, across(-direction.y, direction.x);
+  const double h = std::min(head, 0.45 * length);
+  const cv::Point2d tip = start + along, base = tip - h * direction;
+  cv::line(bgr, start, base, colour, thickness, cv::LINE_AA);
+  const cv::Point corners[3] = {tip, base + 0.5 * h * across, base - 0.5 * h * across};
+  cv::fillConvexPoly(bgr, corners, 3, colour, cv::LINE_AA);
+}
 
 bool draws_thrust_arrows(const Trajectory& trajectory, bool asked) {
   return asked || trajectory.summary.effects.has_value();
@@ -149,13 +154,9 @@ void EffectsOverlay::draw_marks(cv::Mat& bgr, const SceneState& state, const Cam
               0.5 * scale, colour, std::max(1, thickness - 1));
   }
   if (!arrows_) return;
-  for (const auto& arrow : thrust_arrows(state)) {
-    const Eigen::Vector3d from = camera.project(arrow.from, size.width, size.height);
-    const Eigen::Vector3d to = camera.project(arrow.to, size.width, size.height);
-    if (from.z() <= camera.near_plane || to.z() <= camera.near_plane) continue;
-    draw_arrow(bgr, pixel(from), pixel(to), bgr_of(arrow.clipped ? l.thrust_clipped : l.thrust), thickness,
-               l.thrust_head * scale);
-  }
+  for (const auto& arrow : thrust_arrows(state))
+    draw_world_arrow(bgr, camera, arrow.from, arrow.to, bgr_of(arrow.clipped ? l.thrust_clipped : l.thrust), thickness,
+                     l.thrust_head * scale);
 }
 
 void EffectsOverlay::draw_fault_times(cv::Mat& inset, const ChartAxes& axes) const {

@@ -21,6 +21,12 @@ namespace cot::render {
 // A look colour as OpenCV's BGR.
 cv::Scalar bgr_of(const Colour& colour);
 
+// An arrow between two world points as `camera` sees them: a shaft
+// `thickness` pixels wide and a filled head `head` pixels long (at most 45 %
+// of the arrow). Nothing where either end is behind the camera.
+void draw_world_arrow(cv::Mat& bgr, const Camera& camera, const Vec3& from, const Vec3& to, const cv::Scalar& colour,
+                      int thickness, double head);
+
 // Whether a video of `trajectory` draws thrust arrows: always when robot
 // effects are in force, and for an ideal run when `asked` (--thrust-arrows).
 bool draws_thrust_arrows(const Trajectory& trajectory, bool asked);

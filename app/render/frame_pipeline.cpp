@@ -69,7 +69,7 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
   SceneRenderer renderer(trajectory, settings.width, settings.height, settings.samples);
   const std::optional<Overlay> overlay =
       settings.overlay ? std::optional<Overlay>(std::in_place, trajectory, renderer.layout(),
-                                                cv::Size(settings.width, settings.height), settings.thrust_arrows)
+                                                cv::Size(settings.width, settings.height), settings.overlay_options)
                        : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();

@@ -16,6 +16,7 @@
 #include "app/render/camera.h"
 #include "app/render/egl_context.h"
 #include "app/render/frame_schedule.h"
+#include "app/render/overlay.h"
 #include "app/trajectory/trajectory.h"
 
 namespace cot::render {
@@ -26,8 +27,8 @@ struct PipelineSettings {
   int samples = 4;
   CameraMode camera = CameraMode::kOverview;
   bool overlay = true;  // off for tests that look at the bare scene
-  // Thrust arrows on an ideal run too (a run with effects always has them).
-  bool thrust_arrows = false;
+  // Arrows and the inset's curve (with `overlay` only).
+  OverlayOptions overlay_options;
 };
 
 // Busy time of each stage, in seconds, waits excluded.

@@ -31,7 +31,7 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   }
   const JsonNode root(value, "", name);
   root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target",
-                      "thrust", "failed"});
+                      "thrust", "failed", "grip"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});
@@ -43,6 +43,7 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   root.at("target").expect_object({"color", "width"});
   root.at("thrust").expect_object({"color", "clipped_color", "scale_m_per_N", "width", "head"});
   root.at("failed").expect_object({"off_color", "stuck_color"});
+  root.at("grip").expect_object({"color", "peak_length", "width", "head", "load_colors"});
   Look look;
   look.background = colour(root.at("background"));
   look.payload = colour(root.at("payload").at("color"));
@@ -73,6 +74,15 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   look.thrust_head = thrust.at("head").positive();
   look.robot_off = colour(root.at("failed").at("off_color"));
   look.robot_stuck = colour(root.at("failed").at("stuck_color"));
+  const JsonNode grip = root.at("grip");
+  look.grip = colour(grip.at("color"));
+  look.grip_peak_length = grip.at("peak_length").positive();
+  look.grip_width = grip.at("width").positive();
+  look.grip_head = grip.at("head").positive();
+  const JsonNode load_colours = grip.at("load_colors");
+  if (load_colours.array_size() < 2) load_colours.fail("must hold at least 2 colours (no load, the run's peak)");
+  for (std::size_t i = 0; i < load_colours.array_size(); ++i)
+    look.load_colours.push_back(colour(load_colours.element(i)));
   return look;
 }
 

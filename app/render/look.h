@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <vector>
 
 #include "app/trajectory/trajectory.h"
 
@@ -45,6 +46,16 @@ struct Look {
   // Robots whose thrusters failed, from their fault time on.
   Colour robot_off;
   Colour robot_stuck;
+  // Grip-force arrows: F_i from the grip point, at a scale of the run's own
+  // (grip_newtons_per_metre() in effects_overlay.h) that draws its largest
+  // force grip_peak_length × the team's radius long or less.
+  Colour grip;
+  double grip_peak_length = 0.0;  // × team_radius()
+  double grip_width = 0.0;        // pixels at 720 rows
+  double grip_head = 0.0;         // arrow head length, pixels at 720 rows
+  // Robots coloured by their load |F_i| / the run's peak: these colours
+  // evenly spaced from 0 to 1, blended linearly between them.
+  std::vector<Colour> load_colours;
 };
 
 // The colour a robot is drawn in, by what its thrusters do.

@@ -1,11 +1,13 @@
 #include "app/render/overlay.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
+#include "app/render/loads_overlay.h"
 #include "app/render/look.h"
 
 namespace cot::render {
@@ -32,29 +34,55 @@ cv::Rect inset_rect(cv::Size size) {
   return {size.width - width - margin, size.height - height - margin, width, height};
 }
 
+// |e_o| on a log axis, the range chosen with the predicted level.
+InsetCurve error_curve(const ErrorHistory& history) {
+  InsetCurve curve;
+  curve.time = history.time;
+  curve.value = history.error_norm;
+  curve.low = history.axis_low;
+  curve.high = history.axis_high;
+  curve.log = true;
+  curve.label = "|e_o| (m)";
+  return curve;
+}
+
+// ‖F_int‖ on a linear axis from 0 to a little above its peak.
+InsetCurve internal_force_curve(const Trajectory& trajectory) {
+  InsetCurve curve;
+  curve.time = trajectory.t;
+  curve.value = trajectory.internal_force;
+  const double peak = *std::max_element(curve.value.begin(), curve.value.end());
+  curve.high = peak > 0.0 ? 1.08 * peak : 1.0;
+  curve.label = "|F_int| (N)";
+  return curve;
+}
+
 }  // namespace
 
-Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, bool thrust_arrows)
+Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, const OverlayOptions& options)
     : trajectory_(trajectory),
       layout_(layout),
       size_(size),
       scale_(size.height / 720.0),
+      options_(options),
       history_(error_history(trajectory)),
+      curve_(options.inset == InsetPlot::kInternalForce ? internal_force_curve(trajectory) : error_curve(history_)),
       inset_(inset_rect(size)),
       inset_axes_(cv::Rect(0, 0, inset_.width, inset_.height), trajectory.t.front(),
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
-                  history_.axis_low, history_.axis_high, true, 0.75 * scale_, "|e_o| (m)", "t (s)", ""),
-      effects_(trajectory, thrust_arrows) {
+                  curve_.low, curve_.high, curve_.log, 0.75 * scale_, curve_.label, "t (s)", ""),
+      effects_(trajectory, options.thrust_arrows) {
+  if (options.grip_arrows) grip_newtons_per_metre_ = grip_newtons_per_metre(trajectory);
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
-  ChartSeries predicted;
-  const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
-  predicted.x = {trajectory.t.front(), trajectory.t.back()};
-  predicted.y = {level, level};
-  predicted.color = bgr_of(look().target);
-  predicted.thickness = 1.5;
-  predicted.dash = 6.0;
-  if (trajectory.summary.has_prediction) {
+  if (options.inset == InsetPlot::kError && trajectory.summary.has_prediction) {
+    ChartSeries predicted;
+    const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
+    predicted.x = {trajectory.t.front(), trajectory.t.back()};
+    predicted.y = {level, level};
+    predicted.color = bgr_of(look().target);
+    predicted.thickness = 1.5;
+    predicted.dash = 6.0;
     inset_axes_.draw_series(inset_background_, predicted);
     const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
     const double font = 0.4 * scale_;
@@ -74,6 +102,7 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
 
   // Under the text, so that the panel stays readable.
   effects_.draw_marks(bgr, state, camera, scale_);
+  if (options_.grip_arrows) draw_grip_arrows(bgr, trajectory_, state, camera, grip_newtons_per_metre_, scale_);
 
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
@@ -104,18 +133,20 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   for (std::size_t i = 0; i < lines.size(); ++i)
     draw_text(bgr, lines[i], {left, baselines[i]}, font_of(i), kInk, weight_of(i));
 
-  // Inset: |e_o| so far, and a dot at now.
+  // Inset: the curve so far, and a dot at now.
   cv::Mat inset = bgr(inset_);
   inset_background_.copyTo(inset);
-  ChartSeries error;
-  error.x = history_.time;
-  error.y = history_.error_norm;
-  error.color = bgr_of(look().path);
-  error.thickness = 2.0;
-  inset_axes_.draw_series(inset, error, static_cast<long>(state.path_frames));
-  const cv::Point2d now = inset_axes_.to_pixel(state.time, std::max(state.error_norm, history_.axis_low));
+  const bool internal = options_.inset == InsetPlot::kInternalForce;
+  ChartSeries curve;
+  curve.x = curve_.time;
+  curve.y = curve_.value;
+  curve.color = bgr_of(internal ? look().grip : look().path);
+  curve.thickness = 2.0;
+  inset_axes_.draw_series(inset, curve, static_cast<long>(state.path_frames));
+  const double value = internal ? state.internal_force : state.error_norm;
+  const cv::Point2d now = inset_axes_.to_pixel(state.time, curve_.log ? std::max(value, curve_.low) : value);
   if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
-    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), bgr_of(look().path), cv::FILLED, cv::LINE_AA);
+    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), curve.color, cv::FILLED, cv::LINE_AA);
 
   // Target marker: a ring and a cross, drawn over everything so it shows
   // even when the payload covers it.
@@ -144,9 +175,16 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   }
   draw_text(bgr, "grid " + format("%g", layout_.grid_spacing) + " m",
             {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk, 1);
+  // The arrows' scales, one line each above the grid's.
+  int key_row = 40;
+  if (options_.grip_arrows) {
+    draw_text(bgr, grip_scale_label(grip_newtons_per_metre_), {left, size_.height - static_cast<int>(40 * scale_)},
+              0.5 * scale_, bgr_of(look().grip), 1);
+    key_row += 24;
+  }
   if (effects_.arrows()) {
     // The arrows' scale, and their two colours.
-    const cv::Point at(left, size_.height - static_cast<int>(40 * scale_));
+    const cv::Point at(left, size_.height - static_cast<int>(key_row * scale_));
     const std::string label = thrust_scale_label() + ", ";
     draw_text(bgr, label, at, 0.5 * scale_, bgr_of(look().thrust), 1);
     draw_text(bgr, "clipped", {at.x + text_size(label, 0.5 * scale_).width, at.y}, 0.5 * scale_,

@@ -1,26 +1,46 @@
 #pragma once
 // What the video shows on top of the rendered scene, drawn with OpenCV on
 // the read-back image: the title, the simulated time, |e_o| and the
-// predicted |e_o*|, a small inset plot of |e_o|(t) with the predicted level,
-// the target marker, the axis names and the grid spacing; with robot
-// effects, what effects_overlay.h draws.
+// predicted |e_o*|, a small inset plot of |e_o|(t) with the predicted level
+// (or of the internal force ‖F_int‖(t)), the target marker, the axis names
+// and the grid spacing; with robot effects, what effects_overlay.h draws;
+// asked for, the grip-force arrows of loads_overlay.h.
 
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "app/render/camera.h"
 #include "app/render/chart.h"
 #include "app/render/effects_overlay.h"
 #include "app/render/error_history.h"
+#include "app/render/render_options.h"
 #include "app/render/scene_renderer.h"
 #include "app/render/scene_state.h"
 
 namespace cot::render {
 
+struct OverlayOptions {
+  // Thrust arrows on an ideal run too (a run with effects always has them).
+  bool thrust_arrows = false;
+  // Grip-force arrows; the trajectory must have gripper loads (has_loads()).
+  bool grip_arrows = false;
+  // The inset's curve; kInternalForce needs gripper loads.
+  InsetPlot inset = InsetPlot::kError;
+};
+
+// The curve the inset draws against time, and its y axis.
+struct InsetCurve {
+  std::vector<double> time, value;
+  double low = 0.0, high = 1.0;
+  bool log = false;
+  std::string label;
+};
+
 class Overlay {
  public:
-  // Prepares the inset's axes once for frames of `size`. `thrust_arrows`
-  // asks for arrows on an ideal run too (a run with effects always has them).
-  Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, bool thrust_arrows);
+  // Prepares the inset's axes once for frames of `size`.
+  Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, const OverlayOptions& options);
 
   void draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const;
 
@@ -29,11 +49,14 @@ class Overlay {
   SceneLayout layout_;
   cv::Size size_;
   double scale_;
+  OverlayOptions options_;
   ErrorHistory history_;
+  InsetCurve curve_;
   cv::Rect inset_;
   ChartAxes inset_axes_;
   cv::Mat inset_background_;  // panel, axes, predicted level and fault times, drawn once
   EffectsOverlay effects_;
+  double grip_newtons_per_metre_ = 1.0;
 };
 
 }  // namespace cot::render

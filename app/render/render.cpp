@@ -8,6 +8,7 @@
 #include "app/common/progress_bar.h"
 #include "app/render/frame_pipeline.h"
 #include "app/render/frame_schedule.h"
+#include "app/render/loads_overlay.h"
 #include "app/render/plots.h"
 #include "app/render/video_encoder.h"
 #include "app/trajectory/video_sidecar.h"
@@ -25,6 +26,13 @@ void validate(const RenderOptions& options, const Trajectory& trajectory) {
     throw std::invalid_argument("speed must be positive, got " + std::to_string(options.speed));
   if (options.samples < 1)
     throw std::invalid_argument("samples must be at least 1, got " + std::to_string(options.samples));
+  const char* needs_loads = options.grip_arrows                          ? "--grip-arrows"
+                            : options.inset == InsetPlot::kInternalForce ? "--inset internal-force"
+                                                                         : nullptr;
+  if (needs_loads && needs_rendering(options) && !has_loads(trajectory))
+    throw std::invalid_argument(std::string(needs_loads) + " needs gripper loads, and trajectory '" + trajectory.name +
+                                "' has none (no summary.loads or frames.grip_forces: a file from before they existed; "
+                                "run its scenario again)");
 }
 
 // Puts the video in place, then its sidecar; returns both paths. A sidecar
@@ -76,7 +84,7 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     settings.height = options.height;
     settings.samples = options.samples;
     settings.camera = options.camera;
-    settings.thrust_arrows = options.thrust_arrows;
+    settings.overlay_options = {options.thrust_arrows, options.grip_arrows, options.inset};
 
     std::optional<VideoEncoder> encoder;
     if (options.video) {

@@ -36,6 +36,8 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
       {"--speed", "X", "simulated seconds per video second (default 10: a 200 s run plays in 20 s)"},
       {"--camera", "MODE", "overview (fixed, framed on the whole run; default) or follow (moves with the payload)"},
       {"--thrust-arrows", "", "draw thrust arrows on a run without robot effects too (a run with effects has them)"},
+      {"--grip-arrows", "", "draw each robot's grip force as an arrow at its grip point (needs gripper loads)"},
+      {"--inset", "PLOT", "what the video's inset plots: error (|e_o|; default) or internal-force (|F_int|)"},
       {"--samples", "N", "multisampling, samples per pixel (default 4; 1 turns it off)"},
       {"--codec", "CODEC", "auto (H.264 in MP4, else VP9 in WebM; default), h264 or vp9"},
       {"--egl-device", "N", "EGL device to render on (default: $COTRANSPORT_EGL_DEVICE, else the first that works)"},
@@ -53,6 +55,8 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
     options.plots = true;
   } else if (name == "--thrust-arrows") {
     options.thrust_arrows = true;
+  } else if (name == "--grip-arrows") {
+    options.grip_arrows = true;
   } else if (name == "--quiet") {
     options.quiet = true;
   } else if (name == "--size") {
@@ -76,6 +80,13 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
       options.camera = CameraMode::kFollow;
     else
       throw bad(name, value, "overview or follow");
+  } else if (name == "--inset") {
+    if (value == "error")
+      options.inset = InsetPlot::kError;
+    else if (value == "internal-force")
+      options.inset = InsetPlot::kInternalForce;
+    else
+      throw bad(name, value, "error or internal-force");
   } else if (name == "--samples") {
     options.samples = parse_int(name, value, value, 1, 32);
   } else if (name == "--codec") {

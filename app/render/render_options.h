@@ -15,6 +15,12 @@
 
 namespace cot::render {
 
+// What the video's inset plots against time.
+enum class InsetPlot {
+  kError,          // |e_o| on a log axis, with the predicted |e_o*|
+  kInternalForce,  // ‖F_int‖ of the gripper loads
+};
+
 struct RenderOptions {
   // Write <name>.mp4 (H.264), or <name>.webm (VP9) when H.264 is unavailable,
   // and beside it <name>.video.json, its frame schedule (app/trajectory/video_sidecar.h).
@@ -34,6 +40,9 @@ struct RenderOptions {
   // Thrust arrows on a run without robot effects too; a run with effects
   // always has them (docs/rendering.md#robot-effects).
   bool thrust_arrows = false;
+  // Grip-force arrows at the grip points (needs a trajectory with gripper loads).
+  bool grip_arrows = false;
+  InsetPlot inset = InsetPlot::kError;
   // Multisampling: samples per pixel (1 turns it off).
   int samples = 4;
   VideoCodec codec = VideoCodec::kAuto;

@@ -57,6 +57,8 @@ SceneState sample_scene(const Trajectory& trajectory, double time) {
     for (const auto value : trajectory.robot_states[held]) state.robot_states.push_back(static_cast<RobotState>(value));
   if (held < trajectory.robot_clipped.size())
     for (const auto value : trajectory.robot_clipped[held]) state.robot_clipped.push_back(value != 0);
+  if (held < trajectory.grip_forces.size()) state.grip_forces = trajectory.grip_forces[held];
+  if (held < trajectory.internal_force.size()) state.internal_force = trajectory.internal_force[held];
   return state;
 }
 

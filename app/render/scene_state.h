@@ -22,6 +22,10 @@ struct SceneState {
   std::vector<Vec3> robot_forces;
   std::vector<RobotState> robot_states;
   std::vector<bool> robot_clipped;
+  // With gripper loads (empty without), as recorded at the same frame: each
+  // robot's grip force F_i (world) and ‖F_int‖.
+  std::vector<Vec3> grip_forces;
+  double internal_force = 0.0;
   // Frames [0, path_frames) of the trajectory lie at or before `time`: the
   // part of the centre-of-mass path drawn so far.
   std::size_t path_frames = 0;

@@ -62,6 +62,12 @@ ViewerFrames viewer_frames(const Trajectory& tr) {
     put(tr.payload_orientation[k].coeffs(), 4, out.payload_orientation);  // [x, y, z, w]
     for (const Vec3& p : tr.robot_positions[k]) put(p, 3, out.robot_positions);
   }
+  if (!tr.internal_force.empty()) {
+    out.grip_forces.reserve(out.count * out.robot_count * 3);
+    for (std::size_t k = 0; k < out.count; ++k)
+      for (const Vec3& f : tr.grip_forces[k]) put(f, 3, out.grip_forces);
+    for (const double f : tr.internal_force) out.internal_force.push_back(static_cast<float>(f));
+  }
   if (tr.robot_states.empty()) return out;
   out.robot_forces.reserve(out.count * out.robot_count * 3);
   out.robot_states.reserve(out.count * out.robot_count);
@@ -124,8 +130,9 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
            {"payload_position_range", position_range(frames)},
        }},
   };
-  // Only with effects, so that a run without them keeps its header's bytes.
+  // Only with effects (loads), so that a run without them keeps its header's bytes.
   if (frames.has_robot_effects()) packed.header["frames"]["robot_effects"] = true;
+  if (frames.has_loads()) packed.header["frames"]["loads"] = true;
   return packed;
 }
 
@@ -133,7 +140,9 @@ std::string pack_frames(const ViewerFrames& frames) {
   const std::size_t robots = frames.robot_count;
   const std::size_t robot_values = robots * 3;
   const bool effects = frames.has_robot_effects();
-  const std::size_t frame_bytes = 8 + 4 * (3 + 4 + robot_values) + (effects ? 4 * robot_values + 2 * robots : 0);
+  const bool loads = frames.has_loads();
+  const std::size_t frame_bytes = 8 + 4 * (3 + 4 + robot_values) + (loads ? 4 * (robot_values + 1) : 0) +
+                                  (effects ? 4 * robot_values + 2 * robots : 0);
   ByteWriter out(frames.count * frame_bytes);
   for (std::size_t begin = 0; begin < frames.count; begin += kPackedBlockFrames) {
     const std::size_t end = std::min(begin + kPackedBlockFrames, frames.count);
@@ -141,6 +150,12 @@ std::string pack_frames(const ViewerFrames& frames) {
     out.put_float32s(frames.payload_position, begin * 3, end * 3);
     out.put_float32s(frames.payload_orientation, begin * 4, end * 4);
     out.put_float32s(frames.robot_positions, begin * robot_values, end * robot_values);
+    // Before the one-byte columns, so that every float32 column of the last,
+    // shorter block still starts on a 4-byte boundary.
+    if (loads) {
+      out.put_float32s(frames.grip_forces, begin * robot_values, end * robot_values);
+      out.put_float32s(frames.internal_force, begin, end);
+    }
     if (!effects) continue;
     out.put_float32s(frames.robot_forces, begin * robot_values, end * robot_values);
     out.put_bytes(frames.robot_states, begin * robots, end * robots);

@@ -52,6 +52,11 @@ struct ViewerFrames {
   std::vector<float> payload_position;     // count × 3
   std::vector<float> payload_orientation;  // count × 4 (x, y, z, w)
   std::vector<float> robot_positions;      // count × robot_count × 3
+  // With gripper loads only (empty in runs written before them, and then not
+  // packed, so that such a run keeps its bytes): each robot's grip force F_i
+  // (world, N) and the internal force ‖F_int‖ (N).
+  std::vector<float> grip_forces;     // count × robot_count × 3
+  std::vector<float> internal_force;  // count
   // With robot effects only (empty otherwise, and then not packed, so that a
   // run without effects keeps its bytes): the applied forces (world, N), each
   // robot's RobotState and whether its thrust was clipped.
@@ -59,6 +64,7 @@ struct ViewerFrames {
   std::vector<std::uint8_t> robot_states;   // count × robot_count
   std::vector<std::uint8_t> robot_clipped;  // count × robot_count, 0 or 1
   bool has_robot_effects() const { return !robot_states.empty(); }
+  bool has_loads() const { return !internal_force.empty(); }
 };
 
 struct PackedTrajectory {
@@ -72,8 +78,9 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& trajectory);
 
 // The frame blocks: for each block of up to kPackedBlockFrames frames, its
 // times (float64), payload positions, payload orientations and robot
-// positions (float32), and with robot effects the robot forces (float32),
-// states and clipped flags (uint8), each column whole before the next.
+// positions (float32), with loads the grip forces and internal forces
+// (float32), and with robot effects the robot forces (float32), states and
+// clipped flags (uint8), each column whole before the next.
 std::string pack_frames(const ViewerFrames& frames);
 
 // The packed run as a standalone page inlines it: the header in

@@ -26,6 +26,9 @@ TEST(Look, CompiledInIsTheFileTheViewerBundles) {
   EXPECT_EQ(compiled.arm_radius, file.arm_radius);
   EXPECT_EQ(compiled.gripper_edge, file.gripper_edge);
   EXPECT_EQ(compiled.grid_cells, file.grid_cells);
+  EXPECT_EQ(compiled.grip, file.grip);
+  EXPECT_EQ(compiled.grip_peak_length, file.grip_peak_length);
+  EXPECT_EQ(compiled.load_colours, file.load_colours);
   // "#8fc7f5": 0x8f / 255 exactly, not rounded through a float literal.
   EXPECT_EQ(compiled.payload, Colour(0x8f / 255.0f, 0xc7 / 255.0f, 0xf5 / 255.0f));
 }
@@ -43,6 +46,19 @@ TEST(Look, MalformedValuesNameTheirKey) {
     EXPECT_NE(std::string(e.what()).find("\"#rrggbb\", got \"light blue\""), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_look("{\"format\": \"cotransport.look/1\"}", "look.json"), InputError);
+}
+
+TEST(Look, TheLoadColourScaleHasBothEnds) {
+  std::string text = look_file_text();
+  const auto at = text.find("\"load_colors\": [");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find(']', at) - at + 1, "\"load_colors\": [\"#ffffff\"]");
+  try {
+    parse_look(text, "look.json");
+    FAIL() << "a scale of one colour was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("grip.load_colors"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -17,6 +17,8 @@ TEST(RenderOptions, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(o.samples, 4);
   EXPECT_EQ(o.egl_device, -1);
   EXPECT_FALSE(o.thrust_arrows);
+  EXPECT_FALSE(o.grip_arrows);
+  EXPECT_EQ(o.inset, InsetPlot::kError);
 }
 
 TEST(RenderOptions, ParsesEachOption) {
@@ -33,6 +35,8 @@ TEST(RenderOptions, ParsesEachOption) {
   apply_render_option(o, "--plots", "");
   apply_render_option(o, "--quiet", "");
   apply_render_option(o, "--thrust-arrows", "");
+  apply_render_option(o, "--grip-arrows", "");
+  apply_render_option(o, "--inset", "internal-force");
   EXPECT_EQ(o.width, 640);
   EXPECT_EQ(o.height, 480);
   EXPECT_EQ(o.fps, 24);
@@ -42,7 +46,10 @@ TEST(RenderOptions, ParsesEachOption) {
   EXPECT_EQ(o.codec, VideoCodec::kVp9);
   EXPECT_EQ(o.egl_device, 1);
   EXPECT_FALSE(o.video);
-  EXPECT_TRUE(o.snapshot && o.plots && o.quiet && o.thrust_arrows);
+  EXPECT_TRUE(o.snapshot && o.plots && o.quiet && o.thrust_arrows && o.grip_arrows);
+  EXPECT_EQ(o.inset, InsetPlot::kInternalForce);
+  apply_render_option(o, "--inset", "error");
+  EXPECT_EQ(o.inset, InsetPlot::kError);
 }
 
 TEST(RenderOptions, EverySpecIsUnderstood) {
@@ -51,6 +58,7 @@ TEST(RenderOptions, EverySpecIsUnderstood) {
     if (spec.name == "--size") return "320x240";
     if (spec.name == "--camera") return "overview";
     if (spec.name == "--codec") return "auto";
+    if (spec.name == "--inset") return "internal-force";
     return "2";
   };
   for (const auto& spec : render_option_specs()) {
@@ -71,6 +79,7 @@ TEST(RenderOptions, RejectsBadValuesNamingTheOption) {
                                                                                     {"--speed", "fast"},
                                                                                     {"--camera", "side"},
                                                                                     {"--codec", "h265"},
+                                                                                    {"--inset", "thrust"},
                                                                                     {"--samples", "0"},
                                                                                     {"--egl-device", "-1"}}) {
     try {

@@ -12,9 +12,10 @@ const ROBOT_SIZE = 0.32;
 // meshPart (also give the payload a small mesh part on top, to draw a mesh),
 // effects (robot effects as docs/trajectory-format.md writes them: a thrust
 // limit the forces are clipped to, robot 1 turned in the payload, and robot 0
-// off from the middle frame; see addEffects).
+// off from the middle frame; see addEffects), loads (gripper loads laid out
+// as docs/trajectory-format.md writes them, with made-up values; see addLoads).
 export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots = 4, frames = 301, rate = 30,
-  start = [2.0, 1.5, 1.0], meshPart = true, effects = false } = {}) {
+  start = [2.0, 1.5, 1.0], meshPart = true, effects = false, loads = false } = {}) {
   const timestep = 0.002;
   const stepsPerFrame = Math.round(1 / (rate * timestep));
   const robotPoints = robotLayout(robots);
@@ -90,7 +91,40 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
     frames: { count: frames, ...columns },
   };
   if (effects) addEffects(doc);
+  if (loads) addLoads(doc);
   return doc;
+}
+
+// Adds gripper loads to `doc`, synthetic: each robot's grip force is its
+// applied force (as if the robots did not accelerate), the internal force the
+// spread of the grip forces about their mean; the summary's peaks are the
+// frames' own, so that a test can check them.
+function addLoads(doc) {
+  const { frames, geometry } = doc;
+  const robots = geometry.robots.length;
+  frames.grip_forces = frames.robot_forces.map((row) => row.map((f) => [...f]));
+  frames.grip_moments = frames.robot_forces.map((row) => row.map(() => [0, 0, 0]));
+  frames.internal_force = frames.grip_forces.map((row) => {
+    const mean = [0, 1, 2].map((j) => row.reduce((sum, f) => sum + f[j], 0) / robots);
+    return round(Math.sqrt(row.reduce((sum, f) => sum + f.reduce((s, v, j) => s + (v - mean[j]) ** 2, 0), 0)), 6);
+  });
+  const peakOf = (values) => values.reduce((best, v, k) => (v > values[best] ? k : best), 0);
+  const peakInternal = peakOf(frames.internal_force);
+  doc.summary.loads = {
+    grip_points: geometry.robots.map((robot) => robot.grip),
+    grip_point_sources: geometry.robots.map(() => 'scenario'),
+    grasp: { rank: 6, case: 'full rank' },
+    robots: geometry.robots.map((_, i) => {
+      const magnitudes = frames.grip_forces.map((row) => Math.hypot(...row[i]));
+      const k = peakOf(magnitudes);
+      const final = frames.grip_forces[frames.count - 1][i];
+      return { peak_grip_force: magnitudes[k], peak_grip_force_time: frames.t[k], peak_grip_moment: 0, peak_grip_moment_time: 0,
+        final_grip_force: final, predicted_grip_force: i === 0 ? null : final.map((v) => 1.1 * v), internal_share: 1 / robots };
+    }),
+    peak_internal_force: frames.internal_force[peakInternal], peak_internal_force_time: frames.t[peakInternal],
+    final_internal_force: frames.internal_force[frames.count - 1],
+    steady_state: 'F_i* = −kp·R_final·(p_i − p̄), p̄ the centroid of the active robots',
+  };
 }
 
 // The thrust limit (N, per axis of each robot's frame) of a run with effects.

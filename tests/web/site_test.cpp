@@ -297,37 +297,49 @@ TEST_F(SiteTest, UpdatesSideBySideLoseNoRun) {
   EXPECT_EQ(listed().size(), static_cast<std::size_t>(kRuns + 1));
 }
 
-// The packed frames of a run with robot effects carry its applied forces,
-// states and clipped flags after the robot positions; a run without effects
-// is laid out as before effects existed, and its header has no robot_effects.
-TEST(PackedTrajectoryTest, RobotEffectColumnsFollowTheRobotPositionsOnlyWithEffects) {
-  const fs::path dir = fs::temp_directory_path() / ("cotransport-packed-effects-test-" + std::to_string(::getpid()));
+// Runs of the box scenario `doc`, written and read back: the trajectory as read and its packed form.
+std::pair<Trajectory, PackedTrajectory> packed_run(const json& doc, const std::string& test) {
+  const fs::path dir = fs::temp_directory_path() / ("cotransport-" + test + "-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const auto packed_run = [&](const json& doc) {
-    const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
-    const MassProperties mass = compute_mass_properties(scenario);
-    const TrajectoryDocument read =
-        read_trajectory_document(write_trajectory_file(dir, simulate(scenario, mass), scenario, mass));
-    return std::make_pair(read.trajectory, pack_trajectory(read));
-  };
-  const auto [plain_run, plain] = packed_run(test::box_scenario());
+  const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+  const MassProperties mass = compute_mass_properties(scenario);
+  const TrajectoryDocument read =
+      read_trajectory_document(write_trajectory_file(dir, simulate(scenario, mass), scenario, mass));
+  fs::remove_all(dir);
+  return {read.trajectory, pack_trajectory(read)};
+}
+
+float float_at(const PackedTrajectory& packed, std::size_t at) {
+  float value;
+  std::memcpy(&value, packed.frames.data() + at, sizeof value);
+  return value;
+}
+
+// Per frame: t, the payload's position and orientation, the robot positions.
+std::size_t plain_frame_bytes(std::size_t robots) { return 8 + 4 * (3 + 4 + 3 * robots); }
+// With loads, each robot's grip force and the internal force.
+std::size_t load_frame_bytes(const Trajectory& run) {
+  return run.internal_force.empty() ? 0 : 4 * (3 * run.robot_count() + 1);
+}
+
+// The packed frames of a run with robot effects carry its applied forces,
+// states and clipped flags after the robot positions and the load columns; a
+// run without effects has no effect columns, and its header no robot_effects.
+TEST(PackedTrajectoryTest, RobotEffectColumnsFollowTheOthersOnlyWithEffects) {
+  const auto [plain_run, plain] = packed_run(test::box_scenario(), "packed-effects-test");
   const std::size_t robots = plain_run.robot_count();
   const std::size_t frames = plain_run.frame_count();
   EXPECT_FALSE(plain.header["frames"].contains("robot_effects"));
-  EXPECT_EQ(plain.frames.size(), frames * (8 + 4 * (3 + 4 + 3 * robots)));
+  EXPECT_EQ(plain.frames.size(), frames * (plain_frame_bytes(robots) + load_frame_bytes(plain_run)));
 
   json doc = test::box_scenario();
   doc["robot"]["thrust_limit"] = {0.3, 0.2, 0.25};
   doc["faults"] = {{{"robot", 2}, {"time", 0.5}, {"mode", "stuck"}}};
-  const auto with_effects = packed_run(doc);
-  fs::remove_all(dir);
-  const Trajectory& run = with_effects.first;
-  const PackedTrajectory& packed = with_effects.second;
+  const auto [run, packed] = packed_run(doc, "packed-effects-test");
   EXPECT_EQ(packed.header["frames"]["robot_effects"], true);
-  const std::size_t frame_bytes = 8 + 4 * (3 + 4 + 3 * robots) + 4 * 3 * robots + 2 * robots;
-  ASSERT_EQ(packed.frames.size(), frames * frame_bytes);
+  const std::size_t forces_at = frames * (plain_frame_bytes(robots) + load_frame_bytes(run));
+  ASSERT_EQ(packed.frames.size(), forces_at + frames * (4 * 3 * robots + 2 * robots));
   ASSERT_LE(frames, kPackedBlockFrames);  // one block: its columns at offsets of `frames` rows
-  const std::size_t forces_at = frames * (8 + 4 * (3 + 4 + 3 * robots));
   const std::size_t states_at = forces_at + frames * 4 * 3 * robots;
   const std::size_t clipped_at = states_at + frames * robots;
   const auto byte = [&](std::size_t at) { return static_cast<std::uint8_t>(packed.frames[at]); };
@@ -337,15 +349,50 @@ TEST(PackedTrajectoryTest, RobotEffectColumnsFollowTheRobotPositionsOnlyWithEffe
       ASSERT_EQ(byte(states_at + k * robots + i), run.robot_states[k][i]) << k << ", " << i;
       ASSERT_EQ(byte(clipped_at + k * robots + i), run.robot_clipped[k][i]) << k << ", " << i;
       some_clipped = some_clipped || run.robot_clipped[k][i] == 1;
-      for (std::size_t j = 0; j < 3; ++j) {
-        float force;
-        std::memcpy(&force, packed.frames.data() + forces_at + 4 * ((k * robots + i) * 3 + j), sizeof force);
-        ASSERT_EQ(force, static_cast<float>(run.robot_forces[k][i][j])) << k << ", " << i << ", " << j;
-      }
+      for (std::size_t j = 0; j < 3; ++j)
+        ASSERT_EQ(float_at(packed, forces_at + 4 * ((k * robots + i) * 3 + j)),
+                  static_cast<float>(run.robot_forces[k][i][j]))
+            << k << ", " << i << ", " << j;
     }
   }
   EXPECT_TRUE(some_clipped) << "the limit never clipped: the test shows nothing";
   EXPECT_EQ(run.robot_states.back()[2], static_cast<std::uint8_t>(RobotState::kStuck));
+}
+
+// The packed frames of a run carry each robot's grip force and the internal
+// force right after the robot positions (frames.loads); a trajectory from
+// before loads existed (no summary.loads, no load columns) is packed as
+// before, with no loads key.
+TEST(PackedTrajectoryTest, LoadColumnsFollowTheRobotPositionsAndOldRunsKeepTheirLayout) {
+  const auto [run, packed] = packed_run(test::box_scenario(), "packed-loads-test");
+  const std::size_t robots = run.robot_count();
+  const std::size_t frames = run.frame_count();
+  ASSERT_EQ(run.internal_force.size(), frames) << "a new run has loads";
+  EXPECT_EQ(packed.header["frames"]["loads"], true);
+  EXPECT_TRUE(packed.header["trajectory"]["summary"].contains("loads"));
+  ASSERT_EQ(packed.frames.size(), frames * (plain_frame_bytes(robots) + 4 * (3 * robots + 1)));
+  ASSERT_LE(frames, kPackedBlockFrames);
+  const std::size_t grip_at = frames * plain_frame_bytes(robots);
+  const std::size_t internal_at = grip_at + frames * 4 * 3 * robots;
+  for (std::size_t k = 0; k < frames; ++k) {
+    ASSERT_EQ(float_at(packed, internal_at + 4 * k), static_cast<float>(run.internal_force[k])) << k;
+    for (std::size_t i = 0; i < robots; ++i)
+      for (std::size_t j = 0; j < 3; ++j)
+        ASSERT_EQ(float_at(packed, grip_at + 4 * ((k * robots + i) * 3 + j)),
+                  static_cast<float>(run.grip_forces[k][i][j]))
+            << k << ", " << i << ", " << j;
+  }
+
+  TrajectoryDocument old{run, packed.header["trajectory"]};
+  old.header["summary"].erase("loads");
+  old.trajectory.summary.loads.reset();
+  old.trajectory.grip_forces.clear();
+  old.trajectory.grip_moments.clear();
+  old.trajectory.internal_force.clear();
+  const PackedTrajectory old_packed = pack_trajectory(old);
+  EXPECT_FALSE(old_packed.header["frames"].contains("loads"));
+  EXPECT_EQ(old_packed.frames.size(), frames * plain_frame_bytes(robots));
+  EXPECT_EQ(old_packed.frames.substr(0, grip_at), packed.frames.substr(0, grip_at));
 }
 
 }  // namespace

@@ -15,15 +15,19 @@ import { locateFrame, makeFrameCursor, frameIndexAt, PlayClock } from '../../web
 import { playbackRateFor, videoFrameAt, videoTimeAt, videoTimeOfFrame, VideoFollower } from '../../web/src/video_sync.js';
 import { makeTrajectory, FIXTURE_THRUST_LIMIT } from './fixture.mjs';
 import { faultMarks, robotFrameThrust, thrustLimit } from '../../web/src/effects.js';
+import { gripForceMagnitudes, gripNewtonsPerMetre, loadColour, peakGripForce } from '../../web/src/loads.js';
+import LOOK from '../../web/look.json' with { type: 'json' };
 import { parseRange, serveFolder } from './static_server.mjs';
 
 // The packed form of a trajectory document, laid out as app/site/packed_trajectory.cpp
 // writes it (blocks of `blockFrames` frames, each column whole in its block;
-// with robot effects, their columns after the robot positions): { header, bytes }.
+// with gripper loads, theirs after the robot positions, then with robot
+// effects theirs): { header, bytes }.
 function packedOf(doc, blockFrames = 4) {
   const { frames, ...facts } = doc;
   const robots = doc.geometry.robots.length;
   const effects = frames.robot_states !== undefined;
+  const loads = frames.internal_force !== undefined;
   const parts = [];
   for (let begin = 0; begin < frames.count; begin += blockFrames) {
     const end = Math.min(begin + blockFrames, frames.count);
@@ -31,6 +35,10 @@ function packedOf(doc, blockFrames = 4) {
     parts.push(Buffer.from(Float64Array.from(frames.t.slice(begin, end)).buffer));
     for (const column of [frames.payload_position, frames.payload_orientation, frames.robot_positions]) {
       parts.push(Buffer.from(Float32Array.from(rows(column)).buffer));
+    }
+    if (loads) {
+      parts.push(Buffer.from(Float32Array.from(rows(frames.grip_forces)).buffer));
+      parts.push(Buffer.from(Float32Array.from(frames.internal_force.slice(begin, end)).buffer));
     }
     if (effects) {
       parts.push(Buffer.from(Float32Array.from(rows(frames.robot_forces)).buffer));
@@ -46,10 +54,11 @@ function packedOf(doc, blockFrames = 4) {
       count: frames.count, block_frames: blockFrames, bytes: bytes.length, file: 'x.packed.bin',
       payload_position_range: { min: [0, 1, 2].map((j) => Math.min(...xyz(j))), max: [0, 1, 2].map((j) => Math.max(...xyz(j))) },
       ...(effects ? { robot_effects: true } : {}),
+      ...(loads ? { loads: true } : {}),
     },
     video_schedule: null,
   };
-  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots) + (effects ? 12 * robots + 2 * robots : 0)));
+  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots) + (loads ? 12 * robots + 4 : 0) + (effects ? 12 * robots + 2 * robots : 0)));
   return { header, bytes };
 }
 
@@ -133,6 +142,61 @@ test('a run with robot effects packs its forces, states and clipped flags, read 
   assert.throws(edited((h) => { h.frames.robot_effects = 'yes'; }), /frames\.robot_effects is "yes", expected true or false/);
   assert.throws(edited((h) => { h.frames.block_frames = 6; }), /frames\.block_frames is 6, expected a multiple of 4/);
   assert.throws(edited((h) => { h.frames.bytes = 2160; }), /frames\.bytes is 2160, expected 3420 \(30 frames of 114 bytes\)/);
+});
+
+test('a run with gripper loads packs its grip forces and internal force, with effects too, read back whole or streamed', () => {
+  // 3 robots and 30 frames in blocks of 4: the last block is short, and its one-byte columns come after every float.
+  const doc = makeTrajectory({ robots: 3, frames: 30, effects: true, loads: true });
+  const full = runFromDocument(structuredClone(doc), 'x.json');
+  assert.deepEqual([...full.loads.forces.subarray((7 * 3 + 2) * 3, (7 * 3 + 2) * 3 + 3)], doc.frames.grip_forces[7][2].map(Math.fround));
+  assert.deepEqual([...full.loads.internal], doc.frames.internal_force.map(Math.fround));
+  assert.deepEqual(full.loads.summary, doc.summary.loads);
+  const { header, bytes } = packedOf(doc);
+  const whole = runFromPacked(header, bytes, 'x.packed.json');
+  for (const column of ['forces', 'internal']) assert.deepEqual([...whole.loads[column]], [...full.loads[column]], column);
+  for (const column of ['forces', 'states', 'clipped']) assert.deepEqual([...whole.effects[column]], [...full.effects[column]], column);
+  assert.deepEqual([...whole.robots], [...full.robots]);
+  const reader = new PackedRunReader(header, 'x.packed.json');
+  for (let at = 0; at < bytes.length; at += 13) reader.push(bytes.subarray(at, at + 13));
+  assert.deepEqual([...reader.finish().loads.internal], [...full.loads.internal]);
+
+  // |F_i| per frame; the peak is the summary's.
+  const magnitudes = gripForceMagnitudes(full, 1);
+  doc.frames.grip_forces.forEach((row, k) => assert.ok(Math.abs(magnitudes[k] - Math.hypot(...row[1])) < 1e-6, `frame ${k}`));
+  assert.equal(peakGripForce(full), Math.max(...doc.summary.loads.robots.map((r) => r.peak_grip_force)));
+
+  // A file from before loads: no load columns, read as a run without loads; the header must agree with the frames.
+  const old = makeTrajectory({ robots: 3, frames: 30 });
+  assert.equal(runFromDocument(structuredClone(old), 'old.json').loads, null);
+  const packedOld = packedOf(old);
+  assert.equal(packedOld.header.frames.loads, undefined);
+  assert.equal(runFromPacked(packedOld.header, packedOld.bytes, 'old.packed.json').loads, null);
+  const edited = (change) => { const copy = structuredClone(header); change(copy); return () => runFromPacked(copy, bytes, 'x.packed.json'); };
+  assert.throws(edited((h) => { delete h.frames.loads; }), /frames\.bytes is 4620, expected 3420 \(30 frames of 114 bytes\)/);
+  assert.throws(edited((h) => { h.frames.loads = 1; }), /frames\.loads is 1, expected true or false/);
+  assert.throws(edited((h) => { h.trajectory.summary.loads.grip_points.pop(); }), /trajectory\.summary\.loads\.grip_points is .*, expected a list of 3 \(one per robot\)/);
+  const broken = structuredClone(doc);
+  broken.frames.internal_force.pop();
+  assert.throws(() => runFromDocument(broken, 'x.json'), /x\.json: frames\.internal_force has 29 entries, expected frames\.count = 30/);
+});
+
+test('grip arrows: 1, 2 or 5 × 10^k newtons per metre, the peak drawn at most peak_length × the team radius; loads coloured along the scale', () => {
+  const perMetre = (peak, radius) => gripNewtonsPerMetre(peak, radius);
+  const longest = (peak, radius) => peak / perMetre(peak, radius) / (LOOK.grip.peak_length * radius);
+  for (const [peak, radius] of [[1.7, 1.1], [0.03, 0.6], [250, 4], [1, 1 / LOOK.grip.peak_length]]) {
+    const scale = perMetre(peak, radius);
+    assert.match(scale.toExponential(), /^[125]e[-+]\d+$/, `${peak} N, ${radius} m: ${scale}`);
+    assert.ok(longest(peak, radius) <= 1 + 1e-12 && longest(peak, radius) > 0.4, `${peak} N: longest ${longest(peak, radius)}`);
+  }
+  assert.equal(perMetre(1, 1 / LOOK.grip.peak_length), 1, 'a scale that fits exactly is kept');
+  assert.equal(perMetre(0, 1), 1);
+  const rgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16) / 255);
+  const stops = LOOK.grip.load_colors;
+  assert.deepEqual(loadColour(0), rgb(stops[0]));
+  assert.deepEqual(loadColour(1).map((v) => Math.round(v * 255)), rgb(stops[stops.length - 1]).map((v) => Math.round(v * 255)));
+  assert.deepEqual(loadColour(-1), loadColour(0));
+  const middle = loadColour(0.5 / (stops.length - 1));
+  middle.forEach((v, c) => assert.ok(Math.abs(v - (rgb(stops[0])[c] + rgb(stops[1])[c]) / 2) < 1e-12));
 });
 
 test('a robot\'s thrust in its own frame stays within its limits; faults are marked where they acted', () => {

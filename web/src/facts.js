@@ -1,6 +1,7 @@
 // The facts panel: one table row per fact, one column per run. Every value
 // comes from the file and goes in as text; a list of values as a list.
-// Runs with robot effects add theirs (docs/trajectory-format.md, `summary.effects`).
+// Runs with robot effects add theirs (docs/trajectory-format.md, `summary.effects`),
+// runs with gripper loads theirs (`summary.loads`): the peaks and when.
 
 import { formatNumber, formatMetres } from './plots.js';
 import { faultMarks, thrustLimit } from './effects.js';
@@ -45,6 +46,27 @@ function robotFacts(effects, run, i) {
   return facts;
 }
 
+// Rows for runs with gripper loads; '—' in the column of a run without.
+const LOAD_FACTS = [
+  ['Peak internal force ‖F_int‖', (loads) => `${newtons(loads.peak_internal_force)} at ${seconds(loads.peak_internal_force_time)}`],
+  ['Final internal force', (loads) => (typeof loads.final_internal_force === 'number' ? newtons(loads.final_internal_force) : '—')],
+  ['Grasp', (loads) => (loads.grasp ? `rank ${loads.grasp.rank}: ${loads.grasp.case}` : '—')],
+  ['Steady-state grip forces', (loads) => String(loads.steady_state ?? '—')],
+];
+
+// Per robot: its peak |F_i| and when, and its final |F_i| against the prediction.
+function robotLoadFacts(loads, i) {
+  const robot = loads.robots[i];
+  if (!robot) return '—';
+  const facts = [`peak |F|: ${newtons(robot.peak_grip_force)} at ${seconds(robot.peak_grip_force_time)}`];
+  if (Array.isArray(robot.final_grip_force)) {
+    const predicted = Array.isArray(robot.predicted_grip_force) ? ` (predicted ${newtons(Math.hypot(...robot.predicted_grip_force))})` : '';
+    facts.push(`final |F|: ${newtons(Math.hypot(...robot.final_grip_force))}${predicted}`);
+  }
+  if (typeof robot.peak_grip_moment === 'number') facts.push(`peak |M|: ${formatNumber(robot.peak_grip_moment)} N·m at ${seconds(robot.peak_grip_moment_time)}`);
+  return facts;
+}
+
 export function fillFacts(table, runs, runColors) {
   table.replaceChildren();
   if (runs.length > 1) {
@@ -71,6 +93,12 @@ export function fillFacts(table, runs, runColors) {
     const list = Array.isArray(run.summary.warnings) ? run.summary.warnings.map(String) : [];
     return list.length === 0 ? 'none' : list;
   });
+  if (runs.some((run) => run.loads)) {
+    const ofLoads = (valueOf) => (run) => (run.loads ? valueOf(run.loads.summary, run) : '—');
+    for (const [label, valueOf] of LOAD_FACTS) addRow(label, ofLoads(valueOf));
+    const robots = Math.max(...runs.map((run) => (run.loads ? run.robotCount : 0)));
+    for (let i = 0; i < robots; i++) addRow(`Robot ${i} grip force`, ofLoads((loads) => robotLoadFacts(loads, i)));
+  }
   if (!runs.some((run) => run.summary.effects)) return;
   const ofEffects = (valueOf) => (run) => (run.summary.effects ? valueOf(run.summary.effects, run) : '—');
   for (const [label, valueOf] of EFFECT_FACTS) addRow(label, ofEffects(valueOf));

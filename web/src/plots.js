@@ -1,12 +1,15 @@
 // The paper's figures: payload position (x, y, z) and orientation (φ, θ, ψ)
-// against time, and |e_o| with the level the theory predicts; for a run with
-// robot effects, each robot's thrust in its own frame against its limits.
+// against time, and |e_o| with the level the theory predicts; for runs with
+// gripper loads, the internal force ‖F_int‖ and each robot's grip force |F_i|
+// against its predicted steady state; for a run with robot effects, each
+// robot's thrust in its own frame against its limits.
 // Each plot has a time cursor that follows playback, and the times the runs'
 // faults acted as dashed lines; a click on a plot seeks there.
 
 import uPlot from 'uplot';
 import look from '../look.json' with { type: 'json' };
 import { faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
+import { gripForceMagnitudes } from './loads.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
 // Compared runs differ by line style on the component plots.
@@ -43,6 +46,33 @@ export class Plots {
           { label: label(run, `predicted ${formatMetres(predicted(run))}`), stroke: runColors[r], dash: [6, 4] }]),
       ]), x, onSeek);
 
+    // ‖F_int‖ of every run with loads on one plot; per run and robot |F_i|,
+    // with its predicted steady state dashed where the run predicts one.
+    const withLoads = runs.map((run, r) => ({ run, r })).filter(({ run }) => run.loads);
+    if (withLoads.length > 0) {
+      const chart = this.addChart('Internal force ‖F_int‖ (the squeeze that does not move the payload)', 'N',
+        alignColumns(withLoads.map(({ run }) => run), x, (run) => [run.loads.internal]),
+        withLoads.map(({ run, r }) => ({ label: label(run, '‖F_int‖'), stroke: compare ? runColors[r] : look.grip.color })), x, onSeek,
+        { fromZero: true });
+      chart.kind = 'internal-force';
+    }
+    for (const { run, r } of withLoads) {
+      const dash = RUN_DASHES[r % RUN_DASHES.length];
+      for (let i = 0; i < run.robotCount; i++) {
+        const columns = [gripForceMagnitudes(run, i)];
+        const series = [{ label: label(run, '|F_i|'), stroke: look.grip.color, dash }];
+        const predicted = run.loads.summary.robots[i].predicted_grip_force;
+        if (Array.isArray(predicted)) {
+          const level = Math.hypot(...predicted);
+          columns.push(new Float32Array(run.count).fill(level));
+          series.push({ label: label(run, `predicted steady state ${formatNumber(level)} N`), stroke: look.grip.color, dash: [6, 4], width: 1 });
+        }
+        const chart = this.addChart(`Robot ${i} grip force |F_i|`, 'N', alignColumns([run], x, () => columns), series, x, onSeek,
+          { fromZero: true });
+        Object.assign(chart, { kind: 'grip-force', run: r, robot: i });
+      }
+    }
+
     // Per robot, f_B against ±limit per axis (dashed, the axis's colour).
     runs.forEach((run, r) => {
       if (!run.effects) return;
@@ -67,7 +97,9 @@ export class Plots {
     });
   }
 
-  addChart(title, unit, columns, series, x, onSeek) {
+  // `fromZero`: a y axis from 0, for magnitudes (forces), so that a small
+  // change does not look like a large one.
+  addChart(title, unit, columns, series, x, onSeek, { fromZero = false } = {}) {
     const box = document.createElement('figure');
     box.className = 'plot';
     const caption = document.createElement('figcaption');
@@ -78,7 +110,7 @@ export class Plots {
     const options = {
       width: this.plotWidth(),
       height: 190,
-      scales: { x: { time: false } },
+      scales: { x: { time: false }, ...(fromZero ? { y: { range: (u, min, max) => [0, max > 0 ? 1.08 * max : 1] } } : {}) },
       axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
       series: [{ label: 't (s)' }, ...series.map((s) => ({ width: 1.5, spanGaps: true, ...s }))],
       cursor: { drag: { x: true, y: false } },

@@ -8,13 +8,18 @@
 // into three.js's Y-up world. A run with robot effects also gets a thrust
 // arrow on every robot (the applied force from its centre, look.thrust's
 // scale, drawn over the solids; clipped ones in the warning colour), and failed robots take the
-// colour of their state (look.failed) from the frame their fault acted.
+// colour of their state (look.failed) from the frame their fault acted. A run
+// with gripper loads gets a grip-force arrow at every grip point (F_i from
+// g_i, at the scale loads.js works out, as the video's) and its active robots
+// coloured by their load |F_i| against the run's peak (look.grip.load_colors);
+// setLoadDisplay() turns either off.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import look from '../look.json' with { type: 'json' };
 import { locateFrame, makeFrameCursor } from './playback.js';
 import { ROBOT_STATES } from './effects.js';
+import { gripNewtonsPerMetre, loadColour, peakGripForce } from './loads.js';
 
 // The target marker's size as the video draws it: ring radius 9 pixels at 720 rows, arms 1.7 radii.
 const TARGET_RING_FRACTION = 9 / 720;
@@ -34,8 +39,13 @@ export class Scene3D {
     sun.position.set(3, 10, 6);
     this.scene.add(sun);
 
+    // One grip-arrow scale for every run shown, so that compared arrows compare
+    // (for one run, the video's): from the largest peak and team.
+    const withLoads = runs.filter((run) => run.loads);
+    this.gripNewtonsPerMetre = withLoads.length === 0 ? null : gripNewtonsPerMetre(
+      Math.max(...withLoads.map(peakGripForce)), Math.max(...withLoads.map((run) => teamRadius(run.geometry))));
     // Compared runs often start in the same place: later payloads are see-through so the first stays visible.
-    this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], i === 0 ? 1 : 0.45, this.root));
+    this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], i === 0 ? 1 : 0.45, this.root, this.gripNewtonsPerMetre));
     const bounds = new THREE.Box3();
     for (const view of this.runViews) bounds.union(view.bounds);
     this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
@@ -117,8 +127,15 @@ export class Scene3D {
 
   // Poses every run at simulated time `time`.
   setTime(time) {
+    this.time = time;
     for (const view of this.runViews) view.setTime(time);
     this.dirty = true;
+  }
+
+  // Shows or hides the grip-force arrows and the robots' load colours.
+  setLoadDisplay({ arrows, colours }) {
+    for (const view of this.runViews) Object.assign(view.loadDisplay, { arrows, colours });
+    this.setTime(this.time ?? 0);
   }
 
   // Draws if something changed since the last draw.
@@ -163,11 +180,36 @@ export class Scene3D {
       };
     });
   }
+
+  // Run `i`'s grip arrows and robot colours as drawn now, for tests: per
+  // robot { visible, length (m), color, from, tip, robotColor } with `from`
+  // (the grip point) and `tip` in canvas pixels from the top left; [] for a
+  // run without loads.
+  gripArrows(i) {
+    const view = this.runViews[i];
+    if (!view.gripArrows) return [];
+    this.root.updateMatrixWorld();
+    return view.gripArrows.map((arrow, r) => ({
+      visible: arrow.group.visible,
+      length: arrow.length,
+      color: '#' + arrow.shaft.material.color.getHexString(),
+      from: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, 0, 0))),
+      tip: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0))),
+      robotColor: '#' + view.robots[r].material.color.getHexString(),
+    }));
+  }
+
+  // A world point in canvas pixels from the top left.
+  canvasPixel(world) {
+    const canvas = this.renderer.domElement;
+    const p = world.project(this.camera);
+    return [(p.x + 1) / 2 * canvas.clientWidth, (1 - p.y) / 2 * canvas.clientHeight];
+  }
 }
 
 // One run's objects in the scene.
 class RunView {
-  constructor(run, pathColor, payloadOpacity, root) {
+  constructor(run, pathColor, payloadOpacity, root, gripNewtonsPerMetre) {
     this.run = run;
     this.cursor = makeFrameCursor();
     const { geometry } = run;
@@ -234,33 +276,64 @@ class RunView {
     this.armAxis = new THREE.Vector3();
     this.up = new THREE.Vector3(0, 1, 0);
     this.force = new THREE.Vector3();
-    this.arrows = run.effects ? this.makeArrows(root) : null;
+    if (run.effects) {
+      this.arrowMaterials = [look.thrust.color, look.thrust.clipped_color].map((color) =>
+        new THREE.MeshBasicMaterial({ color, depthTest: false }));
+      this.arrows = this.makeArrows(root, this.arrowMaterials[0]);
+    } else {
+      this.arrows = null;
+    }
+    this.loadDisplay = { arrows: true, colours: true };
+    if (run.loads) {
+      this.gripArrows = this.makeArrows(root, new THREE.MeshBasicMaterial({ color: look.grip.color, depthTest: false }));
+      // g_i from O, in P: posed with the payload each frame.
+      this.gripPoints = run.loads.summary.grip_points.map((point) => new THREE.Vector3().fromArray(point).sub(this.com));
+      this.gripNewtonsPerMetre = gripNewtonsPerMetre;
+      this.peakGripForce = peakGripForce(run);
+      // Each robot its own colour.
+      this.loadMaterials = this.robots.map(() => new THREE.MeshLambertMaterial({ color: look.robot.color }));
+    } else {
+      this.gripArrows = null;
+    }
     this.states = new Uint8Array(run.robotCount);
     this.setTime(0);
   }
 
-  // One arrow per robot: a unit shaft and a head along Y, laid along the
-  // force each frame. Unlit, so that its colour reads the same from any side,
-  // and drawn over the solids, so that no thrust is hidden.
-  makeArrows(root) {
+  // One arrow per robot in `material` (see layArrow): a unit shaft and a
+  // head along Y, laid along a force each frame. Unlit, so that its colour
+  // reads the same from any side, and drawn over the solids, so that no force
+  // is hidden.
+  makeArrows(root, material) {
     const size = this.run.geometry.robot_size;
     this.shaftRadius = size * 0.05;
     this.headRadius = size * 0.13;
     this.headLength = size * 0.35;
-    const shaftGeometry = new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
-    const headGeometry = new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
-    this.arrowMaterials = [look.thrust.color, look.thrust.clipped_color].map((color) =>
-      new THREE.MeshBasicMaterial({ color, depthTest: false }));
+    this.shaftGeometry ??= new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
+    this.headGeometry ??= new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
     return this.robots.map(() => {
       const group = new THREE.Group();
-      const shaft = new THREE.Mesh(shaftGeometry, this.arrowMaterials[0]);
-      const head = new THREE.Mesh(headGeometry, this.arrowMaterials[0]);
+      const shaft = new THREE.Mesh(this.shaftGeometry, material);
+      const head = new THREE.Mesh(this.headGeometry, material);
       // Over the solids: near equilibrium the robots push into the payload.
       shaft.renderOrder = head.renderOrder = 1;
       group.add(shaft, head);
       root.add(group);
       return { group, shaft, head, length: 0, clipped: false };
     });
+  }
+
+  // Lays `arrow` from `origin` along `force` (a Vector3, changed), `length` metres long.
+  layArrow(arrow, origin, force, length) {
+    arrow.length = length;
+    arrow.group.visible = length > 1e-6;
+    if (!arrow.group.visible) return;
+    // A short arrow is all head, drawn to scale.
+    const head = Math.min(this.headLength, length);
+    arrow.shaft.scale.set(this.shaftRadius, Math.max(length - head, 1e-9), this.shaftRadius);
+    arrow.head.scale.set(this.headRadius, head, this.headRadius);
+    arrow.head.position.y = length;
+    arrow.group.position.copy(origin);
+    arrow.group.quaternion.setFromUnitVectors(this.up, force.normalize());
   }
 
   // The arrows and robot colours of frame `k`: thrust is held between frames
@@ -274,20 +347,32 @@ class RunView {
       this.states[i] = state;
       this.robots[i].material = this.stateMaterials[state] ?? this.stateMaterials[0];
       const arrow = this.arrows[i];
-      const force = this.force.fromArray(forces, (k * n + i) * 3);
-      arrow.length = force.length() * look.thrust.scale_m_per_N;
       arrow.clipped = clipped[k * n + i] === 1;
-      arrow.group.visible = arrow.length > 1e-6;
-      if (!arrow.group.visible) continue;
-      const material = this.arrowMaterials[arrow.clipped ? 1 : 0];
-      arrow.shaft.material = arrow.head.material = material;
-      // A short arrow is all head, drawn to scale.
-      const head = Math.min(this.headLength, arrow.length);
-      arrow.shaft.scale.set(this.shaftRadius, Math.max(arrow.length - head, 1e-9), this.shaftRadius);
-      arrow.head.scale.set(this.headRadius, head, this.headRadius);
-      arrow.head.position.y = arrow.length;
-      arrow.group.position.copy(this.robots[i].position);
-      arrow.group.quaternion.setFromUnitVectors(this.up, force.divideScalar(force.length()));
+      arrow.shaft.material = arrow.head.material = this.arrowMaterials[arrow.clipped ? 1 : 0];
+      const force = this.force.fromArray(forces, (k * n + i) * 3);
+      this.layArrow(arrow, this.robots[i].position, force, force.length() * look.thrust.scale_m_per_N);
+    }
+  }
+
+  // The grip arrows and load colours of frame `k` (held, as the thrust),
+  // with the payload at orientation `q` and its centre of mass at `centre`.
+  // A failed robot keeps its state's colour.
+  setLoads(k, q, centre) {
+    const { run, loadDisplay } = this;
+    const n = run.robotCount;
+    const forces = run.loads.forces;
+    for (let i = 0; i < n; i++) {
+      const force = this.force.fromArray(forces, (k * n + i) * 3);
+      const magnitude = force.length();
+      const active = this.states[i] === 0;
+      if (active) this.robots[i].material = loadDisplay.colours ? this.loadMaterials[i] : this.stateMaterials[0];
+      if (loadDisplay.colours) {
+        const [r, g, b] = loadColour(this.peakGripForce > 0 ? magnitude / this.peakGripForce : 0);
+        this.loadMaterials[i].color.setRGB(r, g, b, THREE.SRGBColorSpace);
+      }
+      const arrow = this.gripArrows[i];
+      const grip = this.gripWorld.copy(this.gripPoints[i]).applyQuaternion(q).add(centre);
+      this.layArrow(arrow, grip, force, loadDisplay.arrows ? magnitude / this.gripNewtonsPerMetre : 0);
     }
   }
 
@@ -333,6 +418,7 @@ class RunView {
       arm.gripper.quaternion.copy(q);
     }
     if (this.arrows) this.setEffects(a);
+    if (this.gripArrows) this.setLoads(a, q, centre);
   }
 }
 

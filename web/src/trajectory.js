@@ -21,6 +21,11 @@
 // has `run.effects` = { forces (N × 3 per frame, applied, world, N), states
 // (N per frame: 0 active, 1 off, 2 stuck), clipped (N per frame, 0 or 1) };
 // without effects it is null.
+//
+// A run with gripper loads (`summary.loads`, docs/trajectory-format.md) also
+// has `run.loads` = { forces (N × 3 per frame: F_i, world, N), internal (one
+// per frame: ‖F_int‖, N), summary (summary.loads as written) }; a run
+// written before loads existed has null.
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
 export const PACKED_FORMAT = 'cotransport.packed-trajectory/2';
@@ -80,12 +85,19 @@ function runFromTrajectory(doc, fail) {
     states: flattenColumn(frames.robot_states, 'frames.robot_states', count, [robotCount], Uint8Array, fail),
     clipped: flattenColumn(frames.robot_clipped, 'frames.robot_clipped', count, [robotCount], Uint8Array, fail),
   };
+  // The load columns come with summary.loads.
+  const loads = facts.summary.loads === undefined ? null : {
+    forces: flattenColumn(frames.grip_forces, 'frames.grip_forces', count, [robotCount, 3], Float32Array, fail),
+    internal: flattenColumn(frames.internal_force, 'frames.internal_force', count, [], Float32Array, fail),
+    summary: facts.summary.loads,
+  };
   const run = makeRun({ ...facts, videoSchedule: null }, count, robotCount, rangeOf(position), {
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
     position,
     orientation: flattenColumn(frames.payload_orientation, 'frames.payload_orientation', count, [4], Float32Array, fail),
     robots: flattenColumn(frames.robot_positions, 'frames.robot_positions', count, [robotCount, 3], Float32Array, fail),
     effects,
+    loads,
   });
   deriveFrames(run, 0, count, fail);
   run.loadedCount = count;
@@ -114,9 +126,15 @@ export class PackedRunReader {
     if (typeof robotEffects !== 'boolean') fail(`frames.robot_effects is ${describe(robotEffects)}, expected true or false`);
     // One-byte columns: a block must still end on an 8-byte boundary.
     if (robotEffects && blockFrames % 4 !== 0) fail(`frames.block_frames is ${blockFrames}, expected a multiple of 4 (a run with robot effects has one-byte columns)`);
+    // Absent in files written before gripper loads existed.
+    const loads = frames.loads ?? false;
+    if (typeof loads !== 'boolean') fail(`frames.loads is ${describe(loads)}, expected true or false`);
+    if (loads) requireObject(facts.summary.loads, 'trajectory.summary.loads', fail);
     // t as float64, then position (3), orientation (4) and robots (N × 3) as
+    // float32; with loads, grip forces (N × 3) and the internal force (1) as
     // float32; with effects, forces (N × 3) as float32, states (N) and clipped (N) as uint8.
-    this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount) + (robotEffects ? 4 * 3 * robotCount + 2 * robotCount : 0);
+    this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount) + (loads ? 4 * (3 * robotCount + 1) : 0) +
+      (robotEffects ? 4 * 3 * robotCount + 2 * robotCount : 0);
     const bytes = frames.bytes;
     if (bytes !== count * this.frameBytes) {
       fail(`frames.bytes is ${describe(bytes)}, expected ${count * this.frameBytes} (${count} frames of ${this.frameBytes} bytes)`);
@@ -138,6 +156,11 @@ export class PackedRunReader {
         forces: new Float32Array(count * robotCount * 3),
         states: new Uint8Array(count * robotCount),
         clipped: new Uint8Array(count * robotCount),
+      } : null,
+      loads: loads ? {
+        forces: new Float32Array(count * robotCount * 3),
+        internal: new Float32Array(count),
+        summary: facts.summary.loads,
       } : null,
     });
   }
@@ -182,6 +205,10 @@ export class PackedRunReader {
     take(Float32Array, run.position, 3);
     take(Float32Array, run.orientation, 4);
     take(Float32Array, run.robots, run.robotCount * 3);
+    if (run.loads) {
+      take(Float32Array, run.loads.forces, run.robotCount * 3);
+      take(Float32Array, run.loads.internal, 1);
+    }
     if (run.effects) {
       take(Float32Array, run.effects.forces, run.robotCount * 3);
       take(Uint8Array, run.effects.states, run.robotCount);
@@ -221,6 +248,7 @@ function readFacts(doc, fail) {
   // null where the theory predicts nothing (robot effects: a stuck robot, or none active).
   if (summary.predicted_error_norm !== null) requireNumber(summary.predicted_error_norm, 'summary.predicted_error_norm', fail);
   requireNumber(summary.final_error_norm, 'summary.final_error_norm', fail);
+  if (summary.loads !== undefined) checkLoads(summary.loads, geometry.robots.length, fail);
   return {
     name: requireString(doc.name, 'name', fail),
     title: requireString(doc.title, 'title', fail),
@@ -246,6 +274,23 @@ function readVideoSchedule(schedule, fail) {
     fail(`video_schedule.last_time is ${lastTime}, expected ${schedule.frames > 1 ? 'more than' : 'at least'} first_time = ${firstTime}`);
   }
   return { file, fps: schedule.fps, frames: schedule.frames, firstTime, lastTime };
+}
+
+// What the viewer reads of summary.loads: a grip point per robot, and per
+// robot its peak |F_i| and when; the peak ‖F_int‖ and when.
+function checkLoads(loads, robotCount, fail) {
+  requireObject(loads, 'summary.loads', fail);
+  for (const [key, length] of [['grip_points', robotCount], ['robots', robotCount]]) {
+    if (!Array.isArray(loads[key]) || loads[key].length !== length) {
+      fail(`summary.loads.${key} is ${describe(loads[key])}, expected a list of ${length} (one per robot)`);
+    }
+  }
+  loads.grip_points.forEach((point, i) => requireVector(point, `summary.loads.grip_points[${i}]`, 3, fail));
+  loads.robots.forEach((robot, i) => {
+    requireObject(robot, `summary.loads.robots[${i}]`, fail);
+    for (const key of ['peak_grip_force', 'peak_grip_force_time']) requireNumber(robot[key], `summary.loads.robots[${i}].${key}`, fail);
+  });
+  for (const key of ['peak_internal_force', 'peak_internal_force_time']) requireNumber(loads[key], `summary.loads.${key}`, fail);
 }
 
 function checkPart(part, path, fail) {

@@ -15,6 +15,7 @@ import { Plots, formatNumber } from './plots.js';
 import { fillFacts } from './facts.js';
 import { VideoFollower } from './video_sync.js';
 import { faultMarks, thrustLimit } from './effects.js';
+import { loadGradientCss, peakGripForce } from './loads.js';
 import look from '../look.json' with { type: 'json' };
 
 const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00', '#a65628', '#f781bf', '#666666'];
@@ -96,6 +97,10 @@ function findElements() {
     readout: byId('time-readout'),
     speed: byId('speed'),
     loop: byId('loop'),
+    gripArrowsControl: byId('grip-arrows-control'),
+    gripArrows: byId('grip-arrows'),
+    loadColoursControl: byId('load-colours-control'),
+    loadColours: byId('load-colours'),
     video: byId('video'),
     facts: byId('facts'),
     plots: byId('plots'),
@@ -129,7 +134,8 @@ class Display {
     page.main.hidden = false;
     page.main.classList.toggle('compare', runs.length > 1);
     fillLegend(page.legend, runs, this.colors);
-    fillEffectsKey(page.effectsKey, runs);
+    fillSceneKey(page.effectsKey, runs, this.scene.gripNewtonsPerMetre);
+    this.setUpLoadControls();
     this.enableControls(false);
     page.readout.textContent = `loading ${this.primary.count} frames…`;
 
@@ -177,6 +183,22 @@ class Display {
     requestAnimationFrame(() => requestAnimationFrame(() => {
       if (!this.disposed) then();
     }));
+  }
+
+  // The grip-force and load-colour toggles, for runs with gripper loads;
+  // they work while the frames are still arriving.
+  setUpLoadControls() {
+    const { page, runs } = this;
+    const withLoads = runs.some((run) => run.loads);
+    page.gripArrowsControl.hidden = page.loadColoursControl.hidden = !withLoads;
+    if (!withLoads) return;
+    const apply = () => {
+      this.scene.setLoadDisplay({ arrows: page.gripArrows.checked, colours: page.loadColours.checked });
+      this.requestDraw();
+    };
+    this.listen(page.gripArrows, 'change', apply);
+    this.listen(page.loadColours, 'change', apply);
+    apply();
   }
 
   enableControls(enabled) {
@@ -351,6 +373,11 @@ class Display {
     return this.scene.thrustArrows(i);
   }
 
+  // Run `i`'s grip arrows and robot colours as drawn now (for tests; see Scene3D.gripArrows).
+  gripArrows(i = 0) {
+    return this.scene.gripArrows(i);
+  }
+
   dispose() {
     this.disposed = true;
     for (const remove of this.listeners) remove();
@@ -403,21 +430,31 @@ function fillLegend(legend, runs, colors) {
   });
 }
 
-// What the colours of a run with robot effects mean, and the arrows' scale.
-function fillEffectsKey(key, runs) {
+// What the colours of runs with robot effects or gripper loads mean, and the
+// arrows' scales.
+function fillSceneKey(key, runs, gripNewtonsPerMetre) {
   key.replaceChildren();
   const withEffects = runs.filter((run) => run.effects);
-  key.hidden = withEffects.length === 0;
-  const modes = new Set(withEffects.flatMap(faultMarks).map((fault) => fault.mode));
-  const entries = [[look.thrust.color, `thrust, ${formatNumber(look.thrust.scale_m_per_N)} m per N`]];
-  if (withEffects.some(thrustLimit)) entries.push([look.thrust.clipped_color, 'thrust clipped by the limit']);
-  if (modes.has('off')) entries.push([look.failed.off_color, 'robot off']);
-  if (modes.has('stuck')) entries.push([look.failed.stuck_color, 'robot stuck']);
-  for (const [color, text] of entries) {
+  const withLoads = runs.filter((run) => run.loads);
+  key.hidden = withEffects.length === 0 && withLoads.length === 0;
+  const entries = [];
+  if (withLoads.length > 0) {
+    entries.push([look.grip.color, `grip force, 1 m = ${formatNumber(gripNewtonsPerMetre)} N`]);
+    const peaks = withLoads.map((run) => formatNumber(peakGripForce(run))).join(', ');
+    entries.push([loadGradientCss(), `robot load |F_i|, 0 to the run's peak (${peaks} N)`]);
+  }
+  if (withEffects.length > 0) {
+    const modes = new Set(withEffects.flatMap(faultMarks).map((fault) => fault.mode));
+    entries.push([look.thrust.color, `thrust, ${formatNumber(look.thrust.scale_m_per_N)} m per N`]);
+    if (withEffects.some(thrustLimit)) entries.push([look.thrust.clipped_color, 'thrust clipped by the limit']);
+    if (modes.has('off')) entries.push([look.failed.off_color, 'robot off']);
+    if (modes.has('stuck')) entries.push([look.failed.stuck_color, 'robot stuck']);
+  }
+  for (const [background, text] of entries) {
     const item = document.createElement('div');
     const swatch = document.createElement('span');
-    swatch.className = 'swatch';
-    swatch.style.background = color;
+    swatch.className = background.startsWith('#') ? 'swatch' : 'swatch scale';
+    swatch.style.background = background;
     item.append(swatch, document.createTextNode(text));
     key.append(item);
   }
