@@ -16,8 +16,8 @@ bool has_loads(const Trajectory& trajectory) {
 
 double peak_grip_force(const Trajectory& trajectory) {
   double peak = 0.0;
-  for (const auto& frame : trajectory.grip_forces)
-    for (const Vec3& f : frame) peak = std::max(peak, f.norm());
+  if (trajectory.summary.loads)
+    for (const auto& robot : trajectory.summary.loads->robots) peak = std::max(peak, robot.peak_grip_force);
   return peak;
 }
 

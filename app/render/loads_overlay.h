@@ -18,7 +18,8 @@ namespace cot::render {
 // grip forces); files written before loads existed do not.
 bool has_loads(const Trajectory& trajectory);
 
-// The largest |F_i| of any robot at any frame (N); 0 without loads.
+// The largest |F_i| of any robot at any frame (N), as summary.loads gives
+// it (the viewer reads it before the frames arrive); 0 without loads.
 double peak_grip_force(const Trajectory& trajectory);
 
 // The grip arrows' scale, newtons per metre of arrow: the smallest 1, 2 or

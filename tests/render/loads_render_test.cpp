@@ -35,6 +35,11 @@ Trajectory loads_team_trajectory() {
   Trajectory trajectory = test::box_team_trajectory();
   LoadsSummary loads;
   loads.grip_points = {{0.6, 0.0, 0.0}, {-0.6, 0.0, 0.0}, {0.0, 0.4, 0.0}, {0.0, -0.4, 0.0}};
+  for (const Vec3& f : team_grip_forces()) {
+    RobotLoads robot;
+    robot.peak_grip_force = f.norm();
+    loads.robots.push_back(robot);
+  }
   trajectory.summary.loads = loads;
   for (const double t : trajectory.t) {
     trajectory.grip_forces.push_back(team_grip_forces());
@@ -89,7 +94,7 @@ TEST(LoadsOverlay, TheScaleIsRoundAndDrawsThePeakAtMostPeakLengthTeamRadiiLong) 
   EXPECT_TRUE(std::abs(mantissa - 1) < 1e-9 || std::abs(mantissa - 2) < 1e-9 || std::abs(mantissa - 5) < 1e-9) << scale;
   EXPECT_EQ(grip_scale_label(2.0), "grip forces: 1 m = 2 N");
   Trajectory still = trajectory;
-  for (auto& frame : still.grip_forces) frame.assign(4, Vec3::Zero());
+  for (auto& robot : still.summary.loads->robots) robot.peak_grip_force = 0.0;
   EXPECT_EQ(grip_newtons_per_metre(still), 1.0);
 }
 

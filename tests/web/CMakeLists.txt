@@ -5,6 +5,8 @@
 #   when no Chromium is installed.
 # - web_viewer_effects_browser: robot effects in the viewer, on two shipped
 #   Astrobee runs; skipped as web_viewer_browser is.
+# - web_viewer_loads_browser: gripper loads in the viewer, on a short copy of
+#   paper-2 and the same run without its load keys; skipped as web_viewer_browser is.
 # - web_index_links: the index page's links stay inside the site's folder.
 # - site_tests: the site export in C++, with the schedules of its videos.
 add_test(NAME web_viewer_units
@@ -13,10 +15,12 @@ add_test(NAME web_viewer_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer.test.mjs)
 add_test(NAME web_viewer_effects_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_effects.test.mjs)
+add_test(NAME web_viewer_loads_browser
+  COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_loads.test.mjs)
 add_test(NAME web_index_links
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
 set_tests_properties(web_viewer_units web_index_links PROPERTIES LABELS web TIMEOUT 60)
-set_tests_properties(web_viewer_browser web_viewer_effects_browser PROPERTIES
+set_tests_properties(web_viewer_browser web_viewer_effects_browser web_viewer_loads_browser PROPERTIES
   LABELS web
   TIMEOUT 600
   SKIP_RETURN_CODE 77

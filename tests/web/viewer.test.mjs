@@ -337,7 +337,8 @@ describe('site written by cotransport', () => {
     assert.deepEqual(await page.locator('#legend div').allTextContents(), [trajectory(a).title, trajectory(b).title]);
     assert.equal(await page.locator('#facts thead th').count(), 3);
     const series = await page.evaluate(() => window.cotransportViewer.plots.charts.map((chart) => chart.u.series.length));
-    assert.deepEqual(series, [7, 7, 5]);  // time + (x, y, z) per run; time + (|e_o|, predicted) per run
+    // time + (x, y, z) per run; time + (|e_o|, predicted) per run; time + ‖F_int‖ per run
+    assert.deepEqual(series.slice(0, 4), [7, 7, 5, 3]);
     await page.evaluate(() => window.cotransportViewer.seekFrame(300));
     const positions = await page.evaluate(() => [0, 1].map((i) => window.cotransportViewer.payloadPosition(i)));
     assertClose(positions[0], trajectory(a).frames.payload_position[300], 1e-5, 'first run');

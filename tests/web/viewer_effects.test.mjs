@@ -52,6 +52,8 @@ describe('robot effects in the viewer', () => {
     const limit = doc.geometry.thrust_limit;
     const page = await openRun(LIMITS);
     assert.equal(await page.getAttribute('body', 'data-error'), null);
+    // Robots in their plain colour, so that only the effects' colours are on screen.
+    await page.setChecked('#load-colours', false);
 
     // One thrust plot per robot, with ±limit per axis as lines at those values.
     const plots = await page.evaluate(() => window.cotransportViewer.plots.charts.filter((c) => c.kind === 'thrust').map((c) => ({
@@ -112,6 +114,9 @@ describe('robot effects in the viewer', () => {
     assert.equal(doc.frames.robot_states[faultFrame][robot], 1);
     const page = await openRun(FAULT);
     assert.equal(await page.getAttribute('body', 'data-error'), null);
+    // Only the fault changes a robot's colour, and no grip arrow crosses it.
+    await page.setChecked('#load-colours', false);
+    await page.setChecked('#grip-arrows', false);
 
     // On the slider, at the fault's frame.
     const marks = await page.locator('.fault-mark').evaluateAll((elements) => elements.map((e) => ({ time: Number(e.dataset.time), left: e.style.left })));
@@ -129,7 +134,7 @@ describe('robot effects in the viewer', () => {
       }
       return count;
     }), [fault.acted_at, rgb(LOOK.failed.off_color)]);
-    assert.equal(lineCounts.length, 3 + 6);
+    assert.equal(lineCounts.length, 3 + 1 + 6 + 6);  // the paper's, internal force, grip and thrust per robot
     // The line is dashed, 6 on and 4 off: about half of the plot's height in each of 3 columns.
     lineCounts.forEach((count, i) => assert.ok(count > 100, `plot ${i}: ${count} pixels of the fault line`));
 
