@@ -70,6 +70,10 @@ after(async () => {
 
 const open = (url, until) => openPage(chromium.context, url, until);
 
+// The plots of a run: the paper's three, and with gripper loads the internal
+// force and each robot's grip force.
+const plotCount = (doc) => 3 + (doc.summary.loads ? 1 + doc.summary.robot_count : 0);
+
 // The viewer with no run chosen shows a hint instead.
 const NO_RUN_HINT = '#message.info';
 const viewerUrl = (...runs) => server.url + 'viewer.html?' + runs.map((r) => 'run=' + encodeURIComponent(r)).join('&');
@@ -174,7 +178,7 @@ describe('site written by cotransport', () => {
     release();
     await page.waitForSelector('body[data-ready]', { timeout: LOAD_TIMEOUT_MS });
     assert.ok(await page.locator('#play').isEnabled());
-    assert.equal(await page.locator('.plot').count(), 3);
+    assert.equal(await page.locator('.plot').count(), plotCount(doc));
     assert.match(await page.textContent('#facts'), new RegExp(`Simulated time${doc.frames.t[header.frames.count - 1]} s`));
     const last = header.frames.count - 1;
     await page.evaluate((k) => window.cotransportViewer.seekFrame(k), last);
@@ -211,7 +215,7 @@ describe('site written by cotransport', () => {
     assert.match(facts, new RegExp(`Robots N${doc.summary.robot_count}`));
     assert.match(facts, /Settledyes/);
     assert.match(facts, /kp = 0\.5, kd = 5/);
-    assert.equal(await page.locator('.plot').count(), 3);
+    assert.equal(await page.locator('.plot').count(), plotCount(doc));
     for (let i = 1; i <= 3; i++) assert.ok(await pixelsUnlike(page, `.plot:nth-child(${i}) canvas`) > 500, `plot ${i} is empty`);
     // The webm beside the trajectory plays in the page; the server answered its range requests.
     await page.waitForFunction(() => !document.getElementById('video').hidden, null, { timeout: LOAD_TIMEOUT_MS });
@@ -241,7 +245,7 @@ describe('site written by cotransport', () => {
     await page.evaluate(() => new Promise(requestAnimationFrame));
     assert.ok(await pixelsDiffering(page, shotBefore, await page.locator('#scene').screenshot()) > 200, 'the picture did not change');
     const cursorsAfter = await cursorX();
-    assert.equal(cursorsAfter.length, 3);
+    assert.equal(cursorsAfter.length, plotCount(doc));
     cursorsAfter.forEach((x, i) => assert.ok(x > cursorsBefore[i] + 20, `cursor ${i} stayed at ${x}`));
 
     // Keys: one frame back, then to the last frame.
