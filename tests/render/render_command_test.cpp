@@ -75,6 +75,33 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   EXPECT_EQ(cotransport("render --help").exit_code, 0);
 }
 
+// --grip-arrows and --inset internal-force on a run (every run has loads),
+// and on the same file with its load keys removed (a file from before
+// loads): exit 2 naming the option, and nothing written.
+TEST_F(RenderCommandTest, LoadOptionsDrawARunWithLoadsAndRefuseAFileWithout) {
+  const test::ScratchDir dir;
+  const std::string out = dir.path().string();
+  const std::string scenario =
+      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
+  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
+  const std::string trajectory = out + "/paper-1-cylinder-4-symmetric.trajectory.json";
+  const std::string options = " --no-video --snapshot --size 320x180 --quiet --grip-arrows --inset internal-force";
+  const Result ok = cotransport("render " + trajectory + options + " --out " + out + "/with");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "with" / "paper-1-cylinder-4-symmetric.png")) << ok.output;
+
+  auto doc = nlohmann::json::parse(std::ifstream(trajectory));
+  doc["summary"].erase("loads");
+  for (const char* key : {"grip_forces", "grip_moments", "internal_force"}) doc["frames"].erase(key);
+  std::filesystem::create_directories(dir.path() / "old");
+  std::ofstream(dir.path() / "old" / "paper-1-cylinder-4-symmetric.trajectory.json") << doc.dump();
+  const Result refused = cotransport("render " + out + "/old/paper-1-cylinder-4-symmetric.trajectory.json" + options +
+                                     " --out " + out + "/refused");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--grip-arrows needs gripper loads"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "refused"));
+}
+
 // Without GStreamer's x264enc (here: GStreamer finds no plugins at all) the
 // video still comes, from OpenCV's FFmpeg writer, with nothing on stderr
 // about the missing plugin.
