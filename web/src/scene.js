@@ -166,19 +166,15 @@ export class Scene3D {
   thrustArrows(i) {
     const view = this.runViews[i];
     if (!view.arrows) return [];
-    const canvas = this.renderer.domElement;
     this.root.updateMatrixWorld();
-    return view.arrows.map((arrow, r) => {
-      const tip = arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0)).project(this.camera);
-      return {
-        state: ROBOT_STATES[view.states[r]] ?? 'active',
-        length: arrow.length,
-        visible: arrow.group.visible,
-        clipped: arrow.clipped,
-        color: '#' + arrow.shaft.material.color.getHexString(),
-        tip: [(tip.x + 1) / 2 * canvas.clientWidth, (1 - tip.y) / 2 * canvas.clientHeight],
-      };
-    });
+    return view.arrows.map((arrow, r) => ({
+      state: ROBOT_STATES[view.states[r]] ?? 'active',
+      length: arrow.length,
+      visible: arrow.group.visible,
+      clipped: arrow.clipped,
+      color: '#' + arrow.shaft.material.color.getHexString(),
+      tip: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0))),
+    }));
   }
 
   // Run `i`'s grip arrows and robot colours as drawn now, for tests: per
