@@ -35,13 +35,19 @@ Result cotransport(const std::string& args) { return cotransport_with_environmen
 
 using RenderCommandTest = test::EglTest;
 
+// Runs paper-1 into `dir` with no video; returns its trajectory file.
+std::string run_paper_1(const test::ScratchDir& dir) {
+  const std::string scenario =
+      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
+  const Result run = cotransport("run " + scenario + " --no-video --out " + dir.path().string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  return (dir.path() / "paper-1-cylinder-4-symmetric.trajectory.json").string();
+}
+
 TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario =
-      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
-  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
-  const std::string trajectory = out + "/paper-1-cylinder-4-symmetric.trajectory.json";
+  const std::string trajectory = run_paper_1(dir);
 
   const Result ok = cotransport("render " + trajectory + " --size 160x90 --fps 5 --snapshot --quiet");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
@@ -81,10 +87,7 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
 TEST_F(RenderCommandTest, LoadOptionsDrawARunWithLoadsAndRefuseAFileWithout) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario =
-      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
-  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
-  const std::string trajectory = out + "/paper-1-cylinder-4-symmetric.trajectory.json";
+  const std::string trajectory = run_paper_1(dir);
   const std::string options = " --no-video --snapshot --size 320x180 --quiet --grip-arrows --inset internal-force";
   const Result ok = cotransport("render " + trajectory + options + " --out " + out + "/with");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
@@ -108,19 +111,15 @@ TEST_F(RenderCommandTest, LoadOptionsDrawARunWithLoadsAndRefuseAFileWithout) {
 TEST_F(RenderCommandTest, FallsBackToFfmpegWithoutGStreamer) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario =
-      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
-  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
+  const std::string trajectory = run_paper_1(dir);
   std::filesystem::create_directories(dir.path() / "no-plugins");
   const std::string no_plugins = (dir.path() / "no-plugins").string();
-  const Result result = cotransport("render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 " +
-                                    "--fps 5 --quiet --out " + out + "/video");
+  const Result result = cotransport("render " + trajectory + " --size 160x90 --fps 5 --quiet --out " + out + "/video");
   EXPECT_EQ(result.exit_code, 0) << result.output;
   const Result fallback = cotransport_with_environment(
       "GST_PLUGIN_SYSTEM_PATH_1_0=" + no_plugins + " GST_PLUGIN_PATH_1_0=" + no_plugins +
           " GST_REGISTRY_1_0=" + no_plugins + "/registry.bin",
-      "render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 --fps 5 --quiet --out " + out +
-          "/fallback");
+      "render " + trajectory + " --size 160x90 --fps 5 --quiet --out " + out + "/fallback");
   EXPECT_EQ(fallback.exit_code, 0) << fallback.output;
   EXPECT_EQ(fallback.output.rfind("paper-1-cylinder-4-symmetric:\n  video           H.264 in MP4, 61 frames in ", 0), 0)
       << fallback.output;
