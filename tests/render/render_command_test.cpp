@@ -35,13 +35,19 @@ Result cotransport(const std::string& args) { return cotransport_with_environmen
 
 using RenderCommandTest = test::EglTest;
 
+// Runs paper-1 into `dir` with no video; returns its trajectory file.
+std::string run_paper_1(const test::ScratchDir& dir) {
+  const std::string scenario =
+      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
+  const Result run = cotransport("run " + scenario + " --no-video --out " + dir.path().string());
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  return (dir.path() / "paper-1-cylinder-4-symmetric.trajectory.json").string();
+}
+
 TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario =
-      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
-  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
-  const std::string trajectory = out + "/paper-1-cylinder-4-symmetric.trajectory.json";
+  const std::string trajectory = run_paper_1(dir);
 
   const Result ok = cotransport("render " + trajectory + " --size 160x90 --fps 5 --snapshot --quiet");
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
@@ -75,25 +81,45 @@ TEST_F(RenderCommandTest, RendersATrajectoryFileAndReportsFailures) {
   EXPECT_EQ(cotransport("render --help").exit_code, 0);
 }
 
+// --grip-arrows and --inset internal-force on a run (every run has loads),
+// and on the same file with its load keys removed (a file from before
+// loads): exit 2 naming the option, and nothing written.
+TEST_F(RenderCommandTest, LoadOptionsDrawARunWithLoadsAndRefuseAFileWithout) {
+  const test::ScratchDir dir;
+  const std::string out = dir.path().string();
+  const std::string trajectory = run_paper_1(dir);
+  const std::string options = " --no-video --snapshot --size 320x180 --quiet --grip-arrows --inset internal-force";
+  const Result ok = cotransport("render " + trajectory + options + " --out " + out + "/with");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "with" / "paper-1-cylinder-4-symmetric.png")) << ok.output;
+
+  auto doc = nlohmann::json::parse(std::ifstream(trajectory));
+  doc["summary"].erase("loads");
+  for (const char* key : {"grip_forces", "grip_moments", "internal_force"}) doc["frames"].erase(key);
+  std::filesystem::create_directories(dir.path() / "old");
+  std::ofstream(dir.path() / "old" / "paper-1-cylinder-4-symmetric.trajectory.json") << doc.dump();
+  const Result refused = cotransport("render " + out + "/old/paper-1-cylinder-4-symmetric.trajectory.json" + options +
+                                     " --out " + out + "/refused");
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--grip-arrows needs gripper loads"), std::string::npos) << refused.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "refused"));
+}
+
 // Without GStreamer's x264enc (here: GStreamer finds no plugins at all) the
 // video still comes, from OpenCV's FFmpeg writer, with nothing on stderr
 // about the missing plugin.
 TEST_F(RenderCommandTest, FallsBackToFfmpegWithoutGStreamer) {
   const test::ScratchDir dir;
   const std::string out = dir.path().string();
-  const std::string scenario =
-      std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/paper-1-cylinder-4-symmetric.json";
-  ASSERT_EQ(cotransport("run " + scenario + " --no-video --out " + out).exit_code, 0);
+  const std::string trajectory = run_paper_1(dir);
   std::filesystem::create_directories(dir.path() / "no-plugins");
   const std::string no_plugins = (dir.path() / "no-plugins").string();
-  const Result result = cotransport("render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 " +
-                                    "--fps 5 --quiet --out " + out + "/video");
+  const Result result = cotransport("render " + trajectory + " --size 160x90 --fps 5 --quiet --out " + out + "/video");
   EXPECT_EQ(result.exit_code, 0) << result.output;
   const Result fallback = cotransport_with_environment(
       "GST_PLUGIN_SYSTEM_PATH_1_0=" + no_plugins + " GST_PLUGIN_PATH_1_0=" + no_plugins +
           " GST_REGISTRY_1_0=" + no_plugins + "/registry.bin",
-      "render " + out + "/paper-1-cylinder-4-symmetric.trajectory.json --size 160x90 --fps 5 --quiet --out " + out +
-          "/fallback");
+      "render " + trajectory + " --size 160x90 --fps 5 --quiet --out " + out + "/fallback");
   EXPECT_EQ(fallback.exit_code, 0) << fallback.output;
   EXPECT_EQ(fallback.output.rfind("paper-1-cylinder-4-symmetric:\n  video           H.264 in MP4, 61 frames in ", 0), 0)
       << fallback.output;
