@@ -44,6 +44,10 @@ TEST_F(CliTest, RunWritesTheTrajectoryAndSummarizes) {
   EXPECT_TRUE(fs::exists(dir_ / "paper-2-box-4-asymmetric.trajectory.json"));
   for (const char* line : {"final error", "theory", "settled         yes", "wall"})
     EXPECT_NE(r.output.find(line), std::string::npos) << line << " in\n" << r.output;
+  // The loads as the file's summary has them (README, "Grip loads").
+  for (const char* line : {"peak |F_i| = 0.818 N (robot 0, t = 0.000 s)", "internal force  peak 0.7642 N",
+                           "final 0.7637 N; grasp full rank"})
+    EXPECT_NE(r.output.find(line), std::string::npos) << line << " in\n" << r.output;
 }
 
 TEST_F(CliTest, BadScenarioExitsTwoWithOneLineAndWritesNothing) {

@@ -44,6 +44,17 @@ void print_effects(const EffectsSummary& e, const TeamGeometry& geometry) {
   }
 }
 
+void print_loads(const LoadsSummary& loads) {
+  std::size_t busiest = 0;
+  for (std::size_t i = 1; i < loads.robots.size(); ++i)
+    if (loads.robots[i].peak_grip_force > loads.robots[busiest].peak_grip_force) busiest = i;
+  if (!loads.robots.empty())
+    std::printf("  grip force      peak |F_i| = %.4g N (robot %zu, t = %.3f s)\n",
+                loads.robots[busiest].peak_grip_force, busiest, loads.robots[busiest].peak_grip_force_time);
+  std::printf("  internal force  peak %.4g N (t = %.3f s), final %.4g N; grasp %s\n", loads.peak_internal_force,
+              loads.peak_internal_force_time, loads.final_internal_force, loads.grasp_case.c_str());
+}
+
 void print_summary(const CompletedRun& run, const std::filesystem::path& trajectory_file) {
   const Summary& s = run.trajectory.summary;
   std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
@@ -56,6 +67,7 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
     std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
                 std::abs(s.final_error_norm - s.predicted_error_norm));
   if (s.effects) print_effects(*s.effects, run.trajectory.geometry);
+  if (s.loads) print_loads(*s.loads);
   if (s.settled)
     std::printf("  settled         yes, from t = %.3f s\n", *s.settling_time);
   else
@@ -72,7 +84,7 @@ int run_command(const std::vector<std::string>& args) {
   bool standalone = false;
   ArgParser parser("run SCENARIO.json... [options]",
                    "Simulates each scenario, writes OUT/<name>.trajectory.json and renders OUT/<name>.mp4\n"
-                   "(unless --no-video), prints a summary (final payload error, the theory's prediction,\n"
+                   "(unless --no-video), prints a summary (final payload error, the theory's prediction, grip loads,\n"
                    "whether and when it settled) and updates the folder's viewer site, OUT/index.html.\n"
                    "All scenarios are checked before any is run; a bad one exits with code 2.");
   parser.positionals(&files, 1);
