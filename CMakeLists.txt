@@ -20,6 +20,11 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 add_library(Bullet::Bullet ALIAS PkgConfig::BULLET)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-adds: a campaign's draws and a run's numbers stay the
+# same bits on machines whose compilers would fuse them (aarch64 and
+# x86-64 with -march=native do, a plain x86-64 build does not), so results
+# merged from a cluster's nodes do not depend on which node ran a shard.
+add_compile_options(-ffp-contract=off)
 # The layers are static libraries, and the renderer's are linked into a
 # module that `cotransport` opens at run time (docs/architecture.md).
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)

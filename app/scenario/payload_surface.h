@@ -33,7 +33,7 @@ SurfacePoint nearest_surface_point(const Shape& shape, const Vec3& p_P);
 // each draw picks a patch (a face, a triangle, a cap...) from a cumulative
 // area table, O(log patches), then a point in it. Only +, −, ×, ÷ and √ are
 // used (no trigonometry, no std:: distributions), so one Random stream
-// gives the same points on every machine that does not fuse multiply-adds.
+// gives the same points on every machine (the build turns off fused multiply-adds).
 class SurfaceSampler {
  public:
   explicit SurfaceSampler(const Shape& shape);
