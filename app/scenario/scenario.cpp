@@ -1,5 +1,7 @@
 #include "app/scenario/scenario.h"
 
+#include <cmath>
+
 #include "app/common/rotation.h"
 
 namespace cot {
@@ -8,6 +10,10 @@ std::vector<Vec3> Scenario::robot_positions() const {
   std::vector<Vec3> out;
   for (const auto& r : robots) out.push_back(r.position);
   return out;
+}
+
+long long Scenario::control_period_steps() const {
+  return control_rate ? std::llround(1.0 / (*control_rate * simulation.timestep)) : 1;
 }
 
 Mat3 Scenario::robot_rotation(std::size_t i) const {

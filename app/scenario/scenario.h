@@ -90,6 +90,9 @@ struct Scenario {
   std::optional<ExpectSpec> expect;
 
   std::vector<Vec3> robot_positions() const;
+  // Physics steps from one control update to the next: 1/control_rate in
+  // steps (the loader has checked it is a whole number), 1 without a rate.
+  long long control_period_steps() const;
   // R_PB_i: robot i's frame in the payload frame.
   Mat3 robot_rotation(std::size_t i) const;
   // Robot i's own inertia about its centre, in the payload frame's axes

@@ -124,8 +124,7 @@ std::vector<std::string> effects_in_force(const Scenario& scenario) {
   std::vector<std::string> names;
   if (scenario.robot_inertia.kind != RobotInertia::Kind::kPoint) names.push_back("robot_inertia");
   if (scenario.thrust_limit) names.push_back("thrust_limit");
-  if (scenario.control_rate && whole_steps(1.0 / *scenario.control_rate, scenario.simulation.timestep) > 1)
-    names.push_back("control_rate");
+  if (scenario.control_period_steps() > 1) names.push_back("control_rate");
   if (scenario.sensing && scenario.sensing->delay > 0.0) names.push_back("sensing_delay");
   if (scenario.sensing && (scenario.sensing->position_noise > 0.0 || scenario.sensing->velocity_noise > 0.0))
     names.push_back("sensing_noise");
@@ -181,7 +180,7 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
     model.force_noise = std::hypot(pd.kp * scenario.sensing->position_noise, pd.kd * scenario.sensing->velocity_noise);
     model.control_lag = scenario.sensing->delay;
   }
-  model.control_lag += scenario.control_rate ? 1.0 / *scenario.control_rate : scenario.simulation.timestep;
+  model.control_lag += static_cast<double>(scenario.control_period_steps()) * scenario.simulation.timestep;
   if (in_force.empty()) return model;
   EffectsSummary e;
   e.in_force = std::move(in_force);
@@ -215,7 +214,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   physics::RigidAssembly body(body_spec(scenario, mass, &tr.geometry), initial_state(scenario.payload, mass));
 
   const double dt = scenario.simulation.timestep;
-  const long long period = scenario.control_rate ? whole_steps(1.0 / *scenario.control_rate, dt) : 1;
+  const long long period = scenario.control_period_steps();
   const long long delay = scenario.sensing ? whole_steps(scenario.sensing->delay, dt) : 0;
   const std::size_t n = scenario.robots.size();
   std::vector<std::string> in_force = effects_in_force(scenario);
