@@ -61,6 +61,17 @@ cv::Size text_size(const std::string& text, double font_scale, int thickness) {
   return cv::getTextSize(text, kFont, font_scale, thickness, &baseline);
 }
 
+std::string fit_text(const std::string& text, double font_scale, int thickness, int max_width) {
+  if (text_size(text, font_scale, thickness).width <= max_width) return text;
+  const auto continuation = [&](std::size_t i) { return (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80; };
+  for (std::size_t length = text.size(); length-- > 0;) {
+    if (continuation(length)) continue;  // never split a UTF-8 sequence
+    const std::string cut = text.substr(0, length) + "...";
+    if (text_size(cut, font_scale, thickness).width <= max_width) return cut;
+  }
+  return "...";
+}
+
 void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness,
                    double dash) {
   if (points.size() < 2) return;

@@ -58,5 +58,9 @@ void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const
 void draw_text(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
                int thickness = 1);
 cv::Size text_size(const std::string& text, double font_scale, int thickness = 1);
+// `text` as it is when it is at most `max_width` pixels wide, else cut at a
+// character boundary and ended with "..." to fit (a long scenario title
+// would otherwise run off the frame).
+std::string fit_text(const std::string& text, double font_scale, int thickness, int max_width);
 
 }  // namespace cot::render

@@ -107,7 +107,8 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
   std::vector<std::string> lines = {
-      trajectory_.title.empty() ? trajectory_.name : trajectory_.title,
+      fit_text(trajectory_.title.empty() ? trajectory_.name : trajectory_.title, 1.1 * font, bold,
+               size_.width - 2 * left),
       format("t = %.1f s", state.time),
       "|e_o|  = " + metres(state.error_norm),
       trajectory_.summary.has_prediction

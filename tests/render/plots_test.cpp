@@ -52,6 +52,25 @@ TEST(Plots, ErrorAxisSpansTheRunAndThePrediction) {
   EXPECT_LE(std::log10(history.axis_high / history.axis_low), kMaxDecades + 1e-9);
 }
 
+TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
+  const std::string title = "Six Astrobee robots at random on the box: thrust limits, 1 cm sensing noise — swept";
+  EXPECT_EQ(fit_text("short", 0.7, 2, 400), "short");
+  const std::string cut = fit_text(title, 0.7, 2, 400);
+  EXPECT_LE(text_size(cut, 0.7, 2).width, 400);
+  ASSERT_GT(cut.size(), 3u);
+  EXPECT_EQ(cut.substr(cut.size() - 3), "...");
+  EXPECT_EQ(title.compare(0, cut.size() - 3, cut, 0, cut.size() - 3), 0) << cut;
+  // Cut at a character boundary: the em dash's bytes are all kept or all dropped.
+  for (int width = 300; width < 700; width += 7) {
+    const std::string c = fit_text(title, 0.7, 2, width);
+    const std::size_t kept = c.size() - 3;
+    if (kept > 0) {
+      EXPECT_NE(static_cast<unsigned char>(title[kept]) & 0xC0, 0x80) << width;
+    }
+  }
+  EXPECT_EQ(fit_text(title, 0.7, 2, 1), "...");
+}
+
 TEST(Chart, TicksAreRoundNumbersCoveringTheRange) {
   const auto ticks = nice_ticks(-0.13, 2.71, 6);
   ASSERT_FALSE(ticks.empty());
