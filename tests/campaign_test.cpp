@@ -23,6 +23,7 @@
 #include "app/campaign/plan.h"
 #include "app/campaign/summary.h"
 #include "app/campaign/trial.h"
+#include "app/common/csv.h"
 #include "app/common/json_node.h"
 #include "app/common/random.h"
 #include "app/scenario/payload_surface.h"
@@ -40,18 +41,6 @@ using cot::test::Result;
 std::string read_file(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-// The fields of a CSV line without quoted fields, empty ones included.
-std::vector<std::string> fields_of(const std::string& line) {
-  std::vector<std::string> fields(1);
-  for (const char c : line) {
-    if (c == ',')
-      fields.emplace_back();
-    else
-      fields.back() += c;
-  }
-  return fields;
 }
 
 // A short run of the paper's box (2 s at dt 0.01): trials take milliseconds.
@@ -232,13 +221,13 @@ TEST_F(CampaignTest, MeanPredictedErrorPerCellMatchesAnIndependentEstimate) {
     std::istringstream rows(read_file(dir_ / "c" / "results.csv"));
     std::string line;
     std::getline(rows, line);
-    const auto header = fields_of(line);
+    const auto header = cot::split_csv_record(line);
     const auto column =
         static_cast<std::size_t>(std::find(header.begin(), header.end(), "predicted_error_norm") - header.begin());
     double sum_sq = 0.0;
     std::size_t count = 0;
     while (std::getline(rows, line)) {
-      const auto fields = fields_of(line);
+      const auto fields = cot::split_csv_record(line);
       if (std::stoul(fields[0]) != cell["cell"].get<std::size_t>()) continue;
       const double x = std::stod(fields[column]);
       sum_sq += (x - campaign_mean) * (x - campaign_mean);

@@ -27,6 +27,15 @@ TEST(CsvTest, QuotesFieldsOnlyWhereRfc4180Requires) {
   EXPECT_EQ(csv_field(" spaces stay "), " spaces stay ");
 }
 
+TEST(CsvTest, ARecordSplitsBackIntoItsFields) {
+  const std::vector<std::string> fields = {"plain", "", "a,b", "say \"hi\"", "two\nlines", "0.3"};
+  const std::string record = csv_record(fields);
+  ASSERT_EQ(record.back(), '\n');
+  EXPECT_EQ(record, "plain,,\"a,b\",\"say \"\"hi\"\"\",\"two\nlines\",0.3\n");
+  EXPECT_EQ(split_csv_record(std::string_view(record).substr(0, record.size() - 1)), fields);
+  EXPECT_THROW(split_csv_record("a,\"open"), std::invalid_argument);
+}
+
 TEST(CsvTest, NumbersAreShortestRoundTripAndNoValueIsEmpty) {
   EXPECT_EQ(csv_number(0.3), "0.3");
   EXPECT_EQ(csv_number(0.1 + 0.2), "0.30000000000000004");

@@ -13,6 +13,7 @@
 #include "app/campaign/summary.h"
 #include "app/campaign/trial.h"
 #include "app/common/atomic_file.h"
+#include "app/common/csv.h"
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
 #include "app/common/progress_bar.h"
@@ -252,7 +253,7 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
   // nodes share, a temporary's process id may be a live process elsewhere.
   if (!options.shard) remove_stale_temporaries(folder / "shards");
 
-  const std::string header = csv_line(result_columns(plan));
+  const std::string header = csv_record(result_columns(plan));
   const auto write_shard = [&](const ShardWork& shard) {
     std::string text = header;
     for (const auto& row : shard.rows) text += row;
@@ -298,7 +299,7 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
 
   ResultRows results;
   results.columns = result_columns(plan);
-  const std::string header = csv_line(results.columns);
+  const std::string header = csv_record(results.columns);
   std::string text = header;
   std::vector<std::string> lines;
   const std::size_t total = plan.trial_count();
@@ -306,7 +307,7 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     const ShardId id{k, state.shard_count};
     for (auto& row : read_shard(shard_file(folder, id), header, plan, shard_begin(total, id), shard_end(total, id))) {
       text += row;
-      results.rows.push_back(split_csv_line(row.substr(0, row.size() - 1)));
+      results.rows.push_back(split_csv_record(row.substr(0, row.size() - 1)));
       lines.push_back(std::move(row));
     }
   }

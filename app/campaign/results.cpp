@@ -130,36 +130,4 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
           csv_number(peak_internal)};
 }
 
-std::string csv_line(const std::vector<std::string>& fields) {
-  std::string line;
-  for (std::size_t i = 0; i < fields.size(); ++i) line += (i ? "," : "") + csv_field(fields[i]);
-  return line + "\n";
-}
-
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c != '"') {
-        fields.back() += c;
-      } else if (i + 1 < line.size() && line[i + 1] == '"') {
-        fields.back() += '"';
-        ++i;
-      } else {
-        quoted = false;
-      }
-    } else if (c == ',') {
-      fields.emplace_back();
-    } else if (c == '"' && fields.back().empty()) {
-      quoted = true;
-    } else {
-      fields.back() += c;
-    }
-  }
-  if (quoted) throw std::invalid_argument("a quoted field does not end");
-  return fields;
-}
-
 }  // namespace cot::campaign

@@ -38,10 +38,4 @@ std::string value_field(const nlohmann::json& value);
 // The figures of a trial's summary, one field per figure column.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
 
-// One CSV line (with its newline) of `fields`, each quoted where needed.
-std::string csv_line(const std::vector<std::string>& fields);
-// The fields of one line written by csv_line (without its newline), unquoted.
-// @throws std::invalid_argument for a line csv_line cannot have written.
-std::vector<std::string> split_csv_line(const std::string& line);
-
 }  // namespace cot::campaign

@@ -12,6 +12,13 @@ using nlohmann::ordered_json;
 
 namespace {
 
+ordered_json mean_or_null(const std::vector<double>& values) {
+  if (values.empty()) return nullptr;
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  return sum / static_cast<double>(values.size());
+}
+
 ordered_json statistics(std::vector<double> values) {
   ordered_json stats = {{"count", values.size()}};
   const char* keys[] = {"mean", "median", "p5", "p95", "max"};
@@ -20,21 +27,12 @@ ordered_json statistics(std::vector<double> values) {
     return stats;
   }
   std::sort(values.begin(), values.end());
-  double sum = 0.0;
-  for (const double v : values) sum += v;
-  stats["mean"] = sum / static_cast<double>(values.size());
+  stats["mean"] = mean_or_null(values);
   stats["median"] = quantile(values, 0.5);
   stats["p5"] = quantile(values, 0.05);
   stats["p95"] = quantile(values, 0.95);
   stats["max"] = values.back();
   return stats;
-}
-
-ordered_json mean_or_null(const std::vector<double>& values) {
-  if (values.empty()) return nullptr;
-  double sum = 0.0;
-  for (const double v : values) sum += v;
-  return sum / static_cast<double>(values.size());
 }
 
 }  // namespace

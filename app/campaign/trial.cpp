@@ -167,7 +167,7 @@ TrialRun TrialMaker::run(std::size_t cell, std::size_t trial) const {
   run.trajectory = simulate(run.setup.scenario, run.mass);
   std::vector<std::string> fields = run.setup.fields;
   for (auto& f : figure_fields(run.trajectory)) fields.push_back(std::move(f));
-  run.row = csv_line(fields);
+  run.row = csv_record(fields);
   return run;
 }
 

@@ -62,23 +62,50 @@ std::string csv_number(double x) {
 
 std::string csv_number(std::optional<double> x) { return x ? csv_number(*x) : ""; }
 
+std::string csv_record(const std::vector<std::string>& fields) {
+  std::string record;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i) record += ',';
+    record += csv_field(fields[i]);
+  }
+  return record + "\n";
+}
+
+std::vector<std::string> split_csv_record(std::string_view line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        fields.back() += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else {
+        quoted = false;
+      }
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c == '"' && fields.back().empty()) {
+      quoted = true;
+    } else {
+      fields.back() += c;
+    }
+  }
+  if (quoted) throw std::invalid_argument("a quoted field does not end");
+  return fields;
+}
+
 CsvWriter::CsvWriter(std::ostream& out, std::vector<std::string> header) : out_(out), column_count_(header.size()) {
-  record(header);
+  out_ << csv_record(header);
 }
 
 void CsvWriter::row(const std::vector<std::string>& fields) {
   if (fields.size() != column_count_)
     throw std::invalid_argument("a CSV row of " + std::to_string(fields.size()) + " fields under a header of " +
                                 std::to_string(column_count_));
-  record(fields);
-}
-
-void CsvWriter::record(const std::vector<std::string>& fields) {
-  for (std::size_t c = 0; c < fields.size(); ++c) {
-    if (c) out_ << ',';
-    out_ << csv_field(fields[c]);
-  }
-  out_ << '\n';
+  out_ << csv_record(fields);
 }
 
 void write_csv_atomically(const std::filesystem::path& target, std::vector<std::string> header,

@@ -25,6 +25,12 @@ std::string csv_field(std::string_view text);
 std::string csv_number(double x);
 std::string csv_number(std::optional<double> x);
 
+// One record of `fields` (each quoted where needed) with its newline.
+std::string csv_record(const std::vector<std::string>& fields);
+// The fields of one record as csv_record writes it (without its newline),
+// unquoted. @throws std::invalid_argument for a quoted field that does not end.
+std::vector<std::string> split_csv_record(std::string_view record);
+
 // Writes a header, then rows with the header's field count.
 class CsvWriter {
  public:
@@ -40,8 +46,6 @@ class CsvWriter {
   std::size_t column_count() const { return column_count_; }
 
  private:
-  void record(const std::vector<std::string>& fields);
-
   std::ostream& out_;
   std::size_t column_count_;
 };
