@@ -10,6 +10,7 @@
 #include "app/cli/scenario_runs.h"
 #include "app/cli/site_report.h"
 #include "app/common/atomic_file.h"
+#include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {
@@ -45,9 +46,7 @@ void print_effects(const EffectsSummary& e, const TeamGeometry& geometry) {
 }
 
 void print_loads(const LoadsSummary& loads) {
-  std::size_t busiest = 0;
-  for (std::size_t i = 1; i < loads.robots.size(); ++i)
-    if (loads.robots[i].peak_grip_force > loads.robots[busiest].peak_grip_force) busiest = i;
+  const std::size_t busiest = most_loaded(loads);
   if (!loads.robots.empty())
     std::printf("  grip force      peak |F_i| = %.4g N (robot %zu, t = %.3f s)\n",
                 loads.robots[busiest].peak_grip_force, busiest, loads.robots[busiest].peak_grip_force_time);

@@ -12,6 +12,12 @@ std::vector<Vec3> Scenario::robot_positions() const {
   return out;
 }
 
+const char* fault_mode_name(FaultMode mode) { return mode == FaultMode::kOff ? "off" : "stuck"; }
+
+long long Scenario::sensing_delay_steps() const {
+  return sensing ? std::llround(sensing->delay / simulation.timestep) : 0;
+}
+
 long long Scenario::control_period_steps() const {
   return control_rate ? std::llround(1.0 / (*control_rate * simulation.timestep)) : 1;
 }

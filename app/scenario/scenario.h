@@ -47,6 +47,8 @@ struct SensingSpec {
 };
 
 enum class FaultMode { kOff, kStuck };
+// "off" or "stuck", as scenario and trajectory files write it.
+const char* fault_mode_name(FaultMode mode);
 
 struct FaultSpec {
   std::size_t robot = 0;  // index into Scenario::robots
@@ -93,6 +95,9 @@ struct Scenario {
   // Physics steps from one control update to the next: 1/control_rate in
   // steps (the loader has checked it is a whole number), 1 without a rate.
   long long control_period_steps() const;
+  // Physics steps a robot's sensing lags behind (a whole number, checked by
+  // the loader), 0 without sensing.
+  long long sensing_delay_steps() const;
   // R_PB_i: robot i's frame in the payload frame.
   Mat3 robot_rotation(std::size_t i) const;
   // Robot i's own inertia about its centre, in the payload frame's axes

@@ -469,7 +469,7 @@ ordered_json scenario_to_json(const Scenario& s) {
   if (!s.faults.empty()) {
     ordered_json faults = ordered_json::array();
     for (const auto& f : s.faults)
-      faults.push_back({{"robot", f.robot}, {"time", f.time}, {"mode", f.mode == FaultMode::kOff ? "off" : "stuck"}});
+      faults.push_back({{"robot", f.robot}, {"time", f.time}, {"mode", fault_mode_name(f.mode)}});
     out["faults"] = faults;
   }
   if (s.expect) {

@@ -118,8 +118,6 @@ class FrameSchedule {
   long long next_frame_ = 0;
 };
 
-long long whole_steps(double seconds, double timestep) { return std::llround(seconds / timestep); }
-
 std::vector<std::string> effects_in_force(const Scenario& scenario) {
   std::vector<std::string> names;
   if (scenario.robot_inertia.kind != RobotInertia::Kind::kPoint) names.push_back("robot_inertia");
@@ -186,8 +184,7 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   e.in_force = std::move(in_force);
   for (const auto& fault : scenario.faults) {
     const auto& actuator = robots[fault.robot].actuator();
-    e.faults.push_back(
-        {fault.robot, fault.mode == FaultMode::kOff ? "off" : "stuck", fault.time, actuator.fault_time()});
+    e.faults.push_back({fault.robot, fault_mode_name(fault.mode), fault.time, actuator.fault_time()});
   }
   for (const auto& robot : robots) {
     const ThrustRecord& r = robot.record();
@@ -215,7 +212,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
 
   const double dt = scenario.simulation.timestep;
   const long long period = scenario.control_period_steps();
-  const long long delay = scenario.sensing ? whole_steps(scenario.sensing->delay, dt) : 0;
+  const long long delay = scenario.sensing_delay_steps();
   const std::size_t n = scenario.robots.size();
   std::vector<std::string> in_force = effects_in_force(scenario);
   const bool effects = !in_force.empty();

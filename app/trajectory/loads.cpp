@@ -58,6 +58,13 @@ Grasp::Grasp(const std::vector<Vec3>& grip_points_P, const Vec3& payload_com_P) 
             std::to_string(rank_) + ")";
 }
 
+std::size_t most_loaded(const LoadsSummary& loads) {
+  std::size_t worst = 0;
+  for (std::size_t i = 1; i < loads.robots.size(); ++i)
+    if (loads.robots[i].peak_grip_force > loads.robots[worst].peak_grip_force) worst = i;
+  return worst;
+}
+
 std::string robot_list(const std::vector<std::size_t>& robots) {
   std::string text;
   for (const auto i : robots) text += (text.empty() ? "" : ", ") + std::to_string(i);

@@ -77,6 +77,9 @@ class GripLoads {
   Grasp grasp_;
 };
 
+// The robot with the largest peak |F_i| (the first of equals; 0 for no robots).
+std::size_t most_loaded(const LoadsSummary& loads);
+
 // Robot indices as text, "0, 2, 3", for messages.
 std::string robot_list(const std::vector<std::size_t>& robots);
 

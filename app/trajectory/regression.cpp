@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/trajectory/loads.h"
+
 namespace cot {
 
 namespace {
@@ -13,14 +15,6 @@ std::string format(const char* pattern, Numbers... numbers) {
   char buffer[200];
   std::snprintf(buffer, sizeof buffer, pattern, numbers...);
   return buffer;
-}
-
-// The worst robot's peak |F_i| (by its index).
-std::size_t most_loaded(const LoadsSummary& loads) {
-  std::size_t worst = 0;
-  for (std::size_t i = 1; i < loads.robots.size(); ++i)
-    if (loads.robots[i].peak_grip_force > loads.robots[worst].peak_grip_force) worst = i;
-  return worst;
 }
 
 // The steady-state grip forces against their prediction (made like the

@@ -82,7 +82,7 @@ std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_
     extent = std::max(extent, spread.col(i - 1).norm());
   }
   const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(spread).singularValues();
-  const bool on_one_line = sv.size() < 2 || sv(1) <= 1e-9 * std::max(extent, 1e-300);
+  const bool on_one_line = sv.size() < 2 || sv(1) <= kGraspRankThreshold * std::max(extent, 1e-300);
   if (on_one_line)
     return {"all " + std::to_string(robot_positions_P.size()) +
             " robots lie on one line: rotation about that line is undamped (Q of Eq. 20 is only "
