@@ -7,6 +7,9 @@ find_program(COTRANSPORT_NODE node REQUIRED)
 
 set(web_dir ${PROJECT_SOURCE_DIR}/web)
 set(embedded_viewer_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_viewer_files.cpp)
+# Every module the bundles import: a hand-kept list missed effects.js and
+# loads.js, so editing only those left the embedded viewer stale.
+file(GLOB web_sources CONFIGURE_DEPENDS ${web_dir}/src/*.js)
 add_custom_command(
   OUTPUT ${embedded_viewer_cpp}
   COMMAND ${COTRANSPORT_NODE} ${web_dir}/build.mjs --cpp ${embedded_viewer_cpp}
@@ -17,19 +20,7 @@ add_custom_command(
     ${web_dir}/viewer.html
     ${web_dir}/report.html
     ${web_dir}/style.css
-    ${web_dir}/src/main.js
-    ${web_dir}/src/viewer.js
-    ${web_dir}/src/run_loading.js
-    ${web_dir}/src/index_page.js
-    ${web_dir}/src/trajectory.js
-    ${web_dir}/src/playback.js
-    ${web_dir}/src/video_sync.js
-    ${web_dir}/src/scene.js
-    ${web_dir}/src/plots.js
-    ${web_dir}/src/facts.js
-    ${web_dir}/src/report_main.js
-    ${web_dir}/src/report_page.js
-    ${web_dir}/src/report_data.js
+    ${web_sources}
     ${web_dir}/look.json
   COMMENT "Bundling the web viewer (web/build.mjs)"
   VERBATIM)
