@@ -37,8 +37,9 @@ cv::Rect inset_rect(cv::Size size) {
 // |e_o| on a log axis, the range chosen with the predicted level.
 InsetCurve error_curve(const ErrorHistory& history) {
   InsetCurve curve;
-  curve.time = history.time;
-  curve.value = history.error_norm;
+  curve.series.x = history.time;
+  curve.series.y = history.error_norm;
+  curve.series.color = bgr_of(look().path);
   curve.low = history.axis_low;
   curve.high = history.axis_high;
   curve.log = true;
@@ -49,9 +50,10 @@ InsetCurve error_curve(const ErrorHistory& history) {
 // ‖F_int‖ on a linear axis from 0 to a little above its peak.
 InsetCurve internal_force_curve(const Trajectory& trajectory) {
   InsetCurve curve;
-  curve.time = trajectory.t;
-  curve.value = trajectory.internal_force;
-  const double peak = *std::max_element(curve.value.begin(), curve.value.end());
+  curve.series.x = trajectory.t;
+  curve.series.y = trajectory.internal_force;
+  curve.series.color = bgr_of(look().grip);
+  const double peak = *std::max_element(curve.series.y.begin(), curve.series.y.end());
   curve.high = peak > 0.0 ? 1.08 * peak : 1.0;
   curve.label = "|F_int| (N)";
   return curve;
@@ -137,17 +139,11 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   // Inset: the curve so far, and a dot at now.
   cv::Mat inset = bgr(inset_);
   inset_background_.copyTo(inset);
-  const bool internal = options_.inset == InsetPlot::kInternalForce;
-  ChartSeries curve;
-  curve.x = curve_.time;
-  curve.y = curve_.value;
-  curve.color = bgr_of(internal ? look().grip : look().path);
-  curve.thickness = 2.0;
-  inset_axes_.draw_series(inset, curve, static_cast<long>(state.path_frames));
-  const double value = internal ? state.internal_force : state.error_norm;
+  inset_axes_.draw_series(inset, curve_.series, static_cast<long>(state.path_frames));
+  const double value = options_.inset == InsetPlot::kInternalForce ? state.internal_force : state.error_norm;
   const cv::Point2d now = inset_axes_.to_pixel(state.time, curve_.log ? std::max(value, curve_.low) : value);
   if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
-    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), curve.color, cv::FILLED, cv::LINE_AA);
+    cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), curve_.series.color, cv::FILLED, cv::LINE_AA);
 
   // Target marker: a ring and a cross, drawn over everything so it shows
   // even when the payload covers it.

@@ -29,9 +29,10 @@ struct OverlayOptions {
   InsetPlot inset = InsetPlot::kError;
 };
 
-// The curve the inset draws against time, and its y axis.
+// The curve the inset draws against time (made once: each frame draws a
+// prefix of it), and its y axis.
 struct InsetCurve {
-  std::vector<double> time, value;
+  ChartSeries series;
   double low = 0.0, high = 1.0;
   bool log = false;
   std::string label;

@@ -141,10 +141,10 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
 
 // The packed run with its video's schedule (null when it has none), which
 // the viewer needs to follow the video, and the name of its frames file.
-PackedTrajectory pack_run(const TrajectoryDocument& run, const fs::path& trajectory_file, const RunVideo& video) {
+PackedTrajectory pack_run(const TrajectoryDocument& run, const std::string& frames_file, const RunVideo& video) {
   PackedTrajectory packed = pack_trajectory(run);
   packed.header["video_schedule"] = video.schedule;
-  packed.header["frames"]["file"] = run_stem(trajectory_file) + ".packed.bin";
+  packed.header["frames"]["file"] = frames_file;
   return packed;
 }
 
@@ -176,9 +176,10 @@ ordered_json write_run_files(const fs::path& folder, const TrajectoryDocument& r
   // The stem names the run's files and the index links to them.
   if (!is_valid_run_name(stem)) throw InputError(trajectory_file.string() + ": file name: " + kRunNameRule);
   const RunVideo video = find_run_video(trajectory_file);
-  const PackedTrajectory packed = pack_run(run, trajectory_file, video);
+  const std::string frames_file = stem + ".packed.bin";
+  const PackedTrajectory packed = pack_run(run, frames_file, video);
   // The frames first: a header never names frames that are not there yet.
-  write_text_atomically(folder / packed.header["frames"]["file"].get<std::string>(), packed.frames);
+  write_text_atomically(folder / frames_file, packed.frames);
   write_text_atomically(folder / (stem + ".packed.json"), json_for_script_element(packed.header));
   if (options.standalone || (!is_reserved(stem) && standalone_out_of_date(trajectory_file)))
     write_text_atomically(standalone_path_for(trajectory_file), standalone_page(packed));

@@ -3,11 +3,18 @@
 // the faults that acted and when, each robot's state at a frame, and its
 // thrust in its own frame, where its limits apply.
 
+import look from '../look.json' with { type: 'json' };
+
 export const ROBOT_STATES = ['active', 'off', 'stuck'];
 
 // The faults that took effect during the run, each { robot, mode, time }, at
 // the control update it acted at (a fault asked for after the run's end never
 // acted, and is not marked), in time order.
+// A fault's colour in the look, by its mode ("off" or "stuck").
+export function faultColour(mode) {
+  return mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color;
+}
+
 export function faultMarks(run) {
   const faults = run.summary.effects?.faults;
   if (!Array.isArray(faults)) return [];

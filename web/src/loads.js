@@ -34,14 +34,15 @@ export function gripNewtonsPerMetre(peak, teamRadius) {
   return 10 * decade;
 }
 
+const LOAD_STOPS = look.grip.load_colors.map(rgbOf);
+
 // The colour of a load `fraction` (0 to 1) of the run's peak: look.grip.load_colors
 // evenly spaced from 0 to 1, blended linearly, as [r, g, b] from 0 to 1.
 export function loadColour(fraction) {
-  const stops = look.grip.load_colors.map(rgbOf);
-  const x = Math.min(Math.max(fraction, 0), 1) * (stops.length - 1);
-  const j = Math.min(Math.floor(x), stops.length - 2);
+  const x = Math.min(Math.max(fraction, 0), 1) * (LOAD_STOPS.length - 1);
+  const j = Math.min(Math.floor(x), LOAD_STOPS.length - 2);
   const s = x - j;
-  return [0, 1, 2].map((c) => stops[j][c] * (1 - s) + stops[j + 1][c] * s);
+  return [0, 1, 2].map((c) => LOAD_STOPS[j][c] * (1 - s) + LOAD_STOPS[j + 1][c] * s);
 }
 
 // The colour scale as a CSS gradient, for the key.

@@ -8,7 +8,7 @@
 
 import uPlot from 'uplot';
 import look from '../look.json' with { type: 'json' };
-import { faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
+import { faultColour, faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 import { gripForceMagnitudes } from './loads.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
@@ -162,7 +162,7 @@ export class Plots {
 // The faults' times as dashed vertical lines in their state's colour.
 function drawFaultMarks(u, faults) {
   drawDashedVerticals(u, faults.map((fault) => ({
-    x: fault.time, color: fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color })));
+    x: fault.time, color: faultColour(fault.mode) })));
 }
 
 // A dashed vertical line across the plot at each mark's x ({x, color}) inside it.

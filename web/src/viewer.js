@@ -14,7 +14,7 @@ import { Scene3D } from './scene.js';
 import { Plots, RUN_COLORS, formatNumber } from './plots.js';
 import { fillFacts } from './facts.js';
 import { VideoFollower } from './video_sync.js';
-import { faultMarks, thrustLimit } from './effects.js';
+import { faultColour, faultMarks, thrustLimit } from './effects.js';
 import { loadGradientCss, peakGripForce } from './loads.js';
 import look from '../look.json' with { type: 'json' };
 
@@ -469,7 +469,7 @@ function markFaults(container, runs, fraction) {
       mark.dataset.time = String(fault.time);
       mark.title = `${runs.length > 1 ? run.title + ': ' : ''}robot ${fault.robot} ${fault.mode} at ${formatNumber(fault.time)} s`;
       mark.style.left = `${100 * fraction(fault.time)}%`;
-      mark.style.background = fault.mode === 'stuck' ? look.failed.stuck_color : look.failed.off_color;
+      mark.style.background = faultColour(fault.mode);
       container.append(mark);
     }
   }
