@@ -17,7 +17,6 @@
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
 #include "app/common/progress_bar.h"
-#include "app/scenario/scenario_file.h"
 #include "app/site/campaign_report.h"
 #include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
@@ -37,12 +36,6 @@ struct FolderState {
 };
 
 fs::path state_file(const fs::path& folder) { return folder / "campaign.json"; }
-
-void mesh_files(const Shape& shape, const fs::path& folder, std::vector<fs::path>* files) {
-  if (const auto* mesh = std::get_if<MeshShape>(&shape)) files->push_back(folder / mesh->file);
-  if (const auto* compound = std::get_if<CompoundShape>(&shape))
-    for (const auto& part : compound->parts) mesh_files(part.shape, folder, files);
-}
 
 class Fnv1a {
  public:
@@ -203,10 +196,7 @@ std::string plan_hash(const Plan& plan) {
   Fnv1a hash;
   hash.add(plan.text);
   hash.add(plan.scenario_text);
-  std::vector<fs::path> meshes;
-  mesh_files(parse_scenario(plan.base_scenario, plan.scenario_file).payload.shape, plan.scenario_file.parent_path(),
-             &meshes);
-  for (const auto& mesh : meshes) hash.add(read_bytes(mesh));
+  for (const auto& mesh : plan.mesh_files) hash.add(read_bytes(mesh));
   return hash.hex();
 }
 

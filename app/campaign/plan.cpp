@@ -71,10 +71,17 @@ class PlanReader {
     try {
       plan_.base_scenario = read_json_file(plan_.scenario_file.string());
       plan_.scenario_text = read_bytes(plan_.scenario_file);
-      parse_scenario(plan_.base_scenario, plan_.scenario_file);
+      const Scenario base = parse_scenario(plan_.base_scenario, plan_.scenario_file);
+      add_mesh_files(base.payload.shape, plan_.scenario_file.parent_path());
     } catch (const InputError& e) {
       node.fail(std::string("the base scenario is not valid: ") + e.what());
     }
+  }
+
+  void add_mesh_files(const Shape& shape, const std::filesystem::path& folder) {
+    if (const auto* mesh = std::get_if<MeshShape>(&shape)) plan_.mesh_files.push_back(folder / mesh->file);
+    if (const auto* compound = std::get_if<CompoundShape>(&shape))
+      for (const auto& part : compound->parts) add_mesh_files(part.shape, folder);
   }
 
   void read_grid(const JsonNode& grid) {

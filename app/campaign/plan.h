@@ -50,9 +50,10 @@ struct Plan {
   std::string text;            // the file's bytes, as read
   std::string name;
   std::string title;
-  std::filesystem::path scenario_file;  // resolved against the plan's folder
-  std::string scenario_text;            // its bytes, as read
-  nlohmann::json base_scenario;         // its document
+  std::filesystem::path scenario_file;            // resolved against the plan's folder
+  std::string scenario_text;                      // its bytes, as read
+  nlohmann::json base_scenario;                   // its document
+  std::vector<std::filesystem::path> mesh_files;  // the base scenario's meshes, which its hash covers too
   std::uint64_t seed = 0;
   std::size_t trials = 0;  // per cell
   std::vector<GridKey> grid;
