@@ -81,27 +81,17 @@ nlohmann::ordered_json small_plan() {
   })");
 }
 
-class CampaignTest : public ::testing::Test {
+class CampaignTest : public cot::test::CliTest {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("cotransport-campaign-test-" +
-                                        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    CliTest::SetUp();
     write("short-box.json", short_box_scenario().dump(2));
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
   std::string plan_file(const nlohmann::ordered_json& plan, const std::string& name = "plan.json") const {
     return write(name, plan.dump(2)).string();
   }
   std::string out(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
 };
 
 TEST(CampaignPlan, QuantilesInterpolateBetweenClosestRanksAsNumpy) {
