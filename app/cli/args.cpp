@@ -77,4 +77,12 @@ double parse_number(const std::string& option, const std::string& text) {
   return *value;
 }
 
+long parse_whole_number(const std::string& option, const std::string& text, long low, long high) {
+  const auto value = parse_long(text);
+  if (!value || *value < low || *value > high)
+    throw UsageError(option + ": must be a whole number from " + std::to_string(low) + " to " + std::to_string(high) +
+                     ", got " + text);
+  return *value;
+}
+
 }  // namespace cot::cli

@@ -52,5 +52,8 @@ class ArgParser {
 
 // Parses a number option; @throws UsageError naming the option and the value.
 double parse_number(const std::string& option, const std::string& text);
+// Parses a whole-number option in [low, high]; @throws UsageError naming the
+// option, the range and the value.
+long parse_whole_number(const std::string& option, const std::string& text, long low, long high);
 
 }  // namespace cot::cli

@@ -10,7 +10,6 @@
 #include "app/campaign/plan.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/common/number_text.h"
 
 namespace cot::cli {
 
@@ -19,10 +18,7 @@ namespace {
 // --jobs as given, or every core.
 std::size_t job_count(const std::string& text) {
   if (text.empty()) return std::max(1u, std::thread::hardware_concurrency());
-  const auto jobs = parse_long(text);
-  if (!jobs || *jobs < 1 || *jobs > 1024)
-    throw UsageError("--jobs: must be a whole number from 1 to 1024, got " + text);
-  return static_cast<std::size_t>(*jobs);
+  return static_cast<std::size_t>(parse_whole_number("--jobs", text, 1, 1024));
 }
 
 int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_t jobs) {

@@ -19,7 +19,6 @@
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/common/atomic_file.h"
-#include "app/common/number_text.h"
 
 extern char** environ;
 
@@ -30,10 +29,7 @@ namespace fs = std::filesystem;
 
 // Slurm's own limit on an array's size (MaxArraySize) is far below this.
 int parse_count(const std::string& option, const std::string& text) {
-  const auto value = parse_long(text);
-  if (!value || *value < 1 || *value > 1000000)
-    throw UsageError(option + ": must be a whole number from 1 to 1000000, got " + text);
-  return static_cast<int>(*value);
+  return static_cast<int>(parse_whole_number(option, text, 1, 1000000));
 }
 
 // The forms sbatch's --time takes: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM,
