@@ -19,7 +19,8 @@ add_executable(core_tests
   trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
 )
-target_link_libraries(core_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
+target_link_libraries(core_tests PRIVATE
+  cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
@@ -54,7 +55,8 @@ add_subdirectory(render)
 # Benchmark, not a test: the cost of a run against bare Bullet stepping the
 # same body. See docs/benchmarks.md.
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)
-target_link_libraries(bench_simulation PRIVATE cotransport_simulation cotransport_physics Bullet::Bullet)
+target_link_libraries(bench_simulation PRIVATE
+  cotransport_simulation cotransport_theory cotransport_analysis cotransport_physics Bullet::Bullet)
 target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
 
 # Benchmark, not a test: one campaign trial against a bare simulate() of the

@@ -1,12 +1,23 @@
-# CTest: the render and site layers link no Bullet, physics or simulation.
+# CTest: the render and site layers link no Bullet, physics or simulation,
+# nor the run's analysis or its law's theory (they read a trajectory and
+# draw or list what its summary holds); the analysis and the theory link no
+# Bullet, physics or simulation (they work from the recorded frames).
 # Reads the link closures CMake wrote at configure time
 # (cmake/layers.cmake: LINKS_DIR/<layer>.txt), and the NEEDED entries of the
 # render module as built (RENDER_MODULE), so that it fails whether someone
 # adds such a library to a layer's CMakeLists.txt or links it another way.
 #   cmake -DLINKS_DIR=... -DRENDER_MODULE=... -DREADELF=... -P check_layer_links.cmake
-set(forbidden "[Bb]ullet|cotransport_physics|cotransport_simulation")
+set(below_simulation "[Bb]ullet|cotransport_physics|cotransport_simulation")
+set(readers "${below_simulation}|cotransport_analysis|cotransport_theory")
 set(failures "")
-foreach(layer cotransport_render cotransport_render_client cotransport_site)
+foreach(rule
+    "cotransport_render=${readers}"
+    "cotransport_render_client=${readers}"
+    "cotransport_site=${readers}"
+    "cotransport_analysis=${below_simulation}"
+    "cotransport_theory=${below_simulation}")
+  string(REGEX REPLACE "=.*" "" layer "${rule}")
+  string(REGEX REPLACE "^[^=]*=" "" forbidden "${rule}")
   set(file ${LINKS_DIR}/${layer}.txt)
   if(NOT EXISTS ${file})
     message(FATAL_ERROR "${file} is missing: is ${layer} still declared with cotransport_layer()?")
@@ -35,4 +46,4 @@ if(failures)
   list(JOIN failures "\n  " text)
   message(FATAL_ERROR "layers link what they may not use:\n  ${text}")
 endif()
-message(STATUS "render and site link no Bullet, physics or simulation")
+message(STATUS "render and site link no Bullet, physics, simulation, analysis or theory; analysis and theory no Bullet, physics or simulation")

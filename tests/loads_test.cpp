@@ -3,8 +3,6 @@
 // scenario, the internal force of forces the body needs and of a squeeze,
 // the grasp matrix by hand, and degenerate teams.
 
-#include "app/trajectory/loads.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
@@ -12,9 +10,10 @@
 #include <cmath>
 #include <functional>
 
+#include "app/analysis/grip_loads.h"
+#include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
 #include "test_support.h"
 
 namespace cot {

@@ -6,12 +6,13 @@
 
 #include <cstdint>
 
+#include "app/analysis/regression.h"
+#include "app/analysis/settling.h"
 #include "app/common/random.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/robot_sensor.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
-#include "app/trajectory/theory.h"
+#include "app/theory/pd_theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "controllers/pd_controller.h"
 #include "test_support.h"

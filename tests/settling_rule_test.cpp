@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "app/trajectory/theory.h"
+#include "app/analysis/settling.h"
 
 namespace cot {
 namespace {

@@ -3,10 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/analysis/regression.h"
+#include "app/analysis/settling.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
-#include "app/trajectory/theory.h"
+#include "app/theory/pd_theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "reference_integrator.h"
 #include "test_support.h"
@@ -16,7 +17,7 @@ namespace {
 
 using nlohmann::json;
 
-// kTheoryTolerance (1e-6 m, app/trajectory/regression.h) is what `verify`
+// kTheoryTolerance (1e-6 m, app/analysis/regression.h) is what `verify`
 // promises; a settled PD run sits at the equilibrium of Eq. (13) to within
 // ~1e-8 m (measured), so the shipped scenarios must meet it with room to spare.
 // Bullet's semi-implicit Euler with forces held over each 2 ms step departs

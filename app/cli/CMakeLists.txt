@@ -16,7 +16,8 @@ add_executable(cotransport
   site_report.cpp
 )
 target_link_libraries(cotransport PRIVATE
-  cotransport_campaign cotransport_simulation cotransport_trajectory cotransport_site cotransport_render_client cotransport_common)
+  cotransport_campaign cotransport_simulation cotransport_analysis cotransport_trajectory cotransport_site
+  cotransport_render_client cotransport_common)
 add_dependencies(cotransport cotransport_render_module)
 # At the top of the build folder, where the README's commands expect it.
 set_target_properties(cotransport PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/analysis/grip_loads.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/render_args.h"
 #include "app/cli/scenario_runs.h"
 #include "app/cli/site_report.h"
 #include "app/common/atomic_file.h"
-#include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {

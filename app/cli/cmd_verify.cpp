@@ -5,10 +5,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "app/analysis/regression.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/scenario_runs.h"
-#include "app/trajectory/regression.h"
 
 namespace cot::cli {
 

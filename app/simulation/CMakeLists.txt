@@ -8,5 +8,5 @@ add_library(cotransport_simulation
 )
 target_link_libraries(cotransport_simulation
   PUBLIC cotransport_scenario cotransport_trajectory cotransport_controllers
-  PRIVATE cotransport_physics)
+  PRIVATE cotransport_analysis cotransport_theory cotransport_physics)
 cotransport_layer(cotransport_simulation)

@@ -2,11 +2,12 @@
 
 #include <cmath>
 
+#include "app/analysis/grip_loads.h"
+#include "app/analysis/measure.h"
 #include "app/common/json_node.h"
 #include "app/scenario/payload_surface.h"
 #include "app/simulation/robot_stack.h"
-#include "app/trajectory/loads.h"
-#include "app/trajectory/theory.h"
+#include "app/theory/law_theory.h"
 #include "physics/rigid_assembly.h"
 
 namespace cot {
@@ -155,31 +156,17 @@ LoadsModel grip_points(const Scenario& scenario) {
   return model;
 }
 
-GripLoads grip_loads(const Scenario& scenario, const MassProperties& mass, const LoadsModel& grips) {
+GripLoads grip_loads(const Scenario& scenario, const MassProperties& mass) {
   std::vector<Mat3> inertia;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
-  return GripLoads(scenario.robot_mass, std::move(inertia), grips.grip_points_P, mass.payload.com);
+  return GripLoads(scenario.robot_mass, std::move(inertia), grip_points(scenario), mass.payload.com);
 }
 
-// What the theory needs that the frames do not hold.
-// `in_force`: effects_in_force(scenario), empty for the ideal model.
-TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const std::vector<RobotStack>& robots,
-                     std::vector<std::string> in_force, LoadsModel loads) {
-  TeamModel model;
-  model.loads = std::move(loads);
-  const auto& pd = std::get<controllers::PdGains>(scenario.controller);
-  model.kp = pd.kp;
-  model.kd = pd.kd;
-  model.mass = mass.system.mass;
-  model.com = mass.system.com;
-  model.inertia = mass.system.inertia;
-  model.duration = scenario.simulation.duration;
-  if (scenario.sensing) {
-    model.force_noise = std::hypot(pd.kp * scenario.sensing->position_noise, pd.kd * scenario.sensing->velocity_noise);
-    model.control_lag = scenario.sensing->delay;
-  }
-  model.control_lag += static_cast<double>(scenario.control_period_steps()) * scenario.simulation.timestep;
-  if (in_force.empty()) return model;
+// What the step loop recorded of the effects in force (`in_force`:
+// effects_in_force(scenario)); empty for the ideal model.
+std::optional<EffectsSummary> effects_summary(const Scenario& scenario, const std::vector<RobotStack>& robots,
+                                              std::vector<std::string> in_force) {
+  if (in_force.empty()) return std::nullopt;
   EffectsSummary e;
   e.in_force = std::move(in_force);
   for (const auto& fault : scenario.faults) {
@@ -191,7 +178,23 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
     e.robots.push_back(
         {r.peak_B, r.updates ? static_cast<double>(r.clipped) / static_cast<double>(r.updates) : 0.0, r.impulse});
   }
-  model.effects = std::move(e);
+  return e;
+}
+
+// What a law's theory needs that the frames do not hold.
+TeamModel team_model(const Scenario& scenario, const MassProperties& mass) {
+  TeamModel model;
+  model.controller = scenario.controller;
+  model.mass = mass.system.mass;
+  model.com = mass.system.com;
+  model.inertia = mass.system.inertia;
+  model.duration = scenario.simulation.duration;
+  if (scenario.sensing) {
+    model.position_noise = scenario.sensing->position_noise;
+    model.velocity_noise = scenario.sensing->velocity_noise;
+    model.control_lag = scenario.sensing->delay;
+  }
+  model.control_lag += static_cast<double>(scenario.control_period_steps()) * scenario.simulation.timestep;
   return model;
 }
 
@@ -223,8 +226,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
 
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);
-  LoadsModel grips = grip_points(scenario);
-  const GripLoads loads = grip_loads(scenario, mass, grips);
+  const GripLoads loads = grip_loads(scenario, mass);
   std::vector<Vec3> x(n), f(n);
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
@@ -266,7 +268,8 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     body.step(dt);
   }
   tr.summary.steps = steps;
-  summarize(&tr, settle_rule, team_model(scenario, mass, robots, std::move(in_force), std::move(grips)));
+  measure(&tr, settle_rule, effects_summary(scenario, robots, std::move(in_force)), loads);
+  predict(team_model(scenario, mass), &tr);
   return tr;
 }
 

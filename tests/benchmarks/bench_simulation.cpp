@@ -30,9 +30,10 @@
 #include <string>
 #include <vector>
 
+#include "app/analysis/grip_loads.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/loads.h"
+#include "app/theory/steady_state.h"
 #include "app/trajectory/trajectory_json.h"
 #include "physics/rigid_assembly.h"
 
@@ -150,7 +151,7 @@ void loads_cost(const std::string& file, int repeat) {
     again.grip_forces = {};
     again.grip_moments = {};
     again.internal_force = {};
-    const cot::GripLoads grip(scenario.robot_mass, inertia, summary.grip_points, mass.payload.com);
+    const cot::GripLoads grip(scenario.robot_mass, inertia, model, mass.payload.com);
     for (std::size_t k = 0; k < run.frame_count(); ++k) {
       cot::physics::BodyState state;
       state.X_WP = run.payload_pose(k);
@@ -159,7 +160,8 @@ void loads_cost(const std::string& file, int repeat) {
       grip.record({state.X_WP, state.com_position(spec), acc.a_WC, acc.alpha_W, state.w_W}, run.robot_positions[k],
                   run.robot_forces[k], &again);
     }
-    cot::summarize_loads(again, model, inputs);
+    cot::LoadsSummary measured = cot::measure_loads(again, grip);
+    cot::predict_steady_state(again, inputs, &measured);
   });
   // Writing the file: the load columns are about as many numbers as the
   // robot columns. A trajectory without them is written as before loads.

@@ -1,6 +1,7 @@
 #pragma once
-// Regression checks of a finished run: against the theory and against the
-// scenario's own `expect` block.
+// Regression checks of a finished run: against the prediction its law's
+// theory put in the summary (if any) and against the scenario's own
+// `expect` block, which applies to every run whatever its controller.
 
 #include <nlohmann/json.hpp>
 #include <optional>

@@ -1,4 +1,4 @@
-#include "app/trajectory/theory.h"
+#include "app/theory/pd_theory.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -7,7 +7,10 @@
 #include <complex>
 #include <cstdio>
 
-#include "app/common/rotation.h"
+#include "app/analysis/grasp.h"
+#include "app/analysis/robot_states.h"
+#include "app/analysis/settling.h"
+#include "app/theory/steady_state.h"
 
 namespace cot {
 
@@ -25,49 +28,6 @@ double lyapunov_pd(double kp, std::size_t robot_count, const Vec3& sum_robot_off
                    const Vec3& com_velocity, const Vec3& angular_velocity_P, const Mat3& J_C) {
   return kp / (2.0 * static_cast<double>(robot_count)) * sum_robot_offsets.squaredNorm() +
          0.5 * mass * com_velocity.squaredNorm() + 0.5 * angular_velocity_P.dot(J_C * angular_velocity_P);
-}
-
-namespace {
-
-// Robots still pushing at frame k (all, for a run without effects).
-bool active_at(const Trajectory& tr, std::size_t k, std::size_t i) {
-  return tr.robot_states.empty() || tr.robot_states[k][i] == 0;
-}
-
-// The centroid of the robots active at frame k; empty when none is.
-std::optional<Vec3> active_centroid(const Trajectory& tr, std::size_t k) {
-  Vec3 sum = Vec3::Zero();
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < tr.robot_count(); ++i) {
-    if (!active_at(tr, k, i)) continue;
-    sum += tr.robot_positions[k][i];
-    ++count;
-  }
-  if (count == 0) return std::nullopt;
-  return sum / static_cast<double>(count);
-}
-
-}  // namespace
-
-Settling assess_settling(const Trajectory& tr, const SettleRule& rule) {
-  const std::size_t last = tr.frame_count() - 1;
-  const std::optional<Vec3> centroid = active_centroid(tr, last);
-  const bool at_rest = tr.payload_velocity[last].norm() <= rule.speed &&
-                       tr.payload_angular_velocity[last].norm() <= rule.angular_speed && centroid &&
-                       (*centroid - tr.target).norm() <= rule.centroid_error;
-  if (!at_rest) return {};
-
-  const Vec3& final_position = tr.payload_position[last];
-  const Eigen::Quaterniond& final_orientation = tr.payload_orientation[last];
-  std::size_t first_inside = last;
-  while (first_inside > 0) {
-    const std::size_t k = first_inside - 1;
-    const bool inside = (tr.payload_position[k] - final_position).norm() <= rule.position_band &&
-                        tr.payload_orientation[k].angularDistance(final_orientation) <= rule.angle_band;
-    if (!inside) break;
-    first_inside = k;
-  }
-  return {true, tr.t[first_inside]};
 }
 
 std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_P) {
@@ -88,48 +48,6 @@ std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_
             " robots lie on one line: rotation about that line is undamped (Q of Eq. 20 is only "
             "semidefinite); the payload may never settle"};
   return {};
-}
-
-Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, NoiseStatistics* stats) {
-  const std::size_t last = tr.frame_count() - 1;
-  const double end = tr.t[last];
-  const double start = end - kNoiseWindowShare * (end - tr.t.front());
-  std::size_t first = last;
-  while (first > 0 && tr.t[first - 1] >= start) --first;
-  const std::size_t count = last - first + 1;
-  const std::size_t middle = first + count / 2;
-
-  Vec3 mean = Vec3::Zero(), halves[2] = {Vec3::Zero(), Vec3::Zero()};
-  double angular_speed = 0.0;
-  Vec3 centroid = Vec3::Zero();
-  std::size_t centroid_frames = 0;
-  for (std::size_t k = first; k <= last; ++k) {
-    const Vec3 e = tr.payload_position[k] - tr.target;
-    const int h = k < middle ? 0 : 1;
-    mean += e;
-    halves[h] += e;
-    angular_speed += tr.payload_angular_velocity[k].norm();
-    if (const auto c = active_centroid(tr, k)) {
-      centroid += *c;
-      ++centroid_frames;
-    }
-  }
-  mean /= static_cast<double>(count);
-  Vec3 variance = Vec3::Zero();
-  for (std::size_t k = first; k <= last; ++k) variance += (tr.payload_position[k] - tr.target - mean).cwiseAbs2();
-  variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
-  *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt()};
-
-  if (count < 4 || centroid_frames == 0) return {};
-  const double n0 = static_cast<double>(middle - first), n1 = static_cast<double>(last + 1 - middle);
-  const bool steady = (halves[0] / n0 - halves[1] / n1).norm() <= rule.position_band &&
-                      angular_speed / static_cast<double>(count) <= kNoisyAngularSpeedFactor * rule.angular_speed &&
-                      (centroid / static_cast<double>(centroid_frames) - tr.target).norm() <= rule.position_band;
-  if (!steady) return {};
-  const double band = std::max(rule.position_band, 4.0 * stats->error_std.norm());
-  std::size_t first_inside = last;
-  while (first_inside > 0 && (tr.payload_position[first_inside - 1] - tr.target - mean).norm() <= band) --first_inside;
-  return {true, tr.t[first_inside]};
 }
 
 DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, double mass, const Mat3& J_C, double kp,
@@ -251,7 +169,7 @@ std::string prediction_text(const Trajectory& tr, const std::vector<std::size_t>
 
 // V (Eq. 16) of every frame from the recorded state, over the robots active
 // at that frame; null (NaN) once none is.
-std::vector<double> lyapunov_series(const Trajectory& tr, const TeamModel& model) {
+std::vector<double> lyapunov_series(const Trajectory& tr, const TeamModel& model, double kp) {
   std::vector<double> V(tr.frame_count());
   const Vec3 OC_P = model.com - tr.geometry.payload_com;
   for (std::size_t k = 0; k < tr.frame_count(); ++k) {
@@ -269,67 +187,47 @@ std::vector<double> lyapunov_series(const Trajectory& tr, const TeamModel& model
     const Eigen::Matrix3d R = tr.payload_orientation[k].toRotationMatrix();
     const Vec3& w_P = tr.payload_angular_velocity[k];
     const Vec3 v_C = tr.payload_velocity[k] + (R * w_P).cross(R * OC_P);
-    V[k] = lyapunov_pd(model.kp, count, offsets, model.mass, v_C, w_P, model.inertia);
+    V[k] = lyapunov_pd(kp, count, offsets, model.mass, v_C, w_P, model.inertia);
   }
   return V;
 }
 
-}  // namespace
+class PdTheory final : public LawTheory {
+ public:
+  void predict(const TeamModel& model, Trajectory* trajectory) const override;
+};
 
-void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
+void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
+  const auto& [kp, kd] = std::get<controllers::PdGains>(model.controller);
   Summary& s = tr->summary;
   const std::size_t last = tr->frame_count() - 1;
   const Eigen::Quaterniond& q = tr->payload_orientation[last];
   const TeamGeometry& g = tr->geometry;
-  tr->lyapunov = lyapunov_series(*tr, model);
+  tr->lyapunov = lyapunov_series(*tr, model, kp);
 
   // The theory counts the robots that still push: `off` ones drop out, and
   // a `stuck` one leaves no equilibrium to predict.
-  std::vector<std::size_t> active;
-  std::vector<std::size_t> stuck;
-  for (std::size_t i = 0; i < tr->robot_count(); ++i) {
-    if (active_at(*tr, last, i))
-      active.push_back(i);
-    else if (tr->robot_states[last][i] == static_cast<std::uint8_t>(RobotState::kStuck))
-      stuck.push_back(i);
-  }
+  const auto [active, stuck] = final_states(*tr);
   std::vector<Vec3> active_P;
   for (const auto i : active) active_P.push_back(g.robot_positions[i]);
 
-  s.final_error = tr->payload_position[last] - tr->target;
-  s.final_error_norm = s.final_error.norm();
   s.has_prediction = stuck.empty() && !active.empty();
   const std::vector<Vec3>& counted = s.has_prediction ? active_P : g.robot_positions;
   const Vec3 rho = rho_o(counted, g.payload_com);
   s.predicted_error = predicted_error(q, rho, counted.size());
   s.predicted_error_norm = rho.norm() / static_cast<double>(counted.size());
   s.rho_o = rho;
-  s.final_orientation = rpy_from_rotation(q.toRotationMatrix());
-  s.settle_rule = rule;
-  s.effects = model.effects;
-  const bool noisy = s.effects && std::find(s.effects->in_force.begin(), s.effects->in_force.end(), "sensing_noise") !=
-                                      s.effects->in_force.end();
+  const bool noisy = judged_noisy(s);
   if (s.effects) s.effects->prediction = prediction_text(*tr, active, stuck, noisy);
-
-  Settling settling;
-  if (noisy) {
-    NoiseStatistics statistics;
-    settling = assess_noisy_settling(*tr, rule, &statistics);
-    if (s.effects) s.effects->noise = statistics;
-  } else {
-    settling = assess_settling(*tr, rule);
-  }
-  s.settled = settling.settled;
-  s.settling_time = settling.time;
 
   s.warnings = team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
-  const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, model.kp);
+  const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, kp);
   for (const auto& b : binding) s.warnings.push_back(thrust_limit_warning(b, g));
   if (active.size() >= 2 && !degenerate) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
-    const DecayTimes decay = slowest_decay(from_C, q.toRotationMatrix(), model.mass, model.inertia, model.kp, model.kd);
+    const DecayTimes decay = slowest_decay(from_C, q.toRotationMatrix(), model.mass, model.inertia, kp, kd);
     for (const auto& [what, seconds] : {std::pair{"rotation", decay.rotation}, {"translation", decay.translation}}) {
       if (seconds <= model.duration) continue;
       s.warnings.push_back(std::string("slow to settle: the team's slowest ") + what + " mode decays with a time " +
@@ -338,11 +236,26 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
     }
   }
 
-  if (tr->grip_forces.empty()) return;
-  SteadyStateInputs inputs{model.kp, model.kd, active, stuck, {}, model.force_noise, model.control_lag, rule, noisy};
+  if (!s.loads) return;
+  SteadyStateInputs inputs{kp,
+                           kd,
+                           active,
+                           stuck,
+                           {},
+                           std::hypot(kp * model.position_noise, kd * model.velocity_noise),
+                           model.control_lag,
+                           s.settle_rule,
+                           noisy};
   for (const auto& b : binding)
     if (inputs.binding.empty() || inputs.binding.back() != b.robot) inputs.binding.push_back(b.robot);
-  s.loads = summarize_loads(*tr, model.loads, inputs);
+  predict_steady_state(*tr, inputs, &*s.loads);
+}
+
+}  // namespace
+
+const LawTheory& pd_theory() {
+  static const PdTheory theory;
+  return theory;
 }
 
 }  // namespace cot

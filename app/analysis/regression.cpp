@@ -1,10 +1,11 @@
-#include "app/trajectory/regression.h"
+#include "app/analysis/regression.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "app/trajectory/loads.h"
+#include "app/analysis/grip_loads.h"
+#include "app/analysis/settling.h"
 
 namespace cot {
 
@@ -71,7 +72,7 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
   const bool expects_unsettled = expect && expect->settled == false;
   // With sensing noise there is no exact equilibrium, and with a stuck robot
   // (or none active) no prediction: only the scenario's own `expect` applies.
-  const bool noisy = s.effects && s.effects->noise;
+  const bool noisy = judged_noisy(s);
   if (s.has_prediction && !noisy && !expects_unsettled) {
     const double diff = std::abs(s.final_error_norm - s.predicted_error_norm);
     Check theory{"theory",        s.settled && diff <= theory_tolerance, "", s.final_error_norm, s.predicted_error_norm,
