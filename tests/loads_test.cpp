@@ -295,9 +295,10 @@ TEST(GripLoads, TwoRobotsPullingApartSqueezeWithAllTheirForce) {
   EXPECT_EQ(loads.grasp_rank, 5);  // two grip points are on one line
 }
 
-TEST(GripLoads, GraspMatrixOfThreeRobotsByHand) {
+TEST(GripLoads, GraspOfThreeRobotsAgainstItsMatrixByHand) {
   // Grip points on the three axes, O at (0, 0, 1): r_1 = (1, 0, −1),
-  // r_2 = (0, 2, −1), r_3 = (0, 0, 2). Column block i is [I; [r_i]×].
+  // r_2 = (0, 2, −1), r_3 = (0, 0, 2). Column block i of G is [I; [r_i]×];
+  // Grasp never forms G, so it is checked against this one.
   const Grasp grasp({{1, 0, 0}, {0, 2, 0}, {0, 0, 3}}, {0, 0, 1});
   Eigen::MatrixXd expected(6, 9);
   // clang-format off
@@ -308,7 +309,6 @@ TEST(GripLoads, GraspMatrixOfThreeRobotsByHand) {
               -1, 0, -1, -1, 0, 0,  2, 0, 0,
               0, 1, 0,   -2, 0, 0,  0, 0, 0;
   // clang-format on
-  EXPECT_EQ(grasp.matrix(), expected);
   EXPECT_EQ(grasp.rank(), 6);
   EXPECT_EQ(grasp.case_text(), "full rank");
   // The internal part against the pseudo-inverse by another method (complete

@@ -2,18 +2,9 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cmath>
 
 namespace cot {
-
-namespace {
-
-Eigen::Matrix3d cross_matrix(const Vec3& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
-}  // namespace
 
 Eigen::VectorXd stacked_in_P(const Eigen::Matrix3d& R_WP, const std::vector<Vec3>& forces_W) {
   Eigen::VectorXd out(3 * static_cast<Eigen::Index>(forces_W.size()));
@@ -23,26 +14,39 @@ Eigen::VectorXd stacked_in_P(const Eigen::Matrix3d& R_WP, const std::vector<Vec3
 }
 
 Grasp::Grasp(const std::vector<Vec3>& grip_points_P, const Vec3& payload_com_P) {
-  const auto n = static_cast<Eigen::Index>(grip_points_P.size());
-  G_ = Eigen::MatrixXd::Zero(6, 3 * n);
-  double extent = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Vec3 r = grip_points_P[i] - payload_com_P;
-    G_.block<3, 3>(0, 3 * i).setIdentity();
-    G_.block<3, 3>(3, 3 * i) = cross_matrix(r);
-    extent = std::max(extent, r.norm());
+  const std::size_t n = grip_points_P.size();
+  Vec3 centroid = Vec3::Zero();
+  double extent = 0.0;  // max |g_i − O|
+  for (const auto& g : grip_points_P) {
+    centroid += g;
+    extent = std::max(extent, (g - payload_com_P).norm());
   }
-  // Scaling rows keeps G's row space, so G⁺G (the projector onto it) is the
-  // same; it only makes the rank threshold independent of the unit of length.
-  Eigen::MatrixXd scaled = G_;
-  if (extent > 0.0) scaled.bottomRows(3) /= extent;
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinV);
-  const Eigen::VectorXd& sigma = svd.singularValues();
-  const double largest = sigma.size() ? sigma(0) : 0.0;
-  rank_ = 0;
-  while (rank_ < sigma.size() && sigma(rank_) > kGraspRankThreshold * largest) ++rank_;
-  const Eigen::MatrixXd V = svd.matrixV().leftCols(rank_);
-  internal_projector_ = Eigen::MatrixXd::Identity(3 * n, 3 * n) - V * V.transpose();
+  centroid /= static_cast<double>(std::max<std::size_t>(n, 1));
+  Eigen::Matrix<double, 3, Eigen::Dynamic> spread(3, static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    offsets_.push_back(grip_points_P[i] - centroid);
+    spread.col(static_cast<Eigen::Index>(i)) = offsets_.back();
+  }
+  // The spread's singular values σ_k (left singular vectors u_k) give M's
+  // eigenpairs: M·u_k = (Σ_j σ_j² − σ_k²)·u_k, the sum of the other two σ²,
+  // with no cancellation. G's singular values are √N (three times) and
+  // those of M^½ over the moment rows' scale, so the threshold is relative
+  // to √N·extent. The spread's rank is 0 (one point), 1 (one line) or more.
+  const Eigen::JacobiSVD<Eigen::Matrix<double, 3, Eigen::Dynamic>> svd(spread, Eigen::ComputeFullU);
+  const Eigen::VectorXd& sigma = svd.singularValues();  // min(3, N) of them
+  const double threshold = kGraspRankThreshold * std::sqrt(static_cast<double>(n)) * extent;
+  int spread_rank = 0;
+  while (spread_rank < sigma.size() && sigma(spread_rank) > threshold) ++spread_rank;
+  // Singular values under the threshold count as zero, in M⁺ as in the rank.
+  Vec3 kept = Vec3::Zero();
+  for (int k = 0; k < spread_rank; ++k) kept(k) = sigma(k) * sigma(k);
+  const double total = kept.sum();
+  for (int k = 0; k < 3; ++k) {
+    const double eigenvalue = total - kept(k);
+    if (eigenvalue > 0.0 && spread_rank > 0)
+      M_pinv_ += svd.matrixU().col(k) * svd.matrixU().col(k).transpose() / eigenvalue;
+  }
+  rank_ = spread_rank >= 2 ? 6 : spread_rank == 1 ? 5 : 3;
   if (rank_ == 6)
     case_ = "full rank";
   else if (n == 1)
@@ -54,6 +58,20 @@ Grasp::Grasp(const std::vector<Vec3>& grip_points_P, const Vec3& payload_com_P) 
             std::to_string(rank_) + ")";
 }
 
-Eigen::VectorXd Grasp::internal(const Eigen::VectorXd& forces_P) const { return internal_projector_ * forces_P; }
+Eigen::VectorXd Grasp::internal(const Eigen::VectorXd& forces_P) const {
+  const auto n = static_cast<Eigen::Index>(offsets_.size());
+  Vec3 mean = Vec3::Zero(), moment = Vec3::Zero();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 f = forces_P.segment<3>(3 * i);
+    mean += f;
+    moment += offsets_[i].cross(f);
+  }
+  mean /= static_cast<double>(std::max<Eigen::Index>(n, 1));
+  const Vec3 omega = M_pinv_ * moment;
+  Eigen::VectorXd out(3 * n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    out.segment<3>(3 * i) = forces_P.segment<3>(3 * i) - mean - omega.cross(offsets_[i]);
+  return out;
+}
 
 }  // namespace cot
