@@ -2,28 +2,31 @@
 
 #include <sstream>
 
-#include "controllers/pd_controller.h"
+#include "controllers/registry.h"
 
 namespace cot::controllers {
 
-namespace {
-template <class... Ts>
-struct Overloaded : Ts... {
-  using Ts::operator()...;
-};
-template <class... Ts>
-Overloaded(Ts...) -> Overloaded<Ts...>;
-}  // namespace
+double ControllerConfig::gain(std::string_view name) const {
+  for (const auto& [key, value] : gains)
+    if (key == name) return value;
+  throw std::out_of_range("controller type \"" + type + "\" has no gain \"" + std::string(name) + "\"");
+}
 
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
-  return std::visit(
-      Overloaded{[](const PdGains& g) -> std::unique_ptr<Controller> { return std::make_unique<PdController>(g); }},
-      config);
+  const ControllerType* type = find_controller_type(config.type);
+  if (!type)
+    throw std::invalid_argument("unknown controller type \"" + config.type + "\": must be " + controller_type_names());
+  return type->make(config);
 }
 
 std::string describe(const ControllerConfig& config) {
   std::ostringstream out;
-  std::visit(Overloaded{[&](const PdGains& g) { out << "pd (kp=" << g.kp << ", kd=" << g.kd << ")"; }}, config);
+  out << config.type;
+  if (config.gains.empty()) return out.str();
+  out << " (";
+  for (std::size_t i = 0; i < config.gains.size(); ++i)
+    out << (i ? ", " : "") << config.gains[i].first << "=" << config.gains[i].second;
+  out << ")";
   return out.str();
 }
 

@@ -16,10 +16,15 @@ PdController::PdController(PdGains gains) : gains_(gains) {
   check("kd", gains.kd);
 }
 
-Force PdController::compute(const RobotSensing& s) {
-  Force u{};
-  for (int k = 0; k < 3; ++k) u[k] = -gains_.kd * s.velocity[k] - gains_.kp * (s.position[k] - s.target[k]);
+Command PdController::compute(const Sensing& s) {
+  Command u{};
+  for (int k = 0; k < 3; ++k)
+    u.force[k] = -gains_.kd * s.velocity[k] - gains_.kp * (s.position[k] - s.target_position[k]);
   return u;
+}
+
+std::unique_ptr<Controller> make_pd_controller(const ControllerConfig& config) {
+  return std::make_unique<PdController>(PdGains{config.gain("kp"), config.gain("kd")});
 }
 
 }  // namespace cot::controllers

@@ -123,7 +123,7 @@ TEST_F(CampaignTest, TrialsArePureFunctionsOfPlanCellAndTrial) {
   EXPECT_EQ(a.fields, b.fields);
   EXPECT_NE(a.fields, other.fields);
   EXPECT_EQ(a.scenario.name, "small-c1-t3");
-  EXPECT_EQ(std::get<cot::controllers::PdGains>(a.scenario.controller).kp, 0.5);  // cell 1: the second kp
+  EXPECT_EQ(a.scenario.controller.gain("kp"), 0.5);  // cell 1: the second kp
   // Draws stay within their ranges.
   for (int i = 0; i < 3; ++i) {
     EXPECT_GE(a.scenario.payload.position[i], i < 2 ? 1.0 : 0.0);

@@ -9,6 +9,7 @@
 
 #include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 
@@ -48,14 +49,14 @@ const char* kShipped[] = {"paper-1-cylinder-4-symmetric", "paper-2-box-4-asymmet
 // order).
 class ConstantForce : public controllers::Controller {
  public:
-  explicit ConstantForce(controllers::Force f) : f_(f) {}
-  controllers::Force compute(const controllers::RobotSensing&) override { return f_; }
+  explicit ConstantForce(const std::array<double, 3>& f) : u_{{f[0], f[1], f[2]}, {0.0, 0.0, 0.0}} {}
+  controllers::Command compute(const controllers::Sensing&) override { return u_; }
 
  private:
-  controllers::Force f_;
+  controllers::Command u_;
 };
 
-ControllerFactory constant_forces(std::vector<controllers::Force> forces) {
+ControllerFactory constant_forces(std::vector<std::array<double, 3>> forces) {
   auto next = std::make_shared<std::size_t>(0);
   return [forces, next](const controllers::ControllerConfig&) {
     return std::make_unique<ConstantForce>(forces.at((*next)++));
@@ -212,7 +213,7 @@ TEST(GripLoads, SteadyStateGripForcesOnEveryShippedScenario) {
     const bool predicted = loads.steady_state.rfind("none", 0) != 0;
     ASSERT_EQ(predicted, loads.robots[0].predicted_grip_force.has_value()) << loads.steady_state;
     if (!predicted) continue;
-    const double kp = std::get<controllers::PdGains>(r.scenario.controller).kp;
+    const double kp = r.scenario.controller.gain("kp");
     const auto active = [&](std::size_t i) { return tr.robot_states.empty() || tr.robot_states[last][i] == 0; };
     Vec3 centroid = Vec3::Zero();
     double count = 0.0;

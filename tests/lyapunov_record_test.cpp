@@ -31,7 +31,7 @@ TEST(LyapunovRecord, VMatchesTheEnergySummedBodyByBody) {
   const Vec3 size = std::get<BoxShape>(s.payload.shape).size;
   const Vec3 sq = size.cwiseProduct(size);
   const Mat3 I_O = s.payload.mass / 12.0 * Vec3(sq.y() + sq.z(), sq.x() + sq.z(), sq.x() + sq.y()).asDiagonal();
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   const double n = static_cast<double>(s.robots.size());
 
   ASSERT_GT(tr.frame_count(), 10u);
@@ -49,7 +49,7 @@ TEST(LyapunovRecord, VMatchesTheEnergySummedBodyByBody) {
       kinetic += 0.5 * s.robot_mass * (v_O + w_W.cross(x - O)).squaredNorm();
       offsets += x - s.target;
     }
-    const double expected = pd.kp / (2.0 * n) * offsets.squaredNorm() + kinetic;
+    const double expected = kp / (2.0 * n) * offsets.squaredNorm() + kinetic;
     EXPECT_NEAR(tr.lyapunov[k], expected, kRelativeTolerance * expected) << "frame " << k << ", t = " << tr.t[k];
 
     // What V's rotational term is at this frame: ½ωᵀJω = kinetic − ½·M·|v_C|².

@@ -14,6 +14,7 @@
 #include "app/trajectory/theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "controllers/pd_controller.h"
+#include "recording_controller.h"
 #include "test_support.h"
 
 namespace cot {
@@ -157,37 +158,14 @@ TEST(RobotEffects, NeutralSettingsChangeNothing) {
   EXPECT_EQ(limited.trajectory.summary.effects->robots[0].clipped_share, 0.0);
 }
 
-// A controller that records what it was given and when.
-struct Recorder {
-  std::vector<controllers::RobotSensing> seen;
-};
-
-class RecordingController final : public controllers::Controller {
- public:
-  RecordingController(Recorder* recorder, controllers::PdGains gains) : recorder_(recorder), pd_(gains) {}
-  controllers::Force compute(const controllers::RobotSensing& s) override {
-    recorder_->seen.push_back(s);
-    return pd_.compute(s);
-  }
-
- private:
-  Recorder* recorder_;
-  controllers::PdController pd_;
-};
-
 struct RecordedRun {
   EffectsRun run;
-  std::vector<std::unique_ptr<Recorder>> recorders;
+  std::vector<std::unique_ptr<test::Recorder>> recorders;
 };
 
 RecordedRun run_recorded(const json& doc) {
   RecordedRun out;
-  auto* recorders = &out.recorders;
-  const ControllerFactory factory = [recorders](const controllers::ControllerConfig& config) {
-    recorders->push_back(std::make_unique<Recorder>());
-    return std::make_unique<RecordingController>(recorders->back().get(), std::get<controllers::PdGains>(config));
-  };
-  out.run = run(doc, factory);
+  out.run = run(doc, test::recording_factory(&out.recorders));
   return out;
 }
 
@@ -250,7 +228,6 @@ TEST(RobotEffects, DelayedSensingIsTheStateFromDelayAgo) {
   doc["robot"]["sensing"] = {{"delay", 0.1}};  // 50 steps
   const RecordedRun rec = run_recorded(doc);
   const Trajectory& tr = rec.run.trajectory;
-  const Vec3 OC_P = rec.run.mass.system.com - rec.run.mass.payload.com;
   for (std::size_t i = 0; i < rec.recorders.size(); ++i) {
     const auto& seen = rec.recorders[i]->seen;
     for (std::size_t c = 0; c < seen.size(); ++c) {
@@ -265,9 +242,19 @@ TEST(RobotEffects, DelayedSensingIsTheStateFromDelayAgo) {
       const Vec3 v(seen[c].velocity[0], seen[c].velocity[1], seen[c].velocity[2]);
       ASSERT_LT((v - v_expected).norm(), 1e-12) << "robot " << i << " update " << c;
       EXPECT_EQ(seen[c].time, static_cast<double>(step) * 0.002);  // sensed now, of then
+      // Its own attitude R_WP·R_PB and angular velocity are delayed alike (and
+      // not noisy); its attitude at t = 0 is not delayed. 1e-12: the rounding
+      // of a matrix-to-quaternion conversion.
+      const Eigen::Quaterniond R_PB = tr.geometry.robot_orientations[i];
+      const auto quaternion = [](const double q[4]) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); };
+      const Mat3 R_WB_then = (tr.payload_orientation[then] * R_PB).toRotationMatrix();
+      const Mat3 R_WB_0 = (tr.payload_orientation[0] * R_PB).toRotationMatrix();
+      ASSERT_LT((quaternion(seen[c].orientation).toRotationMatrix() - R_WB_then).norm(), 1e-12);
+      ASSERT_LT((quaternion(seen[c].initial_orientation).toRotationMatrix() - R_WB_0).norm(), 1e-12);
+      const Vec3 w(seen[c].angular_velocity[0], seen[c].angular_velocity[1], seen[c].angular_velocity[2]);
+      ASSERT_LT((w - w_W).norm(), 1e-12) << "robot " << i << " update " << c;
     }
   }
-  (void)OC_P;
 }
 
 json noisy_box(std::uint64_t seed) {
@@ -297,7 +284,7 @@ TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
   const int updates = 20000;
   double sums[2] = {0, 0}, squares[2] = {0, 0}, cross = 0;
   for (int k = 0; k < updates; ++k) {
-    sensor.observe(x, v);
+    sensor.observe(x, v, Mat3::Identity(), Vec3::Zero());
     const auto s = sensor.sense(0.0, Vec3::Zero());
     for (int a = 0; a < 3; ++a) {
       const double p = s.position[a] - x[a], q = s.velocity[a] - v[a];

@@ -63,9 +63,9 @@ TEST_F(ScenarioFileTest, LoadsTheSpecExampleWithDefaults) {
   EXPECT_DOUBLE_EQ(s.simulation.timestep, 1.0 / 240.0);
   EXPECT_DOUBLE_EQ(s.simulation.output_rate, 30.0);
   EXPECT_TRUE(test::near(s.payload.velocity, Vec3::Zero(), 0.0));
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
-  EXPECT_DOUBLE_EQ(pd.kp, 0.5);
-  EXPECT_DOUBLE_EQ(pd.kd, 5.0);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
+  EXPECT_DOUBLE_EQ(kp, 0.5);
+  EXPECT_DOUBLE_EQ(kd, 5.0);
   EXPECT_FALSE(s.expect);
 }
 

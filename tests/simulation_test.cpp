@@ -114,9 +114,9 @@ struct PathDeviation {
 // With `effects`, the reference models the scenario's robot effects too.
 PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::ReferenceEffects>& effects = {}) {
   const Scenario& s = r.scenario;
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   test::ReferenceTeam team{
-      r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com, pd.kp, pd.kd, s.target};
+      r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com, kp, kd, s.target};
   for (const auto& robot : s.robots) team.r.push_back(robot.position - r.mass.system.com);
 
   test::ReferenceState start;

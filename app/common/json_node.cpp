@@ -158,11 +158,15 @@ void JsonNode::fail(const std::string& problem) const {
 }
 
 void JsonNode::expect_object(std::initializer_list<const char*> allowed) const {
+  expect_object(std::vector<std::string>(allowed.begin(), allowed.end()));
+}
+
+void JsonNode::expect_object(const std::vector<std::string>& allowed) const {
   if (!value_.is_object()) fail("must be an object");
   for (const auto& item : value_.items()) {
-    if (std::none_of(allowed.begin(), allowed.end(), [&](const char* k) { return item.key() == k; })) {
+    if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end()) {
       std::string list;
-      for (const char* k : allowed) list += std::string(list.empty() ? "" : ", ") + k;
+      for (const auto& k : allowed) list += (list.empty() ? "" : ", ") + k;
       throw InputError(file_ + ": " + child_path(item.key()) + ": unknown key (allowed here: " + list + ")");
     }
   }

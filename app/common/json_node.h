@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cot {
 
@@ -49,6 +50,7 @@ class JsonNode {
 
   // Must be an object whose keys are all in `allowed`.
   void expect_object(std::initializer_list<const char*> allowed) const;
+  void expect_object(const std::vector<std::string>& allowed) const;
   std::optional<JsonNode> find(const char* key) const;
   JsonNode at(const char* key) const;  // a missing key is an error
 

@@ -8,6 +8,7 @@
 #include "app/common/run_name.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
+#include "controllers/registry.h"
 
 namespace cot {
 
@@ -251,10 +252,17 @@ class Loader {
 
   static controllers::ControllerConfig parse_controller(const JsonNode& node) {
     if (!node.value().is_object()) node.fail("must be an object");
-    const JsonNode type = node.at("type");
-    if (type.string() != "pd") type.fail("must be \"pd\"");
-    node.expect_object({"type", "kp", "kd", "rate"});
-    return controllers::PdGains{node.at("kp").positive_at_most(kMaxGain), node.at("kd").positive_at_most(kMaxGain)};
+    const JsonNode type_node = node.at("type");
+    const controllers::ControllerType* type = controllers::find_controller_type(type_node.string());
+    if (!type) type_node.fail("must be " + controllers::controller_type_names());
+    std::vector<std::string> keys = {"type"};
+    keys.insert(keys.end(), type->gains.begin(), type->gains.end());
+    keys.emplace_back("rate");
+    node.expect_object(keys);
+    controllers::ControllerConfig config{std::string(type->name), {}};
+    for (std::string_view gain : type->gains)
+      config.gains.emplace_back(gain, node.at(std::string(gain).c_str()).positive_at_most(kMaxGain));
+    return config;
   }
 
   static RobotInertia parse_robot_inertia(const JsonNode& node) {
@@ -451,8 +459,8 @@ ordered_json scenario_to_json(const Scenario& s) {
                         {"velocity_noise", s.sensing->velocity_noise},
                         {"delay", s.sensing->delay},
                         {"seed", s.sensing->seed}};
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
-  ordered_json controller = {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}};
+  ordered_json controller = {{"type", s.controller.type}};
+  for (const auto& [gain, value] : s.controller.gains) controller[gain] = value;
   if (s.control_rate) controller["rate"] = *s.control_rate;
   ordered_json out = {{"format", kScenarioFormat},
                       {"name", s.name},

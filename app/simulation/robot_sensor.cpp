@@ -8,8 +8,25 @@ RobotSensor::RobotSensor(const SensingSpec& spec, long long delay_steps, std::si
       velocity_sigma_(spec.velocity_noise),
       random_({spec.seed, robot_index}) {}
 
-void RobotSensor::observe(const Vec3& position, const Vec3& velocity) {
-  history_[next_] = {position, velocity};
+namespace {
+
+void put(const Vec3& v, double out[3]) {
+  for (int k = 0; k < 3; ++k) out[k] = v[k];
+}
+
+// w, x, y, z: the order of the plug-in interface.
+void put(const Eigen::Quaterniond& q, double out[4]) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
+}
+
+}  // namespace
+
+void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega) {
+  if (!initial_attitude_) initial_attitude_ = Eigen::Quaterniond(R_WB).normalized();
+  history_[next_] = {position, velocity, R_WB, omega};
   // Counted, not taken modulo the ring's size: a division per robot and step
   // was a tenth of the loop's overhead.
   if (++next_ == history_.size()) {
@@ -18,18 +35,22 @@ void RobotSensor::observe(const Vec3& position, const Vec3& velocity) {
   }
 }
 
-controllers::RobotSensing RobotSensor::sense(double time, const Vec3& target) {
+controllers::Sensing RobotSensor::sense(double time, const Vec3& target) {
   // The ring holds the last delay + 1 states; once full, the oldest (the
   // state from `delay` ago) is the slot written next. Before t = delay it
   // has not wrapped, and slot 0 still holds the initial state.
   const Sample& s = history_[wrapped_ ? next_ : 0];
   const Vec3 position = noisy(s.position, position_sigma_);
   const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
-  controllers::RobotSensing sensing;
+  controllers::Sensing sensing{};
   sensing.time = time;
-  sensing.position = {position.x(), position.y(), position.z()};
-  sensing.velocity = {velocity.x(), velocity.y(), velocity.z()};
-  sensing.target = {target.x(), target.y(), target.z()};
+  put(position, sensing.position);
+  put(velocity, sensing.velocity);
+  put(Eigen::Quaterniond(s.R_WB).normalized(), sensing.orientation);
+  put(s.omega, sensing.angular_velocity);
+  put(*initial_attitude_, sensing.initial_orientation);
+  put(target, sensing.target_position);
+  put(Eigen::Quaterniond::Identity(), sensing.target_rotation);
   return sensing;
 }
 

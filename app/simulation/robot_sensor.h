@@ -1,10 +1,13 @@
 #pragma once
 // Stage 1 of a robot's stack: what robot i senses of itself. The true state
-// goes through a delay line (the state from `delay` ago; the initial state
-// before t = delay) and gets white Gaussian noise, drawn afresh at each
-// control update from the robot's own stream (seed, robot index).
+// (position, velocity, attitude, angular velocity) goes through a delay line
+// (the state from `delay` ago; the initial state before t = delay); position
+// and velocity get white Gaussian noise, drawn afresh at each control update
+// from the robot's own stream (seed, robot index). The attitude at t = 0 is
+// known exactly: it is where the robot was put.
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "app/common/random.h"
@@ -18,21 +21,26 @@ class RobotSensor {
   // `delay_steps`: the delay as a whole number of physics steps.
   RobotSensor(const SensingSpec& spec, long long delay_steps, std::size_t robot_index);
 
-  // Every physics step, first: the robot's true position and velocity (world).
-  void observe(const Vec3& position, const Vec3& velocity);
-  // At a control update, after this step's observe(): what the controller gets.
-  controllers::RobotSensing sense(double time, const Vec3& target);
+  // Every physics step, first: the robot's true state, all in the world frame
+  // (R_WB its attitude, omega its angular velocity).
+  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega);
+  // At a control update, after this step's observe(): what the controller
+  // gets, with a fixed `target` as the reference (at rest, no rotation).
+  controllers::Sensing sense(double time, const Vec3& target);
 
  private:
   struct Sample {
     Vec3 position;
     Vec3 velocity;
+    Mat3 R_WB;
+    Vec3 omega;
   };
   Vec3 noisy(const Vec3& value, double sigma);
 
   std::vector<Sample> history_;  // ring of the last delay_steps + 1 states
   std::size_t next_ = 0;         // the slot observe() writes next
   bool wrapped_ = false;         // every slot has been written
+  std::optional<Eigen::Quaterniond> initial_attitude_;
   double position_sigma_;
   double velocity_sigma_;
   Random random_;

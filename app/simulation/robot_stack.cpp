@@ -22,8 +22,8 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       actuator_(scenario.thrust_limit, fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
-  const controllers::Force u = controller_->compute(sensor_.sense(time, target));
-  commanded_W_ = Vec3(u[0], u[1], u[2]);
+  const controllers::Command u = controller_->compute(sensor_.sense(time, target));
+  commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
   if (turned_)
     actuator_.update(time, commanded_W_, R_WP * R_PB_);
   else

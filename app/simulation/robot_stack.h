@@ -1,6 +1,6 @@
 #pragma once
 // One robot as the step loop sees it, built per robot index:
-//   sensing (delay, noise) → controller (sees only its RobotSensing) →
+//   sensing (delay, noise) → controller (sees only its Sensing) →
 //   actuator (robot frame, clipping, zero-order hold, faults).
 // The stack also keeps the robot's thrust record (peaks, clipping, impulse).
 
@@ -28,8 +28,11 @@ class RobotStack {
   RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
              long long delay_steps, bool keep_record);
 
-  // Every physics step, first: the robot's true state (world frame).
-  void observe(const Vec3& position, const Vec3& velocity) { sensor_.observe(position, velocity); }
+  // Every physics step, first: the robot's true state (world frame), with
+  // the payload's attitude R_WP and angular velocity omega.
+  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Vec3& omega) {
+    sensor_.observe(position, velocity, turned_ ? Mat3(R_WP * R_PB_) : R_WP, omega);
+  }
   // A control update at `time`, with the payload's attitude R_WP now.
   void control(double time, const Vec3& target, const Mat3& R_WP);
   // The world force for the step of length `dt` that starts now (dt = 0 for

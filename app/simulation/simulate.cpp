@@ -167,15 +167,15 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
                      std::vector<std::string> in_force, LoadsModel loads) {
   TeamModel model;
   model.loads = std::move(loads);
-  const auto& pd = std::get<controllers::PdGains>(scenario.controller);
-  model.kp = pd.kp;
-  model.kd = pd.kd;
+  model.kp = scenario.controller.gain("kp");
+  model.kd = scenario.controller.gain("kd");
   model.mass = mass.system.mass;
   model.com = mass.system.com;
   model.inertia = mass.system.inertia;
   model.duration = scenario.simulation.duration;
   if (scenario.sensing) {
-    model.force_noise = std::hypot(pd.kp * scenario.sensing->position_noise, pd.kd * scenario.sensing->velocity_noise);
+    model.force_noise =
+        std::hypot(model.kp * scenario.sensing->position_noise, model.kd * scenario.sensing->velocity_noise);
     model.control_lag = scenario.sensing->delay;
   }
   model.control_lag += static_cast<double>(scenario.control_period_steps()) * scenario.simulation.timestep;
@@ -237,7 +237,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     const Eigen::Matrix3d R = state.X_WP.linear();
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = state.X_WP * scenario.robots[i].position;
-      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]));
+      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]), R, state.w_W);
     }
     if (step % period == 0)
       for (auto& robot : robots) robot.control(t, scenario.target, R);

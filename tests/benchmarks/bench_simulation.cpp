@@ -79,7 +79,7 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
   body.setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body.forceActivationState(DISABLE_DEACTIVATION);
   world.addRigidBody(&body);
-  const auto& pd = std::get<cot::controllers::PdGains>(s.controller);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   const btVector3 target(s.target.x(), s.target.y(), s.target.z());
   const double dt = s.simulation.timestep;
   for (long long n = 0; n < steps; ++n) {
@@ -87,7 +87,7 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
     for (const auto& ri : r) {
       const btVector3 arm = X.getBasis() * ri;
       const btVector3 v = body.getLinearVelocity() + body.getAngularVelocity().cross(arm);
-      body.applyForce(-pd.kd * v - pd.kp * (X.getOrigin() + arm - target), arm);
+      body.applyForce(-kd * v - kp * (X.getOrigin() + arm - target), arm);
     }
     world.stepSimulation(dt, 0, dt);
   }
@@ -138,10 +138,10 @@ void loads_cost(const std::string& file, int repeat) {
   std::vector<cot::Mat3> inertia;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
   const cot::LoadsModel model{summary.grip_points, summary.grip_point_sources};
-  const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+  const double kp = scenario.controller.gain("kp"), kd = scenario.controller.gain("kd");
   cot::SteadyStateInputs inputs;
-  inputs.kp = pd.kp;
-  inputs.kd = pd.kd;
+  inputs.kp = kp;
+  inputs.kd = kd;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inputs.active.push_back(i);
 
   cot::Trajectory again = run;
@@ -241,12 +241,12 @@ int main(int argc, char** argv) {
       cot::physics::BodyState start;
       start.X_WP.translation() = scenario.payload.position;
       cot::physics::RigidAssembly body(spec, start);
-      const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+      const double kp = scenario.controller.gain("kp"), kd = scenario.controller.gain("kd");
       for (long long n = 0; n < steps; ++n) {
         const auto state = body.state();
         for (const auto& robot : scenario.robots) {
           const Vec3 x = state.X_WP * robot.position;
-          body.apply_force(-pd.kd * state.point_velocity(spec, x) - pd.kp * (x - scenario.target), x);
+          body.apply_force(-kd * state.point_velocity(spec, x) - kp * (x - scenario.target), x);
         }
         body.step(scenario.simulation.timestep);
       }
