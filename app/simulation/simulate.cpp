@@ -239,7 +239,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     const Eigen::Matrix3d R = state.X_WP.linear();
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = state.X_WP * scenario.robots[i].position;
-      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]));
+      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]), R, state.w_W);
     }
     if (step % period == 0)
       for (auto& robot : robots) robot.control(t, scenario.target, R);

@@ -2,20 +2,10 @@
 
 #include <string>
 #include <utility>
-#include <variant>
 
 #include "app/theory/pd_theory.h"
 
 namespace cot {
-
-namespace {
-
-// The type names of the scenario format (docs/scenario-format.md).
-std::string controller_type(const controllers::ControllerConfig& config) {
-  return std::visit([](const controllers::PdGains&) { return std::string("pd"); }, config);
-}
-
-}  // namespace
 
 const LawTheory* theory_for(std::string_view controller_type) {
   static const std::pair<std::string_view, const LawTheory*> kTheories[] = {{"pd", &pd_theory()}};
@@ -25,7 +15,7 @@ const LawTheory* theory_for(std::string_view controller_type) {
 }
 
 void predict(const TeamModel& model, Trajectory* tr) {
-  const std::string type = controller_type(model.controller);
+  const std::string& type = model.controller.type;
   if (const LawTheory* theory = theory_for(type)) {
     theory->predict(model, tr);
     return;
