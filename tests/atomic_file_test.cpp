@@ -68,6 +68,14 @@ TEST_F(AtomicFileTest, TextInPiecesIsWrittenWholeOrNotAtAll) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);  // p.json alone
 }
 
+TEST_F(AtomicFileTest, AnExclusiveWriteCreatesTheFileOnceAndLeavesNoTemporary) {
+  EXPECT_TRUE(write_text_exclusively(dir_ / "state.json", "first"));
+  EXPECT_FALSE(write_text_exclusively(dir_ / "state.json", "second"));
+  std::ifstream in(dir_ / "state.json");
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "first");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
 TEST_F(AtomicFileTest, TemporaryKeepsTheExtensionAndIsHidden) {
   const fs::path t = create_temporary_for(dir_ / "run.mp4");
   EXPECT_EQ(t.parent_path(), dir_);

@@ -2,8 +2,11 @@
 // functions, and the command line end to end: the same bytes for any split
 // into jobs and shards, resumption, missing shards, changed and bad plans.
 
+#include "app/campaign/campaign.h"
+
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -131,6 +134,335 @@ TEST_F(CampaignTest, TrialsArePureFunctionsOfPlanCellAndTrial) {
   }
 }
 
+// Trial t of two cells draws differently, and each key's first draw is the
+// one docs/campaign-format.md pins: Random({seed, cell, trial, j}) for the
+// key's place j among the random keys.
+TEST_F(CampaignTest, EachDrawComesFromTheStreamOfItsSeedCellTrialAndKey) {
+  const cot::campaign::Plan plan = cot::campaign::load_plan(plan_file(small_plan()));
+  const cot::campaign::TrialMaker maker(plan);
+  constexpr std::size_t kKd = 9;  // cell, trial, controller.kp, payload.position (3), payload.orientation (3)
+  const auto first = maker.setup(0, 2), second = maker.setup(1, 2);
+  for (std::size_t field = 3; field < first.fields.size(); ++field)
+    if (field != 10)  // simulation.output_rate chooses between two values, which may repeat
+      EXPECT_NE(first.fields[field], second.fields[field]) << "field " << field;
+  for (std::size_t cell = 0; cell < 2; ++cell) {
+    cot::Random random({3, cell, 2, 2});  // seed 3, trial 2, controller.kd: random key 2
+    EXPECT_EQ((cell == 0 ? first : second).fields[kKd], cot::csv_number(5.0 + 0.5 * random.normal()));
+    cot::Random position({3, cell, 2, 0});  // payload.position: key 0, uniform in [1, 3] first
+    EXPECT_EQ((cell == 0 ? first : second).fields[3], cot::csv_number(1.0 + 2.0 * position.uniform()));
+  }
+}
+
+// summary.json's statistics recomputed from results.csv, independently of
+// app/campaign/summary.cpp: sorted values, numpy's linear percentiles, the
+// mean of the values. Tolerance: 1e-12 relative, far above the rounding of
+// 25 values and far below any swap of statistics or unsorted quantiles.
+TEST_F(CampaignTest, SummaryStatisticsAreThoseOfTheResultsRows) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 25;
+  const Result r = cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json summary = json::parse(read_file(dir_ / "c" / "summary.json"));
+  std::istringstream rows(read_file(dir_ / "c" / "results.csv"));
+  std::string line;
+  std::getline(rows, line);
+  const auto header = cot::split_csv_record(line);
+  std::vector<std::vector<std::string>> table;
+  while (std::getline(rows, line)) table.push_back(cot::split_csv_record(line));
+  ASSERT_EQ(table.size(), 50u);
+
+  const auto column = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const auto percentile = [](const std::vector<double>& sorted, double q) {
+    const double h = (static_cast<double>(sorted.size()) - 1.0) * q;
+    const auto lo = static_cast<std::size_t>(h);
+    return lo + 1 < sorted.size() ? sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo])
+                                  : sorted[lo];
+  };
+  const auto near = [](double expected) { return 1e-12 * std::max(1.0, std::abs(expected)); };
+  std::size_t checked = 0;
+  for (const json& cell : summary["cells"]) {
+    const auto index = cell["cell"].get<std::size_t>();
+    std::vector<std::size_t> mine;
+    for (std::size_t i = 0; i < table.size(); ++i)
+      if (table[i][0] == std::to_string(index)) mine.push_back(i);
+    EXPECT_EQ(cell["count"], mine.size());
+    double settled = 0.0;
+    for (const std::size_t i : mine) settled += std::stod(table[i][column("settled")]);
+    EXPECT_NEAR(cell["settled_fraction"].get<double>(), settled / mine.size(), 1e-12);
+    for (const json& name : summary["columns"]) {
+      std::vector<double> values;
+      for (const std::size_t i : mine)
+        if (!table[i][column(name)].empty()) values.push_back(std::stod(table[i][column(name)]));
+      const json& stats = cell["stats"][name.get<std::string>()];
+      EXPECT_EQ(stats["count"], values.size()) << name;
+      if (values.empty()) {
+        EXPECT_TRUE(stats["mean"].is_null()) << name;
+        continue;
+      }
+      double sum = 0.0;
+      for (const double v : values) sum += v;
+      std::sort(values.begin(), values.end());
+      const double mean = sum / static_cast<double>(values.size());
+      EXPECT_NEAR(stats["mean"].get<double>(), mean, near(mean)) << name;
+      for (const auto& [key, q] : {std::pair<const char*, double>{"median", 0.5}, {"p5", 0.05}, {"p95", 0.95}}) {
+        const double expected = percentile(values, q);
+        EXPECT_NEAR(stats[key].get<double>(), expected, near(expected)) << name << " " << key;
+      }
+      EXPECT_EQ(stats["max"].get<double>(), values.back()) << name;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8u);  // final error, prediction, settling time and loads in both cells at least
+}
+
+// Limits a machine can meet, checked before any work (docs/campaign-format.md,
+// "Limits"): the cell count's product checked at every step (2^64 + 6464
+// and 2^64 do not wrap around), the trials in all cells, the shard count.
+TEST_F(CampaignTest, PlansAndSplitsBeyondTheLimitsAreRefusedBeforeAnyWork) {
+  const auto grid_of = [](const std::vector<std::size_t>& sizes) {
+    nlohmann::ordered_json grid = nlohmann::ordered_json::object();
+    const char* keys[] = {"controller.kp",      "controller.kd",      "payload.mass",
+                          "robot.mass",         "robot.size",         "payload.position.0",
+                          "payload.position.1", "payload.position.2", "simulation.duration"};
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      nlohmann::ordered_json values = nlohmann::ordered_json::array();
+      for (std::size_t i = 0; i < sizes[k]; ++i) values.push_back(1.0 + static_cast<double>(i) * 1e-3);
+      grid[keys[k]] = values;
+    }
+    return grid;
+  };
+  struct Case {
+    std::string what;
+    nlohmann::ordered_json grid;
+    double trials;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      // 2^6 · 3^2 · 5 · 167^2 · 409 · 761 · 859^2 = 2^64 + 6464
+      {"2^64 + 6464 cells", grid_of({64, 9, 5, 167, 167, 409, 761, 859, 859}), 1, "grid: has more than 100000 cells"},
+      {"2^64 cells", grid_of({256, 256, 256, 256, 256, 256, 256, 256}), 1, "grid: has more than 100000 cells"},
+      {"100001 cells", grid_of({1, 100001}), 1, "grid: has more than 100000 cells"},
+      {"1e9 trials", nlohmann::ordered_json::object(), 1e9, "trials: must be in [1, 1e+07]"},
+      {"10000001 trials", grid_of({2}), 5000001, "gives 2 cells of 5000001 trials, more than 10000000"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::ordered_json plan = small_plan();
+    plan["grid"] = c.grid;
+    plan["trials"] = c.trials;
+    plan.erase("keep");
+    plan["random"] = nlohmann::ordered_json::object();
+    const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("big"));
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "big")) << c.what;
+  }
+  // Exactly at the limits: accepted (checked, not run).
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = grid_of({100, 1000});
+  plan["random"] = nlohmann::ordered_json::object();
+  EXPECT_EQ(cot::campaign::load_plan(plan_file(plan)).cell_count(), 100000u);
+
+  // Shards: at most one per trial (10 here), at most 1e6, K < M.
+  const std::string small = plan_file(small_plan());
+  for (const char* shard : {"0/11", "0/1000000000000", "10/10", "0/99999999999999999999"}) {
+    const Result r = cotransport("campaign " + small + " --out " + out("split") + " --shard " + shard);
+    EXPECT_EQ(r.exit_code, 2) << shard << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "split")) << shard;
+  }
+  const Result eleven = cotransport("campaign " + small + " --out " + out("split") + " --shard 0/11");
+  EXPECT_NE(eleven.output.find("cannot be split into 11 shards: at most 10"), std::string::npos) << eleven.output;
+  EXPECT_EQ(cotransport("campaign " + small + " --quiet --out " + out("split") + " --shard 9/10").exit_code, 0);
+}
+
+// A mesh named by a grid value is part of the plan's hash, as the base
+// scenario's meshes are: a changed mesh between shards is refused.
+TEST_F(CampaignTest, MeshesNamedByGridValuesArePartOfThePlanHash) {
+  const std::string cube =
+      "v -0.6 -0.4 -0.2\nv 0.6 -0.4 -0.2\nv -0.6 0.4 -0.2\nv 0.6 0.4 -0.2\n"
+      "v -0.6 -0.4 0.2\nv 0.6 -0.4 0.2\nv -0.6 0.4 0.2\nv 0.6 0.4 0.2\n"
+      "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+      "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  write("cube.obj", cube);
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {
+      {"payload.shape", {{{"type", "box"}, {"size", {1.2, 0.8, 0.4}}}, {{"type", "mesh"}, {"file", "cube.obj"}}}}};
+  const std::string file = plan_file(plan);
+  const std::string before = cot::campaign::plan_hash(cot::campaign::load_plan(file));
+  write("cube.obj", cube + "# changed\n");
+  EXPECT_NE(cot::campaign::plan_hash(cot::campaign::load_plan(file)), before);
+}
+
+TEST_F(CampaignTest, KeyPathsHaveOneSpellingAndNoTwoKeysOverlap) {
+  struct Case {
+    std::string what;
+    nlohmann::ordered_json grid, random;
+    std::string expected;
+  };
+  const nlohmann::ordered_json none = nlohmann::ordered_json::object();
+  const std::vector<Case> cases = {
+      {"a leading zero",
+       {{"target.00", {0.5}}},
+       none,
+       "plan.json: grid.target.00: key path \"target.00\" has an index with a leading zero (\"00\"); write it as 0"},
+      {"an index in brackets",
+       {{"robots[3].position", {{0.0, 0.0, 0.0}}}},
+       none,
+       "plan.json: grid.robots[3].position: key paths index lists with dots: write robots.3.position"},
+      {"a key and its element",
+       {{"target", {{0.0, 0.0, 0.0}}}, {"target.0", {0.5}}},
+       none,
+       "plan.json: grid.target.0: overlaps grid.target"},
+      {"swept and drawn",
+       {{"target", {{0.0, 0.0, 0.0}}}},
+       {{"target.0", {{"uniform", {0, 1}}}}},
+       "plan.json: random.target.0: overlaps grid.target"},
+      {"drawn twice",
+       none,
+       {{"target.1", {{"uniform", {0, 1}}}}, {"target", {{"uniform", {{0, 0, 0}, {1, 1, 1}}}}}},
+       "plan.json: random.target: overlaps random.target.1"},
+      {"the same key swept and drawn",
+       {{"target.0", {0.5}}},
+       {{"target.0", {{"uniform", {0, 1}}}}},
+       "plan.json: random.target.0: is set by grid.target.0 too"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::ordered_json plan = small_plan();
+    plan["grid"] = c.grid;
+    plan["random"] = c.random;
+    plan.erase("keep");
+    const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("bad"));
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << c.what;
+  }
+  // Keys that share only a prefix of their names do not overlap.
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {{"robot.size", {0.32}}, {"robot.sensing.seed", {1}}};
+  plan["random"] = none;
+  EXPECT_NO_THROW(cot::campaign::load_plan(plan_file(plan)));
+}
+
+TEST_F(CampaignTest, ANonEmptyFolderWithoutCampaignJsonIsRefused) {
+  fs::create_directories(dir_ / "mine");
+  std::ofstream(dir_ / "mine" / "results.csv") << "my own results\n";
+  const Result r = cotransport("campaign " + plan_file(small_plan()) + " --out " + out("mine"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a campaign folder (no campaign.json) and not empty"), std::string::npos) << r.output;
+  EXPECT_EQ(read_file(dir_ / "mine" / "results.csv"), "my own results\n");
+  EXPECT_FALSE(fs::exists(dir_ / "mine" / "campaign.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "mine" / "summary.json"));
+  // An empty folder is a new one.
+  fs::create_directories(dir_ / "empty");
+  EXPECT_EQ(cotransport("campaign " + plan_file(small_plan()) + " --quiet --out " + out("empty")).exit_code, 0);
+}
+
+// Two plans started at once on one new folder: campaign.json is created
+// exclusively, so one starts the folder and the other is refused (before,
+// both passed the check and wrote shards under one hash).
+TEST_F(CampaignTest, OfTwoPlansStartedAtOnceOnOneFolderOneIsRefused) {
+  nlohmann::ordered_json other = small_plan();
+  other["seed"] = 4;
+  const std::string a = plan_file(small_plan(), "a.json"), b = plan_file(other, "b.json");
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const std::string folder = out("race" + std::to_string(attempt));
+    const Result r = cot::test::shell("(" + std::string(COTRANSPORT_BINARY) + " campaign " + a + " --quiet --out " +
+                                      folder + " --shard 0/2; echo \"a=$?\") & (" + COTRANSPORT_BINARY + " campaign " +
+                                      b + " --quiet --out " + folder + " --shard 1/2; echo \"b=$?\") & wait");
+    const bool a_ran = r.output.find("a=0") != std::string::npos, b_ran = r.output.find("b=0") != std::string::npos;
+    EXPECT_NE(a_ran, b_ran) << r.output;
+    EXPECT_TRUE(r.output.find("a=2") != std::string::npos || r.output.find("b=2") != std::string::npos) << r.output;
+    // The folder holds the winner's plan, and only its shard.
+    const std::string winner = read_file(a_ran ? a : b);
+    EXPECT_EQ(read_file(fs::path(folder) / "plan.json"), winner);
+    EXPECT_EQ(fs::exists(fs::path(folder) / "shards" / "shard-1-of-2.csv"), b_ran);
+    EXPECT_EQ(fs::exists(fs::path(folder) / "shards" / "shard-0-of-2.csv"), a_ran);
+  }
+}
+
+// A shard file that is not one this plan's run writes is bad input (exit 2)
+// naming the file and the line, and the merge writes nothing: another
+// plan's shard, a row whose fields are not what the plan's columns hold, a
+// number that is not one, a quote that does not end, a file that is not a
+// regular file.
+TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
+  const std::string plan = plan_file(small_plan());
+  for (const char* shard : {"0/2", "1/2"})
+    ASSERT_EQ(cotransport("campaign " + plan + " --quiet --out " + out("c") + " --shard " + shard).exit_code, 0);
+  nlohmann::ordered_json other = small_plan();
+  other["seed"] = 4;
+  ASSERT_EQ(cotransport("campaign " + plan_file(other, "other.json") + " --quiet --out " + out("o") + " --shard 1/2")
+                .exit_code,
+            0);
+  const fs::path shard = dir_ / "c" / "shards" / "shard-1-of-2.csv";
+  const std::string good = read_file(shard);
+  // The shard's lines: its title, the header, then its five rows.
+  std::vector<std::string> lines;
+  std::istringstream in(good);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 7u);
+  const auto header = cot::split_csv_record(lines[1]);
+  // The shard with field `column` of its first row (line 3) set to `value`.
+  const auto with_field = [&](const std::string& column, const std::string& value) {
+    auto fields = cot::split_csv_record(lines[2]);
+    fields[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
+    std::string text = lines[0] + "\n" + lines[1] + "\n" + cot::csv_record(fields);
+    for (std::size_t i = 3; i < lines.size(); ++i) text += lines[i] + "\n";
+    return text;
+  };
+  const auto with_line = [&](std::size_t index, const std::string& line) {
+    std::string text;
+    for (std::size_t i = 0; i < lines.size(); ++i) text += (i == index ? line : lines[i]) + "\n";
+    return text;
+  };
+  struct Case {
+    std::string what;
+    std::string text;
+    std::string expected;
+  };
+  const std::string file = shard.string() + ": line ";
+  const std::vector<Case> cases = {
+      {"another plan's shard", read_file(dir_ / "o" / "shards" / "shard-1-of-2.csv"),
+       file + "1: not the first line of shard 1 of 2 of this plan"},
+      {"no title", good.substr(good.find('\n') + 1), file + "1: not the first line of shard 1 of 2"},
+      {"NaN", with_field("final_error_norm", "nan"), file + "3: final_error_norm is \"nan\", not a number"},
+      {"1e999", with_field("settling_time", "1e999"), file + "3: settling_time is \"1e999\", not a number"},
+      {"text", with_field("predicted_error_norm", "abc"), file + "3: predicted_error_norm is \"abc\", not a number"},
+      {"settled 2", with_field("settled", "2"), file + "3: settled is \"2\", not 0 or 1"},
+      {"N 999", with_field("N", "999"), file + "3: N is \"999\"; the plan gives 4"},
+      {"another grid value", with_field("controller.kp", "0.4"),
+       file + "3: controller.kp is \"0.4\"; cell 1 of the plan has \"0.5\""},
+      {"an extra field", with_line(2, lines[2] + ",7"), "fields, the header"},
+      {"an unterminated quote", with_line(3, lines[3] + ",\"open"), file + "4: a quoted field does not end"},
+      {"a row too many", good + lines[6] + "\n", file + "8: a row more than the shard's 5 trials"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(shard, std::ios::binary | std::ios::trunc) << c.text;
+    const Result r = cotransport("campaign merge " + out("c"));
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.output;
+    EXPECT_NE(r.output.find(c.expected), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_EQ(r.output.find("stod"), std::string::npos) << c.what << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "c" / "results.csv")) << c.what;
+  }
+
+  // Not a regular file: refused by the merge, and not a finished shard to a run.
+  fs::remove(shard);
+  fs::create_symlink("/dev/zero", shard);
+  for (const std::string& command : {"campaign merge " + out("c"), "campaign " + plan + " --out " + out("c")}) {
+    const Result r = cotransport(command);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("shard-1-of-2.csv: cannot open file: not a regular file"), std::string::npos)
+        << command << ": " << r.output;
+  }
+  fs::remove(shard);
+  ASSERT_EQ(mkfifo(shard.c_str(), 0644), 0);
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 2);
+  fs::remove(shard);
+  std::ofstream(shard, std::ios::binary) << good;
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+}
+
 TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   const std::string plan = plan_file(small_plan());
   const Result one = cotransport("campaign " + plan + " --out " + out("one") + " --jobs 1");
@@ -205,7 +537,10 @@ TEST_F(CampaignTest, MeanPredictedErrorPerCellMatchesAnIndependentEstimate) {
     const auto n = cell["N"].get<std::size_t>();
     const json& stats = cell["stats"]["predicted_error_norm"];
     const double campaign_mean = cell["theory"]["predicted_error_norm_mean"].get<double>();
-    EXPECT_DOUBLE_EQ(campaign_mean, stats["mean"].get<double>());
+    // The same 300 values summed in two orders (as drawn, and sorted): each
+    // sum's rounding error is below 300 ulps of the largest partial sum, so
+    // the means agree within 300 · 2^-52 relative, about 7e-14.
+    EXPECT_NEAR(campaign_mean, stats["mean"].get<double>(), 1e-13 * campaign_mean);
 
     // The cell's own spread, from its rows, for its standard error.
     std::istringstream rows(read_file(dir_ / "c" / "results.csv"));
@@ -246,30 +581,41 @@ TEST_F(CampaignTest, MeanPredictedErrorPerCellMatchesAnIndependentEstimate) {
 }
 
 TEST_F(CampaignTest, AKilledRunResumesToTheSameResults) {
-  // Enough trials for several local shard files (kLocalShardTrials each).
+  // 120 trials in ⌈120 / kLocalShardTrials⌉ = 3 shard files: [0, 40),
+  // [40, 80) and [80, 120).
   nlohmann::ordered_json plan = small_plan();
   plan["trials"] = 60;
   const std::string file = plan_file(plan);
   ASSERT_EQ(cotransport("campaign " + file + " --quiet --out " + out("whole")).exit_code, 0);
 
-  // Killed at whatever point it has reached: what it leaves is complete
-  // shard files and hidden temporaries, never a half-written shard.
-  const pid_t child = fork();
-  if (child == 0) {
-    execl(COTRANSPORT_BINARY, COTRANSPORT_BINARY, "campaign", file.c_str(), "--quiet", "--jobs", "2", "--out",
-          out("killed").c_str(), static_cast<char*>(nullptr));
-    _exit(127);
+  // Killed (SIGKILL, by the test hook of app/campaign/campaign.cpp) once it
+  // has finished 70 trials (one job: trials 0 to 69): the first shard is
+  // written, the second is not.
+  const Result killed = cotransport("campaign " + file + " --quiet --jobs 1 --out " + out("killed"),
+                                    "COTRANSPORT_TEST_KILL_AFTER_TRIALS=70 ");
+  // -1: the shell exec'd it and the signal shows; 137: the shell reports it.
+  ASSERT_TRUE(killed.exit_code == -1 || killed.exit_code == 137) << killed.exit_code << ": " << killed.output;
+  const fs::path shards = dir_ / "killed" / "shards";
+  EXPECT_TRUE(fs::exists(shards / "shard-0-of-3.csv"));
+  EXPECT_FALSE(fs::exists(shards / "shard-1-of-3.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "killed" / "results.csv"));
+  // Every shard file there is complete: its two header lines and its rows.
+  const std::size_t rows[] = {40, 40, 40};
+  for (int k = 0; k < 3; ++k) {
+    const fs::path shard = shards / ("shard-" + std::to_string(k) + "-of-3.csv");
+    if (!fs::exists(shard)) continue;
+    const std::string text = read_file(shard);
+    EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), rows[k] + 2) << shard;
+    EXPECT_EQ(text.back(), '\n') << shard;
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  kill(child, SIGKILL);
-  waitpid(child, nullptr, 0);
   // And a temporary of a writer that no longer runs, as a kill mid-write leaves.
-  fs::create_directories(dir_ / "killed" / "shards");
-  std::ofstream(dir_ / "killed" / "shards" / ".shard-1-of-3.csv.999999999.tmp") << "cell,tri";
+  std::ofstream(shards / ".shard-1-of-3.partial-999999999-abcdefgh.csv") << "cell,tri";
 
   const Result resumed = cotransport("campaign " + file + " --out " + out("killed"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("skipped         1 shards already complete"), std::string::npos) << resumed.output;
   EXPECT_EQ(read_file(dir_ / "whole" / "results.csv"), read_file(dir_ / "killed" / "results.csv"));
+  EXPECT_FALSE(fs::exists(shards / ".shard-1-of-3.partial-999999999-abcdefgh.csv"));
 
   // A run of a complete folder runs nothing.
   const Result again = cotransport("campaign " + file + " --out " + out("killed"));

@@ -9,6 +9,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli_support.h"
 
@@ -36,6 +38,40 @@ TEST_F(CliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("unknown option --colour"), std::string::npos) << r.output;
   EXPECT_EQ(cotransport("verify x.json --tolerance abc").exit_code, 2);
+}
+
+// Values a script's mistake gives: an unset variable ("--shard $TASK"), a
+// number in another spelling, an option set twice. Each is a usage error
+// of the parser (every command's options) or of the number readers.
+TEST_F(CliTest, EmptyMisspelledAndRepeatedOptionValuesExitTwo) {
+  const std::string plan = write("plan.json", "{}").string();
+  const std::string out = (dir_ / "out").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"campaign " + plan + " --out " + out + " --shard ''", "--shard needs a value (K/M), got an empty one"},
+      {"campaign " + plan + " --out " + out + " --jobs ''", "--jobs needs a value (J), got an empty one"},
+      {"campaign " + plan + " --out " + out + " --shard=", "--shard needs a value (K/M), got an empty one"},
+      {"verify x.json --tolerance ''", "--tolerance needs a value (METRES), got an empty one"},
+      {"campaign " + plan + " --out ''", "--out needs a value (DIR), got an empty one"},
+      {"campaign " + plan + " --out " + out + " --shard ' 1/2'", "--shard: must be K/M"},
+      {"campaign " + plan + " --out " + out + " --shard +1/2", "--shard: must be K/M"},
+      {"campaign " + plan + " --out " + out + " --shard 01/02", "--shard: must be K/M"},
+      {"campaign " + plan + " --out " + out + " --shard 0/0x10", "--shard: must be K/M"},
+      {"campaign " + plan + " --out " + out + " --jobs 0x10", "--jobs: must be a whole number"},
+      {"campaign " + plan + " --out " + out + " --jobs +2", "--jobs: must be a whole number"},
+      {"campaign " + plan + " --out " + out + " --jobs 02", "--jobs: must be a whole number"},
+      {"verify x.json --tolerance 0x10", "--tolerance must be a number"},
+      {"verify x.json --tolerance ' 0.1'", "--tolerance must be a number"},
+      {"verify x.json --tolerance +0.1", "--tolerance must be a number"},
+      {"campaign " + plan + " --out " + out + " --jobs 1 --jobs 2", "--jobs is given twice"},
+      {"campaign " + plan + " --out " + out + " --quiet --quiet", "--quiet is given twice"},
+      {"verify x.json --tolerance 1 --tolerance=2", "--tolerance is given twice"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Result r = cotransport(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << args << "\n" << r.output;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(CliTest, RunWritesTheTrajectoryAndSummarizes) {

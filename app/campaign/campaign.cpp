@@ -1,12 +1,20 @@
 #include "app/campaign/campaign.h"
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <functional>
+#include <limits>
+#include <map>
 #include <mutex>
-#include <sstream>
 #include <thread>
 
 #include "app/campaign/results.h"
@@ -14,6 +22,7 @@
 #include "app/campaign/trial.h"
 #include "app/common/atomic_file.h"
 #include "app/common/csv.h"
+#include "app/common/input_file.h"
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
 #include "app/common/progress_bar.h"
@@ -71,7 +80,7 @@ FolderState read_state(const fs::path& folder) {
   FolderState state;
   state.plan_hash = root.at("plan_hash").string();
   state.plan_file = root.at("plan_file").string();
-  state.shard_count = static_cast<std::size_t>(root.at("shards").number_in(1.0, 1e9));
+  state.shard_count = static_cast<std::size_t>(root.at("shards").number_in(1.0, static_cast<double>(kMaxShards)));
   return state;
 }
 
@@ -82,11 +91,41 @@ void check_same_plan(const FolderState& state, const std::string& hash, const fs
                      "\"): they changed since the folder's shards were written; use a new --out folder");
 }
 
+// Every shard holds at least one trial, and a folder at most kMaxShards files.
+void check_shard_count(const Plan& plan, std::size_t count) {
+  const std::size_t most = std::min(plan.trial_count(), kMaxShards);
+  if (count > most)
+    throw InputError(plan.file.string() + ": cannot be split into " + std::to_string(count) + " shards: at most " +
+                     std::to_string(most) +
+                     (most == kMaxShards ? " (the limit; docs/campaign-format.md, Limits)"
+                                         : ", its number of trials (each shard holds one at least)"));
+}
+
+// A folder without campaign.json is used only when it is new or empty (of
+// all but hidden files, such as the temporaries of a campaign being
+// started): the campaign's outputs would overwrite files of the same names.
+void check_new_folder(const fs::path& folder) {
+  std::error_code error;
+  if (!fs::exists(folder, error)) return;
+  if (!fs::is_directory(folder, error)) throw InputError(folder.string() + ": not a folder");
+  for (const auto& entry : fs::directory_iterator(folder, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] != '.')
+      throw InputError(folder.string() + ": not a campaign folder (no campaign.json) and not empty (it holds " +
+                       json(name).dump() +
+                       "): a campaign writes results.csv, summary.json, index.html and more there; use a new or "
+                       "empty --out folder");
+  }
+  if (error) throw InputError(folder.string() + ": cannot list the folder: " + error.message());
+}
+
 // The folder's shard count, after checking that it holds this plan; for a
 // new folder, the one asked for or the local default. Writes nothing.
 std::size_t shard_count_for(const Plan& plan, const std::string& hash, const fs::path& folder,
                             std::optional<std::size_t> asked) {
+  if (asked) check_shard_count(plan, *asked);
   if (!fs::exists(state_file(folder))) {
+    check_new_folder(folder);
     const std::size_t total = plan.trial_count();
     return asked.value_or((total + kLocalShardTrials - 1) / kLocalShardTrials);
   }
@@ -99,52 +138,167 @@ std::size_t shard_count_for(const Plan& plan, const std::string& hash, const fs:
   return state.shard_count;
 }
 
-// A new folder gets plan.json and campaign.json, which fix its plan and
-// shard count.
+// A new folder gets campaign.json, which fixes its plan and shard count,
+// then plan.json. campaign.json is created exclusively: of two runs that
+// start one folder at once, the second finds the first's and is checked
+// against it like any later run (another plan or split is refused). A run
+// of the folder's plan writes plan.json where it is missing (one killed
+// between the two files).
 void start_folder(const Plan& plan, const std::string& hash, const fs::path& folder, std::size_t shard_count) {
-  if (fs::exists(state_file(folder))) return;
   create_output_folder(folder);
-  write_text_atomically(folder / "plan.json", plan.text);
   const ordered_json state = {{"format", kStateFormat},
                               {"plan_hash", hash},
                               {"plan_file", fs::absolute(plan.file).lexically_normal().string()},
                               {"shards", shard_count},
                               {"cells", plan.cell_count()},
                               {"trials", plan.trials}};
-  write_text_atomically(state_file(folder), state.dump(2) + "\n");
+  // Checked again whenever the file is there now, not only where it was
+  // when this run looked: another run may have started the folder since.
+  if (!write_text_exclusively(state_file(folder), state.dump(2) + "\n"))
+    shard_count_for(plan, hash, folder, shard_count);
+  if (!fs::exists(folder / "plan.json")) write_text_atomically(folder / "plan.json", plan.text);
 }
 
 std::size_t shard_begin(std::size_t total, ShardId shard) { return total * shard.index / shard.count; }
 std::size_t shard_end(std::size_t total, ShardId shard) { return total * (shard.index + 1) / shard.count; }
 
-// A shard being run: its rows fill in as its trials finish, in any order.
-struct ShardWork {
-  ShardId id;
-  std::size_t begin = 0;
-  std::vector<std::string> rows;
-  std::size_t remaining = 0;
-};
-
-// The rows of one shard file, checked against what the plan writes.
-std::vector<std::string> read_shard(const fs::path& file, const std::string& header, const Plan& plan,
-                                    std::size_t begin, std::size_t end) {
-  std::istringstream in(read_bytes(file));
-  std::string line;
-  if (!std::getline(in, line) || line + "\n" != header)
-    throw InputError(file.string() + ": line 1: not the header of this plan's results");
-  std::vector<std::string> rows;
-  for (std::size_t g = begin; std::getline(in, line); ++g) {
-    const std::string expected = std::to_string(g / plan.trials) + "," + std::to_string(g % plan.trials) + ",";
-    if (g >= end || line.rfind(expected, 0) != 0)
-      throw InputError(file.string() + ": line " + std::to_string(rows.size() + 2) + ": expected the row of cell " +
-                       std::to_string(g / plan.trials) + ", trial " + std::to_string(g % plan.trials));
-    rows.push_back(line + "\n");
-  }
-  if (rows.size() != end - begin)
-    throw InputError(file.string() + ": has " + std::to_string(rows.size()) + " rows, the shard has " +
-                     std::to_string(end - begin) + " trials");
-  return rows;
+// A shard file's first line: which plan and which shard its rows are.
+std::string shard_title(const std::string& hash, ShardId shard) {
+  return std::string("# ") + kShardFormat + " plan_hash=" + hash + " shard=" + std::to_string(shard.index) + "/" +
+         std::to_string(shard.count) + "\n";
 }
+
+// A row's text, its two lines of header included, is at most this long: a
+// bound on what a shard file may hold, so that no file makes a merge read
+// for ever.
+constexpr std::uintmax_t kMaxRowBytes = 1 << 20;
+
+// Whether shard `id`'s file is there. Something there that is not a
+// regular file of a shard's size at most (a link to /dev/zero, a FIFO) is
+// bad input, never a finished shard.
+bool shard_is_there(const fs::path& folder, ShardId id, std::size_t total) {
+  const fs::path file = shard_file(folder, id);
+  std::error_code error;
+  if (!fs::exists(fs::symlink_status(file, error))) return false;
+  const std::uintmax_t rows = shard_end(total, id) - shard_begin(total, id);
+  if (const auto problem = input_file_problem(file, (rows + 2) * kMaxRowBytes))
+    throw InputError(file.string() + ": " + *problem);
+  return true;
+}
+
+// What every row of this plan's shards must be (docs/campaign-format.md,
+// "Merge checks"), from results.csv's column table.
+class RowCheck {
+ public:
+  RowCheck(const Plan& plan, std::string hash)
+      : plan_(plan), hash_(std::move(hash)), columns_(result_columns(plan)), header_(csv_record(columns_)) {
+    for (const auto& name : ResultNumbers().columns) numeric_.push_back(index(name));
+    settled_column_ = index("settled");
+    robots_column_ = index("N");
+    const auto count = std::find(columns_.begin(), columns_.end(), kRobotCountKey);
+    if (count != columns_.end()) robot_count_column_ = static_cast<std::size_t>(count - columns_.begin());
+    // A grid or random value of `robots` (a list of robots) sets the count
+    // too; the surface placement places the base scenario's number, or
+    // robots.count.
+    bool robots_vary = false;
+    for (const auto& g : plan.grid) robots_vary = robots_vary || g.path == kSurfaceRobotsKey;
+    for (const auto& r : plan.random)
+      robots_vary = robots_vary || (r.path == kSurfaceRobotsKey && r.distribution.kind != Distribution::Kind::kSurface);
+    if (!robots_vary) base_robot_count_ = std::to_string(plan.base_scenario.at("robots").size());
+  }
+
+  const std::string& header() const { return header_; }
+
+  // Reads `file`, shard `id` of the plan's trials, checking every line;
+  // `numbers` (where given) gets each row's numbers and `visit` (where
+  // given) each row's index and text.
+  // @throws InputError naming the file and the line.
+  void read(const fs::path& file, ShardId id, ResultNumbers* numbers,
+            const std::function<void(std::size_t, const std::string&)>& visit) const {
+    const std::size_t total = plan_.trial_count();
+    const std::size_t begin = shard_begin(total, id), end = shard_end(total, id);
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(file.string() + ": cannot open file");
+    std::string line;
+    std::size_t line_number = 1;
+    const auto fail = [&](const std::string& problem) {
+      throw InputError(file.string() + ": line " + std::to_string(line_number) + ": " + problem);
+    };
+    if (!std::getline(in, line) || line + "\n" != shard_title(hash_, id))
+      fail("not the first line of shard " + std::to_string(id.index) + " of " + std::to_string(id.count) +
+           " of this plan (plan_hash " + hash_ + "): a shard of another plan or split, or not a shard file");
+    ++line_number;
+    if (!std::getline(in, line) || line + "\n" != header_) fail("not the header of this plan's results");
+    std::size_t g = begin;
+    for (; std::getline(in, line); ++g) {
+      ++line_number;
+      if (g >= end) fail("a row more than the shard's " + std::to_string(end - begin) + " trials");
+      check_row(line, g, numbers, fail);
+      if (visit) visit(g, line + "\n");
+    }
+    if (g != end)
+      throw InputError(file.string() + ": has " + std::to_string(g - begin) + " rows, the shard has " +
+                       std::to_string(end - begin) + " trials");
+  }
+
+ private:
+  std::size_t index(const std::string& name) const {
+    const auto found = std::find(columns_.begin(), columns_.end(), name);
+    if (found == columns_.end()) throw std::logic_error("results.csv has no column " + name);
+    return static_cast<std::size_t>(found - columns_.begin());
+  }
+
+  template <class Fail>
+  void check_row(const std::string& line, std::size_t g, ResultNumbers* numbers, const Fail& fail) const {
+    std::vector<std::string> fields;
+    try {
+      fields = split_csv_record(line);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    if (fields.size() != columns_.size())
+      fail("has " + std::to_string(fields.size()) + " fields, the header " + std::to_string(columns_.size()));
+    const std::size_t cell = g / plan_.trials, trial = g % plan_.trials;
+    if (fields[0] != std::to_string(cell) || fields[1] != std::to_string(trial))
+      fail("expected the row of cell " + std::to_string(cell) + ", trial " + std::to_string(trial));
+    const auto indices = plan_.grid_indices(cell);
+    for (std::size_t k = 0; k < plan_.grid.size(); ++k) {
+      const std::string expected = value_field(plan_.grid[k].values[indices[k]]);
+      if (fields[2 + k] != expected)
+        fail(plan_.grid[k].path + " is " + json(fields[2 + k]).dump() + "; cell " + std::to_string(cell) +
+             " of the plan has " + json(expected).dump());
+    }
+    for (std::size_t n = 0; n < numeric_.size(); ++n) {
+      const std::string& field = fields[numeric_[n]];
+      const std::string& name = columns_[numeric_[n]];
+      double value = std::numeric_limits<double>::quiet_NaN();
+      if (field == "inf" || field == "-inf") {  // csv_number's infinities
+        value = field == "inf" ? HUGE_VAL : -HUGE_VAL;
+      } else if (!field.empty()) {
+        const auto parsed = parse_finite_double(field);
+        if (!parsed) fail(name + " is " + json(field).dump() + ", not a number");
+        value = *parsed;
+      }
+      if (numbers) numbers->values[n].push_back(value);
+    }
+    const std::string& settled = fields[settled_column_];
+    if (settled != "0" && settled != "1") fail("settled is " + json(settled).dump() + ", not 0 or 1");
+    const std::string& robots = fields[robots_column_];
+    const std::string expected_robots = robot_count_column_ ? fields[*robot_count_column_] : base_robot_count_;
+    if (expected_robots.empty() ? !parse_long(robots) || *parse_long(robots) < 1 : robots != expected_robots)
+      fail("N is " + json(robots).dump() + "; the plan gives " +
+           (expected_robots.empty() ? std::string("a whole number >= 1") : expected_robots));
+  }
+
+  const Plan& plan_;
+  std::string hash_;
+  std::vector<std::string> columns_;
+  std::string header_;
+  std::vector<std::size_t> numeric_;  // of ResultNumbers' columns, in its order
+  std::size_t settled_column_ = 0, robots_column_ = 0;
+  std::optional<std::size_t> robot_count_column_;
+  std::string base_robot_count_;  // empty where a grid or random value sets the robots
+};
 
 // Calls work(i) for every i < count on `jobs` threads (this one among them),
 // taking the i in order; the first exception stops the others from taking
@@ -169,6 +323,27 @@ void parallel_for(std::size_t count, std::size_t jobs, const std::function<void(
   for (auto& t : threads) t.join();
   if (error) std::rethrow_exception(error);
 }
+
+// For the test of resumption (campaign_test.cpp): with this variable set to
+// N, a run kills itself (SIGKILL, as a lost node or a time limit does) once
+// it has finished N trials. Nothing else reads it.
+std::optional<std::size_t> trials_before_test_kill() {
+  const char* text = std::getenv("COTRANSPORT_TEST_KILL_AFTER_TRIALS");
+  if (!text) return std::nullopt;
+  const auto n = parse_long(text);
+  if (!n || *n < 0) return std::nullopt;
+  return static_cast<std::size_t>(*n);
+}
+
+// A shard being run: its rows fill in as its trials finish, in any order;
+// they are made when its first trial starts and freed once it is written,
+// so that a run holds the rows of the few shards in progress.
+struct ShardWork {
+  ShardId id;
+  std::size_t begin = 0, end = 0;
+  std::vector<std::string> rows;
+  std::size_t remaining = 0;
+};
 
 }  // namespace
 
@@ -213,29 +388,43 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
 
   const std::size_t total = plan.trial_count();
   std::vector<ShardWork> work;
+  // first_trial[w]: how many trials of the run come before work[w]'s.
+  std::vector<std::size_t> first_trial;
+  std::size_t trial_count = 0;
   for (std::size_t k = 0; k < report.shard_count; ++k) {
     const ShardId id{k, report.shard_count};
     if (options.shard && options.shard->index != k) continue;
-    if (fs::exists(shard_file(folder, id))) {
+    if (shard_is_there(folder, id, total)) {
       ++report.shards_skipped;
       continue;
     }
     const std::size_t begin = shard_begin(total, id), end = shard_end(total, id);
-    work.push_back({id, begin, std::vector<std::string>(end - begin), end - begin});
+    work.push_back({id, begin, end, {}, end - begin});
+    first_trial.push_back(trial_count);
+    trial_count += end - begin;
   }
-  // Every trial to run, in order, as (shard, trial index).
-  std::vector<std::pair<std::size_t, std::size_t>> trials;
-  for (std::size_t w = 0; w < work.size(); ++w)
-    for (std::size_t g = work[w].begin; g < work[w].begin + work[w].rows.size(); ++g) trials.emplace_back(w, g);
+  // The i-th trial of the run, as (shard, trial index).
+  const auto trial_at = [&](std::size_t i) {
+    const std::size_t w =
+        static_cast<std::size_t>(std::upper_bound(first_trial.begin(), first_trial.end(), i) - first_trial.begin()) - 1;
+    return std::make_pair(w, work[w].begin + (i - first_trial[w]));
+  };
 
   // The first trial of each cell to run is set up before anything is
   // written, so that a combination of grid values the scenario refuses is
   // bad input that leaves nothing behind (each trial is checked again as it
   // runs: draws may be refused too).
   const TrialMaker maker(plan);
-  for (std::size_t i = 0; i < trials.size(); ++i) {
-    const std::size_t cell = trials[i].second / plan.trials;
-    if (i == 0 || trials[i - 1].second / plan.trials != cell) maker.setup(cell, trials[i].second % plan.trials);
+  {
+    ProgressBar bar(static_cast<long long>(work.size()), options.progress, "checking " + plan.name, "shards");
+    std::optional<std::size_t> last_cell;
+    for (std::size_t w = 0; w < work.size(); ++w) {
+      for (std::size_t g = work[w].begin; g < work[w].end; g = (g / plan.trials + 1) * plan.trials) {
+        if (last_cell != g / plan.trials) maker.setup(g / plan.trials, g % plan.trials);
+        last_cell = g / plan.trials;
+      }
+      bar.update(static_cast<long long>(w + 1));
+    }
   }
   start_folder(plan, hash, folder, report.shard_count);
   create_output_folder(folder / "shards");
@@ -245,32 +434,38 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
 
   const std::string header = csv_record(result_columns(plan));
   const auto write_shard = [&](const ShardWork& shard) {
-    std::string text = header;
+    std::string text = shard_title(hash, shard.id) + header;
     for (const auto& row : shard.rows) text += row;
     write_text_atomically(shard_file(folder, shard.id), text);
   };
-  // A shard with no trials (more shards than trials) is complete at once.
-  for (const auto& shard : work)
-    if (shard.rows.empty()) write_shard(shard);
 
-  ProgressBar bar(static_cast<long long>(trials.size()), options.progress, "campaign " + plan.name, "trials");
-  std::mutex mutex;  // guards the shards' counts and the bar
+  const std::optional<std::size_t> kill_after = trials_before_test_kill();
+  ProgressBar bar(static_cast<long long>(trial_count), options.progress, "campaign " + plan.name, "trials");
+  std::mutex mutex;  // guards the shards' rows and counts and the bar
   std::size_t done = 0;
-  parallel_for(trials.size(), options.jobs, [&](std::size_t i) {
-    const auto [w, g] = trials[i];
+  parallel_for(trial_count, options.jobs, [&](std::size_t i) {
+    const auto [w, g] = trial_at(i);
     ShardWork& shard = work[w];
-    shard.rows[g - shard.begin] = maker.run(g / plan.trials, g % plan.trials).row;
-    bool shard_done = false;
+    std::string row = maker.run(g / plan.trials, g % plan.trials).row;
+    std::optional<ShardWork> finished;
+    std::size_t done_now = 0;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      shard_done = --shard.remaining == 0;
-      bar.update(static_cast<long long>(++done));
+      if (shard.rows.empty()) shard.rows.resize(shard.end - shard.begin);
+      shard.rows[g - shard.begin] = std::move(row);
+      if (--shard.remaining == 0) {
+        finished = ShardWork{shard.id, shard.begin, shard.end, std::move(shard.rows), 0};
+        shard.rows = {};
+      }
+      done_now = ++done;
+      bar.update(static_cast<long long>(done_now));
     }
-    if (shard_done) write_shard(shard);
+    if (finished) write_shard(*finished);
+    if (kill_after && done_now >= *kill_after) ::kill(::getpid(), SIGKILL);
   });
 
   report.shards_run = work.size();
-  report.trials_run = trials.size();
+  report.trials_run = trial_count;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
@@ -280,31 +475,46 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
   const Plan plan = load_plan_copy(folder / "plan.json", state.plan_file);
   const std::string hash = plan_hash(plan);
   check_same_plan(state, hash, folder);
+  check_shard_count(plan, state.shard_count);
 
   MergeReport report;
+  const std::size_t total = plan.trial_count();
   for (std::size_t k = 0; k < state.shard_count; ++k)
-    if (!fs::exists(shard_file(folder, {k, state.shard_count})))
+    if (!shard_is_there(folder, {k, state.shard_count}, total))
       report.missing.push_back(shard_file(folder, {k, state.shard_count}));
   if (!report.missing.empty()) return report;
 
-  ResultRows results;
-  results.columns = result_columns(plan);
-  const std::string header = csv_record(results.columns);
-  std::string text = header;
-  std::vector<std::string> lines;
-  const std::size_t total = plan.trial_count();
-  for (std::size_t k = 0; k < state.shard_count; ++k) {
-    const ShardId id{k, state.shard_count};
-    for (auto& row : read_shard(shard_file(folder, id), header, plan, shard_begin(total, id), shard_end(total, id))) {
-      text += row;
-      results.rows.push_back(split_csv_record(row.substr(0, row.size() - 1)));
-      lines.push_back(std::move(row));
-    }
+  // Three reads of the shards, each checking every row, so that the merge
+  // holds a few numbers per trial rather than the rows: the numbers, then
+  // the kept trials' rows, then results.csv streamed from the files.
+  const RowCheck check(plan, hash);
+  const auto shard_of = [&](std::size_t g) {
+    // ⌊g·M/T⌋ starts at or before g; the shard holding g is it or a later one.
+    ShardId id{g * state.shard_count / total, state.shard_count};
+    while (shard_end(total, id) <= g) ++id.index;
+    return id;
+  };
+  ResultNumbers numbers;
+  for (auto& column : numbers.values) column.reserve(total);
+  for (std::size_t k = 0; k < state.shard_count; ++k)
+    check.read(shard_file(folder, {k, state.shard_count}), {k, state.shard_count}, &numbers, nullptr);
+  report.trials = total;
+
+  const std::vector<KeptTrial> kept = worst_trials(plan, numbers);
+  std::map<std::size_t, std::string> kept_rows;  // by trial index
+  for (const auto& k : kept) kept_rows[k.cell * plan.trials + k.trial];
+  std::optional<std::size_t> last_shard;
+  for (const auto& [g, row] : kept_rows) {
+    const ShardId id = shard_of(g);
+    if (last_shard == id.index) continue;
+    last_shard = id.index;
+    check.read(shard_file(folder, id), id, nullptr, [&](std::size_t i, const std::string& line) {
+      const auto found = kept_rows.find(i);
+      if (found != kept_rows.end()) found->second = line;
+    });
   }
-  report.trials = results.rows.size();
 
   // Trials are pure: the kept ones are run again for their trajectories.
-  const std::vector<KeptTrial> kept = worst_trials(plan, results);
   if (!kept.empty()) {
     const fs::path trials = folder / "trials";
     create_output_folder(trials);
@@ -312,7 +522,7 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     parallel_for(kept.size(), jobs, [&](std::size_t i) {
       const KeptTrial& k = kept[i];
       const TrialRun run = maker.run(k.cell, k.trial);
-      if (run.row != lines[k.cell * plan.trials + k.trial])
+      if (run.row != kept_rows.at(k.cell * plan.trials + k.trial))
         throw std::runtime_error("cell " + std::to_string(k.cell) + ", trial " + std::to_string(k.trial) +
                                  " run again gives another row than its shard has (was the shard written by "
                                  "another build of cotransport?)");
@@ -321,8 +531,21 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     write_site(trials);
   }
   report.kept = kept.size();
-  write_text_atomically(folder / "results.csv", text);
-  write_text_atomically(folder / "summary.json", summary_json(plan, hash, results, kept).dump(2) + "\n");
+  write_text_atomically(folder / "results.csv", [&](const TextSink& sink) {
+    std::string text = check.header();
+    for (std::size_t k = 0; k < state.shard_count; ++k) {
+      check.read(shard_file(folder, {k, state.shard_count}), {k, state.shard_count}, nullptr,
+                 [&](std::size_t, const std::string& line) {
+                   text += line;
+                   if (text.size() >= (1 << 20)) {
+                     sink(text);
+                     text.clear();
+                   }
+                 });
+    }
+    sink(text);
+  });
+  write_text_atomically(folder / "summary.json", summary_json(plan, hash, numbers, kept).dump(2) + "\n");
   write_campaign_report(folder);
   return report;
 }

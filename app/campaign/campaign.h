@@ -21,6 +21,11 @@
 namespace cot::campaign {
 
 inline constexpr const char* kStateFormat = "cotransport.campaign-state/1";
+// The first line of a shard file names this format, the plan's hash and the
+// shard: "# cotransport.campaign-shard/1 plan_hash=<hash> shard=K/M".
+inline constexpr const char* kShardFormat = "cotransport.campaign-shard/1";
+// The most shards one folder is split into (docs/campaign-format.md, "Limits").
+inline constexpr std::size_t kMaxShards = 1000000;
 // Trials per shard file of a run without --shard: what a killed run loses at
 // most per job.
 inline constexpr std::size_t kLocalShardTrials = 50;

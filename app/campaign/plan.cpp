@@ -1,7 +1,10 @@
 #include "app/campaign/plan.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -20,7 +23,6 @@ using nlohmann::ordered_json;
 namespace {
 
 constexpr double kMaxInteger = 9007199254740992.0;  // 2^53: every integer below is exact in a double
-constexpr double kMaxTrials = 1e9;                  // in all cells together
 constexpr double kMaxRobots = 1000.0;
 
 std::int64_t whole_number(const JsonNode& node, double min, double max) {
@@ -52,16 +54,18 @@ class PlanReader {
     plan_.title = root.find("title") ? root.at("title").string() : plan_.name;
     plan_.seed = static_cast<std::uint64_t>(whole_number(root.at("seed"), 0.0, kMaxInteger));
     const JsonNode trials = root.at("trials");
-    plan_.trials = static_cast<std::size_t>(whole_number(trials, 1.0, kMaxTrials));
+    plan_.trials = static_cast<std::size_t>(whole_number(trials, 1.0, static_cast<double>(kMaxTrials)));
+    // The sizes first: a plan too large for a machine is refused before
+    // its values are checked, which takes a scenario read each.
+    if (auto grid = root.find("grid")) check_grid_size(*grid, trials);
     read_base_scenario(root.at("scenario"));
     if (auto grid = root.find("grid")) read_grid(*grid);
     if (auto random = root.find("random")) read_random(*random);
-    if (static_cast<double>(plan_.cell_count()) * static_cast<double>(plan_.trials) > kMaxTrials)
-      trials.fail("gives " + std::to_string(plan_.cell_count()) + " cells of " + std::to_string(plan_.trials) +
-                  " trials, more than the limit of 1e9 trials");
+    check_key_overlaps(root);
     check_robot_count_keys(root);
     check_trial_names(name);
     if (auto keep = root.find("keep")) read_keep(*keep);
+    estimate_output(root);
     return std::move(plan_);
   }
 
@@ -73,22 +77,47 @@ class PlanReader {
       plan_.scenario_text = read_bytes(plan_.scenario_file);
       const Scenario base = parse_scenario(plan_.base_scenario, plan_.scenario_file);
       add_mesh_files(base.payload.shape, plan_.scenario_file.parent_path());
+      base_robot_count_ = base.robots.size();
+      base_duration_ = base.simulation.duration;
+      base_output_rate_ = base.simulation.output_rate;
     } catch (const InputError& e) {
       node.fail(std::string("the base scenario is not valid: ") + e.what());
     }
   }
 
   void add_mesh_files(const Shape& shape, const std::filesystem::path& folder) {
-    if (const auto* mesh = std::get_if<MeshShape>(&shape)) plan_.mesh_files.push_back(folder / mesh->file);
+    if (const auto* mesh = std::get_if<MeshShape>(&shape)) {
+      const std::filesystem::path file = (folder / mesh->file).lexically_normal();
+      auto& files = plan_.mesh_files;
+      if (std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
+    }
     if (const auto* compound = std::get_if<CompoundShape>(&shape))
       for (const auto& part : compound->parts) add_mesh_files(part.shape, folder);
   }
 
-  void read_grid(const JsonNode& grid) {
+  // The cells are the product of the grid's list sizes, multiplied with a
+  // check at every step so that no product wraps around 2^64.
+  void check_grid_size(const JsonNode& grid, const JsonNode& trials) {
     if (!grid.value().is_object()) grid.fail("must be an object of key path → list of values");
+    std::size_t cells = 1;
     for (const auto& item : written_.at("grid").items()) {
       const JsonNode values = grid.at(item.key().c_str());
-      if (values.array_size() == 0) values.fail("must list at least one value");
+      const std::size_t size = values.array_size();
+      if (size == 0) values.fail("must list at least one value");
+      if (size > kMaxCells / cells)
+        grid.fail("has more than " + std::to_string(kMaxCells) + " cells (the limit; docs/campaign-format.md, Limits)");
+      cells *= size;
+    }
+    if (plan_.trials > kMaxTrials / cells)
+      trials.fail("gives " + std::to_string(cells) + " cells of " + std::to_string(plan_.trials) +
+                  " trials, more than " + std::to_string(kMaxTrials) +
+                  " trials in all (the limit; docs/campaign-format.md, Limits)");
+  }
+
+  void read_grid(const JsonNode& grid) {
+    for (const auto& item : written_.at("grid").items()) {
+      const JsonNode values = grid.at(item.key().c_str());
+      check_key_path(values, item.key());
       GridKey key{item.key(), {}};
       for (std::size_t i = 0; i < values.array_size(); ++i) {
         const JsonNode value = values.element(i);
@@ -104,8 +133,7 @@ class PlanReader {
     for (const auto& item : written_.at("random").items()) {
       const std::string& path = item.key();
       const JsonNode node = random.at(path.c_str());
-      for (const auto& g : plan_.grid)
-        if (g.path == path) node.fail("is set by grid." + path + " too; a key is swept or drawn, not both");
+      check_key_path(node, path);
       plan_.random.push_back({path, read_distribution(node, path)});
     }
   }
@@ -181,6 +209,61 @@ class PlanReader {
     return d;
   }
 
+  // One spelling per key: an index written "00" or "[0]" would name the
+  // same scenario key as "0" while escaping the check that no two keys
+  // overlap.
+  static void check_key_path(const JsonNode& node, const std::string& path) {
+    if (path.find_first_of("[]") != std::string::npos) {
+      std::string dotted;
+      for (const char c : path)
+        if (c == '[')
+          dotted += '.';
+        else if (c != ']')
+          dotted += c;
+      node.fail("key paths index lists with dots: write " + dotted + ", not " + path);
+    }
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t dot = path.find('.', start);
+      const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      if (key.size() > 1 && key[0] == '0' && key.find_first_not_of("0123456789") == std::string::npos)
+        node.fail("key path \"" + path + "\" has an index with a leading zero (\"" + key + "\"); write it as " +
+                  std::to_string(std::stoul(key.substr(0, 9))) + (key.size() > 9 ? "..." : ""));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+  }
+
+  // No scenario key may be set by two plan keys (the last applied would
+  // win, and results.csv would show a value that was not used): not the
+  // same key swept and drawn, nor a key and a part of it ("target" and
+  // "target.0"). robots.count is the surface placement's own setting, not
+  // a part of the robots (check_robot_count_keys checks the two).
+  void check_key_overlaps(const JsonNode& root) {
+    struct Setting {
+      const char* section;
+      std::string path;
+    };
+    std::vector<Setting> settings;
+    for (const auto& g : plan_.grid) settings.push_back({"grid", g.path});
+    for (const auto& r : plan_.random) settings.push_back({"random", r.path});
+    const auto covers = [](const std::string& whole, const std::string& part) {
+      return part == whole || part.rfind(whole + ".", 0) == 0;
+    };
+    for (std::size_t a = 0; a < settings.size(); ++a)
+      for (std::size_t b = a + 1; b < settings.size(); ++b) {
+        const Setting &first = settings[a], &second = settings[b];
+        if (first.path == kRobotCountKey || second.path == kRobotCountKey) continue;
+        if (!covers(first.path, second.path) && !covers(second.path, first.path)) continue;
+        const JsonNode node = root.at(second.section).at(second.path.c_str());
+        if (first.path == second.path)
+          node.fail(std::string("is set by ") + first.section + "." + first.path +
+                    " too; a key is swept or drawn, not both");
+        node.fail(std::string("overlaps ") + first.section + "." + first.path +
+                  ": both would set the same scenario key; set one of them");
+      }
+  }
+
   // `value`, set at `path` in the base scenario alone, must give a valid
   // scenario: a key the scenario format does not know, or a value it
   // refuses, is an error at `node` (the plan's key).
@@ -196,7 +279,10 @@ class PlanReader {
       node.fail("key path \"" + path + "\" is not in the scenario: " + e.what());
     }
     try {
-      parse_scenario(document, plan_.scenario_file);
+      // A value may name a mesh (payload.shape): its bytes are part of
+      // what the plan's hash covers.
+      const Scenario scenario = parse_scenario(document, plan_.scenario_file);
+      add_mesh_files(scenario.payload.shape, plan_.scenario_file.parent_path());
     } catch (const InputError& e) {
       node.fail("setting " + path + " to " + value.dump() + " gives a scenario that is not valid: " + e.what());
     }
@@ -236,6 +322,41 @@ class PlanReader {
     plan_.keep = keep;
   }
 
+  // Bytes per field of results.csv (a number in shortest round-trip form
+  // and its comma: 18 to 24 for most), and per body (the payload or a
+  // robot) and frame of a trajectory file and its packed copy, measured
+  // on the paper's scenarios (docs/campaign-format.md, "Limits").
+  static constexpr double kBytesPerField = 20.0;
+  static constexpr double kBytesPerBodyFrame = 200.0;
+
+  void estimate_output(const JsonNode& root) {
+    OutputEstimate& e = plan_.output;
+    const double fields = static_cast<double>(result_columns(plan_).size());
+    e.results_bytes = static_cast<std::uintmax_t>(static_cast<double>(plan_.trial_count()) * fields * kBytesPerField);
+    if (!plan_.keep) return;
+    e.kept_trials = plan_.cell_count() * std::min(plan_.keep->worst, plan_.trials);
+    std::size_t robots = base_robot_count_;
+    for (const auto& g : plan_.grid)
+      if (g.path == kRobotCountKey)
+        for (const auto& v : g.values) robots = std::max(robots, v.get<std::size_t>());
+    for (const auto& r : plan_.random)
+      if (r.path == kRobotCountKey) {
+        robots = std::max(robots, static_cast<std::size_t>(std::max<std::int64_t>(r.distribution.last, 0)));
+        for (const auto& v : r.distribution.choices) robots = std::max(robots, v.get<std::size_t>());
+      }
+    const double frames = std::floor(base_duration_ * base_output_rate_) + 1.0;
+    const double per_trial = frames * static_cast<double>(robots + 1) * kBytesPerBodyFrame;
+    e.kept_bytes = static_cast<std::uintmax_t>(per_trial * static_cast<double>(e.kept_trials));
+    if (e.kept_bytes > kMaxKeptBytes)
+      root.at("keep").at("worst").fail(
+          "keeps " + std::to_string(e.kept_trials) + " trials of about " +
+          byte_size_text(static_cast<std::uintmax_t>(per_trial)) + " each, about " + byte_size_text(e.kept_bytes) +
+          " in all, more than the limit of " + byte_size_text(kMaxKeptBytes) +
+          " (docs/campaign-format.md, Limits): keep fewer, or shorten the runs or their output_rate");
+  }
+
+  std::size_t base_robot_count_ = 0;
+  double base_duration_ = 0.0, base_output_rate_ = 0.0;
   std::string file_;
   std::filesystem::path origin_;
   json document_;
@@ -269,6 +390,19 @@ Plan load_plan(const std::filesystem::path& file) { return PlanReader(file, file
 
 Plan load_plan_copy(const std::filesystem::path& copy, const std::filesystem::path& origin) {
   return PlanReader(copy, origin).read();
+}
+
+std::string byte_size_text(std::uintmax_t bytes) {
+  const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
+  double x = static_cast<double>(bytes);
+  std::size_t unit = 0;
+  while (x >= 1000.0 && unit + 1 < std::size(units)) {
+    x /= 1000.0;
+    ++unit;
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, unit == 0 || x >= 10.0 ? "%.0f %s" : "%.1f %s", x, units[unit]);
+  return text;
 }
 
 std::string read_bytes(const std::filesystem::path& file) {

@@ -19,6 +19,12 @@ inline constexpr const char* kRobotCountKey = "robots.count";
 // The random key that places the robots on the payload's surface.
 inline constexpr const char* kSurfaceRobotsKey = "robots";
 
+// Limits a machine can meet (docs/campaign-format.md, "Limits"): every
+// cell's first trial is set up before a run writes anything (a scenario read
+// each), and the merge keeps a few numbers per trial in memory.
+inline constexpr std::size_t kMaxCells = 100000;
+inline constexpr std::size_t kMaxTrials = 10000000;  // in all cells together
+
 struct Distribution {
   enum class Kind { kUniform, kNormal, kInteger, kChoice, kRotation, kSurface };
   Kind kind = Kind::kUniform;
@@ -45,22 +51,41 @@ struct KeepRule {
   std::string by;  // a numeric results.csv column
 };
 
+// What a whole campaign writes, estimated from the plan before any work
+// (docs/campaign-format.md, "Limits"): results.csv from its columns, the
+// kept trials' files from the base scenario's duration and output rate and
+// the most robots a trial can have.
+struct OutputEstimate {
+  std::uintmax_t results_bytes = 0;  // results.csv; the shard files hold as much again
+  std::size_t kept_trials = 0;
+  std::uintmax_t kept_bytes = 0;  // trials/: each kept trial's trajectory and packed files
+};
+// A plan whose kept trials would take more is refused at keep.worst.
+inline constexpr std::uintmax_t kMaxKeptBytes = 20000000000;
+
+// `bytes` for people: "340 kB", "7.6 MB", "76 GB".
+std::string byte_size_text(std::uintmax_t bytes);
+
 struct Plan {
   std::filesystem::path file;  // where it was read from, for messages
   std::string text;            // the file's bytes, as read
   std::string name;
   std::string title;
-  std::filesystem::path scenario_file;            // resolved against the plan's folder
-  std::string scenario_text;                      // its bytes, as read
-  nlohmann::json base_scenario;                   // its document
-  std::vector<std::filesystem::path> mesh_files;  // the base scenario's meshes, which its hash covers too
+  std::filesystem::path scenario_file;  // resolved against the plan's folder
+  std::string scenario_text;            // its bytes, as read
+  nlohmann::json base_scenario;         // its document
+  // The meshes of the base scenario and those grid and random values name,
+  // each once: the plan's hash covers them too.
+  std::vector<std::filesystem::path> mesh_files;
   std::uint64_t seed = 0;
   std::size_t trials = 0;  // per cell
   std::vector<GridKey> grid;
   std::vector<RandomKey> random;  // in the order the plan writes them
   std::optional<KeepRule> keep;
+  OutputEstimate output;
 
-  // The Cartesian product of the grid values; 1 without a grid.
+  // The Cartesian product of the grid values; 1 without a grid. At most
+  // kMaxCells, and trial_count() at most kMaxTrials: load_plan checks both.
   std::size_t cell_count() const;
   std::size_t trial_count() const { return cell_count() * trials; }
   // The value index of every grid key in `cell`: the last key varies fastest.

@@ -21,7 +21,12 @@ void check(const SlurmJob& job) {
   if (job.out.string().find('\\') != std::string::npos)
     throw std::invalid_argument("the campaign folder's path holds a backslash, which sbatch drops from --output: " +
                                 job.out.string());
-  if (job.partition) require_one_line("the partition", *job.partition);
+  if (job.partition) {
+    require_one_line("the partition", *job.partition);
+    // sbatch reads "#SBATCH --partition='t\est'" as partition "test".
+    if (job.partition->empty() || job.partition->find('\\') != std::string::npos)
+      throw std::invalid_argument("the partition must be a partition's name, got '" + *job.partition + "'");
+  }
   if (job.time_limit) require_one_line("the time limit", *job.time_limit);
   if (job.tasks < 1) throw std::invalid_argument("tasks must be >= 1, got " + std::to_string(job.tasks));
   if (job.cpus_per_task < 1)

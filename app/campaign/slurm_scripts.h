@@ -42,7 +42,8 @@ std::string shell_quoted(std::string_view text);
 // shards 3 and 7 of M.
 // @throws std::invalid_argument when a path, the name, the partition or the
 // time limit holds a control character (a newline would end an #SBATCH line
-// early), the folder a backslash (sbatch drops it from --output), or `tasks`
+// early), the folder or the partition a backslash (sbatch drops it), the
+// partition is empty, or `tasks`
 // or `cpus_per_task` is < 1.
 std::string campaign_sbatch(const SlurmJob& job);
 

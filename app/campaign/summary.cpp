@@ -44,29 +44,34 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[below] + (sorted[below + 1] - sorted[below]) * (position - static_cast<double>(below));
 }
 
-std::size_t ResultRows::column(const std::string& name) const {
+ResultNumbers::ResultNumbers() : columns(summarized_columns()) {
+  columns.insert(columns.begin(), {"N", "settled"});
+  values.resize(columns.size());
+}
+
+std::size_t ResultNumbers::column(const std::string& name) const {
   const auto found = std::find(columns.begin(), columns.end(), name);
   if (found == columns.end()) throw std::out_of_range("results.csv has no column " + name);
   return static_cast<std::size_t>(found - columns.begin());
 }
 
-std::vector<double> ResultRows::numbers(const std::string& name, std::size_t begin, std::size_t end) const {
-  const std::size_t c = column(name);
-  std::vector<double> values;
+std::vector<double> ResultNumbers::numbers(const std::string& name, std::size_t begin, std::size_t end) const {
+  const std::vector<double>& column_values = values[column(name)];
+  std::vector<double> found;
   for (std::size_t i = begin; i < end; ++i)
-    if (!rows[i][c].empty()) values.push_back(std::stod(rows[i][c]));
-  return values;
+    if (!std::isnan(column_values[i])) found.push_back(column_values[i]);
+  return found;
 }
 
-std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultRows& results) {
+std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& results) {
   std::vector<KeptTrial> kept;
   if (!plan.keep) return kept;
-  const std::size_t by = results.column(plan.keep->by);
+  const std::vector<double>& by = results.values[results.column(plan.keep->by)];
   for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
     std::vector<KeptTrial> ranked;
     for (std::size_t trial = 0; trial < plan.trials; ++trial) {
-      const std::string& field = results.rows[cell * plan.trials + trial][by];
-      if (!field.empty()) ranked.push_back({cell, trial, std::stod(field)});
+      const double value = by[cell * plan.trials + trial];
+      if (!std::isnan(value)) ranked.push_back({cell, trial, value});
     }
     std::stable_sort(ranked.begin(), ranked.end(),
                      [](const KeptTrial& a, const KeptTrial& b) { return a.value > b.value; });
@@ -76,7 +81,7 @@ std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultRows& results)
   return kept;
 }
 
-ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultRows& results,
+ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultNumbers& results,
                           const std::vector<KeptTrial>& kept) {
   ordered_json grid_keys = ordered_json::array();
   for (const auto& g : plan.grid) grid_keys.push_back(g.path);

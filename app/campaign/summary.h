@@ -17,11 +17,15 @@ namespace cot::campaign {
 // interpolation between closest ranks, as numpy.percentile does by default.
 double quantile(const std::vector<double>& sorted, double q);
 
-// results.csv as fields: rows[i][c] is column `columns[c]` of trial row i.
-struct ResultRows {
-  std::vector<std::string> columns;
-  std::vector<std::vector<std::string>> rows;
+// The numbers of results.csv that summary.json and the kept trials are made
+// from: every column of summarized_columns(), N and settled, one double per
+// trial (NaN for an empty field). What a merge holds per trial: a few
+// numbers, not the row's text.
+struct ResultNumbers {
+  std::vector<std::string> columns;         // their names
+  std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
 
+  ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range
   // The column's numbers in rows [begin, end); empty fields are left out.
   std::vector<double> numbers(const std::string& name, std::size_t begin, std::size_t end) const;
@@ -36,9 +40,9 @@ struct KeptTrial {
 // The worst `keep.worst` trials of each cell by `keep.by` (largest first,
 // the lower trial first among equal values; trials with an empty value are
 // not ranked). Nothing without a keep rule.
-std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultRows& results);
+std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& results);
 
-nlohmann::ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultRows& results,
+nlohmann::ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultNumbers& results,
                                     const std::vector<KeptTrial>& kept);
 
 }  // namespace cot::campaign

@@ -1,6 +1,7 @@
 #include "app/cli/args.h"
 
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "app/common/number_text.h"
@@ -24,6 +25,7 @@ void ArgParser::positionals(std::vector<std::string>* out, std::size_t minimum) 
 }
 
 bool ArgParser::parse(const std::vector<std::string>& args) {
+  std::set<std::string> given;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
     if (arg == "--help" || arg == "-h") {
@@ -37,15 +39,20 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
       for (const auto& s : specs_)
         if (s.name == name) spec = &s;
       if (!spec) throw UsageError("unknown option " + name);
+      // Which of two values would be meant is a guess; a script that sets
+      // an option twice has a mistake in it.
+      if (!given.insert(name).second) throw UsageError(name + " is given twice");
       if (spec->flag) {
         if (eq != std::string::npos) throw UsageError(name + " takes no value");
         *spec->flag = true;
-      } else if (eq != std::string::npos) {
-        *spec->value = arg.substr(eq + 1);
-      } else {
-        if (i + 1 >= args.size()) throw UsageError(name + " needs a value (" + spec->metavar + ")");
-        *spec->value = args[++i];
+        continue;
       }
+      if (eq == std::string::npos && i + 1 >= args.size())
+        throw UsageError(name + " needs a value (" + spec->metavar + ")");
+      *spec->value = eq != std::string::npos ? arg.substr(eq + 1) : args[++i];
+      // An empty value is what a script's unset variable gives ("--shard
+      // $TASK"): an error, not the option left out.
+      if (spec->value->empty()) throw UsageError(name + " needs a value (" + spec->metavar + "), got an empty one");
       continue;
     }
     if (!positionals_) throw UsageError("unexpected argument " + arg);

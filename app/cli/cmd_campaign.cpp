@@ -21,6 +21,17 @@ std::size_t job_count(const std::string& text) {
   return static_cast<std::size_t>(parse_whole_number("--jobs", text, 1, 1024));
 }
 
+// Before the work: what the whole campaign will write (the shard files
+// hold as much as results.csv again).
+void print_expected_output(const campaign::Plan& plan) {
+  const campaign::OutputEstimate& e = plan.output;
+  std::printf("  expected        results.csv about %s", campaign::byte_size_text(e.results_bytes).c_str());
+  if (e.kept_trials != 0)
+    std::printf(", trials/ about %s (%zu kept trials)", campaign::byte_size_text(e.kept_bytes).c_str(), e.kept_trials);
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
 int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_t jobs) {
   const campaign::MergeReport merged = campaign::merge_shards(folder, jobs);
   if (!merged.missing.empty()) {
@@ -91,6 +102,7 @@ int run_plan_command(const std::vector<std::string>& args) {
 
   const campaign::Plan plan = campaign::load_plan(plans[0]);
   const std::filesystem::path folder = out_dir;
+  if (!quiet) print_expected_output(plan);
   const campaign::RunReport run = campaign::run_shards(plan, folder, options);
   if (!quiet) {
     std::printf("%s: %zu trials (%zu cells of %zu) in %zu shards\n", plan.name.c_str(), plan.trial_count(),

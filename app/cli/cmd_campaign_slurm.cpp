@@ -128,7 +128,7 @@ int campaign_slurm_command(const std::vector<std::string>& args) {
   if (plans.size() != 1) throw UsageError("give one PLAN.json, got " + std::to_string(plans.size()));
   if (out_dir.empty()) throw UsageError("--out DIR is required");
   if (tasks_text.empty()) throw UsageError("--tasks M is required");
-  if (!partition.empty() && partition.find_first_of(" \t") != std::string::npos)
+  if (!partition.empty() && partition.find_first_of(" \t\\") != std::string::npos)
     throw UsageError("--partition must be one partition name, got '" + partition + "'");
   if (!time_limit.empty()) check_time_limit(time_limit);
 

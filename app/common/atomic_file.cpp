@@ -99,7 +99,14 @@ void write_atomically(const std::filesystem::path& target,
   }
 }
 
-void write_text_atomically(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce) {
+namespace {
+
+// Writes what `produce` gives into a new temporary for `target`, then
+// `publish(temporary)` returns 0 or an errno; the temporary is removed
+// unless publishing moved it. Returns the errno of the publication where
+// it is `tolerated`, 0 on success; @throws on any other failure.
+int write_and_publish(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce,
+                      const std::function<int(const std::filesystem::path&)>& publish, int tolerated) {
   std::filesystem::path temporary;
   const int fd = open_temporary(target, temporary);
   int error = 0;
@@ -120,11 +127,37 @@ void write_text_atomically(const std::filesystem::path& target, const std::funct
     throw;
   }
   if (::close(fd) != 0 && error == 0) error = errno;  // a full disk may only show here (NFS, quotas)
-  if (error == 0 && ::rename(temporary.c_str(), target.c_str()) != 0) error = errno;
   if (error != 0) {
     remove_quietly(temporary);
     fail(target, "cannot write file", error);
   }
+  error = publish(temporary);
+  remove_quietly(temporary);  // after a link, or a failed rename
+  if (error != 0 && error != tolerated) fail(target, "cannot write file", error);
+  return error;
+}
+
+}  // namespace
+
+void write_text_atomically(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce) {
+  write_and_publish(
+      target, produce,
+      [&](const std::filesystem::path& temporary) {
+        return ::rename(temporary.c_str(), target.c_str()) == 0 ? 0 : errno;
+      },
+      0);
+}
+
+bool write_text_exclusively(const std::filesystem::path& target, std::string_view content) {
+  // link(2), unlike rename(2), fails where the name is taken: of two
+  // processes, one creates the file, whole, and the other learns it lost.
+  const int error = write_and_publish(
+      target, [&](const TextSink& sink) { sink(content); },
+      [&](const std::filesystem::path& temporary) {
+        return ::link(temporary.c_str(), target.c_str()) == 0 ? 0 : errno;
+      },
+      EEXIST);
+  return error == 0;
 }
 
 void write_text_atomically(const std::filesystem::path& target, std::string_view content) {

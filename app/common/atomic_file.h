@@ -30,6 +30,12 @@ void write_text_atomically(const std::filesystem::path& target, std::string_view
 using TextSink = std::function<void(std::string_view)>;
 void write_text_atomically(const std::filesystem::path& target, const std::function<void(const TextSink&)>& produce);
 
+// Writes `content` to `target` atomically unless `target` exists already:
+// of processes racing to create one file, exactly one does, whole, and the
+// others write nothing. Returns false where `target` was there.
+// @throws std::runtime_error as write_text_atomically.
+bool write_text_exclusively(const std::filesystem::path& target, std::string_view content);
+
 // Creates a new empty temporary file for `target` and returns its path: same
 // folder, hidden, same extension (so that writers that pick a format by
 // extension, like OpenCV, still work), marked with this process's id.

@@ -8,9 +8,11 @@
 
 namespace cot {
 
-// `text` as a finite double, or nullopt when it is not one in full ("3x", "", "inf").
+// `text` as a finite double written as JSON writes numbers ("-0.5", "2e-3"),
+// or nullopt for anything else: "3x", "", "inf", " 1", "+1", "01", "0x10", ".5".
 std::optional<double> parse_finite_double(const std::string& text);
-// `text` as a whole number, or nullopt when it is not one in full.
+// `text` as a whole number in decimal digits with an optional "-" and no
+// leading zero, or nullopt for anything else (" 1", "+1", "01", "0x10", "1.0").
 std::optional<long> parse_long(const std::string& text);
 
 // `x` in shortest round-trip form: the shortest text that reads back as the

@@ -125,7 +125,8 @@ TEST_F(CampaignSlurmCommand, ACellTheScenarioRefusesExits2AndWritesNothing) {
 
 TEST_F(CampaignSlurmCommand, BadOptionsExit2AndWriteNothing) {
   for (const char* options : {"", "--tasks 0", "--tasks 2.5", "--tasks 2 --time 1h", "--tasks 2 --cpus-per-task 0",
-                              "--tasks 2 --partition 'a b'"}) {
+                              "--tasks 2 --partition 'a b'", "--tasks 2 --partition 't\\est'",
+                              "--tasks 2 --partition ''", "--tasks 2 --tasks 3", "--tasks 1000000"}) {
     const auto r = slurm(options);
     EXPECT_EQ(r.exit_code, 2) << options << "\n" << r.output;
   }

@@ -124,6 +124,8 @@ TEST(SlurmScripts, RefusesWhatABatchScriptCannotCarry) {
       {"a tab in the plan", [](SlurmJob& j) { j.plan = "/plans/tab\there.json"; }},
       {"a backslash in the folder", [](SlurmJob& j) { j.out = "/shared/back\\slash"; }},
       {"a newline in the partition", [](SlurmJob& j) { j.partition = "a\nb"; }},
+      {"a backslash in the partition", [](SlurmJob& j) { j.partition = "t\\est"; }},
+      {"an empty partition", [](SlurmJob& j) { j.partition = ""; }},
       {"a newline in the time", [](SlurmJob& j) { j.time_limit = "1:00\n"; }},
       {"no tasks", [](SlurmJob& j) { j.tasks = 0; }},
       {"no CPUs", [](SlurmJob& j) { j.cpus_per_task = 0; }},
