@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "app/campaign/plan.h"
+#include "app/campaign/results.h"
 #include "app/campaign/summary.h"
 #include "app/campaign/trial.h"
 #include "app/common/csv.h"
@@ -142,9 +143,10 @@ TEST_F(CampaignTest, EachDrawComesFromTheStreamOfItsSeedCellTrialAndKey) {
   const cot::campaign::TrialMaker maker(plan);
   constexpr std::size_t kKd = 9;  // cell, trial, controller.kp, payload.position (3), payload.orientation (3)
   const auto first = maker.setup(0, 2), second = maker.setup(1, 2);
-  for (std::size_t field = 3; field < first.fields.size(); ++field)
-    if (field != 10)  // simulation.output_rate chooses between two values, which may repeat
-      EXPECT_NE(first.fields[field], second.fields[field]) << "field " << field;
+  for (std::size_t field = 3; field < first.fields.size(); ++field) {
+    if (field == 10) continue;  // simulation.output_rate chooses between two values, which may repeat
+    EXPECT_NE(first.fields[field], second.fields[field]) << "field " << field;
+  }
   for (std::size_t cell = 0; cell < 2; ++cell) {
     cot::Random random({3, cell, 2, 2});  // seed 3, trial 2, controller.kd: random key 2
     EXPECT_EQ((cell == 0 ? first : second).fields[kKd], cot::csv_number(5.0 + 0.5 * random.normal()));
@@ -276,6 +278,41 @@ TEST_F(CampaignTest, PlansAndSplitsBeyondTheLimitsAreRefusedBeforeAnyWork) {
   EXPECT_EQ(cotransport("campaign " + small + " --quiet --out " + out("split") + " --shard 9/10").exit_code, 0);
 }
 
+// A run says what the whole campaign will write before it starts, and a
+// keep rule whose files would pass the limit (about 20 GB) is refused.
+TEST_F(CampaignTest, TheExpectedOutputIsPrintedAndHugeKeptTrialsAreRefused) {
+  // 10 trials of (25 or so) fields at 20 bytes; 2 kept trials of 21 frames
+  // of 5 bodies at 200 bytes.
+  const std::string file = plan_file(small_plan());
+  const std::size_t fields = cot::campaign::result_columns(cot::campaign::load_plan(file)).size();
+  const Result r = cotransport("campaign " + file + " --out " + out("c"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("expected        results.csv about " + cot::campaign::byte_size_text(10 * fields * 20) +
+                          ", trials/ about 42 kB (2 kept trials)"),
+            std::string::npos)
+      << r.output;
+
+  // 400 s at 10 frames/s: 4001 frames of 5 bodies, 4.0 MB a kept trial.
+  json scenario = short_box_scenario();
+  scenario["simulation"]["duration"] = 400.0;
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {{"controller.kp", {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}}};
+  plan["trials"] = 1000;
+  plan["keep"]["worst"] = 1000;
+  const Result huge = cotransport("campaign " + plan_file(plan) + " --out " + out("huge"));
+  EXPECT_EQ(huge.exit_code, 2) << huge.output;
+  EXPECT_NE(huge.output.find("plan.json: keep.worst: keeps 10000 trials of about 4.0 MB each, about 40 GB in all, "
+                             "more than the limit of 20 GB"),
+            std::string::npos)
+      << huge.output;
+  EXPECT_FALSE(fs::exists(dir_ / "huge"));
+  plan["keep"]["worst"] = 100;  // 4 GB
+  const cot::campaign::Plan fewer = cot::campaign::load_plan(plan_file(plan));
+  EXPECT_EQ(fewer.output.kept_trials, 1000u);
+  EXPECT_EQ(fewer.output.kept_bytes, 4001u * 5u * 200u * 1000u);
+}
+
 // A mesh named by a grid value is part of the plan's hash, as the base
 // scenario's meshes are: a changed mesh between shards is refused.
 TEST_F(CampaignTest, MeshesNamedByGridValuesArePartOfThePlanHash) {
@@ -367,12 +404,13 @@ TEST_F(CampaignTest, OfTwoPlansStartedAtOnceOnOneFolderOneIsRefused) {
   const std::string a = plan_file(small_plan(), "a.json"), b = plan_file(other, "b.json");
   for (int attempt = 0; attempt < 4; ++attempt) {
     const std::string folder = out("race" + std::to_string(attempt));
-    const Result r = cot::test::shell("(" + std::string(COTRANSPORT_BINARY) + " campaign " + a + " --quiet --out " +
+    const Result r = cot::test::shell("{ (" + std::string(COTRANSPORT_BINARY) + " campaign " + a + " --quiet --out " +
                                       folder + " --shard 0/2; echo \"a=$?\") & (" + COTRANSPORT_BINARY + " campaign " +
-                                      b + " --quiet --out " + folder + " --shard 1/2; echo \"b=$?\") & wait");
+                                      b + " --quiet --out " + folder + " --shard 1/2; echo \"b=$?\") & wait; }");
     const bool a_ran = r.output.find("a=0") != std::string::npos, b_ran = r.output.find("b=0") != std::string::npos;
     EXPECT_NE(a_ran, b_ran) << r.output;
     EXPECT_TRUE(r.output.find("a=2") != std::string::npos || r.output.find("b=2") != std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("is another plan's"), std::string::npos) << r.output;
     // The folder holds the winner's plan, and only its shard.
     const std::string winner = read_file(a_ran ? a : b);
     EXPECT_EQ(read_file(fs::path(folder) / "plan.json"), winner);
