@@ -246,7 +246,7 @@ TEST_F(CampaignTest, PlansAndSplitsBeyondTheLimitsAreRefusedBeforeAnyWork) {
       {"2^64 + 6464 cells", grid_of({64, 9, 5, 167, 167, 409, 761, 859, 859}), 1, "grid: has more than 100000 cells"},
       {"2^64 cells", grid_of({256, 256, 256, 256, 256, 256, 256, 256}), 1, "grid: has more than 100000 cells"},
       {"100001 cells", grid_of({1, 100001}), 1, "grid: has more than 100000 cells"},
-      {"1e9 trials", nlohmann::ordered_json::object(), 1e9, "trials: must be in [1, 1e+07]"},
+      {"1e9 trials", nlohmann::ordered_json::object(), 1e9, "plan.json: trials: must be"},
       {"10000001 trials", grid_of({2}), 5000001, "gives 2 cells of 5000001 trials, more than 10000000"},
   };
   for (const Case& c : cases) {
