@@ -36,6 +36,7 @@ add_library(cotransport_render
   scene_renderer.cpp
   pixel_readback.cpp
   chart.cpp
+  chart_svg.cpp
   error_history.cpp
   effects_overlay.cpp
   loads_overlay.cpp

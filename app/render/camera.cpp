@@ -18,16 +18,33 @@ Basis camera_basis(const Vec3& forward_direction) {
   return b;
 }
 
-}  // namespace
-
-Vec3 view_direction() {
-  // From the eye towards the scene. The eye sits at +x, −y and above, so +x
-  // points out of the screen to the right and +y into it to the right.
-  const double azimuth = -0.95;   // rad, of the eye about +z from +x
-  const double elevation = 0.45;  // rad
+// From the eye towards the scene, for the eye's azimuth and elevation (rad).
+Vec3 towards_scene(double azimuth, double elevation) {
   const Vec3 to_eye(std::cos(elevation) * std::cos(azimuth), std::cos(elevation) * std::sin(azimuth),
                     std::sin(elevation));
   return -to_eye;
+}
+
+}  // namespace
+
+Vec3 view_direction(const CameraView& view) {
+  return towards_scene(view.azimuth * M_PI / 180.0, view.elevation * M_PI / 180.0);
+}
+
+Vec3 view_direction() {
+  // The eye sits at +x, −y and above, so +x points out of the screen to the
+  // right and +y into it to the right.
+  return towards_scene(-0.95, 0.45);
+}
+
+Camera view_camera(const CameraView& view, const Vec3& look_at, double scene_size, double aspect) {
+  Camera camera;
+  camera.aspect = aspect;
+  camera.look_at = look_at;
+  camera.eye = look_at - view.distance * view_direction(view);
+  camera.near_plane = std::max(1e-3, 0.02 * view.distance);
+  camera.far_plane = view.distance + 4.0 * std::max(scene_size, 1e-3);
+  return camera;
 }
 
 Eigen::Matrix4d Camera::view() const {

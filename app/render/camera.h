@@ -32,8 +32,21 @@ enum class CameraMode {
   kFollow,    // moves with the payload's centre of mass, framed on the team
 };
 
+// Where a camera looks from (--view): the eye at `azimuth` degrees about +z
+// from +x and `elevation` degrees above the horizontal (strictly between
+// -90 and 90), `distance` metres from the point it looks at.
+struct CameraView {
+  double azimuth = 0.0;
+  double elevation = 0.0;
+  double distance = 1.0;
+};
+
+// The direction from the eye towards the scene for a view's angles.
+Vec3 view_direction(const CameraView& view);
+
 // The direction the camera looks from, shared by both modes: a
-// three-quarter view from above, like the paper's figures.
+// three-quarter view from above, like the paper's figures (azimuth
+// -54.4°, elevation 25.8°).
 Vec3 view_direction();
 
 // Fixed camera that keeps a sphere of `radius` about each of `points` (the
@@ -43,6 +56,10 @@ Vec3 view_direction();
 // from shrinking into the middle of an empty box.
 Camera overview_camera(const std::vector<Vec3>& points, double radius, const std::vector<Vec3>& marks, double aspect,
                        double margin = 0.06);
+
+// Camera at `view` from `look_at`; `scene_size` (the extent of what is drawn)
+// sets the far plane.
+Camera view_camera(const CameraView& view, const Vec3& look_at, double scene_size, double aspect);
 
 // Camera centred on O at this instant, at a distance that frames a sphere of
 // `team_radius` about it.

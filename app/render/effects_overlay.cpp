@@ -159,18 +159,20 @@ void EffectsOverlay::draw_marks(cv::Mat& bgr, const SceneState& state, const Cam
                      l.thrust_head * scale);
 }
 
-void EffectsOverlay::draw_fault_times(cv::Mat& inset, const ChartAxes& axes) const {
-  if (!trajectory_.summary.effects) return;
-  const cv::Rect& plot = axes.plot();
-  const int thickness = std::max(1, static_cast<int>(std::lround(1.5 * axes.scale())));
-  for (const auto& fault : trajectory_.summary.effects->faults) {
+std::vector<ChartMark> fault_marks(const Trajectory& trajectory) {
+  std::vector<ChartMark> marks;
+  if (!trajectory.summary.effects) return marks;
+  for (const auto& fault : trajectory.summary.effects->faults) {
     if (!fault.acted_at) continue;
-    const double x = axes.to_pixel(*fault.acted_at, 1.0).x;
-    if (x < plot.x || x > plot.x + plot.width) continue;
     const RobotState mode = fault.mode == "off" ? RobotState::kOff : RobotState::kStuck;
-    draw_polyline(inset, {{x, static_cast<double>(plot.y)}, {x, static_cast<double>(plot.y + plot.height)}},
-                  bgr_of(robot_colour(look(), mode)), thickness, 4.0 * axes.scale());
+    marks.push_back({*fault.acted_at, bgr_of(robot_colour(look(), mode)),
+                     "robot " + std::to_string(fault.robot) + " " + fault.mode + " at " + seconds(*fault.acted_at)});
   }
+  return marks;
+}
+
+void EffectsOverlay::draw_fault_times(cv::Mat& inset, const ChartAxes& axes) const {
+  for (const auto& mark : fault_marks(trajectory_)) axes.draw_mark(inset, mark);
 }
 
 }  // namespace cot::render

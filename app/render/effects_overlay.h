@@ -52,6 +52,10 @@ std::string ascii_text(const std::string& text);
 // gets a line of its own).
 std::vector<std::string> wrap_words(const std::string& text, std::size_t width);
 
+// Each fault that acted, as a chart mark at its time in its failed colour,
+// labelled "robot 3 off at 2.0 s"; none for a run without effects.
+std::vector<ChartMark> fault_marks(const Trajectory& trajectory);
+
 class EffectsOverlay {
  public:
   EffectsOverlay(const Trajectory& trajectory, bool thrust_arrows);

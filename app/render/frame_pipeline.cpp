@@ -73,9 +73,15 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
                        : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();
-  const Camera overview = overview_camera(
-      trajectory.payload_position, radius,
-      {trajectory.target, layout.axes_origin, layout.axes_origin + layout.axes_length * Vec3::UnitZ()}, aspect);
+  const std::vector<Vec3> marks = {trajectory.target, layout.axes_origin,
+                                   layout.axes_origin + layout.axes_length * Vec3::UnitZ()};
+  Eigen::AlignedBox3d bounds;
+  for (const Vec3& p : trajectory.payload_position) bounds.extend(p);
+  for (const Vec3& p : marks) bounds.extend(p);
+  const double scene_size = bounds.diagonal().norm() + 2.0 * radius;
+  const auto camera_at = [&](const Vec3& payload) { return view_camera(*settings.view, payload, scene_size, aspect); };
+  const Camera overview = settings.view ? camera_at(trajectory.payload_position.back())
+                                        : overview_camera(trajectory.payload_position, radius, marks, aspect);
   EglContext reader_context = context.create_shared();
   PixelReadback readback(settings.width, settings.height, kPixelBuffers);
 
@@ -141,7 +147,9 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
       if (!slot) break;
       const auto busy = Clock::now();
       SceneState state = sample_scene(trajectory, schedule.time_of(index));
-      const Camera camera = settings.camera == CameraMode::kFollow ? follow_camera(state, radius, aspect) : overview;
+      const Camera camera = settings.camera != CameraMode::kFollow ? overview
+                            : settings.view                        ? camera_at(state.p_WO)
+                                                                   : follow_camera(state, radius, aspect);
       renderer.draw(state, camera);
       readback.start(*slot);
       times.draw += seconds_since(busy);

@@ -12,6 +12,7 @@
 
 #include <functional>
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "app/render/camera.h"
 #include "app/render/egl_context.h"
@@ -26,6 +27,9 @@ struct PipelineSettings {
   int height = 720;
   int samples = 4;
   CameraMode camera = CameraMode::kOverview;
+  // Where the camera looks from (--view): at O at rest (overview) or at O
+  // now (follow); unset, each mode frames the run itself.
+  std::optional<CameraView> view;
   bool overlay = true;  // off for tests that look at the bare scene
   // Arrows and the inset's curve (with `overlay` only).
   OverlayOptions overlay_options;

@@ -77,18 +77,21 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   if (options.grip_arrows) grip_newtons_per_metre_ = grip_newtons_per_metre(trajectory);
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
-  if (options.inset == InsetPlot::kError && trajectory.summary.has_prediction) {
+  // Each prediction over the time it applies (error_history.h), the first labelled.
+  for (std::size_t i = 0; options.inset == InsetPlot::kError && i < history_.predictions.size(); ++i) {
+    const PredictionSpan& span = history_.predictions[i];
     ChartSeries predicted;
-    const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
-    predicted.x = {trajectory.t.front(), trajectory.t.back()};
+    const double level = span.level > 0.0 ? span.level : history_.axis_low;
+    predicted.x = {span.from, span.to};
     predicted.y = {level, level};
     predicted.color = bgr_of(look().target);
     predicted.thickness = 1.5;
     predicted.dash = 6.0;
     inset_axes_.draw_series(inset_background_, predicted);
-    const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
+    if (i > 0) continue;
+    const std::string label = span.level > 0.0 ? "predicted" : "predicted: 0";
     const double font = 0.4 * scale_;
-    const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
+    const cv::Point2d start = inset_axes_.to_pixel(span.from, level);
     draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
               bgr_of(look().target));
   }
@@ -97,15 +100,50 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
 }
 
 void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const {
-  const double font = 0.62 * scale_;
-  const int bold = std::max(1, static_cast<int>(std::lround(2 * scale_)));
-  const int line = static_cast<int>(34 * scale_);
-  const int left = static_cast<int>(18 * scale_);
-
   // Under the text, so that the panel stays readable.
   effects_.draw_marks(bgr, state, camera, scale_);
   if (options_.grip_arrows) draw_grip_arrows(bgr, trajectory_, state, camera, grip_newtons_per_metre_, scale_);
+  if (options_.annotations) {
+    draw_facts_panel(bgr, state);
+    draw_inset(bgr, state);
+  }
+  // Target marker: a ring and a cross, drawn over everything so it shows
+  // even when the payload covers it.
+  const Eigen::Vector3d target = camera.project(trajectory_.target, size_.width, size_.height);
+  if (target.z() > 0.0) {
+    const cv::Point2d c(target.x(), target.y());
+    const double r = 9 * scale_;
+    const int thickness = std::max(1, static_cast<int>(std::lround(2 * scale_)));
+    cv::circle(bgr, c, static_cast<int>(r), bgr_of(look().target), thickness, cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), bgr_of(look().target), thickness,
+             cv::LINE_AA);
+    cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), bgr_of(look().target), thickness,
+             cv::LINE_AA);
+    draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)), 0.5 * scale_,
+              bgr_of(look().target), std::max(1, thickness - 1));
+  }
 
+  // Axis names at the tips of the triad.
+  const char* names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 tip = layout_.axes_origin + 1.15 * layout_.axes_length * Vec3::Unit(i);
+    const Eigen::Vector3d p = camera.project(tip, size_.width, size_.height);
+    if (p.z() > 0.0)
+      draw_text(bgr, names[i], cv::Point(static_cast<int>(p.x() - 5 * scale_), static_cast<int>(p.y() + 5 * scale_)),
+                0.55 * scale_, kInk, std::max(1, bold() - 1));
+  }
+  if (options_.annotations) draw_keys(bgr);
+}
+
+int Overlay::bold() const { return std::max(1, static_cast<int>(std::lround(2 * scale_))); }
+
+int Overlay::left_margin() const { return static_cast<int>(18 * scale_); }
+
+void Overlay::draw_facts_panel(cv::Mat& bgr, const SceneState& state) const {
+  const double font = 0.62 * scale_;
+  const int bold = this->bold();
+  const int line = static_cast<int>(34 * scale_);
+  const int left = left_margin();
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
   std::vector<std::string> lines = {
@@ -135,7 +173,9 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   area.convertTo(area, -1, 0.25, 255 * 0.75);
   for (std::size_t i = 0; i < lines.size(); ++i)
     draw_text(bgr, lines[i], {left, baselines[i]}, font_of(i), kInk, weight_of(i));
+}
 
+void Overlay::draw_inset(cv::Mat& bgr, const SceneState& state) const {
   // Inset: the curve so far, and a dot at now.
   cv::Mat inset = bgr(inset_);
   inset_background_.copyTo(inset);
@@ -144,35 +184,13 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   const cv::Point2d now = inset_axes_.to_pixel(state.time, curve_.log ? std::max(value, curve_.low) : value);
   if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
     cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), curve_.series.color, cv::FILLED, cv::LINE_AA);
+}
 
-  // Target marker: a ring and a cross, drawn over everything so it shows
-  // even when the payload covers it.
-  const Eigen::Vector3d target = camera.project(trajectory_.target, size_.width, size_.height);
-  if (target.z() > 0.0) {
-    const cv::Point2d c(target.x(), target.y());
-    const double r = 9 * scale_;
-    const int thickness = std::max(1, static_cast<int>(std::lround(2 * scale_)));
-    cv::circle(bgr, c, static_cast<int>(r), bgr_of(look().target), thickness, cv::LINE_AA);
-    cv::line(bgr, c - cv::Point2d(1.7 * r, 0), c + cv::Point2d(1.7 * r, 0), bgr_of(look().target), thickness,
-             cv::LINE_AA);
-    cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), bgr_of(look().target), thickness,
-             cv::LINE_AA);
-    draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)), 0.5 * scale_,
-              bgr_of(look().target), std::max(1, thickness - 1));
-  }
-
-  // Axis names at the tips of the triad, and the grid spacing.
-  const char* names[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) {
-    const Vec3 tip = layout_.axes_origin + 1.15 * layout_.axes_length * Vec3::Unit(i);
-    const Eigen::Vector3d p = camera.project(tip, size_.width, size_.height);
-    if (p.z() > 0.0)
-      draw_text(bgr, names[i], cv::Point(static_cast<int>(p.x() - 5 * scale_), static_cast<int>(p.y() + 5 * scale_)),
-                0.55 * scale_, kInk, std::max(1, bold - 1));
-  }
+void Overlay::draw_keys(cv::Mat& bgr) const {
+  // The grid spacing, and the arrows' scales one line each above it.
+  const int left = left_margin();
   draw_text(bgr, "grid " + format("%g", layout_.grid_spacing) + " m",
             {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk, 1);
-  // The arrows' scales, one line each above the grid's.
   int key_row = 40;
   if (options_.grip_arrows) {
     draw_text(bgr, grip_scale_label(grip_newtons_per_metre_), {left, size_.height - static_cast<int>(40 * scale_)},

@@ -27,6 +27,10 @@ struct OverlayOptions {
   bool grip_arrows = false;
   // The inset's curve; kInternalForce needs gripper loads.
   InsetPlot inset = InsetPlot::kError;
+  // The title and facts panel, the inset and the keys (grid spacing, arrow
+  // scales); off for a figure of the scene alone (--no-overlay). The target
+  // marker, axis names, arrows and failed robots' marks are the scene's.
+  bool annotations = true;
 };
 
 // The curve the inset draws against time (made once: each frame draws a
@@ -46,6 +50,12 @@ class Overlay {
   void draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const;
 
  private:
+  void draw_facts_panel(cv::Mat& bgr, const SceneState& state) const;
+  void draw_inset(cv::Mat& bgr, const SceneState& state) const;
+  void draw_keys(cv::Mat& bgr) const;
+  int bold() const;  // the title's stroke
+  int left_margin() const;
+
   const Trajectory& trajectory_;
   SceneLayout layout_;
   cv::Size size_;

@@ -9,8 +9,11 @@
 
 #include "app/common/atomic_file.h"
 #include "app/common/rotation.h"
-#include "app/render/chart.h"
+#include "app/render/chart_svg.h"
+#include "app/render/effects_overlay.h"
 #include "app/render/error_history.h"
+#include "app/render/loads_overlay.h"
+#include "app/render/look.h"
 
 namespace cot::render {
 namespace {
@@ -20,16 +23,19 @@ constexpr double kPlotScale = 2.0;  // fonts and lines, for a picture that reads
 // MATLAB's first colours (BGR), familiar from the paper's figures.
 const cv::Scalar kColours[3] = {{189, 114, 0}, {25, 83, 217}, {32, 177, 237}};
 const cv::Scalar kSettled(150, 150, 150);
+const cv::Scalar kErrorColour(40, 40, 200);
+const cv::Scalar kWholeTeamPrediction(60, 140, 30);
+const cv::Scalar kActivePrediction(150, 60, 140);
 
 struct Range {
   double low, high;
 };
 
 // The y range of some series, padded so that lines do not touch the frame.
-Range padded_range(const std::vector<const std::vector<double>*>& columns) {
+Range padded_range(const std::vector<ChartSeries>& series) {
   double low = INFINITY, high = -INFINITY;
-  for (const auto* column : columns)
-    for (const double v : *column) {
+  for (const auto& s : series)
+    for (const double v : s.y) {
       low = std::min(low, v);
       high = std::max(high, v);
     }
@@ -38,13 +44,21 @@ Range padded_range(const std::vector<const std::vector<double>*>& columns) {
   return {low - pad, high + pad};
 }
 
+// From 0 to a little above the largest value, for magnitudes.
+Range from_zero(const std::vector<ChartSeries>& series) {
+  double high = 0.0;
+  for (const auto& s : series)
+    for (const double v : s.y) high = std::max(high, v);
+  return {0.0, high > 0.0 ? 1.08 * high : 1.0};
+}
+
 double time_end(const Trajectory& trajectory) {
   return trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0;
 }
 
-ChartSeries flat_line(const Trajectory& trajectory, double value, const cv::Scalar& colour, std::string label) {
+ChartSeries level_line(double from, double to, double value, const cv::Scalar& colour, std::string label) {
   ChartSeries s;
-  s.x = {trajectory.t.front(), time_end(trajectory)};
+  s.x = {from, to};
   s.y = {value, value};
   s.color = colour;
   s.thickness = 1.5;
@@ -53,72 +67,72 @@ ChartSeries flat_line(const Trajectory& trajectory, double value, const cv::Scal
   return s;
 }
 
-// A vertical mark at the settling time, with its label.
-void mark_settling(cv::Mat& image, const ChartAxes& axes, const Trajectory& trajectory) {
-  if (!trajectory.summary.settling_time) return;
-  const double t = *trajectory.summary.settling_time;
-  const cv::Point2d top = axes.to_pixel(t, 0.0);
-  const cv::Rect& plot = axes.plot();
-  draw_polyline(image, {{top.x, double(plot.y)}, {top.x, double(plot.y + plot.height)}}, kSettled,
-                std::max(1, static_cast<int>(std::lround(axes.scale()))), 5.0 * axes.scale());
-  char text[48];
-  std::snprintf(text, sizeof text, "settled at %.1f s", t);
-  const double font = 0.42 * axes.scale();
-  const int x = static_cast<int>(top.x) + 6 > plot.x + plot.width - text_size(text, font).width
-                    ? static_cast<int>(top.x) - text_size(text, font).width - 6
-                    : static_cast<int>(top.x) + 6;
-  draw_text(image, text, {x, plot.y + plot.height - 10}, font, kSettled);
+ChartSeries flat_line(const Trajectory& trajectory, double value, const cv::Scalar& colour, std::string label) {
+  return level_line(trajectory.t.front(), time_end(trajectory), value, colour, std::move(label));
 }
 
-cv::Mat draw_plot(const Trajectory& trajectory, const std::string& title, const std::string& y_label, Range y,
-                  bool log_y, const std::vector<ChartSeries>& series) {
-  cv::Mat image(kPlotSize, CV_8UC3, cv::Scalar(255, 255, 255));
-  const ChartAxes axes(cv::Rect(0, 0, kPlotSize.width, kPlotSize.height), trajectory.t.front(), time_end(trajectory),
-                       y.low, y.high, log_y, kPlotScale, title, "time (s)", y_label);
-  axes.draw_frame(image);
-  mark_settling(image, axes, trajectory);
-  for (const auto& s : series) axes.draw_series(image, s);
-  axes.draw_legend(image, series);
-  return image;
-}
-
-std::string plot_title(const Trajectory& trajectory, const char* what) {
-  return (trajectory.title.empty() ? trajectory.name : trajectory.title) + ": " + what;
+ChartSeries time_series(const Trajectory& trajectory, std::vector<double> y, const cv::Scalar& colour,
+                        std::string label) {
+  ChartSeries s;
+  s.x = trajectory.t;
+  s.y = std::move(y);
+  s.color = colour;
+  s.thickness = 2.0;
+  s.label = std::move(label);
+  return s;
 }
 
 void require_frames(const Trajectory& trajectory) {
   if (trajectory.frame_count() == 0) throw std::invalid_argument("trajectory '" + trajectory.name + "' has no frames");
 }
 
-}  // namespace
-
-cv::Mat position_plot(const Trajectory& trajectory) {
+// A chart against the run's time, with its settling time and faults marked.
+ChartSpec time_chart(const Trajectory& trajectory, const std::string& what, const std::string& y_label) {
   require_frames(trajectory);
-  const char* names[3] = {"x", "y", "z"};
-  std::vector<ChartSeries> series;
-  const Vec3 predicted = trajectory.target + trajectory.summary.predicted_error;
-  for (int i = 0; i < 3; ++i) {
-    ChartSeries s;
-    s.x = trajectory.t;
-    for (const auto& p : trajectory.payload_position) s.y.push_back(p[i]);
-    s.color = kColours[i];
-    s.thickness = 2.0;
-    s.label = std::string(names[i]) + "_o";
-    series.push_back(std::move(s));
+  ChartSpec chart;
+  chart.size = kPlotSize;
+  chart.scale = kPlotScale;
+  chart.title = (trajectory.title.empty() ? trajectory.name : trajectory.title) + ": " + what;
+  chart.x_label = "time (s)";
+  chart.y_label = y_label;
+  chart.x_low = trajectory.t.front();
+  chart.x_high = time_end(trajectory);
+  if (trajectory.summary.settling_time) {
+    char text[48];
+    std::snprintf(text, sizeof text, "settled at %.1f s", *trajectory.summary.settling_time);
+    chart.marks.push_back({*trajectory.summary.settling_time, kSettled, text});
   }
-  for (int i = 0; i < 3; ++i)
-    series.push_back(
-        flat_line(trajectory, predicted[i], kColours[i], i == 0 ? "predicted steady state x_d + e_o*" : ""));
-  std::vector<const std::vector<double>*> columns;
-  for (const auto& s : series) columns.push_back(&s.y);
-  return draw_plot(trajectory, plot_title(trajectory, "payload position"), "position of O (m)", padded_range(columns),
-                   false, series);
+  for (auto& mark : fault_marks(trajectory)) chart.marks.push_back(std::move(mark));
+  return chart;
 }
 
-cv::Mat orientation_plot(const Trajectory& trajectory) {
-  require_frames(trajectory);
+void set_y_range(ChartSpec& chart, Range range) {
+  chart.y_low = range.low;
+  chart.y_high = range.high;
+}
+
+}  // namespace
+
+ChartSpec position_chart(const Trajectory& trajectory) {
+  ChartSpec chart = time_chart(trajectory, "payload position", "position of O (m)");
+  const char* names[3] = {"x", "y", "z"};
+  const Vec3 predicted = trajectory.target + trajectory.summary.predicted_error;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> y;
+    for (const auto& p : trajectory.payload_position) y.push_back(p[i]);
+    chart.series.push_back(time_series(trajectory, std::move(y), kColours[i], std::string(names[i]) + "_o"));
+  }
+  for (int i = 0; i < 3; ++i)
+    chart.series.push_back(
+        flat_line(trajectory, predicted[i], kColours[i], i == 0 ? "predicted steady state x_d + e_o*" : ""));
+  set_y_range(chart, padded_range(chart.series));
+  return chart;
+}
+
+ChartSpec orientation_chart(const Trajectory& trajectory) {
+  ChartSpec chart = time_chart(trajectory, "payload orientation", "angle (rad)");
   const char* names[3] = {"roll phi", "pitch theta", "yaw psi"};
-  std::vector<ChartSeries> series(3);
+  std::vector<std::vector<double>> angles(3);
   Vec3 previous = Vec3::Zero();
   for (std::size_t k = 0; k < trajectory.frame_count(); ++k) {
     Vec3 rpy = rpy_from_rotation(trajectory.payload_orientation[k].normalized().toRotationMatrix());
@@ -127,41 +141,109 @@ cv::Mat orientation_plot(const Trajectory& trajectory) {
     if (k > 0)
       for (int i = 0; i < 3; ++i) rpy[i] += 2.0 * M_PI * std::round((previous[i] - rpy[i]) / (2.0 * M_PI));
     previous = rpy;
-    for (int i = 0; i < 3; ++i) series[static_cast<std::size_t>(i)].y.push_back(rpy[i]);
+    for (int i = 0; i < 3; ++i) angles[static_cast<std::size_t>(i)].push_back(rpy[i]);
   }
-  for (int i = 0; i < 3; ++i) {
-    auto& s = series[static_cast<std::size_t>(i)];
-    s.x = trajectory.t;
-    s.color = kColours[i];
-    s.thickness = 2.0;
-    s.label = names[i];
-  }
+  for (int i = 0; i < 3; ++i)
+    chart.series.push_back(
+        time_series(trajectory, std::move(angles[static_cast<std::size_t>(i)]), kColours[i], names[i]));
   // The theory predicts no final orientation (every orientation is an
   // equilibrium, Eq. 23 holds for any R*); the steady state marked is the
   // one reached, which e_o* is computed from.
   for (int i = 0; i < 3; ++i)
-    series.push_back(flat_line(trajectory, previous[i], kColours[i], i == 0 ? "steady state (final)" : ""));
-  std::vector<const std::vector<double>*> columns;
-  for (const auto& s : series) columns.push_back(&s.y);
-  return draw_plot(trajectory, plot_title(trajectory, "payload orientation"), "angle (rad)", padded_range(columns),
-                   false, series);
+    chart.series.push_back(flat_line(trajectory, previous[i], kColours[i], i == 0 ? "steady state (final)" : ""));
+  set_y_range(chart, padded_range(chart.series));
+  return chart;
 }
 
-cv::Mat error_plot(const Trajectory& trajectory) {
-  require_frames(trajectory);
+ChartSpec error_chart(const Trajectory& trajectory) {
+  ChartSpec chart = time_chart(trajectory, "distance to target", "|e_o| (m)");
   const ErrorHistory history = error_history(trajectory);
-  ChartSeries error;
-  error.x = history.time;
-  for (const double e : history.error_norm) error.y.push_back(std::max(e, history.axis_low));
-  error.color = cv::Scalar(40, 40, 200);
-  error.thickness = 2.0;
-  error.label = "|e_o| = |x_o - x_d|";
-  const bool zero = history.predicted_norm <= 0.0;
-  ChartSeries predicted =
-      flat_line(trajectory, zero ? history.axis_low : history.predicted_norm, cv::Scalar(60, 140, 30),
-                zero ? "predicted |e_o*| = 0" : "predicted |e_o*| = |rho_o|/N");
-  return draw_plot(trajectory, plot_title(trajectory, "distance to target"), "|e_o| (m)",
-                   {history.axis_low, history.axis_high}, true, {error, predicted});
+  std::vector<double> error;
+  for (const double e : history.error_norm) error.push_back(std::max(e, history.axis_low));
+  chart.series.push_back(time_series(trajectory, std::move(error), kErrorColour, "|e_o| = |x_o - x_d|"));
+  // Each prediction over its span; a formula is named in the legend once.
+  std::vector<std::string> named;
+  for (const auto& span : history.predictions) {
+    const bool zero = span.level <= 0.0;
+    std::string label = zero ? "predicted |e_o*| = 0" : "predicted |e_o*| = " + prediction_formula(span);
+    if (std::find(named.begin(), named.end(), label) != named.end())
+      label.clear();
+    else
+      named.push_back(label);
+    chart.series.push_back(level_line(span.from, span.to, zero ? history.axis_low : span.level,
+                                      span.whole_team ? kWholeTeamPrediction : kActivePrediction, label));
+  }
+  chart.y_low = history.axis_low;
+  chart.y_high = history.axis_high;
+  chart.log_y = true;
+  return chart;
+}
+
+ChartSpec internal_force_chart(const Trajectory& trajectory) {
+  ChartSpec chart = time_chart(trajectory, "internal force", "|F_int| (N)");
+  chart.series.push_back(time_series(trajectory, trajectory.internal_force, bgr_of(look().grip),
+                                     "|F_int|, the squeeze that does not move the payload"));
+  set_y_range(chart, from_zero(chart.series));
+  return chart;
+}
+
+ChartSpec grip_force_chart(const Trajectory& trajectory, std::size_t robot) {
+  ChartSpec chart = time_chart(trajectory, "robot " + std::to_string(robot) + " grip force", "|F_i| (N)");
+  std::vector<double> magnitude;
+  for (const auto& forces : trajectory.grip_forces) magnitude.push_back(forces[robot].norm());
+  const cv::Scalar colour = bgr_of(look().grip);
+  chart.series.push_back(time_series(trajectory, std::move(magnitude), colour, "|F_i|"));
+  const auto& predicted = trajectory.summary.loads->robots[robot].predicted_grip_force;
+  if (predicted) {
+    char label[64];
+    std::snprintf(label, sizeof label, "predicted steady state |F_i*| = %.4g N", predicted->norm());
+    chart.series.push_back(flat_line(trajectory, predicted->norm(), colour, label));
+  }
+  set_y_range(chart, from_zero(chart.series));
+  return chart;
+}
+
+ChartSpec thrust_chart(const Trajectory& trajectory, std::size_t robot) {
+  const auto& limit = trajectory.geometry.thrust_limit;
+  ChartSpec chart = time_chart(
+      trajectory, "robot " + std::to_string(robot) + " thrust in its own frame" + (limit ? ", against its limits" : ""),
+      "thrust f_B (N)");
+  const auto& orientations = trajectory.geometry.robot_orientations;
+  const Eigen::Quaterniond R_PB = robot < orientations.size() ? orientations[robot] : Eigen::Quaterniond::Identity();
+  std::vector<std::vector<double>> components(3);
+  for (std::size_t k = 0; k < trajectory.frame_count(); ++k) {
+    const Vec3 f_B =
+        R_PB.conjugate() * (trajectory.payload_orientation[k].conjugate() * trajectory.robot_forces[k][robot]);
+    for (int a = 0; a < 3; ++a) components[static_cast<std::size_t>(a)].push_back(f_B[a]);
+  }
+  const char* axes[3] = {"f_x", "f_y", "f_z"};
+  for (int a = 0; a < 3; ++a)
+    chart.series.push_back(
+        time_series(trajectory, std::move(components[static_cast<std::size_t>(a)]), kColours[a], axes[a]));
+  if (limit)
+    for (int a = 0; a < 3; ++a) {
+      char label[64];
+      std::snprintf(label, sizeof label, "+/-limit %c %.4g N", "xyz"[a], (*limit)[a]);
+      for (const double sign : {1.0, -1.0})
+        chart.series.push_back(flat_line(trajectory, sign * (*limit)[a], kColours[a], sign > 0 ? label : ""));
+    }
+  set_y_range(chart, padded_range(chart.series));
+  return chart;
+}
+
+std::vector<Plot> run_plots(const Trajectory& trajectory) {
+  std::vector<Plot> plots = {{"position", position_chart(trajectory)},
+                             {"orientation", orientation_chart(trajectory)},
+                             {"error", error_chart(trajectory)}};
+  if (has_loads(trajectory)) {
+    plots.push_back({"internal-force", internal_force_chart(trajectory)});
+    for (std::size_t i = 0; i < trajectory.robot_count(); ++i)
+      plots.push_back({"grip-force-" + std::to_string(i), grip_force_chart(trajectory, i)});
+  }
+  if (trajectory.summary.effects && !trajectory.robot_forces.empty())
+    for (std::size_t i = 0; i < trajectory.robot_count(); ++i)
+      plots.push_back({"thrust-" + std::to_string(i), thrust_chart(trajectory, i)});
+  return plots;
 }
 
 void write_png(const cv::Mat& bgr, const std::filesystem::path& path) {
@@ -170,14 +252,19 @@ void write_png(const cv::Mat& bgr, const std::filesystem::path& path) {
   });
 }
 
-std::vector<std::filesystem::path> write_plots(const Trajectory& trajectory, const std::filesystem::path& dir) {
-  const std::vector<std::pair<const char*, cv::Mat>> plots = {{".position.png", position_plot(trajectory)},
-                                                              {".orientation.png", orientation_plot(trajectory)},
-                                                              {".error.png", error_plot(trajectory)}};
+std::vector<std::filesystem::path> write_plots(const Trajectory& trajectory, const std::filesystem::path& dir,
+                                               PlotFormat format) {
   std::vector<std::filesystem::path> written;
-  for (const auto& [suffix, image] : plots) {
-    written.push_back(dir / (trajectory.name + suffix));
-    write_png(image, written.back());
+  for (const auto& plot : run_plots(trajectory)) {
+    const std::string stem = trajectory.name + "." + plot.kind;
+    if (format != PlotFormat::kSvg) {
+      written.push_back(dir / (stem + ".png"));
+      write_png(draw_chart(plot.chart), written.back());
+    }
+    if (format != PlotFormat::kPng) {
+      written.push_back(dir / (stem + ".svg"));
+      write_text_atomically(written.back(), chart_svg(plot.chart));
+    }
   }
   return written;
 }

@@ -1,26 +1,50 @@
 #pragma once
-// The paper's time plots as PNG pictures (Figs. 4–5 and their kin): the
-// payload's position and orientation against time, and |e_o|(t) against the
-// predicted |e_o*|, each with axes, ticks, units, a legend and the
-// predicted steady state marked.
+// The paper's time plots (Figs. 4–5 and their kin), as PNG pictures or SVG
+// (vector, for papers) from one description of each chart (chart.h): the
+// payload's position and orientation against time, |e_o|(t) against the
+// predictions that apply; with gripper loads the internal force and each
+// robot's grip force; with robot effects each robot's thrust in its own
+// frame against its limits. Each has axes, ticks, units, a legend, the
+// settling time and the faults' times marked.
 
 #include <filesystem>
-#include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
+#include "app/render/chart.h"
+#include "app/render/render_options.h"
 #include "app/trajectory/trajectory.h"
 
 namespace cot::render {
 
-// Each plot as an image, for writing or for tests.
-cv::Mat position_plot(const Trajectory& trajectory);
-cv::Mat orientation_plot(const Trajectory& trajectory);
-cv::Mat error_plot(const Trajectory& trajectory);
+ChartSpec position_chart(const Trajectory& trajectory);
+ChartSpec orientation_chart(const Trajectory& trajectory);
+// |e_o| on a log axis, and each prediction over the time it applies
+// (prediction_spans(): before an `off` fault |rho_o|/N, after it the active
+// robots' |rho_A|/|A|).
+ChartSpec error_chart(const Trajectory& trajectory);
+// ‖F_int‖ from 0 N; needs gripper loads.
+ChartSpec internal_force_chart(const Trajectory& trajectory);
+// Robot i's |F_i| from 0 N with its predicted steady state |F_i*| dashed
+// where the run predicts one; needs gripper loads.
+ChartSpec grip_force_chart(const Trajectory& trajectory, std::size_t robot);
+// Robot i's applied thrust in its own frame, f_B = R_PBᵀ·R_WPᵀ·f_W, with
+// ±thrust_limit per axis dashed where the run has a limit; needs effects.
+ChartSpec thrust_chart(const Trajectory& trajectory, std::size_t robot);
 
-// Writes <dir>/<name>.position.png, .orientation.png and .error.png
-// atomically and returns their paths. @throws std::runtime_error when a
-// file cannot be written.
-std::vector<std::filesystem::path> write_plots(const Trajectory& trajectory, const std::filesystem::path& dir);
+// Every plot of a run, each with the part of its file name after the run's
+// name ("position", "grip-force-2"): position, orientation and error; with
+// loads internal-force and grip-force-I per robot; with effects thrust-I.
+struct Plot {
+  std::string kind;
+  ChartSpec chart;
+};
+std::vector<Plot> run_plots(const Trajectory& trajectory);
+
+// Writes <dir>/<name>.<kind>.png and/or .svg for every plot, atomically, and
+// returns their paths. @throws std::runtime_error when a file cannot be written.
+std::vector<std::filesystem::path> write_plots(const Trajectory& trajectory, const std::filesystem::path& dir,
+                                               PlotFormat format = PlotFormat::kPng);
 
 // Writes a BGR image as PNG, atomically. @throws std::runtime_error.
 void write_png(const cv::Mat& bgr, const std::filesystem::path& path);

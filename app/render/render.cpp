@@ -84,7 +84,8 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     settings.height = options.height;
     settings.samples = options.samples;
     settings.camera = options.camera;
-    settings.overlay_options = {options.thrust_arrows, options.grip_arrows, options.inset};
+    settings.view = options.view;
+    settings.overlay_options = {options.thrust_arrows, options.grip_arrows, options.inset, options.overlay};
 
     std::optional<VideoEncoder> encoder;
     if (options.video) {
@@ -113,7 +114,7 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
   }
   if (options.plots) {
     std::filesystem::create_directories(out_dir);
-    for (auto& path : write_plots(trajectory, out_dir)) result.written.push_back(std::move(path));
+    for (auto& path : write_plots(trajectory, out_dir, options.plot_format)) result.written.push_back(std::move(path));
   }
   return result;
 }

@@ -1,6 +1,8 @@
 #include "app/render/render_options.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "app/common/number_text.h"
 
@@ -20,6 +22,27 @@ int parse_int(const std::string& name, const std::string& text, const std::strin
   return static_cast<int>(*parsed);
 }
 
+// "AZ,EL,DIST": three finite numbers, the elevation strictly between -90 and
+// 90 degrees (straight above or below, the camera's up is undefined), the
+// distance positive.
+CameraView parse_view(const std::string& name, const std::string& value) {
+  const std::string expected =
+      "AZ,EL,DIST: azimuth and elevation in degrees (elevation between -90 and 90, exclusive) and a distance in "
+      "metres above 0, e.g. 30,20,8";
+  std::vector<double> numbers;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = value.find(',', start);
+    const auto number = parse_finite_double(value.substr(start, comma - start));
+    if (!number) throw bad(name, value, expected);
+    numbers.push_back(*number);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (numbers.size() != 3 || !(std::abs(numbers[1]) < 90.0) || !(numbers[2] > 0.0)) throw bad(name, value, expected);
+  return {numbers[0], numbers[1], numbers[2]};
+}
+
 }  // namespace
 
 bool needs_rendering(const RenderOptions& options) { return options.video || options.snapshot; }
@@ -30,11 +53,16 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
   static const std::vector<RenderOptionSpec> specs = {
       {"--no-video", "", "do not write the video"},
       {"--snapshot", "", "also write the last frame as NAME.png"},
-      {"--plots", "", "also write NAME.position.png, NAME.orientation.png and NAME.error.png"},
+      {"--plots", "", "also write the plots: NAME.position.png, .orientation.png, .error.png, and loads' and thrust's"},
+      {"--plot-format", "FORMAT", "png (default), svg (vector, for papers) or both: what --plots writes"},
       {"--size", "WxH", "video frame size, both even (default 1280x720)"},
       {"--fps", "N", "video frames per second (default 30)"},
       {"--speed", "X", "simulated seconds per video second (default 10: a 200 s run plays in 20 s)"},
       {"--camera", "MODE", "overview (fixed, framed on the whole run; default) or follow (moves with the payload)"},
+      {"--view", "AZ,EL,DIST",
+       "look from azimuth AZ and elevation EL (degrees) at DIST metres from the payload (at rest; with follow, "
+       "always)"},
+      {"--no-overlay", "", "draw the scene alone: no title, facts panel, inset or keys (for figures)"},
       {"--thrust-arrows", "", "draw thrust arrows on a run without robot effects too (a run with effects has them)"},
       {"--grip-arrows", "", "draw each robot's grip force as an arrow at its grip point (needs gripper loads)"},
       {"--inset", "PLOT", "what the video's inset plots: error (|e_o|; default) or internal-force (|F_int|)"},
@@ -53,6 +81,19 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
     options.snapshot = true;
   } else if (name == "--plots") {
     options.plots = true;
+  } else if (name == "--no-overlay") {
+    options.overlay = false;
+  } else if (name == "--plot-format") {
+    if (value == "png")
+      options.plot_format = PlotFormat::kPng;
+    else if (value == "svg")
+      options.plot_format = PlotFormat::kSvg;
+    else if (value == "both")
+      options.plot_format = PlotFormat::kBoth;
+    else
+      throw bad(name, value, "png, svg or both");
+  } else if (name == "--view") {
+    options.view = parse_view(name, value);
   } else if (name == "--thrust-arrows") {
     options.thrust_arrows = true;
   } else if (name == "--grip-arrows") {

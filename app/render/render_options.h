@@ -7,6 +7,7 @@
 // (render_module.h).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,14 +22,19 @@ enum class InsetPlot {
   kInternalForce,  // ‖F_int‖ of the gripper loads
 };
 
+// Which files --plots writes: PNG pictures, SVG (vector, for papers), or both.
+enum class PlotFormat { kPng, kSvg, kBoth };
+
 struct RenderOptions {
   // Write <name>.mp4 (H.264), or <name>.webm (VP9) when H.264 is unavailable,
   // and beside it <name>.video.json, its frame schedule (app/trajectory/video_sidecar.h).
   bool video = true;
   // Write the last frame as <name>.png (the paper's snapshot figures).
   bool snapshot = false;
-  // Write <name>.position.png, <name>.orientation.png and <name>.error.png.
+  // Write the plots (plots.h): <name>.position.png, .orientation.png,
+  // .error.png and, with loads or effects, theirs; as `plot_format` says.
   bool plots = false;
+  PlotFormat plot_format = PlotFormat::kPng;
   // Frame size in pixels; both even, as yuv420p needs.
   int width = 1280;
   int height = 720;
@@ -37,6 +43,11 @@ struct RenderOptions {
   // Simulated seconds per second of video: a 200 s run plays in 20 s.
   double speed = 10.0;
   CameraMode camera = CameraMode::kOverview;
+  // --view: where the camera looks from; unset, each mode frames the run itself.
+  std::optional<CameraView> view;
+  // The title, facts panel, inset and keys over the scene; off (--no-overlay)
+  // for a figure of the scene alone.
+  bool overlay = true;
   // Thrust arrows on a run without robot effects too; a run with effects
   // always has them (docs/rendering.md#robot-effects).
   bool thrust_arrows = false;

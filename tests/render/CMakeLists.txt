@@ -13,6 +13,8 @@ add_executable(render_tests
   video_test.cpp
   video_encoder_test.cpp
   plots_test.cpp
+  chart_svg_test.cpp
+  figure_render_test.cpp
   render_command_test.cpp
   pipeline_test.cpp
   look_test.cpp

@@ -56,6 +56,23 @@ TEST(Camera, OverviewKeepsThePathAndTheTeamInTheFrame) {
   EXPECT_GT(std::max(widest, tallest), 0.85);
 }
 
+TEST(Camera, AViewLooksAtThePointFromItsAnglesAndDistance) {
+  const Vec3 payload(0.5, -1.0, 2.0);
+  const Camera camera = view_camera({30.0, 20.0, 8.0}, payload, 3.0, double(kWidth) / kHeight);
+  // The eye 8 m from the payload, 20° above it, 30° about z from +x.
+  const double az = 30.0 * M_PI / 180.0, el = 20.0 * M_PI / 180.0;
+  EXPECT_TRUE(test::near(camera.eye - payload,
+                         8.0 * Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)), 1e-12));
+  const Eigen::Vector3d centre = camera.project(payload, kWidth, kHeight);
+  EXPECT_NEAR(centre.x(), kWidth / 2.0, 1e-9);
+  EXPECT_NEAR(centre.y(), kHeight / 2.0, 1e-9);
+  // The scene (3 m about the payload) lies between the planes.
+  EXPECT_LT(camera.near_plane, 8.0 - 3.0);
+  EXPECT_GT(camera.far_plane, 8.0 + 3.0);
+  // The default direction is the view of -54.4°, 25.8°.
+  EXPECT_TRUE(test::near(view_direction({-0.95 * 180.0 / M_PI, 0.45 * 180.0 / M_PI, 1.0}), view_direction(), 1e-12));
+}
+
 TEST(Camera, FollowCentresThePayload) {
   const Trajectory trajectory = test::box_team_trajectory();
   const SceneState state = sample_scene(trajectory, 7.0);

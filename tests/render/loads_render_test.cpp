@@ -14,6 +14,7 @@
 #include "app/render/loads_overlay.h"
 #include "app/render/look.h"
 #include "app/render/render.h"
+#include "tests/render/loads_team_trajectory.h"
 #include "tests/render/render_test_support.h"
 
 namespace cot::render {
@@ -21,33 +22,8 @@ namespace {
 
 constexpr int kWidth = 1280, kHeight = 720;
 
-// Each robot's grip force, constant (world, N): robots 0 and 1 push up and
-// down, 2 and 3 sideways, so that every arrow leaves the payload's outline.
-const std::vector<Vec3>& team_grip_forces() {
-  static const std::vector<Vec3> forces = {{0.0, 0.0, 0.8}, {0.0, 0.0, -0.5}, {0.0, 0.6, 0.2}, {0.3, -0.4, 0.0}};
-  return forces;
-}
-
-// The render tests' box team with synthetic loads: its grip points (robots 2
-// and 3 have no grip in the scenario: the nearest surface points), the forces
-// above, and an internal force that rises and falls.
-Trajectory loads_team_trajectory() {
-  Trajectory trajectory = test::box_team_trajectory();
-  LoadsSummary loads;
-  loads.grip_points = {{0.6, 0.0, 0.0}, {-0.6, 0.0, 0.0}, {0.0, 0.4, 0.0}, {0.0, -0.4, 0.0}};
-  for (const Vec3& f : team_grip_forces()) {
-    RobotLoads robot;
-    robot.peak_grip_force = f.norm();
-    loads.robots.push_back(robot);
-  }
-  trajectory.summary.loads = loads;
-  for (const double t : trajectory.t) {
-    trajectory.grip_forces.push_back(team_grip_forces());
-    trajectory.grip_moments.push_back(std::vector<Vec3>(4, Vec3::Zero()));
-    trajectory.internal_force.push_back(0.4 + 0.3 * std::sin(0.3 * t));
-  }
-  return trajectory;
-}
+using test::loads_team_trajectory;
+using test::team_grip_forces;
 
 double distance(const cv::Vec3b& a, const cv::Scalar& b) {
   double sum = 0.0;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -103,6 +104,40 @@ TEST_F(RenderCommandTest, LoadOptionsDrawARunWithLoadsAndRefuseAFileWithout) {
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   EXPECT_NE(refused.output.find("--grip-arrows needs gripper loads"), std::string::npos) << refused.output;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "refused"));
+}
+
+// The figure options end to end: vector plots of a fault run with the fault
+// marked and the active robots' prediction named; a clean snapshot from a
+// chosen view; a bad view refused (exit 2 naming the option and the value)
+// before anything is written.
+TEST_F(RenderCommandTest, FigureOptionsWriteVectorPlotsAndACleanSnapshot) {
+  const test::ScratchDir dir;
+  const std::string out = dir.path().string();
+  const std::string scenario = std::string(COTRANSPORT_SOURCE_DIR) + "/assets/scenarios/astrobee-3-box-6-fault.json";
+  const Result run = cotransport("run " + scenario + " --no-video --plots --plot-format svg --quiet --out " + out);
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string name = "astrobee-3-box-6-fault";
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / (name + ".error.png")));
+  std::ifstream in(dir.path() / (name + ".error.svg"));
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg.find("predicted |e_o*| = |rho_A|/|A|"), std::string::npos);
+  EXPECT_NE(svg.find(" off at "), std::string::npos);
+  for (const char* kind : {"internal-force", "grip-force-0", "thrust-5"})
+    EXPECT_TRUE(std::filesystem::exists(dir.path() / (name + "." + kind + ".svg"))) << kind;
+
+  const std::string trajectory = out + "/" + name + ".trajectory.json";
+  const Result figure =
+      cotransport("render " + trajectory +
+                  " --no-video --snapshot --no-overlay --view 30,20,8 --size 320x180 --quiet --out " + out + "/figure");
+  EXPECT_EQ(figure.exit_code, 0) << figure.output;
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / "figure" / (name + ".png"))) << figure.output;
+
+  const Result bad =
+      cotransport("render " + trajectory + " --no-video --snapshot --view 30,95,8 --out " + out + "/bad");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--view"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("'30,95,8'"), std::string::npos) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "bad"));
 }
 
 // Without GStreamer's x264enc (here: GStreamer finds no plugins at all) the

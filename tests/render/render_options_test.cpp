@@ -19,6 +19,29 @@ TEST(RenderOptions, DefaultsAreTheDocumentedOnes) {
   EXPECT_FALSE(o.thrust_arrows);
   EXPECT_FALSE(o.grip_arrows);
   EXPECT_EQ(o.inset, InsetPlot::kError);
+  EXPECT_EQ(o.plot_format, PlotFormat::kPng);
+  EXPECT_TRUE(o.overlay);
+  EXPECT_FALSE(o.view.has_value());
+}
+
+TEST(RenderOptions, ParsesTheFigureOptions) {
+  RenderOptions o;
+  apply_render_option(o, "--no-overlay", "");
+  EXPECT_FALSE(o.overlay);
+  for (const auto& [text, format] :
+       {std::pair{"svg", PlotFormat::kSvg}, {"both", PlotFormat::kBoth}, {"png", PlotFormat::kPng}}) {
+    apply_render_option(o, "--plot-format", text);
+    EXPECT_EQ(o.plot_format, format) << text;
+  }
+  apply_render_option(o, "--view", "30,20,8");
+  ASSERT_TRUE(o.view.has_value());
+  EXPECT_EQ(o.view->azimuth, 30.0);
+  EXPECT_EQ(o.view->elevation, 20.0);
+  EXPECT_EQ(o.view->distance, 8.0);
+  apply_render_option(o, "--view", "-135.5,-89.9,0.25");
+  EXPECT_EQ(o.view->azimuth, -135.5);
+  EXPECT_EQ(o.view->elevation, -89.9);
+  EXPECT_EQ(o.view->distance, 0.25);
 }
 
 TEST(RenderOptions, ParsesEachOption) {
@@ -59,6 +82,8 @@ TEST(RenderOptions, EverySpecIsUnderstood) {
     if (spec.name == "--camera") return "overview";
     if (spec.name == "--codec") return "auto";
     if (spec.name == "--inset") return "internal-force";
+    if (spec.name == "--plot-format") return "svg";
+    if (spec.name == "--view") return "30,20,8";
     return "2";
   };
   for (const auto& spec : render_option_specs()) {
@@ -70,18 +95,13 @@ TEST(RenderOptions, EverySpecIsUnderstood) {
 
 TEST(RenderOptions, RejectsBadValuesNamingTheOption) {
   RenderOptions o;
-  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{{"--size", "641x480"},
-                                                                                    {"--size", "640"},
-                                                                                    {"--size", "640x"},
-                                                                                    {"--fps", "0"},
-                                                                                    {"--fps", "2.5"},
-                                                                                    {"--speed", "0"},
-                                                                                    {"--speed", "fast"},
-                                                                                    {"--camera", "side"},
-                                                                                    {"--codec", "h265"},
-                                                                                    {"--inset", "thrust"},
-                                                                                    {"--samples", "0"},
-                                                                                    {"--egl-device", "-1"}}) {
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"--size", "641x480"},    {"--size", "640"},       {"--size", "640x"},      {"--fps", "0"},
+           {"--fps", "2.5"},         {"--speed", "0"},        {"--speed", "fast"},     {"--camera", "side"},
+           {"--codec", "h265"},      {"--inset", "thrust"},   {"--samples", "0"},      {"--egl-device", "-1"},
+           {"--plot-format", "pdf"}, {"--view", "30,20"},     {"--view", "30,20,8,1"}, {"--view", "30,90,8"},
+           {"--view", "30,-90,8"},   {"--view", "30,20,0"},   {"--view", "30,20,-8"},  {"--view", "a,20,8"},
+           {"--view", "30,,8"},      {"--view", "30,20,inf"}, {"--view", ""}}) {
     try {
       apply_render_option(o, name, value);
       ADD_FAILURE() << name << " " << value << " was accepted";
