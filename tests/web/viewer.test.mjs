@@ -312,6 +312,44 @@ describe('site written by cotransport', () => {
     await page.close();
   });
 
+  test('the |e_o| plot turns to a log scale and back, where the predicted level stands clear of the floor', async () => {
+    const name = SCENARIOS[0];
+    const doc = trajectory(name);
+    const page = await open(viewerUrl(packed(name)));
+    const toggle = page.locator('.plot', { hasText: 'Position error' }).getByLabel('log scale');
+    assert.equal(await toggle.count(), 1);
+    // Height of the predicted level above the plot's floor, as a share of the
+    // plot's height, the scale's kind, and the shape of the chart.
+    const level = doc.summary.predicted_error_norm;
+    const look = () => page.evaluate((value) => {
+      const chart = window.cotransportViewer.plots.charts.find((c) => c.kind === 'error');
+      const u = chart.u;
+      return { share: 1 - u.valToPos(value, 'y') / u.over.clientHeight, distr: u.scales.y.distr,
+        plots: document.querySelectorAll('.plot').length };
+    }, level);
+    const linear = await look();
+    assert.equal(linear.distr, 1);
+    // |e_o| starts at metres and the prediction is 0.09 m: near the floor.
+    assert.ok(linear.share < 0.1, `predicted level at ${linear.share} of the linear axis`);
+    const before = await page.locator('.plot', { hasText: 'Position error' }).locator('canvas').screenshot();
+    await toggle.check();
+    const log = await look();
+    assert.equal(log.distr, 3);
+    // A log axis gives each decade the same height: the level stands clear (0.2 here, against 0.03).
+    assert.ok(log.share > 0.15 && log.share > 3 * linear.share,
+      `predicted level at ${log.share} of the log axis, ${linear.share} of the linear one`);
+    assert.equal(log.plots, linear.plots, 'the chart was added, not replaced');
+    const after = await page.locator('.plot', { hasText: 'Position error' }).locator('canvas').screenshot();
+    assert.ok(await pixelsDiffering(page, before, after) > 200, 'the plot did not change');
+    // The cursor and seeking still work on the new axis.
+    await scrubTo(page, 100);
+    assert.equal(await page.locator('.time-cursor').count(), linear.plots);
+    await toggle.uncheck();
+    assert.equal((await look()).distr, 1);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
   test('space plays and pauses; a click on a plot seeks there', async () => {
     const page = await open(viewerUrl(packed(SCENARIOS[0])));
     await page.locator('#scene').click();

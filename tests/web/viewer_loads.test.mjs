@@ -174,7 +174,7 @@ describe('gripper loads in the viewer', () => {
     assert.ok(await page.locator('#load-colours-control').isHidden());
     assert.ok(await page.locator('#effects-key').isHidden());
     const kinds = await page.evaluate(() => window.cotransportViewer.plots.charts.map((c) => c.kind ?? null));
-    assert.deepEqual(kinds, [null, null, null]);
+    assert.deepEqual(kinds, [null, null, 'error']);
     assert.ok(!(await page.textContent('#facts')).includes('internal force'));
     assert.deepEqual(page.scriptErrors, []);
     await page.close();

@@ -40,13 +40,14 @@ export class Plots {
       componentSeries(['φ (roll)', 'θ (pitch)', 'ψ (yaw)']), x, onSeek);
     // No predicted level where the theory predicts none (robot effects).
     const predicted = (run) => run.summary.predicted_error_norm;
-    this.addChart('Position error |e_o| and predicted |e_o*|', 'm',
+    const errorChart = this.addChart('Position error |e_o| and predicted |e_o*|', 'm',
       aligned((run) => [run.errorNorm, ...(predicted(run) === null ? [] : [new Float32Array(run.count).fill(predicted(run))])]),
       runs.flatMap((run, r) => [
         { label: label(run, '|e_o|'), stroke: runColors[r] },
         ...(predicted(run) === null ? [] : [
           { label: label(run, `predicted ${formatMetres(predicted(run))}`), stroke: runColors[r], dash: [6, 4] }]),
-      ]), x, onSeek);
+      ]), x, onSeek, { logToggle: true });
+    errorChart.kind = 'error';
 
     // ‖F_int‖ of every run with loads on one plot; per run and robot |F_i|,
     // with its predicted steady state dashed where the run predicts one.
@@ -100,31 +101,53 @@ export class Plots {
   }
 
   // `fromZero`: a y axis from 0, for magnitudes (forces), so that a small
-  // change does not look like a large one.
-  addChart(title, unit, columns, series, x, onSeek, { fromZero = false } = {}) {
+  // change does not look like a large one. `logToggle`: a "log scale" box in
+  // the caption that redraws the chart on a logarithmic y axis (|e_o| falls
+  // by decades: on a linear axis the predicted level sits on the floor).
+  addChart(title, unit, columns, series, x, onSeek, { fromZero = false, logToggle = false } = {}) {
     const box = document.createElement('figure');
     box.className = 'plot';
     const caption = document.createElement('figcaption');
     caption.textContent = title;
     box.append(caption);
     this.container.append(box);
-    const chart = { u: null, line: null, time: 0 };
-    const options = {
-      width: this.plotWidth(),
-      height: 190,
-      scales: { x: { time: false }, ...(fromZero ? { y: { range: (u, min, max) => [0, max > 0 ? 1.08 * max : 1] } } : {}) },
-      axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
-      series: [{ label: 't (s)' }, ...series.map((s) => ({ width: 1.5, spanGaps: true, ...s }))],
-      cursor: { drag: { x: true, y: false } },
-      legend: { live: true },
-      hooks: { setScale: [() => this.placeCursor(chart)], draw: [(u) => drawFaultMarks(u, this.faults)] },
+    const chart = { u: null, line: null, time: 0, log: false };
+    const data = [x, ...columns];
+    const linearY = fromZero ? { y: { range: (u, min, max) => [0, max > 0 ? 1.08 * max : 1] } } : {};
+    // uPlot reads a scale's kind once: a change of axis is a new chart in the same place.
+    const build = () => {
+      chart.u?.destroy();
+      const options = {
+        width: this.plotWidth(),
+        height: 190,
+        scales: { x: { time: false }, ...(chart.log ? { y: { distr: 3, log: 10 } } : linearY) },
+        axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
+        series: [{ label: 't (s)' }, ...series.map((s) => ({ width: 1.5, spanGaps: true, ...s }))],
+        cursor: { drag: { x: true, y: false } },
+        legend: { live: true },
+        hooks: { setScale: [() => this.placeCursor(chart)], draw: [(u) => drawFaultMarks(u, this.faults)] },
+      };
+      const u = new uPlot(options, chart.log ? positiveOnly(data) : data, box);
+      const line = document.createElement('div');
+      line.className = 'time-cursor';
+      u.over.append(line);
+      Object.assign(chart, { u, line });
+      listenForClicks(u, onSeek);
+      this.placeCursor(chart);
     };
-    const u = new uPlot(options, [x, ...columns], box);
-    const line = document.createElement('div');
-    line.className = 'time-cursor';
-    u.over.append(line);
-    Object.assign(chart, { u, line });
-    listenForClicks(u, onSeek);
+    if (logToggle) {
+      const toggle = document.createElement('label');
+      toggle.className = 'log-toggle';
+      const checkbox = document.createElement('input');
+      checkbox.type = 'checkbox';
+      checkbox.addEventListener('change', () => {
+        chart.log = checkbox.checked;
+        build();
+      });
+      toggle.append(checkbox, document.createTextNode(' log scale'));
+      caption.append(' ', toggle);
+    }
+    build();
     this.charts.push(chart);
     return chart;
   }
@@ -195,6 +218,12 @@ function listenForClicks(u, onSeek) {
     }
     downX = null;
   });
+}
+
+// The columns (after the time) with values a log axis cannot show (zero or
+// below) left out as gaps.
+function positiveOnly([x, ...columns]) {
+  return [x, ...columns.map((column) => Array.from(column, (v) => (v > 0 ? v : null)))];
 }
 
 function componentColumns(values, count) {

@@ -6,7 +6,11 @@
 // A packed run served by URL arrives block by block: runsFromUrls calls
 // `onFirstFrames(runs)` once every run has its first frames (run.loadedCount
 // > 0), so that the page draws the first frame while the rest is on its way.
-// The other loaders have the whole run at once and do not call it.
+// It may return a promise (the first frame presented): the runs read no
+// further until it settles, since the rest of a run, already downloaded,
+// would otherwise be decoded in one go and hold the first frame back until
+// the last block. The other loaders have the whole run at once and do not
+// call it.
 
 import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
 
@@ -17,9 +21,13 @@ const FRAMES_EXTENSION = '.bin';
 export async function runsFromUrls(urls, onFirstFrames) {
   const runs = new Array(urls.length);
   let started = 0;
+  let shown;
+  const allShown = new Promise((resolve) => { shown = resolve; });
+  // Resolves once every run has its first frames and the page has shown them.
   const firstFramesOf = (i, run) => {
     runs[i] = run;
-    if (++started === urls.length) onFirstFrames([...runs]);
+    if (++started === urls.length) shown(onFirstFrames([...runs]));
+    return allShown;
   };
   await Promise.all(urls.map((url, i) => runFromUrl(url, (run) => firstFramesOf(i, run))));
   performance.mark('cotransport:frames-in');
@@ -33,7 +41,8 @@ export async function runsFromUrls(urls, onFirstFrames) {
 }
 
 // A trajectory file, read whole, or a packed run's header and then its frames,
-// read as they stream in.
+// read as they stream in; after the first block, only once `onFirstFrames`
+// has settled.
 async function runFromUrl(url, onFirstFrames) {
   const doc = parseJson(await (await fetchOrFail(url, takeEarlyRequest(url))).text(), url);
   performance.mark('cotransport:header-fetched');
@@ -54,7 +63,7 @@ async function runFromUrl(url, onFirstFrames) {
       if (reader.push(part.value) > 0 && !announced) {
         announced = true;
         performance.mark('cotransport:first-frames-in');
-        onFirstFrames(reader.run);
+        await onFirstFrames(reader.run);
       }
     }
   }

@@ -40,13 +40,18 @@ export function startViewer() {
     document.body.dataset.error = page.message.textContent;
   };
   // `loader(onFirstFrames)` resolves to { runs, videos }; it may call
-  // onFirstFrames(runs) earlier, with runs whose first frames are in.
+  // onFirstFrames(runs) earlier, with runs whose first frames are in, and
+  // then waits for the first frame to be presented.
   const load = async (loader) => {
     const id = ++loads;
     const latest = () => id === loads;
     try {
       let display = null;
-      const { runs, videos } = await loader((runs) => { if (latest()) display = show(runs); });
+      const { runs, videos } = await loader((runs) => {
+        if (!latest()) return undefined;
+        display = show(runs);
+        return display.firstFramePresented;
+      });
       if (!latest()) return;
       display ??= show(runs);
       // The first frame goes on screen before the work that needs every frame.
@@ -144,11 +149,16 @@ class Display {
     this.listen(this.scene.controls, 'change', () => this.requestDraw());
     this.scene.renderIfDirty();
     performance.mark('cotransport:first-frame-drawn');
-    this.firstFramePresented = new Promise((resolve) => this.afterNextPaint(() => {
-      document.body.dataset.firstFrame = '';
-      performance.mark('cotransport:first-frame');
-      resolve();
-    }));
+    // Settles when the first frame is on screen, or when the display is
+    // disposed before (a run's loader waits for it to read on).
+    this.firstFramePresented = new Promise((resolve) => {
+      this.settleFirstFrame = resolve;
+      this.afterNextPaint(() => {
+        document.body.dataset.firstFrame = '';
+        performance.mark('cotransport:first-frame');
+        resolve();
+      });
+    });
     window.cotransportViewer = this;  // for tests and the browser console
   }
 
@@ -379,6 +389,7 @@ class Display {
 
   dispose() {
     this.disposed = true;
+    this.settleFirstFrame();
     for (const remove of this.listeners) remove();
     this.resizeObserver.disconnect();
     this.scene.dispose();
