@@ -15,6 +15,7 @@ import { locateFrame, makeFrameCursor, frameIndexAt, PlayClock } from '../../web
 import { playbackRateFor, videoFrameAt, videoTimeAt, videoTimeOfFrame, VideoFollower } from '../../web/src/video_sync.js';
 import { makeTrajectory, FIXTURE_THRUST_LIMIT } from './fixture.mjs';
 import { faultMarks, robotFrameThrust, thrustLimit } from '../../web/src/effects.js';
+import { runsFromUrls } from '../../web/src/run_loading.js';
 import { gripForceMagnitudes, gripNewtonsPerMetre, loadColour, peakGripForce } from '../../web/src/loads.js';
 import LOOK from '../../web/look.json' with { type: 'json' };
 import { parseRange, serveFolder } from './static_server.mjs';
@@ -104,6 +105,44 @@ test('the packed form reads back to the same run, whole or streamed in pieces of
     }
   }
   assert.equal(reader.finish(), reader.run);
+});
+
+// The page shows a streamed run's first frame before the rest is decoded:
+// runsFromUrls reads no further than the first block until onFirstFrames's
+// promise settles, even when the rest has arrived (here: all of it at once).
+test('a streamed run is read past its first block only once its first frame is shown', async () => {
+  const doc = makeTrajectory({ robots: 2, frames: 25 });
+  const { header, bytes } = packedOf(doc);  // blocks of 4 frames
+  const blockBytes = (bytes.length / 25) * 4;
+  const saved = { fetch: globalThis.fetch, window: globalThis.window, location: globalThis.location };
+  globalThis.window = {};
+  globalThis.location = { href: 'http://site/', protocol: 'http:' };
+  globalThis.fetch = async (url) => {
+    if (String(url).endsWith('x.packed.json')) return new Response(JSON.stringify(header));
+    return new Response(new ReadableStream({
+      start(controller) {
+        controller.enqueue(bytes.slice(0, blockBytes));
+        controller.enqueue(bytes.slice(blockBytes));
+        controller.close();
+      },
+    }));
+  };
+  try {
+    let show;
+    const shown = new Promise((resolve) => { show = resolve; });
+    let first = null;
+    const loading = runsFromUrls(['x.packed.json'], (runs) => {
+      first = runs[0];
+      return shown;
+    });
+    await new Promise((resolve) => setTimeout(resolve, 50));
+    assert.equal(first?.loadedCount, 4, 'the reader decoded past the first block before the first frame was shown');
+    show();
+    const { runs } = await loading;
+    assert.equal(runs[0].loadedCount, 25);
+  } finally {
+    Object.assign(globalThis, saved);
+  }
 });
 
 test('a run with robot effects packs its forces, states and clipped flags, read back whole or streamed', () => {
