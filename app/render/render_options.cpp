@@ -53,7 +53,8 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
   static const std::vector<RenderOptionSpec> specs = {
       {"--no-video", "", "do not write the video"},
       {"--snapshot", "", "also write the last frame as NAME.png"},
-      {"--plots", "", "also write the plots: NAME.position.png, .orientation.png, .error.png, and loads' and thrust's"},
+      {"--plots", "",
+       "also write the plots: NAME.position.png, .orientation.png, .error.png; the forces' with loads or effects"},
       {"--plot-format", "FORMAT", "png (default), svg (vector, for papers) or both: what --plots writes"},
       {"--size", "WxH", "video frame size, both even (default 1280x720)"},
       {"--fps", "N", "video frames per second (default 30)"},
