@@ -318,6 +318,15 @@ TEST_F(CampaignTest, AChangedPlanOrBaseScenarioIsRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "c" / "results.csv"));
 }
 
+// Seeds are 64-bit, taken exactly (2^53 + 1 was rounded to 2^53).
+TEST_F(CampaignTest, PlanSeedsAreTakenExactly) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["seed"] = 9007199254740993ULL;
+  EXPECT_EQ(cot::campaign::load_plan(plan_file(plan)).seed, 9007199254740993ULL);
+  plan["seed"] = 18446744073709551615ULL;
+  EXPECT_EQ(cot::campaign::load_plan(plan_file(plan)).seed, 18446744073709551615ULL);
+}
+
 TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   struct Case {
     std::string key_path;  // a JSON pointer into the plan
@@ -326,7 +335,22 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   };
   const std::vector<Case> cases = {
       {"/colour", "red", "plan.json: colour: unknown key"},
-      {"/trials", 0, "plan.json: trials: must be > 0, got 0"},
+      {"/trials", 0, "plan.json: trials: must be a whole number from 1 to 1000000000, got 0\n"},
+      // The probe's defect 18: "got 1.5, got 1.5", and 2^53 shown as 9.0072e+15.
+      {"/trials", 1.5, "plan.json: trials: must be a whole number from 1 to 1000000000, got 1.5\n"},
+      {"/random/robot.sensing.seed",
+       {{"integer", {0, 1e16}}},
+       "plan.json: random.robot.sensing.seed.integer[1]: must be a whole number from -9007199254740992 to "
+       "9007199254740992, got 1e+16\n"},
+      {"/random/controller.kd",
+       {{"uniform", {2, 1}}},
+       "plan.json: random.controller.kd.uniform: must have low <= high in every element, got [2,1]\n"},
+      {"/seed", -1, "plan.json: seed: must be a whole number from 0 to 18446744073709551615 (2^64 - 1)"},
+      // The probe's defect 18: a fault's key on a scenario without faults was "faults: must be an array".
+      {"/grid/faults.0.time",
+       json::array({1.0}),
+       "plan.json: grid.faults.0.time[0]: key path \"faults.0.time\" is not in the scenario: faults is not in the "
+       "base scenario, so it has no element 0"},
       {"/grid/controller.kq", json::array({1}), "plan.json: grid.controller.kq[0]: setting controller.kq"},
       {"/grid/controller.kp", json::array({0.5, -1}), "plan.json: grid.controller.kp[1]: setting controller.kp to -1"},
       {"/grid/payload.mass", json::array(), "plan.json: grid.payload.mass: must list at least one value"},

@@ -204,6 +204,40 @@ TEST_F(CliTest, AnOutputFolderThatCannotBeMadeExitsThreeWithTheReason) {
   EXPECT_NE(r.output.find("Not a directory"), std::string::npos) << r.output;
 }
 
+// The probe's defect 19: `run --out FILE` and `--out ""` were exit 3, as if
+// the disk had failed; they are usage errors, as they are for `export`.
+TEST_F(CliTest, AnOutThatIsNotAFolderIsAUsageError) {
+  const fs::path file = write("file", "not a folder");
+  for (const std::string& command :
+       {"run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out " + file.string(),
+        "campaign " + write("plan.json", "{}").string() + " --out " + file.string()}) {
+    const Result r = cotransport(command);
+    EXPECT_EQ(r.exit_code, 2) << command << ": " << r.output;
+    EXPECT_NE(r.output.find("--out " + file.string() + ": not a folder"), std::string::npos) << r.output;
+  }
+  const Result empty = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out ''");
+  EXPECT_EQ(empty.exit_code, 2) << empty.output;
+  EXPECT_NE(empty.output.find("--out: must name a folder, got an empty value"), std::string::npos) << empty.output;
+  std::ifstream in(file);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "not a folder");
+}
+
+// The probe's defect 20: a folder name with ESC or a newline was printed raw
+// in the summary and the site line.
+TEST_F(CliTest, FolderNamesArePrintedEscaped) {
+  const fs::path out = dir_ / "runs\x1b[31m\nred";
+  const Result r = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out '" +
+                               out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::is_directory(out));
+  const std::string shown = (dir_ / "runs\\x1b[31m\\x0ared").string();
+  EXPECT_NE(r.output.find("  trajectory      " + shown + "/paper-1-cylinder-4-symmetric.trajectory.json"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("site: 1 run listed in " + shown + "/index.html"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\x1b'), std::string::npos) << r.output;
+}
+
 class CliTrajectoryTest : public CliTest {
  protected:
   void SetUp() override {

@@ -592,6 +592,143 @@ TEST(RobotEffects, BadEffectKeysAreErrorsNamingTheKey) {
   }
 }
 
+// The message of loading the box scenario (1 s in steps of 2 ms: 500 steps)
+// with `change` made to it, or "(accepted)".
+std::string effect_problem(const std::function<void(json&)>& change) {
+  json doc = test::box_scenario();
+  change(doc);
+  try {
+    parse_scenario(doc, "effects.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+// The probe's defects 1 and 2: a rate of 1e20 made a period of 0 steps
+// (SIGFPE at step % 0), one of 1e-15 overflowed the period, and a delay had
+// no bound but memory. Both are whole numbers of steps from their least to
+// the run's 500, each side of each bound checked.
+TEST(RobotEffects, RateAndDelayAreBoundedByAStepAndByTheRun) {
+  const auto rate = [](double hz) { return [hz](json& d) { d["controller"]["rate"] = hz; }; };
+  const auto delay = [](double s) { return [s](json& d) { d["robot"]["sensing"] = {{"delay", s}}; }; };
+  EXPECT_EQ(effect_problem(rate(500.0)), "(accepted)");  // every step
+  EXPECT_EQ(effect_problem(rate(1.0)), "(accepted)");    // once in the run: 500 steps
+  const std::string too_fast = effect_problem(rate(1e20));
+  EXPECT_EQ(too_fast.rfind("effects.json: controller.rate: must make its period 1/rate at least 1 physics step (", 0),
+            0u)
+      << too_fast;
+  EXPECT_NE(too_fast.find(" steps of simulation.timestep 0.002 s), got 1e+20"), std::string::npos) << too_fast;
+  const std::string too_slow = effect_problem(rate(1e-15));
+  EXPECT_EQ(too_slow.rfind("effects.json: controller.rate: must make its period 1/rate at most the run (", 0), 0u)
+      << too_slow;
+  EXPECT_NE(too_slow.find("; the run is 500.0 steps), got 1e-15"), std::string::npos) << too_slow;
+  EXPECT_NE(effect_problem(rate(0.5)).find("controller.rate: must make its period 1/rate at most the run"),
+            std::string::npos);  // 1000 steps
+  EXPECT_NE(effect_problem(rate(5e-324)).find("controller.rate: must make its period 1/rate at most the run"),
+            std::string::npos);  // 1/rate is infinite
+  EXPECT_EQ(effect_problem(delay(0.0)), "(accepted)");
+  EXPECT_EQ(effect_problem(delay(1.0)), "(accepted)");  // the whole run
+  EXPECT_NE(effect_problem(delay(1.002)).find("robot.sensing.delay: must make it at most the run (1.002 s is"),
+            std::string::npos);
+  EXPECT_NE(effect_problem(delay(1e9)).find("robot.sensing.delay: must make it at most the run"), std::string::npos);
+}
+
+// The probe's defect 15: every effect key has a range (docs/scenario-format.md,
+// "Limits"), each side of each bound checked.
+TEST(RobotEffects, EveryEffectKeyHasARange) {
+  const auto sensing = [](const char* key, double value) {
+    return [key, value](json& d) { d["robot"]["sensing"] = {{key, value}}; };
+  };
+  const auto vec = [](const char* key, double value) {
+    return [key, value](json& d) { d["robot"][key] = {value, value, value}; };
+  };
+  const auto fault_at = [](double t) {
+    return [t](json& d) { d["faults"] = {{{"robot", 1}, {"time", t}, {"mode", "off"}}}; };
+  };
+  const std::pair<std::function<void(json&)>, std::string> refused[] = {
+      {sensing("position_noise", 1.0001e4), "robot.sensing.position_noise: must be in [0, 10000], got 10001.0"},
+      {sensing("position_noise", 1e308), "robot.sensing.position_noise: must be in [0, 10000], got 1e+308"},
+      {sensing("velocity_noise", 1.0001e4), "robot.sensing.velocity_noise: must be in [0, 10000], got 10001.0"},
+      {vec("thrust_limit", 1.0001e9), "robot.thrust_limit[0]: must be <= 1e+09, got 1000100000.0"},
+      {vec("thrust_limit", 1e30), "robot.thrust_limit[0]: must be <= 1e+09, got 1e+30"},
+      {vec("inertia", 1e30), "robot.inertia[0]: must be <= 1e+20, got 1e+30"},
+      {fault_at(1.0001e6), "faults[0].time: must be in [0, 1e+06], got 1000100.0"},
+  };
+  for (const auto& [change, message] : refused) EXPECT_EQ(effect_problem(change), "effects.json: " + message);
+  const std::function<void(json&)> accepted[] = {sensing("position_noise", 1e4), sensing("velocity_noise", 1e4),
+                                                 vec("thrust_limit", 1e9), vec("inertia", 1e20), fault_at(1e6)};
+  for (const auto& change : accepted) EXPECT_EQ(effect_problem(change), "(accepted)");
+}
+
+// Seeds are 64-bit: written as digits they are taken exactly (2^53 + 1 was
+// rounded to 2^53, the same noise as seed 2^53); with a fraction or an
+// exponent only up to 2^53, where a double is still exact.
+TEST(RobotEffects, SeedsAreTakenExactlyUpTo64Bits) {
+  const auto seed_of = [](const std::string& seed) {
+    json doc = test::box_scenario();
+    std::string text = doc.dump();
+    text.replace(text.find("\"robot\":{"), 9, "\"robot\":{\"sensing\":{\"seed\":" + seed + "},");
+    return parse_scenario(json::parse(text), "effects.json").sensing->seed;
+  };
+  EXPECT_EQ(seed_of("9007199254740993"), 9007199254740993ULL);
+  EXPECT_EQ(seed_of("18446744073709551615"), 18446744073709551615ULL);
+  EXPECT_EQ(seed_of("1e3"), 1000u);
+  EXPECT_EQ(seed_of("9007199254740992.0"), 9007199254740992ULL);
+  for (const char* bad : {"18446744073709551616", "1e17", "-1", "1.5"}) {
+    try {
+      seed_of(bad);
+      ADD_FAILURE() << "accepted seed " << bad;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("robot.sensing.seed: must be a whole number from 0 to "
+                                           "18446744073709551615 (2^64 - 1), written as digits above 2^53"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // The exact seed reaches the noise: 2^53 and 2^53 + 1 draw differently.
+  SensingSpec spec;
+  spec.position_noise = 1.0;
+  spec.seed = 9007199254740992ULL;
+  RobotSensor a(spec, 0, 0);
+  spec.seed = 9007199254740993ULL;
+  RobotSensor b(spec, 0, 0);
+  a.observe(Vec3::Zero(), Vec3::Zero());
+  b.observe(Vec3::Zero(), Vec3::Zero());
+  EXPECT_NE(a.sense(0.0, Vec3::Zero()).position, b.sense(0.0, Vec3::Zero()).position);
+  // And the echo keeps every digit.
+  json doc = test::box_scenario();
+  doc["robot"]["sensing"] = {{"seed", 9007199254740993ULL}};
+  EXPECT_EQ(scenario_to_json(parse_scenario(doc, "effects.json")).dump().find("\"seed\":9007199254740993") !=
+                std::string::npos,
+            true);
+}
+
+// The probe's item 27: each robot draws from its own stream, so two robots
+// with the same sensing and the same state sense differently, and a robot's
+// draws are its own whatever the team.
+TEST(RobotEffects, TwoRobotsDrawDifferentNoise) {
+  SensingSpec spec;
+  spec.position_noise = 0.01;
+  spec.velocity_noise = 0.002;
+  spec.seed = 7;
+  RobotSensor first(spec, 0, 0), second(spec, 0, 1), first_again(spec, 0, 0);
+  const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
+  for (int k = 0; k < 100; ++k) {
+    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v);
+    const auto a = first.sense(0.0, Vec3::Zero());
+    const auto b = second.sense(0.0, Vec3::Zero());
+    const auto c = first_again.sense(0.0, Vec3::Zero());
+    // Exact: one stream gives the same doubles, two streams different ones on every axis.
+    ASSERT_EQ(a.position, c.position) << k;
+    ASSERT_EQ(a.velocity, c.velocity) << k;
+    for (int axis = 0; axis < 3; ++axis) {
+      ASSERT_NE(a.position[axis], b.position[axis]) << k;
+      ASSERT_NE(a.velocity[axis], b.velocity[axis]) << k;
+    }
+  }
+}
+
 TEST(RobotEffects, EffectKeysAreEchoedOnlyWhenGiven) {
   json doc = clipped_box();
   doc["robot"]["inertia"] = "cube";

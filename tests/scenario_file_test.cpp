@@ -149,6 +149,16 @@ TEST_F(ScenarioFileTest, NamesMayHoldDotsAfterTheFirstCharacter) {
   }
 }
 
+// The probe's defect 5: a 100,000-character title took 73 s to render, cut
+// one byte at a time on every frame. Titles are at most 256 bytes.
+TEST_F(ScenarioFileTest, TitlesAreAtMost256Bytes) {
+  json doc = test::box_scenario();
+  doc["title"] = std::string(254, 't') + "é";  // 256 bytes
+  EXPECT_EQ(load(doc).title.size(), 256u);
+  doc["title"] = std::string(257, 't');
+  expect_error(doc, {"title: must be at most 256 bytes"});
+}
+
 TEST_F(ScenarioFileTest, RejectsUnknownAndMissingKeys) {
   json doc = test::box_scenario();
   doc["payload"]["colour"] = "red";

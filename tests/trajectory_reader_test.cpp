@@ -32,16 +32,30 @@ class TrajectoryReaderTest : public ::testing::Test {
     mass_ = compute_mass_properties(scenario_);
     trajectory_ = simulate(scenario_, mass_);
     file_ = write_trajectory_file(dir_, trajectory_, scenario_, mass_);
-    document_ = json::parse(std::ifstream(file_));
+    document_ = nlohmann::ordered_json::parse(std::ifstream(file_));
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // The message of reading the file with `change` made to it.
+  // The message of reading the file with `change` made to it. The reader
+  // reads the frames as they come when they follow the header, as
+  // cotransport writes them, and in a second reading when they come first:
+  // both orders must give the same message.
   std::string problem_after(const std::function<void(json&)>& change) const {
-    json doc = document_;
+    json doc = json(document_);
     change(doc);
+    const std::string sorted = problem_in(doc.dump());  // "frames" before "geometry" and "summary"
+    nlohmann::ordered_json written;                     // as written: "frames" last
+    for (const auto& item : document_.items())
+      if (doc.contains(item.key())) written[item.key()] = doc[item.key()];
+    for (const auto& item : doc.items())
+      if (!written.contains(item.key())) written[item.key()] = item.value();
+    const std::string as_written = problem_in(written.dump());
+    return sorted == as_written ? sorted : "sorted: " + sorted + "; as written: " + as_written;
+  }
+
+  std::string problem_in(const std::string& text) const {
     const fs::path broken = dir_ / "broken.trajectory.json";
-    std::ofstream(broken) << doc.dump();
+    std::ofstream(broken) << text;
     try {
       read_trajectory_document(broken);
     } catch (const InputError& e) {
@@ -57,7 +71,7 @@ class TrajectoryReaderTest : public ::testing::Test {
   MassProperties mass_;
   Trajectory trajectory_;
   fs::path file_;
-  json document_;
+  nlohmann::ordered_json document_;
 };
 
 TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
@@ -67,6 +81,7 @@ TEST_F(TrajectoryReaderTest, NamesTheKeyOfEachProblem) {
       {[](json& d) { d["name"] = "../../evil"; }, "name: must be 1 to 100 letters"},
       {[](json& d) { d["name"] = "/tmp/evil"; }, "name: must be 1 to 100 letters"},
       {[](json& d) { d["name"] = ".hidden"; }, "name: must be 1 to 100 letters"},
+      {[](json& d) { d["title"] = std::string(257, 't'); }, "title: must be at most 256 bytes"},
       // frames.count 1e300 was reported as "must have 0 entries".
       {[](json& d) { d["frames"]["count"] = 1e300; }, "frames.count: must be a whole number from 1 to"},
       {[](json& d) { d["frames"]["count"] = 2.5; }, "frames.count: must be a whole number from 1 to"},
@@ -122,6 +137,18 @@ TEST_F(TrajectoryReaderTest, FilesWithoutLoadsRead) {
 TEST_F(TrajectoryReaderTest, NamesMayHoldDotsNotFirst) {
   EXPECT_EQ(problem_after([](json& d) { d["name"] = "kp-0.5"; }), "(accepted)");
   EXPECT_EQ(problem_after([](json& d) { d["name"] = ".."; }).rfind("name: must be", 0), 0u);
+  EXPECT_EQ(problem_after([](json& d) { d["title"] = std::string(256, 't'); }), "(accepted)");
+}
+
+// Frames before the header are read in a second reading, and read the same.
+TEST_F(TrajectoryReaderTest, FramesBeforeTheHeaderReadTheSame) {
+  std::ofstream(dir_ / "sorted.trajectory.json") << json(document_).dump();
+  const TrajectoryDocument sorted = read_trajectory_document(dir_ / "sorted.trajectory.json");
+  const TrajectoryDocument written = read_trajectory_document(file_);
+  EXPECT_EQ(sorted.header, written.header);
+  EXPECT_EQ(sorted.trajectory.t, written.trajectory.t);
+  EXPECT_EQ(sorted.trajectory.robot_positions, written.trajectory.robot_positions);
+  EXPECT_EQ(sorted.trajectory.internal_force, written.trajectory.internal_force);
 }
 
 // A run in memory becomes the site's packed run without its file being read

@@ -19,13 +19,15 @@ using nlohmann::ordered_json;
 
 namespace {
 
-constexpr double kMaxInteger = 9007199254740992.0;  // 2^53: every integer below is exact in a double
-constexpr double kMaxTrials = 1e9;                  // in all cells together
-constexpr double kMaxRobots = 1000.0;
+constexpr std::int64_t kMaxInteger = std::int64_t{1} << 53;  // every integer up to it is exact in a double
+constexpr std::int64_t kMaxTrials = 1000000000;               // in all cells together
+constexpr std::int64_t kMaxRobots = 1000;
 
-std::int64_t whole_number(const JsonNode& node, double min, double max) {
-  const double x = node.number_in(min, max);
-  if (x != std::floor(x)) node.fail("must be a whole number, got " + node.value().dump());
+// The range is written out in digits: "from 1 to 1000000000", not 1e+09.
+std::int64_t whole_number(const JsonNode& node, std::int64_t min, std::int64_t max) {
+  const double x = node.number();
+  if (!(x >= static_cast<double>(min) && x <= static_cast<double>(max) && x == std::floor(x)))
+    node.fail("must be a whole number from " + std::to_string(min) + " to " + std::to_string(max));
   return static_cast<std::int64_t>(x);
 }
 
@@ -49,10 +51,17 @@ class PlanReader {
     const JsonNode name = root.at("name");
     plan_.name = name.string();
     if (!is_valid_run_name(plan_.name)) name.fail(kRunNameRule);
-    plan_.title = root.find("title") ? root.at("title").string() : plan_.name;
-    plan_.seed = static_cast<std::uint64_t>(whole_number(root.at("seed"), 0.0, kMaxInteger));
+    plan_.title = plan_.name;
+    if (auto title = root.find("title")) {
+      plan_.title = title->string();
+      // Each trial's title is this one and ": cell C, trial T" (at most 40 bytes).
+      if (plan_.title.size() > kMaxTitleBytes - 40)
+        title->fail("must be at most " + std::to_string(kMaxTitleBytes - 40) +
+                    " bytes (each trial's title adds its cell and trial to it)");
+    }
+    plan_.seed = root.at("seed").unsigned_integer();
     const JsonNode trials = root.at("trials");
-    plan_.trials = static_cast<std::size_t>(whole_number(trials, 1.0, kMaxTrials));
+    plan_.trials = static_cast<std::size_t>(whole_number(trials, 1, kMaxTrials));
     read_base_scenario(root.at("scenario"));
     if (auto grid = root.find("grid")) read_grid(*grid);
     if (auto random = root.find("random")) read_random(*random);
@@ -134,7 +143,7 @@ class PlanReader {
       d.kind = Distribution::Kind::kInteger;
       d.first = whole_number(spec.element(0), -kMaxInteger, kMaxInteger);
       d.last = whole_number(spec.element(1), -kMaxInteger, kMaxInteger);
-      if (d.last < d.first) spec.fail("must have lowest <= highest, got " + spec.value().dump());
+      if (d.last < d.first) spec.fail("must have lowest <= highest");
       check_setting(spec.element(0), path, d.first);
       check_setting(spec.element(1), path, d.last);
     } else if (kind == "choice") {
@@ -165,7 +174,7 @@ class PlanReader {
     d.vector = low.value().is_array();
     if (d.vector) {
       if (!high.value().is_array() || low.array_size() != high.array_size() || low.array_size() == 0)
-        spec.fail("must be [low, high] with low and high vectors of one length, got " + spec.value().dump());
+        spec.fail("must be [low, high] with low and high vectors of one length");
       for (std::size_t i = 0; i < low.array_size(); ++i) {
         d.low.push_back(low.element(i).number());
         d.high.push_back(high.element(i).number());
@@ -175,7 +184,7 @@ class PlanReader {
       d.high = {high.number()};
     }
     for (std::size_t i = 0; i < d.low.size(); ++i)
-      if (d.high[i] < d.low[i]) spec.fail("must have low <= high in every element, got " + spec.value().dump());
+      if (d.high[i] < d.low[i]) spec.fail("must have low <= high in every element");
     check_setting(low, path, low.value());
     check_setting(high, path, high.value());
     return d;
@@ -186,7 +195,7 @@ class PlanReader {
   // refuses, is an error at `node` (the plan's key).
   void check_setting(const JsonNode& node, const std::string& path, const json& value) {
     if (path == kRobotCountKey) {
-      whole_number(node, 1.0, kMaxRobots);
+      whole_number(node, 1, kMaxRobots);
       return;
     }
     json document = plan_.base_scenario;
@@ -228,11 +237,11 @@ class PlanReader {
   void read_keep(const JsonNode& node) {
     node.expect_object({"worst", "by"});
     KeepRule keep;
-    keep.worst = static_cast<std::size_t>(whole_number(node.at("worst"), 1.0, 1000.0));
+    keep.worst = static_cast<std::size_t>(whole_number(node.at("worst"), 1, 1000));
     const JsonNode by = node.find("by") ? node.at("by") : node;
     keep.by = node.find("by") ? by.string() : "final_error_norm";
     if (!is_summarized_column(keep.by))
-      by.fail("must be one of " + summarized_columns_text() + ", got \"" + keep.by + "\"");
+      by.fail("must be one of " + summarized_columns_text());
     plan_.keep = keep;
   }
 
@@ -294,6 +303,10 @@ void set_key_path(json* document, const std::string& path, const json& value) {
             done + " is a list of " + std::to_string(node->size()) + "; \"" + key + "\" is not " +
             (node->empty() ? "an element of it" : "an index from 0 to " + std::to_string(node->size() - 1)));
       node = &(*node)[std::stoul(key)];
+    } else if (node->is_null() && !done.empty() && key.find_first_not_of("0123456789") == std::string::npos) {
+      // Indexing a key the base scenario lacks would make an object of it
+      // ({"0": ...}), which the scenario then refuses for its shape alone.
+      throw std::invalid_argument(done + " is not in the base scenario, so it has no element " + key);
     } else if (node->is_object() || node->is_null()) {
       node = &(*node)[key];
     } else {

@@ -1,7 +1,9 @@
 #include "app/cli/args.h"
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <system_error>
 
 #include "app/common/number_text.h"
 
@@ -83,6 +85,14 @@ long parse_whole_number(const std::string& option, const std::string& text, long
     throw UsageError(option + ": must be a whole number from " + std::to_string(low) + " to " + std::to_string(high) +
                      ", got " + text);
   return *value;
+}
+
+void check_output_folder(const std::string& option, const std::string& folder) {
+  if (folder.empty()) throw UsageError(option + ": must name a folder, got an empty value");
+  std::error_code error;
+  const auto status = std::filesystem::status(folder, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw UsageError(option + " " + folder + ": not a folder");
 }
 
 }  // namespace cot::cli

@@ -56,4 +56,10 @@ double parse_number(const std::string& option, const std::string& text);
 // option, the range and the value.
 long parse_whole_number(const std::string& option, const std::string& text, long low, long high);
 
+// An output folder option: a usage error when `folder` is empty or names
+// something that exists but is not a folder (a file, a device), as nothing
+// could be written there; a folder that is missing is made later.
+// @throws UsageError naming the option and the value.
+void check_output_folder(const std::string& option, const std::string& folder);
+
 }  // namespace cot::cli

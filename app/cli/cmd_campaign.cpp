@@ -10,6 +10,7 @@
 #include "app/campaign/plan.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/common/printable.h"
 
 namespace cot::cli {
 
@@ -26,15 +27,15 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
   if (!merged.missing.empty()) {
     std::cerr << "cotransport campaign merge: " << merged.missing.size() << " shard"
               << (merged.missing.size() == 1 ? " is" : "s are") << " missing, nothing was merged:\n";
-    for (const auto& file : merged.missing) std::cerr << "  " << file.string() << "\n";
+    for (const auto& file : merged.missing) std::cerr << "  " << printable(file.string()) << "\n";
     return kExitCheckFailed;
   }
   if (quiet) return kExitOk;
-  std::printf("  results         %s (%zu trials)\n", (folder / "results.csv").string().c_str(), merged.trials);
-  std::printf("  summary         %s\n", (folder / "summary.json").string().c_str());
+  std::printf("  results         %s (%zu trials)\n", printable((folder / "results.csv").string()).c_str(), merged.trials);
+  std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
   if (merged.kept != 0)
-    std::printf("  kept trials     %s (%zu runs)\n", (folder / "trials" / "index.html").string().c_str(), merged.kept);
-  std::printf("  report          %s (serve the folder to open it)\n", (folder / "index.html").string().c_str());
+    std::printf("  kept trials     %s (%zu runs)\n", printable((folder / "trials" / "index.html").string()).c_str(), merged.kept);
+  std::printf("  report          %s (serve the folder to open it)\n", printable((folder / "index.html").string()).c_str());
   return kExitOk;
 }
 
@@ -80,6 +81,7 @@ int run_plan_command(const std::vector<std::string>& args) {
   if (!parser.parse(args)) return kExitOk;
   if (plans.size() != 1) throw UsageError("give one PLAN.json, got " + std::to_string(plans.size()));
   if (out_dir.empty()) throw UsageError("--out DIR is required");
+  check_output_folder("--out", out_dir);
 
   campaign::RunOptions options;
   options.jobs = job_count(jobs_text);

@@ -56,9 +56,7 @@ int export_command(const std::vector<std::string>& args) {
   parser.option("--out", &out_dir, "DIR", "output folder, made if missing (default: each trajectory file's folder)");
   if (!parser.parse(args)) return kExitOk;
   if (!csv) throw UsageError("give the format: --csv");
-  std::error_code error;
-  if (!out_dir.empty() && fs::exists(out_dir, error) && !fs::is_directory(out_dir, error))
-    throw InputError("--out " + out_dir + ": not a folder");
+  if (!out_dir.empty()) check_output_folder("--out", out_dir);
 
   // Read every file first, so a bad one stops the command before anything is written.
   std::vector<Export> exports;
@@ -84,7 +82,7 @@ int export_command(const std::vector<std::string>& args) {
   for (const Export& e : exports) {
     remove_stale_temporaries(e.target.parent_path());
     write_trajectory_csv_file(e.target, e.trajectory);
-    std::printf("%s: %s (%zu rows)\n", e.trajectory.name.c_str(), e.target.c_str(), e.trajectory.frame_count());
+    std::printf("%s: %s (%zu rows)\n", e.trajectory.name.c_str(), printable(e.target.string()).c_str(), e.trajectory.frame_count());
   }
   return kExitOk;
 }

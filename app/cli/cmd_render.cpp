@@ -27,6 +27,7 @@ int render_command(const std::vector<std::string>& args) {
   parser.option("--out", &out_dir, "DIR", "output folder (default: the trajectory file's folder)");
   render_args.declare(parser);
   if (!parser.parse(args)) return kExitOk;
+  if (!out_dir.empty()) check_output_folder("--out", out_dir);
   const render::RenderOptions options = render_args.options();
 
   // Read every file first, so a broken one stops the command before any rendering.

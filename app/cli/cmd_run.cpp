@@ -10,6 +10,7 @@
 #include "app/cli/scenario_runs.h"
 #include "app/cli/site_report.h"
 #include "app/common/atomic_file.h"
+#include "app/common/printable.h"
 #include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory_json.h"
 
@@ -71,7 +72,7 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
     std::printf("  settled         yes, from t = %.3f s\n", *s.settling_time);
   else
     std::printf("  settled         no\n");
-  std::printf("  trajectory      %s\n", trajectory_file.string().c_str());
+  std::printf("  trajectory      %s\n", printable(trajectory_file.string()).c_str());
 }
 
 }  // namespace
@@ -92,6 +93,7 @@ int run_command(const std::vector<std::string>& args) {
   parser.flag("--standalone", &standalone,
               "also write OUT/<name>.html: viewer and run in one file that opens from disk");
   if (!parser.parse(args)) return kExitOk;
+  check_output_folder("--out", out_dir);
   const render::RenderOptions render_options = render_args.options();
 
   const auto scenarios = load_scenarios(files);

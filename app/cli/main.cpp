@@ -4,6 +4,7 @@
 #include <malloc.h>
 
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -77,17 +78,22 @@ int main(int argc, char** argv) {
     try {
       return c.run(rest);
     } catch (const cot::cli::UsageError& e) {
-      std::cerr << "cotransport " << c.name << ": " << e.what() << "\nTry 'cotransport " << c.name << " --help'.\n";
+      std::cerr << "cotransport " << c.name << ": " << cot::printable(e.what()) << "\nTry 'cotransport " << c.name
+                << " --help'.\n";
       return cot::cli::kExitBadInput;
     } catch (const cot::InputError& e) {
       std::cerr << "error: " << e.what() << "\n";
       return cot::cli::kExitBadInput;
+    } catch (const std::bad_alloc&) {
+      // Text that needs no memory: there may be none left to build a message.
+      std::cerr << "cotransport " << c.name << ": out of memory\n";
+      return cot::cli::kExitFailed;
     } catch (const std::exception& e) {
-      std::cerr << "cotransport " << c.name << ": " << e.what() << "\n";
+      std::cerr << "cotransport " << c.name << ": " << cot::printable(e.what()) << "\n";
       return cot::cli::kExitFailed;
     }
   }
-  std::cerr << "cotransport: unknown command '" << args[0] << "'\n";
+  std::cerr << "cotransport: unknown command '" << cot::printable(args[0]) << "'\n";
   print_usage(std::cerr);
   return cot::cli::kExitBadInput;
 }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "app/common/printable.h"
 #include "app/render/render_client.h"
 
 namespace cot::cli {
@@ -43,7 +44,7 @@ void render_and_report(const Trajectory& trajectory, const std::string& out_dir,
   if (!result.video_codec.empty())
     std::printf("  video           %s, %lld frames in %.1f s\n", result.video_codec.c_str(), result.frames,
                 result.seconds);
-  for (const auto& file : result.written) std::printf("  wrote           %s\n", file.string().c_str());
+  for (const auto& file : result.written) std::printf("  wrote           %s\n", printable(file.string()).c_str());
 }
 
 }  // namespace cot::cli

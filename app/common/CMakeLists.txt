@@ -5,6 +5,7 @@ add_library(cotransport_common
   csv.cpp
   json_node.cpp
   number_text.cpp
+  printable.cpp
   progress_bar.cpp
   random.cpp
   run_name.cpp

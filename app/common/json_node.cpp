@@ -23,10 +23,12 @@ std::string shown(const json& value) {
 // Builds the document as nlohmann's own DOM parser does, but knows at every
 // moment the key path of the value being read, so that what its parser lets
 // pass (a repeated key: the last would win) or reports without a place (a
-// number beyond double range) is an error naming where it is.
+// number beyond double range) is an error naming where it is. The arrays
+// that `stream` chooses are not built: each element is handed over once
+// complete, and the array stays empty in the document.
 class StrictDocumentBuilder : public nlohmann::json_sax<json> {
  public:
-  explicit StrictDocumentBuilder(const std::string& file) : file_(file) {}
+  StrictDocumentBuilder(const std::string& file, ArrayStream* stream) : file_(file), stream_(stream) {}
 
   json& document() { return document_; }
 
@@ -62,6 +64,8 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
     json* container;
     std::string key;       // in an object, the key of the value being read
     json* slot = nullptr;  // and where that value goes
+    bool streamed = false;         // an array whose elements go to the stream
+    std::size_t handed_over = 0;  // and how many have
   };
 
   bool add(json value) {
@@ -70,7 +74,9 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
       return true;
     }
     Level& level = levels_.back();
-    if (level.container->is_object())
+    if (level.streamed)
+      hand_over(std::move(value));
+    else if (level.container->is_object())
       *level.slot = std::move(value);
     else
       level.container->push_back(std::move(value));
@@ -80,6 +86,13 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
   bool open(json empty) {
     if (levels_.size() == kMaxJsonDepth)
       fail("nested deeper than " + std::to_string(kMaxJsonDepth) + " arrays and objects");
+    // An element of a streamed array is built on its own, then handed over.
+    if (!levels_.empty() && levels_.back().streamed) {
+      element_ = std::move(empty);
+      levels_.push_back({&element_, {}, nullptr});
+      return true;
+    }
+    const bool array = empty.is_array();
     add(std::move(empty));
     json* opened = &document_;
     if (!levels_.empty()) {
@@ -88,12 +101,23 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
     }
     // Pointers stay valid: a container grows only while it is the innermost.
     levels_.push_back({opened, {}, nullptr});
+    // The stream chooses among the arrays that are a key of a top-level key's object.
+    if (stream_ && array && levels_.size() == 3 && levels_[0].container->is_object() &&
+        levels_[1].container->is_object())
+      levels_.back().streamed = stream_->streams(document_, levels_[0].key, levels_[1].key);
     return true;
   }
 
   bool close() {
     levels_.pop_back();
+    // An element of a streamed array is complete.
+    if (!levels_.empty() && levels_.back().streamed) hand_over(std::move(element_));
     return true;
+  }
+
+  void hand_over(json element) {
+    Level& level = levels_.back();
+    stream_->element(levels_[1].key, level.handed_over++, std::move(element));
   }
 
   // The path of the value being read: for the innermost array, the index
@@ -104,6 +128,8 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
       const json& container = *levels_[i].container;
       if (container.is_object()) {
         path += (path.empty() ? "" : ".") + levels_[i].key;
+      } else if (levels_[i].streamed) {
+        path += "[" + std::to_string(levels_[i].handed_over) + "]";  // counted when complete
       } else {
         const std::size_t index = container.size() - (i + 1 < levels_.size() ? 1 : 0);
         path += "[" + std::to_string(index) + "]";
@@ -113,42 +139,30 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
   }
 
   const std::string& file_;
+  ArrayStream* stream_;
   json document_;
+  json element_;  // the element of a streamed array being read
   std::vector<Level> levels_;
 };
 
 }  // namespace
 
-std::string printable(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto byte = static_cast<unsigned char>(text[i]);
-    const auto next = i + 1 < text.size() ? static_cast<unsigned char>(text[i + 1]) : 0;
-    // C1 controls U+0080..U+009F are the UTF-8 pairs C2 80..C2 9F.
-    const bool c1 = byte == 0xC2 && next >= 0x80 && next <= 0x9F;
-    if (byte >= 0x20 && byte != 0x7F && !c1) {
-      out += text[i];
-      continue;
-    }
-    const unsigned code = c1 ? next : byte;
-    if (c1) ++i;
-    static const char kHex[] = "0123456789abcdef";
-    out += "\\x";
-    out += kHex[code >> 4];
-    out += kHex[code & 15];
-  }
-  return out;
-}
+namespace {
 
-json read_json_file(const std::string& file) {
+json read_json(const std::string& file, ArrayStream* stream) {
   if (const auto problem = input_file_problem(file, kMaxJsonFileBytes)) throw InputError(file + ": " + *problem);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file");
-  StrictDocumentBuilder builder(file);
+  StrictDocumentBuilder builder(file, stream);
   json::sax_parse(in, &builder);
   return std::move(builder.document());
 }
+
+}  // namespace
+
+json read_json_file(const std::string& file) { return read_json(file, nullptr); }
+
+json read_json_file(const std::string& file, ArrayStream& stream) { return read_json(file, &stream); }
 
 JsonNode::JsonNode(const json& value, std::string path, const std::string& file)
     : value_(value), path_(std::move(path)), file_(file) {}
@@ -221,6 +235,19 @@ double JsonNode::positive_at_most(double max) const {
   return x;
 }
 
+std::uint64_t JsonNode::unsigned_integer() const {
+  // The parser keeps a number written as digits as an integer, exactly.
+  if (value_.is_number_unsigned()) return value_.get<std::uint64_t>();
+  if (value_.is_number_integer() && value_.get<std::int64_t>() >= 0)
+    return static_cast<std::uint64_t>(value_.get<std::int64_t>());
+  // 2^53: beyond it a double no longer holds every whole number.
+  constexpr double kExactDouble = 9007199254740992.0;
+  const double x = number();
+  if (!(x >= 0.0 && x == std::floor(x) && x <= kExactDouble))
+    fail("must be a whole number from 0 to 18446744073709551615 (2^64 - 1), written as digits above 2^53");
+  return static_cast<std::uint64_t>(x);
+}
+
 Eigen::Vector3d JsonNode::vec3() const {
   if (array_size() != 3) fail("must be an array of 3 numbers");
   return {element(0).number(), element(1).number(), element(2).number()};
@@ -229,6 +256,11 @@ Eigen::Vector3d JsonNode::vec3() const {
 Eigen::Vector3d JsonNode::positive_vec3() const {
   if (array_size() != 3) fail("must be an array of 3 numbers");
   return {element(0).positive(), element(1).positive(), element(2).positive()};
+}
+
+Eigen::Vector3d JsonNode::positive_vec3_at_most(double max) const {
+  if (array_size() != 3) fail("must be an array of 3 numbers");
+  return {element(0).positive_at_most(max), element(1).positive_at_most(max), element(2).positive_at_most(max)};
 }
 
 Eigen::Vector3d JsonNode::vec3_in(double min, double max) const {

@@ -12,12 +12,9 @@
 #include <string>
 #include <string_view>
 
-namespace cot {
+#include "app/common/printable.h"
 
-// `text` with its control characters (C0, DEL and C1) written as \xNN, so
-// that a key, a value or a file name echoed in a message cannot drive the
-// terminal it is printed on.
-std::string printable(std::string_view text);
+namespace cot {
 
 // Bad input: a file the user gave that cannot be used as it is. The message
 // is stored printable().
@@ -36,6 +33,25 @@ inline constexpr std::size_t kMaxJsonDepth = 64;                              //
 // regular file of at most kMaxJsonFileBytes.
 // @throws InputError when unreadable or malformed.
 nlohmann::json read_json_file(const std::string& file);
+
+// Takes the elements of chosen arrays one at a time instead of their being
+// kept in the document, so that a reader of a large file holds only what it
+// makes of each element (the trajectory reader's frame columns), not the
+// whole document (about 20 bytes of memory per byte of numbers).
+class ArrayStream {
+ public:
+  virtual ~ArrayStream() = default;
+  // Called as the array at `key` of the object at the top-level key
+  // `section` opens, with the document as read so far: whether its elements
+  // go to element() rather than into the document, where it stays empty.
+  virtual bool streams(const nlohmann::json& document, const std::string& section, const std::string& key) = 0;
+  // Element `index` of the streamed array at `section`.`key`, complete and
+  // held to every rule read_json_file holds values to.
+  virtual void element(const std::string& key, std::size_t index, nlohmann::json&& value) = 0;
+};
+
+// read_json_file, with the arrays `stream` chooses streamed.
+nlohmann::json read_json_file(const std::string& file, ArrayStream& stream);
 
 class JsonNode {
  public:
@@ -60,8 +76,14 @@ class JsonNode {
   double non_negative() const;
   double number_in(double min, double max) const;  // min <= x <= max; with min > 0, first positive()
   double positive_at_most(double max) const;       // 0 < x <= max
+  // A whole number from 0 to 2^64 - 1, taken exactly: written as digits
+  // (7, 9007199254740993) any such number; written with a fraction or an
+  // exponent (7.0, 1e3), only up to 2^53, where a double still holds every
+  // whole number.
+  std::uint64_t unsigned_integer() const;
   Eigen::Vector3d vec3() const;
   Eigen::Vector3d positive_vec3() const;
+  Eigen::Vector3d positive_vec3_at_most(double max) const;  // every element in (0, max]
   Eigen::Vector3d vec3_in(double min, double max) const;  // every element in [min, max]
   std::string string() const;
   bool boolean() const;

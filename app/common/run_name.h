@@ -5,6 +5,7 @@
 // digits, '-', '_' or '.', not starting with '.' (no hidden files, no "." or
 // ".."), so that no name can reach outside the folder or hide in it.
 
+#include <cstddef>
 #include <string>
 
 namespace cot {
@@ -13,5 +14,11 @@ namespace cot {
 inline constexpr const char* kRunNameRule = "must be 1 to 100 letters, digits, '-', '_' or '.', not starting with '.'";
 
 bool is_valid_run_name(const std::string& name);
+
+// A run's title is free text for people, shown whole in the viewer and on
+// one line of the video, fitted to its width: at most this many bytes, so
+// that fitting it stays cheap and a page shows it whole.
+inline constexpr std::size_t kMaxTitleBytes = 256;
+inline constexpr const char* kTitleRule = "must be at most 256 bytes";
 
 }  // namespace cot

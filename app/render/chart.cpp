@@ -63,13 +63,24 @@ cv::Size text_size(const std::string& text, double font_scale, int thickness) {
 
 std::string fit_text(const std::string& text, double font_scale, int thickness, int max_width) {
   if (text_size(text, font_scale, thickness).width <= max_width) return text;
-  const auto continuation = [&](std::size_t i) { return (static_cast<unsigned char>(text[i]) & 0xC0) == 0x80; };
-  for (std::size_t length = text.size(); length-- > 0;) {
-    if (continuation(length)) continue;  // never split a UTF-8 sequence
-    const std::string cut = text.substr(0, length) + "...";
-    if (text_size(cut, font_scale, thickness).width <= max_width) return cut;
+  // Where the text may be cut: never inside a UTF-8 sequence.
+  std::vector<std::size_t> cuts;
+  for (std::size_t i = 0; i < text.size(); ++i)
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) cuts.push_back(i);
+  const auto fits = [&](std::size_t length) {
+    return text_size(text.substr(0, length) + "...", font_scale, thickness).width <= max_width;
+  };
+  // A longer start is never narrower, so the longest that fits is found by
+  // bisection: a few measures however long the text, not one per byte.
+  std::size_t low = 0, high = cuts.size();  // cuts[0..low) fit; cuts[high..) do not
+  while (low < high) {
+    const std::size_t middle = (low + high) / 2;
+    if (fits(cuts[middle]))
+      low = middle + 1;
+    else
+      high = middle;
   }
-  return "...";
+  return low == 0 ? "..." : text.substr(0, cuts[low - 1]) + "...";
 }
 
 void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness,

@@ -13,7 +13,7 @@ Colour colour(const JsonNode& node) {
   const std::string text = node.string();
   const bool hex =
       text.size() == 7 && text[0] == '#' && text.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos;
-  if (!hex) node.fail("must be a colour \"#rrggbb\", got \"" + text + "\"");
+  if (!hex) node.fail("must be a colour \"#rrggbb\"");
   const long value = std::strtol(text.c_str() + 1, nullptr, 16);
   return Colour(static_cast<float>((value >> 16) & 0xff), static_cast<float>((value >> 8) & 0xff),
                 static_cast<float>(value & 0xff)) /

@@ -74,6 +74,10 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
                   curve_.low, curve_.high, curve_.log, 0.75 * scale_, curve_.label, "t (s)", ""),
       effects_(trajectory, options.thrust_arrows) {
+  // Fitted once: measuring the title is the costliest text of a frame.
+  const PanelFont panel = panel_font(scale_);
+  title_ = fit_text(trajectory.title.empty() ? trajectory.name : trajectory.title, 1.1 * panel.font, panel.bold,
+                    size.width - 2 * panel.left);
   if (options.grip_arrows) grip_newtons_per_metre_ = grip_newtons_per_metre(trajectory);
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
@@ -96,11 +100,13 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }
 
+Overlay::PanelFont Overlay::panel_font(double scale) {
+  return {0.62 * scale, std::max(1, static_cast<int>(std::lround(2 * scale))), static_cast<int>(34 * scale),
+          static_cast<int>(18 * scale)};
+}
+
 void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const {
-  const double font = 0.62 * scale_;
-  const int bold = std::max(1, static_cast<int>(std::lround(2 * scale_)));
-  const int line = static_cast<int>(34 * scale_);
-  const int left = static_cast<int>(18 * scale_);
+  const auto [font, bold, line, left] = panel_font(scale_);
 
   // Under the text, so that the panel stays readable.
   effects_.draw_marks(bgr, state, camera, scale_);
@@ -109,8 +115,7 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
   std::vector<std::string> lines = {
-      fit_text(trajectory_.title.empty() ? trajectory_.name : trajectory_.title, 1.1 * font, bold,
-               size_.width - 2 * left),
+      title_,
       format("t = %.1f s", state.time),
       "|e_o|  = " + metres(state.error_norm),
       trajectory_.summary.has_prediction

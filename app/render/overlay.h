@@ -46,6 +46,13 @@ class Overlay {
   void draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) const;
 
  private:
+  // The text panel's font scale, weight, line height and left margin (px).
+  struct PanelFont {
+    double font;
+    int bold, line, left;
+  };
+  static PanelFont panel_font(double scale);
+
   const Trajectory& trajectory_;
   SceneLayout layout_;
   cv::Size size_;
@@ -58,6 +65,7 @@ class Overlay {
   cv::Mat inset_background_;  // panel, axes, predicted level and fault times, drawn once
   EffectsOverlay effects_;
   double grip_newtons_per_metre_ = 1.0;
+  std::string title_;  // the title line, fitted to the frame's width
 };
 
 }  // namespace cot::render

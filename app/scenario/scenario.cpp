@@ -12,6 +12,11 @@ std::vector<Vec3> Scenario::robot_positions() const {
   return out;
 }
 
+long long step_count(const SimulationSpec& simulation) {
+  // The relative slack keeps 120 / 0.002 at 60000 steps despite rounding.
+  return static_cast<long long>(std::ceil(simulation.duration / simulation.timestep * (1.0 - 1e-12)));
+}
+
 const char* fault_mode_name(FaultMode mode) { return mode == FaultMode::kOff ? "off" : "stuck"; }
 
 long long Scenario::sensing_delay_steps() const {

@@ -64,6 +64,10 @@ struct SimulationSpec {
   double output_rate = 30.0;
 };
 
+// Physics steps a run takes: duration / timestep, rounded up, so that it
+// covers at least `duration`.
+long long step_count(const SimulationSpec& simulation);
+
 struct ExpectSpec {
   double final_error_norm = 0.0;
   double tolerance = 0.0;

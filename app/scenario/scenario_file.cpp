@@ -37,6 +37,12 @@ constexpr double kMinMeshScale = 1e-6, kMaxMeshScale = 1e6;
 constexpr double kMinTimestep = 1e-6;  // s
 constexpr double kMaxDuration = 1e6;   // s
 constexpr double kMaxSteps = 1e8;
+// Robot effects (docs/scenario-format.md, "Limits"): like the ranges above,
+// wide for any robot, and far enough from overflow that a force, a drawn
+// sensing error or an inertia never leaves double range.
+constexpr double kMaxThrust = 1e9;              // N, along each robot axis
+constexpr double kMaxPositionNoise = 1e4;       // m: within the team's own size limit
+constexpr double kMaxVelocityNoise = kMaxSpeed;  // m/s
 
 // An optional vector whose elements lie within ±`max_abs`; zero when absent.
 Vec3 optional_vec3(const JsonNode& parent, const char* key, double max_abs) {
@@ -57,14 +63,18 @@ class Loader {
     const JsonNode format = root.at("format");
     if (format.string() != kScenarioFormat) format.fail(std::string("must be \"") + kScenarioFormat + "\"");
     s.name = parse_name(root.at("name"));
-    s.title = root.find("title") ? root.at("title").string() : s.name;
+    s.title = s.name;
+    if (auto title = root.find("title")) {
+      s.title = title->string();
+      if (s.title.size() > kMaxTitleBytes) title->fail(kTitleRule);
+    }
 
     const JsonNode robot = root.at("robot");
     robot.expect_object({"mass", "size", "inertia", "thrust_limit", "sensing"});
     s.robot_mass = robot.at("mass").number_in(kMinMass, kMaxMass);
     s.robot_size = robot.at("size").number_in(kMinLength, kMaxLength);
     if (auto inertia = robot.find("inertia")) s.robot_inertia = parse_robot_inertia(*inertia);
-    if (auto limit = robot.find("thrust_limit")) s.thrust_limit = limit->positive_vec3();
+    if (auto limit = robot.find("thrust_limit")) s.thrust_limit = limit->positive_vec3_at_most(kMaxThrust);
 
     const JsonNode robots = root.at("robots");
     if (robots.array_size() == 0) robots.fail("must list at least one robot");
@@ -86,9 +96,9 @@ class Loader {
     // Rates and delays are checked against the timestep, so after it.
     if (auto rate = controller.find("rate")) {
       s.control_rate = rate->positive();
-      whole_steps(*rate, 1.0 / *s.control_rate, s.simulation.timestep, "its period 1/rate");
+      whole_steps(*rate, 1.0 / *s.control_rate, s.simulation, 1, "its period 1/rate");
     }
-    if (auto sensing = robot.find("sensing")) s.sensing = parse_sensing(*sensing, s.simulation.timestep);
+    if (auto sensing = robot.find("sensing")) s.sensing = parse_sensing(*sensing, s.simulation);
     if (auto faults = root.find("faults")) s.faults = parse_faults(*faults, s.robots.size());
     if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
     check_team_inertia(s, robots);
@@ -265,39 +275,44 @@ class Loader {
       node.fail("must be \"point\", \"cube\" or [Ixx, Iyy, Izz]");
     }
     if (!node.value().is_array()) node.fail("must be \"point\", \"cube\" or [Ixx, Iyy, Izz]");
-    const Vec3 moments = node.positive_vec3();
+    const Vec3 moments = node.positive_vec3_at_most(kMaxInertiaEntry);
     // Any real body has I1 + I2 >= I3 for its principal moments.
     if (moments.sum() - moments.maxCoeff() < moments.maxCoeff() * (1.0 - 1e-9))
       node.fail("is not a physical inertia: principal moments violate I1 + I2 >= I3");
     return {RobotInertia::Kind::kMoments, moments};
   }
 
-  // `seconds` must be a whole number (>= 1 for a period) of physics steps,
-  // within 1e-9 relative: the loop counts steps, never adds times.
-  static void whole_steps(const JsonNode& node, double seconds, double timestep, const char* what) {
-    const double steps = seconds / timestep;
+  // `seconds` must be a whole number of physics steps, within 1e-9
+  // relative (the loop counts steps, never adds times), from `fewest` to the
+  // run's steps: a period of 0 steps would divide by zero, and a period or a
+  // delay longer than the run would only cost memory and overflow counts.
+  static void whole_steps(const JsonNode& node, double seconds, const SimulationSpec& simulation, long long fewest,
+                          const char* what) {
+    const double steps = seconds / simulation.timestep;
+    const double run = static_cast<double>(step_count(simulation));
+    const std::string in_steps = " (" + json(seconds).dump() + " s is " + json(steps).dump() +
+                                 " steps of simulation.timestep " + json(simulation.timestep).dump() + " s";
+    if (!(steps <= run * (1.0 + 1e-9)))
+      node.fail(std::string("must make ") + what + " at most the run" + in_steps + "; the run is " +
+                json(run).dump() + " steps)");
     const double whole = std::round(steps);
     if (std::abs(steps - whole) > 1e-9 * std::max(steps, 1.0))
-      node.fail(std::string("must make ") + what + " a whole number of physics steps (" + json(seconds).dump() +
-                " s is " + json(steps).dump() + " steps of simulation.timestep " + json(timestep).dump() + " s)");
+      node.fail(std::string("must make ") + what + " a whole number of physics steps" + in_steps + ")");
+    if (whole < static_cast<double>(fewest))
+      node.fail(std::string("must make ") + what + " at least " + std::to_string(fewest) + " physics step" + in_steps +
+                ")");
   }
 
-  static std::uint64_t non_negative_integer(const JsonNode& node) {
-    const double x = node.non_negative();
-    if (x != std::floor(x) || x > 9007199254740992.0) node.fail("must be a whole number from 0 to 2^53");
-    return static_cast<std::uint64_t>(x);
-  }
-
-  static SensingSpec parse_sensing(const JsonNode& node, double timestep) {
+  static SensingSpec parse_sensing(const JsonNode& node, const SimulationSpec& simulation) {
     node.expect_object({"position_noise", "velocity_noise", "delay", "seed"});
     SensingSpec s;
-    if (auto sigma = node.find("position_noise")) s.position_noise = sigma->non_negative();
-    if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->non_negative();
+    if (auto sigma = node.find("position_noise")) s.position_noise = sigma->number_in(0.0, kMaxPositionNoise);
+    if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->number_in(0.0, kMaxVelocityNoise);
     if (auto delay = node.find("delay")) {
       s.delay = delay->non_negative();
-      whole_steps(*delay, s.delay, timestep, "it");
+      whole_steps(*delay, s.delay, simulation, 0, "it");
     }
-    if (auto seed = node.find("seed")) s.seed = non_negative_integer(*seed);
+    if (auto seed = node.find("seed")) s.seed = seed->unsigned_integer();
     return s;
   }
 
@@ -308,13 +323,14 @@ class Loader {
       f.expect_object({"robot", "time", "mode"});
       FaultSpec fault;
       const JsonNode robot = f.at("robot");
-      fault.robot = static_cast<std::size_t>(non_negative_integer(robot));
-      if (fault.robot >= robot_count)
+      const std::uint64_t index = robot.unsigned_integer();
+      if (index >= robot_count)
         robot.fail("must name a robot from 0 to " + std::to_string(robot_count - 1) + " (robots has " +
                    std::to_string(robot_count) + ")");
       for (const auto& earlier : faults)
-        if (earlier.robot == fault.robot) robot.fail("names a robot that already has a fault (one fault per robot)");
-      fault.time = f.at("time").non_negative();
+        if (earlier.robot == index) robot.fail("names a robot that already has a fault (one fault per robot)");
+      fault.robot = static_cast<std::size_t>(index);
+      fault.time = f.at("time").number_in(0.0, kMaxDuration);
       const JsonNode mode = f.at("mode");
       const std::string m = mode.string();
       if (m == "off")

@@ -197,11 +197,6 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
 
 }  // namespace
 
-long long step_count(const SimulationSpec& simulation) {
-  // The relative slack keeps 120 / 0.002 at 60000 steps despite rounding.
-  return static_cast<long long>(std::ceil(simulation.duration / simulation.timestep * (1.0 - 1e-12)));
-}
-
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const ControllerFactory& make_controller,
                     const SettleRule& settle_rule, const StepProgress& progress) {
   Trajectory tr;

@@ -21,10 +21,6 @@ namespace cot {
 
 using ControllerFactory = std::function<std::unique_ptr<controllers::Controller>(const controllers::ControllerConfig&)>;
 
-// Physics steps a scenario takes: duration / timestep, rounded up, so that
-// the run covers at least `duration`.
-long long step_count(const SimulationSpec& simulation);
-
 // Told (steps done, steps in all) every kProgressSteps steps and at the end.
 using StepProgress = std::function<void(long long done, long long total)>;
 inline constexpr long long kProgressSteps = 4096;

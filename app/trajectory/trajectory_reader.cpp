@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -19,12 +21,14 @@ using nlohmann::json;
 namespace {
 
 // One entry of a frame column, frames.<key>[frame] or
-// frames.<key>[frame][robot]. Columns hold most of a file's numbers, so an
-// entry is checked on its raw value; its key path is built only for an error.
+// frames.<key>[frame][robot], in the frame's element `entry` as read. Columns
+// hold most of a file's numbers, so an entry is checked on its raw value;
+// its key path is built only for an error.
 class Cell {
  public:
-  Cell(const json& value, const JsonNode& column, std::size_t frame, std::optional<std::size_t> robot)
-      : value_(value), column_(column), frame_(frame), robot_(robot) {}
+  Cell(const json& value, const json& entry, const std::string& column_path, std::size_t frame,
+       std::optional<std::size_t> robot, const std::string& file)
+      : value_(value), entry_(entry), column_path_(column_path), frame_(frame), robot_(robot), file_(file) {}
 
   const json& value() const { return value_; }
 
@@ -44,16 +48,18 @@ class Cell {
   }
 
   [[noreturn]] void fail(const std::string& problem, std::optional<std::size_t> component = std::nullopt) const {
-    const JsonNode entry = column_.element(frame_);
+    const JsonNode entry(entry_, column_path_ + "[" + std::to_string(frame_) + "]", file_);
     const JsonNode cell = robot_ ? entry.element(*robot_) : entry;
     (component ? cell.element(*component) : cell).fail(problem);
   }
 
  private:
   const json& value_;
-  const JsonNode& column_;
+  const json& entry_;
+  const std::string& column_path_;
   std::size_t frame_;
   std::optional<std::size_t> robot_;
+  const std::string& file_;
 };
 
 // A whole number in [low, high], as a count or an index must be.
@@ -100,40 +106,43 @@ Eigen::Quaterniond unit_quaternion(const Cell& cell) {
   return q.normalized();
 }
 
-// What a column reader needs: the frames object, the frame count, the robot count.
-struct FramesContext {
-  const JsonNode& frames;
-  std::size_t count;
-  std::size_t robots;
+// One frame's entry of a column, as parsed: `entry` is frames.<key>[frame].
+struct FrameEntry {
+  const json& entry;
+  const std::string& column_path;  // "frames.<key>"
+  std::size_t frame;
+  std::size_t robots;  // in the geometry
+  const std::string& file;
 };
 
-using ColumnReader = std::function<void(const JsonNode& column, const FramesContext&, Trajectory&)>;
+// How a column goes into a Trajectory: room for its frames, then each entry.
+struct ColumnReader {
+  std::function<void(Trajectory&, std::size_t frames)> reserve;
+  std::function<void(const FrameEntry&, Trajectory&)> read;
+};
 
 // A column with one entry per frame, read into `member`.
 template <class Element>
 ColumnReader per_frame(std::vector<Element> Trajectory::*member, Element (*read)(const Cell&)) {
-  return [member, read](const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
-    std::vector<Element>& out = tr.*member;
-    out.reserve(frames.count);
-    for (std::size_t k = 0; k < frames.count; ++k) out.push_back(read(Cell(column.value()[k], column, k, {})));
-  };
+  return {[member](Trajectory& tr, std::size_t frames) { (tr.*member).reserve(frames); },
+          [member, read](const FrameEntry& e, Trajectory& tr) {
+            (tr.*member).push_back(read(Cell(e.entry, e.entry, e.column_path, e.frame, {}, e.file)));
+          }};
 }
 
 // A column with, per frame, one entry per robot, read into `member`.
 template <class Element>
 ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, Element (*read)(const Cell&)) {
-  return [member, read](const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
-    std::vector<std::vector<Element>>& out = tr.*member;
-    out.reserve(frames.count);
-    for (std::size_t k = 0; k < frames.count; ++k) {
-      const json& row = column.value()[k];
-      if (!row.is_array() || row.size() != frames.robots)
-        column.element(k).fail("must have one entry per robot (" + std::to_string(frames.robots) + ")");
-      std::vector<Element>& robots = out.emplace_back();
-      robots.reserve(frames.robots);
-      for (std::size_t i = 0; i < frames.robots; ++i) robots.push_back(read(Cell(row[i], column, k, i)));
-    }
-  };
+  return {[member](Trajectory& tr, std::size_t frames) { (tr.*member).reserve(frames); },
+          [member, read](const FrameEntry& e, Trajectory& tr) {
+            if (!e.entry.is_array() || e.entry.size() != e.robots)
+              JsonNode(e.entry, e.column_path + "[" + std::to_string(e.frame) + "]", e.file)
+                  .fail("must have one entry per robot (" + std::to_string(e.robots) + ")");
+            std::vector<Element>& robots = (tr.*member).emplace_back();
+            robots.reserve(e.robots);
+            for (std::size_t i = 0; i < e.robots; ++i)
+              robots.push_back(read(Cell(e.entry[i], e.entry, e.column_path, e.frame, i, e.file)));
+          }};
 }
 
 // Which files have a column: all, or only those whose summary has
@@ -385,25 +394,6 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
   return g;
 }
 
-void read_frames(const JsonNode& frames, Trajectory& tr) {
-  // 2^53: beyond it a double no longer holds every whole number.
-  const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
-  const FramesContext context{frames, count, tr.robot_count()};
-  for (const auto& column : frame_columns()) {
-    if ((column.written == Written::kWithEffects && !tr.summary.effects) ||
-        (column.written == Written::kWithLoads && !tr.summary.loads))
-      continue;
-    const JsonNode node = frames.at(column.key);
-    if (node.array_size() != count)
-      node.fail("must have frames.count = " + std::to_string(count) + " entries (has " +
-                std::to_string(node.value().size()) + ")");
-    column.read(node, context, tr);
-  }
-  for (std::size_t k = 1; k < count; ++k) {
-    if (!(tr.t[k] > tr.t[k - 1])) frames.at("t").element(k).fail("must be later than the frame before");
-  }
-}
-
 void read_summary(const JsonNode& summary, Trajectory& tr) {
   const JsonNode robot_count = summary.at("robot_count");
   if (robot_count.number() != static_cast<double>(tr.robot_count()))
@@ -414,28 +404,149 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
   if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
 }
 
+// The header: every key but "frames", checked and read into `tr`; it
+// says how to read the frames (the robots, and which columns there are).
+void read_header(const json& header, const std::string& file, Trajectory& tr) {
+  const JsonNode root(header, "", file);
+  if (!header.is_object()) root.fail("must be a JSON object (a cotransport trajectory)");
+  const JsonNode format = root.at("format");
+  if (!format.value().is_string() || format.value().get<std::string>() != kTrajectoryFormat)
+    format.fail(std::string("must be \"") + kTrajectoryFormat + "\" (not a trajectory of this version)");
+  const JsonNode name = root.at("name");
+  tr.name = name.string();
+  if (!is_valid_run_name(tr.name)) name.fail(kRunNameRule);
+  const JsonNode title = root.at("title");
+  tr.title = title.string();
+  if (tr.title.size() > kMaxTitleBytes) title.fail(kTitleRule);
+  tr.target = root.at("scenario").at("target").vec3();
+  tr.geometry = read_geometry(root.at("geometry"));
+  read_summary(root.at("summary"), tr);
+}
+
+// Whether the header is whole in `document`, read as far as the frames.
+bool has_header(const json& document) {
+  for (const char* key : {"format", "name", "title", "scenario", "geometry", "summary"})
+    if (!document.contains(key)) return false;
+  return true;
+}
+
+// Reads the frame columns entry by entry as the parser meets them, so that
+// a file costs its Trajectory and its header, not a document of it all
+// (about 20 bytes of memory per byte of numbers). Files cotransport writes
+// have their frames last, after the header that says how to read them:
+// one reading. A file with its frames first is read twice, the first time
+// for the header alone.
+class FrameStream : public ArrayStream {
+ public:
+  FrameStream(const std::string& file, Trajectory& tr) : file_(file), tr_(tr) {}
+
+  bool header_read() const { return header_read_; }
+  bool skipped() const { return skipped_; }
+  void start_second_reading() {
+    header_read_ = true;
+    second_reading_ = true;
+    skipped_ = false;
+    sizes_.clear();
+  }
+
+  bool streams(const json& document, const std::string& section, const std::string& key) override {
+    if (section != "frames") {
+      // Read once already: the second reading keeps only the frames.
+      column_ = nullptr;
+      return second_reading_;
+    }
+    if (!header_read_ && !skipped_) {
+      if (has_header(document))
+        read_header(document, file_, tr_);
+      else
+        skipped_ = true;
+      header_read_ = !skipped_;
+    }
+    column_ = nullptr;
+    if (header_read_) {
+      for (const auto& column : frame_columns())
+        if (key == column.key && expected(column)) column_ = &column;
+      column_path_ = "frames." + key;
+      if (column_) column_->read.reserve(tr_, expected_frames(document));
+    }
+    return true;  // frame columns are never kept in the document; others are not read
+  }
+
+  void element(const std::string& key, std::size_t index, json&& value) override {
+    sizes_[key] = index + 1;
+    if (column_) column_->read.read(FrameEntry{value, column_path_, index, tr_.robot_count(), file_}, tr_);
+  }
+
+  // The checks that need every column: frames.count, each column's length
+  // and t increasing.
+  void finish(const JsonNode& frames) const {
+    // 2^53: beyond it a double no longer holds every whole number.
+    const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
+    for (const auto& column : frame_columns()) {
+      if (!expected(column)) continue;
+      const JsonNode node = frames.at(column.key);
+      node.array_size();  // must be an array
+      const auto size = sizes_.find(column.key);
+      const std::size_t entries = size == sizes_.end() ? 0 : size->second;
+      if (entries != count)
+        node.fail("must have frames.count = " + std::to_string(count) + " entries (has " + std::to_string(entries) +
+                  ")");
+    }
+    for (std::size_t k = 1; k < count; ++k) {
+      if (!(tr_.t[k] > tr_.t[k - 1]))
+        JsonNode(json(tr_.t[k]), "frames.t[" + std::to_string(k) + "]", file_).fail("must be later than the frame before");
+    }
+  }
+
+ private:
+  bool expected(const FrameColumn& column) const {
+    return !(column.written == Written::kWithEffects && !tr_.summary.effects) &&
+           !(column.written == Written::kWithLoads && !tr_.summary.loads);
+  }
+
+  // frames.count where it comes first and is a count, to make room once; at
+  // most the frames the file could hold (every frame has 15 + 6 N numbers,
+  // each of at least two bytes), so that a false count costs no more than
+  // the frames would.
+  std::size_t expected_frames(const json& document) const {
+    const auto frames = document.find("frames");
+    if (frames == document.end() || !frames->is_object()) return 0;
+    const auto count = frames->find("count");
+    if (count == frames->end() || !count->is_number_unsigned()) return 0;
+    std::error_code error;
+    const std::uintmax_t bytes = std::filesystem::file_size(file_, error);
+    const std::uintmax_t most = bytes / (2 * (15 + 6 * tr_.robot_count()));
+    return error ? 0 : static_cast<std::size_t>(std::min<std::uintmax_t>(count->get<std::uint64_t>(), most));
+  }
+
+  const std::string& file_;
+  Trajectory& tr_;
+  bool header_read_ = false;
+  bool skipped_ = false;         // frames came before the header: not read
+  bool second_reading_ = false;
+  const FrameColumn* column_ = nullptr;  // the column being read, or null for one not read
+  std::string column_path_;
+  std::map<std::string, std::size_t> sizes_;  // entries per frames array
+};
+
 }  // namespace
 
 TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
   const std::string file_name = file.string();
   TrajectoryDocument doc;
-  doc.header = read_json_file(file_name);
-  const JsonNode root(doc.header, "", file_name);
-  if (!doc.header.is_object()) root.fail("must be a JSON object (a cotransport trajectory)");
-  const JsonNode format = root.at("format");
-  if (!format.value().is_string() || format.value().get<std::string>() != kTrajectoryFormat)
-    format.fail(std::string("must be \"") + kTrajectoryFormat + "\" (not a trajectory of this version)");
-
-  Trajectory& tr = doc.trajectory;
-  const JsonNode name = root.at("name");
-  tr.name = name.string();
-  if (!is_valid_run_name(tr.name)) name.fail(kRunNameRule);
-  tr.title = root.at("title").string();
-  tr.target = root.at("scenario").at("target").vec3();
-  tr.geometry = read_geometry(root.at("geometry"));
-  read_summary(root.at("summary"), tr);
-  read_frames(root.at("frames"), tr);
-  doc.header.erase("frames");  // read into the trajectory; a second copy would double the memory
+  FrameStream frames(file_name, doc.trajectory);
+  doc.header = read_json_file(file_name, frames);
+  if (!frames.header_read()) {
+    // The frames came before the header that says how to read them (or
+    // there were none): the header now, the frames in a second reading.
+    read_header(doc.header, file_name, doc.trajectory);
+    if (frames.skipped()) {
+      frames.start_second_reading();
+      read_json_file(file_name, frames);
+    }
+  }
+  frames.finish(JsonNode(doc.header, "", file_name).at("frames"));
+  doc.header.erase("frames");  // only the count is left of it: the columns were read into the trajectory
   return doc;
 }
 

@@ -4,6 +4,7 @@
 // trials' links that stay inside the folder.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { runNameProblem } from '../../web/src/run_names.js';
 import {
   columnStats, errorCurves, histogram, keptFileHref, keptViewerHref, parseResults, percentile, readSummary,
 } from '../../web/src/report_data.js';
@@ -90,12 +91,28 @@ test('histograms: every value in one bin, ⌈√n⌉ bins from 5 to 40', () => {
 test('kept trials link into trials/ only', () => {
   assert.equal(keptViewerHref('trials/viewer.html?run=box-c0-t17.packed.json'), 'trials/viewer.html?run=box-c0-t17.packed.json');
   for (const bad of ['javascript:alert(1)', '//evil.example/trials/viewer.html', '../trials/viewer.html?run=a',
-    'trials/../../viewer.html?run=a', 'trials/other.html?run=a', 'trials/viewer.html#x', null, 3]) {
+    'trials/../../viewer.html?run=a', 'trials/other.html?run=a', 'trials/viewer.html#x', null, 3,
+    // The probe's defect 22: the page is right, the run it opens is elsewhere.
+    'trials/viewer.html?run=https://evil.example/x.packed.json', 'trials/viewer.html?run=//evil.example/x.packed.json',
+    'trials/viewer.html?run=data:application/json,{}', 'trials/viewer.html?run=../x.packed.json',
+    'trials/viewer.html?run=a.packed.json&run=http%3A%2F%2Fevil.example%2Fb.json', 'trials/viewer.html?other=a',
+    'trials/viewer.html']) {
     assert.equal(keptViewerHref(bad), null, String(bad));
   }
   assert.equal(keptFileHref('trials/box-c0-t17.trajectory.json'), 'trials/box-c0-t17.trajectory.json');
   assert.equal(keptFileHref('trials/a b.json'), 'trials/a%20b.json');
   for (const bad of ['box.trajectory.json', 'trials/../x.json', 'trials/.hidden', 'trials/', 'javascript:x']) {
     assert.equal(keptFileHref(bad), null, bad);
+  }
+});
+
+test('the viewer opens run files of its own folder only', () => {
+  for (const good of ['box-c0-t17.packed.json', 'paper-2.trajectory.json', 'a b.json', 'kp-0.5.packed.json']) {
+    assert.equal(runNameProblem(good), null, good);
+  }
+  for (const bad of ['https://evil.example/x.json', '//evil.example/x.json', 'data:application/json,{}',
+    'javascript:alert(1)', '../x.json', 'sub/x.json', '/etc/passwd', 'a\\b.json', '.hidden.json', 'x.json?y', 'x#y',
+    'a\nb', '', null, 3]) {
+    assert.match(runNameProblem(bad) ?? '(accepted)', /must/, String(bad));
   }
 });

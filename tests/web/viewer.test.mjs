@@ -410,6 +410,10 @@ describe('site written by cotransport', () => {
       ['not-a-trajectory.json', /not-a-trajectory\.json: not a cotransport trajectory: "format" is missing/],
       ['short-column.json', /short-column\.json: frames\.payload_position has 300 entries, expected frames\.count = 301/],
       ['missing.json', /missing\.json: HTTP 404/],
+      // The probe's defect 22: a run= elsewhere is refused, not fetched.
+      ['https://evil.example/x.packed.json', /^run="https:\/\/evil\.example\/x\.packed\.json": must be the name of a run file in this folder/],
+      ['//evil.example/x.packed.json', /^run="\/\/evil\.example\/x\.packed\.json": must be the name of a run file in this folder/],
+      ['data:application/json,{}', /^run="data:application\/json,\{\}": must be the name of a run file in this folder/],
     ];
     for (const [file, expected] of cases) {
       const page = await open(viewerUrl(file));

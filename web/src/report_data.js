@@ -3,6 +3,8 @@
 // parsed, the curves of final error against N, and histograms. No DOM here,
 // so that Node.js tests it.
 
+import { runNameProblem } from './run_names.js';
+
 export const SUMMARY_FORMAT = 'cotransport.campaign-summary/1';
 export const GRID_N_KEY = 'robots.count';
 
@@ -205,8 +207,9 @@ export function histogram(values) {
 }
 
 // The link of a kept trial into the viewer of trials/ (summary.json's
-// kept[].viewer), or null unless it is exactly that page with its query: no
-// name in summary.json may make a link that leaves the folder or runs script.
+// kept[].viewer), or null unless it is exactly that page with a query of
+// run files of that folder (run_names.js): no name in summary.json may make a
+// link that leaves the folder, runs script or has the viewer fetch elsewhere.
 export function keptViewerHref(link) {
   if (typeof link !== 'string') return null;
   const base = 'http://campaign.invalid/folder/';
@@ -217,6 +220,9 @@ export function keptViewerHref(link) {
     return null;
   }
   if (url.origin !== 'http://campaign.invalid' || url.pathname !== '/folder/trials/viewer.html' || url.hash !== '') return null;
+  // The viewer opens only runs of its own folder: so must the link.
+  const params = [...url.searchParams];
+  if (params.length === 0 || params.some(([key, value]) => key !== 'run' || runNameProblem(value) !== null)) return null;
   return 'trials/viewer.html' + url.search;
 }
 

@@ -8,6 +8,7 @@
 // > 0), so that the page draws the first frame while the rest is on its way.
 // The other loaders have the whole run at once and do not call it.
 
+import { runNameProblem } from './run_names.js';
 import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
 
 const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
@@ -15,6 +16,10 @@ const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
 const FRAMES_EXTENSION = '.bin';
 
 export async function runsFromUrls(urls, onFirstFrames) {
+  for (const url of urls) {
+    const problem = runNameProblem(url);
+    if (problem) throw new RunFormatError(`run=${JSON.stringify(url)}: ${problem}`);
+  }
   const runs = new Array(urls.length);
   let started = 0;
   const firstFramesOf = (i, run) => {
