@@ -347,8 +347,7 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
        "plan.json: random.controller.kd.uniform: must have low <= high in every element, got [2,1]\n"},
       {"/seed", -1, "plan.json: seed: must be a whole number from 0 to 18446744073709551615 (2^64 - 1)"},
       // The probe's defect 18: a fault's key on a scenario without faults was "faults: must be an array".
-      {"/grid/faults.0.time",
-       json::array({1.0}),
+      {"/grid/faults.0.time", json::array({1.0}),
        "plan.json: grid.faults.0.time[0]: key path \"faults.0.time\" is not in the scenario: faults is not in the "
        "base scenario, so it has no element 0"},
       {"/grid/controller.kq", json::array({1}), "plan.json: grid.controller.kq[0]: setting controller.kq"},

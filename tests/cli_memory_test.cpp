@@ -3,6 +3,7 @@
 // measured on the command, in a process of its own, so that nothing else
 // the tests hold is counted.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -49,8 +50,7 @@ class CliMemoryTest : public CliTest {
   // (40,001 frames of 4 robots), and a short one of the same team.
   void SetUp() override {
     CliTest::SetUp();
-    nlohmann::json doc =
-        nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
+    nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
     for (const auto& [name, duration] : {std::pair<const char*, double>{"large", 80.0}, {"small", 1.0}}) {
       doc["name"] = name;
       doc["simulation"] = {{"duration", duration}, {"timestep", 0.002}, {"output_rate", 500.0}};
@@ -71,12 +71,13 @@ class CliMemoryTest : public CliTest {
 TEST_F(CliMemoryTest, ATrajectoryIsReadInABoundedMultipleOfItsSize) {
   const double bytes = static_cast<double>(fs::file_size(large_));
   ASSERT_GT(bytes, 20e6);
-  const auto [baseline, small_status] = peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
+  const auto [baseline, small_status] =
+      peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
   ASSERT_EQ(small_status, 0);
   const auto [peak, status] = peak_memory({"export", large_.string(), "--csv", "--out", (dir_ / "b").string()});
   ASSERT_EQ(status, 0);
   EXPECT_LT(peak - baseline, 2.0 * bytes) << "peak " << peak << " B, baseline " << baseline << " B, file " << bytes
-                                           << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
+                                          << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
 }
 
 // Memory running out while reading is an internal failure, exit 3 with a

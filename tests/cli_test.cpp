@@ -226,8 +226,8 @@ TEST_F(CliTest, AnOutThatIsNotAFolderIsAUsageError) {
 // in the summary and the site line.
 TEST_F(CliTest, FolderNamesArePrintedEscaped) {
   const fs::path out = dir_ / "runs\x1b[31m\nred";
-  const Result r = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out '" +
-                               out.string() + "'");
+  const Result r =
+      cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " --no-video --out '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::is_directory(out));
   const std::string shown = (dir_ / "runs\\x1b[31m\\x0ared").string();

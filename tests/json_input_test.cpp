@@ -110,11 +110,11 @@ TEST_F(JsonInputTest, ControlCharactersInMessagesAreEscaped) {
 // The probe's defect 20: a byte that is not UTF-8, such as a lone 0x9B (CSI
 // to a terminal that reads 8-bit controls), reached the terminal raw.
 TEST_F(JsonInputTest, BytesThatAreNotUtf8AreEscaped) {
-  EXPECT_EQ(printable("a\x9b[31mb"), "a\\x9b[31mb");                          // a lone continuation byte
-  EXPECT_EQ(printable("\xc3"), "\\xc3");                                      // a cut sequence
-  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");                            // an overlong '/'
-  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");                  // a surrogate
-  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");        // above U+10FFFF
+  EXPECT_EQ(printable("a\x9b[31mb"), "a\\x9b[31mb");                 // a lone continuation byte
+  EXPECT_EQ(printable("\xc3"), "\\xc3");                             // a cut sequence
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xc0\\xaf");                    // an overlong '/'
+  EXPECT_EQ(printable("\xed\xa0\x80"), "\\xed\\xa0\\x80");           // a surrogate
+  EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");  // above U+10FFFF
   EXPECT_EQ(printable("\xff"), "\\xff");
   EXPECT_EQ(printable("é → 😀 \u00a0"), "é → 😀 \u00a0");  // well-formed, printable: kept
   // A parse error quotes the bytes it read: escaped.

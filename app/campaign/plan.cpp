@@ -20,7 +20,7 @@ using nlohmann::ordered_json;
 namespace {
 
 constexpr std::int64_t kMaxInteger = std::int64_t{1} << 53;  // every integer up to it is exact in a double
-constexpr std::int64_t kMaxTrials = 1000000000;               // in all cells together
+constexpr std::int64_t kMaxTrials = 1000000000;              // in all cells together
 constexpr std::int64_t kMaxRobots = 1000;
 
 // The range is written out in digits: "from 1 to 1000000000", not 1e+09.
@@ -240,8 +240,7 @@ class PlanReader {
     keep.worst = static_cast<std::size_t>(whole_number(node.at("worst"), 1, 1000));
     const JsonNode by = node.find("by") ? node.at("by") : node;
     keep.by = node.find("by") ? by.string() : "final_error_norm";
-    if (!is_summarized_column(keep.by))
-      by.fail("must be one of " + summarized_columns_text());
+    if (!is_summarized_column(keep.by)) by.fail("must be one of " + summarized_columns_text());
     plan_.keep = keep;
   }
 

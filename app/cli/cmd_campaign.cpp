@@ -31,11 +31,14 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
     return kExitCheckFailed;
   }
   if (quiet) return kExitOk;
-  std::printf("  results         %s (%zu trials)\n", printable((folder / "results.csv").string()).c_str(), merged.trials);
+  std::printf("  results         %s (%zu trials)\n", printable((folder / "results.csv").string()).c_str(),
+              merged.trials);
   std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
   if (merged.kept != 0)
-    std::printf("  kept trials     %s (%zu runs)\n", printable((folder / "trials" / "index.html").string()).c_str(), merged.kept);
-  std::printf("  report          %s (serve the folder to open it)\n", printable((folder / "index.html").string()).c_str());
+    std::printf("  kept trials     %s (%zu runs)\n", printable((folder / "trials" / "index.html").string()).c_str(),
+                merged.kept);
+  std::printf("  report          %s (serve the folder to open it)\n",
+              printable((folder / "index.html").string()).c_str());
   return kExitOk;
 }
 

@@ -82,7 +82,8 @@ int export_command(const std::vector<std::string>& args) {
   for (const Export& e : exports) {
     remove_stale_temporaries(e.target.parent_path());
     write_trajectory_csv_file(e.target, e.trajectory);
-    std::printf("%s: %s (%zu rows)\n", e.trajectory.name.c_str(), printable(e.target.string()).c_str(), e.trajectory.frame_count());
+    std::printf("%s: %s (%zu rows)\n", e.trajectory.name.c_str(), printable(e.target.string()).c_str(),
+                e.trajectory.frame_count());
   }
   return kExitOk;
 }

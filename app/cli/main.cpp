@@ -3,6 +3,7 @@
 
 #include <malloc.h>
 
+#include <atomic>
 #include <iostream>
 #include <new>
 #include <string>
@@ -34,6 +35,20 @@ const std::vector<Subcommand>& subcommands() {
   return list;
 }
 
+// Memory held back for the way out of a std::bad_alloc. The first
+// allocation that fails frees it and throws, so that what runs while the
+// exception unwinds has memory to use: nlohmann's json destructor allocates
+// a vector as long as the array it frees (16 bytes an element), and a
+// bad_alloc thrown from a destructor ends the process with SIGABRT. With it,
+// main says "out of memory" and exits 3.
+constexpr std::size_t kCushionBytes = std::size_t{64} << 20;
+std::atomic<char*> cushion{nullptr};
+
+void release_cushion_and_throw() {
+  delete[] cushion.exchange(nullptr);
+  throw std::bad_alloc();
+}
+
 void print_usage(std::ostream& out) {
   out << "usage: cotransport COMMAND [options]\n       cotransport --version\n\ncommands:\n";
   for (const auto& c : subcommands())
@@ -44,7 +59,7 @@ void print_usage(std::ostream& out) {
          "  1  a check failed (verify), or shards are missing (campaign merge)\n"
          "  2  bad input or usage: the message names the file, the key and the bad value\n"
          "  3  the environment or an internal step failed: no EGL display, a file that cannot be\n"
-         "     written (the message gives the system's reason), the video encoder\n";
+         "     written (the message gives the system's reason), the video encoder, memory\n";
 }
 
 }  // namespace
@@ -59,6 +74,11 @@ int main(int argc, char** argv) {
   constexpr int kHeapBytes = 1 << 30;
   mallopt(M_MMAP_THRESHOLD, kHeapBytes);
   mallopt(M_TRIM_THRESHOLD, kHeapBytes);
+  // Address space only: its pages are never touched. Where a limit allows
+  // less, a smaller one (a small document needs little to be freed).
+  for (std::size_t bytes = kCushionBytes; bytes >= kCushionBytes / 64 && !cushion; bytes /= 2)
+    cushion = new (std::nothrow) char[bytes];
+  std::set_new_handler(release_cushion_and_throw);
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     print_usage(std::cerr);

@@ -62,9 +62,9 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
  private:
   struct Level {
     json* container;
-    std::string key;       // in an object, the key of the value being read
-    json* slot = nullptr;  // and where that value goes
-    bool streamed = false;         // an array whose elements go to the stream
+    std::string key;              // in an object, the key of the value being read
+    json* slot = nullptr;         // and where that value goes
+    bool streamed = false;        // an array whose elements go to the stream
     std::size_t handed_over = 0;  // and how many have
   };
 

@@ -84,7 +84,7 @@ class JsonNode {
   Eigen::Vector3d vec3() const;
   Eigen::Vector3d positive_vec3() const;
   Eigen::Vector3d positive_vec3_at_most(double max) const;  // every element in (0, max]
-  Eigen::Vector3d vec3_in(double min, double max) const;  // every element in [min, max]
+  Eigen::Vector3d vec3_in(double min, double max) const;    // every element in [min, max]
   std::string string() const;
   bool boolean() const;
 

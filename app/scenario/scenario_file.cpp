@@ -40,8 +40,8 @@ constexpr double kMaxSteps = 1e8;
 // Robot effects (docs/scenario-format.md, "Limits"): like the ranges above,
 // wide for any robot, and far enough from overflow that a force, a drawn
 // sensing error or an inertia never leaves double range.
-constexpr double kMaxThrust = 1e9;              // N, along each robot axis
-constexpr double kMaxPositionNoise = 1e4;       // m: within the team's own size limit
+constexpr double kMaxThrust = 1e9;               // N, along each robot axis
+constexpr double kMaxPositionNoise = 1e4;        // m: within the team's own size limit
 constexpr double kMaxVelocityNoise = kMaxSpeed;  // m/s
 
 // An optional vector whose elements lie within ±`max_abs`; zero when absent.
@@ -293,8 +293,8 @@ class Loader {
     const std::string in_steps = " (" + json(seconds).dump() + " s is " + json(steps).dump() +
                                  " steps of simulation.timestep " + json(simulation.timestep).dump() + " s";
     if (!(steps <= run * (1.0 + 1e-9)))
-      node.fail(std::string("must make ") + what + " at most the run" + in_steps + "; the run is " +
-                json(run).dump() + " steps)");
+      node.fail(std::string("must make ") + what + " at most the run" + in_steps + "; the run is " + json(run).dump() +
+                " steps)");
     const double whole = std::round(steps);
     if (std::abs(steps - whole) > 1e-9 * std::max(steps, 1.0))
       node.fail(std::string("must make ") + what + " a whole number of physics steps" + in_steps + ")");

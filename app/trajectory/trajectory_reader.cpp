@@ -1,8 +1,8 @@
 #include "app/trajectory/trajectory_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <functional>
 #include <map>
 #include <optional>
@@ -494,7 +494,8 @@ class FrameStream : public ArrayStream {
     }
     for (std::size_t k = 1; k < count; ++k) {
       if (!(tr_.t[k] > tr_.t[k - 1]))
-        JsonNode(json(tr_.t[k]), "frames.t[" + std::to_string(k) + "]", file_).fail("must be later than the frame before");
+        JsonNode(json(tr_.t[k]), "frames.t[" + std::to_string(k) + "]", file_)
+            .fail("must be later than the frame before");
     }
   }
 
@@ -522,7 +523,7 @@ class FrameStream : public ArrayStream {
   const std::string& file_;
   Trajectory& tr_;
   bool header_read_ = false;
-  bool skipped_ = false;         // frames came before the header: not read
+  bool skipped_ = false;  // frames came before the header: not read
   bool second_reading_ = false;
   const FrameColumn* column_ = nullptr;  // the column being read, or null for one not read
   std::string column_path_;

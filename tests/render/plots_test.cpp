@@ -60,13 +60,21 @@ TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
   ASSERT_GT(cut.size(), 3u);
   EXPECT_EQ(cut.substr(cut.size() - 3), "...");
   EXPECT_EQ(title.compare(0, cut.size() - 3, cut, 0, cut.size() - 3), 0) << cut;
-  // Cut at a character boundary: the em dash's bytes are all kept or all dropped.
+  // Cut at a character boundary: the em dash's bytes are all kept or all
+  // dropped; and the longest start that fits, as cutting one character at a
+  // time from the end finds it.
   for (int width = 300; width < 700; width += 7) {
     const std::string c = fit_text(title, 0.7, 2, width);
+    ASSERT_NE(c, title) << width;  // the title is wider than any of these
     const std::size_t kept = c.size() - 3;
     if (kept > 0) {
       EXPECT_NE(static_cast<unsigned char>(title[kept]) & 0xC0, 0x80) << width;
     }
+    std::size_t longest = title.size();
+    while (longest > 0 && ((static_cast<unsigned char>(title[longest]) & 0xC0) == 0x80 ||
+                           text_size(title.substr(0, longest) + "...", 0.7, 2).width > width))
+      --longest;
+    EXPECT_EQ(kept, longest) << width;
   }
   EXPECT_EQ(fit_text(title, 0.7, 2, 1), "...");
 }
