@@ -14,6 +14,15 @@ namespace cot::physics {
 
 namespace {
 
+// Bullet allocates with malloc and never checks it (a collision pool is
+// written as soon as it is made): where memory runs out it writes through a
+// null pointer, SIGSEGV. Allocating through operator new, running out is a
+// std::bad_alloc as everywhere else (exit 3). Set before any Bullet object
+// exists, so none is freed by a function other than its allocator's.
+void* allocate_for_bullet(size_t bytes) { return ::operator new(bytes); }
+void free_for_bullet(void* memory) { ::operator delete(memory); }
+const bool kBulletAllocatesThroughNew = (btAlignedAllocSetCustom(allocate_for_bullet, free_for_bullet), true);
+
 btVector3 to_bt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 

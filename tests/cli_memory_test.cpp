@@ -80,26 +80,49 @@ TEST_F(CliMemoryTest, ATrajectoryIsReadInABoundedMultipleOfItsSize) {
                                           << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
 }
 
+// `cotransport args` with at most `mib` MiB of address space.
+Result within(long mib, const std::string& args) {
+  return shell("ulimit -v " + std::to_string(mib * 1024) + "; " + COTRANSPORT_BINARY + " " + args);
+}
+
+// The least address space (MiB, to 8) that `args` needs here to exit 0.
+long least_memory(const std::string& args) {
+  long low = 8, high = 4096;  // fails at low, succeeds at high
+  EXPECT_EQ(within(high, args).exit_code, 0);
+  while (high - low > 8) {
+    const long middle = (low + high) / 2;
+    (within(middle, args).exit_code == 0 ? high : low) = middle;
+  }
+  return high;
+}
+
 // Memory running out while reading is an internal failure, exit 3 with a
 // message, never a signal (std::bad_alloc thrown during unwinding was SIGABRT).
 TEST_F(CliMemoryTest, RunningOutOfMemoryExitsThree) {
-  // The least address space (MiB, to 8) the small file's export needs here ...
   const auto export_within = [&](long mib, const fs::path& file) {
-    return shell("ulimit -v " + std::to_string(mib * 1024) + "; " + COTRANSPORT_BINARY + " export " + file.string() +
-                 " --csv --out " + (dir_ / "c").string());
+    return within(mib, "export " + file.string() + " --csv --out " + (dir_ / "c").string());
   };
-  long low = 8, high = 4096;  // fails at low, succeeds at high
-  ASSERT_EQ(export_within(high, small_).exit_code, 0);
-  while (high - low > 8) {
-    const long middle = (low + high) / 2;
-    (export_within(middle, small_).exit_code == 0 ? high : low) = middle;
-  }
+  // The least the small file's export needs ...
+  const long high = least_memory("export " + small_.string() + " --csv --out " + (dir_ / "c").string());
   // ... and with a fifth of the large file's size more, the large one cannot be read.
   const long extra = static_cast<long>(fs::file_size(large_) / 5 / (1 << 20));
   const Result r = export_within(high + extra, large_);
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("cotransport export: out of memory"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "c" / "large.csv"));
+}
+
+// Wherever a run runs out (the simulation, Bullet's pools, the file, the
+// site), it exits 3: Bullet wrote through the null pointer malloc gave it
+// (SIGSEGV).
+TEST_F(CliMemoryTest, ARunOutOfMemoryExitsThreeWherever) {
+  const std::string args = "run " + (dir_ / "small.json").string() + " --no-video --out " + (dir_ / "d").string();
+  const long least = least_memory(args);
+  for (long mib = 8; mib < least; mib += 2) {
+    const Result r = within(mib, args);
+    // 127: too little to start the program at all.
+    EXPECT_TRUE(r.exit_code == 3 || r.exit_code == 127) << mib << " MiB: exit " << r.exit_code << ": " << r.output;
+  }
 }
 
 }  // namespace

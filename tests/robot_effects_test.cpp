@@ -680,9 +680,9 @@ TEST(RobotEffects, SeedsAreTakenExactlyUpTo64Bits) {
   RobotSensor a(spec, 0, 0);
   spec.seed = 9007199254740993ULL;
   RobotSensor b(spec, 0, 0);
-  a.observe(Vec3::Zero(), Vec3::Zero());
-  b.observe(Vec3::Zero(), Vec3::Zero());
-  EXPECT_NE(a.sense(0.0, Vec3::Zero()).position, b.sense(0.0, Vec3::Zero()).position);
+  a.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
+  b.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
+  EXPECT_NE(a.sense(0.0, Vec3::Zero()).position[0], b.sense(0.0, Vec3::Zero()).position[0]);
   // And the echo keeps every digit.
   json doc = test::box_scenario();
   doc["robot"]["sensing"] = {{"seed", 9007199254740993ULL}};
@@ -702,14 +702,14 @@ TEST(RobotEffects, TwoRobotsDrawDifferentNoise) {
   RobotSensor first(spec, 0, 0), second(spec, 0, 1), first_again(spec, 0, 0);
   const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
   for (int k = 0; k < 100; ++k) {
-    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v);
+    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v, Mat3::Identity(), Vec3::Zero());
     const auto a = first.sense(0.0, Vec3::Zero());
     const auto b = second.sense(0.0, Vec3::Zero());
     const auto c = first_again.sense(0.0, Vec3::Zero());
     // Exact: one stream gives the same doubles, two streams different ones on every axis.
-    ASSERT_EQ(a.position, c.position) << k;
-    ASSERT_EQ(a.velocity, c.velocity) << k;
     for (int axis = 0; axis < 3; ++axis) {
+      ASSERT_EQ(a.position[axis], c.position[axis]) << k;
+      ASSERT_EQ(a.velocity[axis], c.velocity[axis]) << k;
       ASSERT_NE(a.position[axis], b.position[axis]) << k;
       ASSERT_NE(a.velocity[axis], b.velocity[axis]) << k;
     }
