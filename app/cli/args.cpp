@@ -1,8 +1,10 @@
 #include "app/cli/args.h"
 
+#include <filesystem>
 #include <iostream>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include "app/common/number_text.h"
 
@@ -90,6 +92,13 @@ long parse_whole_number(const std::string& option, const std::string& text, long
     throw UsageError(option + ": must be a whole number from " + std::to_string(low) + " to " + std::to_string(high) +
                      ", got " + text);
   return *value;
+}
+
+void check_output_folder(const std::string& option, const std::string& folder) {
+  std::error_code error;
+  const auto status = std::filesystem::status(folder, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw UsageError(option + " " + folder + ": not a folder");
 }
 
 }  // namespace cot::cli

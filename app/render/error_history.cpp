@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "app/trajectory/theory.h"
+#include "app/trajectory/trajectory.h"
 
 namespace cot::render {
 

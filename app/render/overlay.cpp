@@ -74,6 +74,9 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
                   curve_.low, curve_.high, curve_.log, 0.75 * scale_, curve_.label, "t (s)", ""),
       effects_(trajectory, options.thrust_arrows) {
+  // Fitted once: measuring the title is the costliest text of a frame.
+  title_ = fit_text(trajectory.title.empty() ? trajectory.name : trajectory.title, 1.1 * panel_font(), bold(),
+                    size.width - 2 * left_margin());
   if (options.grip_arrows) grip_newtons_per_metre_ = grip_newtons_per_metre(trajectory);
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
@@ -137,18 +140,19 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
 
 int Overlay::bold() const { return std::max(1, static_cast<int>(std::lround(2 * scale_))); }
 
+double Overlay::panel_font() const { return 0.62 * scale_; }
+
 int Overlay::left_margin() const { return static_cast<int>(18 * scale_); }
 
 void Overlay::draw_facts_panel(cv::Mat& bgr, const SceneState& state) const {
-  const double font = 0.62 * scale_;
+  const double font = panel_font();
   const int bold = this->bold();
   const int line = static_cast<int>(34 * scale_);
   const int left = left_margin();
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
   std::vector<std::string> lines = {
-      fit_text(trajectory_.title.empty() ? trajectory_.name : trajectory_.title, 1.1 * font, bold,
-               size_.width - 2 * left),
+      title_,
       format("t = %.1f s", state.time),
       "|e_o|  = " + metres(state.error_norm),
       trajectory_.summary.has_prediction

@@ -53,7 +53,8 @@ class Overlay {
   void draw_facts_panel(cv::Mat& bgr, const SceneState& state) const;
   void draw_inset(cv::Mat& bgr, const SceneState& state) const;
   void draw_keys(cv::Mat& bgr) const;
-  int bold() const;  // the title's stroke
+  double panel_font() const;  // the facts panel's font scale (the title's is 1.1 times it)
+  int bold() const;           // the title's stroke
   int left_margin() const;
 
   const Trajectory& trajectory_;
@@ -68,6 +69,7 @@ class Overlay {
   cv::Mat inset_background_;  // panel, axes, predicted level and fault times, drawn once
   EffectsOverlay effects_;
   double grip_newtons_per_metre_ = 1.0;
+  std::string title_;  // the title line, fitted to the frame's width
 };
 
 }  // namespace cot::render

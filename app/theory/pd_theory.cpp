@@ -14,12 +14,6 @@
 
 namespace cot {
 
-Vec3 rho_o(const std::vector<Vec3>& robot_positions_P, const Vec3& payload_com_P) {
-  Vec3 sum = Vec3::Zero();
-  for (const auto& p : robot_positions_P) sum += p - payload_com_P;
-  return sum;
-}
-
 Vec3 predicted_error(const Eigen::Quaterniond& final_orientation, const Vec3& rho, std::size_t robot_count) {
   return -(final_orientation * rho) / static_cast<double>(robot_count);
 }

@@ -15,9 +15,6 @@ using Mat3 = Eigen::Matrix3d;
 // The `pd` law's theory, as theory_for("pd") gives it.
 const LawTheory& pd_theory();
 
-// ρ_o = Σ r_{i,o}: robots measured from the payload's centre of mass O, in P.
-Vec3 rho_o(const std::vector<Vec3>& robot_positions_P, const Vec3& payload_com_P);
-
 // Eq. (23): e_o* = −(1/N)·R*·ρ_o.
 Vec3 predicted_error(const Eigen::Quaterniond& final_orientation, const Vec3& rho_o, std::size_t robot_count);
 

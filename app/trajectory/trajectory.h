@@ -39,6 +39,10 @@ struct TeamGeometry {
   std::optional<Vec3> thrust_limit;  // N per axis of each robot's own frame
 };
 
+// ρ_o = Σ r_{i,o}: robots measured from the payload's centre of mass O, in P
+// (a fact of the team's geometry, which the laws' predictions are made of).
+Vec3 rho_o(const std::vector<Vec3>& robot_positions_P, const Vec3& payload_com_P);
+
 // Thresholds of the settling rule, documented in docs/trajectory-format.md.
 struct SettleRule {
   double speed = 1e-4;           // |v_O| at the last frame (m/s)

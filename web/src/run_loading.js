@@ -12,6 +12,7 @@
 // the last block. The other loaders have the whole run at once and do not
 // call it.
 
+import { runNameProblem } from './run_names.js';
 import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
 
 const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
@@ -19,6 +20,10 @@ const VIDEO_EXTENSIONS = ['.mp4', '.webm'];
 const FRAMES_EXTENSION = '.bin';
 
 export async function runsFromUrls(urls, onFirstFrames) {
+  for (const url of urls) {
+    const problem = runNameProblem(url);
+    if (problem) throw new RunFormatError(`run=${JSON.stringify(url)}: ${problem}`);
+  }
   const runs = new Array(urls.length);
   let started = 0;
   let shown;
