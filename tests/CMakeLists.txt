@@ -11,6 +11,7 @@ add_executable(core_tests
   simulation_test.cpp
   robot_effects_test.cpp
   loads_test.cpp
+  reference_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   trajectory_reader_test.cpp

@@ -5,6 +5,7 @@ add_library(cotransport_scenario
   mass_properties.cpp
   obj_mesh.cpp
   payload_surface.cpp
+  reference.cpp
   scenario.cpp
   scenario_file.cpp
 )

@@ -12,6 +12,8 @@ std::vector<Vec3> Scenario::robot_positions() const {
   return out;
 }
 
+ReferenceState Scenario::reference(double t) const { return path ? path->at(t) : fixed_reference(target); }
+
 const char* fault_mode_name(FaultMode mode) { return mode == FaultMode::kOff ? "off" : "stuck"; }
 
 long long Scenario::sensing_delay_steps() const {

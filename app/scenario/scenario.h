@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/scenario/mass_properties.h"
+#include "app/scenario/reference.h"
 #include "app/scenario/shapes.h"
 #include "controllers/controller.h"
 
@@ -87,11 +88,16 @@ struct Scenario {
   controllers::ControllerConfig controller;
   std::optional<double> control_rate;  // Hz; absent: every physics step
   std::vector<FaultSpec> faults;
+  // The fixed target, or with waypoints the last one's position (where the
+  // team comes to rest and the theory's e_o* is measured from).
   Vec3 target = Vec3::Zero();
+  std::optional<ReferencePath> path;  // `target` as waypoints
   SimulationSpec simulation;
   std::optional<ExpectSpec> expect;
 
   std::vector<Vec3> robot_positions() const;
+  // r(t): the path's, or the fixed target at rest.
+  ReferenceState reference(double t) const;
   // Physics steps from one control update to the next: 1/control_rate in
   // steps (the loader has checked it is a whole number), 1 without a rate.
   long long control_period_steps() const;

@@ -81,8 +81,8 @@ class Loader {
     s.payload = parse_payload(root.at("payload"));
     const JsonNode controller = root.at("controller");
     s.controller = parse_controller(controller);
-    s.target = root.at("target").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
+    parse_target(root.at("target"), &s);
     // Rates and delays are checked against the timestep, so after it.
     if (auto rate = controller.find("rate")) {
       s.control_rate = rate->positive();
@@ -257,6 +257,44 @@ class Loader {
     return controllers::PdGains{node.at("kp").positive_at_most(kMaxGain), node.at("kd").positive_at_most(kMaxGain)};
   }
 
+  // `[x, y, z]`, or `{"waypoints": [...], "interpolation": ...}`: then
+  // `target` is the last waypoint's position.
+  static void parse_target(const JsonNode& node, Scenario* s) {
+    if (node.value().is_array()) {
+      s->target = node.vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+      return;
+    }
+    if (!node.value().is_object())
+      node.fail("must be [x, y, z] or {\"waypoints\": [...], \"interpolation\": \"linear\" or \"step\"}");
+    node.expect_object({"waypoints", "interpolation"});
+    Interpolation interpolation = Interpolation::kLinear;
+    if (auto kind = node.find("interpolation")) {
+      const std::string k = kind->string();
+      if (k == "step")
+        interpolation = Interpolation::kStep;
+      else if (k != "linear")
+        kind->fail("must be \"linear\" or \"step\"");
+    }
+    const JsonNode list = node.at("waypoints");
+    if (list.array_size() == 0) list.fail("must list at least one waypoint");
+    std::vector<Waypoint> waypoints;
+    for (std::size_t i = 0; i < list.array_size(); ++i) {
+      const JsonNode w = list.element(i);
+      w.expect_object({"time", "position", "rotation"});
+      Waypoint waypoint;
+      const JsonNode time = w.at("time");
+      waypoint.time = time.number_in(0.0, kMaxDuration);
+      if (!waypoints.empty() && !(waypoint.time > waypoints.back().time))
+        time.fail("must be later than the previous waypoint's time (" + json(waypoints.back().time).dump() +
+                  "): waypoint times increase strictly");
+      waypoint.position = w.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+      if (auto rotation = w.find("rotation")) waypoint.rotation = rotation->vec3_in(-kMaxAngle, kMaxAngle);
+      waypoints.push_back(waypoint);
+    }
+    s->target = waypoints.back().position;
+    s->path = ReferencePath(std::move(waypoints), interpolation);
+  }
+
   static RobotInertia parse_robot_inertia(const JsonNode& node) {
     if (node.value().is_string()) {
       const std::string kind = node.string();
@@ -406,6 +444,17 @@ ordered_json shape_to_json(const Shape& shape) {
   return std::visit(Visitor{}, shape);
 }
 
+ordered_json target_to_json(const Scenario& s) {
+  if (!s.path) return vec_json(s.target);
+  ordered_json waypoints = ordered_json::array();
+  for (const auto& w : s.path->waypoints()) {
+    ordered_json waypoint = {{"time", w.time}, {"position", vec_json(w.position)}};
+    if (w.rotation) waypoint["rotation"] = vec_json(*w.rotation);
+    waypoints.push_back(waypoint);
+  }
+  return {{"waypoints", waypoints}, {"interpolation", interpolation_name(s.path->interpolation())}};
+}
+
 }  // namespace
 
 Scenario parse_scenario(const json& document, const std::filesystem::path& source) {
@@ -461,7 +510,7 @@ ordered_json scenario_to_json(const Scenario& s) {
                       {"robot", robot},
                       {"robots", robots},
                       {"controller", controller},
-                      {"target", vec_json(s.target)},
+                      {"target", target_to_json(s)},
                       {"simulation",
                        {{"duration", s.simulation.duration},
                         {"timestep", s.simulation.timestep},

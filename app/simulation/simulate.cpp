@@ -239,8 +239,11 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       x[i] = state.X_WP * scenario.robots[i].position;
       robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]));
     }
-    if (step % period == 0)
-      for (auto& robot : robots) robot.control(t, scenario.target, R);
+    if (step % period == 0) {
+      // r(t), once per update: every robot is given the same reference.
+      const ReferenceState reference = scenario.reference(t);
+      for (auto& robot : robots) robot.control(t, reference.position, R);
+    }
     const double step_length = step < steps ? dt : 0.0;
     for (std::size_t i = 0; i < n; ++i) f[i] = robots[i].step_force(R, step_length);
 
