@@ -7,8 +7,11 @@
 
 #include <array>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <variant>
+
+#include "controllers/cotransport_controller.h"
 
 namespace cot::controllers {
 
@@ -21,6 +24,16 @@ struct RobotSensing {
   Vector3 position{};
   Vector3 velocity{};
   Vector3 target{};
+};
+
+// What a robot senses and what it asks for, as the plug-in header has them.
+using Sensing = cot_sensing;
+using Command = cot_command;
+
+// A controller that cannot go on (a plug-in that failed).
+class ControllerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // A force the robot asks its thrusters for, in the world frame (N).

@@ -95,13 +95,15 @@ struct RigidAssembly::Bullet {
 
 BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& forces_W,
-                                const std::vector<Eigen::Vector3d>& points_W) {
+                                const std::vector<Eigen::Vector3d>& points_W,
+                                const std::vector<Eigen::Vector3d>& torques_W) {
   const Eigen::Vector3d x_C = state.com_position(spec);
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < forces_W.size(); ++k) {
     force += forces_W[k];
     torque += (points_W[k] - x_C).cross(forces_W[k]);
   }
+  for (const auto& tau : torques_W) torque += tau;
   const Eigen::Matrix3d R = state.X_WP.linear();
   const Eigen::Matrix3d I_W = R * spec.I_C_P * R.transpose();
   BodyAccelerations out;
@@ -154,6 +156,8 @@ void RigidAssembly::apply_force(const Eigen::Vector3d& f_W, const Eigen::Vector3
   btRigidBody& body = *bullet_->body;
   body.applyForce(to_bt(f_W), to_bt(p_W) - body.getCenterOfMassPosition());
 }
+
+void RigidAssembly::apply_torque(const Eigen::Vector3d& tau_W) { bullet_->body->applyTorque(to_bt(tau_W)); }
 
 void RigidAssembly::step(double dt) {
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation.

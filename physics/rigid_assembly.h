@@ -59,9 +59,10 @@ struct BodyState {
   }
 };
 
-// The body's accelerations under forces f_k applied at world points p_k, from
-// the Newton–Euler equations with the gyroscopic term:
-//   m·a_C = Σ f_k,   I_W·α + ω × I_W·ω = Σ (p_k − x_C) × f_k,   I_W = R·I_C_P·Rᵀ.
+// The body's accelerations under forces f_k applied at world points p_k and
+// pure torques τ_j (robots with `actuation: "wrench"`), from the
+// Newton–Euler equations with the gyroscopic term:
+//   m·a_C = Σ f_k,   I_W·α + ω × I_W·ω = Σ (p_k − x_C) × f_k + Σ τ_j,   I_W = R·I_C_P·Rᵀ.
 // These are the continuous-time accelerations at `state`; Bullet's step
 // integrates the same equations (its gyroscopic term implicitly).
 struct BodyAccelerations {
@@ -70,7 +71,8 @@ struct BodyAccelerations {
 };
 BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& forces_W,
-                                const std::vector<Eigen::Vector3d>& points_W);
+                                const std::vector<Eigen::Vector3d>& points_W,
+                                const std::vector<Eigen::Vector3d>& torques_W = {});
 
 class RigidAssembly {
  public:
@@ -86,6 +88,8 @@ class RigidAssembly {
 
   // Accumulates a force applied at the world point p_W for the next step only.
   void apply_force(const Eigen::Vector3d& f_W, const Eigen::Vector3d& p_W);
+  // Accumulates a pure torque (world frame) for the next step only.
+  void apply_torque(const Eigen::Vector3d& tau_W);
   // Advances by exactly dt (no substeps) and clears the applied forces.
   void step(double dt);
 

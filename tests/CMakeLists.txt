@@ -12,6 +12,8 @@ add_executable(core_tests
   robot_effects_test.cpp
   loads_test.cpp
   reference_test.cpp
+  wrench_test.cpp
+  plugin_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   trajectory_reader_test.cpp
@@ -22,9 +24,28 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)
+
+# Plug-ins for the tests (tests/plugins/test_plugin.c): one that misbehaves on
+# request, one built for another ABI, one without the export; and the
+# example my-pd, built in-tree too so the tests can compare it with "pd".
+enable_language(C)
+add_library(test_plugin MODULE plugins/test_plugin.c)
+add_library(test_plugin_abi2 MODULE plugins/test_plugin.c)
+target_compile_definitions(test_plugin_abi2 PRIVATE TEST_PLUGIN_ABI=2)
+add_library(test_plugin_no_export MODULE plugins/test_plugin.c)
+target_compile_definitions(test_plugin_no_export PRIVATE TEST_PLUGIN_NO_EXPORT)
+foreach(plugin test_plugin test_plugin_abi2 test_plugin_no_export)
+  target_include_directories(${plugin} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()
+add_dependencies(core_tests test_plugin test_plugin_abi2 test_plugin_no_export my-pd)
+
 target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>"
+  COTRANSPORT_TEST_PLUGIN_ABI2="$<TARGET_FILE:test_plugin_abi2>"
+  COTRANSPORT_TEST_PLUGIN_NO_EXPORT="$<TARGET_FILE:test_plugin_no_export>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
 add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
@@ -46,6 +67,18 @@ gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)
 add_subdirectory(slurm)
+
+# The example plug-in builds from its own folder with the host's cmake, as
+# docs/controllers.md tells a user to, and runs: the same frames as "pd".
+add_test(NAME example_plugin_builds_and_runs
+  COMMAND ${CMAKE_COMMAND}
+    -DCMAKE_COMMAND_TO_USE=${CMAKE_COMMAND}
+    -DSOURCE=${PROJECT_SOURCE_DIR}/controllers/examples/my-pd
+    -DBUILD=${PROJECT_BINARY_DIR}/example-my-pd
+    -DCOTRANSPORT=$<TARGET_FILE:cotransport>
+    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/plugins/my-pd-box.json
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/plugins/example_plugin.cmake)
+set_tests_properties(example_plugin_builds_and_runs PROPERTIES LABELS cli TIMEOUT 300)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
 add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -45,7 +45,13 @@ struct SensingSpec {
   double velocity_noise = 0.0;  // σ per axis, m/s
   double delay = 0.0;           // s, a whole number of physics steps
   std::uint64_t seed = 0;
+  // The robot reads its own gripper's F_i, M_i (docs/controllers.md).
+  bool grip = false;
 };
+
+// What a robot's actuators make (docs/controllers.md): thrust only (the
+// paper), or thrust and a torque about its centre.
+enum class Actuation { kForce, kWrench };
 
 enum class FaultMode { kOff, kStuck };
 // "off" or "stuck", as scenario and trajectory files write it.
@@ -83,6 +89,8 @@ struct Scenario {
   double robot_size = 0.0;
   RobotInertia robot_inertia;
   std::optional<Vec3> thrust_limit;  // N along the robot's own x, y, z
+  Actuation actuation = Actuation::kForce;
+  std::optional<Vec3> torque_limit;  // N·m about the robot's own x, y, z; only with kWrench
   std::optional<SensingSpec> sensing;
   std::vector<RobotSpec> robots;
   controllers::ControllerConfig controller;

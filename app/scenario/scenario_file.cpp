@@ -60,11 +60,23 @@ class Loader {
     s.title = root.find("title") ? root.at("title").string() : s.name;
 
     const JsonNode robot = root.at("robot");
-    robot.expect_object({"mass", "size", "inertia", "thrust_limit", "sensing"});
+    robot.expect_object({"mass", "size", "inertia", "thrust_limit", "actuation", "torque_limit", "sensing"});
     s.robot_mass = robot.at("mass").number_in(kMinMass, kMaxMass);
     s.robot_size = robot.at("size").number_in(kMinLength, kMaxLength);
     if (auto inertia = robot.find("inertia")) s.robot_inertia = parse_robot_inertia(*inertia);
     if (auto limit = robot.find("thrust_limit")) s.thrust_limit = limit->positive_vec3();
+    if (auto actuation = robot.find("actuation")) {
+      const std::string a = actuation->string();
+      if (a == "wrench")
+        s.actuation = Actuation::kWrench;
+      else if (a != "force")
+        actuation->fail("must be \"force\" or \"wrench\"");
+    }
+    if (auto limit = robot.find("torque_limit")) {
+      if (s.actuation != Actuation::kWrench)
+        limit->fail("needs robot.actuation \"wrench\": a robot that only pushes makes no torque to limit");
+      s.torque_limit = limit->positive_vec3();
+    }
 
     const JsonNode robots = root.at("robots");
     if (robots.array_size() == 0) robots.fail("must list at least one robot");
@@ -327,7 +339,7 @@ class Loader {
   }
 
   static SensingSpec parse_sensing(const JsonNode& node, double timestep) {
-    node.expect_object({"position_noise", "velocity_noise", "delay", "seed"});
+    node.expect_object({"position_noise", "velocity_noise", "delay", "seed", "grip"});
     SensingSpec s;
     if (auto sigma = node.find("position_noise")) s.position_noise = sigma->non_negative();
     if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->non_negative();
@@ -336,6 +348,7 @@ class Loader {
       whole_steps(*delay, s.delay, timestep, "it");
     }
     if (auto seed = node.find("seed")) s.seed = non_negative_integer(*seed);
+    if (auto grip = node.find("grip")) s.grip = grip->boolean();
     return s;
   }
 
@@ -495,11 +508,15 @@ ordered_json scenario_to_json(const Scenario& s) {
       break;
   }
   if (s.thrust_limit) robot["thrust_limit"] = vec_json(*s.thrust_limit);
-  if (s.sensing)
+  if (s.actuation == Actuation::kWrench) robot["actuation"] = "wrench";
+  if (s.torque_limit) robot["torque_limit"] = vec_json(*s.torque_limit);
+  if (s.sensing) {
     robot["sensing"] = {{"position_noise", s.sensing->position_noise},
                         {"velocity_noise", s.sensing->velocity_noise},
                         {"delay", s.sensing->delay},
                         {"seed", s.sensing->seed}};
+    if (s.sensing->grip) robot["sensing"]["grip"] = true;
+  }
   const auto& pd = std::get<controllers::PdGains>(s.controller);
   ordered_json controller = {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}};
   if (s.control_rate) controller["rate"] = *s.control_rate;

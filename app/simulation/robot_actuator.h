@@ -5,6 +5,8 @@
 // in B until the next update: the thrusters are bolted to the robot, so the
 // world force turns with the body. Faults switch the thrusters off, or stick
 // them at their last f_B, from the first update at or after their time.
+// A robot with `actuation: "wrench"` holds its torque the same way, clipped
+// to `torque_limit`.
 
 #include <optional>
 
@@ -13,34 +15,65 @@
 
 namespace cot {
 
+// One world vector (a force or a torque) expressed in the robot's frame at an
+// update, clipped per axis to `limit`, and held in that frame until the next.
+class HeldVector {
+ public:
+  explicit HeldVector(const std::optional<Vec3>& limit) : limit_(limit) {}
+  void set(const Vec3& v_W, const Mat3& R_WB);
+  // Holds zero (an `off` fault).
+  void clear() {
+    held_B_ = Vec3::Zero();
+    hold();
+  }
+  // An update that changes nothing (a fault): the held value turns with the
+  // robot from now on, and is no clipping of this update.
+  void hold() {
+    exact_W_.reset();
+    clipped_ = false;
+  }
+  // The world vector for the physics step that starts now. Call once per step.
+  Vec3 step(const Mat3& R_WB);
+  const Vec3& held_B() const { return held_B_; }
+  bool clipped() const { return clipped_; }
+
+ private:
+  std::optional<Vec3> limit_;
+  Vec3 held_B_ = Vec3::Zero();
+  bool clipped_ = false;
+  // At the step of an unclipped update R_WB·v_B is v_W itself; applying v_W
+  // keeps the ideal model's bytes when a rate or limit changes nothing.
+  std::optional<Vec3> exact_W_;
+};
+
 class RobotActuator {
  public:
-  RobotActuator(const std::optional<Vec3>& thrust_limit, const std::optional<FaultSpec>& fault);
+  // `wrench`: the robot makes torques too (else update() ignores tau_W and
+  // step_torque() is zero).
+  RobotActuator(const std::optional<Vec3>& thrust_limit, bool wrench, const std::optional<Vec3>& torque_limit,
+                const std::optional<FaultSpec>& fault);
 
-  // A control update at `time`: the controller asks for `u_W`; R_WB is the
-  // robot's attitude now.
-  void update(double time, const Vec3& u_W, const Mat3& R_WB);
-  // The world force for the physics step that starts now, R_WB being the
-  // attitude at its start. Call once per step.
-  Vec3 step_force(const Mat3& R_WB);
+  // A control update at `time`: the controller asks for the force `u_W` and
+  // the torque `tau_W`; R_WB is the robot's attitude now.
+  void update(double time, const Vec3& u_W, const Vec3& tau_W, const Mat3& R_WB);
+  // The world force and torque for the physics step that starts now, R_WB
+  // being the attitude at its start. Call each once per step.
+  Vec3 step_force(const Mat3& R_WB) { return thrust_.step(R_WB); }
+  Vec3 step_torque(const Mat3& R_WB) { return torque_ ? torque_->step(R_WB) : Vec3::Zero(); }
 
   RobotState state() const { return state_; }
   // The thrust held in the robot's frame, and whether the last update clipped it.
-  const Vec3& thrust_B() const { return thrust_B_; }
-  bool clipped() const { return clipped_; }
+  const Vec3& thrust_B() const { return thrust_.held_B(); }
+  bool clipped() const { return thrust_.clipped(); }
   // When a fault took effect (the update it acted at), if it has.
   std::optional<double> fault_time() const { return fault_time_; }
 
  private:
-  std::optional<Vec3> limit_;
   std::optional<FaultSpec> fault_;
   RobotState state_ = RobotState::kActive;
-  Vec3 thrust_B_ = Vec3::Zero();
-  bool clipped_ = false;
+  HeldVector thrust_;
+  std::optional<HeldVector> torque_;  // with `wrench` only
   std::optional<double> fault_time_;
-  // At the step of an unclipped update R_WB·f_B is u_W itself; applying u_W
-  // keeps the ideal model's bytes when a rate or limit changes nothing.
-  std::optional<Vec3> exact_W_;
 };
 
 }  // namespace cot

@@ -19,15 +19,16 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
       controller_(std::move(controller)),
-      actuator_(scenario.thrust_limit, fault_of(index, scenario.faults)) {}
+      actuator_(scenario.thrust_limit, scenario.actuation == Actuation::kWrench, scenario.torque_limit,
+                fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
   const controllers::Force u = controller_->compute(sensor_.sense(time, target));
   commanded_W_ = Vec3(u[0], u[1], u[2]);
   if (turned_)
-    actuator_.update(time, commanded_W_, R_WP * R_PB_);
+    actuator_.update(time, commanded_W_, Vec3::Zero(), R_WP * R_PB_);
   else
-    actuator_.update(time, commanded_W_, R_WP);
+    actuator_.update(time, commanded_W_, Vec3::Zero(), R_WP);
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;

@@ -1,0 +1,74 @@
+/* A plug-in for the tests: params {"mode": "..."} picks what it does wrong
+ * (or right), so each failure the spec lists can be provoked on purpose.
+ *   "zero"           force and torque 0
+ *   "create-fails"   create returns NULL with a message
+ *   "compute-fails"  compute returns 7 with a message from t >= 0.5 s
+ *   "nan"            a NaN force from t >= 0.5 s
+ *   "torque"         a torque of 0.01 N·m about z
+ *   "one-per-robot"  fails when one instance is asked twice for one time
+ *                    (an instance shared between robots would be)
+ * Built three ways (tests/CMakeLists.txt): as is; with TEST_PLUGIN_ABI=2;
+ * with TEST_PLUGIN_NO_EXPORT (no cot_controller_plugin symbol). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "controllers/cotransport_controller.h"
+
+#ifndef TEST_PLUGIN_ABI
+#define TEST_PLUGIN_ABI COT_CONTROLLER_ABI_VERSION
+#endif
+
+typedef struct instance {
+  char mode[32];
+  double last_time;
+} instance;
+
+static void* create(const char* params_json, char* error, unsigned long error_size) {
+  const char* at = strstr(params_json, "\"mode\":\"");
+  if (at == NULL) {
+    snprintf(error, error_size, "params need a mode");
+    return NULL;
+  }
+  instance* self = calloc(1, sizeof *self);
+  sscanf(at + 8, "%31[^\"]", self->mode);
+  self->last_time = -1.0;
+  if (strcmp(self->mode, "create-fails") == 0) {
+    snprintf(error, error_size, "asked to fail in create");
+    free(self);
+    return NULL;
+  }
+  return self;
+}
+
+static int compute(void* opaque, const cot_sensing* in, cot_command* out, char* error, unsigned long error_size) {
+  instance* self = opaque;
+  memset(out, 0, sizeof *out);
+  if (strcmp(self->mode, "compute-fails") == 0 && in->time >= 0.5) {
+    snprintf(error, error_size, "asked to fail in compute");
+    return 7;
+  }
+  if (strcmp(self->mode, "nan") == 0 && in->time >= 0.5) out->force[1] = NAN;
+  if (strcmp(self->mode, "torque") == 0) out->torque[2] = 0.01;
+  if (strcmp(self->mode, "one-per-robot") == 0) {
+    if (in->time == self->last_time) {
+      snprintf(error, error_size, "instance shared: asked twice at t = %g", in->time);
+      return 1;
+    }
+    self->last_time = in->time;
+  }
+  return 0;
+}
+
+static void destroy(void* self) { free(self); }
+
+#ifdef TEST_PLUGIN_NO_EXPORT
+const cot_controller_api* not_the_plugin_entry(void);
+const cot_controller_api* not_the_plugin_entry(void) {
+#else
+const cot_controller_api* cot_controller_plugin(void) {
+#endif
+  static const cot_controller_api api = {TEST_PLUGIN_ABI, "test", create, compute, destroy};
+  return &api;
+}
