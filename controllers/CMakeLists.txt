@@ -2,8 +2,12 @@
 # it the payload, the physics engine or the rest of the team.
 add_library(cotransport_controllers
   controller.cpp
+  registry.cpp
   pd_controller.cpp
+  pd_tracking_controller.cpp
+  pd_attitude_controller.cpp
   plugin_controller.cpp
+  rotation_error.cpp
 )
 target_include_directories(cotransport_controllers PUBLIC ${PROJECT_SOURCE_DIR})
 # dlopen: in glibc's libc since 2.34, in libdl before.

@@ -1,5 +1,13 @@
-/* The C interface of a cotransport controller plug-in (ABI 1): the one
- * header a plug-in needs (docs/controllers.md). */
+/* cotransport's controller plug-in interface (docs/controllers.md).
+ *
+ * A plug-in is a shared library that exports one function,
+ * cot_controller_plugin(), returning the table below. cotransport creates one
+ * instance per robot and calls compute() at each of that robot's control
+ * updates with what that robot alone senses of itself and the shared
+ * reference: nothing of the payload, the other robots or their number.
+ * C only, no other dependency, so a law can be written in C, C++ or anything
+ * that makes a C shared library. Built-in laws go through the same table
+ * layout inside the tool. */
 #ifndef COTRANSPORT_CONTROLLER_H
 #define COTRANSPORT_CONTROLLER_H
 
@@ -7,6 +15,8 @@
 extern "C" {
 #endif
 
+/* The declarations exactly as docs/controllers.md gives them. */
+/* clang-format off */
 #define COT_CONTROLLER_ABI_VERSION 1
 typedef struct cot_sensing {
   double time;
@@ -19,8 +29,8 @@ typedef struct cot_sensing {
   double target_angular_velocity[3];          /* world */
   int has_grip;                               /* 1 with robot.sensing.grip */
   double grip_force[3], grip_torque[3];       /* own sensor, robot frame */
-  int obstacle_count;
-  double obstacle_points[8][3];
+  int obstacle_count;                         /* obstacle points sensed, 0 to 8 */
+  double obstacle_points[8][3];               /* nearest first, world */
 } cot_sensing;
 typedef struct cot_command { double force[3], torque[3]; } cot_command;  /* world */
 typedef struct cot_controller_api {
@@ -32,9 +42,10 @@ typedef struct cot_controller_api {
   void (*destroy)(void* self);
 } cot_controller_api;
 const cot_controller_api* cot_controller_plugin(void);   /* the one export */
+/* clang-format on */
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif
+#endif /* COTRANSPORT_CONTROLLER_H */

@@ -70,4 +70,8 @@ Command PluginController::compute(const Sensing& sensing) {
   return out;
 }
 
+std::unique_ptr<Controller> make_plugin_controller(const ControllerConfig& config) {
+  return std::make_unique<PluginController>(PluginLibrary::open(config.library_path), config.params);
+}
+
 }  // namespace cot::controllers

@@ -38,21 +38,25 @@ class PluginLibrary {
 };
 
 // One robot's instance of a plug-in.
-class PluginController final {
+class PluginController final : public Controller {
  public:
   // @throws ControllerError when `create` returns NULL.
   PluginController(std::shared_ptr<const PluginLibrary> library, const std::string& params_json);
-  ~PluginController();
+  ~PluginController() override;
   PluginController(const PluginController&) = delete;
   PluginController& operator=(const PluginController&) = delete;
 
   // @throws ControllerError when `compute` returns nonzero or a non-finite
   // number.
-  Command compute(const Sensing& sensing);
+  Command compute(const Sensing& sensing) override;
 
  private:
   std::shared_ptr<const PluginLibrary> library_;
   void* self_;
 };
+
+// The registry's entry: opens config.library_path (dlopen counts the
+// references, so every robot's open is cheap) and creates one instance.
+std::unique_ptr<Controller> make_plugin_controller(const ControllerConfig& config);
 
 }  // namespace cot::controllers

@@ -9,10 +9,23 @@ GripLoads::GripLoads(double robot_mass, std::vector<Mat3> robot_inertia_P, Loads
       grasp_(grips_.grip_points_P, payload_com_P) {}
 
 void GripLoads::record(const BodyMotion& m, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
-                       Trajectory* tr) const {
+                       const std::vector<Vec3>& tau, Trajectory* tr) const {
+  std::vector<Vec3> forces, moments;
+  compute(m, x, f, tau, &forces, &moments);
+  tr->internal_force.push_back(grasp_.internal(stacked_in_P(m.X_WP.linear(), forces)).norm());
+  tr->grip_forces.push_back(std::move(forces));
+  tr->grip_moments.push_back(std::move(moments));
+}
+
+void GripLoads::compute(const BodyMotion& m, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
+                        const std::vector<Vec3>& tau, std::vector<Vec3>* forces_out,
+                        std::vector<Vec3>* moments_out) const {
   const std::size_t n = x.size();
   const Mat3 R = m.X_WP.linear();
-  std::vector<Vec3> forces(n), moments(n);
+  std::vector<Vec3>& forces = *forces_out;
+  std::vector<Vec3>& moments = *moments_out;
+  forces.resize(n);
+  moments.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 r = x[i] - m.x_C;
     const Vec3 a = m.a_C + m.alpha.cross(r) + m.omega.cross(m.omega.cross(r));
@@ -20,10 +33,9 @@ void GripLoads::record(const BodyMotion& m, const std::vector<Vec3>& x, const st
     const Mat3 J = R * robot_inertia_P_[i] * R.transpose();
     moments[i] =
         (x[i] - m.X_WP * grips_.grip_points_P[i]).cross(forces[i]) - (J * m.alpha + m.omega.cross(J * m.omega));
+    // The robot's own torque passes through its gripper into the payload.
+    if (!tau.empty()) moments[i] += tau[i];
   }
-  tr->internal_force.push_back(grasp_.internal(stacked_in_P(R, forces)).norm());
-  tr->grip_forces.push_back(std::move(forces));
-  tr->grip_moments.push_back(std::move(moments));
 }
 
 std::size_t most_loaded(const LoadsSummary& loads) {

@@ -43,8 +43,13 @@ class GripLoads {
 
   // Appends one frame of grip_forces, grip_moments and internal_force to
   // `trajectory`, for robots at x (world) applying f (world).
+  // `tau`: the torques robots with `actuation: "wrench"` apply about their
+  // centres (world; empty for thrust-only robots), which M_i carries.
   void record(const BodyMotion& motion, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
-              Trajectory* trajectory) const;
+              const std::vector<Vec3>& tau, Trajectory* trajectory) const;
+  // F_i and M_i (world) of every robot at one instant, as record() computes them.
+  void compute(const BodyMotion& motion, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
+               const std::vector<Vec3>& tau, std::vector<Vec3>* forces, std::vector<Vec3>* moments) const;
 
   const LoadsModel& grips() const { return grips_; }
   const Grasp& grasp() const { return grasp_; }

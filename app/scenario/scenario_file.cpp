@@ -8,6 +8,7 @@
 #include "app/common/run_name.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
+#include "controllers/registry.h"
 
 namespace cot {
 
@@ -92,7 +93,7 @@ class Loader {
 
     s.payload = parse_payload(root.at("payload"));
     const JsonNode controller = root.at("controller");
-    s.controller = parse_controller(controller);
+    s.controller = parse_controller(controller, s.actuation);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
     parse_target(root.at("target"), &s);
     // Rates and delays are checked against the timestep, so after it.
@@ -261,12 +262,32 @@ class Loader {
     return I;
   }
 
-  static controllers::ControllerConfig parse_controller(const JsonNode& node) {
+  controllers::ControllerConfig parse_controller(const JsonNode& node, Actuation actuation) const {
     if (!node.value().is_object()) node.fail("must be an object");
-    const JsonNode type = node.at("type");
-    if (type.string() != "pd") type.fail("must be \"pd\"");
-    node.expect_object({"type", "kp", "kd", "rate"});
-    return controllers::PdGains{node.at("kp").positive_at_most(kMaxGain), node.at("kd").positive_at_most(kMaxGain)};
+    const JsonNode type_node = node.at("type");
+    const controllers::ControllerType* type = controllers::find_controller_type(type_node.string());
+    if (!type) type_node.fail("must be " + controllers::controller_type_names());
+    std::vector<std::string> keys = {"type"};
+    keys.insert(keys.end(), type->gains.begin(), type->gains.end());
+    keys.emplace_back("rate");
+    if (type->name == "plugin") keys.insert(keys.end(), {"library", "params"});
+    node.expect_object(keys);
+    controllers::ControllerConfig config{std::string(type->name), {}};
+    for (std::string_view gain : type->gains)
+      config.gains.emplace_back(gain, node.at(std::string(gain).c_str()).positive_at_most(kMaxGain));
+    if (type->needs_wrench && actuation != Actuation::kWrench)
+      type_node.fail("needs robot.actuation \"wrench\": the law returns torques, and these robots only push");
+    if (config.type == "plugin") {
+      const JsonNode library = node.at("library");
+      config.library = library.string();
+      if (config.library.empty()) library.fail("must name a shared library");
+      config.library_path = (source_.parent_path() / config.library).string();
+      const JsonNode params = node.at("params");
+      if (!params.value().is_object()) params.fail("must be an object");
+      // Keys sorted, no spaces: what the plug-in's create() receives.
+      config.params = params.value().dump();
+    }
+    return config;
   }
 
   // `[x, y, z]`, or `{"waypoints": [...], "interpolation": ...}`: then
@@ -517,8 +538,10 @@ ordered_json scenario_to_json(const Scenario& s) {
                         {"seed", s.sensing->seed}};
     if (s.sensing->grip) robot["sensing"]["grip"] = true;
   }
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
-  ordered_json controller = {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}};
+  ordered_json controller = {{"type", s.controller.type}};
+  for (const auto& [gain, value] : s.controller.gains) controller[gain] = value;
+  if (s.controller.type == "plugin")
+    controller.update({{"library", s.controller.library}, {"params", ordered_json::parse(s.controller.params)}});
   if (s.control_rate) controller["rate"] = *s.control_rate;
   ordered_json out = {{"format", kScenarioFormat},
                       {"name", s.name},

@@ -1,5 +1,7 @@
 #include "app/simulation/robot_stack.h"
 
+#include <string>
+
 namespace cot {
 
 namespace {
@@ -15,6 +17,7 @@ std::optional<FaultSpec> fault_of(std::size_t robot, const std::vector<FaultSpec
 RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
                        long long delay_steps, bool keep_record)
     : turned_(scenario.robots.at(index).orientation.has_value()),
+      wrench_(scenario.actuation == Actuation::kWrench),
       keep_record_(keep_record),
       R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
@@ -22,13 +25,19 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       actuator_(scenario.thrust_limit, scenario.actuation == Actuation::kWrench, scenario.torque_limit,
                 fault_of(index, scenario.faults)) {}
 
-void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
-  const controllers::Force u = controller_->compute(sensor_.sense(time, target));
-  commanded_W_ = Vec3(u[0], u[1], u[2]);
+void RobotStack::control(double time, const ReferenceState& reference, const Mat3& R_WP, const GripReading* grip) {
+  const controllers::Command u = controller_->compute(sensor_.sense(time, reference, grip));
+  commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
+  const Vec3 torque(u.torque[0], u.torque[1], u.torque[2]);
+  if (!wrench_ && torque != Vec3::Zero())
+    throw controllers::ControllerError("returned a torque of [" + std::to_string(torque.x()) + ", " +
+                                       std::to_string(torque.y()) + ", " + std::to_string(torque.z()) +
+                                       "] N·m at t = " + std::to_string(time) +
+                                       " s, but robot.actuation is \"force\": this robot only pushes");
   if (turned_)
-    actuator_.update(time, commanded_W_, Vec3::Zero(), R_WP * R_PB_);
+    actuator_.update(time, commanded_W_, torque, R_WP * R_PB_);
   else
-    actuator_.update(time, commanded_W_, Vec3::Zero(), R_WP);
+    actuator_.update(time, commanded_W_, torque, R_WP);
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;

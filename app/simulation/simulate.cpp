@@ -1,6 +1,7 @@
 #include "app/simulation/simulate.h"
 
 #include <cmath>
+#include <optional>
 
 #include "app/analysis/grip_loads.h"
 #include "app/analysis/measure.h"
@@ -198,6 +199,13 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass) {
   return model;
 }
 
+// A controller that cannot go on stops the run as bad input, naming the
+// robot (a plug-in's message names its library).
+[[noreturn]] void controller_failed(const Scenario& scenario, std::size_t robot, const controllers::ControllerError& e) {
+  throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
+                   "): robot " + std::to_string(robot) + ": " + e.what());
+}
+
 }  // namespace
 
 long long step_count(const SimulationSpec& simulation) {
@@ -221,13 +229,25 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   const bool effects = !in_force.empty();
   std::vector<RobotStack> robots;
   robots.reserve(n);
-  for (std::size_t i = 0; i < n; ++i)
-    robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
+    } catch (const controllers::ControllerError& e) {
+      controller_failed(scenario, i, e);
+    }
+  }
+  const bool wrench = scenario.actuation == Actuation::kWrench;
+  const bool grip_sensing = scenario.sensing && scenario.sensing->grip;
 
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);
   const GripLoads loads = grip_loads(scenario, mass);
-  std::vector<Vec3> x(n), f(n);
+  std::vector<Vec3> x(n), f(n), tau;
+  if (wrench) tau.resize(n);
+  // The grip sensors' readings: F_i, M_i of the last completed step, robot
+  // frame (zero before the first step).
+  std::vector<GripReading> grip(grip_sensing ? n : 0);
+  std::vector<Vec3> grip_F, grip_M;
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
     const physics::BodyState state = body.state();
@@ -239,17 +259,40 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     const Eigen::Matrix3d R = state.X_WP.linear();
     for (std::size_t i = 0; i < n; ++i) {
       x[i] = state.X_WP * scenario.robots[i].position;
-      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]));
+      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]), R, state.w_W);
     }
     if (step % period == 0) {
       // r(t), once per update: every robot is given the same reference.
       const ReferenceState reference = scenario.reference(t);
-      for (auto& robot : robots) robot.control(t, reference.position, R);
+      for (std::size_t i = 0; i < n; ++i) {
+        try {
+          robots[i].control(t, reference, R, grip_sensing ? &grip[i] : nullptr);
+        } catch (const controllers::ControllerError& e) {
+          controller_failed(scenario, i, e);
+        }
+      }
     }
     const double step_length = step < steps ? dt : 0.0;
     for (std::size_t i = 0; i < n; ++i) f[i] = robots[i].step_force(R, step_length);
+    if (wrench)
+      for (std::size_t i = 0; i < n; ++i) tau[i] = robots[i].step_torque(R);
+    const bool frame_due = schedule.due(step);
+    std::optional<BodyMotion> motion;
+    if (frame_due || grip_sensing) {
+      // The forces f (and torques) of this step act from this state.
+      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, f, x, tau);
+      motion = BodyMotion{state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W};
+    }
+    if (grip_sensing) {
+      // What each gripper feels during this step, read at the next update.
+      loads.compute(*motion, x, f, tau, &grip_F, &grip_M);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Mat3 R_BW = robots[i].attitude(R).transpose();
+        grip[i] = {R_BW * grip_F[i], R_BW * grip_M[i]};
+      }
+    }
 
-    if (schedule.due(step)) {
+    if (frame_due) {
       Eigen::Quaterniond q(R);
       if (!tr.payload_orientation.empty() && q.dot(tr.payload_orientation.back()) < 0.0) q.coeffs() = -q.coeffs();
       const Vec3 O_W = state.X_WP * mass.payload.com;
@@ -261,13 +304,12 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       tr.robot_positions.push_back(x);
       tr.robot_forces.push_back(f);
       if (effects) record_robot_effects(robots, &tr);
-      // The forces f of this frame act during the step from this state.
-      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, f, x);
-      loads.record({state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W}, x, f, &tr);
+      loads.record(*motion, x, f, tau, &tr);
     }
     if (progress && (step % kProgressSteps == 0 || step == steps)) progress(step, steps);
     if (step == steps) break;
     for (std::size_t i = 0; i < n; ++i) body.apply_force(f[i], x[i]);
+    for (const Vec3& torque : tau) body.apply_torque(torque);
     body.step(dt);
   }
   tr.summary.steps = steps;

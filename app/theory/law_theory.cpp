@@ -2,7 +2,6 @@
 
 #include <string>
 #include <utility>
-#include <variant>
 
 #include "app/theory/pd_theory.h"
 
@@ -10,22 +9,21 @@ namespace cot {
 
 namespace {
 
-// The type names of the scenario format (docs/scenario-format.md).
-std::string controller_type(const controllers::ControllerConfig& config) {
-  return std::visit([](const controllers::PdGains&) { return std::string("pd"); }, config);
-}
-
 }  // namespace
 
 const LawTheory* theory_for(std::string_view controller_type) {
-  static const std::pair<std::string_view, const LawTheory*> kTheories[] = {{"pd", &pd_theory()}};
+  // pd-tracking and pd-attitude end where pd does once the target stops
+  // (docs/controllers.md, "What the theory says"): pd-attitude's R* is the
+  // commanded ΔR_d·R_WP(0), and e_o* = −(1/N)·R*·ρ_o holds with the final R.
+  static const std::pair<std::string_view, const LawTheory*> kTheories[] = {
+      {"pd", &pd_theory()}, {"pd-tracking", &pd_theory()}, {"pd-attitude", &pd_theory()}};
   for (const auto& [type, theory] : kTheories)
     if (type == controller_type) return theory;
   return nullptr;
 }
 
 void predict(const TeamModel& model, Trajectory* tr) {
-  const std::string type = controller_type(model.controller);
+  const std::string& type = model.controller.type;
   if (const LawTheory* theory = theory_for(type)) {
     theory->predict(model, tr);
     return;

@@ -198,7 +198,7 @@ class PdTheory final : public LawTheory {
 };
 
 void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
-  const auto& [kp, kd] = std::get<controllers::PdGains>(model.controller);
+  const double kp = model.controller.gain("kp"), kd = model.controller.gain("kd");
   Summary& s = tr->summary;
   const std::size_t last = tr->frame_count() - 1;
   const Eigen::Quaterniond& q = tr->payload_orientation[last];
