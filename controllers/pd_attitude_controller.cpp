@@ -24,7 +24,8 @@ Command PdAttitudeController::compute(const Sensing& s) {
 }
 
 std::unique_ptr<Controller> make_pd_attitude_controller(const ControllerConfig& config) {
-  return std::make_unique<PdAttitudeController>(config.gain("kp"), config.gain("kd"), config.gain("kr"), config.gain("kw"));
+  return std::make_unique<PdAttitudeController>(config.gain("kp"), config.gain("kd"), config.gain("kr"),
+                                                config.gain("kw"));
 }
 
 }  // namespace cot::controllers

@@ -37,7 +37,8 @@ std::shared_ptr<const PluginLibrary> PluginLibrary::open(const std::string& path
   if (api == nullptr) close_and_fail("cot_controller_plugin() returned NULL");
   if (api->abi_version != COT_CONTROLLER_ABI_VERSION)
     close_and_fail("was built for controller ABI " + std::to_string(api->abi_version) + ", this cotransport loads " +
-                   std::to_string(COT_CONTROLLER_ABI_VERSION) + " (rebuild it against controllers/cotransport_controller.h)");
+                   std::to_string(COT_CONTROLLER_ABI_VERSION) +
+                   " (rebuild it against controllers/cotransport_controller.h)");
   if (api->create == nullptr || api->compute == nullptr || api->destroy == nullptr)
     close_and_fail("its cot_controller_api lacks create, compute or destroy");
   return std::shared_ptr<const PluginLibrary>(new PluginLibrary(path, handle, api));
@@ -65,8 +66,8 @@ Command PluginController::compute(const Sensing& sensing) {
                                std::to_string(status) + "): " + message_of(error));
   for (int k = 0; k < 3; ++k)
     if (!std::isfinite(out.force[k]) || !std::isfinite(out.torque[k]))
-      fail(library_->path(), "compute returned a non-finite force or torque at t = " + std::to_string(sensing.time) +
-                                 " s");
+      fail(library_->path(),
+           "compute returned a non-finite force or torque at t = " + std::to_string(sensing.time) + " s");
   return out;
 }
 

@@ -14,6 +14,7 @@ add_executable(core_tests
   reference_test.cpp
   wrench_test.cpp
   plugin_test.cpp
+  controller_laws_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   trajectory_reader_test.cpp

@@ -43,7 +43,14 @@ static_assert(sizeof(cot_command) == 6 * sizeof(double));
 static_assert(
     std::is_same_v<decltype(&controllers::make_controller), std::unique_ptr<Controller> (*)(const ControllerConfig&)>);
 
-const ControllerConfig kPd{"pd", {{"kp", 0.5}, {"kd", 5.0}}};
+ControllerConfig config(std::string type, std::vector<std::pair<std::string, double>> gains) {
+  ControllerConfig c;
+  c.type = std::move(type);
+  c.gains = std::move(gains);
+  return c;
+}
+
+const ControllerConfig kPd = config("pd", {{"kp", 0.5}, {"kd", 5.0}});
 
 TEST(PdController, AppliesEquationFour) {
   const auto pd = controllers::make_controller(kPd);
@@ -76,7 +83,7 @@ TEST(ControllerRegistry, FindsTypesByNameAndRefusesUnknownOnes) {
   EXPECT_FALSE(pd->needs_wrench);
   EXPECT_EQ(controllers::find_controller_type("PD"), nullptr);
   EXPECT_EQ(controllers::find_controller_type(""), nullptr);
-  EXPECT_THROW(controllers::make_controller({"pid", {}}), std::invalid_argument);
+  EXPECT_THROW(controllers::make_controller(config("pid", {})), std::invalid_argument);
   EXPECT_THROW(kPd.gain("ki"), std::out_of_range);
   EXPECT_EQ(kPd.gain("kd"), 5.0);
 }

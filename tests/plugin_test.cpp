@@ -2,11 +2,11 @@
 // spec lists, against the test plug-in (tests/plugins/test_plugin.c) and the
 // example my-pd.
 
-#include "controllers/plugin_controller.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
+
+#include "controllers/plugin_controller.h"
 
 namespace cot::controllers {
 namespace {

@@ -286,7 +286,7 @@ TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
   double sums[2] = {0, 0}, squares[2] = {0, 0}, cross = 0;
   for (int k = 0; k < updates; ++k) {
     sensor.observe(x, v, Mat3::Identity(), Vec3::Zero());
-    const auto s = sensor.sense(0.0, Vec3::Zero());
+    const auto s = sensor.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     for (int a = 0; a < 3; ++a) {
       const double p = s.position[a] - x[a], q = s.velocity[a] - v[a];
       sums[0] += p, squares[0] += p * p, sums[1] += q, squares[1] += q * q, cross += p * q;

@@ -65,10 +65,14 @@ TEST_F(WrenchKeysTest, ReadsAndEchoesTheNewRobotKeys) {
 }
 
 TEST_F(WrenchKeysTest, RejectsBadRobotKeys) {
-  expect_error([](json& d) { d["robot"]["actuation"] = "torque"; }, {"robot.actuation", "\"force\" or \"wrench\"", "torque"});
+  expect_error([](json& d) { d["robot"]["actuation"] = "torque"; },
+               {"robot.actuation", "\"force\" or \"wrench\"", "torque"});
   expect_error([](json& d) { d["robot"]["actuation"] = 1; }, {"robot.actuation", "string"});
-  expect_error([](json& d) { d["robot"]["torque_limit"] = {0.1, 0.1, 0.1}; },
-               {"robot.torque_limit", "needs robot.actuation \"wrench\""});
+  expect_error(
+      [](json& d) {
+        d["robot"]["torque_limit"] = {0.1, 0.1, 0.1};
+      },
+      {"robot.torque_limit", "needs robot.actuation \"wrench\""});
   expect_error(
       [](json& d) {
         d["robot"]["actuation"] = "force";

@@ -272,7 +272,8 @@ class Loader {
     keys.emplace_back("rate");
     if (type->name == "plugin") keys.insert(keys.end(), {"library", "params"});
     node.expect_object(keys);
-    controllers::ControllerConfig config{std::string(type->name), {}};
+    controllers::ControllerConfig config;
+    config.type = std::string(type->name);
     for (std::string_view gain : type->gains)
       config.gains.emplace_back(gain, node.at(std::string(gain).c_str()).positive_at_most(kMaxGain));
     if (type->needs_wrench && actuation != Actuation::kWrench)

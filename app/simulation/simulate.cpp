@@ -201,7 +201,8 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass) {
 
 // A controller that cannot go on stops the run as bad input, naming the
 // robot (a plug-in's message names its library).
-[[noreturn]] void controller_failed(const Scenario& scenario, std::size_t robot, const controllers::ControllerError& e) {
+[[noreturn]] void controller_failed(const Scenario& scenario, std::size_t robot,
+                                    const controllers::ControllerError& e) {
   throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
                    "): robot " + std::to_string(robot) + ": " + e.what());
 }

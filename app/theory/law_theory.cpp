@@ -7,10 +7,6 @@
 
 namespace cot {
 
-namespace {
-
-}  // namespace
-
 const LawTheory* theory_for(std::string_view controller_type) {
   // pd-tracking and pd-attitude end where pd does once the target stops
   // (docs/controllers.md, "What the theory says"): pd-attitude's R* is the

@@ -1,6 +1,7 @@
 # Builds controllers/examples/my-pd on its own, as docs/controllers.md says,
 # then runs SCENARIO with "type": "pd" and with the plug-in: the frames
-# must be the same bytes. Arguments: CMAKE_COMMAND_TO_USE, SOURCE, BUILD,
+# must be the same bytes, but for the lyapunov column, which is the PD
+# theory's V and so null for a plug-in (a law without a theory). Arguments: CMAKE_COMMAND_TO_USE, SOURCE, BUILD,
 # COTRANSPORT, SCENARIO.
 file(REMOVE_RECURSE "${BUILD}")
 execute_process(COMMAND "${CMAKE_COMMAND_TO_USE}" -S "${SOURCE}" -B "${BUILD}" RESULT_VARIABLE rc)
@@ -37,8 +38,8 @@ foreach(kind pd plugin)
     message(FATAL_ERROR "cotransport run with ${kind} exited ${rc}:\n${out}\n${err}")
   endif()
   file(READ "${BUILD}/out-${kind}/my-pd-box.trajectory.json" text)
-  string(FIND "${text}" "\"frames\":" at)
-  string(SUBSTRING "${text}" ${at} -1 frames_${kind})
+  string(JSON frames GET "${text}" frames)
+  string(JSON frames_${kind} REMOVE "${frames}" lyapunov)
 endforeach()
 if(NOT frames_pd STREQUAL frames_plugin)
   message(FATAL_ERROR "the plug-in's frames differ from those of \"type\": \"pd\"")
