@@ -11,6 +11,7 @@ add_executable(core_tests
   simulation_test.cpp
   robot_effects_test.cpp
   loads_test.cpp
+  grasp_test.cpp
   reference_test.cpp
   wrench_test.cpp
   plugin_test.cpp
