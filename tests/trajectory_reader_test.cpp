@@ -201,5 +201,157 @@ TEST(TrajectoryReaderEffects, ARunWithRobotEffectsReadsBackWhole) {
   fs::remove_all(dir);
 }
 
+// The keys of moving targets, wrench robots and obstacles (docs/trajectory-format.md),
+// filled by hand on a run that has none, written and read back.
+class TrajectoryNewKeysTest : public TrajectoryReaderTest {
+ protected:
+  void SetUp() override {
+    TrajectoryReaderTest::SetUp();
+    Trajectory& tr = trajectory_;
+    tr.reference = Reference{"linear", {{0.0, Vec3(0, 0, 0), std::nullopt}, {2.0, Vec3(1, 0.5, 0), Vec3(0, 0, 0.3)}}};
+    tr.geometry.obstacles = {{"wall", tr.geometry.payload_parts[0]}, {"ball", {}}};
+    tr.geometry.obstacles[1].shape.kind = PayloadPart::Kind::kSphere;
+    tr.geometry.obstacles[1].shape.radius = 0.4;
+    tr.geometry.obstacles[1].shape.position = Vec3(2, 0, 0);
+    tr.summary.obstacles = ObstaclesSummary{0.0, 1.5, 1.25, 2, 3.5, 0.75, "blocked"};
+    const std::size_t count = tr.frame_count();
+    for (std::size_t k = 0; k < count; ++k) {
+      const double s = static_cast<double>(k) / static_cast<double>(count);
+      tr.reference_position.emplace_back(s, 0.5 * s, 1.0 / 3.0);
+      tr.reference_rotation.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * s, Vec3::UnitZ())));
+      tr.robot_torques.push_back(std::vector<Vec3>(tr.robot_count(), Vec3(0.1, -0.2, s)));
+      tr.clearance.push_back(k % 5 == 0 ? 0.0 : 0.1 * s);
+      tr.contacts.emplace_back();
+      if (k % 5 == 0) tr.contacts.back().push_back({1, std::nullopt, Vec3(s, 1, 2), Vec3(-1, 0, 0), 2.0 / 3.0});
+      if (k == 10) tr.contacts.back().push_back({0, 2, Vec3(0, 1, 2), Vec3(0, 0, 1), 0.5});
+    }
+    file_ = write_trajectory_file(dir_, trajectory_, scenario_, mass_);
+    document_ = json::parse(std::ifstream(file_));
+  }
+};
+
+TEST_F(TrajectoryNewKeysTest, ReadBackAsWritten) {
+  const Trajectory back = read_trajectory_file(file_);
+  const Trajectory written = trajectory_as_written(trajectory_);
+  ASSERT_TRUE(back.reference);
+  EXPECT_EQ(back.reference->interpolation, "linear");
+  ASSERT_EQ(back.reference->waypoints.size(), 2u);
+  EXPECT_EQ(back.reference->waypoints[1].position, Vec3(1, 0.5, 0));
+  EXPECT_FALSE(back.reference->waypoints[0].rotation);
+  EXPECT_EQ(back.reference->waypoints[1].rotation, std::optional<Vec3>(Vec3(0, 0, 0.3)));
+  // The target of a moving reference is its last waypoint.
+  EXPECT_EQ(back.target, Vec3(1, 0.5, 0));
+  EXPECT_EQ(back.reference_position, written.reference_position);
+  ASSERT_EQ(back.reference_rotation.size(), written.reference_rotation.size());
+  for (std::size_t k = 0; k < back.frame_count(); ++k)
+    EXPECT_EQ(back.reference_rotation[k].coeffs(), written.reference_rotation[k].coeffs()) << k;
+  EXPECT_EQ(back.robot_torques, written.robot_torques);
+  EXPECT_EQ(back.clearance, written.clearance);
+  ASSERT_EQ(back.contacts.size(), written.contacts.size());
+  for (std::size_t k = 0; k < back.frame_count(); ++k) {
+    ASSERT_EQ(back.contacts[k].size(), written.contacts[k].size()) << k;
+    for (std::size_t j = 0; j < back.contacts[k].size(); ++j) {
+      const Contact &a = back.contacts[k][j], &b = written.contacts[k][j];
+      EXPECT_EQ(a.obstacle, b.obstacle);
+      EXPECT_EQ(a.robot, b.robot);
+      EXPECT_EQ(a.point, b.point);
+      EXPECT_EQ(a.normal, b.normal);
+      EXPECT_EQ(a.force, b.force);
+    }
+  }
+  EXPECT_EQ(back.contacts[10][1].robot, std::optional<std::size_t>(2));
+  // 2/3 N is written to 1e-6 N.
+  EXPECT_EQ(back.contacts[5][0].force, 0.666667);
+  ASSERT_EQ(back.geometry.obstacles.size(), 2u);
+  EXPECT_EQ(back.geometry.obstacles[0].name, "wall");
+  EXPECT_EQ(back.geometry.obstacles[0].shape.triangles, trajectory_.geometry.payload_parts[0].triangles);
+  EXPECT_EQ(back.geometry.obstacles[1].shape.kind, PayloadPart::Kind::kSphere);
+  EXPECT_EQ(back.geometry.obstacles[1].shape.radius, 0.4);
+  EXPECT_EQ(back.geometry.obstacles[1].shape.position, Vec3(2, 0, 0));
+  ASSERT_TRUE(back.summary.obstacles);
+  EXPECT_EQ(back.summary.obstacles->first_contact_time, std::optional<double>(1.25));
+  EXPECT_EQ(back.summary.obstacles->contact_events, 2);
+  EXPECT_EQ(back.summary.obstacles->outcome, "blocked");
+  EXPECT_EQ(document_["geometry"]["obstacles"][1]["kind"], "sphere");
+  EXPECT_EQ(document_["frames"]["contacts"][10][1]["part"], 2);
+  EXPECT_EQ(document_["frames"]["contacts"][10][0]["part"], "payload");
+}
+
+TEST_F(TrajectoryNewKeysTest, NamesTheKeyOfEachProblem) {
+  const std::pair<std::function<void(json&)>, std::string> cases[] = {
+      {[](json& d) { d["reference"]["interpolation"] = "cubic"; },
+       "reference.interpolation: must be \"linear\" or \"step\""},
+      {[](json& d) { d["reference"]["waypoints"][1]["time"] = 0.0; },
+       "reference.waypoints[1].time: must be later than the waypoint before"},
+      {[](json& d) { d["reference"]["waypoints"] = json::array(); },
+       "reference.waypoints: must list at least one waypoint"},
+      {[](json& d) { d["frames"].erase("reference_position"); }, "frames.reference_position: missing required key"},
+      {[](json& d) { d["frames"]["reference_position"].erase(0); },
+       "frames.reference_position: must have frames.count = 31 entries (has 30)"},
+      {[](json& d) {
+         d["frames"]["reference_rotation"][2] = {0.0, 0.0, 0.0, 3.0};
+       },
+       "frames.reference_rotation[2]: must be a unit quaternion"},
+      {[](json& d) { d["frames"]["robot_torques"][4].erase(0); },
+       "frames.robot_torques[4]: must have one entry per robot (3)"},
+      {[](json& d) { d["frames"]["clearance"][3] = -0.1; }, "frames.clearance[3]: must be >= 0"},
+      {[](json& d) { d["frames"].erase("contacts"); }, "frames.contacts: missing required key"},
+      {[](json& d) { d["frames"]["contacts"][5][0]["obstacle"] = 2; },
+       "frames.contacts[5][0].obstacle: must be a whole number from 0 to 1"},
+      {[](json& d) { d["frames"]["contacts"][10][1]["part"] = 3; },
+       "frames.contacts[10][1].part: must be a whole number from 0 to 2"},
+      {[](json& d) { d["frames"]["contacts"][10][1]["part"] = "arm"; },
+       "frames.contacts[10][1].part: must be \"payload\" or a robot index"},
+      {[](json& d) { d["frames"]["contacts"][5][0]["force"] = -1; }, "frames.contacts[5][0].force: must be >= 0"},
+      {[](json& d) {
+         d["frames"]["contacts"][5][0]["normal"] = {1, 0};
+       },
+       "frames.contacts[5][0].normal"},
+      {[](json& d) {
+         d["frames"]["contacts"][5] = {{"obstacle", 0}};
+       },
+       "frames.contacts[5]"},
+      {[](json& d) { d["summary"]["obstacles"]["outcome"] = "lost"; },
+       "summary.obstacles.outcome: must be \"reached\", \"blocked\" or \"moving\""},
+      {[](json& d) { d["summary"]["obstacles"]["min_clearance"] = -1; },
+       "summary.obstacles.min_clearance: must be >= 0"},
+      {[](json& d) { d["summary"].erase("obstacles"); },
+       "summary: must have \"obstacles\" exactly when geometry has obstacles"},
+      {[](json& d) { d["geometry"].erase("obstacles"); },
+       "summary.obstacles: must be left out exactly when geometry.obstacles is"},
+      {[](json& d) { d["geometry"]["obstacles"][1]["kind"] = "cone"; }, "geometry.obstacles[1].kind: must be one of"},
+      {[](json& d) { d["geometry"]["obstacles"][1].erase("name"); },
+       "geometry.obstacles[1].name: missing required key"},
+  };
+  for (const auto& [change, problem] : cases)
+    EXPECT_EQ(problem_after(change).rfind(problem, 0), 0u) << problem_after(change) << "\nexpected: " << problem;
+}
+
+// Each optional column is only required where its key says so.
+TEST_F(TrajectoryNewKeysTest, OptionalColumnsGoWithTheirKeys) {
+  EXPECT_EQ(problem_after([](json& d) {
+              d["frames"].erase("robot_torques");
+              d["reference"]["waypoints"][1].erase("rotation");
+              d["frames"].erase("reference_rotation");
+            }),
+            "(accepted)");
+  EXPECT_EQ(problem_after([](json& d) { d["reference"]["waypoints"][1].erase("rotation"); }), "(accepted)");
+  EXPECT_EQ(problem_after([](json& d) { d["frames"].erase("reference_rotation"); }),
+            "frames.reference_rotation: missing required key");
+}
+
+// Without the new keys, a file is exactly what it was: no new key appears.
+TEST_F(TrajectoryReaderTest, FilesWithoutTheNewKeysHaveNone) {
+  for (const char* key : {"reference_position", "reference_rotation", "robot_torques", "clearance", "contacts"})
+    EXPECT_FALSE(document_["frames"].contains(key)) << key;
+  EXPECT_FALSE(document_.contains("reference"));
+  EXPECT_FALSE(document_["geometry"].contains("obstacles"));
+  EXPECT_FALSE(document_["summary"].contains("obstacles"));
+  const Trajectory back = read_trajectory_file(file_);
+  EXPECT_FALSE(back.reference);
+  EXPECT_FALSE(back.safety_clearance);
+  EXPECT_TRUE(back.clearance.empty());
+}
+
 }  // namespace
 }  // namespace cot

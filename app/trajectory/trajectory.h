@@ -27,7 +27,16 @@ struct PayloadPart {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // part → P
 };
 
-// The team as built: fixed for the whole run, all in the payload frame P.
+// A static obstacle of the world (docs/obstacles.md), for drawing: its shape
+// as a part posed in the WORLD, not in P (a mesh is its convex hull, as the
+// physics uses it).
+struct Obstacle {
+  std::string name;
+  PayloadPart shape;
+};
+
+// The team as built: fixed for the whole run, all in the payload frame P
+// (but the obstacles, which are in the world).
 struct TeamGeometry {
   std::vector<PayloadPart> payload_parts;
   Vec3 payload_com = Vec3::Zero();    // O in P
@@ -37,6 +46,30 @@ struct TeamGeometry {
   // Robot frames B_i in P; identity unless the scenario turns them.
   std::vector<Eigen::Quaterniond> robot_orientations;
   std::optional<Vec3> thrust_limit;  // N per axis of each robot's own frame
+  // Only with the scenario's `obstacles`.
+  std::vector<Obstacle> obstacles;
+};
+
+// A moving target as the scenario gave it (docs/controllers.md): the shared
+// reference r(t) through waypoints.
+struct Waypoint {
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();  // world
+  std::optional<Vec3> rotation;  // roll, pitch, yaw from the payload's attitude at t = 0
+};
+
+struct Reference {
+  std::string interpolation;  // "linear" or "step"
+  std::vector<Waypoint> waypoints;
+};
+
+// One contact between the body and an obstacle in force during a frame's step.
+struct Contact {
+  std::size_t obstacle = 0;          // index into geometry.obstacles
+  std::optional<std::size_t> robot;  // the robot cube that touches; empty: the payload
+  Vec3 point = Vec3::Zero();         // world
+  Vec3 normal = Vec3::Zero();        // world, from the obstacle into the body
+  double force = 0.0;                // normal force (N)
 };
 
 // Thresholds of the settling rule, documented in docs/trajectory-format.md.
@@ -116,6 +149,18 @@ struct LoadsSummary {
   std::string steady_state;
 };
 
+// Clearance and contacts over a run (docs/trajectory-format.md
+// `summary.obstacles`, docs/obstacles.md).
+struct ObstaclesSummary {
+  double min_clearance = 0.0;  // m, least over frames of frames.clearance
+  double min_clearance_time = 0.0;
+  std::optional<double> first_contact_time;  // empty: never touched
+  long long contact_events = 0;              // a pair touching after not touching
+  double peak_normal_force = 0.0;            // N
+  double contact_impulse = 0.0;              // N·s
+  std::string outcome;                       // "reached", "blocked" or "moving"
+};
+
 struct Summary {
   Vec3 final_error = Vec3::Zero();  // e_o = x_o - x_d at the last frame
   double final_error_norm = 0.0;
@@ -134,13 +179,19 @@ struct Summary {
   std::optional<EffectsSummary> effects;
   // Set for every new run; absent in files written before loads existed.
   std::optional<LoadsSummary> loads;
+  // Only with the scenario's `obstacles`.
+  std::optional<ObstaclesSummary> obstacles;
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].
 struct Trajectory {
   std::string name;
   std::string title;
-  Vec3 target = Vec3::Zero();
+  Vec3 target = Vec3::Zero();  // with a reference: its last waypoint's position
+  std::optional<Reference> reference;
+  // The scenario's `safety.clearance` (m), where it has a safety stage: what
+  // the clearance plot draws as a line.
+  std::optional<double> safety_clearance;
   TeamGeometry geometry;
 
   std::vector<double> t;
@@ -162,6 +213,15 @@ struct Trajectory {
   std::vector<std::vector<Vec3>> grip_forces;
   std::vector<std::vector<Vec3>> grip_moments;
   std::vector<double> internal_force;
+  // With a reference only: r(t), world; and ΔR_d(t) where a waypoint has a rotation.
+  std::vector<Vec3> reference_position;
+  std::vector<Eigen::Quaterniond> reference_rotation;
+  // With `robot.actuation: "wrench"` only: the torque each robot applied, world (N·m).
+  std::vector<std::vector<Vec3>> robot_torques;
+  // With obstacles only: the body's least distance to them (m, 0 in contact),
+  // and the contacts in force during the frame's step.
+  std::vector<double> clearance;
+  std::vector<std::vector<Contact>> contacts;
 
   Summary summary;
 
@@ -169,6 +229,9 @@ struct Trajectory {
   std::size_t robot_count() const { return geometry.robot_positions.size(); }
   // Pose of the payload frame P in the world at frame k.
   Eigen::Isometry3d payload_pose(std::size_t k) const;
+  // Where the payload's centre is steered at frame k, x_d: r(t) of a moving
+  // target, else the target. e_o at frame k is payload_position[k] minus it.
+  const Vec3& reference_at(std::size_t k) const { return reference_position.empty() ? target : reference_position[k]; }
 };
 
 }  // namespace cot

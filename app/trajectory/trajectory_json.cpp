@@ -72,6 +72,16 @@ ordered_json loads_json(const LoadsSummary& l) {
           {"steady_state", l.steady_state}};
 }
 
+ordered_json obstacles_summary_json(const ObstaclesSummary& o) {
+  return {{"min_clearance", o.min_clearance},
+          {"min_clearance_time", o.min_clearance_time},
+          {"first_contact_time", o.first_contact_time ? ordered_json(*o.first_contact_time) : ordered_json(nullptr)},
+          {"contact_events", o.contact_events},
+          {"peak_normal_force", o.peak_normal_force},
+          {"contact_impulse", o.contact_impulse},
+          {"outcome", o.outcome}};
+}
+
 ordered_json summary_json(const Trajectory& tr) {
   const Summary& s = tr.summary;
   const auto or_null = [&](const ordered_json& value) { return s.has_prediction ? value : ordered_json(nullptr); };
@@ -95,6 +105,7 @@ ordered_json summary_json(const Trajectory& tr) {
                       {"warnings", s.warnings}};
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
+  if (s.obstacles) out["obstacles"] = obstacles_summary_json(*s.obstacles);
   return out;
 }
 
@@ -116,32 +127,37 @@ const char* kind_name(PayloadPart::Kind kind) {
   return "";
 }
 
+// The shape keys of `p` and its pose, into `out`: a payload part's in P, an obstacle's in the world.
+void put_shape(const PayloadPart& p, ordered_json& out) {
+  switch (p.kind) {
+    case PayloadPart::Kind::kBox:
+      out["size"] = vec(p.size);
+      break;
+    case PayloadPart::Kind::kSphere:
+      out["radius"] = p.radius;
+      break;
+    case PayloadPart::Kind::kCylinder:
+      out["radius"] = p.radius;
+      out["length"] = p.length;
+      out["axis"] = std::string(1, char('x' + p.axis));
+      break;
+    case PayloadPart::Kind::kMesh: {
+      ordered_json vertices = ordered_json::array();
+      for (const auto& v : p.vertices) vertices.push_back(vec(v));
+      out["vertices"] = vertices;
+      out["triangles"] = p.triangles;
+      break;
+    }
+  }
+  out["position"] = vec(p.position);
+  out["orientation"] = quat(p.orientation);
+}
+
 ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json parts = ordered_json::array();
   for (const auto& p : g.payload_parts) {
     ordered_json part = {{"type", kind_name(p.kind)}};
-    switch (p.kind) {
-      case PayloadPart::Kind::kBox:
-        part["size"] = vec(p.size);
-        break;
-      case PayloadPart::Kind::kSphere:
-        part["radius"] = p.radius;
-        break;
-      case PayloadPart::Kind::kCylinder:
-        part["radius"] = p.radius;
-        part["length"] = p.length;
-        part["axis"] = std::string(1, char('x' + p.axis));
-        break;
-      case PayloadPart::Kind::kMesh: {
-        ordered_json vertices = ordered_json::array();
-        for (const auto& v : p.vertices) vertices.push_back(vec(v));
-        part["vertices"] = vertices;
-        part["triangles"] = p.triangles;
-        break;
-      }
-    }
-    part["position"] = vec(p.position);
-    part["orientation"] = quat(p.orientation);
+    put_shape(p, part);
     parts.push_back(part);
   }
   ordered_json robots = ordered_json::array();
@@ -156,7 +172,26 @@ ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json out = {
       {"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
   if (g.thrust_limit) out["thrust_limit"] = vec(*g.thrust_limit);
+  if (!g.obstacles.empty()) {
+    ordered_json obstacles = ordered_json::array();
+    for (const auto& o : g.obstacles) {
+      ordered_json obstacle = {{"name", o.name}, {"kind", kind_name(o.shape.kind)}};
+      put_shape(o.shape, obstacle);
+      obstacles.push_back(obstacle);
+    }
+    out["obstacles"] = obstacles;
+  }
   return out;
+}
+
+ordered_json reference_json(const Reference& r) {
+  ordered_json waypoints = ordered_json::array();
+  for (const auto& w : r.waypoints) {
+    ordered_json waypoint = {{"time", w.time}, {"position", vec(w.position)}};
+    if (w.rotation) waypoint["rotation"] = vec(*w.rotation);
+    waypoints.push_back(waypoint);
+  }
+  return {{"interpolation", r.interpolation}, {"waypoints", waypoints}};
 }
 
 // Frames are most of a run's output. They are written straight into one
@@ -217,8 +252,11 @@ class FrameWriter {
     text_ += ']';
   }
   void vector(const Vec3& v) { numbers(v.data(), 3, kPositionDigits); }
+  // A column of `count` entries; columns are separated by ",\n" and the
+  // frames object's end adds the last newline.
   template <class Element>
-  void column(const char* key, std::size_t count, Element&& element, bool last = false) {
+  void column(const char* key, std::size_t count, Element&& element) {
+    if (columns_++) text_ += ",\n";
     text_ += "    \"";
     text_ += key;
     text_ += "\": [";
@@ -227,7 +265,7 @@ class FrameWriter {
       element(k);
       if (sink_ && text_.size() >= kPieceBytes) flush();
     }
-    text_ += last ? "]\n" : "],\n";
+    text_ += ']';
   }
   std::string& text() { return text_; }
 
@@ -235,6 +273,7 @@ class FrameWriter {
   static constexpr std::size_t kPieceBytes = 1 << 18;
   const TextSink* sink_;
   std::string text_;
+  int columns_ = 0;
 };
 
 // The frames object, into `w`.
@@ -274,23 +313,46 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
     flags("robot_states", tr.robot_states);
     flags("robot_clipped", tr.robot_clipped);
   }
-  const bool loads = !tr.grip_forces.empty();
-  w.column(
-      "lyapunov", count,
-      [&](std::size_t k) {
-        if (std::isfinite(tr.lyapunov[k]))
-          w.number(tr.lyapunov[k], kEnergyDigits);
-        else
-          w.text() += "null";
-      },
-      !loads);
-  if (loads) {
+  w.column("lyapunov", count, [&](std::size_t k) {
+    if (std::isfinite(tr.lyapunov[k]))
+      w.number(tr.lyapunov[k], kEnergyDigits);
+    else
+      w.text() += "null";
+  });
+  if (!tr.grip_forces.empty()) {
     robots("grip_forces", tr.grip_forces);
     robots("grip_moments", tr.grip_moments);
-    w.column(
-        "internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); }, true);
+    w.column("internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); });
   }
-  w.text() += "  }";
+  // The columns of moving targets, wrench robots and obstacles come last,
+  // and only where they are, so that other files keep their bytes.
+  if (!tr.reference_position.empty())
+    w.column("reference_position", count, [&](std::size_t k) { w.vector(tr.reference_position[k]); });
+  if (!tr.reference_rotation.empty())
+    w.column("reference_rotation", count,
+             [&](std::size_t k) { w.numbers(tr.reference_rotation[k].coeffs().data(), 4, kQuaternionDigits); });
+  if (!tr.robot_torques.empty()) robots("robot_torques", tr.robot_torques);
+  if (!tr.clearance.empty()) {
+    w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
+    w.column("contacts", count, [&](std::size_t k) {
+      w.text() += '[';
+      for (std::size_t j = 0; j < tr.contacts[k].size(); ++j) {
+        const Contact& c = tr.contacts[k][j];
+        if (j) w.text() += ',';
+        w.text() += "{\"obstacle\":" + std::to_string(c.obstacle) + ",\"part\":";
+        w.text() += c.robot ? std::to_string(*c.robot) : std::string("\"payload\"");
+        w.text() += ",\"point\":";
+        w.vector(c.point);
+        w.text() += ",\"normal\":";
+        w.vector(c.normal);
+        w.text() += ",\"force\":";
+        w.number(c.force, kPositionDigits);
+        w.text() += '}';
+      }
+      w.text() += ']';
+    });
+  }
+  w.text() += "\n  }";
 }
 
 // What a reader of the file gets back for `x` written with `digits`: the
@@ -304,6 +366,11 @@ double as_written(double x, int digits) {
 
 Vec3 as_written(const Vec3& v) {
   return {as_written(v.x(), kPositionDigits), as_written(v.y(), kPositionDigits), as_written(v.z(), kPositionDigits)};
+}
+
+Eigen::Quaterniond as_written(Eigen::Quaterniond q) {
+  for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
+  return q.normalized();  // as the reader does
 }
 
 // Pretty-prints objects one key per line but keeps arrays of numbers (and
@@ -334,15 +401,17 @@ std::string pretty(const ordered_json& value, int depth) {
 
 nlohmann::ordered_json trajectory_header_json(const Trajectory& tr, const Scenario& scenario,
                                               const MassProperties& mass) {
-  return {
+  ordered_json header = {
       {"format", kTrajectoryFormat},
       {"name", tr.name},
       {"title", tr.title},
-      {"summary", summary_json(tr)},
-      {"scenario", scenario_to_json(scenario)},
-      {"mass_properties", {{"payload", rigid_mass_json(mass.payload)}, {"system", rigid_mass_json(mass.system)}}},
-      {"geometry", geometry_json(tr.geometry)},
   };
+  if (tr.reference) header["reference"] = reference_json(*tr.reference);
+  header["summary"] = summary_json(tr);
+  header["scenario"] = scenario_to_json(scenario);
+  header["mass_properties"] = {{"payload", rigid_mass_json(mass.payload)}, {"system", rigid_mass_json(mass.system)}};
+  header["geometry"] = geometry_json(tr.geometry);
+  return header;
 }
 
 namespace {
@@ -382,16 +451,24 @@ Trajectory trajectory_as_written(Trajectory out) {
   for (double& t : out.t) t = as_written(t, kTimeDigits);
   for (auto* column : {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity})
     for (Vec3& v : *column) v = as_written(v);
-  for (Eigen::Quaterniond& q : out.payload_orientation) {
-    for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
-    q.normalize();  // as the reader does
-  }
+  for (Eigen::Quaterniond& q : out.payload_orientation) q = as_written(q);
   for (auto* column :
        {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces, &out.grip_forces, &out.grip_moments})
     for (auto& robots : *column)
       for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
   for (double& v : out.internal_force) v = as_written(v, kPositionDigits);
+  for (Vec3& v : out.reference_position) v = as_written(v);
+  for (Eigen::Quaterniond& q : out.reference_rotation) q = as_written(q);
+  for (auto& robots : out.robot_torques)
+    for (Vec3& v : robots) v = as_written(v);
+  for (double& v : out.clearance) v = as_written(v, kPositionDigits);
+  for (auto& contacts : out.contacts)
+    for (Contact& c : contacts) {
+      c.point = as_written(c.point);
+      c.normal = as_written(c.normal);
+      c.force = as_written(c.force, kPositionDigits);
+    }
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "app/trajectory/trajectory_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -100,11 +101,13 @@ Eigen::Quaterniond unit_quaternion(const Cell& cell) {
   return q.normalized();
 }
 
-// What a column reader needs: the frames object, the frame count, the robot count.
+// What a column reader needs: the frames object, the frame count, the robot
+// count, the obstacle count.
 struct FramesContext {
   const JsonNode& frames;
   std::size_t count;
   std::size_t robots;
+  std::size_t obstacles;
 };
 
 using ColumnReader = std::function<void(const JsonNode& column, const FramesContext&, Trajectory&)>;
@@ -136,9 +139,39 @@ ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, El
   };
 }
 
+// frames.contacts: per frame a list, mostly empty, of contact objects. They
+// are few, so each is read through JsonNode, which names its key path itself.
+void read_contacts(const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+  const double last_obstacle = static_cast<double>(frames.obstacles) - 1.0;
+  const double last_robot = static_cast<double>(frames.robots) - 1.0;
+  tr.contacts.reserve(frames.count);
+  for (std::size_t k = 0; k < frames.count; ++k) {
+    const JsonNode list = column.element(k);
+    std::vector<Contact>& contacts = tr.contacts.emplace_back();
+    for (std::size_t j = 0; j < list.array_size(); ++j) {
+      const JsonNode entry = list.element(j);
+      entry.expect_object({"obstacle", "part", "point", "normal", "force"});
+      Contact c;
+      c.obstacle = static_cast<std::size_t>(whole_number(entry.at("obstacle"), 0, last_obstacle));
+      const JsonNode part = entry.at("part");
+      if (!part.value().is_string())
+        c.robot = static_cast<std::size_t>(whole_number(part, 0, last_robot));
+      else if (part.string() != "payload")
+        part.fail("must be \"payload\" or a robot index");
+      c.point = entry.at("point").vec3();
+      c.normal = entry.at("normal").vec3();
+      c.force = entry.at("force").non_negative();
+      contacts.push_back(c);
+    }
+  }
+}
+
 // Which files have a column: all, or only those whose summary has
-// `effects` (robot effects in force) or `loads` (every run since loads).
-enum class Written { kAlways, kWithEffects, kWithLoads };
+// `effects` (robot effects in force) or `loads` (every run since loads), or
+// `obstacles`; those with a top-level `reference`, or one of whose waypoints
+// has a rotation; or those that happen to (robot torques: the scenario's
+// actuation decides, which the reader does not interpret).
+enum class Written { kAlways, kWithEffects, kWithLoads, kWithReference, kWithRotation, kWithObstacles, kIfPresent };
 
 struct FrameColumn {
   const char* key;
@@ -163,6 +196,11 @@ const std::vector<FrameColumn>& frame_columns() {
       {"grip_forces", per_robot(&Trajectory::grip_forces, vec3), Written::kWithLoads},
       {"grip_moments", per_robot(&Trajectory::grip_moments, vec3), Written::kWithLoads},
       {"internal_force", per_frame(&Trajectory::internal_force, non_negative_number), Written::kWithLoads},
+      {"reference_position", per_frame(&Trajectory::reference_position, vec3), Written::kWithReference},
+      {"reference_rotation", per_frame(&Trajectory::reference_rotation, unit_quaternion), Written::kWithRotation},
+      {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
+      {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
+      {"contacts", read_contacts, Written::kWithObstacles},
   };
   return columns;
 }
@@ -309,6 +347,43 @@ LoadsSummary read_loads(const JsonNode& node, std::size_t robot_count) {
   return l;
 }
 
+ObstaclesSummary read_obstacles(const JsonNode& node) {
+  ObstaclesSummary o;
+  o.min_clearance = node.at("min_clearance").non_negative();
+  o.min_clearance_time = node.at("min_clearance_time").non_negative();
+  const JsonNode first = node.at("first_contact_time");
+  if (!first.value().is_null()) o.first_contact_time = first.non_negative();
+  o.contact_events = static_cast<long long>(whole_number(node.at("contact_events"), 0, 9e15));
+  o.peak_normal_force = node.at("peak_normal_force").non_negative();
+  o.contact_impulse = node.at("contact_impulse").non_negative();
+  const JsonNode outcome = node.at("outcome");
+  o.outcome = outcome.string();
+  if (o.outcome != "reached" && o.outcome != "blocked" && o.outcome != "moving")
+    outcome.fail("must be \"reached\", \"blocked\" or \"moving\"");
+  return o;
+}
+
+// The top-level `reference` of a moving target: waypoints at increasing times.
+Reference read_reference(const JsonNode& node) {
+  Reference r;
+  const JsonNode interpolation = node.at("interpolation");
+  r.interpolation = interpolation.string();
+  if (r.interpolation != "linear" && r.interpolation != "step") interpolation.fail("must be \"linear\" or \"step\"");
+  const JsonNode waypoints = node.at("waypoints");
+  if (waypoints.array_size() == 0) waypoints.fail("must list at least one waypoint");
+  for (std::size_t j = 0; j < waypoints.array_size(); ++j) {
+    const JsonNode w = waypoints.element(j);
+    Waypoint waypoint;
+    const JsonNode time = w.at("time");
+    waypoint.time = time.non_negative();
+    if (j > 0 && !(waypoint.time > r.waypoints.back().time)) time.fail("must be later than the waypoint before");
+    waypoint.position = w.at("position").vec3();
+    if (const auto rotation = w.find("rotation")) waypoint.rotation = rotation->vec3();
+    r.waypoints.push_back(waypoint);
+  }
+  return r;
+}
+
 // A geometry quaternion (not a frame column): the same rule as the frames'.
 Eigen::Quaterniond geometry_quaternion(const JsonNode& node) {
   if (node.array_size() != 4) node.fail("must be a unit quaternion [x, y, z, w]");
@@ -324,9 +399,11 @@ std::vector<Vec3> vec3_list(const JsonNode& node) {
   return out;
 }
 
-PayloadPart read_part(const JsonNode& node) {
+// A payload part (its kind under "type") or an obstacle (under "kind"):
+// the kind's shape keys and the pose.
+PayloadPart read_shape(const JsonNode& node, const char* kind_key) {
   PayloadPart p;
-  const JsonNode type = node.at("type");
+  const JsonNode type = node.at(kind_key);
   const std::string kind = type.string();
   if (kind == "box") {
     p.kind = PayloadPart::Kind::kBox;
@@ -380,18 +457,31 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
     g.robot_orientations.push_back(orientation ? geometry_quaternion(*orientation) : Eigen::Quaterniond::Identity());
   }
   const JsonNode parts = geometry.at("payload_parts");
-  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_part(parts.element(i)));
+  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_shape(parts.element(i), "type"));
   if (const auto limit = geometry.find("thrust_limit")) g.thrust_limit = limit->positive_vec3();
+  if (const auto obstacles = geometry.find("obstacles")) {
+    if (obstacles->array_size() == 0) obstacles->fail("must list at least one obstacle (or be left out)");
+    for (std::size_t i = 0; i < obstacles->array_size(); ++i) {
+      const JsonNode obstacle = obstacles->element(i);
+      g.obstacles.push_back({obstacle.at("name").string(), read_shape(obstacle, "kind")});
+    }
+  }
   return g;
 }
 
 void read_frames(const JsonNode& frames, Trajectory& tr) {
   // 2^53: beyond it a double no longer holds every whole number.
   const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
-  const FramesContext context{frames, count, tr.robot_count()};
+  const FramesContext context{frames, count, tr.robot_count(), tr.geometry.obstacles.size()};
+  const bool rotation = tr.reference && std::any_of(tr.reference->waypoints.begin(), tr.reference->waypoints.end(),
+                                                    [](const Waypoint& w) { return w.rotation.has_value(); });
   for (const auto& column : frame_columns()) {
     if ((column.written == Written::kWithEffects && !tr.summary.effects) ||
-        (column.written == Written::kWithLoads && !tr.summary.loads))
+        (column.written == Written::kWithLoads && !tr.summary.loads) ||
+        (column.written == Written::kWithReference && !tr.reference) ||
+        (column.written == Written::kWithRotation && !rotation) ||
+        (column.written == Written::kWithObstacles && !tr.summary.obstacles) ||
+        (column.written == Written::kIfPresent && !frames.find(column.key)))
       continue;
     const JsonNode node = frames.at(column.key);
     if (node.array_size() != count)
@@ -412,6 +502,12 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
   for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
   if (const auto effects = summary.find("effects")) tr.summary.effects = read_effects(*effects, tr.robot_count());
   if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
+  const auto obstacles = summary.find("obstacles");
+  if (obstacles.has_value() != !tr.geometry.obstacles.empty())
+    (obstacles ? *obstacles : summary)
+        .fail(obstacles ? "must be left out exactly when geometry.obstacles is"
+                        : "must have \"obstacles\" exactly when geometry has obstacles");
+  if (obstacles) tr.summary.obstacles = read_obstacles(*obstacles);
 }
 
 }  // namespace
@@ -431,7 +527,15 @@ TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
   tr.name = name.string();
   if (!is_valid_run_name(tr.name)) name.fail(kRunNameRule);
   tr.title = root.at("title").string();
-  tr.target = root.at("scenario").at("target").vec3();
+  if (const auto reference = root.find("reference")) {
+    tr.reference = read_reference(*reference);
+    tr.target = tr.reference->waypoints.back().position;
+  } else {
+    tr.target = root.at("scenario").at("target").vec3();
+  }
+  // The safety stage's clearance, for the clearance plot; the scenario reader checked it when the run was made.
+  if (const auto safety = root.at("scenario").find("safety"))
+    if (const auto clearance = safety->find("clearance")) tr.safety_clearance = clearance->positive();
   tr.geometry = read_geometry(root.at("geometry"));
   read_summary(root.at("summary"), tr);
   read_frames(root.at("frames"), tr);
