@@ -54,8 +54,10 @@ add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
-add_dependencies(cli_tests cotransport)
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
+add_dependencies(cli_tests cotransport test_plugin my-pd)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 # Campaigns: the plan reader and trials in-process, the command end to end.
@@ -63,8 +65,9 @@ add_executable(campaign_tests campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE cotransport_campaign GTest::gtest_main)
 target_compile_definitions(campaign_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
-add_dependencies(campaign_tests cotransport)
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
+add_dependencies(campaign_tests cotransport my-pd)
 gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)
@@ -93,7 +96,9 @@ add_subdirectory(render)
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_physics Bullet::Bullet)
-target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_MY_PD_PLUGIN_FOR_BENCH="$<TARGET_FILE:my-pd>")
+add_dependencies(bench_simulation my-pd)
 
 # Benchmark, not a test: one campaign trial against a bare simulate() of the
 # same scenario; with bench_campaign.sh, trials/s for 1 and 2 jobs.

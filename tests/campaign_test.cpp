@@ -131,6 +131,43 @@ TEST_F(CampaignTest, TrialsArePureFunctionsOfPlanCellAndTrial) {
   }
 }
 
+TEST_F(CampaignTest, APluginCampaignSweepsItsParamsAndGivesTheSameResultsOnOneAndTwoJobs) {
+  // The example plug-in my-pd, one instance per robot and trial, on the
+  // campaign's threads; its params swept as key paths.
+  json scenario = short_box_scenario();
+  scenario["controller"] = {
+      {"type", "plugin"}, {"library", COTRANSPORT_MY_PD_PLUGIN}, {"params", {{"kp", 0.5}, {"kd", 5.0}}}};
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {{"controller.params.kd", {4.0, 6.0}}};
+  plan["random"].erase("controller.kd");
+  const std::string file = plan_file(plan);
+  const Result one = cotransport("campaign " + file + " --out " + out("one") + " --jobs 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  const Result two = cotransport("campaign " + file + " --out " + out("two") + " --jobs 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const std::string results = read_file(dir_ / "one" / "results.csv");
+  EXPECT_EQ(results, read_file(dir_ / "two" / "results.csv"));
+  EXPECT_EQ(results.rfind("cell,trial,controller.params.kd,", 0), 0u) << results.substr(0, results.find('\n'));
+  // The two cells' kd differ, and so do their runs.
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(file);
+  const cot::campaign::TrialMaker maker(loaded);
+  EXPECT_NE(maker.setup(0, 0).scenario.controller.params, maker.setup(1, 0).scenario.controller.params);
+}
+
+TEST(CampaignPlan, TheMovingTargetPlanComparesPdAndPdTrackingOverRandomPlacements) {
+  const cot::campaign::Plan plan = cot::campaign::load_plan(fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "campaigns" /
+                                                            "moving-target-pd-vs-tracking.json");
+  ASSERT_EQ(plan.cell_count(), 2u);
+  EXPECT_TRUE(plan.places_robots_on_surface());
+  const cot::campaign::TrialMaker maker(plan);
+  const auto pd = maker.setup(0, 7), tracking = maker.setup(1, 7);
+  EXPECT_EQ(pd.scenario.controller.type, "pd");
+  EXPECT_EQ(tracking.scenario.controller.type, "pd-tracking");
+  ASSERT_TRUE(pd.scenario.path);  // the base scenario's waypoints
+  EXPECT_EQ(pd.scenario.robots.size(), 4u);
+}
+
 TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   const std::string plan = plan_file(small_plan());
   const Result one = cotransport("campaign " + plan + " --out " + out("one") + " --jobs 1");

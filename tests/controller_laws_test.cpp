@@ -4,8 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "app/common/json_node.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/trajectory/trajectory_json.h"
+#include "app/trajectory/trajectory_reader.h"
 #include "recording_controller.h"
 #include "test_support.h"
 
@@ -156,6 +161,171 @@ TEST(ControllerLaws, PdAttitudeEndsAtTheCommandedRotation) {
   // e_o* = −(1/N)·R*·ρ_o with that R*.
   const Vec3 predicted = -expected * tr.summary.rho_o / static_cast<double>(s.robots.size());
   EXPECT_TRUE(test::near(tr.summary.final_error, predicted, 1e-6));
+}
+
+// A pd-attitude turn on wrench robots with `torque_limit` per axis.
+json attitude_turn(double torque_limit, double duration) {
+  json doc = test::box_scenario();
+  doc["robot"]["actuation"] = "wrench";
+  doc["robot"]["torque_limit"] = {torque_limit, torque_limit, torque_limit};
+  doc["controller"] = {{"type", "pd-attitude"}, {"kp", 0.5}, {"kd", 5.0}, {"kr", 0.2}, {"kw", 2.0}};
+  doc["target"] = json::parse(R"({"waypoints": [{"time": 0, "position": [0, 0, 0]},
+      {"time": 10, "position": [0, 0, 0], "rotation": [0, 0, 1.5707963267948966]}]})");
+  doc["simulation"] = {{"duration", duration}, {"timestep", 0.002}, {"output_rate", 50.0}};
+  return doc;
+}
+
+TEST(ControllerLaws, AWaypointRunRecordsItsReferenceAndMeasuresTheErrorFromIt) {
+  const json doc = attitude_turn(0.05, 5.0);  // ends mid-turn: r(t) is not the last waypoint
+  const Scenario s = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+  const MassProperties mass = compute_mass_properties(s);
+  const Trajectory tr = simulate(s, mass);
+  ASSERT_TRUE(tr.reference);
+  EXPECT_EQ(tr.reference->interpolation, "linear");
+  ASSERT_EQ(tr.reference->waypoints.size(), 2u);
+  EXPECT_EQ(tr.target, Vec3::Zero());
+  ASSERT_EQ(tr.reference_position.size(), tr.frame_count());
+  ASSERT_EQ(tr.reference_rotation.size(), tr.frame_count());
+  ASSERT_EQ(tr.robot_torques.size(), tr.frame_count());
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) {
+    // r(t) at the frame's own time, the same evaluation as the loop's.
+    const ReferenceState r = s.reference(tr.t[k]);
+    EXPECT_EQ(tr.reference_position[k], r.position) << "frame " << k;
+    EXPECT_EQ(tr.reference_rotation[k].coeffs(), r.rotation.coeffs()) << "frame " << k;
+    EXPECT_EQ(tr.robot_torques[k].size(), 3u);
+  }
+  // Half way through the turn at 5 s: 45° about z.
+  EXPECT_NEAR(
+      tr.reference_rotation.back().angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Vec3::UnitZ()))), 0.0,
+      1e-12);  // slerp round-off on O(1) numbers
+  // e_o from r(t) at the last frame, not from the target.
+  EXPECT_EQ(tr.summary.final_error, tr.payload_position.back() - tr.reference_position.back());
+
+  // The file holds the columns and gives them back (to its rounding).
+  const auto dir = std::filesystem::temp_directory_path() / "cotransport-controller-laws-reference";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Trajectory back = read_trajectory_file(write_trajectory_file(dir, tr, s, mass));
+  std::filesystem::remove_all(dir);
+  const Trajectory written = trajectory_as_written(tr);
+  ASSERT_TRUE(back.reference);
+  EXPECT_EQ(back.reference->waypoints.back().rotation, tr.reference->waypoints.back().rotation);
+  EXPECT_EQ(back.reference_position, written.reference_position);
+  EXPECT_EQ(back.robot_torques, written.robot_torques);
+  EXPECT_EQ(back.reference_rotation.size(), written.reference_rotation.size());
+
+  // A fixed target on force robots: none of these columns.
+  const Trajectory plain = run(test::box_scenario());
+  EXPECT_FALSE(plain.reference);
+  EXPECT_TRUE(plain.reference_position.empty());
+  EXPECT_TRUE(plain.reference_rotation.empty());
+  EXPECT_TRUE(plain.robot_torques.empty());
+  // Waypoints without a rotation: positions only.
+  json positions = test::box_scenario();
+  positions["target"] =
+      json::parse(R"({"waypoints": [{"time": 0, "position": [0, 0, 0]}, {"time": 1, "position": [1, 0, 0]}]})");
+  const Trajectory moving = run(positions);
+  EXPECT_EQ(moving.reference_position.size(), moving.frame_count());
+  EXPECT_TRUE(moving.reference_rotation.empty());
+}
+
+TEST(ControllerLaws, PdAttitudeTorquesNeverExceedTheirLimitsInTheRobotFrame) {
+  // At the start the turn asks kr·θ up to 0.2 · π/2 ≈ 0.3 N·m about z: a
+  // 0.05 N·m limit binds, a 1 N·m one never does.
+  for (const double limit : {0.05, 1.0}) {
+    SCOPED_TRACE(limit);
+    json doc = attitude_turn(limit, 20.0);
+    doc["robots"][2]["orientation"] = {0.4, 0.0, 1.0};  // a turned robot: its axes are not the payload's
+    const Scenario s = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+    const Trajectory tr = simulate(s, compute_mass_properties(s));
+    double largest = 0.0;
+    for (std::size_t k = 0; k < tr.frame_count(); ++k)
+      for (std::size_t i = 0; i < 3; ++i) {
+        const Mat3 R_WB = tr.payload_orientation[k].toRotationMatrix() * s.robot_rotation(i);
+        const Vec3 tau_B = R_WB.transpose() * tr.robot_torques[k][i];
+        // The torque is held in the robot's frame and recorded in the world:
+        // turning it back costs a few ulps of 0.05 N·m, far below 1e-12.
+        EXPECT_LE(tau_B.cwiseAbs().maxCoeff(), limit + 1e-12) << "frame " << k << " robot " << i;
+        largest = std::max(largest, tau_B.cwiseAbs().maxCoeff());
+      }
+    if (limit < 0.1)
+      EXPECT_NEAR(largest, limit, 1e-12);  // it binds
+    else
+      EXPECT_LT(largest, 0.5 * limit);  // it never does
+  }
+}
+
+TEST(ControllerLaws, ATwoRobotTeamSettlesOnlyWithPdAttitude) {
+  // The shipped team: two robots on the box's x axis, the box spinning at
+  // 0.05 rad/s about that line, which the PD forces cannot damp.
+  json doc = read_json_file((test::scenarios_dir() / "attitude-two-robot-team.json").string());
+  doc["simulation"]["duration"] = 100.0;  // pd-attitude settles by ~56 s
+  const Summary attitude = run(doc).summary;
+  EXPECT_TRUE(attitude.settled);
+  EXPECT_TRUE(attitude.warnings.empty());  // the torques damp the line's rotation
+  // ρ_o = 0 (the robots are symmetric about O), so e_o* = 0; at 100 s the
+  // last of the decay is ~1e-5 m: 1e-4 m bounds it.
+  EXPECT_LT(attitude.final_error_norm, 1e-4);
+  doc["controller"] = {{"type", "pd"}, {"kp", 0.5}, {"kd", 5.0}};
+  doc["robot"]["actuation"] = "force";
+  const Summary pd = run(doc).summary;
+  EXPECT_FALSE(pd.settled);
+  ASSERT_EQ(pd.warnings.size(), 1u);
+  EXPECT_NE(pd.warnings[0].find("one line"), std::string::npos);
+}
+
+TEST(ControllerLaws, BadControllerKeysNameTheKeyPathAndTheValue) {
+  const auto expect_bad = [](const json& controller, std::initializer_list<std::string> parts) {
+    json doc = test::box_scenario();
+    doc["robot"]["actuation"] = "wrench";
+    doc["controller"] = controller;
+    try {
+      parse_scenario(doc, "s.json");
+      ADD_FAILURE() << "accepted " << controller.dump();
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      for (const auto& part : parts)
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
+  };
+  const json attitude = {{"type", "pd-attitude"}, {"kp", 0.5}, {"kd", 5.0}, {"kr", 0.2}, {"kw", 2.0}};
+  json bad = attitude;
+  bad["kr"] = -0.2;
+  expect_bad(bad, {"s.json", "controller.kr", "-0.2"});
+  bad = attitude;
+  bad["kw"] = "2";
+  expect_bad(bad, {"controller.kw", "\"2\""});
+  bad = attitude;
+  bad["kw"] = 0.0;  // the boundary: gains must be > 0
+  expect_bad(bad, {"controller.kw", "0"});
+  bad = attitude;
+  bad.erase("kr");
+  expect_bad(bad, {"controller", "kr"});
+  expect_bad({{"type", "pd-tracking"}, {"kp", 0.5}, {"kd", 5.0}, {"kr", 0.2}}, {"controller", "kr"});
+  const json plugin = {{"type", "plugin"}, {"library", "libx.so"}, {"params", json::object()}};
+  bad = plugin;
+  bad["library"] = 3;
+  expect_bad(bad, {"controller.library", "3"});
+  bad = plugin;
+  bad["library"] = "";
+  expect_bad(bad, {"controller.library", "shared library"});
+  bad = plugin;
+  bad["params"] = json::array({1, 2});
+  expect_bad(bad, {"controller.params", "object", "[1,2]"});
+  bad = plugin;
+  bad.erase("params");
+  expect_bad(bad, {"controller", "params"});
+  bad = plugin;
+  bad["kp"] = 0.5;
+  expect_bad(bad, {"controller", "kp"});
+  expect_bad({{"type", "pid"}, {"kp", 0.5}}, {"controller.type", "pid"});
+  // The good forms parse.
+  json doc = test::box_scenario();
+  doc["robot"]["actuation"] = "wrench";
+  doc["controller"] = attitude;
+  EXPECT_NO_THROW(parse_scenario(doc, "s.json"));
+  doc["controller"] = plugin;
+  EXPECT_NO_THROW(parse_scenario(doc, "s.json"));
 }
 
 TEST(ControllerLaws, PdAttitudeNeedsWrenchRobots) {

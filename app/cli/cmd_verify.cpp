@@ -34,7 +34,7 @@ nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<
           {"file", run.scenario.source.string()},
           {"robot_count", run.trajectory.robot_count()},
           {"final_error_norm", s.final_error_norm},
-          {"predicted_error_norm", s.predicted_error_norm},
+          {"predicted_error_norm", s.has_prediction ? nlohmann::ordered_json(s.predicted_error_norm) : nullptr},
           {"settled", s.settled},
           {"settling_time", optional_number(s.settling_time)},
           {"warnings", s.warnings},
@@ -49,9 +49,14 @@ void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
     std::snprintf(settled, sizeof settled, "%.1f s", *s.settling_time);
   else
     std::snprintf(settled, sizeof settled, "no");
-  std::printf("%-34s %3zu %14.9f %14.9f %10.2e %9s  %s\n", run.scenario.name.c_str(), run.trajectory.robot_count(),
-              s.final_error_norm, s.predicted_error_norm, std::abs(s.final_error_norm - s.predicted_error_norm),
-              settled, all_passed(checks) ? "PASS" : "FAIL");
+  // A law without a theory (a plug-in) has no e_o* to print or compare.
+  char predicted[32] = "none", diff[32] = "-";
+  if (s.has_prediction) {
+    std::snprintf(predicted, sizeof predicted, "%.9f", s.predicted_error_norm);
+    std::snprintf(diff, sizeof diff, "%.2e", std::abs(s.final_error_norm - s.predicted_error_norm));
+  }
+  std::printf("%-34s %3zu %14.9f %14s %10s %9s  %s\n", run.scenario.name.c_str(), run.trajectory.robot_count(),
+              s.final_error_norm, predicted, diff, settled, all_passed(checks) ? "PASS" : "FAIL");
   for (const auto& c : checks)
     if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
 }

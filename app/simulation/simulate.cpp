@@ -220,6 +220,9 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   tr.name = scenario.name;
   tr.title = scenario.title;
   tr.target = scenario.target;
+  if (scenario.path)
+    tr.reference = Reference{interpolation_name(scenario.path->interpolation()), scenario.path->waypoints()};
+  const bool records_rotation = scenario.path && scenario.path->rotates();
   physics::RigidAssembly body(body_spec(scenario, mass, &tr.geometry), initial_state(scenario.payload, mass));
 
   const double dt = scenario.simulation.timestep;
@@ -304,6 +307,13 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       tr.payload_angular_velocity.push_back(R.transpose() * state.w_W);
       tr.robot_positions.push_back(x);
       tr.robot_forces.push_back(f);
+      if (scenario.path) {
+        // r(t) at the frame's own time: what e_o is measured against.
+        const ReferenceState r = scenario.path->at(t);
+        tr.reference_position.push_back(r.position);
+        if (records_rotation) tr.reference_rotation.push_back(r.rotation);
+      }
+      if (wrench) tr.robot_torques.push_back(tau);
       if (effects) record_robot_effects(robots, &tr);
       loads.record(*motion, x, f, tau, &tr);
     }

@@ -12,7 +12,7 @@ const LawTheory* theory_for(std::string_view controller_type) {
   // (docs/controllers.md, "What the theory says"): pd-attitude's R* is the
   // commanded ΔR_d·R_WP(0), and e_o* = −(1/N)·R*·ρ_o holds with the final R.
   static const std::pair<std::string_view, const LawTheory*> kTheories[] = {
-      {"pd", &pd_theory()}, {"pd-tracking", &pd_theory()}, {"pd-attitude", &pd_theory()}};
+      {"pd", &pd_theory()}, {"pd-tracking", &pd_theory()}, {"pd-attitude", &pd_attitude_theory()}};
   for (const auto& [type, theory] : kTheories)
     if (type == controller_type) return theory;
   return nullptr;

@@ -12,8 +12,11 @@ namespace cot {
 
 using Mat3 = Eigen::Matrix3d;
 
-// The `pd` law's theory, as theory_for("pd") gives it.
+// The `pd` law's theory, as theory_for("pd") (and "pd-tracking") gives it.
 const LawTheory& pd_theory();
+// pd-attitude's: the PD law's equilibrium R* = ΔR_d·R_WP(0) and loads,
+// without the warnings about undamped rotations and the PD loop's decay.
+const LawTheory& pd_attitude_theory();
 
 // ρ_o = Σ r_{i,o}: robots measured from the payload's centre of mass O, in P.
 Vec3 rho_o(const std::vector<Vec3>& robot_positions_P, const Vec3& payload_com_P);

@@ -14,6 +14,10 @@
 // the same run without that work; then writing its file with and without the
 // load keys, and simulate + write against both without loads
 // (docs/benchmarks.md, "Grip loads").
+//   build/tests/bench_simulation --plugin [SCENARIO.json ...]
+// Prints simulate()'s ns per step with the scenario's built-in "pd" and with
+// the example plug-in my-pd computing the same law, rounds interleaved, and
+// the ratio plug-in / built-in (docs/benchmarks.md, "Controller plug-ins").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -158,7 +162,7 @@ void loads_cost(const std::string& file, int repeat) {
       state.w_W = state.X_WP.linear() * run.payload_angular_velocity[k];
       const auto acc = cot::physics::accelerations(spec, state, run.robot_forces[k], run.robot_positions[k]);
       grip.record({state.X_WP, state.com_position(spec), acc.a_WC, acc.alpha_W, state.w_W}, run.robot_positions[k],
-                  run.robot_forces[k], &again);
+                  run.robot_forces[k], {}, &again);  // the paper's robots: no torques
     }
     cot::LoadsSummary measured = cot::measure_loads(again, grip);
     cot::predict_steady_state(again, inputs, &measured);
@@ -182,6 +186,26 @@ void loads_cost(const std::string& file, int repeat) {
               (sim + write) / (sim - loads + write_without));
 }
 
+// The cost of a plug-in: simulate() with "type": "pd" and with my-pd
+// (controllers/examples/my-pd) and the same gains, in one process. The two
+// are timed in alternating rounds so that a loaded machine slows both alike.
+void plugin_cost(const std::string& file, int repeat) {
+  const nlohmann::json builtin = cot::read_json_file(file);
+  nlohmann::json plugin = builtin;
+  plugin["controller"] = {{"type", "plugin"},
+                          {"library", COTRANSPORT_MY_PD_PLUGIN_FOR_BENCH},
+                          {"params", {{"kp", builtin["controller"]["kp"]}, {"kd", builtin["controller"]["kd"]}}}};
+  const cot::Scenario a = cot::parse_scenario(builtin, file), b = cot::parse_scenario(plugin, file);
+  const cot::MassProperties mass = cot::compute_mass_properties(a);
+  double best_a = 1e300, best_b = 1e300;
+  for (int i = 0; i < repeat; ++i) {
+    best_a = std::min(best_a, best_seconds(1, [&] { cot::simulate(a, mass); }));
+    best_b = std::min(best_b, best_seconds(1, [&] { cot::simulate(b, mass); }));
+  }
+  const double per_step = 1e9 / static_cast<double>(cot::step_count(a.simulation));
+  std::printf("%-28.28s %12.0f %12.0f %8.3f\n", a.name.c_str(), best_a * per_step, best_b * per_step, best_b / best_a);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -190,6 +214,7 @@ int main(int argc, char** argv) {
   bool bare_only = false;
   bool effects = false;
   bool loads = false;
+  bool plugin = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
@@ -200,6 +225,8 @@ int main(int argc, char** argv) {
       effects = true;
     else if (arg == "--loads")
       loads = true;
+    else if (arg == "--plugin")
+      plugin = true;
     else
       files.push_back(arg);
   }
@@ -216,6 +243,11 @@ int main(int argc, char** argv) {
   }
   if (effects) {
     for (const auto& file : files) effects_cost(file, repeat);
+    return 0;
+  }
+  if (plugin) {
+    std::printf("%-28s %12s %12s %8s\n", "scenario", "pd ns/step", "my-pd ns", "ratio");
+    for (const auto& file : files) plugin_cost(file, repeat);
     return 0;
   }
   if (loads) {
