@@ -17,10 +17,13 @@ struct Derivative {
 
 // Robot i's force in the payload frame, given the state and its attitude R.
 using ForceLaw = std::function<Vec3(const ReferenceState&, const Eigen::Matrix3d& R, std::size_t i)>;
+// The robots' pure torques, summed, in the payload frame (none: empty).
+using TorqueLaw = std::function<Vec3(const ReferenceState&, const Eigen::Matrix3d& R)>;
 
-Derivative derivative(const ReferenceTeam& team, const ReferenceState& s, const ForceLaw& force_P) {
+Derivative derivative(const ReferenceTeam& team, const ReferenceState& s, const ForceLaw& force_P,
+                      const TorqueLaw& torque_P) {
   const Eigen::Matrix3d R = s.q.normalized().toRotationMatrix();
-  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  Vec3 force = Vec3::Zero(), torque = torque_P ? torque_P(s, R) : Vec3::Zero();
   for (std::size_t i = 0; i < team.r.size(); ++i) {
     const Vec3 f = force_P(s, R, i);
     force += R * f;
@@ -44,11 +47,12 @@ ReferenceState advanced(const ReferenceState& s, const Derivative& d, double h) 
   return out;
 }
 
-void rk4_step(const ReferenceTeam& team, ReferenceState* s, double dt, const ForceLaw& law) {
-  const Derivative k1 = derivative(team, *s, law);
-  const Derivative k2 = derivative(team, advanced(*s, k1, dt / 2), law);
-  const Derivative k3 = derivative(team, advanced(*s, k2, dt / 2), law);
-  const Derivative k4 = derivative(team, advanced(*s, k3, dt), law);
+void rk4_step(const ReferenceTeam& team, ReferenceState* s, double dt, const ForceLaw& law,
+              const TorqueLaw& torques = {}) {
+  const Derivative k1 = derivative(team, *s, law, torques);
+  const Derivative k2 = derivative(team, advanced(*s, k1, dt / 2), law, torques);
+  const Derivative k3 = derivative(team, advanced(*s, k2, dt / 2), law, torques);
+  const Derivative k4 = derivative(team, advanced(*s, k3, dt), law, torques);
   s->x_c += dt / 6 * (k1.dx + 2 * k2.dx + 2 * k3.dx + k4.dx);
   s->v_c += dt / 6 * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
   s->q.coeffs() += dt / 6 * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
@@ -60,22 +64,42 @@ ReferencePose pose(const ReferenceTeam& team, const ReferenceState& s) {
   return {s.x_c + s.q.normalized() * team.O_from_C, s.q.normalized()};
 }
 
-}  // namespace
-
-std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
-                                                  int steps_per_sample, int samples) {
-  // Eq. (4), evaluated continuously at every RK4 stage.
-  const ForceLaw pd = [&](const ReferenceState& state, const Eigen::Matrix3d& R, std::size_t i) {
+// Eq. (4), evaluated continuously at every RK4 stage.
+ForceLaw pd_law(const ReferenceTeam& team) {
+  return [&team](const ReferenceState& state, const Eigen::Matrix3d& R, std::size_t i) {
     const Vec3 x_i = state.x_c + R * team.r[i];
     const Vec3 v_i = state.v_c + R * state.w.cross(team.r[i]);
     return Vec3(R.transpose() * (-team.kd * v_i - team.kp * (x_i - team.target)));
   };
+}
+
+std::vector<ReferencePose> continuous_path(const ReferenceTeam& team, ReferenceState s, double dt, int steps_per_sample,
+                                           int samples, const TorqueLaw& torques) {
+  const ForceLaw pd = pd_law(team);
   std::vector<ReferencePose> path;
   for (int k = 0; k < samples; ++k) {
     path.push_back(pose(team, s));
-    for (int n = 0; n < steps_per_sample; ++n) rk4_step(team, &s, dt, pd);
+    for (int n = 0; n < steps_per_sample; ++n) rk4_step(team, &s, dt, pd, torques);
   }
   return path;
+}
+
+}  // namespace
+
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
+                                                  int steps_per_sample, int samples) {
+  return continuous_path(team, s, dt, steps_per_sample, samples, {});
+}
+
+std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,
+                                                  int steps_per_sample, int samples, const ReferenceAttitude& a) {
+  const double n = static_cast<double>(team.r.size());
+  const TorqueLaw attitude = [&](const ReferenceState& state, const Eigen::Matrix3d& R) {
+    const Eigen::AngleAxisd error(a.R_des * R.transpose());
+    const Vec3 tau_W = a.kr * error.angle() * error.axis() - a.kw * (R * state.w);
+    return Vec3(R.transpose() * (n * tau_W));
+  };
+  return continuous_path(team, s, dt, steps_per_sample, samples, attitude);
 }
 
 std::vector<ReferencePose> reference_payload_path(const ReferenceTeam& team, ReferenceState s, double dt,

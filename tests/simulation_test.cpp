@@ -113,7 +113,8 @@ struct PathDeviation {
 };
 
 // With `effects`, the reference models the scenario's robot effects too.
-PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::ReferenceEffects>& effects = {}) {
+PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::ReferenceEffects>& effects = {},
+                                 const std::optional<test::ReferenceAttitude>& attitude = {}) {
   const Scenario& s = r.scenario;
   const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   test::ReferenceTeam team{
@@ -133,8 +134,9 @@ PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::Ref
   const double dt = s.simulation.timestep;
   const int stride_steps = 50;
   const int samples = static_cast<int>(r.trajectory.t.back() / (stride_steps * dt)) + 1;
-  const auto path = effects ? test::reference_payload_path(team, start, dt, stride_steps, samples, *effects)
-                            : test::reference_payload_path(team, start, dt, stride_steps, samples);
+  const auto path = effects    ? test::reference_payload_path(team, start, dt, stride_steps, samples, *effects)
+                    : attitude ? test::reference_payload_path(team, start, dt, stride_steps, samples, *attitude)
+                               : test::reference_payload_path(team, start, dt, stride_steps, samples);
   PathDeviation worst;
   for (std::size_t k = 0; k < r.trajectory.frame_count(); ++k) {
     const long long step = std::llround(r.trajectory.t[k] / dt);
@@ -144,6 +146,32 @@ PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::Ref
     worst.angle = std::max(worst.angle, r.trajectory.payload_orientation[k].angularDistance(reference.q));
   }
   return worst;
+}
+
+// pd-attitude on wrench robots: Bullet with the torques applied against
+// the reference integrator with the same torques. The team starts spinning
+// and is turned 1 rad about z on top of it (rotation held from t = 0: the
+// target is at rest, which the integrator models).
+TEST(Simulation, PdAttitudeFollowsAnIndependentIntegrationWithTorques) {
+  json doc = test::box_scenario();
+  doc["payload"]["velocity"] = {0.05, -0.1, 0.02};
+  doc["payload"]["angular_velocity"] = {0.1, -0.05, 0.2};
+  doc["robot"]["actuation"] = "wrench";
+  doc["controller"] = {{"type", "pd-attitude"}, {"kp", 0.5}, {"kd", 5.0}, {"kr", 0.2}, {"kw", 2.0}};
+  doc["target"] = json::parse(R"({"waypoints": [{"time": 0, "position": [-1, 0.5, 2], "rotation": [0, 0, 1]}]})");
+  doc["simulation"] = {{"duration", 60.0}, {"timestep", 0.002}};
+  const TeamRun r = run_json(doc);
+  const Mat3 R_des = rotation_from_rpy(Vec3(0, 0, 1)) * rotation_from_rpy(r.scenario.payload.orientation);
+  const PathDeviation d = max_path_deviation(r, std::nullopt, test::ReferenceAttitude{0.2, 2.0, R_des});
+  // The same bounds as the PD teams (kPathTolerance, kAngleTolerance): the
+  // torques are held over each step like the forces, an O(dt) departure;
+  // measured 0.43 mm and 3.5e-4 rad.
+  EXPECT_LT(d.position, kPathTolerance);
+  EXPECT_LT(d.angle, kAngleTolerance);
+  // The torques matter: without them the integrator's payload parts from
+  // Bullet's by 0.66 rad and 0.12 m (measured).
+  const PathDeviation without = max_path_deviation(r);
+  EXPECT_GT(without.angle, 0.1);
 }
 
 TEST(Simulation, PaperScenariosFollowAnIndependentIntegration) {
