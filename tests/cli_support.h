@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -38,8 +39,11 @@ inline Result cotransport(const std::string& args, const std::string& environmen
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
+    // The process id too: two checkouts' tests running at once on one
+    // machine (or a cli and a campaign test of one name) must not share it.
     dir_ = fs::temp_directory_path() /
-           ("cotransport-cli-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("cotransport-cli-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "-" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
