@@ -1,5 +1,6 @@
 #include "controllers/controller.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "controllers/registry.h"
@@ -12,6 +13,12 @@ double ControllerConfig::gain(std::string_view name) const {
   throw std::out_of_range("controller type \"" + type + "\" has no gain \"" + std::string(name) + "\"");
 }
 
+void require_positive_gain(const char* law, const char* name, double value) {
+  if (!std::isfinite(value) || value <= 0.0)
+    throw std::invalid_argument(std::string(law) + " gain " + name + " must be a finite number > 0, got " +
+                                std::to_string(value));
+}
+
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
   const ControllerType* type = find_controller_type(config.type);
   if (!type)
@@ -22,6 +29,7 @@ std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
 std::string describe(const ControllerConfig& config) {
   std::ostringstream out;
   out << config.type;
+  if (config.type == "plugin") out << " " << config.library;
   if (config.gains.empty()) return out.str();
   out << " (";
   for (std::size_t i = 0; i < config.gains.size(); ++i)

@@ -41,10 +41,19 @@ class Controller {
 struct ControllerConfig {
   std::string type;
   std::vector<std::pair<std::string, double>> gains;
+  // "plugin" only: the shared library as the scenario names it, where it is
+  // (resolved against the scenario's folder), and `params` as compact JSON.
+  std::string library;
+  std::string library_path;
+  std::string params;
 
   // @throws std::out_of_range if the type has no gain of that name.
   double gain(std::string_view name) const;
 };
+
+// @throws std::invalid_argument unless `value` is finite and > 0, naming the
+// law and the gain.
+void require_positive_gain(const char* law, const char* name, double value);
 
 // A fresh, independent controller for one robot.
 // @throws std::invalid_argument for an unknown type or gains out of range.

@@ -7,13 +7,8 @@
 namespace cot::controllers {
 
 PdController::PdController(PdGains gains) : gains_(gains) {
-  auto check = [](const char* name, double value) {
-    if (!std::isfinite(value) || value <= 0.0)
-      throw std::invalid_argument(std::string("PD gain ") + name + " must be a finite number > 0, got " +
-                                  std::to_string(value));
-  };
-  check("kp", gains.kp);
-  check("kd", gains.kd);
+  require_positive_gain("PD", "kp", gains.kp);
+  require_positive_gain("PD", "kd", gains.kd);
 }
 
 Command PdController::compute(const Sensing& s) {

@@ -1,6 +1,9 @@
 #include "controllers/registry.h"
 
+#include "controllers/pd_attitude_controller.h"
 #include "controllers/pd_controller.h"
+#include "controllers/pd_tracking_controller.h"
+#include "controllers/plugin_controller.h"
 
 namespace cot::controllers {
 
@@ -9,6 +12,10 @@ namespace {
 const std::vector<ControllerType>& types() {
   static const std::vector<ControllerType> all = {
       {"pd", {"kp", "kd"}, false, &make_pd_controller},
+      {"pd-tracking", {"kp", "kd"}, false, &make_pd_tracking_controller},
+      {"pd-attitude", {"kp", "kd", "kr", "kw"}, true, &make_pd_attitude_controller},
+      // Its keys are `library` and `params`, not gains (the scenario reader knows them).
+      {"plugin", {}, false, &make_plugin_controller},
   };
   return all;
 }

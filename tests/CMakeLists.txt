@@ -12,6 +12,10 @@ add_executable(core_tests
   robot_effects_test.cpp
   loads_test.cpp
   grasp_test.cpp
+  reference_test.cpp
+  wrench_test.cpp
+  plugin_test.cpp
+  controller_laws_test.cpp
   reference_integrator.cpp
   trajectory_json_test.cpp
   trajectory_reader_test.cpp
@@ -22,17 +26,38 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)
+
+# Plug-ins for the tests (tests/plugins/test_plugin.c): one that misbehaves on
+# request, one built for another ABI, one without the export; and the
+# example my-pd, built in-tree too so the tests can compare it with "pd".
+enable_language(C)
+add_library(test_plugin MODULE plugins/test_plugin.c)
+add_library(test_plugin_abi2 MODULE plugins/test_plugin.c)
+target_compile_definitions(test_plugin_abi2 PRIVATE TEST_PLUGIN_ABI=2)
+add_library(test_plugin_no_export MODULE plugins/test_plugin.c)
+target_compile_definitions(test_plugin_no_export PRIVATE TEST_PLUGIN_NO_EXPORT)
+foreach(plugin test_plugin test_plugin_abi2 test_plugin_no_export)
+  target_include_directories(${plugin} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()
+add_dependencies(core_tests test_plugin test_plugin_abi2 test_plugin_no_export my-pd)
+
 target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>"
+  COTRANSPORT_TEST_PLUGIN_ABI2="$<TARGET_FILE:test_plugin_abi2>"
+  COTRANSPORT_TEST_PLUGIN_NO_EXPORT="$<TARGET_FILE:test_plugin_no_export>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
 add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
-add_dependencies(cli_tests cotransport)
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
+add_dependencies(cli_tests cotransport test_plugin my-pd)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 # Campaigns: the plan reader and trials in-process, the command end to end.
@@ -40,12 +65,25 @@ add_executable(campaign_tests campaign_test.cpp)
 target_link_libraries(campaign_tests PRIVATE cotransport_campaign GTest::gtest_main)
 target_compile_definitions(campaign_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
-add_dependencies(campaign_tests cotransport)
+  COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
+add_dependencies(campaign_tests cotransport my-pd)
 gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)
 add_subdirectory(slurm)
+
+# The example plug-in builds from its own folder with the host's cmake, as
+# docs/controllers.md tells a user to, and runs: the same frames as "pd".
+add_test(NAME example_plugin_builds_and_runs
+  COMMAND ${CMAKE_COMMAND}
+    -DCMAKE_COMMAND_TO_USE=${CMAKE_COMMAND}
+    -DSOURCE=${PROJECT_SOURCE_DIR}/controllers/examples/my-pd
+    -DBUILD=${PROJECT_BINARY_DIR}/example-my-pd
+    -DCOTRANSPORT=$<TARGET_FILE:cotransport>
+    -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/plugins/my-pd-box.json
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/plugins/example_plugin.cmake)
+set_tests_properties(example_plugin_builds_and_runs PROPERTIES LABELS cli TIMEOUT 300)
 
 # Style (label `style`): every tracked *.cpp and *.h as clang-format writes it.
 add_test(NAME clang_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
@@ -58,7 +96,9 @@ add_subdirectory(render)
 add_executable(bench_simulation benchmarks/bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_physics Bullet::Bullet)
-target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(bench_simulation PRIVATE COTRANSPORT_SOURCE_DIR_FOR_BENCH="${PROJECT_SOURCE_DIR}"
+  COTRANSPORT_MY_PD_PLUGIN_FOR_BENCH="$<TARGET_FILE:my-pd>")
+add_dependencies(bench_simulation my-pd)
 
 # Benchmark, not a test: one campaign trial against a bare simulate() of the
 # same scenario; with bench_campaign.sh, trials/s for 1 and 2 jobs.

@@ -100,6 +100,28 @@ TEST_F(CliTest, BadScenarioExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// A plug-in that fails (docs/controllers.md, "Plug-ins"): bad input, exit 2,
+// the message naming the scenario, the library, the robot and the
+// plug-in's own words, and no file written, for a failure in create() (before
+// the run) and in compute() (half way through it).
+TEST_F(CliTest, AFailingPluginExitsTwoNamingLibraryRobotAndMessageAndWritesNothing) {
+  for (const auto& [mode, words] :
+       {std::pair{"create-fails", "asked to fail in create"}, std::pair{"compute-fails", "asked to fail in compute"}}) {
+    SCOPED_TRACE(mode);
+    nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
+    doc["controller"] = {{"type", "plugin"}, {"library", COTRANSPORT_TEST_PLUGIN}, {"params", {{"mode", mode}}}};
+    doc["simulation"]["duration"] = 1.0;
+    const fs::path file = write("plugin.json", doc.dump());
+    const fs::path out = dir_ / "out";
+    const Result r = cotransport("run " + file.string() + " --no-video --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const std::string& part :
+         {file.string(), std::string(COTRANSPORT_TEST_PLUGIN), std::string("robot 0"), std::string(words)})
+      EXPECT_NE(r.output.find(part), std::string::npos) << "'" << part << "' not in: " << r.output;
+    EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << "something was written into " << out;
+  }
+}
+
 // The probe's defect 3: kd = 1e5 on a 2 ms step makes the motion blow up;
 // the run wrote -nan tokens into a file it then could not read back.
 TEST_F(CliTest, ARunThatStopsBeingFiniteExitsTwoAndWritesNothing) {
@@ -124,7 +146,20 @@ TEST_F(CliTest, VerifyPassesTheShippedScenarios) {
   const Result r =
       cotransport("verify " + (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios").string() + "/*.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("verify: all 9 scenarios passed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verify: all 13 scenarios passed"), std::string::npos) << r.output;
+}
+
+// The shipped plug-in scenario names the library the main build makes in
+// build/my-pd/; here it names this build's, wherever that is.
+TEST_F(CliTest, VerifyPassesTheShippedPluginScenario) {
+  nlohmann::json doc = nlohmann::json::parse(
+      std::ifstream(fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios" / "plugin" / "grip-sensing-my-pd.json"));
+  ASSERT_TRUE(doc.contains("expect"));
+  doc["controller"]["library"] = COTRANSPORT_MY_PD_PLUGIN;
+  const Result r = cotransport("verify " + write("grip-sensing-my-pd.json", doc.dump()).string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("verify: all 1 scenarios passed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" none "), std::string::npos) << r.output;  // no theory: no e_o*
 }
 
 TEST_F(CliTest, VerifyFailsOnAWrongExpectation) {

@@ -286,7 +286,7 @@ TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
   double sums[2] = {0, 0}, squares[2] = {0, 0}, cross = 0;
   for (int k = 0; k < updates; ++k) {
     sensor.observe(x, v, Mat3::Identity(), Vec3::Zero());
-    const auto s = sensor.sense(0.0, Vec3::Zero());
+    const auto s = sensor.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     for (int a = 0; a < 3; ++a) {
       const double p = s.position[a] - x[a], q = s.velocity[a] - v[a];
       sums[0] += p, squares[0] += p * p, sums[1] += q, squares[1] += q * q, cross += p * q;
@@ -683,7 +683,8 @@ TEST(RobotEffects, SeedsAreTakenExactlyUpTo64Bits) {
   RobotSensor b(spec, 0, 0);
   a.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
   b.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
-  EXPECT_NE(a.sense(0.0, Vec3::Zero()).position[0], b.sense(0.0, Vec3::Zero()).position[0]);
+  EXPECT_NE(a.sense(0.0, fixed_reference(Vec3::Zero()), nullptr).position[0],
+            b.sense(0.0, fixed_reference(Vec3::Zero()), nullptr).position[0]);
   // And the echo keeps every digit.
   json doc = test::box_scenario();
   doc["robot"]["sensing"] = {{"seed", 9007199254740993ULL}};
@@ -704,9 +705,9 @@ TEST(RobotEffects, TwoRobotsDrawDifferentNoise) {
   const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
   for (int k = 0; k < 100; ++k) {
     for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v, Mat3::Identity(), Vec3::Zero());
-    const auto a = first.sense(0.0, Vec3::Zero());
-    const auto b = second.sense(0.0, Vec3::Zero());
-    const auto c = first_again.sense(0.0, Vec3::Zero());
+    const auto a = first.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
+    const auto b = second.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
+    const auto c = first_again.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     // Exact: one stream gives the same doubles, two streams different ones on every axis.
     for (int axis = 0; axis < 3; ++axis) {
       ASSERT_EQ(a.position[axis], c.position[axis]) << k;

@@ -11,7 +11,7 @@ namespace cot {
 void measure(Trajectory* tr, const SettleRule& rule, std::optional<EffectsSummary> effects, const GripLoads& loads) {
   Summary& s = tr->summary;
   const std::size_t last = tr->frame_count() - 1;
-  s.final_error = tr->payload_position[last] - tr->target;
+  s.final_error = tr->payload_position[last] - tr->reference_at(last);
   s.final_error_norm = s.final_error.norm();
   s.final_orientation = rpy_from_rotation(tr->payload_orientation[last].toRotationMatrix());
   s.settle_rule = rule;

@@ -17,6 +17,8 @@ long long step_count(const SimulationSpec& simulation) {
   return static_cast<long long>(std::ceil(simulation.duration / simulation.timestep * (1.0 - 1e-12)));
 }
 
+ReferenceState Scenario::reference(double t) const { return path ? path->at(t) : fixed_reference(target); }
+
 const char* fault_mode_name(FaultMode mode) { return mode == FaultMode::kOff ? "off" : "stuck"; }
 
 long long Scenario::sensing_delay_steps() const {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/scenario/mass_properties.h"
+#include "app/scenario/reference.h"
 #include "app/scenario/shapes.h"
 #include "controllers/controller.h"
 
@@ -44,7 +45,13 @@ struct SensingSpec {
   double velocity_noise = 0.0;  // σ per axis, m/s
   double delay = 0.0;           // s, a whole number of physics steps
   std::uint64_t seed = 0;
+  // The robot reads its own gripper's F_i, M_i (docs/controllers.md).
+  bool grip = false;
 };
+
+// What a robot's actuators make (docs/controllers.md): thrust only (the
+// paper), or thrust and a torque about its centre.
+enum class Actuation { kForce, kWrench };
 
 enum class FaultMode { kOff, kStuck };
 // "off" or "stuck", as scenario and trajectory files write it.
@@ -86,16 +93,23 @@ struct Scenario {
   double robot_size = 0.0;
   RobotInertia robot_inertia;
   std::optional<Vec3> thrust_limit;  // N along the robot's own x, y, z
+  Actuation actuation = Actuation::kForce;
+  std::optional<Vec3> torque_limit;  // N·m about the robot's own x, y, z; only with kWrench
   std::optional<SensingSpec> sensing;
   std::vector<RobotSpec> robots;
   controllers::ControllerConfig controller;
   std::optional<double> control_rate;  // Hz; absent: every physics step
   std::vector<FaultSpec> faults;
+  // The fixed target, or with waypoints the last one's position (where the
+  // team comes to rest and the theory's e_o* is measured from).
   Vec3 target = Vec3::Zero();
+  std::optional<ReferencePath> path;  // `target` as waypoints
   SimulationSpec simulation;
   std::optional<ExpectSpec> expect;
 
   std::vector<Vec3> robot_positions() const;
+  // r(t): the path's, or the fixed target at rest.
+  ReferenceState reference(double t) const;
   // Physics steps from one control update to the next: 1/control_rate in
   // steps (the loader has checked it is a whole number), 1 without a rate.
   long long control_period_steps() const;

@@ -71,11 +71,23 @@ class Loader {
     }
 
     const JsonNode robot = root.at("robot");
-    robot.expect_object({"mass", "size", "inertia", "thrust_limit", "sensing"});
+    robot.expect_object({"mass", "size", "inertia", "thrust_limit", "actuation", "torque_limit", "sensing"});
     s.robot_mass = robot.at("mass").number_in(kMinMass, kMaxMass);
     s.robot_size = robot.at("size").number_in(kMinLength, kMaxLength);
     if (auto inertia = robot.find("inertia")) s.robot_inertia = parse_robot_inertia(*inertia);
     if (auto limit = robot.find("thrust_limit")) s.thrust_limit = limit->positive_vec3_at_most(kMaxThrust);
+    if (auto actuation = robot.find("actuation")) {
+      const std::string a = actuation->string();
+      if (a == "wrench")
+        s.actuation = Actuation::kWrench;
+      else if (a != "force")
+        actuation->fail("must be \"force\" or \"wrench\"");
+    }
+    if (auto limit = robot.find("torque_limit")) {
+      if (s.actuation != Actuation::kWrench)
+        limit->fail("needs robot.actuation \"wrench\": a robot that only pushes makes no torque to limit");
+      s.torque_limit = limit->positive_vec3();
+    }
 
     const JsonNode robots = root.at("robots");
     if (robots.array_size() == 0) robots.fail("must list at least one robot");
@@ -91,9 +103,9 @@ class Loader {
 
     s.payload = parse_payload(root.at("payload"));
     const JsonNode controller = root.at("controller");
-    s.controller = parse_controller(controller);
-    s.target = root.at("target").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+    s.controller = parse_controller(controller, s.actuation);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
+    parse_target(root.at("target"), &s);
     // Rates and delays are checked against the timestep, so after it.
     if (auto rate = controller.find("rate")) {
       s.control_rate = rate->positive();
@@ -260,7 +272,7 @@ class Loader {
     return I;
   }
 
-  static controllers::ControllerConfig parse_controller(const JsonNode& node) {
+  controllers::ControllerConfig parse_controller(const JsonNode& node, Actuation actuation) const {
     if (!node.value().is_object()) node.fail("must be an object");
     const JsonNode type_node = node.at("type");
     const controllers::ControllerType* type = controllers::find_controller_type(type_node.string());
@@ -268,11 +280,63 @@ class Loader {
     std::vector<std::string> keys = {"type"};
     keys.insert(keys.end(), type->gains.begin(), type->gains.end());
     keys.emplace_back("rate");
+    if (type->name == "plugin") keys.insert(keys.end(), {"library", "params"});
     node.expect_object(keys);
-    controllers::ControllerConfig config{std::string(type->name), {}};
+    controllers::ControllerConfig config;
+    config.type = std::string(type->name);
     for (std::string_view gain : type->gains)
       config.gains.emplace_back(gain, node.at(std::string(gain).c_str()).positive_at_most(kMaxGain));
+    if (type->needs_wrench && actuation != Actuation::kWrench)
+      type_node.fail("needs robot.actuation \"wrench\": the law returns torques, and these robots only push");
+    if (config.type == "plugin") {
+      const JsonNode library = node.at("library");
+      config.library = library.string();
+      if (config.library.empty()) library.fail("must name a shared library");
+      config.library_path = (source_.parent_path() / config.library).string();
+      const JsonNode params = node.at("params");
+      if (!params.value().is_object()) params.fail("must be an object");
+      // Keys sorted, no spaces: what the plug-in's create() receives.
+      config.params = params.value().dump();
+    }
     return config;
+  }
+
+  // `[x, y, z]`, or `{"waypoints": [...], "interpolation": ...}`: then
+  // `target` is the last waypoint's position.
+  static void parse_target(const JsonNode& node, Scenario* s) {
+    if (node.value().is_array()) {
+      s->target = node.vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+      return;
+    }
+    if (!node.value().is_object())
+      node.fail("must be [x, y, z] or {\"waypoints\": [...], \"interpolation\": \"linear\" or \"step\"}");
+    node.expect_object({"waypoints", "interpolation"});
+    Interpolation interpolation = Interpolation::kLinear;
+    if (auto kind = node.find("interpolation")) {
+      const std::string k = kind->string();
+      if (k == "step")
+        interpolation = Interpolation::kStep;
+      else if (k != "linear")
+        kind->fail("must be \"linear\" or \"step\"");
+    }
+    const JsonNode list = node.at("waypoints");
+    if (list.array_size() == 0) list.fail("must list at least one waypoint");
+    std::vector<Waypoint> waypoints;
+    for (std::size_t i = 0; i < list.array_size(); ++i) {
+      const JsonNode w = list.element(i);
+      w.expect_object({"time", "position", "rotation"});
+      Waypoint waypoint;
+      const JsonNode time = w.at("time");
+      waypoint.time = time.number_in(0.0, kMaxDuration);
+      if (!waypoints.empty() && !(waypoint.time > waypoints.back().time))
+        time.fail("must be later than the previous waypoint's time (" + json(waypoints.back().time).dump() +
+                  "): waypoint times increase strictly");
+      waypoint.position = w.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+      if (auto rotation = w.find("rotation")) waypoint.rotation = rotation->vec3_in(-kMaxAngle, kMaxAngle);
+      waypoints.push_back(waypoint);
+    }
+    s->target = waypoints.back().position;
+    s->path = ReferencePath(std::move(waypoints), interpolation);
   }
 
   static RobotInertia parse_robot_inertia(const JsonNode& node) {
@@ -312,7 +376,7 @@ class Loader {
   }
 
   static SensingSpec parse_sensing(const JsonNode& node, const SimulationSpec& simulation) {
-    node.expect_object({"position_noise", "velocity_noise", "delay", "seed"});
+    node.expect_object({"position_noise", "velocity_noise", "delay", "seed", "grip"});
     SensingSpec s;
     if (auto sigma = node.find("position_noise")) s.position_noise = sigma->number_in(0.0, kMaxPositionNoise);
     if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->number_in(0.0, kMaxVelocityNoise);
@@ -321,6 +385,7 @@ class Loader {
       whole_steps(*delay, s.delay, simulation, 0, "it");
     }
     if (auto seed = node.find("seed")) s.seed = seed->unsigned_integer();
+    if (auto grip = node.find("grip")) s.grip = grip->boolean();
     return s;
   }
 
@@ -430,6 +495,17 @@ ordered_json shape_to_json(const Shape& shape) {
   return std::visit(Visitor{}, shape);
 }
 
+ordered_json target_to_json(const Scenario& s) {
+  if (!s.path) return vec_json(s.target);
+  ordered_json waypoints = ordered_json::array();
+  for (const auto& w : s.path->waypoints()) {
+    ordered_json waypoint = {{"time", w.time}, {"position", vec_json(w.position)}};
+    if (w.rotation) waypoint["rotation"] = vec_json(*w.rotation);
+    waypoints.push_back(waypoint);
+  }
+  return {{"waypoints", waypoints}, {"interpolation", interpolation_name(s.path->interpolation())}};
+}
+
 }  // namespace
 
 Scenario parse_scenario(const json& document, const std::filesystem::path& source) {
@@ -470,13 +546,19 @@ ordered_json scenario_to_json(const Scenario& s) {
       break;
   }
   if (s.thrust_limit) robot["thrust_limit"] = vec_json(*s.thrust_limit);
-  if (s.sensing)
+  if (s.actuation == Actuation::kWrench) robot["actuation"] = "wrench";
+  if (s.torque_limit) robot["torque_limit"] = vec_json(*s.torque_limit);
+  if (s.sensing) {
     robot["sensing"] = {{"position_noise", s.sensing->position_noise},
                         {"velocity_noise", s.sensing->velocity_noise},
                         {"delay", s.sensing->delay},
                         {"seed", s.sensing->seed}};
+    if (s.sensing->grip) robot["sensing"]["grip"] = true;
+  }
   ordered_json controller = {{"type", s.controller.type}};
   for (const auto& [gain, value] : s.controller.gains) controller[gain] = value;
+  if (s.controller.type == "plugin")
+    controller.update({{"library", s.controller.library}, {"params", ordered_json::parse(s.controller.params)}});
   if (s.control_rate) controller["rate"] = *s.control_rate;
   ordered_json out = {{"format", kScenarioFormat},
                       {"name", s.name},
@@ -485,7 +567,7 @@ ordered_json scenario_to_json(const Scenario& s) {
                       {"robot", robot},
                       {"robots", robots},
                       {"controller", controller},
-                      {"target", vec_json(s.target)},
+                      {"target", target_to_json(s)},
                       {"simulation",
                        {{"duration", s.simulation.duration},
                         {"timestep", s.simulation.timestep},

@@ -35,7 +35,7 @@ void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Mat3
   }
 }
 
-controllers::Sensing RobotSensor::sense(double time, const Vec3& target) {
+controllers::Sensing RobotSensor::sense(double time, const ReferenceState& reference, const GripReading* grip) {
   // The ring holds the last delay + 1 states; once full, the oldest (the
   // state from `delay` ago) is the slot written next. Before t = delay it
   // has not wrapped, and slot 0 still holds the initial state.
@@ -49,8 +49,15 @@ controllers::Sensing RobotSensor::sense(double time, const Vec3& target) {
   put(Eigen::Quaterniond(s.R_WB).normalized(), sensing.orientation);
   put(s.omega, sensing.angular_velocity);
   put(*initial_attitude_, sensing.initial_orientation);
-  put(target, sensing.target_position);
-  put(Eigen::Quaterniond::Identity(), sensing.target_rotation);
+  put(reference.position, sensing.target_position);
+  put(reference.velocity, sensing.target_velocity);
+  put(reference.rotation, sensing.target_rotation);
+  put(reference.angular_velocity, sensing.target_angular_velocity);
+  if (grip) {
+    sensing.has_grip = 1;
+    put(grip->force_B, sensing.grip_force);
+    put(grip->moment_B, sensing.grip_torque);
+  }
   return sensing;
 }
 

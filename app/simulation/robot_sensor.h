@@ -16,6 +16,13 @@
 
 namespace cot {
 
+// What robot i's gripper measures: F_i and M_i over the last completed
+// physics step, in the robot's own frame.
+struct GripReading {
+  Vec3 force_B = Vec3::Zero();
+  Vec3 moment_B = Vec3::Zero();
+};
+
 class RobotSensor {
  public:
   // `delay_steps`: the delay as a whole number of physics steps.
@@ -26,7 +33,9 @@ class RobotSensor {
   void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega);
   // At a control update, after this step's observe(): what the controller
   // gets, with a fixed `target` as the reference (at rest, no rotation).
-  controllers::Sensing sense(double time, const Vec3& target);
+  // The reference r(t) as every robot gets it, and with `grip` the robot's
+  // own grip sensor (F_i, M_i in its frame).
+  controllers::Sensing sense(double time, const ReferenceState& reference, const GripReading* grip);
 
  private:
   struct Sample {

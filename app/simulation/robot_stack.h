@@ -33,11 +33,19 @@ class RobotStack {
   void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Vec3& omega) {
     sensor_.observe(position, velocity, turned_ ? Mat3(R_WP * R_PB_) : R_WP, omega);
   }
-  // A control update at `time`, with the payload's attitude R_WP now.
-  void control(double time, const Vec3& target, const Mat3& R_WP);
+  // A control update at `time`, with the reference r(t), the payload's
+  // attitude R_WP now and, for a robot with `sensing.grip`, its gripper's
+  // reading (null otherwise).
+  // @throws ControllerError when the controller fails, or returns a torque
+  // for a robot with `actuation: "force"`.
+  void control(double time, const ReferenceState& reference, const Mat3& R_WP, const GripReading* grip);
   // The world force for the step of length `dt` that starts now (dt = 0 for
   // the last frame, which no step follows).
   Vec3 step_force(const Mat3& R_WP, double dt);
+  // The world torque for that step (zero for thrust-only robots).
+  Vec3 step_torque(const Mat3& R_WP) { return actuator_.step_torque(attitude(R_WP)); }
+  // R_WB now, from the payload's attitude.
+  Mat3 attitude(const Mat3& R_WP) const { return turned_ ? Mat3(R_WP * R_PB_) : R_WP; }
 
   const Vec3& commanded_W() const { return commanded_W_; }
   const RobotActuator& actuator() const { return actuator_; }
@@ -47,6 +55,7 @@ class RobotStack {
   // Most robots are not turned: their R_WB is R_WP, without the 27
   // multiplications of R_WP·I.
   bool turned_;
+  bool wrench_;
   bool keep_record_;
   Mat3 R_PB_;
   RobotSensor sensor_;

@@ -171,7 +171,7 @@ std::vector<double> lyapunov_series(const Trajectory& tr, const TeamModel& model
     std::size_t count = 0;
     for (std::size_t i = 0; i < tr.robot_count(); ++i) {
       if (!active_at(tr, k, i)) continue;
-      offsets += tr.robot_positions[k][i] - tr.target;
+      offsets += tr.robot_positions[k][i] - tr.reference_at(k);
       ++count;
     }
     if (count == 0) {
@@ -186,9 +186,17 @@ std::vector<double> lyapunov_series(const Trajectory& tr, const TeamModel& model
   return V;
 }
 
+// The PD law's theory. `torques_damp_rotation`: the law adds pd-attitude's
+// torques, which stiffen and damp every rotation, so neither a team on one
+// line nor the PD loop's linearized decay times say anything about it; its
+// equilibrium and loads are the PD law's (docs/controllers.md).
 class PdTheory final : public LawTheory {
  public:
+  explicit PdTheory(bool torques_damp_rotation) : torques_damp_rotation_(torques_damp_rotation) {}
   void predict(const TeamModel& model, Trajectory* trajectory) const override;
+
+ private:
+  bool torques_damp_rotation_;
 };
 
 void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
@@ -214,11 +222,12 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
   const bool noisy = judged_noisy(s);
   if (s.effects) s.effects->prediction = prediction_text(*tr, active, stuck, noisy);
 
-  s.warnings = team_warnings(active_P.empty() ? g.robot_positions : active_P);
+  s.warnings = torques_damp_rotation_ ? std::vector<std::string>{}
+                                      : team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
   const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, kp);
   for (const auto& b : binding) s.warnings.push_back(thrust_limit_warning(b, g));
-  if (active.size() >= 2 && !degenerate) {
+  if (active.size() >= 2 && !degenerate && !torques_damp_rotation_) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
     const DecayTimes decay = slowest_decay(from_C, q.toRotationMatrix(), model.mass, model.inertia, kp, kd);
@@ -248,7 +257,12 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
 }  // namespace
 
 const LawTheory& pd_theory() {
-  static const PdTheory theory;
+  static const PdTheory theory(false);
+  return theory;
+}
+
+const LawTheory& pd_attitude_theory() {
+  static const PdTheory theory(true);
   return theory;
 }
 

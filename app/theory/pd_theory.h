@@ -12,8 +12,11 @@ namespace cot {
 
 using Mat3 = Eigen::Matrix3d;
 
-// The `pd` law's theory, as theory_for("pd") gives it.
+// The `pd` law's theory, as theory_for("pd") (and "pd-tracking") gives it.
 const LawTheory& pd_theory();
+// pd-attitude's: the PD law's equilibrium R* = ΔR_d·R_WP(0) and loads,
+// without the warnings about undamped rotations and the PD loop's decay.
+const LawTheory& pd_attitude_theory();
 
 // Eq. (23): e_o* = −(1/N)·R*·ρ_o.
 Vec3 predicted_error(const Eigen::Quaterniond& final_orientation, const Vec3& rho_o, std::size_t robot_count);
