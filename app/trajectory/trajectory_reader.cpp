@@ -597,9 +597,8 @@ class FrameStream : public ArrayStream {
  private:
   // kIfPresent columns are read where they appear, and checked only then.
   bool expected(const FrameColumn& column) const {
-    const bool rotation =
-        tr_.reference && std::any_of(tr_.reference->waypoints.begin(), tr_.reference->waypoints.end(),
-                                     [](const Waypoint& w) { return w.rotation.has_value(); });
+    const bool rotation = tr_.reference && std::any_of(tr_.reference->waypoints.begin(), tr_.reference->waypoints.end(),
+                                                       [](const Waypoint& w) { return w.rotation.has_value(); });
     return !(column.written == Written::kWithEffects && !tr_.summary.effects) &&
            !(column.written == Written::kWithLoads && !tr_.summary.loads) &&
            !(column.written == Written::kWithReference && !tr_.reference) &&
