@@ -25,7 +25,7 @@ target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
-add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_export_test.cpp docs_examples_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

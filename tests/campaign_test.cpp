@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "app/campaign/plan.h"
+#include "app/campaign/results.h"
 #include "app/campaign/summary.h"
 #include "app/campaign/trial.h"
 #include "app/common/csv.h"
@@ -157,15 +158,23 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "payload.orientation.0,payload.orientation.1,payload.orientation.2,controller.kd,"
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
-            "noise_error_mean_norm,max_peak_grip_force,peak_internal_force");
+            "clipped_share_x,clipped_share_y,clipped_share_z,noise_error_mean_norm,noise_error_std,"
+            "max_peak_grip_force,peak_internal_force,warnings");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
-  // Every trial records its grip loads: the last two figures are filled in.
+  // Every trial records its grip loads: their two figures are filled in.
   const std::size_t row_start = results.find('\n') + 1;
-  const std::string first_row = results.substr(row_start, results.find('\n', row_start) - row_start);
-  const std::size_t last_comma = first_row.rfind(',');
-  const std::size_t second_last_comma = first_row.rfind(',', last_comma - 1);
-  EXPECT_GT(std::stod(first_row.substr(second_last_comma + 1)), 0.0) << first_row;
-  EXPECT_GT(std::stod(first_row.substr(last_comma + 1)), 0.0) << first_row;
+  const std::vector<std::string> header = cot::split_csv_record(results.substr(0, row_start - 1));
+  const std::vector<std::string> first_row =
+      cot::split_csv_record(results.substr(row_start, results.find('\n', row_start) - row_start));
+  ASSERT_EQ(first_row.size(), header.size());
+  const auto field = [&](const std::string& name) {
+    return first_row[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin())];
+  };
+  EXPECT_GT(std::stod(field("max_peak_grip_force")), 0.0);
+  EXPECT_GT(std::stod(field("peak_internal_force")), 0.0);
+  // Two seconds are too short to settle, and the row says so.
+  EXPECT_EQ(field("settled"), "0");
+  EXPECT_EQ(field("warnings"), "not_settled");
 
   const json summary = json::parse(read_file(dir_ / "one" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
@@ -177,6 +186,62 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   EXPECT_TRUE(fs::exists(dir_ / "one" / kept["trajectory"].get<std::string>()));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / "viewer.html"));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / (kept["name"].get<std::string>() + ".packed.json")));
+}
+
+// A trial's row says why it may be off (its warning codes, not_settled) and
+// carries the summary's per-axis clipped shares and σ of |e_o|: a settled run
+// under a limit that never binds, a limit that binds, and each with sensing noise.
+TEST_F(CampaignTest, RowsSayWhyATrialDidNotSettleAndHowItsThrustClipped) {
+  json scenario = short_box_scenario();
+  scenario["simulation"]["duration"] = 80.0;  // the paper's box settles in about 50 s
+  scenario["robot"]["sensing"] = {{"position_noise", 0.0}, {"velocity_noise", 0.0}, {"seed", 1}};
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 1;
+  plan["grid"] = nlohmann::ordered_json::parse(
+      R"({"robot.thrust_limit": [[10, 10, 10], [0.1, 0.1, 0.1]], "robot.sensing.position_noise": [0, 0.001]})");
+  plan.erase("random");
+  plan.erase("keep");
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const cot::campaign::TrialMaker maker(loaded);
+  const std::vector<std::string> columns = cot::campaign::result_columns(loaded);
+  for (std::size_t cell = 0; cell < 4; ++cell) {
+    SCOPED_TRACE("cell " + std::to_string(cell));
+    const cot::campaign::TrialRun run = maker.run(cell, 0);
+    const std::vector<std::string> row = cot::split_csv_record(run.row.substr(0, run.row.size() - 1));
+    ASSERT_EQ(row.size(), columns.size());
+    const auto field = [&](const std::string& name) {
+      return row[static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin())];
+    };
+    const cot::Summary& s = run.trajectory.summary;
+    const bool binding = cell >= 2, noisy = cell % 2 == 1;
+    ASSERT_TRUE(s.effects);
+    // The codes, in the summary's order, then not_settled exactly when the run did not settle.
+    std::string expected;
+    for (const auto& code : s.warning_codes) expected += (expected.empty() ? "" : ";") + code;
+    if (!s.settled) expected += std::string(expected.empty() ? "" : ";") + "not_settled";
+    EXPECT_EQ(field("warnings"), expected);
+    EXPECT_EQ(field("settled") == "0", !field("warnings").empty());
+    if (binding) {
+      // Each robot must hold more than 0.1 N at the equilibrium along some axis: one code per robot and axis.
+      ASSERT_FALSE(s.warning_codes.empty());
+      EXPECT_EQ(s.warning_codes.size(), s.warnings.size());
+      for (const auto& code : s.warning_codes) EXPECT_EQ(code, "thrust_limit_binding");
+      EXPECT_NE(field("warnings").find("thrust_limit_binding"), std::string::npos);
+    } else if (!noisy) {
+      EXPECT_TRUE(s.settled);  // the quiet team under a limit that never binds settles, and is not warned
+      EXPECT_EQ(field("warnings"), "");
+    }
+    // The per-axis shares as the summary has them: 0 where 10 N never binds, some where 0.1 N does.
+    ASSERT_TRUE(s.effects->axis_clipped_share);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(field(std::string("clipped_share_") + char('x' + a)),
+                cot::csv_number((*s.effects->axis_clipped_share)[a]));
+    EXPECT_EQ(s.effects->axis_clipped_share->maxCoeff() > 0.0, binding);
+    // σ of |e_o| only with noise.
+    EXPECT_EQ(field("noise_error_std").empty(), !noisy);
+    if (noisy) EXPECT_EQ(field("noise_error_std"), cot::csv_number(s.effects->noise->error_norm_std));
+  }
 }
 
 // The theory column of a cell is mean |ρ_o|/N over the cell's placements. An

@@ -268,6 +268,48 @@ TEST_F(CliTrajectoryTest, RenderAndSiteReadTrajectoriesAlike) {
   }
 }
 
+// The thrust table has limit and clipped columns only where a thrust limit
+// is in force: without one, nothing is clipped and "0.0 %" said nothing.
+TEST_F(CliTest, RunPrintsClippedColumnsOnlyWithAThrustLimit) {
+  const Result fault = cotransport("run " + scenario("astrobee-3-box-6-fault") + " --no-video --out " + dir_.string());
+  ASSERT_EQ(fault.exit_code, 0) << fault.output;
+  ASSERT_NE(fault.output.find("  thrust          robot  peak |f|"), std::string::npos) << fault.output;
+  EXPECT_EQ(fault.output.find("clipped"), std::string::npos) << fault.output;
+  EXPECT_EQ(fault.output.find(" %"), std::string::npos) << fault.output;
+  const Result limited =
+      cotransport("run " + scenario("astrobee-2-box-4-noise-delay") + " --no-video --out " + dir_.string());
+  ASSERT_EQ(limited.exit_code, 0) << limited.output;
+  EXPECT_NE(limited.output.find("limit x, y, z (N)         clipped  impulse (N s)"), std::string::npos)
+      << limited.output;
+  EXPECT_NE(limited.output.find("clipped per axis (largest over robots): x "), std::string::npos) << limited.output;
+  // With sensing noise, σ of |e_o| over the final window too.
+  EXPECT_NE(limited.output.find("sd |e_o| = "), std::string::npos) << limited.output;
+}
+
+// A file the site leaves out is warned about once per command, not once per
+// run that updates the site, and not at all with --quiet.
+TEST_F(CliTest, SiteWarningsAreNotRepeatedAndQuietSilencesThem) {
+  write("broken.trajectory.json", "{\"format\": \"cotransport.trajectory/1\"}");
+  const std::string runs = "run " + scenario("paper-2-box-4-asymmetric") + " " + scenario("paper-3-box-6-asymmetric") +
+                           " --no-video --out " + dir_.string();
+  const auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  const Result loud = cotransport(runs);
+  ASSERT_EQ(loud.exit_code, 0) << loud.output;
+  EXPECT_EQ(count(loud.output, "warning: site: left out "), 1u) << loud.output;
+  const Result quiet = cotransport(runs + " --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(count(quiet.output, "warning: site: left out "), 0u) << quiet.output;
+  EXPECT_NE(quiet.output.find("site: 2 runs listed"), std::string::npos) << quiet.output;
+  // render, too: two runs rendered into the folder, one warning.
+  const Result render = cotransport("render " + (dir_ / "paper-2-box-4-asymmetric.trajectory.json").string() + " " +
+                                    (dir_ / "paper-3-box-6-asymmetric.trajectory.json").string() + " --no-video");
+  EXPECT_EQ(count(render.output, "warning: site: left out "), 1u) << render.output;
+}
+
 TEST_F(CliTest, SiteOfNoFolderExitsTwoAndWritesNothing) {
   const fs::path file = write("file", "not a folder");
   const Result r = cotransport("site " + file.string());

@@ -222,6 +222,56 @@ TEST(RobotEffects, AppliedThrustNeverExceedsTheLimitInTheRobotsFrame) {
   EXPECT_TRUE(clipped);  // the limit did bind, or this test proves nothing
 }
 
+// Per axis of each robot's frame, the share of its updates that the limit
+// clipped on that axis, recounted from what each controller asked for: with a
+// control update and a frame at every step, each update's command is in the
+// frames. The recount takes a command within 1e-9 of the limit as either
+// side (the frame's attitude is the step's, through a quaternion: a few ulps).
+TEST(RobotEffects, PerAxisClippedSharesAreTheLargestOverTheRobotsOfEachAxis) {
+  json doc = clipped_box();
+  doc["controller"].erase("rate");  // an update every step
+  const EffectsRun r = run(doc);
+  const Vec3 limit(0.849, 0.406, 0.486);
+  const std::size_t updates = r.trajectory.frame_count();
+  ASSERT_EQ(updates, static_cast<std::size_t>(r.trajectory.summary.steps + 1));
+  Vec3 surely = Vec3::Zero(), possibly = Vec3::Zero();  // largest shares over the robots
+  for (std::size_t i = 0; i < r.trajectory.robot_count(); ++i) {
+    Vec3 above = Vec3::Zero(), near = Vec3::Zero();
+    for (std::size_t k = 0; k < updates; ++k) {
+      const Vec3 asked_B = in_robot_frame(r, k, i, r.trajectory.robot_commanded_forces[k][i]).cwiseAbs();
+      for (int a = 0; a < 3; ++a) {
+        if (asked_B[a] > limit[a] * (1.0 + 1e-9)) above[a] += 1.0;
+        if (asked_B[a] > limit[a] * (1.0 - 1e-9)) near[a] += 1.0;
+      }
+    }
+    surely = surely.cwiseMax(above / static_cast<double>(updates));
+    possibly = possibly.cwiseMax(near / static_cast<double>(updates));
+  }
+  const auto& effects = *r.trajectory.summary.effects;
+  ASSERT_TRUE(effects.axis_clipped_share);
+  const Vec3& shares = *effects.axis_clipped_share;
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GE(shares[a], surely[a]) << "axis " << a;
+    EXPECT_LE(shares[a], possibly[a]) << "axis " << a;
+  }
+  // The axes differ (or the test could not tell one from another), and none
+  // clips more often than the robot's updates clip on any axis.
+  EXPECT_GT(shares.maxCoeff(), 0.0);
+  EXPECT_NE(shares.maxCoeff(), shares.minCoeff());
+  double any_axis = 0.0;
+  for (const auto& robot : effects.robots) any_axis = std::max(any_axis, robot.clipped_share);
+  EXPECT_LE(shares.maxCoeff(), any_axis);
+  // Written and read back as the summary's clipped_share_x, _y, _z.
+  const std::string text = r.text();
+  EXPECT_NE(text.find("\"clipped_share_y\": "), std::string::npos);
+  // No limit: in force are other effects, and nothing is clipped.
+  json unlimited = clipped_box();
+  unlimited["robot"].erase("thrust_limit");
+  const EffectsRun free = run(unlimited);
+  ASSERT_TRUE(free.trajectory.summary.effects->axis_clipped_share);
+  EXPECT_EQ(*free.trajectory.summary.effects->axis_clipped_share, Vec3::Zero());
+}
+
 TEST(RobotEffects, ThrustIsHeldInTheRobotsFrameAndTheControllerRunsOncePerPeriod) {
   const RecordedRun rec = run_recorded(clipped_box());
   const EffectsRun& r = rec.run;
@@ -441,6 +491,7 @@ TEST(RobotEffects, NearlyCollinearTeamIsWarnedAsWeaklyDamped) {
   // about that line through a lever of 1 mm: J_x/(kd·Σ d²) ≈ 2 kg·m² / (5 · 1e-6 m²), days.
   EXPECT_NE(warnings[0].find("slow to settle: the team's slowest rotation mode"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find(" days "), std::string::npos) << warnings[0];
+  EXPECT_EQ(r.trajectory.summary.warning_codes, std::vector<std::string>{"slow_to_settle"});
   EXPECT_FALSE(r.trajectory.summary.settled);
   // A well-spread team over the same run is not warned about.
   EXPECT_TRUE(run(moving_box()).trajectory.summary.warnings.empty());
@@ -455,6 +506,10 @@ TEST(RobotEffects, BindingThrustLimitIsWarned) {
   // Robot 0 sits 0.77 m along x from the centroid: it must hold kp·0.77 = 0.38 N.
   EXPECT_NE(warnings[0].find("robot 0 must hold 0.3"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("along its own x axis"), std::string::npos) << warnings[0];
+  EXPECT_EQ(r.trajectory.summary.warning_codes, std::vector<std::string>(warnings.size(), "thrust_limit_binding"));
+  // The codes go into the file beside the texts, one each; a run without warnings writes none.
+  EXPECT_NE(r.text().find("\"warning_codes\": [\"thrust_limit_binding\""), std::string::npos);
+  EXPECT_EQ(run(moving_box()).text().find("warning_codes"), std::string::npos);
   for (const auto& w : run(clipped_box()).trajectory.summary.warnings)  // Astrobee limits hold this team
     EXPECT_EQ(w.find("must hold"), std::string::npos) << w;
 }
@@ -485,6 +540,24 @@ TEST(RobotEffects, NoisySettlingNeverCallsADriftSettled) {
   EXPECT_EQ(stats.window_start, 75.0);  // the last quarter of 100 s
   EXPECT_LT(stats.error_mean_norm, 1e-4);
   EXPECT_NEAR(stats.error_std.x(), 1e-4 / std::sqrt(2.0), 2e-5);
+  {
+    // σ of |e_o| over the window, recounted: the frames from t = 75 s on, with n − 1.
+    const Trajectory tr = noisy_rest([](double) { return Vec3(0.01, 0, 0); });
+    NoiseStatistics offset;
+    assess_noisy_settling(tr, rule, &offset);
+    std::vector<double> norms;
+    for (std::size_t k = 0; k < tr.frame_count(); ++k)
+      if (tr.t[k] >= 75.0) norms.push_back((tr.payload_position[k] - tr.target).norm());
+    double mean = 0.0, squares = 0.0;
+    for (const double n : norms) mean += n / static_cast<double>(norms.size());
+    for (const double n : norms) squares += (n - mean) * (n - mean);
+    const double sigma = std::sqrt(squares / static_cast<double>(norms.size() - 1));
+    ASSERT_TRUE(offset.error_norm_std);
+    // Sums of 101 terms in another order: within 1e-12 of σ (about 7e-5 m here).
+    EXPECT_NEAR(*offset.error_norm_std, sigma, 1e-12 * sigma + 1e-18);
+    // At 1 cm from the target |e_o| wiggles with e_o's x: σ of |e_o| is about σ_x, not |σ|.
+    EXPECT_NEAR(*offset.error_norm_std, offset.error_std.x(), 2e-6);
+  }
   // 0.1 mm/s of drift moves the halves' means 1.25 mm apart: above the 1 mm band.
   EXPECT_FALSE(assess_noisy_settling(noisy_rest([](double t) { return Vec3(1e-4 * t, 0, 0); }), rule, &stats).settled);
   // Still spinning at 0.02 rad/s.

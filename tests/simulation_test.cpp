@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <regex>
+
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "app/trajectory/regression.h"
@@ -265,6 +268,31 @@ TEST(Simulation, FramesAreScheduledByStepCount) {
   EXPECT_DOUBLE_EQ(r.trajectory.t.back(), 1.01);
 }
 
+// Times are frame times: step·dt rounded as the file's t column rounds it
+// (9 decimals), so that the settling time, the peaks' times and the frames
+// read 56.3, never 56.300000000000004, in the trajectory and everything made
+// from the run in memory (summary.json, results.csv).
+TEST(Simulation, FrameTimesAndTheTimesTakenFromThemAreWrittenAsFrameTimes) {
+  const TeamRun r = run_file(test::scenarios_dir() / "paper-2-box-4-asymmetric.json");
+  const Trajectory& tr = r.trajectory;
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) ASSERT_EQ(tr.t[k], time_as_written(tr.t[k])) << "frame " << k;
+  ASSERT_TRUE(tr.summary.settling_time);
+  EXPECT_NE(std::find(tr.t.begin(), tr.t.end(), *tr.summary.settling_time), tr.t.end());
+  // In the file every time of the summary has at most 9 decimals, and no exponent.
+  const std::string header = trajectory_header_json(tr, r.scenario, r.mass).dump();
+  const std::regex time_key(R"re("(settling_time|final_time|[a-z_]+_time|acted_at)":(-?[0-9.eE+-]+))re");
+  int times = 0;
+  for (auto it = std::sregex_iterator(header.begin(), header.end(), time_key); it != std::sregex_iterator(); ++it) {
+    const std::string value = (*it)[2];
+    EXPECT_TRUE(std::regex_match(value, std::regex(R"(-?[0-9]+(\.[0-9]{1,9})?)"))) << (*it)[0];
+    ++times;
+  }
+  EXPECT_GE(times, 4);  // settling, final, and the peaks' times
+  // Step 28150 of 2 ms is 56.300000000000004 as step·dt: 56.3 as a frame time.
+  EXPECT_NE(28150 * 0.002, 56.3);
+  EXPECT_EQ(time_as_written(28150 * 0.002), 56.3);
+}
+
 TEST(Simulation, InitialStateIsTheScenarios) {
   json doc = hand_made({{"type", "box"}, {"size", {1.0, 0.6, 0.5}}},
                        {{{"position", {0.7, 0.1, 0.0}}}, {{"position", {-0.5, 0.5, 0.2}}}});
@@ -288,6 +316,7 @@ TEST(Simulation, DegenerateTeamsAreWarnedAboutAndMayNotSettle) {
   const TeamRun r = run_json(doc);
   ASSERT_EQ(r.trajectory.summary.warnings.size(), 1u);
   EXPECT_NE(r.trajectory.summary.warnings[0].find("one line"), std::string::npos);
+  EXPECT_EQ(r.trajectory.summary.warning_codes, std::vector<std::string>{"degenerate_team"});
   EXPECT_FALSE(r.trajectory.summary.settled);
   EXPECT_FALSE(r.trajectory.summary.settling_time);
   EXPECT_NEAR(r.trajectory.payload_angular_velocity.back().x(), 0.2, 1e-6);  // still spinning

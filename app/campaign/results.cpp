@@ -21,11 +21,16 @@ const std::vector<std::string>& figure_columns() {
       "predicted_error_norm",
       "settled",
       "settling_time",
-      "max_peak_thrust",        // largest |f| on any robot axis (N), with robot effects
-      "max_clipped_share",      // largest share of a robot's updates the thrust limit clipped
+      "max_peak_thrust",    // largest |f| on any robot axis (N), with robot effects
+      "max_clipped_share",  // largest share of a robot's updates the thrust limit clipped
+      "clipped_share_x",    // the same per axis of the robot frame, with robot effects
+      "clipped_share_y",
+      "clipped_share_z",
       "noise_error_mean_norm",  // |mean e_o| over the final window, with sensing noise
+      "noise_error_std",        // σ of |e_o| over the final window, with sensing noise
       "max_peak_grip_force",    // largest peak |F_i| of any robot's grip (N)
       "peak_internal_force",    // peak ‖F_int‖ over the run (N)
+      "warnings",               // the run's warning codes, ';'-separated; not_settled when it did not settle
   };
   return columns;
 }
@@ -53,6 +58,16 @@ std::size_t vector_elements(const Distribution& d) {
   }
 }
 
+// The `warnings` field: the summary's warning codes, then kNotSettledCode
+// when the run did not settle, ';'-separated.
+std::string warnings_field(const Summary& s) {
+  std::vector<std::string> codes = s.warning_codes;
+  if (!s.settled) codes.push_back(kNotSettledCode);
+  std::string field;
+  for (const auto& code : codes) field += (field.empty() ? "" : ";") + code;
+  return field;
+}
+
 }  // namespace
 
 std::string trial_name(const std::string& plan_name, std::size_t cell, std::size_t trial) {
@@ -60,9 +75,10 @@ std::string trial_name(const std::string& plan_name, std::size_t cell, std::size
 }
 
 const std::vector<std::string>& summarized_columns() {
-  static const std::vector<std::string> columns = {
-      "final_error_norm",  "predicted_error_norm",  "settling_time",       "max_peak_thrust",
-      "max_clipped_share", "noise_error_mean_norm", "max_peak_grip_force", "peak_internal_force"};
+  static const std::vector<std::string> columns = {"final_error_norm", "predicted_error_norm", "settling_time",
+                                                   "max_peak_thrust",  "max_clipped_share",    "clipped_share_x",
+                                                   "clipped_share_y",  "clipped_share_z",      "noise_error_mean_norm",
+                                                   "noise_error_std",  "max_peak_grip_force",  "peak_internal_force"};
   return columns;
 }
 
@@ -103,13 +119,19 @@ std::string value_field(const nlohmann::json& value) {
 
 std::vector<std::string> figure_fields(const Trajectory& trajectory) {
   const Summary& s = trajectory.summary;
-  std::optional<double> peak_thrust, clipped_share, noise, peak_grip, peak_internal;
+  std::optional<double> peak_thrust, clipped_share, noise, noise_std, peak_grip, peak_internal;
+  std::optional<double> axis_share[3];
   if (s.effects) {
     for (const auto& r : s.effects->robots) {
       peak_thrust = std::max(peak_thrust.value_or(0.0), r.peak_force.maxCoeff());
       clipped_share = std::max(clipped_share.value_or(0.0), r.clipped_share);
     }
-    if (s.effects->noise) noise = s.effects->noise->error_mean_norm;
+    if (s.effects->axis_clipped_share)
+      for (int a = 0; a < 3; ++a) axis_share[a] = (*s.effects->axis_clipped_share)[a];
+    if (s.effects->noise) {
+      noise = s.effects->noise->error_mean_norm;
+      noise_std = s.effects->noise->error_norm_std;
+    }
   }
   if (s.loads) {
     for (const auto& r : s.loads->robots) peak_grip = std::max(peak_grip.value_or(0.0), r.peak_grip_force);
@@ -125,9 +147,14 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
           csv_number(s.settling_time),
           csv_number(peak_thrust),
           csv_number(clipped_share),
+          csv_number(axis_share[0]),
+          csv_number(axis_share[1]),
+          csv_number(axis_share[2]),
           csv_number(noise),
+          csv_number(noise_std),
           csv_number(peak_grip),
-          csv_number(peak_internal)};
+          csv_number(peak_internal),
+          warnings_field(s)};
 }
 
 }  // namespace cot::campaign

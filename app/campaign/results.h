@@ -35,6 +35,10 @@ std::vector<std::string> drawn_columns(const RandomKey& key);
 // string as it is, anything else as its compact JSON text.
 std::string value_field(const nlohmann::json& value);
 
+// The `warnings` field's code for a trial that did not settle, after the
+// summary's warning codes.
+inline constexpr const char* kNotSettledCode = "not_settled";
+
 // The figures of a trial's summary, one field per figure column.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
 

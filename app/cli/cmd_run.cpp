@@ -22,20 +22,28 @@ void print_effects(const EffectsSummary& e, const TeamGeometry& geometry) {
   for (const auto& name : e.in_force) names += (names.empty() ? "" : ", ") + name;
   std::printf("  effects         %s\n", names.c_str());
   std::printf("  prediction      %s\n", e.prediction.c_str());
-  if (e.noise)
+  if (e.noise) {
     std::printf("  noise           mean |e_o| = %.6f m, sd [%.2e, %.2e, %.2e] m over t = %.4g..%.4g s\n",
                 e.noise->error_mean_norm, e.noise->error_std.x(), e.noise->error_std.y(), e.noise->error_std.z(),
                 e.noise->window_start, e.noise->window_end);
-  std::printf("  thrust          robot  peak |f| x, y, z (N)       %s clipped  impulse (N s)\n",
-              geometry.thrust_limit ? "limit x, y, z (N)        " : "");
+    if (e.noise->error_norm_std) std::printf("                  sd |e_o| = %.2e m\n", *e.noise->error_norm_std);
+  }
+  // Without a thrust limit nothing is clipped: no limit or clipped columns.
+  const bool limited = geometry.thrust_limit.has_value();
+  std::printf("  thrust          robot  peak |f| x, y, z (N)       %simpulse (N s)\n",
+              limited ? "limit x, y, z (N)         clipped  " : "");
   for (std::size_t i = 0; i < e.robots.size(); ++i) {
     const RobotThrust& r = e.robots[i];
     std::printf("                  %5zu  %7.4f %7.4f %7.4f  ", i, r.peak_force.x(), r.peak_force.y(), r.peak_force.z());
-    if (geometry.thrust_limit)
-      std::printf("  %7.4f %7.4f %7.4f", geometry.thrust_limit->x(), geometry.thrust_limit->y(),
-                  geometry.thrust_limit->z());
-    std::printf("  %6.1f %%  %9.4g\n", 100.0 * r.clipped_share, r.impulse);
+    if (limited)
+      std::printf("  %7.4f %7.4f %7.4f  %6.1f %%", geometry.thrust_limit->x(), geometry.thrust_limit->y(),
+                  geometry.thrust_limit->z(), 100.0 * r.clipped_share);
+    std::printf("  %9.4g\n", r.impulse);
   }
+  if (e.axis_clipped_share && limited)
+    std::printf("                  clipped per axis (largest over robots): x %.1f %%, y %.1f %%, z %.1f %%\n",
+                100.0 * e.axis_clipped_share->x(), 100.0 * e.axis_clipped_share->y(),
+                100.0 * e.axis_clipped_share->z());
   for (const auto& f : e.faults) {
     if (f.acted_at)
       std::printf("  fault           robot %zu %s from t = %.6g s\n", f.robot, f.mode.c_str(), *f.acted_at);
@@ -98,6 +106,7 @@ int run_command(const std::vector<std::string>& args) {
   create_output_folder(out_dir);
   remove_stale_temporaries(out_dir);
   SiteResult site;
+  SkippedReport skipped(render_options.quiet);
   for (const auto& scenario : scenarios) {
     CompletedRun run = simulate_scenario(scenario);
     print_warnings(run);
@@ -110,7 +119,7 @@ int run_command(const std::vector<std::string>& args) {
     nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
     const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
     site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
-    print_skipped(site);
+    skipped.print(site);
   }
   print_site(site, out_dir);
   return kExitOk;

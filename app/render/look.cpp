@@ -31,7 +31,7 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   }
   const JsonNode root(value, "", name);
   root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target",
-                      "thrust", "failed", "grip"});
+                      "thrust", "failed", "grip", "report"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});
@@ -83,6 +83,11 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   if (load_colours.array_size() < 2) load_colours.fail("must hold at least 2 colours (no load, the run's peak)");
   for (std::size_t i = 0; i < load_colours.array_size(); ++i)
     look.load_colours.push_back(colour(load_colours.element(i)));
+  // The campaign report's colours: checked here too, though only the web page draws them.
+  const JsonNode report = root.at("report");
+  report.expect_object({"mean_color", "theory_color"});
+  colour(report.at("mean_color"));
+  colour(report.at("theory_color"));
   return look;
 }
 

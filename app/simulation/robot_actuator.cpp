@@ -13,15 +13,18 @@ void RobotActuator::update(double time, const Vec3& u_W, const Mat3& R_WB) {
     fault_time_ = time;
     if (state_ == RobotState::kOff) thrust_B_ = Vec3::Zero();
     clipped_ = false;
+    clipped_axes_ = {};
   }
   exact_W_.reset();
   if (state_ != RobotState::kActive) return;
   thrust_B_ = R_WB.transpose() * u_W;
   clipped_ = false;
+  clipped_axes_ = {};
   if (limit_) {
     for (int a = 0; a < 3; ++a) {
       const double clamped = std::clamp(thrust_B_[a], -(*limit_)[a], (*limit_)[a]);
-      clipped_ = clipped_ || clamped != thrust_B_[a];
+      clipped_axes_[a] = clamped != thrust_B_[a];
+      clipped_ = clipped_ || clipped_axes_[a];
       thrust_B_[a] = clamped;
     }
   }

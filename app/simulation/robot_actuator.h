@@ -6,6 +6,7 @@
 // world force turns with the body. Faults switch the thrusters off, or stick
 // them at their last f_B, from the first update at or after their time.
 
+#include <array>
 #include <optional>
 
 #include "app/scenario/scenario.h"
@@ -28,6 +29,8 @@ class RobotActuator {
   // The thrust held in the robot's frame, and whether the last update clipped it.
   const Vec3& thrust_B() const { return thrust_B_; }
   bool clipped() const { return clipped_; }
+  // Which axes of the robot's frame the last update clipped.
+  const std::array<bool, 3>& clipped_axes() const { return clipped_axes_; }
   // When a fault took effect (the update it acted at), if it has.
   std::optional<double> fault_time() const { return fault_time_; }
 
@@ -37,6 +40,7 @@ class RobotActuator {
   RobotState state_ = RobotState::kActive;
   Vec3 thrust_B_ = Vec3::Zero();
   bool clipped_ = false;
+  std::array<bool, 3> clipped_axes_{};
   std::optional<double> fault_time_;
   // At the step of an unclipped update R_WB·f_B is u_W itself; applying u_W
   // keeps the ideal model's bytes when a rate or limit changes nothing.

@@ -31,6 +31,8 @@ void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;
+  for (int a = 0; a < 3; ++a)
+    if (actuator_.clipped_axes()[a]) ++record_.axis_clipped[a];
   record_.peak_B = record_.peak_B.cwiseMax(actuator_.thrust_B().cwiseAbs());
 }
 

@@ -4,6 +4,7 @@
 //   actuator (robot frame, clipping, zero-order hold, faults).
 // The stack also keeps the robot's thrust record (peaks, clipping, impulse).
 
+#include <array>
 #include <memory>
 
 #include "app/simulation/robot_actuator.h"
@@ -14,10 +15,11 @@ namespace cot {
 
 // What a robot's thrusters did over a run.
 struct ThrustRecord {
-  Vec3 peak_B = Vec3::Zero();  // largest |f| per axis of the robot's frame (N)
-  long long updates = 0;       // control updates while active
-  long long clipped = 0;       // of those, how many the limit clipped
-  double impulse = 0.0;        // ∫|f| dt (N·s)
+  Vec3 peak_B = Vec3::Zero();               // largest |f| per axis of the robot's frame (N)
+  long long updates = 0;                    // control updates while active
+  long long clipped = 0;                    // of those, how many the limit clipped
+  std::array<long long, 3> axis_clipped{};  // of those, how many it clipped on each axis of the robot's frame
+  double impulse = 0.0;                     // ∫|f| dt (N·s)
 };
 
 class RobotStack {

@@ -1,5 +1,6 @@
 #include "app/simulation/simulate.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "app/common/json_node.h"
@@ -7,6 +8,7 @@
 #include "app/simulation/robot_stack.h"
 #include "app/trajectory/loads.h"
 #include "app/trajectory/theory.h"
+#include "app/trajectory/trajectory_json.h"
 #include "physics/rigid_assembly.h"
 
 namespace cot {
@@ -184,12 +186,19 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   e.in_force = std::move(in_force);
   for (const auto& fault : scenario.faults) {
     const auto& actuator = robots[fault.robot].actuator();
-    e.faults.push_back({fault.robot, fault_mode_name(fault.mode), fault.time, actuator.fault_time()});
+    std::optional<double> acted_at = actuator.fault_time();
+    if (acted_at) acted_at = time_as_written(*acted_at);
+    e.faults.push_back({fault.robot, fault_mode_name(fault.mode), fault.time, acted_at});
   }
+  const auto share = [](long long count, long long updates) {
+    return updates ? static_cast<double>(count) / static_cast<double>(updates) : 0.0;
+  };
+  e.axis_clipped_share = Vec3::Zero();
   for (const auto& robot : robots) {
     const ThrustRecord& r = robot.record();
-    e.robots.push_back(
-        {r.peak_B, r.updates ? static_cast<double>(r.clipped) / static_cast<double>(r.updates) : 0.0, r.impulse});
+    e.robots.push_back({r.peak_B, share(r.clipped, r.updates), r.impulse});
+    for (int a = 0; a < 3; ++a)
+      (*e.axis_clipped_share)[a] = std::max((*e.axis_clipped_share)[a], share(r.axis_clipped[a], r.updates));
   }
   model.effects = std::move(e);
   return model;
@@ -248,7 +257,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       Eigen::Quaterniond q(R);
       if (!tr.payload_orientation.empty() && q.dot(tr.payload_orientation.back()) < 0.0) q.coeffs() = -q.coeffs();
       const Vec3 O_W = state.X_WP * mass.payload.com;
-      tr.t.push_back(t);
+      tr.t.push_back(time_as_written(t));
       tr.payload_position.push_back(O_W);
       tr.payload_orientation.push_back(q);
       tr.payload_velocity.push_back(state.point_velocity(body.spec(), O_W));

@@ -140,10 +140,13 @@ RunVideo find_run_video(const fs::path& trajectory_file) {
 }
 
 // The packed run with its video's schedule (null when it has none), which
-// the viewer needs to follow the video, and the name of its frames file.
+// the viewer needs to follow the video, its video file (null when there is
+// none, so that the viewer asks for no video that is not there), and the
+// name of its frames file.
 PackedTrajectory pack_run(const TrajectoryDocument& run, const std::string& frames_file, const RunVideo& video) {
   PackedTrajectory packed = pack_trajectory(run);
   packed.header["video_schedule"] = video.schedule;
+  packed.header["video"] = video.file;
   packed.header["frames"]["file"] = frames_file;
   return packed;
 }

@@ -118,7 +118,13 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
   Vec3 variance = Vec3::Zero();
   for (std::size_t k = first; k <= last; ++k) variance += (tr.payload_position[k] - tr.target - mean).cwiseAbs2();
   variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
-  *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt()};
+  double norm_mean = 0.0, norm_variance = 0.0;
+  for (std::size_t k = first; k <= last; ++k) norm_mean += (tr.payload_position[k] - tr.target).norm();
+  norm_mean /= static_cast<double>(count);
+  for (std::size_t k = first; k <= last; ++k)
+    norm_variance += std::pow((tr.payload_position[k] - tr.target).norm() - norm_mean, 2);
+  norm_variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
+  *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt(), std::sqrt(norm_variance)};
 
   if (count < 4 || centroid_frames == 0) return {};
   const double n0 = static_cast<double>(middle - first), n1 = static_cast<double>(last + 1 - middle);
@@ -324,8 +330,12 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
 
   s.warnings = team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
+  s.warning_codes.assign(s.warnings.size(), kDegenerateTeamCode);
   const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, model.kp);
-  for (const auto& b : binding) s.warnings.push_back(thrust_limit_warning(b, g));
+  for (const auto& b : binding) {
+    s.warnings.push_back(thrust_limit_warning(b, g));
+    s.warning_codes.push_back(kThrustLimitBindingCode);
+  }
   if (active.size() >= 2 && !degenerate) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
@@ -335,6 +345,7 @@ void summarize(Trajectory* tr, const SettleRule& rule, const TeamModel& model) {
       s.warnings.push_back(std::string("slow to settle: the team's slowest ") + what + " mode decays with a time " +
                            "constant of " + seconds_text(seconds) + " (the closed loop linearized about the " +
                            "equilibrium), longer than the run (" + seconds_text(model.duration) + ")");
+      s.warning_codes.push_back(kSlowToSettleCode);
     }
   }
 

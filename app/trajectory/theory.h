@@ -63,6 +63,12 @@ struct DecayTimes {
 DecayTimes slowest_decay(const std::vector<Vec3>& active_robots_C, const Mat3& R_WP, double mass, const Mat3& J_C,
                          double kp, double kd);
 
+// The codes of summary.warning_codes, one per kind of warning
+// (docs/trajectory-format.md): stable, for tables and scripts to match.
+inline constexpr const char* kDegenerateTeamCode = "degenerate_team";
+inline constexpr const char* kSlowToSettleCode = "slow_to_settle";
+inline constexpr const char* kThrustLimitBindingCode = "thrust_limit_binding";
+
 // Teams for which the paper's LaSalle argument does not give convergence:
 // with one robot or all robots on one line, rotation about that line is not
 // damped (Q of Eq. 20 is only semidefinite).

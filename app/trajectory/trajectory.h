@@ -74,6 +74,8 @@ struct NoiseStatistics {
   Vec3 error_mean = Vec3::Zero();
   double error_mean_norm = 0.0;   // |mean e_o|
   Vec3 error_std = Vec3::Zero();  // per axis
+  // σ of |e_o| over the window; empty in files written before it existed.
+  std::optional<double> error_norm_std;
 };
 
 struct EffectsSummary {
@@ -84,6 +86,10 @@ struct EffectsSummary {
   std::string prediction;
   std::vector<FaultEvent> faults;
   std::vector<RobotThrust> robots;
+  // Per axis of the robot frame, the largest share over the robots of their
+  // active control updates that the limit clipped on that axis; empty in
+  // files written before it existed.
+  std::optional<Vec3> axis_clipped_share;
   std::optional<NoiseStatistics> noise;
 };
 
@@ -130,6 +136,9 @@ struct Summary {
   std::optional<double> settling_time;  // s; empty when not settled
   SettleRule settle_rule;               // the thresholds that decided `settled`
   std::vector<std::string> warnings;
+  // One stable short code per warning, in the same order (theory.h lists
+  // them); empty in files written before codes existed.
+  std::vector<std::string> warning_codes;
   long long steps = 0;  // physics steps taken
   std::optional<EffectsSummary> effects;
   // Set for every new run; absent in files written before loads existed.

@@ -39,11 +39,18 @@ ordered_json effects_json(const EffectsSummary& e) {
   for (const auto& r : e.robots)
     robots.push_back({{"peak_force", vec(r.peak_force)}, {"clipped_share", r.clipped_share}, {"impulse", r.impulse}});
   ordered_json out = {{"in_force", e.in_force}, {"prediction", e.prediction}, {"faults", faults}, {"robots", robots}};
-  if (e.noise)
+  if (e.axis_clipped_share) {
+    out["clipped_share_x"] = e.axis_clipped_share->x();
+    out["clipped_share_y"] = e.axis_clipped_share->y();
+    out["clipped_share_z"] = e.axis_clipped_share->z();
+  }
+  if (e.noise) {
     out["noise"] = {{"window", ordered_json::array({e.noise->window_start, e.noise->window_end})},
                     {"error_mean", vec(e.noise->error_mean)},
                     {"error_mean_norm", e.noise->error_mean_norm},
                     {"error_std", vec(e.noise->error_std)}};
+    if (e.noise->error_norm_std) out["noise"]["error_norm_std"] = *e.noise->error_norm_std;
+  }
   return out;
 }
 
@@ -93,6 +100,8 @@ ordered_json summary_json(const Trajectory& tr) {
                         {"position_band", s.settle_rule.position_band},
                         {"angle_band", s.settle_rule.angle_band}}},
                       {"warnings", s.warnings}};
+  // Only with warnings, so that a run without any keeps its bytes.
+  if (!s.warning_codes.empty()) out["warning_codes"] = s.warning_codes;
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
   return out;
@@ -371,6 +380,8 @@ void write_trajectory_text(const Trajectory& tr, const Scenario& scenario, const
 }
 
 }  // namespace
+
+double time_as_written(double seconds) { return as_written(seconds, kTimeDigits); }
 
 std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario, const MassProperties& mass) {
   std::string text;

@@ -25,6 +25,11 @@ std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir
 nlohmann::ordered_json trajectory_header_json(const Trajectory& trajectory, const Scenario& scenario,
                                               const MassProperties& mass);
 
+// A time as the file's `t` column holds it (9 decimals): the step loop
+// records frame times so, and every time taken from a frame (settling,
+// peaks) is then one, 56.3 and not 56.300000000000004.
+double time_as_written(double seconds);
+
 // `trajectory` as a reader of its file gets it back (trajectory_reader.h):
 // the frames rounded to the file's decimals, so that what is made from a run
 // in memory (the site's packed run) is what would be made from its file.

@@ -250,6 +250,15 @@ EffectsSummary read_effects(const JsonNode& node, std::size_t robot_count) {
     thrust.impulse = r.at("impulse").non_negative();
     e.robots.push_back(thrust);
   }
+  if (node.find("clipped_share_x")) {
+    Vec3 shares;
+    for (int a = 0; a < 3; ++a) {
+      const JsonNode share = node.at((std::string("clipped_share_") + char('x' + a)).c_str());
+      shares[a] = share.non_negative();
+      if (shares[a] > 1.0) share.fail("must be a share from 0 to 1");
+    }
+    e.axis_clipped_share = shares;
+  }
   if (const auto noise = node.find("noise")) {
     const JsonNode window = noise->at("window");
     if (window.array_size() != 2) window.fail("must be [start, end]");
@@ -259,6 +268,7 @@ EffectsSummary read_effects(const JsonNode& node, std::size_t robot_count) {
     n.error_mean = noise->at("error_mean").vec3();
     n.error_mean_norm = noise->at("error_mean_norm").non_negative();
     n.error_std = noise->at("error_std").vec3();
+    if (const auto norm_std = noise->find("error_norm_std")) n.error_norm_std = norm_std->non_negative();
     e.noise = n;
   }
   return e;
@@ -410,6 +420,13 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
     robot_count.fail("must equal the number of robots in geometry.robots (" + std::to_string(tr.robot_count()) + ")");
   summary.at("final_time").number();  // the site lists it from the file
   for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
+  if (const auto codes = summary.find("warning_codes")) {
+    if (codes->array_size() != tr.summary.warnings.size())
+      codes->fail("must have one code per entry of summary.warnings (" + std::to_string(tr.summary.warnings.size()) +
+                  ")");
+    for (std::size_t i = 0; i < codes->array_size(); ++i)
+      tr.summary.warning_codes.push_back(codes->element(i).string());
+  }
   if (const auto effects = summary.find("effects")) tr.summary.effects = read_effects(*effects, tr.robot_count());
   if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
 }

@@ -3,7 +3,7 @@
 #   a stand-in for cotransport;
 # - campaign_slurm_command_tests: the command without a cluster (a stand-in
 #   sbatch on PATH);
-# - campaign_slurm: a real single-node Slurm cluster (single_node_cluster.sh)
+# - campaign_slurm: a real single-node Slurm cluster (scripts/slurm-single-node-cluster.sh)
 #   runs a campaign through `campaign slurm --submit`, and its results.csv
 #   must equal a local run's bytes. Skipped (77) only where slurmctld is not
 #   installed; fails instead where COTRANSPORT_REQUIRE_ALL_TESTS is set.

@@ -23,7 +23,8 @@ cotransport=$1
 plan=$2
 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
-cluster_helper=$here/single_node_cluster.sh
+# The script users start a cluster of their own machine with (README, docs/campaign-format.md).
+cluster_helper=$here/../../scripts/slurm-single-node-cluster.sh
 
 source "$here/../../scripts/skip-test.sh"
 export PATH=$PATH:/usr/sbin:/sbin  # where Debian puts the daemons

@@ -17,9 +17,10 @@ import { execFileSync } from 'node:child_process';
 import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
+import look from '../../web/look.json' with { type: 'json' };
 import { findChromiumOrSkip, openPage, pixelsDiffering, siteInChromium } from './browser.mjs';
 import { writeCampaign } from './campaign_fixture.mjs';
-import { formatNumber } from '../../web/src/plots.js';
+import { formatNumber, RUN_COLORS } from '../../web/src/plots.js';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
@@ -29,6 +30,8 @@ const MARKUP_TITLE = 'Tiny <b>bold</b> sweep <img src=x onerror="window.__inject
 const KP = [0.3, 0.5];
 const SWEEP_GRID = { 'robots.count': [2, 4, 6], 'controller.kp': KP };
 const TRIALS = 12;
+// A kp sweep at one N, spanning more than a decade.
+const KP_SWEEP = [0.1, 0.3, 1, 3];
 // A canvas of a drawn plot has thousands of non-white pixels (axes, grid,
 // curves); an empty one only its axes' few hundred.
 const DRAWN_PIXELS = 2000;
@@ -70,7 +73,8 @@ const served = siteInChromium(findChromiumOrSkip(), (root) => {
     columns: ['final_error_norm'] });
   summaries.drawn = writeCampaign(folder('drawn-n'), { name: 'drawn', grid: { 'controller.kp': KP },
     trials: 30, drawnN: [3, 5, 8] });
-  for (const name of ['sweep', 'one-cell', 'drawn-n']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
+  summaries.kp = writeCampaign(folder('kp-sweep'), { name: 'kp', grid: { 'controller.kp': KP_SWEEP }, trials: TRIALS });
+  for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
   // Broken campaigns: the report's files with no summary.json, or one of another format.
   for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
     const broken = folder(name);
@@ -145,6 +149,50 @@ describe('the campaign report', () => {
     assert.deepEqual(await page.evaluate(() => ['x', 'y'].map((s) => window.cotransportReport.charts.error.scales[s].distr)), [3, 3]);
     assert.deepEqual((await charts(page)).error.data, error.data);
     assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
+    await page.close();
+  });
+
+  test('a kp sweep at one N plots against kp, on a logarithmic axis; the picker puts any grid key or N on x', async () => {
+    const summary = summaries.kp;
+    const page = await openReport('kp-sweep');
+    assert.equal(await page.getAttribute('body', 'data-error'), null);
+    assert.deepEqual(page.scriptErrors, []);
+    assert.equal(await page.inputValue('#error-axis'), 'controller.kp');
+    assert.deepEqual(await page.locator('#error-axis option').evaluateAll((options) => options.map((o) => o.value)), ['N', 'controller.kp']);
+    assert.equal(await page.textContent('#error-heading'), 'Final error against controller.kp');
+    const { error } = await charts(page);
+    assert.deepEqual(error.data[0], KP_SWEEP);
+    assert.equal(error.labels.length, 1 + 5);  // one curve: median, p5, p95, mean, theory
+    assert.deepEqual(error.data[error.labels.indexOf('median')], summary.cells.map((cell) => cell.stats.final_error_norm.median));
+    assert.deepEqual(error.data[error.labels.indexOf('theory, mean |ρ_o|/N')], summary.cells.map((cell) => cell.theory.predicted_error_norm_mean));
+    // 0.1 to 3 spans a decade: logarithmic in x, linear in y until asked.
+    const distr = () => page.evaluate(() => ['x', 'y'].map((s) => window.cotransportReport.charts.error.scales[s].distr));
+    assert.deepEqual(await distr(), [3, 1]);
+    assert.ok(await drawnPixels(page, '#error-plot') > DRAWN_PIXELS);
+    // The median, the mean and the theory each in a colour of its own, the latter two from look.json.
+    const strokes = await page.evaluate(() => Object.fromEntries(window.cotransportReport.charts.error.series.slice(1)
+      .map((s) => [s.label, s._stroke ?? (typeof s.stroke === 'function' ? s.stroke() : s.stroke)])));
+    assert.equal(strokes.median, RUN_COLORS[0]);
+    assert.equal(strokes.mean, look.report.mean_color);
+    assert.equal(strokes['theory, mean |ρ_o|/N'], look.report.theory_color);
+    assert.equal(new Set([strokes.median, strokes.mean, strokes['theory, mean |ρ_o|/N']]).size, 3);
+    // N picked: every cell at N = 4, as the plot drew a kp sweep before it picked its axis.
+    await page.selectOption('#error-axis', 'N');
+    assert.equal(await page.textContent('#error-heading'), 'Final error against N');
+    assert.deepEqual((await charts(page)).error.data[0], [4]);
+    assert.equal((await charts(page)).error.labels.length, 1 + KP_SWEEP.length * 5);  // a curve per kp
+    await page.close();
+  });
+
+  test('a sweep of N × kp opens against N; the picker plots it against kp, a curve per N', async () => {
+    const page = await openReport('sweep');
+    assert.equal(await page.inputValue('#error-axis'), 'N');
+    await page.selectOption('#error-axis', 'controller.kp');
+    const { error } = await charts(page);
+    assert.deepEqual(error.data[0], KP);
+    assert.ok(error.labels.includes('robots.count = 6: median'));
+    // 0.3 to 0.5 is no decade: linear.
+    assert.deepEqual(await page.evaluate(() => window.cotransportReport.charts.error.scales.x.distr), 1);
     await page.close();
   });
 

@@ -5,7 +5,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  columnStats, errorCurves, histogram, keptFileHref, keptViewerHref, parseResults, percentile, readSummary,
+  N_AXIS, axisChoices, columnStats, defaultAxis, errorCurves, histogram, keptFileHref, keptViewerHref, parseResults,
+  percentile, readSummary,
 } from '../../web/src/report_data.js';
 
 const stats = (median) => ({ final_error_norm: { count: 2, mean: median, median, p5: median / 2, p95: median * 2, max: median * 3 } });
@@ -72,6 +73,57 @@ test('error against N: one curve per value of the other grid keys, points at eac
   assert.equal(byTrial.curves[0].label, 'all trials');
   assert.deepEqual(byTrial.curves[0].median, [0.4, 0.30000000000000004]);
   assert.deepEqual(byTrial.curves[0].theory, [0.3, null]);
+});
+
+test('the x axis: N where it varies, else the first numeric grid key, else the first key; any grid key may be picked', () => {
+  const cell = (i, grid, N = 4) => ({ cell: i, grid, N, settled_fraction: 1, stats: stats(0.1 * (i + 1)), theory: { predicted_error_norm_mean: 0.1 } });
+  // A kp sweep at one N: the cells all at N = 4, so kp.
+  const kp = summaryOf([0.1, 0.3, 1, 3].map((value, i) => cell(i, { 'controller.kp': value })), ['controller.kp']);
+  assert.deepEqual(axisChoices(kp), [N_AXIS, 'controller.kp']);
+  assert.equal(defaultAxis(kp, []), 'controller.kp');
+  // N varies between cells: N, even where another key comes first.
+  const both = summaryOf([cell(0, { 'controller.kp': 0.3, 'robots.count': 2 }, 2), cell(1, { 'controller.kp': 0.3, 'robots.count': 4 }, 4)],
+    ['controller.kp', 'robots.count']);
+  assert.deepEqual(axisChoices(both), [N_AXIS, 'controller.kp']);
+  assert.equal(defaultAxis(both, []), N_AXIS);
+  // N drawn per trial varies between a cell's trials: N.
+  const drawn = summaryOf([cell(0, { 'controller.kp': 0.3 }, null)], ['controller.kp']);
+  assert.equal(defaultAxis(drawn, [{ cell: 0, N: 3 }, { cell: 0, N: 5 }]), N_AXIS);
+  assert.equal(defaultAxis(drawn, [{ cell: 0, N: 3 }, { cell: 0, N: 3 }]), 'controller.kp');
+  // The first key whose values are all numbers, past one of text; else the first key; else N.
+  const shapes = summaryOf([cell(0, { 'payload.shape.type': 'box', 'controller.kd': 2 }), cell(1, { 'payload.shape.type': 'sphere', 'controller.kd': 5 })],
+    ['payload.shape.type', 'controller.kd']);
+  assert.equal(defaultAxis(shapes, []), 'controller.kd');
+  const text = summaryOf([cell(0, { 'payload.shape.type': 'box' }), cell(1, { 'payload.shape.type': 'sphere' })], ['payload.shape.type']);
+  assert.equal(defaultAxis(text, []), 'payload.shape.type');
+  assert.equal(defaultAxis(summaryOf([cell(0, {})], []), []), N_AXIS);
+
+  // Against kp: a point per cell at its kp, one curve, the cells' statistics; log where kp spans a decade.
+  const curves = errorCurves(kp, [], 'controller.kp');
+  assert.deepEqual(curves.xs, [0.1, 0.3, 1, 3]);
+  assert.equal(curves.labels, null);
+  assert.equal(curves.logX, true);
+  assert.deepEqual(curves.curves.map((c) => c.label), ['all trials']);
+  assert.deepEqual(curves.curves[0].median, kp.cells.map((c) => c.stats.final_error_norm.median));
+  assert.deepEqual(curves.curves[0].theory, [0.1, 0.1, 0.1, 0.1]);
+  // Against N, the same campaign piles every cell at N = 4 (what the plot did before it picked its axis).
+  assert.deepEqual(errorCurves(kp, [], N_AXIS).xs, [4]);
+  // Both sides of a decade: 0.2 to 1.99 is linear, 0.2 to 2 logarithmic; a value 0 or below never is.
+  const span = (values) => errorCurves(summaryOf(values.map((v, i) => cell(i, { k: v })), ['k']), [], 'k').logX;
+  assert.equal(span([0.2, 1.99]), false);
+  assert.equal(span([0.2, 2]), true);
+  assert.equal(span([0, 2, 20]), false);
+  assert.equal(span([5]), false);
+  // Against kp with N in the grid: a curve per N.
+  const perN = errorCurves(both, [], 'controller.kp');
+  assert.deepEqual(perN.xs, [0.3]);
+  assert.deepEqual(perN.curves.map((c) => c.label), ['robots.count = 2', 'robots.count = 4']);
+  // A key of text: by place, labelled with the values.
+  const byShape = errorCurves(text, [], 'payload.shape.type');
+  assert.deepEqual(byShape.xs, [0, 1]);
+  assert.deepEqual(byShape.labels, ['box', 'sphere']);
+  assert.equal(byShape.logX, false);
+  assert.deepEqual(byShape.curves[0].median, [0.1, 0.2]);
 });
 
 test('histograms: every value in one bin, ⌈√n⌉ bins from 5 to 40', () => {

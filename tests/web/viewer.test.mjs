@@ -226,6 +226,29 @@ describe('site written by cotransport', () => {
     await page.close();
   });
 
+  test('a run the site lists without a video asks for none (no 404s), and one with a video still gets it', async () => {
+    const videoRequests = async (name) => {
+      const page = await chromium.context.newPage();
+      const asked = [];
+      page.on('request', (request) => {
+        if (/\.(mp4|webm)$/.test(new URL(request.url()).pathname)) asked.push(new URL(request.url()).pathname);
+      });
+      await page.goto(viewerUrl(packed(name)));
+      await page.waitForSelector('body[data-ready], body[data-error]', { timeout: LOAD_TIMEOUT_MS });
+      assert.equal(await page.getAttribute('body', 'data-error'), null);
+      // The viewer sets the video's source before it is ready: none set means none asked for.
+      const source = await page.getAttribute('#video', 'src');
+      if (source !== null) await page.waitForFunction(() => !document.getElementById('video').hidden, null, { timeout: LOAD_TIMEOUT_MS });
+      await page.close();
+      return { source, asked: [...new Set(asked)] };
+    };
+    const manifest = JSON.parse(readFileSync(join(site, 'runs.json'), 'utf8'));
+    assert.equal(manifest.runs.find((run) => run.name === SCENARIOS[1]).video, null);
+    assert.deepEqual(await videoRequests(SCENARIOS[1]), { source: null, asked: [] });
+    const withVideo = await videoRequests(SCENARIOS[0]);
+    assert.deepEqual(withVideo.asked, [`/${SCENARIOS[0]}.webm`]);
+  });
+
   test('scrubbing moves the payload, frame-accurately, and the plot cursors follow', async () => {
     const name = SCENARIOS[1];
     const doc = trajectory(name);

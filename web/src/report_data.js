@@ -1,6 +1,6 @@
 // What the campaign report draws, worked out from the campaign's files
 // (docs/campaign-format.md): summary.json read and checked, results.csv
-// parsed, the curves of final error against N, and histograms. No DOM here,
+// parsed, the curves of final error against N or a grid key, and histograms. No DOM here,
 // so that Node.js tests it.
 
 export const SUMMARY_FORMAT = 'cotransport.campaign-summary/1';
@@ -142,21 +142,54 @@ export function gridLabel(cell, keys) {
   return keys.map((key) => `${key} = ${cell.grid[key]}`).join(', ');
 }
 
-// The curves of the plot of final error against N: { xs, curves }, xs the
-// values of N in ascending order, and one curve per value of the grid keys
-// other than robots.count (one curve with no other keys), each
-// { label, median, p5, p95, mean, theory }: arrays along xs, null where the
-// curve has no point. Where the cells fix N (summary.cells[].N) the points are
-// the cells' statistics; where N is drawn per trial, each cell is a curve
-// whose points are the statistics of its trials with that N in results.csv.
-export function errorCurves(summary, rows) {
-  const perCell = summary.cells.every((cell) => cell.N !== null);
-  const otherKeys = summary.grid_keys.filter((key) => !(perCell && key === GRID_N_KEY));
-  const points = [];  // { curve, N, stats, theory }
+// The x axis of the headline plot is N (each trial's robots) or a grid key.
+export const N_AXIS = 'N';
+
+// The x axes the headline plot offers: N, then every grid key but
+// robots.count (which is N), in the plan's order.
+export function axisChoices(summary) {
+  return [N_AXIS, ...summary.grid_keys.filter((key) => key !== GRID_N_KEY)];
+}
+
+// The x axis the headline plot opens with: N where it varies (between cells,
+// or between the trials of a cell where it is drawn), else the first grid key
+// whose values are all numbers, else the first grid key, else N.
+export function defaultAxis(summary, rows) {
+  const counts = new Set([...summary.cells.map((cell) => cell.N), ...rows.map((row) => row.N)].filter((n) => n !== null && n !== undefined));
+  if (counts.size > 1) return N_AXIS;
+  const keys = axisChoices(summary).slice(1);
+  return keys.find((key) => numericKey(summary, key)) ?? keys[0] ?? N_AXIS;
+}
+
+function numericKey(summary, key) {
+  return summary.cells.every((cell) => typeof cell.grid[key] === 'number' && Number.isFinite(cell.grid[key]));
+}
+
+// The curves of the plot of final error against the axis `axis` (N_AXIS or a
+// grid key): { xs, labels, logX, curves }. xs are the axis's values in
+// ascending order, or for a grid key of other values (text, lists) their
+// places 0, 1, … in the order of the cells, which `labels` names (null for
+// numbers); logX says whether the axis should be logarithmic: numbers, all
+// positive, spanning a decade or more. One curve per value of the other grid
+// keys (one curve with no other keys), each { label, median, p5, p95, mean,
+// theory }: arrays along xs, null where the curve has no point. Against a
+// grid key, and against N where the cells fix it (summary.cells[].N), the
+// points are the cells' statistics; against N drawn per trial, each cell is a
+// curve whose points are the statistics of its trials with that N in results.csv.
+export function errorCurves(summary, rows, axis = N_AXIS) {
+  const perCell = axis !== N_AXIS || summary.cells.every((cell) => cell.N !== null);
+  const otherKeys = summary.grid_keys.filter((key) => key !== axis && !(axis === N_AXIS && perCell && key === GRID_N_KEY));
+  const numeric = axis === N_AXIS || numericKey(summary, axis);
+  const categories = numeric ? null : [...new Set(summary.cells.map((cell) => JSON.stringify(cell.grid[axis])))];
+  const xOf = (cell) => {
+    if (axis === N_AXIS) return cell.N;
+    return numeric ? cell.grid[axis] : categories.indexOf(JSON.stringify(cell.grid[axis]));
+  };
+  const points = [];  // { curve, x, stats, theory }
   for (const cell of summary.cells) {
     const curve = otherKeys.length === 0 ? 'all trials' : gridLabel(cell, otherKeys);
     if (perCell) {
-      points.push({ curve, N: cell.N, stats: cell.stats.final_error_norm, theory: cell.theory?.predicted_error_norm_mean ?? null });
+      points.push({ curve, x: xOf(cell), stats: cell.stats.final_error_norm, theory: cell.theory?.predicted_error_norm_mean ?? null });
       continue;
     }
     const byN = new Map();
@@ -167,10 +200,10 @@ export function errorCurves(summary, rows) {
     }
     for (const [N, trials] of byN) {
       const predicted = columnStats(trials.map((row) => row.predicted_error_norm ?? null));
-      points.push({ curve, N, stats: columnStats(trials.map((row) => row.final_error_norm ?? null)), theory: predicted.mean });
+      points.push({ curve, x: N, stats: columnStats(trials.map((row) => row.final_error_norm ?? null)), theory: predicted.mean });
     }
   }
-  const xs = [...new Set(points.map((point) => point.N))].sort((a, b) => a - b);
+  const xs = [...new Set(points.map((point) => point.x))].sort((a, b) => a - b);
   const curves = [];
   for (const point of points) {
     let curve = curves.find((c) => c.label === point.curve);
@@ -178,11 +211,16 @@ export function errorCurves(summary, rows) {
       curve = { label: point.curve, ...Object.fromEntries(['median', 'p5', 'p95', 'mean', 'theory'].map((k) => [k, xs.map(() => null)])) };
       curves.push(curve);
     }
-    const at = xs.indexOf(point.N);
+    const at = xs.indexOf(point.x);
     for (const name of ['median', 'p5', 'p95', 'mean']) curve[name][at] = point.stats?.[name] ?? null;
     curve.theory[at] = point.theory;
   }
-  return { xs, curves };
+  const logX = numeric && xs.length > 1 && xs[0] > 0 && xs[xs.length - 1] / xs[0] >= 10;
+  const labels = categories && categories.map((text) => {
+    const value = JSON.parse(text);
+    return typeof value === 'string' ? value : text;
+  });
+  return { xs, labels, logX, curves };
 }
 
 // A histogram of `values` (nulls left out): { edges, counts }, with

@@ -1,20 +1,22 @@
 // The campaign report (index.html of a campaign folder,
 // docs/campaign-format.md#report): fetches summary.json and results.csv
-// beside it and shows final error against N with the theory's curve and
+// beside it and shows final error against N or a grid key with the theory's curve and
 // percentile bands, settled share and settling time per cell, histograms of
 // final error, the statistics per cell, and the kept trials, which open in
 // the viewer of trials/. Text from the files goes in with textContent only.
 
 import uPlot from 'uplot';
+import look from '../look.json' with { type: 'json' };
 import { RUN_COLORS, drawDashedVerticals, formatNumber } from './plots.js';
 import {
-  STAT_NAMES, columnStats, errorCurves, gridLabel, histogram, keptFileHref, keptViewerHref,
-  parseResults, readSummary,
+  N_AXIS, STAT_NAMES, axisChoices, columnStats, defaultAxis, errorCurves, gridLabel, histogram, keptFileHref,
+  keptViewerHref, parseResults, readSummary,
 } from './report_data.js';
 
 const PLOT_HEIGHT = 280;
 const BAR_COLOR = '#377eb8';
-const THEORY_COLOR = '#d62728';
+// The headline plot's x axis has a tick per value up to this many values.
+const MAX_VALUE_TICKS = 12;
 // Cell labels on an axis turn when there are more than this many.
 const UPRIGHT_CELL_LABELS = 8;
 
@@ -61,7 +63,8 @@ class Report {
     document.getElementById('campaign-facts').textContent = factsLine(summary);
     // Shown before the plots are made, which take their width from it.
     document.getElementById('report').hidden = false;
-    this.errorPlot(document.getElementById('error-plot'), document.getElementById('error-log'));
+    this.errorPlot(document.getElementById('error-plot'), document.getElementById('error-log'),
+      document.getElementById('error-axis'), document.getElementById('error-heading'));
     this.settledPlot(document.getElementById('settled-plot'));
     this.settlingPlot(document.getElementById('settling-plot'));
     this.histogramPicker(document.getElementById('histogram-pick'), document.getElementById('histogram-plot'));
@@ -70,18 +73,39 @@ class Report {
     window.addEventListener('resize', () => this.resize());
   }
 
-  // On logarithmic axes (a power law of N is a line) when asked and every value is positive.
-  errorPlot(box, logBox) {
-    const { xs, curves } = errorCurves(this.summary, this.results.rows);
+  // Final error against the axis picked (N where it varies, else the plan's
+  // first numeric grid key; axisChoices offers the others). Logarithmic on x
+  // where the axis spans a decade, and on both axes when asked (a power law
+  // of N is a line) and every value is positive.
+  errorPlot(box, logBox, axisPick, heading) {
+    const choices = axisChoices(this.summary);
+    for (const key of choices) axisPick.append(option(key, key === N_AXIS ? 'N (robots)' : key));
+    axisPick.disabled = choices.length === 1;
+    axisPick.value = defaultAxis(this.summary, this.results.rows);
+    const draw = () => {
+      this.charts.error?.destroy();
+      this.charts.error = null;
+      const axis = axisPick.value;
+      heading.textContent = `Final error against ${axis}`;
+      this.charts.error = this.errorChart(box, logBox, axis);
+    };
+    logBox.addEventListener('change', draw);
+    axisPick.addEventListener('change', draw);
+    draw();
+  }
+
+  errorChart(box, logBox, axis) {
+    const { xs, labels, logX, curves } = errorCurves(this.summary, this.results.rows, axis);
+    box.replaceChildren();
     if (!curves.some((curve) => curve.median.some((v) => v !== null))) {
       logBox.disabled = true;
       note(box, 'No final_error_norm statistics to draw.');
-      return;
+      return null;
     }
     const series = [];
     const data = [xs];
     const bands = [];
-    const whiskers = [];  // [p5, p95] series of each curve, drawn as whiskers where there is one N
+    const whiskers = [];  // [p5, p95] series of each curve, drawn as whiskers where there is one x
     curves.forEach((curve, i) => {
       const color = RUN_COLORS[i % RUN_COLORS.length];
       const name = (what) => (curves.length === 1 ? what : `${curve.label}: ${what}`);
@@ -90,30 +114,32 @@ class Report {
         { label: name('median'), stroke: color, width: 2, points: { show: true, size: 6 } },
         { label: name('p5'), stroke: withAlpha(color, 0.45), width: 1 },
         { label: name('p95'), stroke: withAlpha(color, 0.45), width: 1 },
-        { label: name('mean'), stroke: color, paths: () => null, points: { show: true, size: 8, fill: '#fff' } });
+        { label: name('mean'), stroke: look.report.mean_color, paths: () => null, points: { show: true, size: 8, fill: '#fff' } });
       data.push(curve.median, curve.p5, curve.p95, curve.mean);
       bands.push({ series: [first + 2, first + 1], fill: withAlpha(color, 0.13) });
       whiskers.push([first + 1, first + 2, color]);
       if (curve.theory.some((v) => v !== null)) {
-        series.push({ label: name('theory, mean |ρ_o|/N'), stroke: color, width: 1.5, dash: [6, 4], points: { show: true, size: 5 } });
+        series.push({ label: name('theory, mean |ρ_o|/N'), stroke: look.report.theory_color, width: 1.5, dash: [6, 4], points: { show: true, size: 5 } });
         data.push(curve.theory);
       }
     });
-    const positive = xs.every((x) => x > 0) && data.slice(1).every((column) => column.every((v) => v === null || v > 0));
+    const numeric = labels === null;
+    const positive = numeric && xs.every((x) => x > 0) && data.slice(1).every((column) => column.every((v) => v === null || v > 0));
     logBox.disabled = !positive;
-    const draw = () => {
-      const log = positive && logBox.checked;
-      this.charts.error?.destroy();
-      this.charts.error = makeChart(box, {
-        scales: { x: { time: false, ...(log ? { distr: 3, range: ratioPaddedRange } : { range: paddedRange }) }, y: log ? { distr: 3 } : {} },
-        axes: [{ label: 'N (robots)', splits: () => xs, filter: (u, splits) => splits, values: (u, splits) => splits.map(String) }, { label: 'final |e_o| (m)', size: 70 }],
-        series: [{ label: 'N' }, ...series.map((s) => ({ spanGaps: true, ...s }))],
-        bands,
-        hooks: { draw: xs.length === 1 ? [(u) => whiskers.forEach(([low, high, color]) => drawWhiskers(u, low, high, color))] : [] },
-      }, data);
-    };
-    logBox.addEventListener('change', draw);
-    draw();
+    const log = positive && logBox.checked;
+    const logXAxis = logX || log;
+    const text = (x) => (numeric ? formatNumber(x) : labels[x] ?? '');
+    // A tick per value where they are few; where many, uPlot's own ticks.
+    const ticks = !numeric || xs.length <= MAX_VALUE_TICKS
+      ? { splits: () => xs, filter: (u, splits) => splits, values: (u, splits) => splits.map(text) }
+      : {};
+    return makeChart(box, {
+      scales: { x: { time: false, ...(logXAxis ? { distr: 3, range: ratioPaddedRange } : { range: numeric ? paddedRange : categoryRange }) }, y: log ? { distr: 3 } : {} },
+      axes: [{ label: axis === N_AXIS ? 'N (robots)' : axis, ...ticks }, { label: 'final |e_o| (m)', size: 70 }],
+      series: [{ label: axis, value: (u, x) => (x === null ? '—' : text(x)) }, ...series.map((s) => ({ spanGaps: true, ...s }))],
+      bands,
+      hooks: { draw: xs.length === 1 ? [(u) => whiskers.forEach(([low, high, color]) => drawWhiskers(u, low, high, color))] : [] },
+    }, data);
   }
 
   settledPlot(box) {
@@ -229,6 +255,11 @@ function paddedRange(u, min, max) {
   return [min - pad, max + pad];
 }
 
+// Half a place beside the first and last of values shown by their place.
+function categoryRange(u, min, max) {
+  return [min - 0.5, max + 0.5];
+}
+
 // The same on a logarithmic axis, which has no room below 0.
 function ratioPaddedRange(u, min, max) {
   return [min / 1.15, max * 1.15];
@@ -299,7 +330,7 @@ function histogramChart(box, rows) {
       stroke: BAR_COLOR, fill: withAlpha(BAR_COLOR, 0.6), paths: uPlot.paths.bars({ size: [1, Infinity], gap: 1 }),
       points: { show: false },
     }],
-    hooks: { draw: [(u) => drawDashedVerticals(u, theory === null ? [] : [{ x: theory, color: THEORY_COLOR }])] },
+    hooks: { draw: [(u) => drawDashedVerticals(u, theory === null ? [] : [{ x: theory, color: look.report.theory_color }])] },
   }, [centres, counts]);
 }
 

@@ -62,12 +62,16 @@ async function runFromUrl(url, onFirstFrames) {
 }
 
 // The videos to try for a run whose files are in the folder of `folderUrl`:
-// the one its schedule names, else `<stem>.mp4` or `<stem>.webm`, which play
-// on their own.
+// the one its schedule names; else the one its packed header names, which
+// plays on its own, or none where the header says there is none (no request
+// that can only fail); else, for a run that does not say (a trajectory file),
+// `<stem>.mp4` or `<stem>.webm`.
 function videosBeside(run, folderUrl, stem) {
   const beside = (name) => new URL(encodeURIComponent(name), folderUrl).href;
   const schedule = run.videoSchedule;
   if (schedule) return [{ url: beside(schedule.file), schedule }];
+  if (run.videoFile === null) return [];
+  if (run.videoFile !== undefined) return [{ url: beside(run.videoFile), schedule: null }];
   return VIDEO_EXTENSIONS.map((ext) => ({ url: beside(stem + ext), schedule: null }));
 }
 

@@ -12,7 +12,9 @@
 //   beside each trajectory and a standalone page inlines it. Its header may
 //   carry `video_schedule`, the schedule of the run's rendered video, which
 //   becomes `run.videoSchedule` (null when there is none, and for a
-//   trajectory file).
+//   trajectory file), and `video`, the run's video file as the site found it
+//   (null: none), which becomes `run.videoFile` (undefined where the header
+//   has no such key: a trajectory file, a header written before it existed).
 //
 // A Run's arrays have room for every frame from the start; `run.loadedCount`
 // frames of them are filled (all, once the run is complete).
@@ -115,6 +117,7 @@ export class PackedRunReader {
     const trajectory = requireObject(header.trajectory, 'trajectory', fail);
     const facts = readFacts(trajectory, (message) => fail('trajectory.' + message));
     const videoSchedule = readVideoSchedule(header.video_schedule, fail);
+    const videoFile = header.video === undefined || header.video === null ? header.video : requireString(header.video, 'video', fail);
     const frames = requireObject(header.frames, 'frames', fail);
     const count = requireCount(frames.count, 'frames.count', fail);
     const blockFrames = requireCount(frames.block_frames, 'frames.block_frames', fail);
@@ -144,7 +147,7 @@ export class PackedRunReader {
     this.blockFrames = blockFrames;
     this.bytes = new Uint8Array(bytes);
     this.received = 0;
-    this.run = makeRun({ ...facts, videoSchedule }, count, robotCount, {
+    this.run = makeRun({ ...facts, videoSchedule, videoFile }, count, robotCount, {
       min: requireVector(range.min, 'frames.payload_position_range.min', 3, fail),
       max: requireVector(range.max, 'frames.payload_position_range.max', 3, fail),
     }, {

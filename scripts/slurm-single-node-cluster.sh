@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
-# A throwaway single-node Slurm cluster for tests, entirely inside DIR:
+# A throwaway Slurm cluster of this one machine, entirely inside DIR, for
+# trying `cotransport campaign slurm --submit` on a laptop without Slurm
+# (and for the test campaign_slurm):
 #
-#   tests/slurm/single_node_cluster.sh start DIR   # prints the SLURM_CONF to export
-#   tests/slurm/single_node_cluster.sh stop DIR
+#   export SLURM_CONF=$(scripts/slurm-single-node-cluster.sh start /tmp/slurm-try)
+#   build/cotransport campaign slurm PLAN.json --out DIR --tasks 4 --submit
+#   squeue                                    # until the jobs are gone
+#   scripts/slurm-single-node-cluster.sh stop /tmp/slurm-try
+#
+# Needs the Debian packages slurmctld slurmd slurm-client munge
+# (scripts/install-dependencies.sh installs them) and no root: every daemon
+# runs as you. Keep DIR short (munged's socket path, DIR/munge/munge.socket,
+# must fit a Unix socket's 108 bytes), and stop the cluster with the same DIR.
 #
 # `start` writes DIR/slurm.conf (this host as controller and only node, with
 # the CPUs and memory `slurmd -C` reports, one default partition `test`,
@@ -11,12 +20,12 @@
 # cancelled rather than left pending, so that a failed test ends), starts
 # munged with a key of its own and slurmctld and slurmd in the foreground
 # (-D) as background processes, records their PIDs in DIR/pids, and returns
-# once `sinfo` shows the node idle. `stop` ends exactly those PIDs (TERM,
-# then KILL after 10 s) and nothing else. A failed `start` stops what it
-# started before it exits.
-# Clients find the cluster through SLURM_CONF=DIR/slurm.conf.
-#
-# Test support only: the product never starts a cluster.
+# once `sinfo` shows the node idle, printing the SLURM_CONF to export. `stop`
+# ends exactly those PIDs (TERM, then KILL after 10 s) and nothing else. A
+# failed `start` stops what it started before it exits (2: bad usage or a
+# cluster already running in DIR; 3: a tool missing; 1: a daemon failed, with
+# the daemons' logs on stderr).
+# Clients (sbatch, squeue, sinfo) find the cluster through SLURM_CONF=DIR/slurm.conf.
 set -euo pipefail
 
 usage() {
@@ -134,7 +143,7 @@ start_cluster() {
   slurmd_port=$(free_port)
 
   cat >"$dir/slurm.conf.tmp" <<EOF
-# Written by tests/slurm/single_node_cluster.sh: a test cluster of one node.
+# Written by scripts/slurm-single-node-cluster.sh: a cluster of one node.
 ClusterName=cotransport-test
 SlurmctldHost=$host
 SlurmUser=$user

@@ -1,0 +1,87 @@
+// The examples in README.md and docs/ that claim to be a command's output or
+// a shipped file, held to the binary and to the file, so that they cannot
+// drift from what a user gets.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+
+#include "cli_support.h"
+
+namespace cot::test {
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string source_file(const std::string& relative) { return read_text(fs::path(COTRANSPORT_SOURCE_DIR) / relative); }
+
+// The body of the first fenced block (```…```) that starts after `marker`
+// in `text`, without its fences.
+std::string block_after(const std::string& text, const std::string& marker, const std::string& what) {
+  const auto at = text.find(marker);
+  EXPECT_NE(at, std::string::npos) << what << ": no \"" << marker << "\"";
+  if (at == std::string::npos) return "";
+  const auto open = text.find("```", at);
+  const auto body = text.find('\n', open) + 1;
+  const auto close = text.find("\n```", body);
+  EXPECT_NE(close, std::string::npos) << what << ": the block after \"" << marker << "\" is not closed";
+  return text.substr(body, close + 1 - body);
+}
+
+// The wall time is the one figure of `run` that differs from run to run.
+std::string without_wall_time(const std::string& text) {
+  return std::regex_replace(text, std::regex(R"(, [0-9.]+ s wall)"), ", <t> s wall");
+}
+
+TEST_F(CliTest, ReadmeRunExampleIsWhatRunPrints) {
+  const std::string command =
+      "build/cotransport run assets/scenarios/paper-2-box-4-asymmetric.json --out out --no-video";
+  const std::string block = block_after(source_file("README.md"), "$ " + command, "README.md");
+  const std::string shown = block.substr(block.find('\n') + 1);  // the lines after the command
+  // From a folder of its own, so that `out/` is this test's; stderr apart (warnings).
+  const Result r = shell("cd '" + dir_.string() + "' && (" + COTRANSPORT_BINARY + " run " +
+                         scenario("paper-2-box-4-asymmetric") + " --out out --no-video 2>/dev/null)");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(without_wall_time(shown), without_wall_time(r.output));
+}
+
+TEST_F(CliTest, ReadmeVerifyJsonExampleIsWhatVerifyPrints) {
+  const std::string block =
+      block_after(source_file("README.md"), "`verify --json` prints one document on stdout", "README.md");
+  // As the README runs it, from the source folder (the document names the file as given).
+  const Result r = shell(std::string("cd '") + COTRANSPORT_SOURCE_DIR + "' && (" + COTRANSPORT_BINARY +
+                         " verify assets/scenarios/paper-2-box-4-asymmetric.json --json 2>/dev/null)");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Compared as JSON: the README lays it out for reading, with every value the binary prints.
+  EXPECT_EQ(nlohmann::json::parse(block), nlohmann::json::parse(r.output))
+      << "README.md's verify --json example; the binary prints:\n"
+      << r.output;
+}
+
+TEST_F(CliTest, ScenarioFormatExampleIsTheShippedPaperTwoFile) {
+  const std::string block = block_after(source_file("docs/scenario-format.md"), "naming its key, not a parse failure",
+                                        "docs/scenario-format.md");
+  EXPECT_EQ(nlohmann::json::parse(block),
+            nlohmann::json::parse(source_file("assets/scenarios/paper-2-box-4-asymmetric.json")))
+      << "docs/scenario-format.md's first example must be assets/scenarios/paper-2-box-4-asymmetric.json";
+}
+
+TEST_F(CliTest, ReadmeBadScenarioExampleIsTheMessage) {
+  const std::string block = block_after(source_file("README.md"), "gets one line naming the file", "README.md");
+  nlohmann::json bad = nlohmann::json::parse(source_file("assets/scenarios/paper-2-box-4-asymmetric.json"));
+  bad["payload"]["mass"] = -3;
+  write("s.json", bad.dump());
+  const Result r = shell("cd '" + dir_.string() + "' && " + COTRANSPORT_BINARY + " run s.json --no-video");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(block, r.output);
+}
+
+}  // namespace
+}  // namespace cot::test
