@@ -172,9 +172,11 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   };
   EXPECT_GT(std::stod(field("max_peak_grip_force")), 0.0);
   EXPECT_GT(std::stod(field("peak_internal_force")), 0.0);
-  // Two seconds are too short to settle, and the row says so.
+  // Two seconds are too short to settle, and the row says so: the team's
+  // slowest modes (rotation and translation) decay more slowly than the run
+  // lasts, one code for both, then not_settled.
   EXPECT_EQ(field("settled"), "0");
-  EXPECT_EQ(field("warnings"), "not_settled");
+  EXPECT_EQ(field("warnings"), "slow_to_settle;not_settled");
 
   const json summary = json::parse(read_file(dir_ / "one" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
@@ -216,9 +218,10 @@ TEST_F(CampaignTest, RowsSayWhyATrialDidNotSettleAndHowItsThrustClipped) {
     const cot::Summary& s = run.trajectory.summary;
     const bool binding = cell >= 2, noisy = cell % 2 == 1;
     ASSERT_TRUE(s.effects);
-    // The codes, in the summary's order, then not_settled exactly when the run did not settle.
+    // The codes, each once in the summary's order, then not_settled exactly when the run did not settle.
     std::string expected;
-    for (const auto& code : s.warning_codes) expected += (expected.empty() ? "" : ";") + code;
+    for (const auto& code : s.warning_codes)
+      if (expected.find(code) == std::string::npos) expected += (expected.empty() ? "" : ";") + code;
     if (!s.settled) expected += std::string(expected.empty() ? "" : ";") + "not_settled";
     EXPECT_EQ(field("warnings"), expected);
     EXPECT_EQ(field("settled") == "0", !field("warnings").empty());
@@ -227,7 +230,9 @@ TEST_F(CampaignTest, RowsSayWhyATrialDidNotSettleAndHowItsThrustClipped) {
       ASSERT_FALSE(s.warning_codes.empty());
       EXPECT_EQ(s.warning_codes.size(), s.warnings.size());
       for (const auto& code : s.warning_codes) EXPECT_EQ(code, "thrust_limit_binding");
-      EXPECT_NE(field("warnings").find("thrust_limit_binding"), std::string::npos);
+      // One reason, however many robots and axes it binds on.
+      EXPECT_EQ(field("warnings").rfind("thrust_limit_binding"), field("warnings").find("thrust_limit_binding"));
+      EXPECT_EQ(field("warnings").rfind("thrust_limit_binding", 0), 0u);
     } else if (!noisy) {
       EXPECT_TRUE(s.settled);  // the quiet team under a limit that never binds settles, and is not warned
       EXPECT_EQ(field("warnings"), "");
@@ -240,7 +245,9 @@ TEST_F(CampaignTest, RowsSayWhyATrialDidNotSettleAndHowItsThrustClipped) {
     EXPECT_EQ(s.effects->axis_clipped_share->maxCoeff() > 0.0, binding);
     // σ of |e_o| only with noise.
     EXPECT_EQ(field("noise_error_std").empty(), !noisy);
-    if (noisy) EXPECT_EQ(field("noise_error_std"), cot::csv_number(s.effects->noise->error_norm_std));
+    if (noisy) {
+      EXPECT_EQ(field("noise_error_std"), cot::csv_number(s.effects->noise->error_norm_std));
+    }
   }
 }
 

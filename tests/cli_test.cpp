@@ -286,28 +286,31 @@ TEST_F(CliTest, RunPrintsClippedColumnsOnlyWithAThrustLimit) {
   EXPECT_NE(limited.output.find("sd |e_o| = "), std::string::npos) << limited.output;
 }
 
-// A file the site leaves out is warned about once per command, not once per
-// run that updates the site, and not at all with --quiet.
-TEST_F(CliTest, SiteWarningsAreNotRepeatedAndQuietSilencesThem) {
-  write("broken.trajectory.json", "{\"format\": \"cotransport.trajectory/1\"}");
-  const std::string runs = "run " + scenario("paper-2-box-4-asymmetric") + " " + scenario("paper-3-box-6-asymmetric") +
-                           " --no-video --out " + dir_.string();
-  const auto count = [](const std::string& text, const std::string& what) {
-    std::size_t n = 0;
-    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-    return n;
-  };
+// --quiet leaves nothing on stderr but errors: not the run's own warnings,
+// which every run repeats (a thrust limit that binds at kp = 1, one line per
+// robot and axis; they stay in the summary), nor the site's about a file it
+// leaves out.
+TEST_F(CliTest, QuietSilencesWarningsToo) {
+  nlohmann::json limits = nlohmann::json::parse(std::ifstream(scenario("astrobee-2-box-4-limits")));
+  limits["controller"]["kp"] = 1.0;
+  limits["simulation"]["duration"] = 10.0;
+  const std::string runs =
+      "run " + write("kp-1.json", limits.dump()).string() + " --no-video --out " + (dir_ / "out").string();
+  fs::create_directories(dir_ / "out");
+  write("out/broken.trajectory.json", "{\"format\": \"cotransport.trajectory/1\"}");
   const Result loud = cotransport(runs);
   ASSERT_EQ(loud.exit_code, 0) << loud.output;
-  EXPECT_EQ(count(loud.output, "warning: site: left out "), 1u) << loud.output;
+  EXPECT_NE(loud.output.find("warning: astrobee-2-box-4-limits: robot "), std::string::npos) << loud.output;
+  EXPECT_NE(loud.output.find("warning: site: left out "), std::string::npos) << loud.output;
+  fs::remove(dir_ / "out" / "runs.json");  // so that the site is rebuilt, and finds the broken file again
   const Result quiet = cotransport(runs + " --quiet");
   ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
-  EXPECT_EQ(count(quiet.output, "warning: site: left out "), 0u) << quiet.output;
-  EXPECT_NE(quiet.output.find("site: 2 runs listed"), std::string::npos) << quiet.output;
-  // render, too: two runs rendered into the folder, one warning.
-  const Result render = cotransport("render " + (dir_ / "paper-2-box-4-asymmetric.trajectory.json").string() + " " +
-                                    (dir_ / "paper-3-box-6-asymmetric.trajectory.json").string() + " --no-video");
-  EXPECT_EQ(count(render.output, "warning: site: left out "), 1u) << render.output;
+  EXPECT_EQ(quiet.output.find("warning"), std::string::npos) << quiet.output;
+  EXPECT_NE(quiet.output.find("site: 1 run listed"), std::string::npos) << quiet.output;
+  // The summary still has them.
+  const nlohmann::json written =
+      nlohmann::json::parse(std::ifstream(dir_ / "out" / "astrobee-2-box-4-limits.trajectory.json"));
+  EXPECT_FALSE(written["summary"]["warnings"].empty());
 }
 
 TEST_F(CliTest, SiteOfNoFolderExitsTwoAndWritesNothing) {

@@ -40,11 +40,19 @@ std::string without_wall_time(const std::string& text) {
   return std::regex_replace(text, std::regex(R"(, [0-9.]+ s wall)"), ", <t> s wall");
 }
 
+// The lines of a block after its line `first` (a command), to the block's end.
+std::string lines_after(const std::string& text, const std::string& first, const std::string& what) {
+  const auto at = text.find("\n" + first + "\n");
+  EXPECT_NE(at, std::string::npos) << what << ": no line \"" << first << "\"";
+  if (at == std::string::npos) return "";
+  const auto body = at + first.size() + 2;
+  return text.substr(body, text.find("\n```", body) + 1 - body);
+}
+
 TEST_F(CliTest, ReadmeRunExampleIsWhatRunPrints) {
   const std::string command =
       "build/cotransport run assets/scenarios/paper-2-box-4-asymmetric.json --out out --no-video";
-  const std::string block = block_after(source_file("README.md"), "$ " + command, "README.md");
-  const std::string shown = block.substr(block.find('\n') + 1);  // the lines after the command
+  const std::string shown = lines_after(source_file("README.md"), "$ " + command, "README.md");
   // From a folder of its own, so that `out/` is this test's; stderr apart (warnings).
   const Result r = shell("cd '" + dir_.string() + "' && (" + COTRANSPORT_BINARY + " run " +
                          scenario("paper-2-box-4-asymmetric") + " --out out --no-video 2>/dev/null)");

@@ -182,6 +182,13 @@ TEST(TrajectoryReaderEffects, ARunWithRobotEffectsReadsBackWhole) {
   EXPECT_EQ(e.robots[1].peak_force, run.summary.effects->robots[1].peak_force);
   ASSERT_TRUE(e.noise);
   EXPECT_EQ(e.noise->error_std, run.summary.effects->noise->error_std);
+  ASSERT_TRUE(e.noise->error_norm_std);
+  EXPECT_EQ(e.noise->error_norm_std, run.summary.effects->noise->error_norm_std);
+  ASSERT_TRUE(e.axis_clipped_share);
+  EXPECT_EQ(*e.axis_clipped_share, *run.summary.effects->axis_clipped_share);
+  EXPECT_GT(e.axis_clipped_share->maxCoeff(), 0.0);  // 0.2 N binds
+  ASSERT_FALSE(run.summary.warning_codes.empty());   // and is warned about
+  EXPECT_EQ(back.summary.warning_codes, run.summary.warning_codes);
   EXPECT_EQ(back.geometry.thrust_limit, run.geometry.thrust_limit);
   EXPECT_TRUE(back.geometry.robot_orientations[1].isApprox(run.geometry.robot_orientations[1], 1e-9));
   EXPECT_EQ(back.geometry.robot_orientations[0].coeffs(), Eigen::Quaterniond::Identity().coeffs());
@@ -198,6 +205,36 @@ TEST(TrajectoryReaderEffects, ARunWithRobotEffectsReadsBackWhole) {
               std::string::npos)
         << e.what();
   }
+  // A code per warning, or the file is refused naming the key; a share above 1 too.
+  const std::pair<std::function<void(json&)>, std::string> refused[] = {
+      {[](json& d) { d["summary"]["warning_codes"].push_back("extra"); },
+       "summary.warning_codes: must have one code per entry of summary.warnings"},
+      {[](json& d) { d["summary"]["effects"]["clipped_share_y"] = 1.5; },
+       "summary.effects.clipped_share_y: must be a share from 0 to 1"},
+      {[](json& d) { d["summary"]["effects"]["noise"]["error_norm_std"] = -1.0; },
+       "summary.effects.noise.error_norm_std: must be >= 0"},
+  };
+  for (const auto& [change, message] : refused) {
+    json bad = json::parse(std::ifstream(file));
+    change(bad);
+    std::ofstream(dir / "bad.trajectory.json") << bad.dump();
+    try {
+      read_trajectory_file(dir / "bad.trajectory.json");
+      ADD_FAILURE() << "accepted: " << message;
+    } catch (const InputError& error) {
+      EXPECT_NE(std::string(error.what()).find(message), std::string::npos) << error.what();
+    }
+  }
+  // Files written before the keys existed read, without them.
+  json old = json::parse(std::ifstream(file));
+  old["summary"].erase("warning_codes");
+  old["summary"]["effects"].erase("clipped_share_x");
+  old["summary"]["effects"]["noise"].erase("error_norm_std");
+  std::ofstream(dir / "old.trajectory.json") << old.dump();
+  const Trajectory before = read_trajectory_file(dir / "old.trajectory.json");
+  EXPECT_TRUE(before.summary.warning_codes.empty());
+  EXPECT_FALSE(before.summary.effects->axis_clipped_share);
+  EXPECT_FALSE(before.summary.effects->noise->error_norm_std);
   fs::remove_all(dir);
 }
 

@@ -30,7 +30,7 @@ const std::vector<std::string>& figure_columns() {
       "noise_error_std",        // σ of |e_o| over the final window, with sensing noise
       "max_peak_grip_force",    // largest peak |F_i| of any robot's grip (N)
       "peak_internal_force",    // peak ‖F_int‖ over the run (N)
-      "warnings",               // the run's warning codes, ';'-separated; not_settled when it did not settle
+      "warnings",               // the run's warning codes, each once, ';'-separated; not_settled when it did not settle
   };
   return columns;
 }
@@ -58,10 +58,13 @@ std::size_t vector_elements(const Distribution& d) {
   }
 }
 
-// The `warnings` field: the summary's warning codes, then kNotSettledCode
-// when the run did not settle, ';'-separated.
+// The `warnings` field: the summary's warning codes, each once (a limit
+// binding on three robots is one reason), then kNotSettledCode when the run
+// did not settle, ';'-separated.
 std::string warnings_field(const Summary& s) {
-  std::vector<std::string> codes = s.warning_codes;
+  std::vector<std::string> codes;
+  for (const auto& code : s.warning_codes)
+    if (std::find(codes.begin(), codes.end(), code) == codes.end()) codes.push_back(code);
   if (!s.settled) codes.push_back(kNotSettledCode);
   std::string field;
   for (const auto& code : codes) field += (field.empty() ? "" : ";") + code;

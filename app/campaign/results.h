@@ -36,7 +36,7 @@ std::vector<std::string> drawn_columns(const RandomKey& key);
 std::string value_field(const nlohmann::json& value);
 
 // The `warnings` field's code for a trial that did not settle, after the
-// summary's warning codes.
+// summary's warning codes (each once).
 inline constexpr const char* kNotSettledCode = "not_settled";
 
 // The figures of a trial's summary, one field per figure column.

@@ -31,7 +31,6 @@ int render_command(const std::vector<std::string>& args) {
 
   // Read every file first, so a broken one stops the command before any rendering.
   std::vector<TrajectoryDocument> runs;
-  SkippedReport skipped(options.quiet);
   for (const auto& file : files) runs.push_back(read_trajectory_document(file));
   for (std::size_t i = 0; i < files.size(); ++i) {
     const std::filesystem::path trajectory_file = files[i];
@@ -48,7 +47,7 @@ int render_command(const std::vector<std::string>& args) {
     const bool beside_its_run = std::filesystem::equivalent(
         trajectory_file.parent_path().empty() ? "." : trajectory_file.parent_path(), target, error);
     const SiteResult site = beside_its_run ? update_site(target, runs[i], trajectory_file) : write_site(target);
-    skipped.print(site);
+    print_skipped(site, options.quiet);
     print_site(site, target);
   }
   return kExitOk;

@@ -106,10 +106,9 @@ int run_command(const std::vector<std::string>& args) {
   create_output_folder(out_dir);
   remove_stale_temporaries(out_dir);
   SiteResult site;
-  SkippedReport skipped(render_options.quiet);
   for (const auto& scenario : scenarios) {
     CompletedRun run = simulate_scenario(scenario);
-    print_warnings(run);
+    print_warnings(run, render_options.quiet);
     const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
     print_summary(run, trajectory_file);
     render_and_report(run.trajectory, out_dir, render_options);
@@ -119,7 +118,7 @@ int run_command(const std::vector<std::string>& args) {
     nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
     const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
     site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
-    skipped.print(site);
+    print_skipped(site, render_options.quiet);
   }
   print_site(site, out_dir);
   return kExitOk;

@@ -27,7 +27,7 @@ int site_command(const std::vector<std::string>& args) {
 
   const std::filesystem::path folder = folders[0];
   const SiteResult site = write_site(folder, SiteOptions{standalone});
-  SkippedReport().print(site);
+  print_skipped(site);
   print_site(site, folder);
   return kExitOk;
 }

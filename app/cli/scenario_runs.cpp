@@ -36,7 +36,8 @@ CompletedRun simulate_scenario(const Scenario& scenario) {
   return run;
 }
 
-void print_warnings(const CompletedRun& run) {
+void print_warnings(const CompletedRun& run, bool quiet) {
+  if (quiet) return;
   for (const auto& w : run.trajectory.summary.warnings)
     std::cerr << "warning: " << run.scenario.name << ": " << w << "\n";
 }

@@ -23,7 +23,8 @@ std::vector<Scenario> load_scenarios(const std::vector<std::string>& files);
 
 CompletedRun simulate_scenario(const Scenario& scenario);
 
-// Warnings about the team go to stderr once per run.
-void print_warnings(const CompletedRun& run);
+// Warnings about the team go to stderr once per run; none when `quiet`
+// (run --quiet), as they are in the summary (summary.warnings) anyway.
+void print_warnings(const CompletedRun& run, bool quiet = false);
 
 }  // namespace cot::cli

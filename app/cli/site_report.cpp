@@ -10,10 +10,9 @@ void print_site(const SiteResult& site, const std::filesystem::path& folder) {
               (folder / "index.html").string().c_str());
 }
 
-void SkippedReport::print(const SiteResult& site) {
-  if (quiet_) return;
-  for (const auto& problem : site.skipped)
-    if (printed_.insert(problem).second) std::cerr << "warning: site: left out " << problem << "\n";
+void print_skipped(const SiteResult& site, bool quiet) {
+  if (quiet) return;
+  for (const auto& problem : site.skipped) std::cerr << "warning: site: left out " << problem << "\n";
 }
 
 }  // namespace cot::cli

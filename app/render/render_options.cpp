@@ -41,7 +41,8 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
       {"--samples", "N", "multisampling, samples per pixel (default 4; 1 turns it off)"},
       {"--codec", "CODEC", "auto (H.264 in MP4, else VP9 in WebM; default), h264 or vp9"},
       {"--egl-device", "N", "EGL device to render on (default: $COTRANSPORT_EGL_DEVICE, else the first that works)"},
-      {"--quiet", "", "no device line, progress bar, notes or site warnings (a left-out file) on stderr"},
+      {"--quiet", "",
+       "nothing on stderr but errors: no device line, progress bar, notes or warnings (they stay in the summary)"},
   };
   return specs;
 }

@@ -48,6 +48,20 @@ TEST(Look, MalformedValuesNameTheirKey) {
   EXPECT_THROW(parse_look("{\"format\": \"cotransport.look/1\"}", "look.json"), InputError);
 }
 
+// The report's colours are the web page's alone, yet a broken one is refused here too.
+TEST(Look, TheReportColoursAreChecked) {
+  std::string text = look_file_text();
+  const auto at = text.find("\"mean_color\": \"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find(',', at) - at, "\"mean_color\": \"teal\"");
+  try {
+    parse_look(text, "look.json");
+    FAIL() << "a colour name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("report.mean_color"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Look, TheLoadColourScaleHasBothEnds) {
   std::string text = look_file_text();
   const auto at = text.find("\"load_colors\": [");

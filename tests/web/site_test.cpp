@@ -125,6 +125,17 @@ TEST_F(SiteVideoTest, AVideoWithoutSidecarIsListedWithNoSchedule) {
   EXPECT_EQ(listed_run()["video"], "test-box.webm");
   EXPECT_TRUE(listed_run()["video_schedule"].is_null());
   EXPECT_TRUE(packed_run()["video_schedule"].is_null());
+  // The packed run names its video as runs.json does, so the viewer asks for that one alone.
+  EXPECT_EQ(packed_run()["video"], "test-box.webm");
+}
+
+// The viewer reads the packed header: a run with no video says so (null), and
+// the viewer then asks for none (no requests for <name>.mp4 and .webm that 404).
+TEST_F(SiteVideoTest, ARunWithoutAVideoSaysSoInItsPackedHeader) {
+  write_site(dir_);
+  EXPECT_TRUE(listed_run()["video"].is_null());
+  ASSERT_TRUE(packed_run().contains("video"));
+  EXPECT_TRUE(packed_run()["video"].is_null());
 }
 
 TEST_F(SiteVideoTest, ASidecarWhoseVideoIsGoneIsPassedOver) {
