@@ -3,18 +3,18 @@
 // scenario, the internal force of forces the body needs and of a squeeze,
 // the grasp matrix by hand, and degenerate teams.
 
-#include "app/trajectory/loads.h"
-
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 
+#include "app/analysis/grip_loads.h"
+#include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
 #include "test_support.h"
 
 namespace cot {
@@ -48,14 +48,14 @@ const char* kShipped[] = {"paper-1-cylinder-4-symmetric", "paper-2-box-4-asymmet
 // order).
 class ConstantForce : public controllers::Controller {
  public:
-  explicit ConstantForce(controllers::Force f) : f_(f) {}
-  controllers::Force compute(const controllers::RobotSensing&) override { return f_; }
+  explicit ConstantForce(const std::array<double, 3>& f) : u_{{f[0], f[1], f[2]}, {0.0, 0.0, 0.0}} {}
+  controllers::Command compute(const controllers::Sensing&) override { return u_; }
 
  private:
-  controllers::Force f_;
+  controllers::Command u_;
 };
 
-ControllerFactory constant_forces(std::vector<controllers::Force> forces) {
+ControllerFactory constant_forces(std::vector<std::array<double, 3>> forces) {
   auto next = std::make_shared<std::size_t>(0);
   return [forces, next](const controllers::ControllerConfig&) {
     return std::make_unique<ConstantForce>(forces.at((*next)++));
@@ -212,7 +212,7 @@ TEST(GripLoads, SteadyStateGripForcesOnEveryShippedScenario) {
     const bool predicted = loads.steady_state.rfind("none", 0) != 0;
     ASSERT_EQ(predicted, loads.robots[0].predicted_grip_force.has_value()) << loads.steady_state;
     if (!predicted) continue;
-    const double kp = std::get<controllers::PdGains>(r.scenario.controller).kp;
+    const double kp = r.scenario.controller.gain("kp");
     const auto active = [&](std::size_t i) { return tr.robot_states.empty() || tr.robot_states[last][i] == 0; };
     Vec3 centroid = Vec3::Zero();
     double count = 0.0;
@@ -296,9 +296,10 @@ TEST(GripLoads, TwoRobotsPullingApartSqueezeWithAllTheirForce) {
   EXPECT_EQ(loads.grasp_rank, 5);  // two grip points are on one line
 }
 
-TEST(GripLoads, GraspMatrixOfThreeRobotsByHand) {
+TEST(GripLoads, GraspOfThreeRobotsAgainstItsMatrixByHand) {
   // Grip points on the three axes, O at (0, 0, 1): r_1 = (1, 0, −1),
-  // r_2 = (0, 2, −1), r_3 = (0, 0, 2). Column block i is [I; [r_i]×].
+  // r_2 = (0, 2, −1), r_3 = (0, 0, 2). Column block i of G is [I; [r_i]×];
+  // Grasp never forms G, so it is checked against this one.
   const Grasp grasp({{1, 0, 0}, {0, 2, 0}, {0, 0, 3}}, {0, 0, 1});
   Eigen::MatrixXd expected(6, 9);
   // clang-format off
@@ -309,7 +310,6 @@ TEST(GripLoads, GraspMatrixOfThreeRobotsByHand) {
               -1, 0, -1, -1, 0, 0,  2, 0, 0,
               0, 1, 0,   -2, 0, 0,  0, 0, 0;
   // clang-format on
-  EXPECT_EQ(grasp.matrix(), expected);
   EXPECT_EQ(grasp.rank(), 6);
   EXPECT_EQ(grasp.case_text(), "full rank");
   // The internal part against the pseudo-inverse by another method (complete

@@ -6,10 +6,11 @@
 #include <algorithm>
 #include <regex>
 
+#include "app/analysis/regression.h"
+#include "app/analysis/settling.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
-#include "app/trajectory/theory.h"
+#include "app/theory/pd_theory.h"
 #include "app/trajectory/trajectory_json.h"
 #include "reference_integrator.h"
 #include "test_support.h"
@@ -19,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-// kTheoryTolerance (1e-6 m, app/trajectory/regression.h) is what `verify`
+// kTheoryTolerance (1e-6 m, app/analysis/regression.h) is what `verify`
 // promises; a settled PD run sits at the equilibrium of Eq. (13) to within
 // ~1e-8 m (measured), so the shipped scenarios must meet it with room to spare.
 // Bullet's semi-implicit Euler with forces held over each 2 ms step departs
@@ -117,9 +118,9 @@ struct PathDeviation {
 // With `effects`, the reference models the scenario's robot effects too.
 PathDeviation max_path_deviation(const TeamRun& r, const std::optional<test::ReferenceEffects>& effects = {}) {
   const Scenario& s = r.scenario;
-  const auto& pd = std::get<controllers::PdGains>(s.controller);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   test::ReferenceTeam team{
-      r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com, pd.kp, pd.kd, s.target};
+      r.mass.system.mass, r.mass.system.inertia, {}, r.mass.payload.com - r.mass.system.com, kp, kd, s.target};
   for (const auto& robot : s.robots) team.r.push_back(robot.position - r.mass.system.com);
 
   test::ReferenceState start;

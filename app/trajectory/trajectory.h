@@ -136,8 +136,8 @@ struct Summary {
   std::optional<double> settling_time;  // s; empty when not settled
   SettleRule settle_rule;               // the thresholds that decided `settled`
   std::vector<std::string> warnings;
-  // One stable short code per warning, in the same order (theory.h lists
-  // them); empty in files written before codes existed.
+  // One stable short code per warning, in the same order (app/theory/law_theory.h
+  // lists them); empty in files written before codes existed.
   std::vector<std::string> warning_codes;
   long long steps = 0;  // physics steps taken
   std::optional<EffectsSummary> effects;

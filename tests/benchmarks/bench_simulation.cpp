@@ -30,9 +30,10 @@
 #include <string>
 #include <vector>
 
+#include "app/analysis/grip_loads.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/loads.h"
+#include "app/theory/steady_state.h"
 #include "app/trajectory/trajectory_json.h"
 #include "physics/rigid_assembly.h"
 
@@ -79,7 +80,7 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
   body.setFlags(BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
   body.forceActivationState(DISABLE_DEACTIVATION);
   world.addRigidBody(&body);
-  const auto& pd = std::get<cot::controllers::PdGains>(s.controller);
+  const double kp = s.controller.gain("kp"), kd = s.controller.gain("kd");
   const btVector3 target(s.target.x(), s.target.y(), s.target.z());
   const double dt = s.simulation.timestep;
   for (long long n = 0; n < steps; ++n) {
@@ -87,7 +88,7 @@ void bare_bullet(const cot::Scenario& s, const cot::MassProperties& m, long long
     for (const auto& ri : r) {
       const btVector3 arm = X.getBasis() * ri;
       const btVector3 v = body.getLinearVelocity() + body.getAngularVelocity().cross(arm);
-      body.applyForce(-pd.kd * v - pd.kp * (X.getOrigin() + arm - target), arm);
+      body.applyForce(-kd * v - kp * (X.getOrigin() + arm - target), arm);
     }
     world.stepSimulation(dt, 0, dt);
   }
@@ -138,10 +139,10 @@ void loads_cost(const std::string& file, int repeat) {
   std::vector<cot::Mat3> inertia;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inertia.push_back(scenario.robot_inertia_P(i));
   const cot::LoadsModel model{summary.grip_points, summary.grip_point_sources};
-  const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+  const double kp = scenario.controller.gain("kp"), kd = scenario.controller.gain("kd");
   cot::SteadyStateInputs inputs;
-  inputs.kp = pd.kp;
-  inputs.kd = pd.kd;
+  inputs.kp = kp;
+  inputs.kd = kd;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) inputs.active.push_back(i);
 
   cot::Trajectory again = run;
@@ -150,7 +151,7 @@ void loads_cost(const std::string& file, int repeat) {
     again.grip_forces = {};
     again.grip_moments = {};
     again.internal_force = {};
-    const cot::GripLoads grip(scenario.robot_mass, inertia, summary.grip_points, mass.payload.com);
+    const cot::GripLoads grip(scenario.robot_mass, inertia, model, mass.payload.com);
     for (std::size_t k = 0; k < run.frame_count(); ++k) {
       cot::physics::BodyState state;
       state.X_WP = run.payload_pose(k);
@@ -159,7 +160,8 @@ void loads_cost(const std::string& file, int repeat) {
       grip.record({state.X_WP, state.com_position(spec), acc.a_WC, acc.alpha_W, state.w_W}, run.robot_positions[k],
                   run.robot_forces[k], &again);
     }
-    cot::summarize_loads(again, model, inputs);
+    cot::LoadsSummary measured = cot::measure_loads(again, grip);
+    cot::predict_steady_state(again, inputs, &measured);
   });
   // Writing the file: the load columns are about as many numbers as the
   // robot columns. A trajectory without them is written as before loads.
@@ -241,12 +243,12 @@ int main(int argc, char** argv) {
       cot::physics::BodyState start;
       start.X_WP.translation() = scenario.payload.position;
       cot::physics::RigidAssembly body(spec, start);
-      const auto& pd = std::get<cot::controllers::PdGains>(scenario.controller);
+      const double kp = scenario.controller.gain("kp"), kd = scenario.controller.gain("kd");
       for (long long n = 0; n < steps; ++n) {
         const auto state = body.state();
         for (const auto& robot : scenario.robots) {
           const Vec3 x = state.X_WP * robot.position;
-          body.apply_force(-pd.kd * state.point_velocity(spec, x) - pd.kp * (x - scenario.target), x);
+          body.apply_force(-kd * state.point_velocity(spec, x) - kp * (x - scenario.target), x);
         }
         body.step(scenario.simulation.timestep);
       }
