@@ -217,6 +217,13 @@ TEST_F(CampaignTest, SummaryStatisticsAreThoseOfTheResultsRows) {
     }
   }
   EXPECT_GE(checked, 8u);  // final error, prediction, settling time and loads in both cells at least
+  // The per-axis shares and σ of |e_o| are summarized; the warnings column is text and is not.
+  const auto& columns = summary["columns"];
+  for (const char* name : {"clipped_share_x", "clipped_share_y", "clipped_share_z", "noise_error_std"})
+    EXPECT_NE(std::find(columns.begin(), columns.end(), name), columns.end()) << name;
+  EXPECT_EQ(std::find(columns.begin(), columns.end(), "warnings"), columns.end());
+  EXPECT_NE(std::find(header.begin(), header.end(), "warnings"), header.end());
+  for (const json& cell : summary["cells"]) EXPECT_FALSE(cell["stats"].contains("warnings"));
 }
 
 // Limits a machine can meet, checked before any work (docs/campaign-format.md,
@@ -441,13 +448,17 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 7u);
   const auto header = cot::split_csv_record(lines[1]);
-  // The shard with field `column` of its first row (line 3) set to `value`.
-  const auto with_field = [&](const std::string& column, const std::string& value) {
+  // The shard with fields of its first row (line 3) set: column, value.
+  const auto with_fields = [&](const std::vector<std::pair<std::string, std::string>>& changes) {
     auto fields = cot::split_csv_record(lines[2]);
-    fields[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
+    for (const auto& [column, value] : changes)
+      fields[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
     std::string text = lines[0] + "\n" + lines[1] + "\n" + cot::csv_record(fields);
     for (std::size_t i = 3; i < lines.size(); ++i) text += lines[i] + "\n";
     return text;
+  };
+  const auto with_field = [&](const std::string& column, const std::string& value) {
+    return with_fields({{column, value}});
   };
   const auto with_line = [&](std::size_t index, const std::string& line) {
     std::string text;
@@ -468,6 +479,12 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
       {"1e999", with_field("settling_time", "1e999"), file + "3: settling_time is \"1e999\", not a number"},
       {"text", with_field("predicted_error_norm", "abc"), file + "3: predicted_error_norm is \"abc\", not a number"},
       {"settled 2", with_field("settled", "2"), file + "3: settled is \"2\", not 0 or 1"},
+      {"a per-axis share of text", with_field("clipped_share_x", "abc"),
+       file + "3: clipped_share_x is \"abc\", not a number"},
+      {"sigma of |e_o| of text", with_field("noise_error_std", "0x1p3"),
+       file + "3: noise_error_std is \"0x1p3\", not a number"},
+      {"not settled, no reason", with_fields({{"settled", "0"}, {"warnings", "slow_to_settle"}}),
+       file + "3: warnings is \"slow_to_settle\" for a trial that did not settle, without not_settled"},
       {"N 999", with_field("N", "999"), file + "3: N is \"999\"; the plan gives 4"},
       {"another grid value", with_field("controller.kp", "0.4"),
        file + "3: controller.kp is \"0.4\"; cell 1 of the plan has \"0.5\""},
@@ -499,6 +516,14 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   fs::remove(shard);
   std::ofstream(shard, std::ios::binary) << good;
   EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  // The warnings column is text, not checked as a number: any codes pass, and
+  // a settled trial's may be empty.
+  fs::remove(dir_ / "c" / "results.csv");
+  fs::remove(dir_ / "c" / "summary.json");
+  std::ofstream(shard, std::ios::binary | std::ios::trunc)
+      << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;1.5"}});
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5\n"), std::string::npos);
 }
 
 TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {

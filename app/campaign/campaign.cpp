@@ -195,6 +195,7 @@ class RowCheck {
     for (const auto& name : ResultNumbers().columns) numeric_.push_back(index(name));
     settled_column_ = index("settled");
     robots_column_ = index("N");
+    warnings_column_ = index("warnings");
     const auto count = std::find(columns_.begin(), columns_.end(), kRobotCountKey);
     if (count != columns_.end()) robot_count_column_ = static_cast<std::size_t>(count - columns_.begin());
     // A grid or random value of `robots` (a list of robots) sets the count
@@ -283,6 +284,10 @@ class RowCheck {
     }
     const std::string& settled = fields[settled_column_];
     if (settled != "0" && settled != "1") fail("settled is " + json(settled).dump() + ", not 0 or 1");
+    // A trial that did not settle says why (at least not_settled): text, never summarized.
+    if (settled == "0" && fields[warnings_column_].find(kNotSettledCode) == std::string::npos)
+      fail("warnings is " + json(fields[warnings_column_]).dump() + " for a trial that did not settle, without " +
+           kNotSettledCode);
     const std::string& robots = fields[robots_column_];
     const std::string expected_robots = robot_count_column_ ? fields[*robot_count_column_] : base_robot_count_;
     if (expected_robots.empty() ? !parse_long(robots) || *parse_long(robots) < 1 : robots != expected_robots)
@@ -295,7 +300,7 @@ class RowCheck {
   std::vector<std::string> columns_;
   std::string header_;
   std::vector<std::size_t> numeric_;  // of ResultNumbers' columns, in its order
-  std::size_t settled_column_ = 0, robots_column_ = 0;
+  std::size_t settled_column_ = 0, robots_column_ = 0, warnings_column_ = 0;
   std::optional<std::size_t> robot_count_column_;
   std::string base_robot_count_;  // empty where a grid or random value sets the robots
 };
