@@ -81,6 +81,27 @@ TEST_F(CliTest, ScenarioFormatExampleIsTheShippedPaperTwoFile) {
       << "docs/scenario-format.md's first example must be assets/scenarios/paper-2-box-4-asymmetric.json";
 }
 
+// The README's robot-effects fragment is a scenario's keys, not a file: in
+// paper-2 (one second of it) it must be read and run, and its values must
+// be those of the shipped Astrobee files it is drawn from.
+TEST_F(CliTest, ReadmeEffectsFragmentRunsAndIsTheShippedAstrobeeValues) {
+  const std::string block =
+      block_after(source_file("README.md"), "the paper's box team on real Astrobees", "README.md");
+  const nlohmann::json fragment = nlohmann::json::parse("{" + block + "}");
+  nlohmann::json doc = nlohmann::json::parse(source_file("assets/scenarios/paper-2-box-4-asymmetric.json"));
+  for (const auto& [key, value] : fragment.items()) doc[key] = value;
+  doc["simulation"]["duration"] = 1.0;
+  write("effects.json", doc.dump());
+  const Result r = shell("cd '" + dir_.string() + "' && " + COTRANSPORT_BINARY + " run effects.json --no-video");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const auto shipped = [](const std::string& name) {
+    return nlohmann::json::parse(source_file("assets/scenarios/" + name + ".json"));
+  };
+  EXPECT_EQ(fragment["robot"], shipped("astrobee-2-box-4-noise-delay")["robot"]);
+  EXPECT_EQ(fragment["controller"], shipped("astrobee-2-box-4-noise-delay")["controller"]);
+  EXPECT_EQ(fragment["faults"], shipped("astrobee-3-box-6-fault")["faults"]);
+}
+
 TEST_F(CliTest, ReadmeBadScenarioExampleIsTheMessage) {
   const std::string block = block_after(source_file("README.md"), "gets one line naming the file", "README.md");
   nlohmann::json bad = nlohmann::json::parse(source_file("assets/scenarios/paper-2-box-4-asymmetric.json"));
