@@ -102,6 +102,29 @@ TEST_F(CliTest, ReadmeEffectsFragmentRunsAndIsTheShippedAstrobeeValues) {
   EXPECT_EQ(fragment["faults"], shipped("astrobee-3-box-6-fault")["faults"]);
 }
 
+// docs/trajectory-format.md's example file: its numbers are illustrative,
+// yet its scenario runs, its keys are those of the file that run writes, and
+// what is not a measurement (counts, times, the rule, the warnings and their
+// codes) is what the run writes.
+TEST_F(CliTest, TrajectoryFormatExampleIsTheShapeOfItsRun) {
+  const nlohmann::json example =
+      nlohmann::json::parse(block_after(source_file("docs/trajectory-format.md"),
+                                        "A run of a one-robot-on-a-sphere scenario", "docs/trajectory-format.md"));
+  write("example.json", example["scenario"].dump());
+  const Result r = shell("cd '" + dir_.string() + "' && " + COTRANSPORT_BINARY + " run example.json --no-video");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json written = nlohmann::json::parse(read_text(dir_ / "out" / "example.trajectory.json"));
+  for (const auto& [key, value] : example.items()) EXPECT_TRUE(written.contains(key)) << key;
+  for (const auto& [key, value] : example["summary"].items()) {
+    ASSERT_TRUE(written["summary"].contains(key)) << "summary." << key;
+    EXPECT_EQ(value.type(), written["summary"][key].type()) << "summary." << key;
+  }
+  for (const char* key :
+       {"robot_count", "steps", "final_time", "settled", "settling_time", "settle_rule", "warnings", "warning_codes"})
+    EXPECT_EQ(example["summary"][key], written["summary"][key]) << "summary." << key;
+  EXPECT_EQ(example["geometry"]["robots"], written["geometry"]["robots"]);
+}
+
 TEST_F(CliTest, ReadmeBadScenarioExampleIsTheMessage) {
   const std::string block = block_after(source_file("README.md"), "gets one line naming the file", "README.md");
   nlohmann::json bad = nlohmann::json::parse(source_file("assets/scenarios/paper-2-box-4-asymmetric.json"));
