@@ -217,6 +217,13 @@ TEST_F(CampaignTest, SummaryStatisticsAreThoseOfTheResultsRows) {
     }
   }
   EXPECT_GE(checked, 8u);  // final error, prediction, settling time and loads in both cells at least
+  // The per-axis shares and σ of |e_o| are summarized; the warnings column is text and is not.
+  const auto& columns = summary["columns"];
+  for (const char* name : {"clipped_share_x", "clipped_share_y", "clipped_share_z", "noise_error_std"})
+    EXPECT_NE(std::find(columns.begin(), columns.end(), name), columns.end()) << name;
+  EXPECT_EQ(std::find(columns.begin(), columns.end(), "warnings"), columns.end());
+  EXPECT_NE(std::find(header.begin(), header.end(), "warnings"), header.end());
+  for (const json& cell : summary["cells"]) EXPECT_FALSE(cell["stats"].contains("warnings"));
 }
 
 // Limits a machine can meet, checked before any work (docs/campaign-format.md,
@@ -441,13 +448,17 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 7u);
   const auto header = cot::split_csv_record(lines[1]);
-  // The shard with field `column` of its first row (line 3) set to `value`.
-  const auto with_field = [&](const std::string& column, const std::string& value) {
+  // The shard with fields of its first row (line 3) set: column, value.
+  const auto with_fields = [&](const std::vector<std::pair<std::string, std::string>>& changes) {
     auto fields = cot::split_csv_record(lines[2]);
-    fields[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
+    for (const auto& [column, value] : changes)
+      fields[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
     std::string text = lines[0] + "\n" + lines[1] + "\n" + cot::csv_record(fields);
     for (std::size_t i = 3; i < lines.size(); ++i) text += lines[i] + "\n";
     return text;
+  };
+  const auto with_field = [&](const std::string& column, const std::string& value) {
+    return with_fields({{column, value}});
   };
   const auto with_line = [&](std::size_t index, const std::string& line) {
     std::string text;
@@ -468,6 +479,12 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
       {"1e999", with_field("settling_time", "1e999"), file + "3: settling_time is \"1e999\", not a number"},
       {"text", with_field("predicted_error_norm", "abc"), file + "3: predicted_error_norm is \"abc\", not a number"},
       {"settled 2", with_field("settled", "2"), file + "3: settled is \"2\", not 0 or 1"},
+      {"a per-axis share of text", with_field("clipped_share_x", "abc"),
+       file + "3: clipped_share_x is \"abc\", not a number"},
+      {"sigma of |e_o| of text", with_field("noise_error_std", "0x1p3"),
+       file + "3: noise_error_std is \"0x1p3\", not a number"},
+      {"not settled, no reason", with_fields({{"settled", "0"}, {"warnings", "slow_to_settle"}}),
+       file + "3: warnings is \"slow_to_settle\" for a trial that did not settle, without not_settled"},
       {"N 999", with_field("N", "999"), file + "3: N is \"999\"; the plan gives 4"},
       {"another grid value", with_field("controller.kp", "0.4"),
        file + "3: controller.kp is \"0.4\"; cell 1 of the plan has \"0.5\""},
@@ -499,6 +516,14 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   fs::remove(shard);
   std::ofstream(shard, std::ios::binary) << good;
   EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  // The warnings column is text, not checked as a number: any codes pass, and
+  // a settled trial's may be empty.
+  fs::remove(dir_ / "c" / "results.csv");
+  fs::remove(dir_ / "c" / "summary.json");
+  std::ofstream(shard, std::ios::binary | std::ios::trunc)
+      << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;1.5"}});
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5\n"), std::string::npos);
 }
 
 TEST_F(CampaignTest, APluginCampaignSweepsItsParamsAndGivesTheSameResultsOnOneAndTwoJobs) {
@@ -564,15 +589,25 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "payload.orientation.0,payload.orientation.1,payload.orientation.2,controller.kd,"
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
-            "noise_error_mean_norm,max_peak_grip_force,peak_internal_force");
+            "clipped_share_x,clipped_share_y,clipped_share_z,noise_error_mean_norm,noise_error_std,"
+            "max_peak_grip_force,peak_internal_force,warnings");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
-  // Every trial records its grip loads: the last two figures are filled in.
+  // Every trial records its grip loads: their two figures are filled in.
   const std::size_t row_start = results.find('\n') + 1;
-  const std::string first_row = results.substr(row_start, results.find('\n', row_start) - row_start);
-  const std::size_t last_comma = first_row.rfind(',');
-  const std::size_t second_last_comma = first_row.rfind(',', last_comma - 1);
-  EXPECT_GT(std::stod(first_row.substr(second_last_comma + 1)), 0.0) << first_row;
-  EXPECT_GT(std::stod(first_row.substr(last_comma + 1)), 0.0) << first_row;
+  const std::vector<std::string> header = cot::split_csv_record(results.substr(0, row_start - 1));
+  const std::vector<std::string> first_row =
+      cot::split_csv_record(results.substr(row_start, results.find('\n', row_start) - row_start));
+  ASSERT_EQ(first_row.size(), header.size());
+  const auto field = [&](const std::string& name) {
+    return first_row[static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin())];
+  };
+  EXPECT_GT(std::stod(field("max_peak_grip_force")), 0.0);
+  EXPECT_GT(std::stod(field("peak_internal_force")), 0.0);
+  // Two seconds are too short to settle, and the row says so: the team's
+  // slowest modes (rotation and translation) decay more slowly than the run
+  // lasts, one code for both, then not_settled.
+  EXPECT_EQ(field("settled"), "0");
+  EXPECT_EQ(field("warnings"), "slow_to_settle;not_settled");
 
   const json summary = json::parse(read_file(dir_ / "one" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
@@ -584,6 +619,67 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   EXPECT_TRUE(fs::exists(dir_ / "one" / kept["trajectory"].get<std::string>()));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / "viewer.html"));
   EXPECT_TRUE(fs::exists(dir_ / "one" / "trials" / (kept["name"].get<std::string>() + ".packed.json")));
+}
+
+// A trial's row says why it may be off (its warning codes, not_settled) and
+// carries the summary's per-axis clipped shares and σ of |e_o|: a settled run
+// under a limit that never binds, a limit that binds, and each with sensing noise.
+TEST_F(CampaignTest, RowsSayWhyATrialDidNotSettleAndHowItsThrustClipped) {
+  json scenario = short_box_scenario();
+  scenario["simulation"]["duration"] = 80.0;  // the paper's box settles in about 50 s
+  scenario["robot"]["sensing"] = {{"position_noise", 0.0}, {"velocity_noise", 0.0}, {"seed", 1}};
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 1;
+  plan["grid"] = nlohmann::ordered_json::parse(
+      R"({"robot.thrust_limit": [[10, 10, 10], [0.1, 0.1, 0.1]], "robot.sensing.position_noise": [0, 0.001]})");
+  plan.erase("random");
+  plan.erase("keep");
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const cot::campaign::TrialMaker maker(loaded);
+  const std::vector<std::string> columns = cot::campaign::result_columns(loaded);
+  for (std::size_t cell = 0; cell < 4; ++cell) {
+    SCOPED_TRACE("cell " + std::to_string(cell));
+    const cot::campaign::TrialRun run = maker.run(cell, 0);
+    const std::vector<std::string> row = cot::split_csv_record(run.row.substr(0, run.row.size() - 1));
+    ASSERT_EQ(row.size(), columns.size());
+    const auto field = [&](const std::string& name) {
+      return row[static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin())];
+    };
+    const cot::Summary& s = run.trajectory.summary;
+    const bool binding = cell >= 2, noisy = cell % 2 == 1;
+    ASSERT_TRUE(s.effects);
+    // The codes, each once in the summary's order, then not_settled exactly when the run did not settle.
+    std::string expected;
+    for (const auto& code : s.warning_codes)
+      if (expected.find(code) == std::string::npos) expected += (expected.empty() ? "" : ";") + code;
+    if (!s.settled) expected += std::string(expected.empty() ? "" : ";") + "not_settled";
+    EXPECT_EQ(field("warnings"), expected);
+    EXPECT_EQ(field("settled") == "0", !field("warnings").empty());
+    if (binding) {
+      // Each robot must hold more than 0.1 N at the equilibrium along some axis: one code per robot and axis.
+      ASSERT_FALSE(s.warning_codes.empty());
+      EXPECT_EQ(s.warning_codes.size(), s.warnings.size());
+      for (const auto& code : s.warning_codes) EXPECT_EQ(code, "thrust_limit_binding");
+      // One reason, however many robots and axes it binds on.
+      EXPECT_EQ(field("warnings").rfind("thrust_limit_binding"), field("warnings").find("thrust_limit_binding"));
+      EXPECT_EQ(field("warnings").rfind("thrust_limit_binding", 0), 0u);
+    } else if (!noisy) {
+      EXPECT_TRUE(s.settled);  // the quiet team under a limit that never binds settles, and is not warned
+      EXPECT_EQ(field("warnings"), "");
+    }
+    // The per-axis shares as the summary has them: 0 where 10 N never binds, some where 0.1 N does.
+    ASSERT_TRUE(s.effects->axis_clipped_share);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_EQ(field(std::string("clipped_share_") + char('x' + a)),
+                cot::csv_number((*s.effects->axis_clipped_share)[a]));
+    EXPECT_EQ(s.effects->axis_clipped_share->maxCoeff() > 0.0, binding);
+    // σ of |e_o| only with noise.
+    EXPECT_EQ(field("noise_error_std").empty(), !noisy);
+    if (noisy) {
+      EXPECT_EQ(field("noise_error_std"), cot::csv_number(s.effects->noise->error_norm_std));
+    }
+  }
 }
 
 // The theory column of a cell is mean |ρ_o|/N over the cell's placements. An

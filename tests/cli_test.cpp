@@ -373,6 +373,51 @@ TEST_F(CliTrajectoryTest, RenderAndSiteReadTrajectoriesAlike) {
   }
 }
 
+// The thrust table has limit and clipped columns only where a thrust limit
+// is in force: without one, nothing is clipped and "0.0 %" said nothing.
+TEST_F(CliTest, RunPrintsClippedColumnsOnlyWithAThrustLimit) {
+  const Result fault = cotransport("run " + scenario("astrobee-3-box-6-fault") + " --no-video --out " + dir_.string());
+  ASSERT_EQ(fault.exit_code, 0) << fault.output;
+  ASSERT_NE(fault.output.find("  thrust          robot  peak |f|"), std::string::npos) << fault.output;
+  EXPECT_EQ(fault.output.find("clipped"), std::string::npos) << fault.output;
+  EXPECT_EQ(fault.output.find(" %"), std::string::npos) << fault.output;
+  const Result limited =
+      cotransport("run " + scenario("astrobee-2-box-4-noise-delay") + " --no-video --out " + dir_.string());
+  ASSERT_EQ(limited.exit_code, 0) << limited.output;
+  EXPECT_NE(limited.output.find("limit x, y, z (N)         clipped  impulse (N s)"), std::string::npos)
+      << limited.output;
+  EXPECT_NE(limited.output.find("clipped per axis (largest over robots): x "), std::string::npos) << limited.output;
+  // With sensing noise, σ of |e_o| over the final window too.
+  EXPECT_NE(limited.output.find("sd |e_o| = "), std::string::npos) << limited.output;
+}
+
+// --quiet leaves nothing on stderr but errors: not the run's own warnings,
+// which every run repeats (a thrust limit that binds at kp = 1, one line per
+// robot and axis; they stay in the summary), nor the site's about a file it
+// leaves out.
+TEST_F(CliTest, QuietSilencesWarningsToo) {
+  nlohmann::json limits = nlohmann::json::parse(std::ifstream(scenario("astrobee-2-box-4-limits")));
+  limits["controller"]["kp"] = 1.0;
+  limits["simulation"]["duration"] = 10.0;
+  const std::string runs =
+      "run " + write("kp-1.json", limits.dump()).string() + " --no-video --out " + (dir_ / "out").string();
+  fs::create_directories(dir_ / "out");
+  write("out/broken.trajectory.json", "{\"format\": \"cotransport.trajectory/1\"}");
+  const Result loud = cotransport(runs);
+  ASSERT_EQ(loud.exit_code, 0) << loud.output;
+  EXPECT_NE(loud.output.find("warning: astrobee-2-box-4-limits: robot "), std::string::npos) << loud.output;
+  EXPECT_NE(loud.output.find("warning: site: left out "), std::string::npos) << loud.output;
+  fs::remove(dir_ / "out" / "runs.json");  // so that the site is rebuilt, and finds the broken file again
+  const Result quiet = cotransport(runs + " --quiet");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("warning"), std::string::npos) << quiet.output;
+  EXPECT_NE(quiet.output.find("site: 1 run listed"), std::string::npos) << quiet.output;
+  // The summary still has them.
+  const nlohmann::json written =
+      nlohmann::json::parse(std::ifstream(dir_ / "out" / "astrobee-2-box-4-limits.trajectory.json"));
+  EXPECT_FALSE(written["summary"]["warnings"].empty());
+}
+
 TEST_F(CliTest, SiteOfNoFolderExitsTwoAndWritesNothing) {
   const fs::path file = write("file", "not a folder");
   const Result r = cotransport("site " + file.string());

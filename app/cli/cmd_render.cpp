@@ -48,7 +48,7 @@ int render_command(const std::vector<std::string>& args) {
     const bool beside_its_run = std::filesystem::equivalent(
         trajectory_file.parent_path().empty() ? "." : trajectory_file.parent_path(), target, error);
     const SiteResult site = beside_its_run ? update_site(target, runs[i], trajectory_file) : write_site(target);
-    print_skipped(site);
+    print_skipped(site, options.quiet);
     print_site(site, target);
   }
   return kExitOk;

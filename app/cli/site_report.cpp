@@ -12,7 +12,8 @@ void print_site(const SiteResult& site, const std::filesystem::path& folder) {
               printable((folder / "index.html").string()).c_str());
 }
 
-void print_skipped(const SiteResult& site) {
+void print_skipped(const SiteResult& site, bool quiet) {
+  if (quiet) return;
   for (const auto& problem : site.skipped) std::cerr << "warning: site: left out " << printable(problem) << "\n";
 }
 

@@ -6,15 +6,15 @@ namespace cot {
 
 void HeldVector::set(const Vec3& v_W, const Mat3& R_WB) {
   held_B_ = R_WB.transpose() * v_W;
-  clipped_ = false;
+  clipped_axes_ = {};
   if (limit_) {
     for (int a = 0; a < 3; ++a) {
       const double clamped = std::clamp(held_B_[a], -(*limit_)[a], (*limit_)[a]);
-      clipped_ = clipped_ || clamped != held_B_[a];
+      clipped_axes_[a] = clamped != held_B_[a];
       held_B_[a] = clamped;
     }
   }
-  if (clipped_)
+  if (clipped())
     exact_W_.reset();
   else
     exact_W_ = v_W;

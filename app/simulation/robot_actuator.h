@@ -30,17 +30,19 @@ class HeldVector {
   // robot from now on, and is no clipping of this update.
   void hold() {
     exact_W_.reset();
-    clipped_ = false;
+    clipped_axes_ = {};
   }
   // The world vector for the physics step that starts now. Call once per step.
   Vec3 step(const Mat3& R_WB);
   const Vec3& held_B() const { return held_B_; }
-  bool clipped() const { return clipped_; }
+  // Whether the last update clipped, on any axis or on each axis of the robot's frame.
+  bool clipped() const { return clipped_axes_[0] || clipped_axes_[1] || clipped_axes_[2]; }
+  const std::array<bool, 3>& clipped_axes() const { return clipped_axes_; }
 
  private:
   std::optional<Vec3> limit_;
   Vec3 held_B_ = Vec3::Zero();
-  bool clipped_ = false;
+  std::array<bool, 3> clipped_axes_{};
   // At the step of an unclipped update R_WB·v_B is v_W itself; applying v_W
   // keeps the ideal model's bytes when a rate or limit changes nothing.
   std::optional<Vec3> exact_W_;
@@ -65,6 +67,7 @@ class RobotActuator {
   // The thrust held in the robot's frame, and whether the last update clipped it.
   const Vec3& thrust_B() const { return thrust_.held_B(); }
   bool clipped() const { return thrust_.clipped(); }
+  const std::array<bool, 3>& clipped_axes() const { return thrust_.clipped_axes(); }
   // When a fault took effect (the update it acted at), if it has.
   std::optional<double> fault_time() const { return fault_time_; }
 

@@ -41,6 +41,8 @@ void RobotStack::control(double time, const ReferenceState& reference, const Mat
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;
+  for (int a = 0; a < 3; ++a)
+    if (actuator_.clipped_axes()[a]) ++record_.axis_clipped[a];
   record_.peak_B = record_.peak_B.cwiseMax(actuator_.thrust_B().cwiseAbs());
 }
 

@@ -26,12 +26,19 @@ struct TeamModel {
   double control_lag = 0.0;
 };
 
+// The codes of summary.warning_codes, one per kind of warning that a theory
+// gives (docs/trajectory-format.md): stable, for tables and scripts to match
+// (results.csv's `warnings` column) where the warnings' texts carry numbers.
+inline constexpr const char* kDegenerateTeamCode = "degenerate_team";
+inline constexpr const char* kSlowToSettleCode = "slow_to_settle";
+inline constexpr const char* kThrustLimitBindingCode = "thrust_limit_binding";
+
 class LawTheory {
  public:
   virtual ~LawTheory() = default;
   // Adds the law's prediction to a run that measure() has summarized:
   // has_prediction, predicted_error(_norm), rho_o, effects.prediction, the
-  // warnings, the lyapunov column and, with loads, every robot's
+  // warnings with a code each (warning_codes, below), the lyapunov column and, with loads, every robot's
   // predicted_grip_force and steady_state_tolerance and loads.steady_state.
   virtual void predict(const TeamModel& model, Trajectory* trajectory) const = 0;
 };

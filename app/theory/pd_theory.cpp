@@ -225,8 +225,12 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
   s.warnings = torques_damp_rotation_ ? std::vector<std::string>{}
                                       : team_warnings(active_P.empty() ? g.robot_positions : active_P);
   const bool degenerate = !s.warnings.empty();
+  s.warning_codes.assign(s.warnings.size(), kDegenerateTeamCode);
   const std::vector<BindingLimit> binding = binding_thrust_limits(active, g, kp);
-  for (const auto& b : binding) s.warnings.push_back(thrust_limit_warning(b, g));
+  for (const auto& b : binding) {
+    s.warnings.push_back(thrust_limit_warning(b, g));
+    s.warning_codes.push_back(kThrustLimitBindingCode);
+  }
   if (active.size() >= 2 && !degenerate && !torques_damp_rotation_) {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
@@ -236,6 +240,7 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
       s.warnings.push_back(std::string("slow to settle: the team's slowest ") + what + " mode decays with a time " +
                            "constant of " + seconds_text(seconds) + " (the closed loop linearized about the " +
                            "equilibrium), longer than the run (" + seconds_text(model.duration) + ")");
+      s.warning_codes.push_back(kSlowToSettleCode);
     }
   }
 
