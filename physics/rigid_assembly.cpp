@@ -1,8 +1,14 @@
 #include "physics/rigid_assembly.h"
 
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <LinearMath/btConvexHullComputer.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -53,7 +59,33 @@ std::unique_ptr<btCollisionShape> make_shape(const CollisionGeometry& geometry) 
       return hull;
     }
   };
-  return std::visit(Visitor{}, geometry);
+  auto shape = std::visit(Visitor{}, geometry);
+  // A sphere's margin is its radius, which keeps it exact.
+  if (!std::holds_alternative<CollisionSphere>(geometry)) shape->setMargin(kCollisionMargin);
+  return shape;
+}
+
+// The signed distance between two convex shapes (with their margins): GJK
+// apart, EPA's penetration depth inside. `point_on_b` gets the point of b's
+// surface nearest to a.
+double closest_distance(const btCollisionShape& a, const btTransform& X_Wa, const btCollisionShape& b,
+                        const btTransform& X_Wb, btVector3* point_on_b) {
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  btGjkPairDetector gjk(static_cast<const btConvexShape*>(&a), static_cast<const btConvexShape*>(&b), &simplex, &epa);
+  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+  input.m_transformA = X_Wa;
+  input.m_transformB = X_Wb;
+  btPointCollector out;
+  gjk.getClosestPoints(input, out, nullptr);
+  // GJK finds no separating direction only for shapes that overlap and EPA
+  // could not measure: touching, as far as the record goes.
+  if (!out.m_hasResult) {
+    if (point_on_b) *point_on_b = X_Wa.getOrigin();
+    return 0.0;
+  }
+  if (point_on_b) *point_on_b = out.m_pointInWorld;
+  return out.m_distance;
 }
 
 // Principal frame B of the body in P: origin at C, axes the eigenvectors of
@@ -86,12 +118,33 @@ struct RigidAssembly::Bullet {
   std::vector<std::unique_ptr<btCollisionShape>> children;
   std::unique_ptr<btCompoundShape> compound;
   std::unique_ptr<btRigidBody> body;
+  std::vector<std::unique_ptr<btCollisionShape>> obstacle_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies;
+  std::vector<btVector3> obstacle_min, obstacle_max;  // world AABBs, with margins
+  btSphereShape query_point{0.0};
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 
   ~Bullet() {
+    for (auto& o : obstacle_bodies) world.removeRigidBody(o.get());
     if (body) world.removeRigidBody(body.get());
   }
 };
+
+HullMesh convex_hull(const std::vector<Eigen::Vector3d>& points) {
+  btConvexHullComputer hull;
+  hull.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), 0.0, 0.0);
+  HullMesh out;
+  for (int v = 0; v < hull.vertices.size(); ++v) out.vertices.push_back(from_bt(hull.vertices[v]));
+  // Each face is a loop of edges, counter-clockwise from outside: a fan.
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const int apex = first->getSourceVertex();
+    for (const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace(); e->getTargetVertex() != apex;
+         e = e->getNextEdgeOfFace())
+      out.triangles.push_back({apex, e->getSourceVertex(), e->getTargetVertex()});
+  }
+  return out;
+}
 
 BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& forces_W,
@@ -110,8 +163,9 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
   return out;
 }
 
-RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
-    : spec_(std::move(spec)), bullet_(std::make_unique<Bullet>()) {
+RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vector<Obstacle> obstacles,
+                             const ContactMaterial& material)
+    : spec_(std::move(spec)), obstacles_(std::move(obstacles)), bullet_(std::make_unique<Bullet>()) {
   if (!(spec_.mass > 0.0)) throw std::invalid_argument("physics: mass must be > 0, got " + std::to_string(spec_.mass));
   Eigen::Vector3d moments;
   X_PB_ = principal_frame(spec_, &moments);
@@ -136,7 +190,37 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
   b.body->forceActivationState(DISABLE_DEACTIVATION);
   b.body->setLinearVelocity(to_bt(initial.v_WC));
   b.body->setAngularVelocity(to_bt(initial.w_W));
+  b.body->setUserIndex(-1);
   b.world.addRigidBody(b.body.get());
+  if (obstacles_.empty()) return;
+
+  // Bullet multiplies the two objects' coefficients; obstacles carry 1.
+  b.body->setRestitution(material.restitution);
+  b.body->setFriction(material.friction);
+  // Only touching or overlapping points reach the solver: Bullet's
+  // speculative contacts (points still apart) would bounce the body before
+  // it touches and at less than e·v. The cost is a penetration of up to one
+  // step's approach, which the split impulse removes without adding speed.
+  b.body->setContactProcessingThreshold(0.0);
+  btContactSolverInfo& solver_info = b.world.getSolverInfo();
+  solver_info.m_restitutionVelocityThreshold = 0.0;  // e at every speed, as the scenario says
+  solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // Coulomb's cone, not one direction
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    b.obstacle_shapes.push_back(make_shape(obstacles_[k].geometry));
+    btRigidBody::btRigidBodyConstructionInfo obstacle_info(0.0, nullptr, b.obstacle_shapes.back().get());
+    obstacle_info.m_startWorldTransform = to_bt(obstacles_[k].X_WS);
+    obstacle_info.m_restitution = 1.0;
+    obstacle_info.m_friction = 1.0;
+    auto obstacle = std::make_unique<btRigidBody>(obstacle_info);
+    obstacle->setUserIndex(static_cast<int>(k));
+    obstacle->setContactProcessingThreshold(0.0);
+    btVector3 lo, hi;
+    b.obstacle_shapes.back()->getAabb(obstacle_info.m_startWorldTransform, lo, hi);
+    b.obstacle_min.push_back(lo);
+    b.obstacle_max.push_back(hi);
+    b.world.addRigidBody(obstacle.get());
+    b.obstacle_bodies.push_back(std::move(obstacle));
+  }
 }
 
 RigidAssembly::~RigidAssembly() = default;
@@ -158,6 +242,66 @@ void RigidAssembly::apply_force(const Eigen::Vector3d& f_W, const Eigen::Vector3
 void RigidAssembly::step(double dt) {
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation.
   bullet_->world.stepSimulation(dt, 0, dt);
+  contacts_.clear();
+  if (obstacles_.empty()) return;
+  const btDispatcher& dispatcher = bullet_->dispatcher;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = const_cast<btDispatcher&>(dispatcher).getManifoldByIndexInternal(m);
+    const bool body_first = manifold->getBody0() == bullet_->body.get();
+    const btCollisionObject* other = body_first ? manifold->getBody1() : manifold->getBody0();
+    // Bullet's normal points from the second object to the first, and the
+    // first is pushed along it.
+    const double sign = body_first ? 1.0 : -1.0;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& p = manifold->getContactPoint(c);
+      if (!(p.getAppliedImpulse() > 0.0)) continue;
+      Contact contact;
+      contact.obstacle = other->getUserIndex();
+      contact.part = body_first ? p.m_index0 : p.m_index1;
+      contact.point_W = from_bt(body_first ? p.getPositionWorldOnA() : p.getPositionWorldOnB());
+      contact.normal_W = sign * from_bt(p.m_normalWorldOnB);
+      contact.normal_impulse = p.getAppliedImpulse();
+      contact.impulse_W = sign * from_bt(p.m_normalWorldOnB * p.m_appliedImpulse +
+                                         p.m_lateralFrictionDir1 * p.m_appliedImpulseLateral1 +
+                                         p.m_lateralFrictionDir2 * p.m_appliedImpulseLateral2);
+      contacts_.push_back(contact);
+    }
+  }
+}
+
+Clearance RigidAssembly::clearance() const {
+  Clearance out;
+  const auto& b = *bullet_;
+  const btTransform X_WB = b.body->getCenterOfMassTransform();
+  for (int part = 0; part < b.compound->getNumChildShapes(); ++part) {
+    const btTransform X_Wpart = X_WB * b.compound->getChildTransform(part);
+    const btCollisionShape& shape = *b.compound->getChildShape(part);
+    for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      const double d = closest_distance(shape, X_Wpart, *b.obstacle_shapes[k],
+                                        b.obstacle_bodies[k]->getWorldTransform(), nullptr);
+      if (out.obstacle < 0 || d < out.distance) out = {d, static_cast<int>(k), part};
+    }
+  }
+  return out;
+}
+
+std::vector<NearestPoint> RigidAssembly::nearest_points(const Eigen::Vector3d& p_W, double range) const {
+  std::vector<NearestPoint> out;
+  const auto& b = *bullet_;
+  btTransform X_Wp = btTransform::getIdentity();
+  X_Wp.setOrigin(to_bt(p_W));
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    // The bounding box is never farther than the surface: skip what it rules out.
+    const Eigen::Vector3d lo = from_bt(b.obstacle_min[k]), hi = from_bt(b.obstacle_max[k]);
+    if ((p_W - p_W.cwiseMax(lo).cwiseMin(hi)).norm() > range) continue;
+    btVector3 point;
+    const double d =
+        closest_distance(b.query_point, X_Wp, *b.obstacle_shapes[k], b.obstacle_bodies[k]->getWorldTransform(), &point);
+    if (d <= range) out.push_back({static_cast<int>(k), from_bt(point), d});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const NearestPoint& a, const NearestPoint& c) { return a.distance < c.distance; });
+  return out;
 }
 
 }  // namespace cot::physics

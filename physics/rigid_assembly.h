@@ -1,6 +1,7 @@
 #pragma once
 // One free rigid body in a world without gravity: the payload with its robots
-// welded on. Bullet lives behind this header.
+// welded on, and the static obstacles it may touch (docs/obstacles.md).
+// Bullet lives behind this header.
 //
 // Frames: W is the world, P the body's reference frame (the payload frame of
 // the scenario), C the body's centre of mass. Bullet wants its body frame at
@@ -8,6 +9,7 @@
 // pose here is the pose of P.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -25,8 +27,8 @@ struct CollisionCylinder {
   double half_length;
   int axis;  // 0 = x, 1 = y, 2 = z
 };
-// Bullet has no dynamic non-convex shape without GImpact; with a single body
-// there are no contacts, so a mesh is represented by its convex hull.
+// Bullet has no dynamic non-convex shape without GImpact, so a mesh (payload
+// part or obstacle) collides as its convex hull.
 struct CollisionHull {
   std::vector<Eigen::Vector3d> points;
 };
@@ -36,6 +38,59 @@ struct CollisionPart {
   CollisionGeometry geometry;
   Eigen::Isometry3d X_PS;  // pose of the part in P
 };
+
+// Every shape's collision margin (m). Bullet keeps a box's or a cylinder's
+// margin inside its faces (faces are exact, edges and corners rounded by it)
+// and adds a hull's outside its points; a sphere's is its radius. So
+// distances and contacts are exact to within this much (docs/obstacles.md).
+inline constexpr double kCollisionMargin = 1e-3;
+
+// A static obstacle: its shape and the pose of the shape's frame in the world.
+struct Obstacle {
+  CollisionGeometry geometry;
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();
+};
+
+// The effective coefficients of every body–obstacle contact. Bullet
+// multiplies the two objects' own coefficients; the body carries these and
+// the obstacles 1, so the products are these numbers.
+struct ContactMaterial {
+  double restitution = 0.0;
+  double friction = 0.5;
+};
+
+// One contact point that pushed during the last step.
+struct Contact {
+  int obstacle = 0;                                     // index into the obstacles
+  int part = 0;                                         // index into BodySpec::parts
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();    // on the body's surface
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();   // from the obstacle into the body
+  double normal_impulse = 0.0;                          // N·s along normal_W over the step
+  Eigen::Vector3d impulse_W = Eigen::Vector3d::Zero();  // on the body, normal and friction (N·s)
+};
+
+// The least distance between the body and the obstacles, and the pair.
+struct Clearance {
+  double distance = 0.0;  // m; negative: that far inside
+  int obstacle = -1;      // -1 without obstacles
+  int part = -1;          // index into BodySpec::parts
+};
+
+// The point of one obstacle's surface nearest to a query point.
+struct NearestPoint {
+  int obstacle = 0;
+  Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
+  double distance = 0.0;  // from the query point
+};
+
+// A convex hull as triangles, wound counter-clockwise seen from outside.
+struct HullMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+// The convex hull of `points` (Bullet's btConvexHullComputer): what a mesh
+// collides as, for drawing.
+HullMesh convex_hull(const std::vector<Eigen::Vector3d>& points);
 
 // Mass properties are given, never estimated: Bullet's compound inertia is an
 // AABB approximation.
@@ -76,7 +131,8 @@ class RigidAssembly {
  public:
   // @throws std::invalid_argument for a non-positive mass or an inertia that
   // is not symmetric positive definite.
-  RigidAssembly(BodySpec spec, const BodyState& initial);
+  RigidAssembly(BodySpec spec, const BodyState& initial, std::vector<Obstacle> obstacles = {},
+                const ContactMaterial& material = {});
   ~RigidAssembly();
   RigidAssembly(const RigidAssembly&) = delete;
   RigidAssembly& operator=(const RigidAssembly&) = delete;
@@ -89,12 +145,26 @@ class RigidAssembly {
   // Advances by exactly dt (no substeps) and clears the applied forces.
   void step(double dt);
 
+  // The contacts that pushed during the last step (read from Bullet's
+  // contact manifolds after it), in manifold order.
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  // The least distance, now, between any part of the body and any obstacle
+  // (Bullet's closest points by GJK, penetration depth by EPA).
+  Clearance clearance() const;
+  // Every obstacle whose surface lies within `range` of p_W: its nearest
+  // point, nearest first (ties by obstacle index).
+  std::vector<NearestPoint> nearest_points(const Eigen::Vector3d& p_W, double range) const;
+  std::size_t obstacle_count() const { return obstacles_.size(); }
+
  private:
   struct Bullet;
   BodySpec spec_;
   Eigen::Isometry3d X_PB_;  // Bullet's body frame B (C, principal axes) in P
   Eigen::Isometry3d X_BP_;  // and its inverse, used every step
+  std::vector<Obstacle> obstacles_;
   std::unique_ptr<Bullet> bullet_;
+  std::vector<Contact> contacts_;
+  double last_dt_ = 0.0;
 };
 
 }  // namespace cot::physics

@@ -14,6 +14,7 @@ std::vector<Scenario> load_scenarios(const std::vector<std::string>& files) {
   std::vector<Scenario> scenarios;
   for (const auto& file : files) {
     Scenario scenario = load_scenario(file);
+    check_obstacles_clear(scenario, compute_mass_properties(scenario));
     // Each name becomes the run's files: the second would overwrite the first.
     for (const auto& earlier : scenarios)
       if (earlier.name == scenario.name)

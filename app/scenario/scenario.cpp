@@ -44,6 +44,13 @@ Mat3 Scenario::robot_inertia_P(std::size_t i) const {
   return R * moments.asDiagonal() * R.transpose();
 }
 
+Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = rotation_from_rpy(obstacle.orientation);
+  X.translation() = obstacle.position;
+  return X;
+}
+
 MassProperties compute_mass_properties(const Scenario& s) {
   std::vector<Mat3> robot_inertias;
   if (s.robot_inertia.kind != RobotInertia::Kind::kPoint)

@@ -44,6 +44,9 @@ struct SensingSpec {
   double velocity_noise = 0.0;  // σ per axis, m/s
   double delay = 0.0;           // s, a whole number of physics steps
   std::uint64_t seed = 0;
+  // m: the robot senses the obstacles whose surface lies within it
+  // (docs/obstacles.md); absent: it senses none.
+  std::optional<double> range;
 };
 
 enum class FaultMode { kOff, kStuck };
@@ -54,6 +57,30 @@ struct FaultSpec {
   std::size_t robot = 0;  // index into Scenario::robots
   double time = 0.0;      // s; acts from the first control update at or after it
   FaultMode mode = FaultMode::kOff;
+};
+
+// A static obstacle fixed in the world (docs/obstacles.md). A mesh stands
+// for its convex hull.
+struct ObstacleSpec {
+  std::string name;  // the run-name rule; default "obstacle-<index>"
+  PrimitiveShape shape;
+  Vec3 position = Vec3::Zero();     // the shape's frame origin, world
+  Vec3 orientation = Vec3::Zero();  // roll, pitch, yaw, world
+};
+
+// The effective coefficients of a contact between the body and an obstacle.
+struct ContactSpec {
+  double restitution = 0.0;  // e in [0, 1]
+  double friction = 0.5;     // Coulomb μ >= 0
+};
+
+// The per-robot safety stage (docs/obstacles.md, "Safety stage"): a
+// second-order control barrier function on the robot's distance to each
+// obstacle point it senses.
+struct SafetySpec {
+  double clearance = 0.0;  // m
+  double rate = 0.0;       // 1/s
+  double mass = 0.0;       // kg the stage assumes its force moves (default robot.mass)
 };
 
 struct SimulationSpec {
@@ -90,6 +117,10 @@ struct Scenario {
   Vec3 target = Vec3::Zero();
   SimulationSpec simulation;
   std::optional<ExpectSpec> expect;
+  std::vector<ObstacleSpec> obstacles;
+  // Absent: the defaults of ContactSpec (echoed only when the file has it).
+  std::optional<ContactSpec> contact;
+  std::optional<SafetySpec> safety;
 
   std::vector<Vec3> robot_positions() const;
   // Physics steps from one control update to the next: 1/control_rate in
@@ -103,7 +134,12 @@ struct Scenario {
   // Robot i's own inertia about its centre, in the payload frame's axes
   // (zero for point robots).
   Mat3 robot_inertia_P(std::size_t i) const;
+  // The robots' sensing range, if they sense obstacles.
+  std::optional<double> sensing_range() const { return sensing ? sensing->range : std::nullopt; }
 };
+
+// Pose of an obstacle's shape frame in the world.
+Eigen::Isometry3d obstacle_pose(const ObstacleSpec& obstacle);
 
 // The payload's and the whole team's mass properties (robots as point masses
 // plus, with `robot.inertia`, their own inertia about their centres).

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <type_traits>
 
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
@@ -32,6 +34,8 @@ constexpr double kMaxSpeed = 1e4;                      // m/s
 constexpr double kMaxAngularSpeed = 1e3;               // rad/s
 constexpr double kMaxGain = 1e9;                       // kp (N/m), kd (N·s/m)
 constexpr double kMaxInertiaEntry = 1e20;              // kg·m²
+// Bullet clamps a contact's combined friction to 10.
+constexpr double kMaxFriction = 10.0;
 constexpr double kMinMeshScale = 1e-6, kMaxMeshScale = 1e6;
 // Frame times are written to 1 ns; a microsecond step keeps frames apart.
 constexpr double kMinTimestep = 1e-6;  // s
@@ -51,7 +55,7 @@ class Loader {
   Scenario load(const json& document) {
     const JsonNode root(document, "", file_);
     root.expect_object({"format", "name", "title", "payload", "robot", "robots", "controller", "target", "simulation",
-                        "faults", "expect"});
+                        "faults", "expect", "obstacles", "contact", "safety"});
     Scenario s;
     s.source = source_;
     const JsonNode format = root.at("format");
@@ -91,6 +95,13 @@ class Loader {
     if (auto sensing = robot.find("sensing")) s.sensing = parse_sensing(*sensing, s.simulation.timestep);
     if (auto faults = root.find("faults")) s.faults = parse_faults(*faults, s.robots.size());
     if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
+    if (auto obstacles = root.find("obstacles")) s.obstacles = parse_obstacles(*obstacles);
+    if (auto contact = root.find("contact")) s.contact = parse_contact(*contact);
+    if (auto safety = root.find("safety")) {
+      if (!s.sensing_range())
+        safety->fail("needs robot.sensing.range: the stage keeps the robot clear of the obstacle points it senses");
+      s.safety = parse_safety(*safety, s.robot_mass);
+    }
     check_team_inertia(s, robots);
     return s;
   }
@@ -289,7 +300,7 @@ class Loader {
   }
 
   static SensingSpec parse_sensing(const JsonNode& node, double timestep) {
-    node.expect_object({"position_noise", "velocity_noise", "delay", "seed"});
+    node.expect_object({"position_noise", "velocity_noise", "delay", "seed", "range"});
     SensingSpec s;
     if (auto sigma = node.find("position_noise")) s.position_noise = sigma->non_negative();
     if (auto sigma = node.find("velocity_noise")) s.velocity_noise = sigma->non_negative();
@@ -298,6 +309,54 @@ class Loader {
       whole_steps(*delay, s.delay, timestep, "it");
     }
     if (auto seed = node.find("seed")) s.seed = non_negative_integer(*seed);
+    if (auto range = node.find("range")) s.range = range->positive_at_most(kMaxLength);
+    return s;
+  }
+
+  std::vector<ObstacleSpec> parse_obstacles(const JsonNode& node) {
+    std::vector<ObstacleSpec> obstacles;
+    for (std::size_t j = 0; j < node.array_size(); ++j) {
+      const JsonNode o = node.element(j);
+      o.expect_object({"name", "shape", "position", "orientation"});
+      ObstacleSpec spec;
+      const auto name = o.find("name");
+      spec.name = name ? parse_name(*name) : "obstacle-" + std::to_string(j);
+      for (std::size_t k = 0; k < obstacles.size(); ++k)
+        if (obstacles[k].name == spec.name)
+          (name ? *name : o).fail("\"" + spec.name + "\" is also the name of " + node.path() + "[" +
+                                  std::to_string(k) + "] (obstacle names must differ)");
+      const JsonNode shape = o.at("shape");
+      if (shape.value().is_object() && shape.value().contains("type") && shape.value()["type"] == "compound")
+        shape.at("type").fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\" (an obstacle is one shape)");
+      spec.shape = std::visit([](auto&& leaf) -> PrimitiveShape {
+        if constexpr (std::is_same_v<std::decay_t<decltype(leaf)>, CompoundShape>)
+          throw std::logic_error("compound obstacle");  // refused above
+        else
+          return leaf;
+      }, parse_shape(shape, 1.0, shape));
+      spec.position = o.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
+      spec.orientation = optional_vec3(o, "orientation", kMaxAngle);
+      obstacles.push_back(std::move(spec));
+    }
+    return obstacles;
+  }
+
+  static ContactSpec parse_contact(const JsonNode& node) {
+    node.expect_object({"restitution", "friction"});
+    ContactSpec c;
+    if (auto e = node.find("restitution")) c.restitution = e->number_in(0.0, 1.0);
+    if (auto mu = node.find("friction")) c.friction = mu->number_in(0.0, kMaxFriction);
+    return c;
+  }
+
+  static SafetySpec parse_safety(const JsonNode& node, double robot_mass) {
+    node.expect_object({"type", "clearance", "rate", "mass"});
+    const JsonNode type = node.at("type");
+    if (type.string() != "barrier") type.fail("must be \"barrier\"");
+    SafetySpec s;
+    s.clearance = node.at("clearance").positive_at_most(kMaxLength);
+    s.rate = node.at("rate").positive_at_most(kMaxAngularSpeed);
+    s.mass = node.find("mass") ? node.at("mass").number_in(kMinMass, kMaxMass) : robot_mass;
     return s;
   }
 
@@ -446,11 +505,13 @@ ordered_json scenario_to_json(const Scenario& s) {
       break;
   }
   if (s.thrust_limit) robot["thrust_limit"] = vec_json(*s.thrust_limit);
-  if (s.sensing)
+  if (s.sensing) {
     robot["sensing"] = {{"position_noise", s.sensing->position_noise},
                         {"velocity_noise", s.sensing->velocity_noise},
                         {"delay", s.sensing->delay},
                         {"seed", s.sensing->seed}};
+    if (s.sensing->range) robot["sensing"]["range"] = *s.sensing->range;
+  }
   const auto& pd = std::get<controllers::PdGains>(s.controller);
   ordered_json controller = {{"type", "pd"}, {"kp", pd.kp}, {"kd", pd.kd}};
   if (s.control_rate) controller["rate"] = *s.control_rate;
@@ -480,6 +541,19 @@ ordered_json scenario_to_json(const Scenario& s) {
     if (s.expect->max_internal_force) e["max_internal_force"] = *s.expect->max_internal_force;
     out["expect"] = e;
   }
+  if (!s.obstacles.empty()) {
+    ordered_json obstacles = ordered_json::array();
+    for (const auto& o : s.obstacles)
+      obstacles.push_back({{"name", o.name},
+                           {"shape", shape_to_json(std::visit([](auto&& leaf) -> Shape { return leaf; }, o.shape))},
+                           {"position", vec_json(o.position)},
+                           {"orientation", vec_json(o.orientation)}});
+    out["obstacles"] = obstacles;
+  }
+  if (s.contact) out["contact"] = {{"restitution", s.contact->restitution}, {"friction", s.contact->friction}};
+  if (s.safety)
+    out["safety"] = {
+        {"type", "barrier"}, {"clearance", s.safety->clearance}, {"rate", s.safety->rate}, {"mass", s.safety->mass}};
   return out;
 }
 

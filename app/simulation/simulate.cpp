@@ -4,6 +4,7 @@
 
 #include "app/common/json_node.h"
 #include "app/scenario/payload_surface.h"
+#include "app/simulation/obstacle_record.h"
 #include "app/simulation/robot_stack.h"
 #include "app/trajectory/loads.h"
 #include "app/trajectory/theory.h"
@@ -88,6 +89,40 @@ physics::BodySpec body_spec(const Scenario& scenario, const MassProperties& mass
   geometry->robot_size = scenario.robot_size;
   geometry->thrust_limit = scenario.thrust_limit;
   return spec;
+}
+
+// The obstacles as Bullet collides with them, and as they are drawn (world
+// poses; a mesh as its convex hull).
+std::vector<physics::Obstacle> physics_obstacles(const Scenario& scenario, TeamGeometry* geometry) {
+  std::vector<physics::Obstacle> out;
+  for (const auto& o : scenario.obstacles) {
+    const Eigen::Isometry3d X_WS = obstacle_pose(o);
+    out.push_back({collision_geometry(o.shape), X_WS});
+    PayloadPart shape = drawing_part({o.shape, X_WS, 0.0});
+    if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
+      physics::HullMesh hull = physics::convex_hull(mesh->mesh.vertices);
+      shape.vertices = std::move(hull.vertices);
+      shape.triangles = std::move(hull.triangles);
+    }
+    geometry->obstacles.push_back({o.name, std::move(shape)});
+  }
+  return out;
+}
+
+physics::ContactMaterial contact_material(const Scenario& scenario) {
+  const ContactSpec c = scenario.contact.value_or(ContactSpec{});
+  return {c.restitution, c.friction};
+}
+
+// Bad input, not a run: an obstacle the body starts inside.
+void check_clear_at_start(const Scenario& scenario, const physics::RigidAssembly& body, std::size_t payload_leaves) {
+  const physics::Clearance c = body.clearance();
+  if (c.obstacle < 0 || c.distance > 0.0) return;
+  const int part = c.part - static_cast<int>(payload_leaves);
+  throw InputError(scenario.source.string() + ": obstacles[" + std::to_string(c.obstacle) + "]: \"" +
+                   scenario.obstacles[static_cast<std::size_t>(c.obstacle)].name + "\" overlaps the body at t = 0 (" +
+                   (part < 0 ? std::string("the payload") : "robot " + std::to_string(part)) + ", " +
+                   std::to_string(-c.distance) + " m deep)");
 }
 
 physics::BodyState initial_state(const PayloadSpec& payload, const MassProperties& mass) {
@@ -195,7 +230,41 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass, const
   return model;
 }
 
+// What pushes on robot i besides its grip: its thrust and the contacts on its cube.
+std::vector<Vec3> robot_external_forces(const std::vector<Vec3>& thrusts, const std::vector<physics::Contact>& contacts,
+                                        const ObstacleRecord& record, double dt) {
+  std::vector<Vec3> out = thrusts;
+  for (const auto& c : contacts) {
+    const int robot = record.part_of(c.part);
+    if (robot != kPayloadPart) out[static_cast<std::size_t>(robot)] += c.impulse_W / dt;
+  }
+  return out;
+}
+
+// summary.obstacles, and no prediction for a run that ends in contact: the
+// theory's equilibrium has no obstacle pushing.
+void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record, Trajectory* tr) {
+  Summary& s = tr->summary;
+  s.obstacles = record.summary();
+  if (s.obstacles->ends_in_contact) {
+    s.has_prediction = false;
+    if (s.effects) s.effects->prediction = "none: the run ends in contact with an obstacle";
+    s.warnings.push_back("the run ends in contact with obstacle \"" +
+                         tr->geometry.obstacles[static_cast<std::size_t>(record.last_step().front().obstacle)].name +
+                         "\": the theory's prediction holds only out of contact, and none is made");
+  }
+  s.obstacles->outcome = obstacle_outcome(*tr, scenario.expect);
+}
+
 }  // namespace
+
+void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass) {
+  if (scenario.obstacles.empty()) return;
+  TeamGeometry geometry;
+  physics::RigidAssembly body(body_spec(scenario, mass, &geometry), initial_state(scenario.payload, mass),
+                              physics_obstacles(scenario, &geometry), contact_material(scenario));
+  check_clear_at_start(scenario, body, geometry.payload_parts.size());
+}
 
 long long step_count(const SimulationSpec& simulation) {
   // The relative slack keeps 120 / 0.002 at 60000 steps despite rounding.
@@ -208,7 +277,13 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   tr.name = scenario.name;
   tr.title = scenario.title;
   tr.target = scenario.target;
-  physics::RigidAssembly body(body_spec(scenario, mass, &tr.geometry), initial_state(scenario.payload, mass));
+  physics::BodySpec spec = body_spec(scenario, mass, &tr.geometry);
+  physics::RigidAssembly body(std::move(spec), initial_state(scenario.payload, mass),
+                              physics_obstacles(scenario, &tr.geometry), contact_material(scenario));
+  const bool obstacles = !scenario.obstacles.empty();
+  const std::size_t payload_leaves = tr.geometry.payload_parts.size();
+  if (obstacles) check_clear_at_start(scenario, body, payload_leaves);
+  ObstacleRecord obstacle_record(payload_leaves);
 
   const double dt = scenario.simulation.timestep;
   const long long period = scenario.control_period_steps();
@@ -244,7 +319,8 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
     const double step_length = step < steps ? dt : 0.0;
     for (std::size_t i = 0; i < n; ++i) f[i] = robots[i].step_force(R, step_length);
 
-    if (schedule.due(step)) {
+    const bool frame = schedule.due(step);
+    if (frame) {
       Eigen::Quaterniond q(R);
       if (!tr.payload_orientation.empty() && q.dot(tr.payload_orientation.back()) < 0.0) q.coeffs() = -q.coeffs();
       const Vec3 O_W = state.X_WP * mass.payload.com;
@@ -256,17 +332,35 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       tr.robot_positions.push_back(x);
       tr.robot_forces.push_back(f);
       if (effects) record_robot_effects(robots, &tr);
-      // The forces f of this frame act during the step from this state.
-      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, f, x);
-      loads.record({state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W}, x, f, &tr);
+      if (obstacles) obstacle_record.frame(t, body.clearance(), &tr);
     }
     if (progress && (step % kProgressSteps == 0 || step == steps)) progress(step, steps);
+    if (step < steps) {
+      for (std::size_t i = 0; i < n; ++i) body.apply_force(f[i], x[i]);
+      body.step(dt);
+      if (obstacles) obstacle_record.step(t, dt, body.contacts());
+    }
+    if (frame) {
+      // The frame's loads come from the body's accelerations during the step
+      // from this state: under the thrusts f and, once it is taken, the
+      // step's contact forces (none after the last frame).
+      const std::vector<physics::Contact> none;
+      const std::vector<physics::Contact>& contacts = step < steps ? body.contacts() : none;
+      std::vector<Vec3> forces = f, points = x;
+      for (const auto& c : contacts) {
+        forces.push_back(c.impulse_W / dt);
+        points.push_back(c.point_W);
+      }
+      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, forces, points);
+      loads.record({state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W}, x,
+                   robot_external_forces(f, contacts, obstacle_record, dt), &tr);
+      if (obstacles) tr.contacts.push_back(step < steps ? obstacle_record.last_step() : std::vector<ContactRecord>{});
+    }
     if (step == steps) break;
-    for (std::size_t i = 0; i < n; ++i) body.apply_force(f[i], x[i]);
-    body.step(dt);
   }
   tr.summary.steps = steps;
   summarize(&tr, settle_rule, team_model(scenario, mass, robots, std::move(in_force), std::move(grips)));
+  if (obstacles) summarize_obstacles(scenario, obstacle_record, &tr);
   return tr;
 }
 

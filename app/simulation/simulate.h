@@ -29,7 +29,11 @@ long long step_count(const SimulationSpec& simulation);
 using StepProgress = std::function<void(long long done, long long total)>;
 inline constexpr long long kProgressSteps = 4096;
 
-// Runs the scenario to its end. `make_controller` is called once per robot.
+// @throws InputError naming `obstacles[k]` when the body starts inside (or
+// touching) obstacle k: bad input, found before anything runs or is written.
+void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);
+
+// Runs the scenario to its end (checking check_obstacles_clear first). `make_controller` is called once per robot.
 // @throws InputError naming the scenario's file when the simulated state
 // stops being finite (values that make the motion blow up).
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass,

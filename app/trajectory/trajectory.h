@@ -27,7 +27,33 @@ struct PayloadPart {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // part → P
 };
 
-// The team as built: fixed for the whole run, all in the payload frame P.
+// A static obstacle as built (docs/obstacles.md): its shape, posed in the
+// WORLD (a mesh is its convex hull).
+struct ObstacleGeometry {
+  std::string name;
+  PayloadPart shape;
+};
+
+// Which part of the body: the payload (any leaf), or robot i's cube.
+inline constexpr int kPayloadPart = -1;
+
+// One contact point in force during a frame's step, world frame.
+struct ContactRecord {
+  int obstacle = 0;                // index into TeamGeometry::obstacles
+  int part = kPayloadPart;         // kPayloadPart or a robot index
+  Vec3 point = Vec3::Zero();       // on the body
+  Vec3 normal = Vec3::Zero();      // from the obstacle into the body
+  double force = 0.0;              // normal force (N): the step's normal impulse / dt
+};
+
+// The body–obstacle pair nearest at a frame.
+struct ClearancePair {
+  int obstacle = 0;
+  int part = kPayloadPart;
+};
+
+// The team as built: fixed for the whole run, all in the payload frame P
+// (the obstacles in the world).
 struct TeamGeometry {
   std::vector<PayloadPart> payload_parts;
   Vec3 payload_com = Vec3::Zero();    // O in P
@@ -37,6 +63,7 @@ struct TeamGeometry {
   // Robot frames B_i in P; identity unless the scenario turns them.
   std::vector<Eigen::Quaterniond> robot_orientations;
   std::optional<Vec3> thrust_limit;  // N per axis of each robot's own frame
+  std::vector<ObstacleGeometry> obstacles;
 };
 
 // Thresholds of the settling rule, documented in docs/trajectory-format.md.
@@ -116,6 +143,23 @@ struct LoadsSummary {
   std::string steady_state;
 };
 
+// Obstacles over a run (docs/obstacles.md, "What a run records"). Contact
+// counts, the peak force and the impulse are over every physics step, not
+// only the recorded frames.
+struct ObstaclesSummary {
+  double min_clearance = 0.0;  // m, 0 if the body touched
+  double min_clearance_time = 0.0;
+  ClearancePair min_clearance_pair;
+  std::optional<double> first_contact_time;  // s, the start of the step it pushed in
+  std::optional<ClearancePair> first_contact_pair;
+  long long contact_events = 0;     // a pair (obstacle, part) touching after not touching
+  double peak_normal_force = 0.0;   // N, the largest sum of normal forces over one step
+  double peak_normal_force_time = 0.0;
+  double contact_impulse = 0.0;     // N·s, Σ over steps of the normal impulses
+  bool ends_in_contact = false;     // the last step pushed
+  std::string outcome;              // "reached", "blocked" or "moving"
+};
+
 struct Summary {
   Vec3 final_error = Vec3::Zero();  // e_o = x_o - x_d at the last frame
   double final_error_norm = 0.0;
@@ -134,6 +178,8 @@ struct Summary {
   std::optional<EffectsSummary> effects;
   // Set for every new run; absent in files written before loads existed.
   std::optional<LoadsSummary> loads;
+  // Only for runs with obstacles.
+  std::optional<ObstaclesSummary> obstacles;
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].
@@ -162,6 +208,12 @@ struct Trajectory {
   std::vector<std::vector<Vec3>> grip_forces;
   std::vector<std::vector<Vec3>> grip_moments;
   std::vector<double> internal_force;
+  // With obstacles only (empty otherwise): the least body–obstacle distance
+  // (0 in contact) and its pair, and the contacts in force during the step
+  // that follows the frame (none after the last).
+  std::vector<double> clearance;
+  std::vector<ClearancePair> clearance_pair;
+  std::vector<std::vector<ContactRecord>> contacts;
 
   Summary summary;
 

@@ -72,6 +72,28 @@ ordered_json loads_json(const LoadsSummary& l) {
           {"steady_state", l.steady_state}};
 }
 
+// "payload" or the robot's index, as frames and summary write a body part.
+ordered_json part_name(int part) { return part == kPayloadPart ? ordered_json("payload") : ordered_json(part); }
+
+ordered_json pair_json(const ClearancePair& p) { return {{"obstacle", p.obstacle}, {"part", part_name(p.part)}}; }
+
+ordered_json obstacles_json(const ObstaclesSummary& o) {
+  const auto optional = [](const auto& value, auto&& to_json) {
+    return value ? ordered_json(to_json(*value)) : ordered_json(nullptr);
+  };
+  return {{"min_clearance", o.min_clearance},
+          {"min_clearance_time", o.min_clearance_time},
+          {"min_clearance_pair", pair_json(o.min_clearance_pair)},
+          {"first_contact_time", optional(o.first_contact_time, [](double t) { return t; })},
+          {"first_contact_pair", optional(o.first_contact_pair, pair_json)},
+          {"contact_events", o.contact_events},
+          {"peak_normal_force", o.peak_normal_force},
+          {"peak_normal_force_time", o.peak_normal_force_time},
+          {"contact_impulse", o.contact_impulse},
+          {"ends_in_contact", o.ends_in_contact},
+          {"outcome", o.outcome}};
+}
+
 ordered_json summary_json(const Trajectory& tr) {
   const Summary& s = tr.summary;
   const auto or_null = [&](const ordered_json& value) { return s.has_prediction ? value : ordered_json(nullptr); };
@@ -95,6 +117,7 @@ ordered_json summary_json(const Trajectory& tr) {
                       {"warnings", s.warnings}};
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
+  if (s.obstacles) out["obstacles"] = obstacles_json(*s.obstacles);
   return out;
 }
 
@@ -116,34 +139,37 @@ const char* kind_name(PayloadPart::Kind kind) {
   return "";
 }
 
+// A shape posed in its frame (P for a payload part, the world for an obstacle).
+ordered_json part_json(const PayloadPart& p) {
+  ordered_json part = {{"type", kind_name(p.kind)}};
+  switch (p.kind) {
+    case PayloadPart::Kind::kBox:
+      part["size"] = vec(p.size);
+      break;
+    case PayloadPart::Kind::kSphere:
+      part["radius"] = p.radius;
+      break;
+    case PayloadPart::Kind::kCylinder:
+      part["radius"] = p.radius;
+      part["length"] = p.length;
+      part["axis"] = std::string(1, char('x' + p.axis));
+      break;
+    case PayloadPart::Kind::kMesh: {
+      ordered_json vertices = ordered_json::array();
+      for (const auto& v : p.vertices) vertices.push_back(vec(v));
+      part["vertices"] = vertices;
+      part["triangles"] = p.triangles;
+      break;
+    }
+  }
+  part["position"] = vec(p.position);
+  part["orientation"] = quat(p.orientation);
+  return part;
+}
+
 ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json parts = ordered_json::array();
-  for (const auto& p : g.payload_parts) {
-    ordered_json part = {{"type", kind_name(p.kind)}};
-    switch (p.kind) {
-      case PayloadPart::Kind::kBox:
-        part["size"] = vec(p.size);
-        break;
-      case PayloadPart::Kind::kSphere:
-        part["radius"] = p.radius;
-        break;
-      case PayloadPart::Kind::kCylinder:
-        part["radius"] = p.radius;
-        part["length"] = p.length;
-        part["axis"] = std::string(1, char('x' + p.axis));
-        break;
-      case PayloadPart::Kind::kMesh: {
-        ordered_json vertices = ordered_json::array();
-        for (const auto& v : p.vertices) vertices.push_back(vec(v));
-        part["vertices"] = vertices;
-        part["triangles"] = p.triangles;
-        break;
-      }
-    }
-    part["position"] = vec(p.position);
-    part["orientation"] = quat(p.orientation);
-    parts.push_back(part);
-  }
+  for (const auto& p : g.payload_parts) parts.push_back(part_json(p));
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < g.robot_positions.size(); ++i) {
     ordered_json robot = {{"position", vec(g.robot_positions[i])},
@@ -156,6 +182,15 @@ ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json out = {
       {"payload_com", vec(g.payload_com)}, {"robot_size", g.robot_size}, {"robots", robots}, {"payload_parts", parts}};
   if (g.thrust_limit) out["thrust_limit"] = vec(*g.thrust_limit);
+  if (!g.obstacles.empty()) {
+    ordered_json obstacles = ordered_json::array();
+    for (const auto& o : g.obstacles) {
+      ordered_json entry = {{"name", o.name}};
+      entry.update(part_json(o.shape));
+      obstacles.push_back(entry);
+    }
+    out["obstacles"] = obstacles;
+  }
   return out;
 }
 
@@ -275,6 +310,7 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
     flags("robot_clipped", tr.robot_clipped);
   }
   const bool loads = !tr.grip_forces.empty();
+  const bool obstacles = !tr.clearance.empty();
   w.column(
       "lyapunov", count,
       [&](std::size_t k) {
@@ -283,12 +319,41 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
         else
           w.text() += "null";
       },
-      !loads);
+      !loads && !obstacles);
   if (loads) {
     robots("grip_forces", tr.grip_forces);
     robots("grip_moments", tr.grip_moments);
     w.column(
-        "internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); }, true);
+        "internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); }, !obstacles);
+  }
+  if (obstacles) {
+    const auto part = [&](int p) { w.text() += p == kPayloadPart ? std::string("\"payload\"") : std::to_string(p); };
+    w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
+    w.column("clearance_pair", count, [&](std::size_t k) {
+      w.text() += "{\"obstacle\":" + std::to_string(tr.clearance_pair[k].obstacle) + ",\"part\":";
+      part(tr.clearance_pair[k].part);
+      w.text() += '}';
+    });
+    w.column(
+        "contacts", count,
+        [&](std::size_t k) {
+          w.text() += '[';
+          for (std::size_t c = 0; c < tr.contacts[k].size(); ++c) {
+            const ContactRecord& r = tr.contacts[k][c];
+            if (c) w.text() += ',';
+            w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
+            part(r.part);
+            w.text() += ",\"point\":";
+            w.vector(r.point);
+            w.text() += ",\"normal\":";
+            w.vector(r.normal);
+            w.text() += ",\"force\":";
+            w.number(r.force, kPositionDigits);
+            w.text() += '}';
+          }
+          w.text() += ']';
+        },
+        true);
   }
   w.text() += "  }";
 }
@@ -392,6 +457,13 @@ Trajectory trajectory_as_written(Trajectory out) {
       for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
   for (double& v : out.internal_force) v = as_written(v, kPositionDigits);
+  for (double& v : out.clearance) v = as_written(v, kPositionDigits);
+  for (auto& contacts : out.contacts)
+    for (ContactRecord& c : contacts) {
+      c.point = as_written(c.point);
+      c.normal = as_written(c.normal);
+      c.force = as_written(c.force, kPositionDigits);
+    }
   return out;
 }
 

@@ -100,11 +100,27 @@ Eigen::Quaterniond unit_quaternion(const Cell& cell) {
   return q.normalized();
 }
 
+// A body part as frames and summary write it: "payload" or a robot index.
+int part_index(const JsonNode& node, std::size_t robot_count) {
+  if (node.value().is_string()) {
+    if (node.string() != "payload") node.fail("must be \"payload\" or a robot index");
+    return kPayloadPart;
+  }
+  return static_cast<int>(whole_number(node, 0, static_cast<double>(robot_count) - 1));
+}
+
+ClearancePair read_pair(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
+  node.expect_object({"obstacle", "part"});
+  return {static_cast<int>(whole_number(node.at("obstacle"), 0, static_cast<double>(obstacle_count) - 1)),
+          part_index(node.at("part"), robot_count)};
+}
+
 // What a column reader needs: the frames object, the frame count, the robot count.
 struct FramesContext {
   const JsonNode& frames;
   std::size_t count;
   std::size_t robots;
+  std::size_t obstacles;
 };
 
 using ColumnReader = std::function<void(const JsonNode& column, const FramesContext&, Trajectory&)>;
@@ -136,9 +152,35 @@ ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, El
   };
 }
 
+// The obstacle columns: their cells are objects, read through JsonNode
+// (a run has few contacts; the key path comes for free).
+void read_clearance_pair(const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+  for (std::size_t k = 0; k < frames.count; ++k)
+    tr.clearance_pair.push_back(read_pair(column.element(k), frames.robots, frames.obstacles));
+}
+
+void read_contacts(const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+  for (std::size_t k = 0; k < frames.count; ++k) {
+    const JsonNode list = column.element(k);
+    std::vector<ContactRecord>& contacts = tr.contacts.emplace_back();
+    for (std::size_t c = 0; c < list.array_size(); ++c) {
+      const JsonNode entry = list.element(c);
+      entry.expect_object({"obstacle", "part", "point", "normal", "force"});
+      ContactRecord r;
+      r.obstacle = static_cast<int>(whole_number(entry.at("obstacle"), 0, static_cast<double>(frames.obstacles) - 1));
+      r.part = part_index(entry.at("part"), frames.robots);
+      r.point = entry.at("point").vec3();
+      r.normal = entry.at("normal").vec3();
+      r.force = entry.at("force").non_negative();
+      contacts.push_back(r);
+    }
+  }
+}
+
 // Which files have a column: all, or only those whose summary has
-// `effects` (robot effects in force) or `loads` (every run since loads).
-enum class Written { kAlways, kWithEffects, kWithLoads };
+// `effects` (robot effects in force), `loads` (every run since loads) or
+// `obstacles` (runs with obstacles).
+enum class Written { kAlways, kWithEffects, kWithLoads, kWithObstacles };
 
 struct FrameColumn {
   const char* key;
@@ -163,6 +205,9 @@ const std::vector<FrameColumn>& frame_columns() {
       {"grip_forces", per_robot(&Trajectory::grip_forces, vec3), Written::kWithLoads},
       {"grip_moments", per_robot(&Trajectory::grip_moments, vec3), Written::kWithLoads},
       {"internal_force", per_frame(&Trajectory::internal_force, non_negative_number), Written::kWithLoads},
+      {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
+      {"clearance_pair", read_clearance_pair, Written::kWithObstacles},
+      {"contacts", read_contacts, Written::kWithObstacles},
   };
   return columns;
 }
@@ -309,6 +354,31 @@ LoadsSummary read_loads(const JsonNode& node, std::size_t robot_count) {
   return l;
 }
 
+ObstaclesSummary read_obstacles(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
+  ObstaclesSummary o;
+  o.min_clearance = node.at("min_clearance").non_negative();
+  o.min_clearance_time = node.at("min_clearance_time").non_negative();
+  o.min_clearance_pair = read_pair(node.at("min_clearance_pair"), robot_count, obstacle_count);
+  const JsonNode first = node.at("first_contact_time");
+  const JsonNode first_pair = node.at("first_contact_pair");
+  if (first.value().is_null() != first_pair.value().is_null())
+    first_pair.fail("must be null exactly when first_contact_time is");
+  if (!first.value().is_null()) {
+    o.first_contact_time = first.non_negative();
+    o.first_contact_pair = read_pair(first_pair, robot_count, obstacle_count);
+  }
+  o.contact_events = static_cast<long long>(whole_number(node.at("contact_events"), 0, 9e15));
+  o.peak_normal_force = node.at("peak_normal_force").non_negative();
+  o.peak_normal_force_time = node.at("peak_normal_force_time").non_negative();
+  o.contact_impulse = node.at("contact_impulse").non_negative();
+  o.ends_in_contact = node.at("ends_in_contact").boolean();
+  const JsonNode outcome = node.at("outcome");
+  o.outcome = outcome.string();
+  if (o.outcome != "reached" && o.outcome != "blocked" && o.outcome != "moving")
+    outcome.fail("must be \"reached\", \"blocked\" or \"moving\"");
+  return o;
+}
+
 // A geometry quaternion (not a frame column): the same rule as the frames'.
 Eigen::Quaterniond geometry_quaternion(const JsonNode& node) {
   if (node.array_size() != 4) node.fail("must be a unit quaternion [x, y, z, w]");
@@ -382,16 +452,25 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
   const JsonNode parts = geometry.at("payload_parts");
   for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_part(parts.element(i)));
   if (const auto limit = geometry.find("thrust_limit")) g.thrust_limit = limit->positive_vec3();
+  if (const auto obstacles = geometry.find("obstacles")) {
+    for (std::size_t k = 0; k < obstacles->array_size(); ++k) {
+      const JsonNode o = obstacles->element(k);
+      const JsonNode name = o.at("name");
+      g.obstacles.push_back({name.string(), read_part(o)});
+      if (!is_valid_run_name(g.obstacles.back().name)) name.fail(kRunNameRule);
+    }
+  }
   return g;
 }
 
 void read_frames(const JsonNode& frames, Trajectory& tr) {
   // 2^53: beyond it a double no longer holds every whole number.
   const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
-  const FramesContext context{frames, count, tr.robot_count()};
+  const FramesContext context{frames, count, tr.robot_count(), tr.geometry.obstacles.size()};
   for (const auto& column : frame_columns()) {
     if ((column.written == Written::kWithEffects && !tr.summary.effects) ||
-        (column.written == Written::kWithLoads && !tr.summary.loads))
+        (column.written == Written::kWithLoads && !tr.summary.loads) ||
+        (column.written == Written::kWithObstacles && !tr.summary.obstacles))
       continue;
     const JsonNode node = frames.at(column.key);
     if (node.array_size() != count)
@@ -412,6 +491,10 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
   for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
   if (const auto effects = summary.find("effects")) tr.summary.effects = read_effects(*effects, tr.robot_count());
   if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
+  if (const auto obstacles = summary.find("obstacles")) {
+    if (tr.geometry.obstacles.empty()) obstacles->fail("needs geometry.obstacles");
+    tr.summary.obstacles = read_obstacles(*obstacles, tr.robot_count(), tr.geometry.obstacles.size());
+  }
 }
 
 }  // namespace

@@ -1,0 +1,74 @@
+#include "app/simulation/obstacle_record.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cot {
+
+int ObstacleRecord::part_of(int physics_part) const {
+  const int leaves = static_cast<int>(payload_leaves_);
+  return physics_part < leaves ? kPayloadPart : physics_part - leaves;
+}
+
+void ObstacleRecord::step(double t, double dt, const std::vector<physics::Contact>& contacts) {
+  last_.clear();
+  std::set<std::pair<int, int>> touching;
+  double total = 0.0;
+  for (const auto& c : contacts) {
+    const int part = part_of(c.part);
+    const double force = c.normal_impulse / dt;
+    last_.push_back({c.obstacle, part, c.point_W, c.normal_W, force});
+    total += force;
+    summary_.contact_impulse += c.normal_impulse;
+    if (touching.insert({c.obstacle, part}).second && !touching_.count({c.obstacle, part})) ++summary_.contact_events;
+    if (!summary_.first_contact_time) {
+      summary_.first_contact_time = t;
+      summary_.first_contact_pair = ClearancePair{c.obstacle, part};
+    }
+  }
+  if (total > summary_.peak_normal_force) {
+    summary_.peak_normal_force = total;
+    summary_.peak_normal_force_time = t;
+  }
+  summary_.ends_in_contact = !contacts.empty();
+  touching_ = std::move(touching);
+}
+
+void ObstacleRecord::frame(double t, const physics::Clearance& clearance, Trajectory* tr) {
+  const double d = std::max(clearance.distance, 0.0);
+  const ClearancePair pair{clearance.obstacle, part_of(clearance.part)};
+  tr->clearance.push_back(d);
+  tr->clearance_pair.push_back(pair);
+  if (!any_frame_ || d < summary_.min_clearance) {
+    summary_.min_clearance = d;
+    summary_.min_clearance_time = t;
+    summary_.min_clearance_pair = pair;
+    any_frame_ = true;
+  }
+}
+
+ObstaclesSummary ObstacleRecord::summary() const {
+  ObstaclesSummary s = summary_;
+  // A contact between two frames still touched: the least clearance is 0,
+  // first reached then (frames see only every few steps).
+  if (s.first_contact_time && (s.min_clearance > 0.0 || *s.first_contact_time < s.min_clearance_time)) {
+    s.min_clearance = 0.0;
+    s.min_clearance_time = *s.first_contact_time;
+    s.min_clearance_pair = *s.first_contact_pair;
+  }
+  return s;
+}
+
+std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpec>& expect) {
+  const Summary& s = tr.summary;
+  const bool at_rest =
+      tr.payload_velocity.back().norm() <= kRestSpeed && tr.payload_angular_velocity.back().norm() <= kRestAngularSpeed;
+  if (!at_rest) return "moving";
+  const bool in_contact = s.obstacles && s.obstacles->ends_in_contact;
+  if (!in_contact && s.settled) return "reached";
+  if (in_contact && expect && std::abs(s.final_error_norm - expect->final_error_norm) <= expect->tolerance)
+    return "reached";
+  return "blocked";
+}
+
+}  // namespace cot

@@ -1,0 +1,55 @@
+#pragma once
+// What a run records of its obstacles (docs/obstacles.md, "What a run
+// records"): each step's contacts as the body's parts name them, the contact
+// events, peak force and impulse over every step, and the outcome.
+
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "app/scenario/scenario.h"
+#include "app/trajectory/trajectory.h"
+#include "physics/rigid_assembly.h"
+
+namespace cot {
+
+// At rest at the end of a run: the last frame's speeds below these (m/s, rad/s).
+// Ten times the settle rule's: a team pressed on an obstacle by its thrust
+// keeps a small contact jitter that the rule's 1e-4 would call motion.
+inline constexpr double kRestSpeed = 1e-3;
+inline constexpr double kRestAngularSpeed = 1e-3;
+
+class ObstacleRecord {
+ public:
+  // `payload_leaves`: how many of the body's collision parts are payload
+  // leaves (they come first; robot i's cube is part payload_leaves + i).
+  explicit ObstacleRecord(std::size_t payload_leaves) : payload_leaves_(payload_leaves) {}
+
+  // kPayloadPart or the robot index of a physics part.
+  int part_of(int physics_part) const;
+
+  // After each physics step of length dt that started at time t: the
+  // contacts that pushed during it.
+  void step(double t, double dt, const std::vector<physics::Contact>& contacts);
+  // The last step's contacts as a frame records them.
+  const std::vector<ContactRecord>& last_step() const { return last_; }
+  // At a recorded frame: the clearance now (before its step).
+  void frame(double t, const physics::Clearance& clearance, Trajectory* tr);
+
+  // The summary once the run is over; `outcome` is left to the caller.
+  ObstaclesSummary summary() const;
+
+ private:
+  std::size_t payload_leaves_;
+  std::vector<ContactRecord> last_;
+  std::set<std::pair<int, int>> touching_;  // (obstacle, part) pairs of the last step
+  ObstaclesSummary summary_;
+  bool any_frame_ = false;
+};
+
+// The run's outcome: "moving" if not at rest at its last frame, "reached"
+// if at rest where it should be (settled out of contact, or, ending in
+// contact, within the scenario's expect block), else "blocked".
+std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpec>& expect);
+
+}  // namespace cot

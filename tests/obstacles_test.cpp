@@ -1,0 +1,377 @@
+// Obstacles (docs/obstacles.md): contacts and distances against closed
+// forms, the scenario keys and their bad input, and what a run records.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "app/scenario/scenario_file.h"
+#include "app/simulation/simulate.h"
+#include "physics/rigid_assembly.h"
+#include "test_support.h"
+
+namespace cot {
+namespace {
+
+using Eigen::Vector3d;
+using nlohmann::json;
+
+constexpr double kDt = 1.0 / 240.0;
+
+Eigen::Isometry3d at(const Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  return X;
+}
+
+// A body of one shape at `position` moving at `velocity`, with the inertia
+// of a sphere of radius 0.2 (the shape decides only what touches).
+physics::BodySpec one_part_body(const physics::CollisionGeometry& geometry, double mass, double inertia = 0.016) {
+  physics::BodySpec spec;
+  spec.mass = mass;
+  spec.I_C_P = Eigen::Matrix3d::Identity() * inertia;
+  spec.parts.push_back({geometry, Eigen::Isometry3d::Identity()});
+  return spec;
+}
+
+physics::BodyState moving(const Vector3d& position, const Vector3d& velocity) {
+  physics::BodyState s;
+  s.X_WP = at(position);
+  s.v_WC = velocity;
+  return s;
+}
+
+// A wall: a box 0.2 thick in x whose face toward the origin is at x = 0.9.
+physics::Obstacle wall() { return {physics::CollisionBox{Vector3d(0.1, 3.0, 3.0)}, at(Vector3d(1.0, 0.0, 0.0))}; }
+
+constexpr double kRadius = 0.2;
+constexpr double kSpeed = 0.5;
+// The sphere starts 0.7 m from the wall's face: it touches at t = 1.4 s.
+constexpr double kTouchTime = (0.9 - kRadius) / kSpeed;
+
+struct Impact {
+  double first_contact = -1.0;  // start of the first step with a contact
+  double exit_speed = 0.0;      // v_x once the contact is over
+  double deepest = 0.0;         // largest penetration at any step
+};
+
+Impact head_on(double restitution) {
+  physics::RigidAssembly body(one_part_body(physics::CollisionSphere{kRadius}, 1.0),
+                              moving(Vector3d::Zero(), Vector3d(kSpeed, 0, 0)), {wall()}, {restitution, 0.5});
+  Impact out;
+  for (int step = 0; step < 960; ++step) {  // 4 s
+    out.deepest = std::max(out.deepest, -body.clearance().distance);
+    body.step(kDt);
+    if (out.first_contact < 0.0 && !body.contacts().empty()) out.first_contact = step * kDt;
+  }
+  out.exit_speed = body.state().v_WC.x();
+  return out;
+}
+
+// Head-on at v: leaves at e·v. Tolerance 2 % of v ("within a few per cent"
+// of the spec): the impulse is exact for one contact point; what remains is
+// the split impulse's push-out, which adds no speed.
+TEST(ObstaclePhysics, HeadOnImpactLeavesAtRestitutionTimesSpeed) {
+  for (const double e : {0.0, 0.5, 1.0}) {
+    const Impact impact = head_on(e);
+    EXPECT_NEAR(impact.exit_speed, -e * kSpeed, 0.02 * kSpeed) << "e = " << e;
+  }
+}
+
+// The first contact is the step in which the gap closes: Bullet pushes only
+// once the sphere is touching or inside, so the first contact step starts
+// within one step after the touch time.
+TEST(ObstaclePhysics, FirstContactComesWhenTheGeometrySays) {
+  const Impact impact = head_on(0.5);
+  EXPECT_GE(impact.first_contact, kTouchTime - kDt);
+  EXPECT_LE(impact.first_contact, kTouchTime + kDt);
+}
+
+// Nothing sinks in beyond the documented tolerance: one step's approach
+// (v·dt) plus the collision margin.
+TEST(ObstaclePhysics, NothingSinksInBeyondOneStepAndTheMargin) {
+  for (const double e : {0.0, 0.5, 1.0}) {
+    const Impact impact = head_on(e);
+    EXPECT_GT(impact.deepest, 0.0) << "the test should reach the wall";
+    EXPECT_LE(impact.deepest, kSpeed * kDt + physics::kCollisionMargin) << "e = " << e;
+  }
+}
+
+// The clearance against closed forms at every step of a pass that never
+// touches: sphere–box (centre to face minus radius) and box–box faces.
+// Tolerance 1e-6 m: GJK's convergence in double precision; faces are exact
+// (Bullet keeps a box's margin inside it).
+TEST(ObstaclePhysics, ClearanceEqualsTheAnalyticDistance) {
+  const Vector3d v(0.1, 0.2, 0.0);
+  struct Case {
+    physics::CollisionGeometry geometry;
+    double half_width;  // extent toward the wall
+  };
+  for (const Case& c : {Case{physics::CollisionSphere{kRadius}, kRadius},
+                        Case{physics::CollisionBox{Vector3d(0.25, 0.3, 0.2)}, 0.25}}) {
+    physics::RigidAssembly body(one_part_body(c.geometry, 1.0), moving(Vector3d::Zero(), v), {wall()});
+    for (int step = 0; step < 600; ++step) {
+      const double x = body.state().X_WP.translation().x();
+      const physics::Clearance clearance = body.clearance();
+      ASSERT_NEAR(clearance.distance, 0.9 - x - c.half_width, 1e-6) << "step " << step;
+      EXPECT_EQ(clearance.obstacle, 0);
+      EXPECT_EQ(clearance.part, 0);
+      body.step(kDt);
+    }
+  }
+}
+
+// Momentum: over the run, m·Δv = Σ thrust·dt + Σ recorded contact impulse.
+// A box pushed into the wall, bouncing and resting there. Tolerance 1e-9
+// N·s: both sides sum the same impulses in another order.
+TEST(ObstaclePhysics, MomentumChangeIsThrustPlusContactImpulse) {
+  const double mass = 3.0;
+  physics::RigidAssembly body(one_part_body(physics::CollisionBox{Vector3d(0.2, 0.2, 0.2)}, mass, 0.08),
+                              moving(Vector3d(0.3, 0.0, 0.0), Vector3d(0.2, 0.05, 0.0)), {wall()}, {0.5, 0.4});
+  const Vector3d p0 = mass * body.state().v_WC;
+  Vector3d impulse = Vector3d::Zero();
+  std::size_t contact_steps = 0;
+  const Vector3d thrust(2.0, 0.5, 0.0);
+  for (int step = 0; step < 720; ++step) {
+    body.apply_force(thrust, body.state().com_position(body.spec()));
+    body.step(kDt);
+    impulse += thrust * kDt;
+    for (const auto& c : body.contacts()) impulse += c.impulse_W;
+    contact_steps += body.contacts().empty() ? 0 : 1;
+  }
+  EXPECT_GT(contact_steps, 100u);
+  const Vector3d p1 = mass * body.state().v_WC;
+  EXPECT_LT((p1 - p0 - impulse).norm(), 1e-9);
+}
+
+// Friction: a box sliding along the wall at v0, pressed into it with N,
+// slows at μ·N/m: v(t) = v0 − μ·N·t/m. Tolerance 1 % of v0: the sliding
+// friction of a face contact is Coulomb's exactly; what remains is the
+// first step, before the normal force has built up.
+TEST(ObstaclePhysics, SlidingAlongAWallSlowsAsFrictionSays) {
+  const double mass = 2.0, normal_force = 10.0, v0 = 1.0;
+  for (const double mu : {0.1, 0.3}) {
+    // Touching the face, so the contact holds from the start; a large
+    // inertia keeps the friction's moment from tipping it.
+    physics::RigidAssembly body(one_part_body(physics::CollisionBox{Vector3d(0.2, 0.2, 0.2)}, mass, 100.0),
+                                moving(Vector3d(0.9 - 0.2, 0.0, 0.0), Vector3d(0.0, v0, 0.0)), {wall()}, {0.0, mu});
+    const double t_end = 0.5;
+    for (int step = 0; step < static_cast<int>(t_end / kDt); ++step) {
+      body.apply_force(Vector3d(normal_force, 0, 0), body.state().com_position(body.spec()));
+      body.step(kDt);
+    }
+    EXPECT_NEAR(body.state().v_WC.y(), v0 - mu * normal_force * t_end / mass, 0.01 * v0) << "mu = " << mu;
+  }
+}
+
+TEST(ObstaclePhysics, NearestPointsAreWithinRangeAndNearestFirst) {
+  physics::RigidAssembly body(
+      one_part_body(physics::CollisionSphere{0.1}, 1.0), moving(Vector3d(-5, 0, 0), Vector3d::Zero()),
+      {wall(), {physics::CollisionSphere{0.5}, at(Vector3d(0, 1.5, 0))}, {physics::CollisionSphere{0.5}, at(Vector3d(0, -9, 0))}});
+  const auto points = body.nearest_points(Vector3d(0.2, 0.0, 0.0), 2.0);
+  ASSERT_EQ(points.size(), 2u);  // the far sphere is out of range
+  EXPECT_EQ(points[0].obstacle, 0);
+  EXPECT_NEAR(points[0].distance, 0.7, 1e-6);
+  EXPECT_NEAR((points[0].point_W - Vector3d(0.9, 0, 0)).norm(), 0.0, 1e-6);
+  EXPECT_EQ(points[1].obstacle, 1);
+  EXPECT_NEAR(points[1].distance, std::hypot(0.2, 1.5) - 0.5, 1e-6);
+}
+
+// ---- the scenario keys ----
+
+class ObstacleScenarioTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("cotransport-obstacle-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  std::filesystem::path write(const json& document) {
+    const auto path = dir_ / "s.json";
+    std::ofstream(path) << document.dump();
+    return path;
+  }
+  // Loading (and the start-of-run check) fails naming the file and every part.
+  void expect_error(const json& document, std::initializer_list<std::string> parts) {
+    const auto file = write(document);
+    try {
+      const Scenario s = load_scenario(file);
+      check_obstacles_clear(s, compute_mass_properties(s));
+      FAIL() << "no error for " << document.dump().substr(0, 300);
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+      for (const auto& part : parts)
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
+    }
+  }
+  std::filesystem::path dir_;
+};
+
+// The box team of test_support sits around (2, 1.5, 1); this wall is clear of it.
+json with_wall() {
+  json doc = test::box_scenario();
+  doc["obstacles"] = json::array({{{"name", "wall"},
+                                   {"shape", {{"type", "box"}, {"size", {0.2, 6, 6}}}},
+                                   {"position", {4.0, 1.5, 1.0}}}});
+  return doc;
+}
+
+TEST_F(ObstacleScenarioTest, ReadsAndEchoesEveryKey) {
+  json doc = with_wall();
+  doc["obstacles"].push_back({{"shape", {{"type", "sphere"}, {"radius", 0.5}}},
+                              {"position", {-3, 0, 0}},
+                              {"orientation", {0, 0, 0.3}}});
+  doc["contact"] = {{"restitution", 0.3}};
+  doc["robot"]["sensing"] = {{"range", 2.5}};
+  doc["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
+  const Scenario s = load_scenario(write(doc));
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].name, "wall");
+  EXPECT_EQ(s.obstacles[1].name, "obstacle-1");
+  EXPECT_DOUBLE_EQ(s.obstacles[1].orientation.z(), 0.3);
+  EXPECT_DOUBLE_EQ(s.contact->restitution, 0.3);
+  EXPECT_DOUBLE_EQ(s.contact->friction, 0.5);
+  EXPECT_DOUBLE_EQ(*s.sensing_range(), 2.5);
+  EXPECT_DOUBLE_EQ(s.safety->mass, 9.58);  // robot.mass by default
+  const json echo = json::parse(scenario_to_json(s).dump());
+  EXPECT_EQ(echo["obstacles"][1]["name"], "obstacle-1");
+  EXPECT_EQ(echo["contact"]["friction"], 0.5);
+  EXPECT_EQ(echo["robot"]["sensing"]["range"], 2.5);
+  EXPECT_EQ(echo["safety"]["mass"], 9.58);
+  // The echo loads again to the same scenario.
+  const Scenario again = parse_scenario(echo, dir_ / "s.json");
+  EXPECT_EQ(again.obstacles[1].name, "obstacle-1");
+}
+
+TEST_F(ObstacleScenarioTest, RefusesEachBadInputNamingItsKey) {
+  json doc = with_wall();
+  doc["obstacles"][0]["position"] = {2.0, 1.5, 1.0};  // through the payload
+  expect_error(doc, {"obstacles[0]", "\"wall\" overlaps the body at t = 0", "the payload"});
+
+  doc = with_wall();
+  // Robot 0's cube spans x 2.68..3.0, y 1.54..1.86 unturned; the payload ends at x = 2.6.
+  doc["obstacles"][0]["position"] = {2.95, 1.5, 1.0};
+  doc["payload"]["orientation"] = {0, 0, 0};
+  doc["obstacles"][0]["shape"]["size"] = {0.2, 0.2, 0.2};
+  expect_error(doc, {"obstacles[0]", "overlaps the body at t = 0", "robot 0"});
+
+  doc = with_wall();
+  doc["obstacles"].push_back(doc["obstacles"][0]);
+  doc["obstacles"][1]["position"] = {-4, 0, 0};
+  expect_error(doc, {"obstacles[1].name", "\"wall\" is also the name of obstacles[0]"});
+
+  doc = with_wall();
+  doc["obstacles"].push_back({{"name", "obstacle-0"}, {"shape", {{"type", "sphere"}, {"radius", 0.5}}}, {"position", {-4, 0, 0}}});
+  doc["obstacles"][0].erase("name");
+  expect_error(doc, {"obstacles[1].name", "\"obstacle-0\" is also the name of obstacles[0]"});
+
+  doc = with_wall();
+  doc["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
+  expect_error(doc, {"safety", "needs robot.sensing.range"});
+
+  const auto range_case = [&](const std::function<void(json&)>& edit, const std::string& key) {
+    json d = with_wall();
+    d["robot"]["sensing"] = {{"range", 2.0}};
+    d["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
+    d["contact"] = {{"restitution", 0.5}, {"friction", 0.5}};
+    edit(d);
+    expect_error(d, {key});
+  };
+  range_case([](json& d) { d["contact"]["restitution"] = 1.5; }, "contact.restitution");
+  range_case([](json& d) { d["contact"]["restitution"] = -0.1; }, "contact.restitution");
+  range_case([](json& d) { d["contact"]["friction"] = -0.1; }, "contact.friction");
+  range_case([](json& d) { d["robot"]["sensing"]["range"] = 0; }, "robot.sensing.range");
+  range_case([](json& d) { d["safety"]["clearance"] = 0; }, "safety.clearance");
+  range_case([](json& d) { d["safety"]["rate"] = -1; }, "safety.rate");
+  range_case([](json& d) { d["safety"]["mass"] = 0; }, "safety.mass");
+  range_case([](json& d) { d["safety"]["type"] = "potential"; }, "safety.type");
+  range_case([](json& d) { d["obstacles"][0]["shape"] = {{"type", "compound"}, {"parts", json::array()}}; },
+             "obstacles[0].shape.type");
+  range_case([](json& d) { d["obstacles"][0]["shape"]["size"] = {0, 1, 1}; }, "obstacles[0].shape.size");
+  range_case([](json& d) { d["obstacles"][0]["name"] = "a wall"; }, "obstacles[0].name");
+  range_case([](json& d) { d["obstacles"][0]["colour"] = "red"; }, "obstacles[0].colour");
+}
+
+// Just clear of the payload at t = 0 is not an overlap (both sides of the
+// threshold: 1 mm apart loads, 1 mm inside is refused above).
+TEST_F(ObstacleScenarioTest, AnObstacleJustClearOfTheBodyLoads) {
+  json doc = with_wall();
+  doc["payload"]["orientation"] = {0, 0, 0};
+  doc["robots"] = json::array({{{"position", {0.0, 0.0, 0.0}}}});
+  // The box payload's +x face is at 2.6; the wall's near face 1 mm beyond it.
+  doc["obstacles"][0]["position"] = {2.6 + 0.1 + 0.001, 1.5, 1.0};
+  const Scenario s = load_scenario(write(doc));
+  EXPECT_NO_THROW(check_obstacles_clear(s, compute_mass_properties(s)));
+  doc["obstacles"][0]["position"] = {2.6 + 0.1 - 0.001, 1.5, 1.0};
+  expect_error(doc, {"obstacles[0]", "overlaps"});
+}
+
+// ---- what a run records ----
+
+// One robot at the centre of a sphere payload, driven to a target beside a
+// long box: the clearance is (0.5 − y_O) − 0.3, the sphere's, at every frame.
+json passing_scenario() {
+  return json::parse(R"({
+    "format": "cotransport.scenario/1",
+    "name": "obstacle-pass",
+    "payload": {"shape": {"type": "sphere", "radius": 0.3}, "mass": 2.0, "position": [0, 0, 0]},
+    "robot": {"mass": 1.0, "size": 0.1},
+    "robots": [{"position": [0, 0, 0]}],
+    "controller": {"type": "pd", "kp": 1.0, "kd": 3.0},
+    "target": [2.0, 0.15, 0.0],
+    "simulation": {"duration": 20.0, "timestep": 0.004},
+    "obstacles": [{"name": "shelf", "shape": {"type": "box", "size": [20, 1, 1]}, "position": [0, 1.0, 0]}]
+  })");
+}
+
+// Tolerance 1e-6 m: GJK's convergence in double precision (the frames are
+// compared in memory, before the file's 6 decimals).
+TEST_F(ObstacleScenarioTest, RecordedClearanceEqualsTheAnalyticDistanceAtEveryFrame) {
+  const Scenario s = load_scenario(write(passing_scenario()));
+  const Trajectory tr = simulate(s, compute_mass_properties(s));
+  ASSERT_EQ(tr.clearance.size(), tr.frame_count());
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) {
+    ASSERT_NEAR(tr.clearance[k], 0.5 - tr.payload_position[k].y() - 0.3, 1e-6) << "frame " << k;
+    EXPECT_EQ(tr.clearance_pair[k].part, kPayloadPart);
+    EXPECT_TRUE(tr.contacts[k].empty());
+  }
+  ASSERT_TRUE(tr.summary.obstacles);
+  EXPECT_FALSE(tr.summary.obstacles->first_contact_time);
+  EXPECT_EQ(tr.summary.obstacles->outcome, "reached");
+  EXPECT_TRUE(tr.summary.has_prediction);
+  EXPECT_NEAR(tr.summary.obstacles->min_clearance, 0.05, 1e-3);
+}
+
+// The same team driven into the shelf: contacts recorded, the run ends in
+// contact, so no prediction, and it is blocked.
+TEST_F(ObstacleScenarioTest, ARunThatEndsInContactIsBlockedAndPredictsNothing) {
+  json doc = passing_scenario();
+  doc["target"] = {2.0, 1.0, 0.0};
+  const Scenario s = load_scenario(write(doc));
+  const Trajectory tr = simulate(s, compute_mass_properties(s));
+  ASSERT_TRUE(tr.summary.obstacles);
+  const ObstaclesSummary& o = *tr.summary.obstacles;
+  EXPECT_TRUE(o.first_contact_time);
+  EXPECT_GE(o.contact_events, 1);
+  EXPECT_TRUE(o.ends_in_contact);
+  EXPECT_EQ(o.outcome, "blocked");
+  EXPECT_DOUBLE_EQ(o.min_clearance, 0.0);
+  EXPECT_FALSE(tr.summary.has_prediction);
+  // At rest against the shelf, the contact force balances the PD pull: kp·(1.0 − 0.2).
+  const auto& last = tr.contacts[tr.frame_count() - 2];
+  ASSERT_FALSE(last.empty());
+  double total = 0.0;
+  for (const auto& c : last) {
+    total += c.force;
+    EXPECT_NEAR(c.normal.y(), -1.0, 1e-6);
+  }
+  EXPECT_NEAR(total, 1.0 * (1.0 - 0.2), 1e-3);
+}
+
+}  // namespace
+}  // namespace cot
