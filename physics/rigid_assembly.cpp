@@ -204,6 +204,10 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
   b.body->setContactProcessingThreshold(0.0);
   btContactSolverInfo& solver_info = b.world.getSolverInfo();
   solver_info.m_restitutionVelocityThreshold = 0.0;  // e at every speed, as the scenario says
+  // Every penetration is undone by the split impulse (position only): by
+  // default Bullet corrects shallow ones through the velocity, which adds
+  // speed that the contact's restitution never asked for.
+  solver_info.m_splitImpulsePenetrationThreshold = 0.0;
   solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // Coulomb's cone, not one direction
   for (std::size_t k = 0; k < obstacles_.size(); ++k) {
     b.obstacle_shapes.push_back(make_shape(obstacles_[k].geometry));
@@ -254,7 +258,12 @@ void RigidAssembly::step(double dt) {
     const double sign = body_first ? 1.0 : -1.0;
     for (int c = 0; c < manifold->getNumContacts(); ++c) {
       const btManifoldPoint& p = manifold->getContactPoint(c);
-      if (!(p.getAppliedImpulse() > 0.0)) continue;
+      // Points still apart were not solved this step (processing threshold
+      // 0) and keep the impulse of the last step that solved them. A solved
+      // point may end with no normal impulse but some friction (the solver's
+      // earlier passes): it still acted.
+      if (p.getDistance() > manifold->getContactProcessingThreshold()) continue;
+      if (p.m_appliedImpulse == 0.0 && p.m_appliedImpulseLateral1 == 0.0 && p.m_appliedImpulseLateral2 == 0.0) continue;
       Contact contact;
       contact.obstacle = other->getUserIndex();
       contact.part = body_first ? p.m_index0 : p.m_index1;
@@ -272,15 +281,40 @@ void RigidAssembly::step(double dt) {
 Clearance RigidAssembly::clearance() const {
   Clearance out;
   const auto& b = *bullet_;
+  if (obstacles_.empty()) return out;
   const btTransform X_WB = b.body->getCenterOfMassTransform();
+  // The distance of two bounding boxes is never more than their shapes':
+  // pairs are measured nearest bound first, and once a bound is beyond the
+  // least distance found no later pair can be nearer. Most frames need one
+  // or two GJK runs, whatever the number of obstacles.
+  struct Pair {
+    double bound;
+    int part;
+    int obstacle;
+  };
+  std::vector<Pair> pairs;
+  std::vector<btTransform> X_Wparts;
   for (int part = 0; part < b.compound->getNumChildShapes(); ++part) {
-    const btTransform X_Wpart = X_WB * b.compound->getChildTransform(part);
-    const btCollisionShape& shape = *b.compound->getChildShape(part);
+    X_Wparts.push_back(X_WB * b.compound->getChildTransform(part));
+    btVector3 lo, hi;
+    b.compound->getChildShape(part)->getAabb(X_Wparts.back(), lo, hi);
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
-      const double d = closest_distance(shape, X_Wpart, *b.obstacle_shapes[k],
-                                        b.obstacle_bodies[k]->getWorldTransform(), nullptr);
-      if (out.obstacle < 0 || d < out.distance) out = {d, static_cast<int>(k), part};
+      const btVector3 gap(
+          std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
+          std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
+          std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
+      pairs.push_back({gap.length(), part, static_cast<int>(k)});
     }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& c) {
+    return a.bound != c.bound ? a.bound < c.bound : (a.part != c.part ? a.part < c.part : a.obstacle < c.obstacle);
+  });
+  for (const Pair& p : pairs) {
+    if (out.obstacle >= 0 && p.bound > out.distance) break;
+    const std::size_t k = static_cast<std::size_t>(p.obstacle);
+    const double d = closest_distance(*b.compound->getChildShape(p.part), X_Wparts[static_cast<std::size_t>(p.part)],
+                                      *b.obstacle_shapes[k], b.obstacle_bodies[k]->getWorldTransform(), nullptr);
+    if (out.obstacle < 0 || d < out.distance) out = {d, p.obstacle, p.part};
   }
   return out;
 }

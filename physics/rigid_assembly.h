@@ -59,7 +59,8 @@ struct ContactMaterial {
   double friction = 0.5;
 };
 
-// One contact point that pushed during the last step.
+// One contact point that acted during the last step (a normal or a
+// friction impulse).
 struct Contact {
   int obstacle = 0;                                     // index into the obstacles
   int part = 0;                                         // index into BodySpec::parts

@@ -17,7 +17,6 @@ add_executable(core_tests
   atomic_file_test.cpp
   csv_test.cpp
   trajectory_csv_test.cpp
-  obstacles_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
 )
 target_link_libraries(core_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
@@ -25,6 +24,12 @@ target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
+
+# Obstacles: contacts, distances, the safety stage and the scenario keys.
+add_executable(obstacle_tests obstacles_test.cpp safety_stage_test.cpp)
+target_link_libraries(obstacle_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
+target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
 
 add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)

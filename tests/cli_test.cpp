@@ -64,6 +64,22 @@ TEST_F(CliTest, BadScenarioExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// An obstacle through the body at t = 0 is bad input found before any run:
+// the good scenario before it is not run either.
+TEST_F(CliTest, AnObstacleOverlappingTheBodyExitsTwoAndWritesNothing) {
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("obstacle-wall-contact")));
+  doc["obstacles"][0]["position"] = {0.5, 0.0, 0.0};
+  const fs::path file = write("overlap.json", doc.dump());
+  const fs::path out = dir_ / "out";
+  const Result r = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " " + file.string() +
+                               " --no-video --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: " + file.string() + ": obstacles[0]: \"wall\" overlaps the body at t = 0"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The probe's defect 3: kd = 1e5 on a 2 ms step makes the motion blow up;
 // the run wrote -nan tokens into a file it then could not read back.
 TEST_F(CliTest, ARunThatStopsBeingFiniteExitsTwoAndWritesNothing) {
@@ -88,7 +104,7 @@ TEST_F(CliTest, VerifyPassesTheShippedScenarios) {
   const Result r =
       cotransport("verify " + (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios").string() + "/*.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("verify: all 9 scenarios passed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verify: all 13 scenarios passed"), std::string::npos) << r.output;
 }
 
 TEST_F(CliTest, VerifyFailsOnAWrongExpectation) {

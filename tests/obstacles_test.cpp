@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <fstream>
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/trajectory/regression.h"
 #include "physics/rigid_assembly.h"
 #include "test_support.h"
 
@@ -371,6 +374,69 @@ TEST_F(ObstacleScenarioTest, ARunThatEndsInContactIsBlockedAndPredictsNothing) {
     EXPECT_NEAR(c.normal.y(), -1.0, 1e-6);
   }
   EXPECT_NEAR(total, 1.0 * (1.0 - 0.2), 1e-3);
+}
+
+// The shipped obstacle scenarios meet their `expect` blocks (and the
+// theory, where a run ends out of contact), as `verify` checks them.
+TEST(ObstacleScenarios, EveryShippedObstacleScenarioMeetsItsExpect) {
+  std::size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(test::scenarios_dir())) {
+    if (entry.path().filename().string().rfind("obstacle-", 0) != 0) continue;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario s = load_scenario(entry.path());
+    ASSERT_TRUE(s.expect);
+    EXPECT_NE(s.title, s.name);
+    const Trajectory tr = simulate(s, compute_mass_properties(s));
+    for (const Check& c : check_run(tr, s.expect, 1e-6)) EXPECT_TRUE(c.passed) << c.name << ": " << c.detail;
+    const ObstaclesSummary& o = *tr.summary.obstacles;
+    std::printf("%s: |e_o| %.9g, outcome %s, clearance %.4f at %.2f s, %lld contact events, peak %.4g N\n",
+                s.name.c_str(), tr.summary.final_error_norm, o.outcome.c_str(), o.min_clearance, o.min_clearance_time,
+                o.contact_events, o.peak_normal_force);
+    ++count;
+  }
+  EXPECT_EQ(count, 4u);
+}
+
+// ---- the safety stage in a run ----
+
+// One robot at the centre of a small sphere payload, driven through a
+// sphere obstacle's place (a little off its centre line, so it can go round).
+json barrier_scenario(bool with_stage) {
+  json doc = json::parse(R"({
+    "format": "cotransport.scenario/1",
+    "name": "barrier",
+    "payload": {"shape": {"type": "sphere", "radius": 0.2}, "mass": 2.0, "position": [0, 0, 0]},
+    "robot": {"mass": 1.0, "size": 0.1, "sensing": {"range": 2.0}},
+    "robots": [{"position": [0, 0, 0]}],
+    "controller": {"type": "pd", "kp": 1.0, "kd": 3.0},
+    "target": [4.0, 0.0, 0.0],
+    "simulation": {"duration": 30.0, "timestep": 0.004},
+    "obstacles": [{"name": "rock", "shape": {"type": "sphere", "radius": 0.5}, "position": [2.0, 0.1, 0]}]
+  })");
+  // The body's whole mass: the stage's nominal model is then exact for a
+  // robot at the centre of mass.
+  if (with_stage) doc["safety"] = {{"type", "barrier"}, {"clearance", 0.8}, {"rate", 1.0}, {"mass", 3.0}};
+  return doc;
+}
+
+// With the stage the robot's centre keeps 0.8 m from the rock's surface
+// (tolerance 1 mm: the zero-order hold over one 4 ms step), and the body
+// never touches; without it the same run collides.
+TEST_F(ObstacleScenarioTest, TheSafetyStageKeepsItsClearanceAndWithoutItTheRunCollides) {
+  const Scenario guarded = load_scenario(write(barrier_scenario(true)));
+  const Trajectory tr = simulate(guarded, compute_mass_properties(guarded));
+  const Vec3 rock(2.0, 0.1, 0.0);
+  double least = 1e9;
+  for (std::size_t k = 0; k < tr.frame_count(); ++k)
+    least = std::min(least, (tr.robot_positions[k][0] - rock).norm() - 0.5);
+  EXPECT_GE(least, 0.8 - 1e-3);
+  EXPECT_LT(least, 0.8 + 0.05) << "the stage should have had to act";
+  EXPECT_FALSE(tr.summary.obstacles->first_contact_time);
+
+  const Scenario bare = load_scenario(write(barrier_scenario(false)));
+  const Trajectory hit = simulate(bare, compute_mass_properties(bare));
+  EXPECT_TRUE(hit.summary.obstacles->first_contact_time);
+  EXPECT_GE(hit.summary.obstacles->contact_events, 1);
 }
 
 }  // namespace

@@ -26,6 +26,9 @@ const std::vector<std::string>& figure_columns() {
       "noise_error_mean_norm",  // |mean e_o| over the final window, with sensing noise
       "max_peak_grip_force",    // largest peak |F_i| of any robot's grip (N)
       "peak_internal_force",    // peak ‖F_int‖ over the run (N)
+      "min_clearance",          // least body–obstacle distance (m), with obstacles
+      "contact_events",         // how often a pair touched after not touching, with obstacles
+      "outcome",                // reached, blocked or moving, with obstacles
   };
   return columns;
 }
@@ -127,7 +130,10 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
           csv_number(clipped_share),
           csv_number(noise),
           csv_number(peak_grip),
-          csv_number(peak_internal)};
+          csv_number(peak_internal),
+          s.obstacles ? csv_number(s.obstacles->min_clearance) : std::string(),
+          s.obstacles ? std::to_string(s.obstacles->contact_events) : std::string(),
+          s.obstacles ? s.obstacles->outcome : std::string()};
 }
 
 }  // namespace cot::campaign

@@ -76,6 +76,29 @@ std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultRows& results)
   return kept;
 }
 
+// The shares of the obstacle outcomes in rows [begin, end), and of trials
+// that touched an obstacle at all ("collided"); null for trials without
+// obstacles (their outcome field is empty).
+ordered_json outcome_shares(const ResultRows& results, std::size_t begin, std::size_t end) {
+  const std::size_t column = results.column("outcome");
+  double counted = 0.0, reached = 0.0, blocked = 0.0, moving = 0.0;
+  for (std::size_t row = begin; row < end; ++row) {
+    const std::string& outcome = results.rows[row][column];
+    if (outcome.empty()) continue;
+    ++counted;
+    reached += outcome == "reached";
+    blocked += outcome == "blocked";
+    moving += outcome == "moving";
+  }
+  if (counted == 0.0) return nullptr;
+  const std::vector<double> events = results.numbers("contact_events", begin, end);
+  const double collided = static_cast<double>(std::count_if(events.begin(), events.end(), [](double e) { return e > 0; }));
+  return {{"reached", reached / counted},
+          {"blocked", blocked / counted},
+          {"moving", moving / counted},
+          {"collided", collided / counted}};
+}
+
 ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultRows& results,
                           const std::vector<KeptTrial>& kept) {
   ordered_json grid_keys = ordered_json::array();
@@ -114,6 +137,9 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
          {"stats", stats},
          {"theory", {{"predicted_error_norm_mean", mean_or_null(results.numbers("predicted_error_norm", begin, end))}}},
          {"kept", kept_here}});
+    // Only plans with obstacles, so that other summaries keep their bytes.
+    if (ordered_json outcomes = outcome_shares(results, begin, end); !outcomes.is_null())
+      cells.back()["outcomes"] = outcomes;
   }
   ordered_json columns = ordered_json::array();
   for (const auto& c : summarized_columns()) columns.push_back(c);

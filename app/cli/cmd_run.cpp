@@ -54,6 +54,29 @@ void print_loads(const LoadsSummary& loads) {
               loads.peak_internal_force_time, loads.final_internal_force, loads.grasp_case.c_str());
 }
 
+std::string part_text(int part) { return part == kPayloadPart ? "payload" : "robot " + std::to_string(part); }
+
+void print_obstacles(const ObstaclesSummary& o, const Trajectory& tr, const Scenario& scenario) {
+  std::string list;
+  for (const auto& obstacle : scenario.obstacles) {
+    const bool mesh = std::holds_alternative<MeshShape>(obstacle.shape);
+    list += (list.empty() ? "" : ", ") + obstacle.name + (mesh ? " (mesh, as its convex hull)" : "");
+  }
+  std::printf("  obstacles       %zu: %s\n", scenario.obstacles.size(), list.c_str());
+  const auto name = [&](int k) { return tr.geometry.obstacles[static_cast<std::size_t>(k)].name; };
+  std::printf("  clearance       least %.4f m at t = %.3f s (%s, %s)\n", o.min_clearance, o.min_clearance_time,
+              part_text(o.min_clearance_pair.part).c_str(), name(o.min_clearance_pair.obstacle).c_str());
+  if (o.first_contact_time)
+    std::printf("  contacts        first at t = %.3f s (%s on %s); %lld events, peak %.4g N at t = %.3f s, "
+                "impulse %.4g N s%s\n",
+                *o.first_contact_time, part_text(o.first_contact_pair->part).c_str(),
+                name(o.first_contact_pair->obstacle).c_str(), o.contact_events, o.peak_normal_force,
+                o.peak_normal_force_time, o.contact_impulse, o.ends_in_contact ? "; ends in contact" : "");
+  else
+    std::printf("  contacts        none\n");
+  std::printf("  outcome         %s\n", o.outcome.c_str());
+}
+
 void print_summary(const CompletedRun& run, const std::filesystem::path& trajectory_file) {
   const Summary& s = run.trajectory.summary;
   std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
@@ -67,6 +90,7 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
                 std::abs(s.final_error_norm - s.predicted_error_norm));
   if (s.effects) print_effects(*s.effects, run.trajectory.geometry);
   if (s.loads) print_loads(*s.loads);
+  if (s.obstacles) print_obstacles(*s.obstacles, run.trajectory, run.scenario);
   if (s.settled)
     std::printf("  settled         yes, from t = %.3f s\n", *s.settling_time);
   else

@@ -98,6 +98,7 @@ struct ExpectSpec {
   std::optional<double> settling_time_max;
   std::optional<double> max_grip_force;      // N, bound on every robot's peak |F_i|
   std::optional<double> max_internal_force;  // N, bound on the peak ‖F_int‖
+  std::optional<std::string> outcome;         // with obstacles: "reached", "blocked" or "moving"
 };
 
 struct Scenario {

@@ -97,6 +97,8 @@ class Loader {
     if (auto expect = root.find("expect")) s.expect = parse_expect(*expect);
     if (auto obstacles = root.find("obstacles")) s.obstacles = parse_obstacles(*obstacles);
     if (auto contact = root.find("contact")) s.contact = parse_contact(*contact);
+    if (s.expect && s.expect->outcome && s.obstacles.empty())
+      root.at("expect").at("outcome").fail("needs obstacles: only a run with obstacles has an outcome");
     if (auto safety = root.find("safety")) {
       if (!s.sensing_range())
         safety->fail("needs robot.sensing.range: the stage keeps the robot clear of the obstacle points it senses");
@@ -420,7 +422,8 @@ class Loader {
 
   static ExpectSpec parse_expect(const JsonNode& node) {
     node.expect_object(
-        {"final_error_norm", "tolerance", "settled", "settling_time_max", "max_grip_force", "max_internal_force"});
+        {"final_error_norm", "tolerance", "settled", "settling_time_max", "max_grip_force", "max_internal_force",
+         "outcome"});
     ExpectSpec e;
     e.final_error_norm = node.at("final_error_norm").non_negative();
     e.tolerance = node.at("tolerance").positive();
@@ -428,6 +431,11 @@ class Loader {
     if (auto t = node.find("settling_time_max")) e.settling_time_max = t->positive();
     if (auto f = node.find("max_grip_force")) e.max_grip_force = f->positive();
     if (auto f = node.find("max_internal_force")) e.max_internal_force = f->positive();
+    if (auto outcome = node.find("outcome")) {
+      e.outcome = outcome->string();
+      if (*e.outcome != "reached" && *e.outcome != "blocked" && *e.outcome != "moving")
+        outcome->fail("must be \"reached\", \"blocked\" or \"moving\"");
+    }
     return e;
   }
 
@@ -539,6 +547,7 @@ ordered_json scenario_to_json(const Scenario& s) {
     if (s.expect->settling_time_max) e["settling_time_max"] = *s.expect->settling_time_max;
     if (s.expect->max_grip_force) e["max_grip_force"] = *s.expect->max_grip_force;
     if (s.expect->max_internal_force) e["max_internal_force"] = *s.expect->max_internal_force;
+    if (s.expect->outcome) e["outcome"] = *s.expect->outcome;
     out["expect"] = e;
   }
   if (!s.obstacles.empty()) {

@@ -4,6 +4,7 @@ add_library(cotransport_simulation
   robot_sensor.cpp
   robot_actuator.cpp
   robot_stack.cpp
+  safety_stage.cpp
   obstacle_record.cpp
   simulate.cpp
 )

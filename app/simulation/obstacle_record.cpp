@@ -66,7 +66,10 @@ std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpe
   if (!at_rest) return "moving";
   const bool in_contact = s.obstacles && s.obstacles->ends_in_contact;
   if (!in_contact && s.settled) return "reached";
-  if (in_contact && expect && std::abs(s.final_error_norm - expect->final_error_norm) <= expect->tolerance)
+  // Without a prediction the scenario's expect says where the team should
+  // end, unless it expects the team not to get there.
+  if (in_contact && expect && expect->outcome.value_or("reached") == "reached" &&
+      std::abs(s.final_error_norm - expect->final_error_norm) <= expect->tolerance)
     return "reached";
   return "blocked";
 }

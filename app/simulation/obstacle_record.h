@@ -49,7 +49,8 @@ class ObstacleRecord {
 
 // The run's outcome: "moving" if not at rest at its last frame, "reached"
 // if at rest where it should be (settled out of contact, or, ending in
-// contact, within the scenario's expect block), else "blocked".
+// contact, within the scenario's expect block unless that expects another
+// outcome), else "blocked".
 std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpec>& expect);
 
 }  // namespace cot

@@ -25,6 +25,11 @@ controllers::RobotSensing RobotSensor::sense(double time, const Vec3& target) {
   const Sample& s = history_[wrapped_ ? next_ : 0];
   const Vec3 position = noisy(s.position, position_sigma_);
   const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
+  if (obstacle_sensing_) {
+    // Seen relative to the robot, placed with its own position estimate.
+    obstacle_points_ = obstacle_sensing_(s.position);
+    for (Vec3& p : obstacle_points_) p += position - s.position;
+  }
   controllers::RobotSensing sensing;
   sensing.time = time;
   sensing.position = {position.x(), position.y(), position.z()};

@@ -5,6 +5,7 @@
 // control update from the robot's own stream (seed, robot index).
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "app/common/random.h"
@@ -12,6 +13,12 @@
 #include "controllers/controller.h"
 
 namespace cot {
+
+// The obstacle points a robot at a position senses (docs/obstacles.md,
+// "Range sensing"): the nearest point of each obstacle within range, up to
+// kMaxSensedObstacles, nearest first, world frame.
+inline constexpr std::size_t kMaxSensedObstacles = 8;
+using ObstacleSensing = std::function<std::vector<Vec3>(const Vec3& position)>;
 
 class RobotSensor {
  public:
@@ -22,6 +29,10 @@ class RobotSensor {
   void observe(const Vec3& position, const Vec3& velocity);
   // At a control update, after this step's observe(): what the controller gets.
   controllers::RobotSensing sense(double time, const Vec3& target);
+  // With range sensing: what the last sense() saw of the obstacles, from the
+  // same delayed state as its position and shifted by the same noise.
+  void sense_obstacles(ObstacleSensing sensing) { obstacle_sensing_ = std::move(sensing); }
+  const std::vector<Vec3>& obstacle_points() const { return obstacle_points_; }
 
  private:
   struct Sample {
@@ -36,6 +47,8 @@ class RobotSensor {
   double position_sigma_;
   double velocity_sigma_;
   Random random_;
+  ObstacleSensing obstacle_sensing_;
+  std::vector<Vec3> obstacle_points_;
 };
 
 }  // namespace cot

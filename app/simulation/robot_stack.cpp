@@ -1,5 +1,7 @@
 #include "app/simulation/robot_stack.h"
 
+#include "app/simulation/safety_stage.h"
+
 namespace cot {
 
 namespace {
@@ -19,15 +21,22 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
       controller_(std::move(controller)),
+      safety_(scenario.safety),
       actuator_(scenario.thrust_limit, fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
-  const controllers::Force u = controller_->compute(sensor_.sense(time, target));
+  const controllers::RobotSensing sensing = sensor_.sense(time, target);
+  const controllers::Force u = controller_->compute(sensing);
   commanded_W_ = Vec3(u[0], u[1], u[2]);
+  const Vec3 thrust =
+      safety_ ? safe_force(*safety_, commanded_W_, Vec3(sensing.position[0], sensing.position[1], sensing.position[2]),
+                           Vec3(sensing.velocity[0], sensing.velocity[1], sensing.velocity[2]),
+                           sensor_.obstacle_points())
+              : commanded_W_;
   if (turned_)
-    actuator_.update(time, commanded_W_, R_WP * R_PB_);
+    actuator_.update(time, thrust, R_WP * R_PB_);
   else
-    actuator_.update(time, commanded_W_, R_WP);
+    actuator_.update(time, thrust, R_WP);
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;

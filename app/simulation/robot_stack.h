@@ -1,7 +1,9 @@
 #pragma once
 // One robot as the step loop sees it, built per robot index:
-//   sensing (delay, noise) → controller (sees only its RobotSensing) →
-//   actuator (robot frame, clipping, zero-order hold, faults).
+//   sensing (delay, noise, obstacle points) → controller (sees only its
+//   RobotSensing) → safety stage (with `safety`: keeps the robot clear of the
+//   obstacle points it senses) → actuator (robot frame, clipping,
+//   zero-order hold, faults).
 // The stack also keeps the robot's thrust record (peaks, clipping, impulse).
 
 #include <memory>
@@ -30,6 +32,8 @@ class RobotStack {
 
   // Every physics step, first: the robot's true state (world frame).
   void observe(const Vec3& position, const Vec3& velocity) { sensor_.observe(position, velocity); }
+  // With robot.sensing.range: how the robot finds the obstacles near it.
+  void sense_obstacles(ObstacleSensing sensing) { sensor_.sense_obstacles(std::move(sensing)); }
   // A control update at `time`, with the payload's attitude R_WP now.
   void control(double time, const Vec3& target, const Mat3& R_WP);
   // The world force for the step of length `dt` that starts now (dt = 0 for
@@ -48,6 +52,7 @@ class RobotStack {
   Mat3 R_PB_;
   RobotSensor sensor_;
   std::unique_ptr<controllers::Controller> controller_;
+  std::optional<SafetySpec> safety_;
   RobotActuator actuator_;
   Vec3 commanded_W_ = Vec3::Zero();
   ThrustRecord record_;

@@ -249,6 +249,13 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
   if (s.obstacles->ends_in_contact) {
     s.has_prediction = false;
     if (s.effects) s.effects->prediction = "none: the run ends in contact with an obstacle";
+    if (s.loads) {
+      s.loads->steady_state = "none: the run ends in contact with an obstacle";
+      for (auto& robot : s.loads->robots) {
+        robot.predicted_grip_force.reset();
+        robot.steady_state_tolerance.reset();
+      }
+    }
     s.warnings.push_back("the run ends in contact with obstacle \"" +
                          tr->geometry.obstacles[static_cast<std::size_t>(record.last_step().front().obstacle)].name +
                          "\": the theory's prediction holds only out of contact, and none is made");
@@ -295,6 +302,17 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   robots.reserve(n);
   for (std::size_t i = 0; i < n; ++i)
     robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
+
+  if (const auto range = scenario.sensing_range())
+    for (auto& robot : robots)
+      robot.sense_obstacles([&body, range = *range](const Vec3& position) {
+        std::vector<Vec3> points;
+        for (const auto& p : body.nearest_points(position, range)) {
+          if (points.size() == kMaxSensedObstacles) break;
+          points.push_back(p.point_W);
+        }
+        return points;
+      });
 
   const long long steps = step_count(scenario.simulation);
   FrameSchedule schedule(scenario.simulation, steps);

@@ -104,6 +104,11 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
                         *expect->settling_time_max, nullptr});
     }
   }
+  if (expect && expect->outcome) {
+    const std::string outcome = s.obstacles ? s.obstacles->outcome : "none";
+    checks.push_back({"expect.outcome", outcome == *expect->outcome,
+                      "outcome " + outcome + ", expected " + *expect->outcome, outcome, *expect->outcome, nullptr});
+  }
   if (s.loads)
     for (auto& check : load_checks(*s.loads, expect, s.settled, expects_unsettled)) checks.push_back(std::move(check));
   return checks;

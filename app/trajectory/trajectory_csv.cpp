@@ -44,6 +44,13 @@ void roll_pitch_yaw_fields(const Eigen::Quaterniond& q, Row& row) {
   vec3_fields(rpy_from_rotation(q.toRotationMatrix()), row);
 }
 void whole_fields(const std::uint8_t& x, Row& row) { row.push_back(std::to_string(x)); }
+// A frame's contacts: how many points pushed, and their summed normal force.
+void contact_fields(const std::vector<ContactRecord>& contacts, Row& row) {
+  double total = 0.0;
+  for (const auto& c : contacts) total += c.force;
+  row.push_back(std::to_string(contacts.size()));
+  row.push_back(csv_number(total));
+}
 
 // A quantity with one entry per frame in `member`, exported as `names`.
 template <class Element>
@@ -98,6 +105,8 @@ const std::vector<Quantity>& quantities() {
       per_robot(&Trajectory::grip_forces, axes("grip_force", "N"), vec3_fields),
       per_robot(&Trajectory::grip_moments, axes("grip_moment", "N_m"), vec3_fields),
       per_frame(&Trajectory::internal_force, {"internal_force_N"}, number_fields),
+      per_frame(&Trajectory::clearance, {"clearance_m"}, number_fields),
+      per_frame(&Trajectory::contacts, {"contact_count", "contact_normal_force_N"}, contact_fields),
   };
   return list;
 }

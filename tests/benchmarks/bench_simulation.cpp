@@ -14,6 +14,10 @@
 // the same run without that work; then writing its file with and without the
 // load keys, and simulate + write against both without loads
 // (docs/benchmarks.md, "Grip loads").
+//   build/tests/bench_simulation --obstacles [SCENARIO.json ...]
+// Prints simulate()'s ns per step with 0, 1, 10 and 100 sphere obstacles
+// near the team's path (never touched) and the ratios to none
+// (docs/benchmarks.md, "Obstacles").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -180,6 +184,31 @@ void loads_cost(const std::string& file, int repeat) {
               (sim + write) / (sim - loads + write_without));
 }
 
+// The cost per step of obstacles the team never touches: Bullet's broadphase
+// and, at each recorded frame, the clearance. Spheres of 0.3 m on a 1 m
+// grid in the plane 3 m above the team's start, the first `count` of a
+// 10 × 10 grid; the runs are otherwise the scenario's.
+void obstacles_cost(const std::string& file, int repeat) {
+  const nlohmann::json base = cot::read_json_file(file);
+  const Vec3 start = cot::parse_scenario(base, file).payload.position;
+  std::printf("%-28s %10s %10s %8s\n", "scenario", "obstacles", "ns/step", "ratio");
+  double none = 0.0;
+  for (const int count : {0, 1, 10, 100}) {
+    nlohmann::json doc = base;
+    if (count > 0) doc["obstacles"] = nlohmann::json::array();
+    for (int k = 0; k < count; ++k)
+      doc["obstacles"].push_back(
+          {{"shape", {{"type", "sphere"}, {"radius", 0.3}}},
+           {"position", {start.x() - 4.5 + (k % 10), start.y() - 4.5 + (k / 10), start.z() + 3.0}}});
+    const cot::Scenario scenario = cot::parse_scenario(doc, file);
+    const cot::MassProperties mass = cot::compute_mass_properties(scenario);
+    const double seconds = best_seconds(repeat, [&] { cot::simulate(scenario, mass); });
+    const double ns = 1e9 * seconds / static_cast<double>(cot::step_count(scenario.simulation));
+    if (count == 0) none = ns;
+    std::printf("%-28.28s %10d %10.0f %8.2f\n", scenario.name.c_str(), count, ns, ns / none);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -188,6 +217,7 @@ int main(int argc, char** argv) {
   bool bare_only = false;
   bool effects = false;
   bool loads = false;
+  bool obstacles = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
@@ -198,6 +228,8 @@ int main(int argc, char** argv) {
       effects = true;
     else if (arg == "--loads")
       loads = true;
+    else if (arg == "--obstacles")
+      obstacles = true;
     else
       files.push_back(arg);
   }
@@ -214,6 +246,10 @@ int main(int argc, char** argv) {
   }
   if (effects) {
     for (const auto& file : files) effects_cost(file, repeat);
+    return 0;
+  }
+  if (obstacles) {
+    for (const auto& file : files) obstacles_cost(file, repeat);
     return 0;
   }
   if (loads) {
