@@ -299,10 +299,9 @@ Clearance RigidAssembly::clearance() const {
     btVector3 lo, hi;
     b.compound->getChildShape(part)->getAabb(X_Wparts.back(), lo, hi);
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
-      const btVector3 gap(
-          std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
-          std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
-          std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
+      const btVector3 gap(std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
+                          std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
+                          std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
       pairs.push_back({gap.length(), part, static_cast<int>(k)});
     }
   }

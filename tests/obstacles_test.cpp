@@ -5,12 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <fstream>
+#include <functional>
 
+#include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
-#include "app/trajectory/regression.h"
 #include "physics/rigid_assembly.h"
 #include "test_support.h"
 
@@ -169,9 +169,11 @@ TEST(ObstaclePhysics, SlidingAlongAWallSlowsAsFrictionSays) {
 }
 
 TEST(ObstaclePhysics, NearestPointsAreWithinRangeAndNearestFirst) {
-  physics::RigidAssembly body(
-      one_part_body(physics::CollisionSphere{0.1}, 1.0), moving(Vector3d(-5, 0, 0), Vector3d::Zero()),
-      {wall(), {physics::CollisionSphere{0.5}, at(Vector3d(0, 1.5, 0))}, {physics::CollisionSphere{0.5}, at(Vector3d(0, -9, 0))}});
+  physics::RigidAssembly body(one_part_body(physics::CollisionSphere{0.1}, 1.0),
+                              moving(Vector3d(-5, 0, 0), Vector3d::Zero()),
+                              {wall(),
+                               {physics::CollisionSphere{0.5}, at(Vector3d(0, 1.5, 0))},
+                               {physics::CollisionSphere{0.5}, at(Vector3d(0, -9, 0))}});
   const auto points = body.nearest_points(Vector3d(0.2, 0.0, 0.0), 2.0);
   ASSERT_EQ(points.size(), 2u);  // the far sphere is out of range
   EXPECT_EQ(points[0].obstacle, 0);
@@ -218,17 +220,15 @@ class ObstacleScenarioTest : public ::testing::Test {
 // The box team of test_support sits around (2, 1.5, 1); this wall is clear of it.
 json with_wall() {
   json doc = test::box_scenario();
-  doc["obstacles"] = json::array({{{"name", "wall"},
-                                   {"shape", {{"type", "box"}, {"size", {0.2, 6, 6}}}},
-                                   {"position", {4.0, 1.5, 1.0}}}});
+  doc["obstacles"] = json::array(
+      {{{"name", "wall"}, {"shape", {{"type", "box"}, {"size", {0.2, 6, 6}}}}, {"position", {4.0, 1.5, 1.0}}}});
   return doc;
 }
 
 TEST_F(ObstacleScenarioTest, ReadsAndEchoesEveryKey) {
   json doc = with_wall();
-  doc["obstacles"].push_back({{"shape", {{"type", "sphere"}, {"radius", 0.5}}},
-                              {"position", {-3, 0, 0}},
-                              {"orientation", {0, 0, 0.3}}});
+  doc["obstacles"].push_back(
+      {{"shape", {{"type", "sphere"}, {"radius", 0.5}}}, {"position", {-3, 0, 0}}, {"orientation", {0, 0, 0.3}}});
   doc["contact"] = {{"restitution", 0.3}};
   doc["robot"]["sensing"] = {{"range", 2.5}};
   doc["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
@@ -269,7 +269,8 @@ TEST_F(ObstacleScenarioTest, RefusesEachBadInputNamingItsKey) {
   expect_error(doc, {"obstacles[1].name", "\"wall\" is also the name of obstacles[0]"});
 
   doc = with_wall();
-  doc["obstacles"].push_back({{"name", "obstacle-0"}, {"shape", {{"type", "sphere"}, {"radius", 0.5}}}, {"position", {-4, 0, 0}}});
+  doc["obstacles"].push_back(
+      {{"name", "obstacle-0"}, {"shape", {{"type", "sphere"}, {"radius", 0.5}}}, {"position", {-4, 0, 0}}});
   doc["obstacles"][0].erase("name");
   expect_error(doc, {"obstacles[1].name", "\"obstacle-0\" is also the name of obstacles[0]"});
 
@@ -293,8 +294,11 @@ TEST_F(ObstacleScenarioTest, RefusesEachBadInputNamingItsKey) {
   range_case([](json& d) { d["safety"]["rate"] = -1; }, "safety.rate");
   range_case([](json& d) { d["safety"]["mass"] = 0; }, "safety.mass");
   range_case([](json& d) { d["safety"]["type"] = "potential"; }, "safety.type");
-  range_case([](json& d) { d["obstacles"][0]["shape"] = {{"type", "compound"}, {"parts", json::array()}}; },
-             "obstacles[0].shape.type");
+  range_case(
+      [](json& d) {
+        d["obstacles"][0]["shape"] = {{"type", "compound"}, {"parts", json::array()}};
+      },
+      "obstacles[0].shape.type");
   range_case([](json& d) { d["obstacles"][0]["shape"]["size"] = {0, 1, 1}; }, "obstacles[0].shape.size");
   range_case([](json& d) { d["obstacles"][0]["name"] = "a wall"; }, "obstacles[0].name");
   range_case([](json& d) { d["obstacles"][0]["colour"] = "red"; }, "obstacles[0].colour");

@@ -92,7 +92,8 @@ ordered_json outcome_shares(const ResultRows& results, std::size_t begin, std::s
   }
   if (counted == 0.0) return nullptr;
   const std::vector<double> events = results.numbers("contact_events", begin, end);
-  const double collided = static_cast<double>(std::count_if(events.begin(), events.end(), [](double e) { return e > 0; }));
+  const double collided =
+      static_cast<double>(std::count_if(events.begin(), events.end(), [](double e) { return e > 0; }));
   return {{"reached", reached / counted},
           {"blocked", blocked / counted},
           {"moving", moving / counted},

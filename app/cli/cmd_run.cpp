@@ -4,13 +4,13 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/analysis/grip_loads.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/render_args.h"
 #include "app/cli/scenario_runs.h"
 #include "app/cli/site_report.h"
 #include "app/common/atomic_file.h"
-#include "app/trajectory/loads.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot::cli {
@@ -67,11 +67,12 @@ void print_obstacles(const ObstaclesSummary& o, const Trajectory& tr, const Scen
   std::printf("  clearance       least %.4f m at t = %.3f s (%s, %s)\n", o.min_clearance, o.min_clearance_time,
               part_text(o.min_clearance_pair.part).c_str(), name(o.min_clearance_pair.obstacle).c_str());
   if (o.first_contact_time)
-    std::printf("  contacts        first at t = %.3f s (%s on %s); %lld events, peak %.4g N at t = %.3f s, "
-                "impulse %.4g N s%s\n",
-                *o.first_contact_time, part_text(o.first_contact_pair->part).c_str(),
-                name(o.first_contact_pair->obstacle).c_str(), o.contact_events, o.peak_normal_force,
-                o.peak_normal_force_time, o.contact_impulse, o.ends_in_contact ? "; ends in contact" : "");
+    std::printf(
+        "  contacts        first at t = %.3f s (%s on %s); %lld events, peak %.4g N at t = %.3f s, "
+        "impulse %.4g N s%s\n",
+        *o.first_contact_time, part_text(o.first_contact_pair->part).c_str(),
+        name(o.first_contact_pair->obstacle).c_str(), o.contact_events, o.peak_normal_force, o.peak_normal_force_time,
+        o.contact_impulse, o.ends_in_contact ? "; ends in contact" : "");
   else
     std::printf("  contacts        none\n");
   std::printf("  outcome         %s\n", o.outcome.c_str());

@@ -325,17 +325,20 @@ class Loader {
       spec.name = name ? parse_name(*name) : "obstacle-" + std::to_string(j);
       for (std::size_t k = 0; k < obstacles.size(); ++k)
         if (obstacles[k].name == spec.name)
-          (name ? *name : o).fail("\"" + spec.name + "\" is also the name of " + node.path() + "[" +
-                                  std::to_string(k) + "] (obstacle names must differ)");
+          (name ? *name : o)
+              .fail("\"" + spec.name + "\" is also the name of " + node.path() + "[" + std::to_string(k) +
+                    "] (obstacle names must differ)");
       const JsonNode shape = o.at("shape");
       if (shape.value().is_object() && shape.value().contains("type") && shape.value()["type"] == "compound")
         shape.at("type").fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\" (an obstacle is one shape)");
-      spec.shape = std::visit([](auto&& leaf) -> PrimitiveShape {
-        if constexpr (std::is_same_v<std::decay_t<decltype(leaf)>, CompoundShape>)
-          throw std::logic_error("compound obstacle");  // refused above
-        else
-          return leaf;
-      }, parse_shape(shape, 1.0, shape));
+      spec.shape = std::visit(
+          [](auto&& leaf) -> PrimitiveShape {
+            if constexpr (std::is_same_v<std::decay_t<decltype(leaf)>, CompoundShape>)
+              throw std::logic_error("compound obstacle");  // refused above
+            else
+              return leaf;
+          },
+          parse_shape(shape, 1.0, shape));
       spec.position = o.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
       spec.orientation = optional_vec3(o, "orientation", kMaxAngle);
       obstacles.push_back(std::move(spec));
@@ -421,9 +424,8 @@ class Loader {
   }
 
   static ExpectSpec parse_expect(const JsonNode& node) {
-    node.expect_object(
-        {"final_error_norm", "tolerance", "settled", "settling_time_max", "max_grip_force", "max_internal_force",
-         "outcome"});
+    node.expect_object({"final_error_norm", "tolerance", "settled", "settling_time_max", "max_grip_force",
+                        "max_internal_force", "outcome"});
     ExpectSpec e;
     e.final_error_norm = node.at("final_error_norm").non_negative();
     e.tolerance = node.at("tolerance").positive();

@@ -29,10 +29,10 @@ void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
   const controllers::Force u = controller_->compute(sensing);
   commanded_W_ = Vec3(u[0], u[1], u[2]);
   const Vec3 thrust =
-      safety_ ? safe_force(*safety_, commanded_W_, Vec3(sensing.position[0], sensing.position[1], sensing.position[2]),
-                           Vec3(sensing.velocity[0], sensing.velocity[1], sensing.velocity[2]),
-                           sensor_.obstacle_points())
-              : commanded_W_;
+      safety_
+          ? safe_force(*safety_, commanded_W_, Vec3(sensing.position[0], sensing.position[1], sensing.position[2]),
+                       Vec3(sensing.velocity[0], sensing.velocity[1], sensing.velocity[2]), sensor_.obstacle_points())
+          : commanded_W_;
   if (turned_)
     actuator_.update(time, thrust, R_WP * R_PB_);
   else

@@ -86,7 +86,8 @@ Vec3 nearest_allowed_force(const Vec3& u_nominal, const std::vector<BarrierConst
   return best;
 }
 
-Vec3 safe_force(const SafetySpec& safety, const Vec3& u, const Vec3& x, const Vec3& v, const std::vector<Vec3>& points) {
+Vec3 safe_force(const SafetySpec& safety, const Vec3& u, const Vec3& x, const Vec3& v,
+                const std::vector<Vec3>& points) {
   std::vector<BarrierConstraint> constraints;
   for (const auto& p : points)
     // A point at the robot's centre gives no direction to keep away from.

@@ -39,11 +39,11 @@ inline constexpr int kPayloadPart = -1;
 
 // One contact point in force during a frame's step, world frame.
 struct ContactRecord {
-  int obstacle = 0;                // index into TeamGeometry::obstacles
-  int part = kPayloadPart;         // kPayloadPart or a robot index
-  Vec3 point = Vec3::Zero();       // on the body
-  Vec3 normal = Vec3::Zero();      // from the obstacle into the body
-  double force = 0.0;              // normal force (N): the step's normal impulse / dt
+  int obstacle = 0;            // index into TeamGeometry::obstacles
+  int part = kPayloadPart;     // kPayloadPart or a robot index
+  Vec3 point = Vec3::Zero();   // on the body
+  Vec3 normal = Vec3::Zero();  // from the obstacle into the body
+  double force = 0.0;          // normal force (N): the step's normal impulse / dt
 };
 
 // The body–obstacle pair nearest at a frame.
@@ -152,12 +152,12 @@ struct ObstaclesSummary {
   ClearancePair min_clearance_pair;
   std::optional<double> first_contact_time;  // s, the start of the step it pushed in
   std::optional<ClearancePair> first_contact_pair;
-  long long contact_events = 0;     // a pair (obstacle, part) touching after not touching
-  double peak_normal_force = 0.0;   // N, the largest sum of normal forces over one step
+  long long contact_events = 0;    // a pair (obstacle, part) touching after not touching
+  double peak_normal_force = 0.0;  // N, the largest sum of normal forces over one step
   double peak_normal_force_time = 0.0;
-  double contact_impulse = 0.0;     // N·s, Σ over steps of the normal impulses
-  bool ends_in_contact = false;     // the last step pushed
-  std::string outcome;              // "reached", "blocked" or "moving"
+  double contact_impulse = 0.0;  // N·s, Σ over steps of the normal impulses
+  bool ends_in_contact = false;  // the last step pushed
+  std::string outcome;           // "reached", "blocked" or "moving"
 };
 
 struct Summary {
