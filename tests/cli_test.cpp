@@ -3,12 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "cli_support.h"
 
@@ -78,6 +80,41 @@ TEST_F(CliTest, AnObstacleOverlappingTheBodyExitsTwoAndWritesNothing) {
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// Each bad obstacle input of the spec through the command line: exit 2, one
+// line naming the file and the key path, and nothing written.
+TEST_F(CliTest, EachBadObstacleInputExitsTwoNamingItsKeyAndWritesNothing) {
+  const nlohmann::json base = nlohmann::json::parse(std::ifstream(scenario("obstacle-wall-contact")));
+  const std::pair<std::function<void(nlohmann::json&)>, std::string> cases[] = {
+      {[](nlohmann::json& d) { d["obstacles"].push_back(d["obstacles"][0]); }, "obstacles[1].name"},
+      {[](nlohmann::json& d) {
+         d["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
+       },
+       "safety"},
+      {[](nlohmann::json& d) { d["contact"]["restitution"] = 1.5; }, "contact.restitution"},
+      {[](nlohmann::json& d) { d["contact"]["friction"] = -0.1; }, "contact.friction"},
+      {[](nlohmann::json& d) {
+         d["robot"]["sensing"] = {{"range", 0}};
+       },
+       "robot.sensing.range"},
+      {[](nlohmann::json& d) {
+         d["obstacles"][0]["shape"]["size"] = {0, 6, 6};
+       },
+       "obstacles[0].shape.size"},
+  };
+  for (const auto& [edit, key] : cases) {
+    SCOPED_TRACE(key);
+    nlohmann::json doc = base;
+    edit(doc);
+    const fs::path file = write("bad.json", doc.dump());
+    const fs::path out = dir_ / "out";
+    const Result r = cotransport("run " + file.string() + " --no-video --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output.rfind("error: " + file.string() + ": " + key, 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
 }
 
 // The probe's defect 3: kd = 1e5 on a 2 ms step makes the motion blow up;

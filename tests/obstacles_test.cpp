@@ -12,6 +12,7 @@
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "physics/rigid_assembly.h"
+#include "recording_controller.h"
 #include "test_support.h"
 
 namespace cot {
@@ -421,6 +422,42 @@ json barrier_scenario(bool with_stage) {
   // robot at the centre of mass.
   if (with_stage) doc["safety"] = {{"type", "barrier"}, {"clearance", 0.8}, {"rate", 1.0}, {"mass", 3.0}};
   return doc;
+}
+
+// Range sensing reaches the controller through cot_sensing: the nearest
+// point of the rock's surface from the robot's own (here exact) position,
+// world frame; with no range the controller sees no obstacle. Tolerance
+// 1e-6 m: GJK's convergence, as for the clearance.
+TEST_F(ObstacleScenarioTest, TheControllerSeesTheNearestObstaclePointsInRange) {
+  std::vector<std::unique_ptr<test::Recorder>> recorders;
+  const Scenario sensing = load_scenario(write(barrier_scenario(false)));
+  simulate(sensing, compute_mass_properties(sensing), test::recording_factory(&recorders));
+  const Vec3 rock(2.0, 0.1, 0.0);
+  std::size_t seen = 0;
+  for (const controllers::Sensing& s : recorders.at(0)->seen) {
+    const Vec3 x(s.position[0], s.position[1], s.position[2]);
+    const double surface = (x - rock).norm() - 0.5;
+    if (surface > 2.0 + 1e-6) {
+      EXPECT_EQ(s.obstacle_count, 0) << "t = " << s.time;
+      continue;
+    }
+    if (surface < 2.0 - 1e-6) {
+      ASSERT_EQ(s.obstacle_count, 1) << "t = " << s.time;
+      const Vec3 expected = rock + 0.5 * (x - rock).normalized();
+      const Vec3 point(s.obstacle_points[0][0], s.obstacle_points[0][1], s.obstacle_points[0][2]);
+      EXPECT_LT((point - expected).norm(), 1e-6) << "t = " << s.time;
+      ++seen;
+    }
+  }
+  EXPECT_GT(seen, 100u);
+
+  json doc = barrier_scenario(false);
+  doc["robot"].erase("sensing");
+  recorders.clear();
+  const Scenario blind = load_scenario(write(doc));
+  simulate(blind, compute_mass_properties(blind), test::recording_factory(&recorders));
+  ASSERT_FALSE(recorders.at(0)->seen.empty());
+  for (const controllers::Sensing& s : recorders.at(0)->seen) ASSERT_EQ(s.obstacle_count, 0);
 }
 
 // With the stage the robot's centre keeps 0.8 m from the rock's surface

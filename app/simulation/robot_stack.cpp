@@ -25,9 +25,9 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       actuator_(scenario.thrust_limit, fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const Vec3& target, const Mat3& R_WP) {
-  const controllers::RobotSensing sensing = sensor_.sense(time, target);
-  const controllers::Force u = controller_->compute(sensing);
-  commanded_W_ = Vec3(u[0], u[1], u[2]);
+  const controllers::Sensing sensing = sensor_.sense(time, target);
+  const controllers::Command u = controller_->compute(sensing);
+  commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
   const Vec3 thrust =
       safety_
           ? safe_force(*safety_, commanded_W_, Vec3(sensing.position[0], sensing.position[1], sensing.position[2]),

@@ -1,7 +1,7 @@
 #pragma once
 // One robot as the step loop sees it, built per robot index:
 //   sensing (delay, noise, obstacle points) → controller (sees only its
-//   RobotSensing) → safety stage (with `safety`: keeps the robot clear of the
+//   Sensing) → safety stage (with `safety`: keeps the robot clear of the
 //   obstacle points it senses) → actuator (robot frame, clipping,
 //   zero-order hold, faults).
 // The stack also keeps the robot's thrust record (peaks, clipping, impulse).
@@ -30,8 +30,11 @@ class RobotStack {
   RobotStack(std::size_t index, const Scenario& scenario, std::unique_ptr<controllers::Controller> controller,
              long long delay_steps, bool keep_record);
 
-  // Every physics step, first: the robot's true state (world frame).
-  void observe(const Vec3& position, const Vec3& velocity) { sensor_.observe(position, velocity); }
+  // Every physics step, first: the robot's true state (world frame), with
+  // the payload's attitude R_WP and angular velocity omega.
+  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Vec3& omega) {
+    sensor_.observe(position, velocity, turned_ ? Mat3(R_WP * R_PB_) : R_WP, omega);
+  }
   // With robot.sensing.range: how the robot finds the obstacles near it.
   void sense_obstacles(ObstacleSensing sensing) { sensor_.sense_obstacles(std::move(sensing)); }
   // A control update at `time`, with the payload's attitude R_WP now.
