@@ -157,15 +157,17 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "payload.orientation.0,payload.orientation.1,payload.orientation.2,controller.kd,"
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
-            "noise_error_mean_norm,max_peak_grip_force,peak_internal_force");
+            "noise_error_mean_norm,max_peak_grip_force,peak_internal_force,min_clearance,contact_events,outcome");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
-  // Every trial records its grip loads: the last two figures are filled in.
+  // Every trial records its grip loads: those two figures are filled in;
+  // the obstacle figures, the last three, are empty without obstacles.
   const std::size_t row_start = results.find('\n') + 1;
-  const std::string first_row = results.substr(row_start, results.find('\n', row_start) - row_start);
-  const std::size_t last_comma = first_row.rfind(',');
-  const std::size_t second_last_comma = first_row.rfind(',', last_comma - 1);
-  EXPECT_GT(std::stod(first_row.substr(second_last_comma + 1)), 0.0) << first_row;
-  EXPECT_GT(std::stod(first_row.substr(last_comma + 1)), 0.0) << first_row;
+  const std::vector<std::string> row =
+      cot::split_csv_record(results.substr(row_start, results.find('\n', row_start) - row_start));
+  ASSERT_EQ(row.size(), 28u);
+  EXPECT_GT(std::stod(row[23]), 0.0);  // max_peak_grip_force
+  EXPECT_GT(std::stod(row[24]), 0.0);  // peak_internal_force
+  for (std::size_t k = 25; k < 28; ++k) EXPECT_EQ(row[k], "") << k;
 
   const json summary = json::parse(read_file(dir_ / "one" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
@@ -364,6 +366,36 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   EXPECT_NE(r.output.find("plan.json: cell 1, trial 0 (robots.count = 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("faults[0].robot: must name a robot from 0 to 1"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+// The shipped obstacle campaign, cut to four trials a cell: results.csv gains
+// min_clearance, contact_events and outcome; each cell's summary gives the
+// outcome shares (summing to 1) and the share that touched the rock, which
+// the command line prints. The safety stage's 0.8 m keeps every trial clear;
+// at 0.01 m the team hits the rock.
+TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
+  const fs::path campaigns = fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "campaigns";
+  write("obstacle-base.json", read_file(campaigns / "obstacle-base.json"));
+  nlohmann::ordered_json plan = nlohmann::ordered_json::parse(read_file(campaigns / "obstacle-placement.json"));
+  plan["trials"] = 4;
+  const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("sweep") + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("outcomes        cell 0 {\"safety.clearance\":0.8}: reached "), std::string::npos)
+      << r.output;
+
+  const std::string results = read_file(dir_ / "sweep" / "results.csv");
+  const std::string header = results.substr(0, results.find('\n'));
+  const std::string columns = ",peak_internal_force,min_clearance,contact_events,outcome";
+  EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
+  const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
+  ASSERT_EQ(summary["cells"].size(), 2u);
+  for (const auto& cell : summary["cells"]) {
+    const json& o = cell["outcomes"];
+    // Shares of four trials: exact quarters, so the sum is exact.
+    EXPECT_EQ(o["reached"].get<double>() + o["blocked"].get<double>() + o["moving"].get<double>(), 1.0) << o;
+  }
+  EXPECT_EQ(summary["cells"][0]["outcomes"]["collided"], 0.0);
+  EXPECT_GT(summary["cells"][1]["outcomes"]["collided"].get<double>(), 0.0);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "app/campaign/plan.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/common/json_node.h"
 
 namespace cot::cli {
 
@@ -19,6 +20,19 @@ namespace {
 std::size_t job_count(const std::string& text) {
   if (text.empty()) return std::max(1u, std::thread::hardware_concurrency());
   return static_cast<std::size_t>(parse_whole_number("--jobs", text, 1, 1024));
+}
+
+// With obstacles: each cell's shares of the outcomes, as summary.json has them.
+void print_outcome_shares(const std::filesystem::path& summary_file) {
+  const nlohmann::json summary = read_json_file(summary_file.string());
+  for (const auto& cell : summary["cells"]) {
+    if (!cell.contains("outcomes")) continue;
+    const nlohmann::json& o = cell["outcomes"];
+    std::printf("  outcomes        cell %d %s: reached %.0f%%, blocked %.0f%%, moving %.0f%%; collided %.0f%%\n",
+                cell["cell"].get<int>(), cell["grid"].dump().c_str(), 100.0 * o["reached"].get<double>(),
+                100.0 * o["blocked"].get<double>(), 100.0 * o["moving"].get<double>(),
+                100.0 * o["collided"].get<double>());
+  }
 }
 
 int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_t jobs) {
@@ -32,6 +46,7 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
   if (quiet) return kExitOk;
   std::printf("  results         %s (%zu trials)\n", (folder / "results.csv").string().c_str(), merged.trials);
   std::printf("  summary         %s\n", (folder / "summary.json").string().c_str());
+  print_outcome_shares(folder / "summary.json");
   if (merged.kept != 0)
     std::printf("  kept trials     %s (%zu runs)\n", (folder / "trials" / "index.html").string().c_str(), merged.kept);
   std::printf("  report          %s (serve the folder to open it)\n", (folder / "index.html").string().c_str());
