@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -63,6 +64,43 @@ std::unique_ptr<btCollisionShape> make_shape(const CollisionGeometry& geometry) 
   // A sphere's margin is its radius, which keeps it exact.
   if (!std::holds_alternative<CollisionSphere>(geometry)) shape->setMargin(kCollisionMargin);
   return shape;
+}
+
+// A sphere about `centre` (shape frame) holding the shape with its margin.
+struct BoundingSphere {
+  btVector3 centre;
+  double radius;
+};
+
+BoundingSphere bounding_sphere(const CollisionGeometry& geometry) {
+  struct Visitor {
+    BoundingSphere operator()(const CollisionBox& b) const { return {btVector3(0, 0, 0), b.half_extents.norm()}; }
+    BoundingSphere operator()(const CollisionSphere& s) const { return {btVector3(0, 0, 0), s.radius}; }
+    BoundingSphere operator()(const CollisionCylinder& c) const {
+      return {btVector3(0, 0, 0), std::hypot(c.radius, c.half_length)};
+    }
+    BoundingSphere operator()(const CollisionHull& h) const {
+      Eigen::Vector3d lo = h.points.front(), hi = lo;
+      for (const auto& p : h.points) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      const Eigen::Vector3d centre = 0.5 * (lo + hi);
+      double radius = 0.0;
+      for (const auto& p : h.points) radius = std::max(radius, (p - centre).norm());
+      return {to_bt(centre), radius};
+    }
+  };
+  BoundingSphere sphere = std::visit(Visitor{}, geometry);
+  if (!std::holds_alternative<CollisionSphere>(geometry)) sphere.radius += kCollisionMargin;
+  return sphere;
+}
+
+// The distance from p to a box [lo, hi] (0 inside).
+double distance_to_box(const btVector3& p, const btVector3& lo, const btVector3& hi) {
+  const btVector3 gap(std::max({0.0, lo.x() - p.x(), p.x() - hi.x()}), std::max({0.0, lo.y() - p.y(), p.y() - hi.y()}),
+                      std::max({0.0, lo.z() - p.z(), p.z() - hi.z()}));
+  return gap.length();
 }
 
 // The signed distance between two convex shapes (with their margins): GJK
@@ -121,6 +159,8 @@ struct RigidAssembly::Bullet {
   std::vector<std::unique_ptr<btCollisionShape>> obstacle_shapes;
   std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies;
   std::vector<btVector3> obstacle_min, obstacle_max;  // world AABBs, with margins
+  std::vector<BoundingSphere> part_spheres;           // each part's, in the part's frame
+  std::vector<BoundingSphere> obstacle_spheres;       // each obstacle's, world
   btSphereShape query_point{0.0};
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 
@@ -176,6 +216,7 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
   b.compound = std::make_unique<btCompoundShape>();
   for (const auto& part : spec_.parts) {
     b.children.push_back(make_shape(part.geometry));
+    b.part_spheres.push_back(bounding_sphere(part.geometry));
     b.compound->addChildShape(to_bt(X_BP_ * part.X_PS), b.children.back().get());
   }
 
@@ -209,6 +250,11 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
   // speed that the contact's restitution never asked for.
   solver_info.m_splitImpulsePenetrationThreshold = 0.0;
   solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // Coulomb's cone, not one direction
+  // Static obstacles never move: by default Bullet still recomputes every
+  // object's bounding box each step, and resetting a static one moves it
+  // into the broadphase's dynamic tree; that was most of what ten obstacles
+  // cost per step. Bullet keeps statics asleep, so only the body is updated.
+  b.world.setForceUpdateAllAabbs(false);
   for (std::size_t k = 0; k < obstacles_.size(); ++k) {
     b.obstacle_shapes.push_back(make_shape(obstacles_[k].geometry));
     btRigidBody::btRigidBodyConstructionInfo obstacle_info(0.0, nullptr, b.obstacle_shapes.back().get());
@@ -222,6 +268,9 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
     b.obstacle_shapes.back()->getAabb(obstacle_info.m_startWorldTransform, lo, hi);
     b.obstacle_min.push_back(lo);
     b.obstacle_max.push_back(hi);
+    BoundingSphere sphere = bounding_sphere(obstacles_[k].geometry);
+    sphere.centre = obstacle_info.m_startWorldTransform * sphere.centre;
+    b.obstacle_spheres.push_back(sphere);
     b.world.addRigidBody(obstacle.get());
     b.obstacle_bodies.push_back(std::move(obstacle));
   }
@@ -283,32 +332,48 @@ Clearance RigidAssembly::clearance() const {
   const auto& b = *bullet_;
   if (obstacles_.empty()) return out;
   const btTransform X_WB = b.body->getCenterOfMassTransform();
-  // The distance of two bounding boxes is never more than their shapes':
-  // pairs are measured nearest bound first, and once a bound is beyond the
-  // least distance found no later pair can be nearer. Most frames need one
-  // or two GJK runs, whatever the number of obstacles.
+  // A lower bound of a pair's distance: the largest of the distances of
+  // their bounding boxes, of their bounding spheres, and of the part's sphere
+  // to the obstacle's box, none ever more than the shapes'. Pairs are
+  // measured nearest bound first, and once a bound is beyond the least
+  // distance found no later pair can be nearer. Most frames need one or two
+  // GJK runs, whatever the number of obstacles (boxes alone left a round
+  // payload, a hull of hundreds of points, measured against many of them).
   struct Pair {
     double bound;
     int part;
     int obstacle;
   };
   std::vector<Pair> pairs;
+  pairs.reserve(static_cast<std::size_t>(b.compound->getNumChildShapes()) * obstacles_.size());
   std::vector<btTransform> X_Wparts;
   for (int part = 0; part < b.compound->getNumChildShapes(); ++part) {
     X_Wparts.push_back(X_WB * b.compound->getChildTransform(part));
     btVector3 lo, hi;
     b.compound->getChildShape(part)->getAabb(X_Wparts.back(), lo, hi);
+    const BoundingSphere& sphere = b.part_spheres[static_cast<std::size_t>(part)];
+    const btVector3 centre = X_Wparts.back() * sphere.centre;
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
       const btVector3 gap(std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
                           std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
                           std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
-      pairs.push_back({gap.length(), part, static_cast<int>(k)});
+      const BoundingSphere& other = b.obstacle_spheres[k];
+      const double bound = std::max({gap.length(), centre.distance(other.centre) - sphere.radius - other.radius,
+                                     distance_to_box(centre, b.obstacle_min[k], b.obstacle_max[k]) - sphere.radius});
+      pairs.push_back({bound, part, static_cast<int>(k)});
     }
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& c) {
-    return a.bound != c.bound ? a.bound < c.bound : (a.part != c.part ? a.part < c.part : a.obstacle < c.obstacle);
-  });
-  for (const Pair& p : pairs) {
+  // A heap, not a sort: only the few pairs taken off it are ordered (the
+  // sort of every pair was a tenth of a step's cost with 100 obstacles).
+  // The order is total, so the pairs come off as the sort had them.
+  const auto later = [](const Pair& a, const Pair& c) {
+    return a.bound != c.bound ? a.bound > c.bound : (a.part != c.part ? a.part > c.part : a.obstacle > c.obstacle);
+  };
+  std::make_heap(pairs.begin(), pairs.end(), later);
+  while (!pairs.empty()) {
+    std::pop_heap(pairs.begin(), pairs.end(), later);
+    const Pair p = pairs.back();
+    pairs.pop_back();
     if (out.obstacle >= 0 && p.bound > out.distance) break;
     const std::size_t k = static_cast<std::size_t>(p.obstacle);
     const double d = closest_distance(*b.compound->getChildShape(p.part), X_Wparts[static_cast<std::size_t>(p.part)],

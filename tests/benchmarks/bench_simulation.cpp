@@ -27,6 +27,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -193,22 +194,29 @@ void loads_cost(const std::string& file, int repeat) {
 void obstacles_cost(const std::string& file, int repeat) {
   const nlohmann::json base = cot::read_json_file(file);
   const Vec3 start = cot::parse_scenario(base, file).payload.position;
-  std::printf("%-28s %10s %10s %8s\n", "scenario", "obstacles", "ns/step", "ratio");
-  double none = 0.0;
-  for (const int count : {0, 1, 10, 100}) {
+  const std::array<int, 4> counts = {0, 1, 10, 100};
+  std::vector<cot::Scenario> scenarios;
+  for (const int count : counts) {
     nlohmann::json doc = base;
     if (count > 0) doc["obstacles"] = nlohmann::json::array();
     for (int k = 0; k < count; ++k)
       doc["obstacles"].push_back(
           {{"shape", {{"type", "sphere"}, {"radius", 0.3}}},
            {"position", {start.x() - 4.5 + (k % 10), start.y() - 4.5 + (k / 10), start.z() + 3.0}}});
-    const cot::Scenario scenario = cot::parse_scenario(doc, file);
-    const cot::MassProperties mass = cot::compute_mass_properties(scenario);
-    const double seconds = best_seconds(repeat, [&] { cot::simulate(scenario, mass); });
-    const double ns = 1e9 * seconds / static_cast<double>(cot::step_count(scenario.simulation));
-    if (count == 0) none = ns;
-    std::printf("%-28.28s %10d %10.0f %8.2f\n", scenario.name.c_str(), count, ns, ns / none);
+    scenarios.push_back(cot::parse_scenario(doc, file));
   }
+  const cot::MassProperties mass = cot::compute_mass_properties(scenarios[0]);
+  // Interleaved (each round runs every count once), best of the rounds: a
+  // shared machine's load then slows every count alike.
+  std::vector<double> best(counts.size(), 1e300);
+  for (int round = 0; round < repeat; ++round)
+    for (std::size_t c = 0; c < counts.size(); ++c)
+      best[c] = std::min(best[c], best_seconds(1, [&] { cot::simulate(scenarios[c], mass); }));
+  std::printf("%-28s %10s %10s %8s\n", "scenario", "obstacles", "ns/step", "ratio");
+  const double steps = static_cast<double>(cot::step_count(scenarios[0].simulation));
+  for (std::size_t c = 0; c < counts.size(); ++c)
+    std::printf("%-28.28s %10d %10.0f %8.2f\n", scenarios[c].name.c_str(), counts[c], 1e9 * best[c] / steps,
+                best[c] / best[0]);
 }
 
 }  // namespace
