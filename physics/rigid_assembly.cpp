@@ -105,17 +105,22 @@ double distance_to_box(const btVector3& p, const btVector3& lo, const btVector3&
 
 // The signed distance between two convex shapes (with their margins): GJK
 // apart, EPA's penetration depth inside. `point_on_b` gets the point of b's
-// surface nearest to a.
+// surface nearest to a. `axis`, where given, starts GJK from the separating
+// direction it found for the same pair last time and keeps the new one: a
+// pair that moved little converges in a step or two (a hull of hundreds of
+// points pays for each step).
 double closest_distance(const btCollisionShape& a, const btTransform& X_Wa, const btCollisionShape& b,
-                        const btTransform& X_Wb, btVector3* point_on_b) {
+                        const btTransform& X_Wb, btVector3* point_on_b, btVector3* axis = nullptr) {
   btVoronoiSimplexSolver simplex;
   btGjkEpaPenetrationDepthSolver epa;
   btGjkPairDetector gjk(static_cast<const btConvexShape*>(&a), static_cast<const btConvexShape*>(&b), &simplex, &epa);
+  if (axis && !axis->fuzzyZero()) gjk.setCachedSeparatingAxis(*axis);
   btDiscreteCollisionDetectorInterface::ClosestPointInput input;
   input.m_transformA = X_Wa;
   input.m_transformB = X_Wb;
   btPointCollector out;
   gjk.getClosestPoints(input, out, nullptr);
+  if (axis) *axis = gjk.getCachedSeparatingAxis();
   // GJK finds no separating direction only for shapes that overlap and EPA
   // could not measure: touching, as far as the record goes.
   if (!out.m_hasResult) {
@@ -161,6 +166,17 @@ struct RigidAssembly::Bullet {
   std::vector<btVector3> obstacle_min, obstacle_max;  // world AABBs, with margins
   std::vector<BoundingSphere> part_spheres;           // each part's, in the part's frame
   std::vector<BoundingSphere> obstacle_spheres;       // each obstacle's, world
+  // What the clearance last knew of each (part, obstacle) pair: its
+  // distance, or a lower bound of it, at the part's pose then.
+  struct PairMemo {
+    bool measured = false;
+    double distance = 0.0;                                // or less
+    btVector3 centre{0, 0, 0};                            // the part's bounding sphere's centre then, world
+    btQuaternion rotation = btQuaternion::getIdentity();  // the part's attitude then
+    btVector3 axis{0, 0, 0};                              // GJK's separating direction then
+  };
+  std::vector<PairMemo> clearance_memo;                    // part-major
+  int last_nearest_part = -1, last_nearest_obstacle = -1;  // what the last clearance() found
   btSphereShape query_point{0.0};
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 
@@ -274,6 +290,7 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
     b.world.addRigidBody(obstacle.get());
     b.obstacle_bodies.push_back(std::move(obstacle));
   }
+  b.clearance_memo.assign(spec_.parts.size() * obstacles_.size(), {});
 }
 
 RigidAssembly::~RigidAssembly() = default;
@@ -329,57 +346,91 @@ void RigidAssembly::step(double dt) {
 
 Clearance RigidAssembly::clearance() const {
   Clearance out;
-  const auto& b = *bullet_;
+  auto& b = *bullet_;  // the bodies as they are; only the memo changes
   if (obstacles_.empty()) return out;
   const btTransform X_WB = b.body->getCenterOfMassTransform();
-  // A lower bound of a pair's distance: the largest of the distances of
-  // their bounding boxes, of their bounding spheres, and of the part's sphere
-  // to the obstacle's box, none ever more than the shapes'. Pairs are
-  // measured nearest bound first, and once a bound is beyond the least
-  // distance found no later pair can be nearer. Most frames need one or two
-  // GJK runs, whatever the number of obstacles (boxes alone left a round
-  // payload, a hull of hundreds of points, measured against many of them).
+  const std::size_t parts = static_cast<std::size_t>(b.compound->getNumChildShapes());
+  std::vector<btTransform> X_Wparts(parts);
+  std::vector<btVector3> centres(parts);
+  std::vector<btQuaternion> rotations(parts);
+  for (std::size_t part = 0; part < parts; ++part) {
+    X_Wparts[part] = X_WB * b.compound->getChildTransform(static_cast<int>(part));
+    centres[part] = X_Wparts[part] * b.part_spheres[part].centre;
+    rotations[part] = X_Wparts[part].getRotation();
+  }
+  const auto measure = [&](std::size_t part, std::size_t k) {
+    Bullet::PairMemo& memo = b.clearance_memo[part * obstacles_.size() + k];
+    const double d =
+        closest_distance(*b.compound->getChildShape(static_cast<int>(part)), X_Wparts[part], *b.obstacle_shapes[k],
+                         b.obstacle_bodies[k]->getWorldTransform(), nullptr, &memo.axis);
+    memo.measured = true;
+    memo.distance = d;
+    memo.centre = centres[part];
+    memo.rotation = rotations[part];
+    if (out.obstacle < 0 || d < out.distance) out = {d, static_cast<int>(k), static_cast<int>(part)};
+  };
+  // The last nearest pair first: it is most likely nearest again, and its
+  // distance rules out every pair whose lower bound is beyond it.
+  const bool have_last = b.last_nearest_part >= 0;
+  if (have_last)
+    measure(static_cast<std::size_t>(b.last_nearest_part), static_cast<std::size_t>(b.last_nearest_obstacle));
+
+  // A lower bound of a pair's distance: the largest of the pair's last
+  // measured distance less how far any point of the part has moved since
+  // (its bounding sphere's centre's shift plus the sphere's radius times the
+  // angle turned), and the distances of their bounding boxes, of their
+  // bounding spheres and of the part's sphere to the obstacle's box; none is
+  // ever more than the shapes' distance. Only pairs whose bound is within
+  // the least distance found are measured, nearest bound first, until a
+  // bound is beyond it. Most frames need one or two GJK runs whatever the
+  // number of obstacles: without the last distance a payload far from all
+  // of them (a hull of hundreds of points) was measured against each, every
+  // frame.
   struct Pair {
     double bound;
-    int part;
-    int obstacle;
+    std::size_t part;
+    std::size_t obstacle;
   };
-  std::vector<Pair> pairs;
-  pairs.reserve(static_cast<std::size_t>(b.compound->getNumChildShapes()) * obstacles_.size());
-  std::vector<btTransform> X_Wparts;
-  for (int part = 0; part < b.compound->getNumChildShapes(); ++part) {
-    X_Wparts.push_back(X_WB * b.compound->getChildTransform(part));
+  std::vector<Pair> candidates;
+  for (std::size_t part = 0; part < parts; ++part) {
+    const BoundingSphere& sphere = b.part_spheres[part];
+    const btVector3& centre = centres[part];
+    bool have_box = false;
     btVector3 lo, hi;
-    b.compound->getChildShape(part)->getAabb(X_Wparts.back(), lo, hi);
-    const BoundingSphere& sphere = b.part_spheres[static_cast<std::size_t>(part)];
-    const btVector3 centre = X_Wparts.back() * sphere.centre;
     for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      if (have_last && part == static_cast<std::size_t>(b.last_nearest_part) &&
+          k == static_cast<std::size_t>(b.last_nearest_obstacle))
+        continue;
+      const Bullet::PairMemo& memo = b.clearance_memo[part * obstacles_.size() + k];
+      double bound = -BT_LARGE_FLOAT;
+      if (memo.measured) {
+        const double cos_half = std::min(1.0, std::abs(rotations[part].dot(memo.rotation)));
+        bound = memo.distance - centre.distance(memo.centre) - sphere.radius * 2.0 * std::acos(cos_half);
+        if (out.obstacle >= 0 && bound > out.distance) continue;
+      }
+      if (!have_box) {
+        b.compound->getChildShape(static_cast<int>(part))->getAabb(X_Wparts[part], lo, hi);
+        have_box = true;
+      }
       const btVector3 gap(std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
                           std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
                           std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
       const BoundingSphere& other = b.obstacle_spheres[k];
-      const double bound = std::max({gap.length(), centre.distance(other.centre) - sphere.radius - other.radius,
-                                     distance_to_box(centre, b.obstacle_min[k], b.obstacle_max[k]) - sphere.radius});
-      pairs.push_back({bound, part, static_cast<int>(k)});
+      bound = std::max({bound, gap.length(), centre.distance(other.centre) - sphere.radius - other.radius,
+                        distance_to_box(centre, b.obstacle_min[k], b.obstacle_max[k]) - sphere.radius});
+      if (out.obstacle >= 0 && bound > out.distance) continue;
+      candidates.push_back({bound, part, k});
     }
   }
-  // A heap, not a sort: only the few pairs taken off it are ordered (the
-  // sort of every pair was a tenth of a step's cost with 100 obstacles).
-  // The order is total, so the pairs come off as the sort had them.
-  const auto later = [](const Pair& a, const Pair& c) {
-    return a.bound != c.bound ? a.bound > c.bound : (a.part != c.part ? a.part > c.part : a.obstacle > c.obstacle);
-  };
-  std::make_heap(pairs.begin(), pairs.end(), later);
-  while (!pairs.empty()) {
-    std::pop_heap(pairs.begin(), pairs.end(), later);
-    const Pair p = pairs.back();
-    pairs.pop_back();
+  std::sort(candidates.begin(), candidates.end(), [](const Pair& a, const Pair& c) {
+    return a.bound != c.bound ? a.bound < c.bound : (a.part != c.part ? a.part < c.part : a.obstacle < c.obstacle);
+  });
+  for (const Pair& p : candidates) {
     if (out.obstacle >= 0 && p.bound > out.distance) break;
-    const std::size_t k = static_cast<std::size_t>(p.obstacle);
-    const double d = closest_distance(*b.compound->getChildShape(p.part), X_Wparts[static_cast<std::size_t>(p.part)],
-                                      *b.obstacle_shapes[k], b.obstacle_bodies[k]->getWorldTransform(), nullptr);
-    if (out.obstacle < 0 || d < out.distance) out = {d, p.obstacle, p.part};
+    measure(p.part, p.obstacle);
   }
+  b.last_nearest_part = out.part;
+  b.last_nearest_obstacle = out.obstacle;
   return out;
 }
 

@@ -169,6 +169,37 @@ TEST(ObstaclePhysics, SlidingAlongAWallSlowsAsFrictionSays) {
   }
 }
 
+// The clearance prunes pairs by bounds that use what it measured at earlier
+// frames (docs/obstacles.md): a tumbling body of three parts among 30
+// obstacles gets, at every step, the least distance that a fresh body at the
+// same state (nothing remembered) finds. Tolerance 1e-6 m: GJK's
+// convergence, which its remembered starting direction may change.
+TEST(ObstaclePhysics, RememberedBoundsGiveTheSameClearanceAsAFreshBody) {
+  physics::BodySpec spec = one_part_body(physics::CollisionBox{Vector3d(0.3, 0.1, 0.2)}, 2.0, 0.05);
+  spec.parts.push_back({physics::CollisionSphere{0.15}, at(Vector3d(0.5, 0.0, 0.0))});
+  spec.parts.push_back({physics::CollisionCylinder{0.1, 0.3, 2}, at(Vector3d(-0.4, 0.2, 0.0))});
+  std::vector<physics::Obstacle> obstacles;
+  for (int k = 0; k < 30; ++k) {
+    const Vector3d p(-3.0 + 0.6 * (k % 10), 1.2 + 0.5 * (k / 10), 0.3 * (k % 3));
+    obstacles.push_back(k % 2 ? physics::Obstacle{physics::CollisionSphere{0.2}, at(p)}
+                              : physics::Obstacle{physics::CollisionBox{Vector3d(0.2, 0.1, 0.3)}, at(p)});
+  }
+  physics::BodyState start = moving(Vector3d(-3.0, 0.0, 0.0), Vector3d(1.0, 0.05, 0.0));
+  start.w_W = Vector3d(0.3, 0.5, 2.0);
+  physics::RigidAssembly body(spec, start, obstacles);
+  std::size_t leaders = 0;
+  int last = -1;
+  for (int step = 0; step < 1200; ++step) {
+    const physics::Clearance remembered = body.clearance();
+    const physics::Clearance fresh = physics::RigidAssembly(spec, body.state(), obstacles).clearance();
+    ASSERT_NEAR(remembered.distance, fresh.distance, 1e-6) << "step " << step;
+    if (fresh.obstacle != last) ++leaders;
+    last = fresh.obstacle;
+    body.step(kDt);
+  }
+  EXPECT_GT(leaders, 5u) << "the nearest obstacle should change along the way";
+}
+
 TEST(ObstaclePhysics, NearestPointsAreWithinRangeAndNearestFirst) {
   physics::RigidAssembly body(one_part_body(physics::CollisionSphere{0.1}, 1.0),
                               moving(Vector3d(-5, 0, 0), Vector3d::Zero()),
