@@ -17,7 +17,7 @@
 //   build/tests/bench_simulation --obstacles [SCENARIO.json ...]
 // Prints simulate()'s ns per step with 0, 1, 10 and 100 sphere obstacles
 // near the team's path (never touched) and the ratios to none
-// (docs/benchmarks.md, "Obstacles").
+// (docs/benchmarks.md, "Obstacles: cost per step").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
