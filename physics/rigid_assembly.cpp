@@ -1,8 +1,15 @@
 #include "physics/rigid_assembly.h"
 
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <LinearMath/btConvexHullComputer.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -62,7 +69,75 @@ std::unique_ptr<btCollisionShape> make_shape(const CollisionGeometry& geometry) 
       return hull;
     }
   };
-  return std::visit(Visitor{}, geometry);
+  auto shape = std::visit(Visitor{}, geometry);
+  // A sphere's margin is its radius, which keeps it exact.
+  if (!std::holds_alternative<CollisionSphere>(geometry)) shape->setMargin(kCollisionMargin);
+  return shape;
+}
+
+// A sphere about `centre` (shape frame) holding the shape with its margin.
+struct BoundingSphere {
+  btVector3 centre;
+  double radius;
+};
+
+BoundingSphere bounding_sphere(const CollisionGeometry& geometry) {
+  struct Visitor {
+    BoundingSphere operator()(const CollisionBox& b) const { return {btVector3(0, 0, 0), b.half_extents.norm()}; }
+    BoundingSphere operator()(const CollisionSphere& s) const { return {btVector3(0, 0, 0), s.radius}; }
+    BoundingSphere operator()(const CollisionCylinder& c) const {
+      return {btVector3(0, 0, 0), std::hypot(c.radius, c.half_length)};
+    }
+    BoundingSphere operator()(const CollisionHull& h) const {
+      Eigen::Vector3d lo = h.points.front(), hi = lo;
+      for (const auto& p : h.points) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      const Eigen::Vector3d centre = 0.5 * (lo + hi);
+      double radius = 0.0;
+      for (const auto& p : h.points) radius = std::max(radius, (p - centre).norm());
+      return {to_bt(centre), radius};
+    }
+  };
+  BoundingSphere sphere = std::visit(Visitor{}, geometry);
+  if (!std::holds_alternative<CollisionSphere>(geometry)) sphere.radius += kCollisionMargin;
+  return sphere;
+}
+
+// The distance from p to a box [lo, hi] (0 inside).
+double distance_to_box(const btVector3& p, const btVector3& lo, const btVector3& hi) {
+  const btVector3 gap(std::max({0.0, lo.x() - p.x(), p.x() - hi.x()}), std::max({0.0, lo.y() - p.y(), p.y() - hi.y()}),
+                      std::max({0.0, lo.z() - p.z(), p.z() - hi.z()}));
+  return gap.length();
+}
+
+// The signed distance between two convex shapes (with their margins): GJK
+// apart, EPA's penetration depth inside. `point_on_b` gets the point of b's
+// surface nearest to a. `axis`, where given, starts GJK from the separating
+// direction it found for the same pair last time and keeps the new one: a
+// pair that moved little converges in a step or two (a hull of hundreds of
+// points pays for each step).
+double closest_distance(const btCollisionShape& a, const btTransform& X_Wa, const btCollisionShape& b,
+                        const btTransform& X_Wb, btVector3* point_on_b, btVector3* axis = nullptr) {
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  btGjkPairDetector gjk(static_cast<const btConvexShape*>(&a), static_cast<const btConvexShape*>(&b), &simplex, &epa);
+  if (axis && !axis->fuzzyZero()) gjk.setCachedSeparatingAxis(*axis);
+  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+  input.m_transformA = X_Wa;
+  input.m_transformB = X_Wb;
+  btPointCollector out;
+  gjk.getClosestPoints(input, out, nullptr);
+  if (axis) *axis = gjk.getCachedSeparatingAxis();
+  // GJK finds no separating direction only for shapes that overlap and EPA
+  // could not measure: touching, as far as the record goes.
+  if (!out.m_hasResult) {
+    if (point_on_b) *point_on_b = X_Wa.getOrigin();
+    return 0.0;
+  }
+  if (point_on_b) *point_on_b = out.m_pointInWorld;
+  return out.m_distance;
 }
 
 // Principal frame B of the body in P: origin at C, axes the eigenvectors of
@@ -95,12 +170,46 @@ struct RigidAssembly::Bullet {
   std::vector<std::unique_ptr<btCollisionShape>> children;
   std::unique_ptr<btCompoundShape> compound;
   std::unique_ptr<btRigidBody> body;
+  std::vector<std::unique_ptr<btCollisionShape>> obstacle_shapes;
+  std::vector<std::unique_ptr<btRigidBody>> obstacle_bodies;
+  std::vector<btVector3> obstacle_min, obstacle_max;  // world AABBs, with margins
+  std::vector<BoundingSphere> part_spheres;           // each part's, in the part's frame
+  std::vector<BoundingSphere> obstacle_spheres;       // each obstacle's, world
+  // What the clearance last knew of each (part, obstacle) pair: its
+  // distance, or a lower bound of it, at the part's pose then.
+  struct PairMemo {
+    bool measured = false;
+    double distance = 0.0;                                // or less
+    btVector3 centre{0, 0, 0};                            // the part's bounding sphere's centre then, world
+    btQuaternion rotation = btQuaternion::getIdentity();  // the part's attitude then
+    btVector3 axis{0, 0, 0};                              // GJK's separating direction then
+  };
+  std::vector<PairMemo> clearance_memo;                    // part-major
+  int last_nearest_part = -1, last_nearest_obstacle = -1;  // what the last clearance() found
+  btSphereShape query_point{0.0};
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
 
   ~Bullet() {
+    for (auto& o : obstacle_bodies) world.removeRigidBody(o.get());
     if (body) world.removeRigidBody(body.get());
   }
 };
+
+HullMesh convex_hull(const std::vector<Eigen::Vector3d>& points) {
+  btConvexHullComputer hull;
+  hull.compute(points.front().data(), sizeof(Eigen::Vector3d), static_cast<int>(points.size()), 0.0, 0.0);
+  HullMesh out;
+  for (int v = 0; v < hull.vertices.size(); ++v) out.vertices.push_back(from_bt(hull.vertices[v]));
+  // Each face is a loop of edges, counter-clockwise from outside: a fan.
+  for (int f = 0; f < hull.faces.size(); ++f) {
+    const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
+    const int apex = first->getSourceVertex();
+    for (const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace(); e->getTargetVertex() != apex;
+         e = e->getNextEdgeOfFace())
+      out.triangles.push_back({apex, e->getSourceVertex(), e->getTargetVertex()});
+  }
+  return out;
+}
 
 BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& forces_W,
@@ -121,8 +230,9 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
   return out;
 }
 
-RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
-    : spec_(std::move(spec)), bullet_(std::make_unique<Bullet>()) {
+RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vector<Obstacle> obstacles,
+                             const ContactMaterial& material)
+    : spec_(std::move(spec)), obstacles_(std::move(obstacles)), bullet_(std::make_unique<Bullet>()) {
   if (!(spec_.mass > 0.0)) throw std::invalid_argument("physics: mass must be > 0, got " + std::to_string(spec_.mass));
   Eigen::Vector3d moments;
   X_PB_ = principal_frame(spec_, &moments);
@@ -133,6 +243,7 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
   b.compound = std::make_unique<btCompoundShape>();
   for (const auto& part : spec_.parts) {
     b.children.push_back(make_shape(part.geometry));
+    b.part_spheres.push_back(bounding_sphere(part.geometry));
     b.compound->addChildShape(to_bt(X_BP_ * part.X_PS), b.children.back().get());
   }
 
@@ -147,7 +258,50 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial)
   b.body->forceActivationState(DISABLE_DEACTIVATION);
   b.body->setLinearVelocity(to_bt(initial.v_WC));
   b.body->setAngularVelocity(to_bt(initial.w_W));
+  b.body->setUserIndex(-1);
   b.world.addRigidBody(b.body.get());
+  if (obstacles_.empty()) return;
+
+  // Bullet multiplies the two objects' coefficients; obstacles carry 1.
+  b.body->setRestitution(material.restitution);
+  b.body->setFriction(material.friction);
+  // Only touching or overlapping points reach the solver: Bullet's
+  // speculative contacts (points still apart) would bounce the body before
+  // it touches and at less than e·v. The cost is a penetration of up to one
+  // step's approach, which the split impulse removes without adding speed.
+  b.body->setContactProcessingThreshold(0.0);
+  btContactSolverInfo& solver_info = b.world.getSolverInfo();
+  solver_info.m_restitutionVelocityThreshold = 0.0;  // e at every speed, as the scenario says
+  // Every penetration is undone by the split impulse (position only): by
+  // default Bullet corrects shallow ones through the velocity, which adds
+  // speed that the contact's restitution never asked for.
+  solver_info.m_splitImpulsePenetrationThreshold = 0.0;
+  solver_info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;  // Coulomb's cone, not one direction
+  // Static obstacles never move: by default Bullet still recomputes every
+  // object's bounding box each step, and resetting a static one moves it
+  // into the broadphase's dynamic tree; that was most of what ten obstacles
+  // cost per step. Bullet keeps statics asleep, so only the body is updated.
+  b.world.setForceUpdateAllAabbs(false);
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    b.obstacle_shapes.push_back(make_shape(obstacles_[k].geometry));
+    btRigidBody::btRigidBodyConstructionInfo obstacle_info(0.0, nullptr, b.obstacle_shapes.back().get());
+    obstacle_info.m_startWorldTransform = to_bt(obstacles_[k].X_WS);
+    obstacle_info.m_restitution = 1.0;
+    obstacle_info.m_friction = 1.0;
+    auto obstacle = std::make_unique<btRigidBody>(obstacle_info);
+    obstacle->setUserIndex(static_cast<int>(k));
+    obstacle->setContactProcessingThreshold(0.0);
+    btVector3 lo, hi;
+    b.obstacle_shapes.back()->getAabb(obstacle_info.m_startWorldTransform, lo, hi);
+    b.obstacle_min.push_back(lo);
+    b.obstacle_max.push_back(hi);
+    BoundingSphere sphere = bounding_sphere(obstacles_[k].geometry);
+    sphere.centre = obstacle_info.m_startWorldTransform * sphere.centre;
+    b.obstacle_spheres.push_back(sphere);
+    b.world.addRigidBody(obstacle.get());
+    b.obstacle_bodies.push_back(std::move(obstacle));
+  }
+  b.clearance_memo.assign(spec_.parts.size() * obstacles_.size(), {});
 }
 
 RigidAssembly::~RigidAssembly() = default;
@@ -171,6 +325,145 @@ void RigidAssembly::apply_torque(const Eigen::Vector3d& tau_W) { bullet_->body->
 void RigidAssembly::step(double dt) {
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation.
   bullet_->world.stepSimulation(dt, 0, dt);
+  contacts_.clear();
+  if (obstacles_.empty()) return;
+  const btDispatcher& dispatcher = bullet_->dispatcher;
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = const_cast<btDispatcher&>(dispatcher).getManifoldByIndexInternal(m);
+    const bool body_first = manifold->getBody0() == bullet_->body.get();
+    const btCollisionObject* other = body_first ? manifold->getBody1() : manifold->getBody0();
+    // Bullet's normal points from the second object to the first, and the
+    // first is pushed along it.
+    const double sign = body_first ? 1.0 : -1.0;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& p = manifold->getContactPoint(c);
+      // Points still apart were not solved this step (processing threshold
+      // 0) and keep the impulse of the last step that solved them. A solved
+      // point may end with no normal impulse but some friction (the solver's
+      // earlier passes): it still acted.
+      if (p.getDistance() > manifold->getContactProcessingThreshold()) continue;
+      if (p.m_appliedImpulse == 0.0 && p.m_appliedImpulseLateral1 == 0.0 && p.m_appliedImpulseLateral2 == 0.0) continue;
+      Contact contact;
+      contact.obstacle = other->getUserIndex();
+      contact.part = body_first ? p.m_index0 : p.m_index1;
+      contact.point_W = from_bt(body_first ? p.getPositionWorldOnA() : p.getPositionWorldOnB());
+      contact.normal_W = sign * from_bt(p.m_normalWorldOnB);
+      contact.normal_impulse = p.getAppliedImpulse();
+      contact.impulse_W = sign * from_bt(p.m_normalWorldOnB * p.m_appliedImpulse +
+                                         p.m_lateralFrictionDir1 * p.m_appliedImpulseLateral1 +
+                                         p.m_lateralFrictionDir2 * p.m_appliedImpulseLateral2);
+      contacts_.push_back(contact);
+    }
+  }
+}
+
+Clearance RigidAssembly::clearance() const {
+  Clearance out;
+  auto& b = *bullet_;  // the bodies as they are; only the memo changes
+  if (obstacles_.empty()) return out;
+  const btTransform X_WB = b.body->getCenterOfMassTransform();
+  const std::size_t parts = static_cast<std::size_t>(b.compound->getNumChildShapes());
+  std::vector<btTransform> X_Wparts(parts);
+  std::vector<btVector3> centres(parts);
+  std::vector<btQuaternion> rotations(parts);
+  for (std::size_t part = 0; part < parts; ++part) {
+    X_Wparts[part] = X_WB * b.compound->getChildTransform(static_cast<int>(part));
+    centres[part] = X_Wparts[part] * b.part_spheres[part].centre;
+    rotations[part] = X_Wparts[part].getRotation();
+  }
+  const auto measure = [&](std::size_t part, std::size_t k) {
+    Bullet::PairMemo& memo = b.clearance_memo[part * obstacles_.size() + k];
+    const double d =
+        closest_distance(*b.compound->getChildShape(static_cast<int>(part)), X_Wparts[part], *b.obstacle_shapes[k],
+                         b.obstacle_bodies[k]->getWorldTransform(), nullptr, &memo.axis);
+    memo.measured = true;
+    memo.distance = d;
+    memo.centre = centres[part];
+    memo.rotation = rotations[part];
+    if (out.obstacle < 0 || d < out.distance) out = {d, static_cast<int>(k), static_cast<int>(part)};
+  };
+  // The last nearest pair first: it is most likely nearest again, and its
+  // distance rules out every pair whose lower bound is beyond it.
+  const bool have_last = b.last_nearest_part >= 0;
+  if (have_last)
+    measure(static_cast<std::size_t>(b.last_nearest_part), static_cast<std::size_t>(b.last_nearest_obstacle));
+
+  // A lower bound of a pair's distance: the largest of the pair's last
+  // measured distance less how far any point of the part has moved since
+  // (its bounding sphere's centre's shift plus the sphere's radius times the
+  // angle turned), and the distances of their bounding boxes, of their
+  // bounding spheres and of the part's sphere to the obstacle's box; none is
+  // ever more than the shapes' distance. Only pairs whose bound is within
+  // the least distance found are measured, nearest bound first, until a
+  // bound is beyond it. Most frames need one or two GJK runs whatever the
+  // number of obstacles: without the last distance a payload far from all
+  // of them (a hull of hundreds of points) was measured against each, every
+  // frame.
+  struct Pair {
+    double bound;
+    std::size_t part;
+    std::size_t obstacle;
+  };
+  std::vector<Pair> candidates;
+  for (std::size_t part = 0; part < parts; ++part) {
+    const BoundingSphere& sphere = b.part_spheres[part];
+    const btVector3& centre = centres[part];
+    bool have_box = false;
+    btVector3 lo, hi;
+    for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+      if (have_last && part == static_cast<std::size_t>(b.last_nearest_part) &&
+          k == static_cast<std::size_t>(b.last_nearest_obstacle))
+        continue;
+      const Bullet::PairMemo& memo = b.clearance_memo[part * obstacles_.size() + k];
+      double bound = -BT_LARGE_FLOAT;
+      if (memo.measured) {
+        const double cos_half = std::min(1.0, std::abs(rotations[part].dot(memo.rotation)));
+        bound = memo.distance - centre.distance(memo.centre) - sphere.radius * 2.0 * std::acos(cos_half);
+        if (out.obstacle >= 0 && bound > out.distance) continue;
+      }
+      if (!have_box) {
+        b.compound->getChildShape(static_cast<int>(part))->getAabb(X_Wparts[part], lo, hi);
+        have_box = true;
+      }
+      const btVector3 gap(std::max({0.0, b.obstacle_min[k].x() - hi.x(), lo.x() - b.obstacle_max[k].x()}),
+                          std::max({0.0, b.obstacle_min[k].y() - hi.y(), lo.y() - b.obstacle_max[k].y()}),
+                          std::max({0.0, b.obstacle_min[k].z() - hi.z(), lo.z() - b.obstacle_max[k].z()}));
+      const BoundingSphere& other = b.obstacle_spheres[k];
+      bound = std::max({bound, gap.length(), centre.distance(other.centre) - sphere.radius - other.radius,
+                        distance_to_box(centre, b.obstacle_min[k], b.obstacle_max[k]) - sphere.radius});
+      if (out.obstacle >= 0 && bound > out.distance) continue;
+      candidates.push_back({bound, part, k});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Pair& a, const Pair& c) {
+    return a.bound != c.bound ? a.bound < c.bound : (a.part != c.part ? a.part < c.part : a.obstacle < c.obstacle);
+  });
+  for (const Pair& p : candidates) {
+    if (out.obstacle >= 0 && p.bound > out.distance) break;
+    measure(p.part, p.obstacle);
+  }
+  b.last_nearest_part = out.part;
+  b.last_nearest_obstacle = out.obstacle;
+  return out;
+}
+
+std::vector<NearestPoint> RigidAssembly::nearest_points(const Eigen::Vector3d& p_W, double range) const {
+  std::vector<NearestPoint> out;
+  const auto& b = *bullet_;
+  btTransform X_Wp = btTransform::getIdentity();
+  X_Wp.setOrigin(to_bt(p_W));
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    // The bounding box is never farther than the surface: skip what it rules out.
+    const Eigen::Vector3d lo = from_bt(b.obstacle_min[k]), hi = from_bt(b.obstacle_max[k]);
+    if ((p_W - p_W.cwiseMax(lo).cwiseMin(hi)).norm() > range) continue;
+    btVector3 point;
+    const double d =
+        closest_distance(b.query_point, X_Wp, *b.obstacle_shapes[k], b.obstacle_bodies[k]->getWorldTransform(), &point);
+    if (d <= range) out.push_back({static_cast<int>(k), from_bt(point), d});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const NearestPoint& a, const NearestPoint& c) { return a.distance < c.distance; });
+  return out;
 }
 
 }  // namespace cot::physics

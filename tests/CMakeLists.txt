@@ -50,6 +50,13 @@ target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
+# Obstacles: contacts, distances, the safety stage and the scenario keys.
+add_executable(obstacle_tests obstacles_test.cpp safety_stage_test.cpp)
+target_link_libraries(obstacle_tests PRIVATE
+  cotransport_simulation cotransport_analysis cotransport_trajectory GTest::gtest_main)
+target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
+
 add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp docs_examples_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE

@@ -590,7 +590,7 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
             "clipped_share_x,clipped_share_y,clipped_share_z,noise_error_mean_norm,noise_error_std,"
-            "max_peak_grip_force,peak_internal_force,warnings");
+            "max_peak_grip_force,peak_internal_force,warnings,min_clearance,contact_events,outcome");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
   // Every trial records its grip loads: their two figures are filled in.
   const std::size_t row_start = results.find('\n') + 1;
@@ -603,6 +603,8 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   };
   EXPECT_GT(std::stod(field("max_peak_grip_force")), 0.0);
   EXPECT_GT(std::stod(field("peak_internal_force")), 0.0);
+  // The obstacle figures are empty without obstacles.
+  for (const char* name : {"min_clearance", "contact_events", "outcome"}) EXPECT_EQ(field(name), "") << name;
   // Two seconds are too short to settle, and the row says so: the team's
   // slowest modes (rotation and translation) decay more slowly than the run
   // lasts, one code for both, then not_settled.
@@ -904,6 +906,36 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   EXPECT_NE(r.output.find("plan.json: cell 1, trial 0 (robots.count = 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("faults[0].robot: must name a robot from 0 to 1"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
+// The shipped obstacle campaign, cut to four trials a cell: results.csv gains
+// min_clearance, contact_events and outcome; each cell's summary gives the
+// outcome shares (summing to 1) and the share that touched the rock, which
+// the command line prints. The safety stage's 0.8 m keeps every trial clear;
+// at 0.01 m the team hits the rock.
+TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
+  const fs::path campaigns = fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "campaigns";
+  write("obstacle-base.json", read_file(campaigns / "obstacle-base.json"));
+  nlohmann::ordered_json plan = nlohmann::ordered_json::parse(read_file(campaigns / "obstacle-placement.json"));
+  plan["trials"] = 4;
+  const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("sweep") + " --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("outcomes        cell 0 {\"safety.clearance\":0.8}: reached "), std::string::npos)
+      << r.output;
+
+  const std::string results = read_file(dir_ / "sweep" / "results.csv");
+  const std::string header = results.substr(0, results.find('\n'));
+  const std::string columns = ",peak_internal_force,min_clearance,contact_events,outcome";
+  EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
+  const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
+  ASSERT_EQ(summary["cells"].size(), 2u);
+  for (const auto& cell : summary["cells"]) {
+    const json& o = cell["outcomes"];
+    // Shares of four trials: exact quarters, so the sum is exact.
+    EXPECT_EQ(o["reached"].get<double>() + o["blocked"].get<double>() + o["moving"].get<double>(), 1.0) << o;
+  }
+  EXPECT_EQ(summary["cells"][0]["outcomes"]["collided"], 0.0);
+  EXPECT_GT(summary["cells"][1]["outcomes"]["collided"].get<double>(), 0.0);
 }
 
 }  // namespace

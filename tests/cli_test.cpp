@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -122,6 +123,57 @@ TEST_F(CliTest, AFailingPluginExitsTwoNamingLibraryRobotAndMessageAndWritesNothi
   }
 }
 
+// An obstacle through the body at t = 0 is bad input found before any run:
+// the good scenario before it is not run either.
+TEST_F(CliTest, AnObstacleOverlappingTheBodyExitsTwoAndWritesNothing) {
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("obstacle-wall-contact")));
+  doc["obstacles"][0]["position"] = {0.5, 0.0, 0.0};
+  const fs::path file = write("overlap.json", doc.dump());
+  const fs::path out = dir_ / "out";
+  const Result r = cotransport("run " + scenario("paper-1-cylinder-4-symmetric") + " " + file.string() +
+                               " --no-video --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("error: " + file.string() + ": obstacles[0]: \"wall\" overlaps the body at t = 0"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// Each bad obstacle input of the spec through the command line: exit 2, one
+// line naming the file and the key path, and nothing written.
+TEST_F(CliTest, EachBadObstacleInputExitsTwoNamingItsKeyAndWritesNothing) {
+  const nlohmann::json base = nlohmann::json::parse(std::ifstream(scenario("obstacle-wall-contact")));
+  const std::pair<std::function<void(nlohmann::json&)>, std::string> cases[] = {
+      {[](nlohmann::json& d) { d["obstacles"].push_back(d["obstacles"][0]); }, "obstacles[1].name"},
+      {[](nlohmann::json& d) {
+         d["safety"] = {{"type", "barrier"}, {"clearance", 0.3}, {"rate", 1.0}};
+       },
+       "safety"},
+      {[](nlohmann::json& d) { d["contact"]["restitution"] = 1.5; }, "contact.restitution"},
+      {[](nlohmann::json& d) { d["contact"]["friction"] = -0.1; }, "contact.friction"},
+      {[](nlohmann::json& d) {
+         d["robot"]["sensing"] = {{"range", 0}};
+       },
+       "robot.sensing.range"},
+      {[](nlohmann::json& d) {
+         d["obstacles"][0]["shape"]["size"] = {0, 6, 6};
+       },
+       "obstacles[0].shape.size"},
+  };
+  for (const auto& [edit, key] : cases) {
+    SCOPED_TRACE(key);
+    nlohmann::json doc = base;
+    edit(doc);
+    const fs::path file = write("bad.json", doc.dump());
+    const fs::path out = dir_ / "out";
+    const Result r = cotransport("run " + file.string() + " --no-video --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(r.output.rfind("error: " + file.string() + ": " + key, 0), 0u) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 // The probe's defect 3: kd = 1e5 on a 2 ms step makes the motion blow up;
 // the run wrote -nan tokens into a file it then could not read back.
 TEST_F(CliTest, ARunThatStopsBeingFiniteExitsTwoAndWritesNothing) {
@@ -146,7 +198,7 @@ TEST_F(CliTest, VerifyPassesTheShippedScenarios) {
   const Result r =
       cotransport("verify " + (fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "scenarios").string() + "/*.json");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("verify: all 13 scenarios passed"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("verify: all 17 scenarios passed"), std::string::npos) << r.output;
 }
 
 // The shipped plug-in scenario names the library the main build makes in

@@ -31,6 +31,9 @@ const std::vector<std::string>& figure_columns() {
       "max_peak_grip_force",    // largest peak |F_i| of any robot's grip (N)
       "peak_internal_force",    // peak ‖F_int‖ over the run (N)
       "warnings",               // the run's warning codes, each once, ';'-separated; not_settled when it did not settle
+      "min_clearance",          // least body–obstacle distance (m), with obstacles
+      "contact_events",         // how often a pair touched after not touching, with obstacles
+      "outcome",                // reached, blocked or moving, with obstacles
   };
   return columns;
 }
@@ -78,10 +81,10 @@ std::string trial_name(const std::string& plan_name, std::size_t cell, std::size
 }
 
 const std::vector<std::string>& summarized_columns() {
-  static const std::vector<std::string> columns = {"final_error_norm", "predicted_error_norm", "settling_time",
-                                                   "max_peak_thrust",  "max_clipped_share",    "clipped_share_x",
-                                                   "clipped_share_y",  "clipped_share_z",      "noise_error_mean_norm",
-                                                   "noise_error_std",  "max_peak_grip_force",  "peak_internal_force"};
+  static const std::vector<std::string> columns = {
+      "final_error_norm",    "predicted_error_norm", "settling_time",   "max_peak_thrust",       "max_clipped_share",
+      "clipped_share_x",     "clipped_share_y",      "clipped_share_z", "noise_error_mean_norm", "noise_error_std",
+      "max_peak_grip_force", "peak_internal_force",  "min_clearance",   "contact_events"};
   return columns;
 }
 
@@ -157,7 +160,10 @@ std::vector<std::string> figure_fields(const Trajectory& trajectory) {
           csv_number(noise_std),
           csv_number(peak_grip),
           csv_number(peak_internal),
-          warnings_field(s)};
+          warnings_field(s),
+          s.obstacles ? csv_number(s.obstacles->min_clearance) : std::string(),
+          s.obstacles ? std::to_string(s.obstacles->contact_events) : std::string(),
+          s.obstacles ? s.obstacles->outcome : std::string()};
 }
 
 }  // namespace cot::campaign

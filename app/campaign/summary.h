@@ -24,6 +24,7 @@ double quantile(const std::vector<double>& sorted, double q);
 struct ResultNumbers {
   std::vector<std::string> columns;         // their names
   std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
+  std::vector<std::string> outcomes;        // outcome of trial row i: empty without obstacles
 
   ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range

@@ -43,6 +43,13 @@ controllers::Sensing RobotSensor::sense(double time, const ReferenceState& refer
   const Vec3 position = noisy(s.position, position_sigma_);
   const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
   controllers::Sensing sensing{};
+  if (obstacle_sensing_) {
+    // Seen relative to the robot, placed with its own position estimate.
+    obstacle_points_ = obstacle_sensing_(s.position);
+    for (Vec3& p : obstacle_points_) p += position - s.position;
+    sensing.obstacle_count = static_cast<int>(obstacle_points_.size());
+    for (std::size_t k = 0; k < obstacle_points_.size(); ++k) put(obstacle_points_[k], sensing.obstacle_points[k]);
+  }
   sensing.time = time;
   put(position, sensing.position);
   put(velocity, sensing.velocity);

@@ -7,6 +7,7 @@
 // known exactly: it is where the robot was put.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -23,6 +24,12 @@ struct GripReading {
   Vec3 moment_B = Vec3::Zero();
 };
 
+// The obstacle points a robot at a position senses (docs/obstacles.md,
+// "Range sensing"): the nearest point of each obstacle within range, up to
+// kMaxSensedObstacles, nearest first, world frame.
+inline constexpr std::size_t kMaxSensedObstacles = 8;
+using ObstacleSensing = std::function<std::vector<Vec3>(const Vec3& position)>;
+
 class RobotSensor {
  public:
   // `delay_steps`: the delay as a whole number of physics steps.
@@ -32,10 +39,14 @@ class RobotSensor {
   // (R_WB its attitude, omega its angular velocity).
   void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega);
   // At a control update, after this step's observe(): what the controller
-  // gets, with a fixed `target` as the reference (at rest, no rotation).
-  // The reference r(t) as every robot gets it, and with `grip` the robot's
-  // own grip sensor (F_i, M_i in its frame).
+  // gets: the reference r(t) as every robot gets it, with `grip` the robot's
+  // own grip sensor (F_i, M_i in its frame), and with range sensing the
+  // obstacle points it sees.
   controllers::Sensing sense(double time, const ReferenceState& reference, const GripReading* grip);
+  // With range sensing: what the last sense() saw of the obstacles, from the
+  // same delayed state as its position and shifted by the same noise.
+  void sense_obstacles(ObstacleSensing sensing) { obstacle_sensing_ = std::move(sensing); }
+  const std::vector<Vec3>& obstacle_points() const { return obstacle_points_; }
 
  private:
   struct Sample {
@@ -53,6 +64,8 @@ class RobotSensor {
   double position_sigma_;
   double velocity_sigma_;
   Random random_;
+  ObstacleSensing obstacle_sensing_;
+  std::vector<Vec3> obstacle_points_;
 };
 
 }  // namespace cot

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "app/simulation/safety_stage.h"
+
 namespace cot {
 
 namespace {
@@ -22,11 +24,13 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
       R_PB_(scenario.robot_rotation(index)),
       sensor_(scenario.sensing.value_or(SensingSpec{}), delay_steps, index),
       controller_(std::move(controller)),
+      safety_(scenario.safety),
       actuator_(scenario.thrust_limit, scenario.actuation == Actuation::kWrench, scenario.torque_limit,
                 fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const ReferenceState& reference, const Mat3& R_WP, const GripReading* grip) {
-  const controllers::Command u = controller_->compute(sensor_.sense(time, reference, grip));
+  const controllers::Sensing sensing = sensor_.sense(time, reference, grip);
+  const controllers::Command u = controller_->compute(sensing);
   commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
   const Vec3 torque(u.torque[0], u.torque[1], u.torque[2]);
   if (!wrench_ && torque != Vec3::Zero())
@@ -34,10 +38,15 @@ void RobotStack::control(double time, const ReferenceState& reference, const Mat
                                        std::to_string(torque.y()) + ", " + std::to_string(torque.z()) +
                                        "] N·m at t = " + std::to_string(time) +
                                        " s, but robot.actuation is \"force\": this robot only pushes");
+  const Vec3 thrust =
+      safety_
+          ? safe_force(*safety_, commanded_W_, Vec3(sensing.position[0], sensing.position[1], sensing.position[2]),
+                       Vec3(sensing.velocity[0], sensing.velocity[1], sensing.velocity[2]), sensor_.obstacle_points())
+          : commanded_W_;
   if (turned_)
-    actuator_.update(time, commanded_W_, torque, R_WP * R_PB_);
+    actuator_.update(time, thrust, torque, R_WP * R_PB_);
   else
-    actuator_.update(time, commanded_W_, torque, R_WP);
+    actuator_.update(time, thrust, torque, R_WP);
   if (!keep_record_ || actuator_.state() != RobotState::kActive) return;
   ++record_.updates;
   if (actuator_.clipped()) ++record_.clipped;

@@ -1,7 +1,9 @@
 #pragma once
 // One robot as the step loop sees it, built per robot index:
-//   sensing (delay, noise) → controller (sees only its Sensing) →
-//   actuator (robot frame, clipping, zero-order hold, faults).
+//   sensing (delay, noise, obstacle points) → controller (sees only its
+//   Sensing) → safety stage (with `safety`: keeps the robot clear of the
+//   obstacle points it senses) → actuator (robot frame, clipping,
+//   zero-order hold, faults).
 // The stack also keeps the robot's thrust record (peaks, clipping, impulse).
 
 #include <array>
@@ -35,6 +37,8 @@ class RobotStack {
   void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Vec3& omega) {
     sensor_.observe(position, velocity, turned_ ? Mat3(R_WP * R_PB_) : R_WP, omega);
   }
+  // With robot.sensing.range: how the robot finds the obstacles near it.
+  void sense_obstacles(ObstacleSensing sensing) { sensor_.sense_obstacles(std::move(sensing)); }
   // A control update at `time`, with the reference r(t), the payload's
   // attitude R_WP now and, for a robot with `sensing.grip`, its gripper's
   // reading (null otherwise).
@@ -62,6 +66,7 @@ class RobotStack {
   Mat3 R_PB_;
   RobotSensor sensor_;
   std::unique_ptr<controllers::Controller> controller_;
+  std::optional<SafetySpec> safety_;
   RobotActuator actuator_;
   Vec3 commanded_W_ = Vec3::Zero();
   ThrustRecord record_;

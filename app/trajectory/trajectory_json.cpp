@@ -79,13 +79,25 @@ ordered_json loads_json(const LoadsSummary& l) {
           {"steady_state", l.steady_state}};
 }
 
-ordered_json obstacles_summary_json(const ObstaclesSummary& o) {
+// "payload" or the robot's index, as frames and summary write a body part.
+ordered_json part_name(int part) { return part == kPayloadPart ? ordered_json("payload") : ordered_json(part); }
+
+ordered_json pair_json(const ClearancePair& p) { return {{"obstacle", p.obstacle}, {"part", part_name(p.part)}}; }
+
+ordered_json obstacles_json(const ObstaclesSummary& o) {
+  const auto optional = [](const auto& value, auto&& to_json) {
+    return value ? ordered_json(to_json(*value)) : ordered_json(nullptr);
+  };
   return {{"min_clearance", o.min_clearance},
           {"min_clearance_time", o.min_clearance_time},
-          {"first_contact_time", o.first_contact_time ? ordered_json(*o.first_contact_time) : ordered_json(nullptr)},
+          {"min_clearance_pair", pair_json(o.min_clearance_pair)},
+          {"first_contact_time", optional(o.first_contact_time, [](double t) { return t; })},
+          {"first_contact_pair", optional(o.first_contact_pair, pair_json)},
           {"contact_events", o.contact_events},
           {"peak_normal_force", o.peak_normal_force},
+          {"peak_normal_force_time", o.peak_normal_force_time},
           {"contact_impulse", o.contact_impulse},
+          {"ends_in_contact", o.ends_in_contact},
           {"outcome", o.outcome}};
 }
 
@@ -114,7 +126,7 @@ ordered_json summary_json(const Trajectory& tr) {
   if (!s.warning_codes.empty()) out["warning_codes"] = s.warning_codes;
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
-  if (s.obstacles) out["obstacles"] = obstacles_summary_json(*s.obstacles);
+  if (s.obstacles) out["obstacles"] = obstacles_json(*s.obstacles);
   return out;
 }
 
@@ -136,39 +148,37 @@ const char* kind_name(PayloadPart::Kind kind) {
   return "";
 }
 
-// The shape keys of `p` and its pose, into `out`: a payload part's in P, an obstacle's in the world.
-void put_shape(const PayloadPart& p, ordered_json& out) {
+// A shape posed in its frame (P for a payload part, the world for an obstacle).
+ordered_json part_json(const PayloadPart& p) {
+  ordered_json part = {{"type", kind_name(p.kind)}};
   switch (p.kind) {
     case PayloadPart::Kind::kBox:
-      out["size"] = vec(p.size);
+      part["size"] = vec(p.size);
       break;
     case PayloadPart::Kind::kSphere:
-      out["radius"] = p.radius;
+      part["radius"] = p.radius;
       break;
     case PayloadPart::Kind::kCylinder:
-      out["radius"] = p.radius;
-      out["length"] = p.length;
-      out["axis"] = std::string(1, char('x' + p.axis));
+      part["radius"] = p.radius;
+      part["length"] = p.length;
+      part["axis"] = std::string(1, char('x' + p.axis));
       break;
     case PayloadPart::Kind::kMesh: {
       ordered_json vertices = ordered_json::array();
       for (const auto& v : p.vertices) vertices.push_back(vec(v));
-      out["vertices"] = vertices;
-      out["triangles"] = p.triangles;
+      part["vertices"] = vertices;
+      part["triangles"] = p.triangles;
       break;
     }
   }
-  out["position"] = vec(p.position);
-  out["orientation"] = quat(p.orientation);
+  part["position"] = vec(p.position);
+  part["orientation"] = quat(p.orientation);
+  return part;
 }
 
 ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json parts = ordered_json::array();
-  for (const auto& p : g.payload_parts) {
-    ordered_json part = {{"type", kind_name(p.kind)}};
-    put_shape(p, part);
-    parts.push_back(part);
-  }
+  for (const auto& p : g.payload_parts) parts.push_back(part_json(p));
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < g.robot_positions.size(); ++i) {
     ordered_json robot = {{"position", vec(g.robot_positions[i])},
@@ -184,9 +194,9 @@ ordered_json geometry_json(const TeamGeometry& g) {
   if (!g.obstacles.empty()) {
     ordered_json obstacles = ordered_json::array();
     for (const auto& o : g.obstacles) {
-      ordered_json obstacle = {{"name", o.name}, {"kind", kind_name(o.shape.kind)}};
-      put_shape(o.shape, obstacle);
-      obstacles.push_back(obstacle);
+      ordered_json entry = {{"name", o.name}};
+      entry.update(part_json(o.shape));
+      obstacles.push_back(entry);
     }
     out["obstacles"] = obstacles;
   }
@@ -342,20 +352,26 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
              [&](std::size_t k) { w.numbers(tr.reference_rotation[k].coeffs().data(), 4, kQuaternionDigits); });
   if (!tr.robot_torques.empty()) robots("robot_torques", tr.robot_torques);
   if (!tr.clearance.empty()) {
+    const auto part = [&](int p) { w.text() += p == kPayloadPart ? std::string("\"payload\"") : std::to_string(p); };
     w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
+    w.column("clearance_pair", count, [&](std::size_t k) {
+      w.text() += "{\"obstacle\":" + std::to_string(tr.clearance_pair[k].obstacle) + ",\"part\":";
+      part(tr.clearance_pair[k].part);
+      w.text() += '}';
+    });
     w.column("contacts", count, [&](std::size_t k) {
       w.text() += '[';
-      for (std::size_t j = 0; j < tr.contacts[k].size(); ++j) {
-        const Contact& c = tr.contacts[k][j];
-        if (j) w.text() += ',';
-        w.text() += "{\"obstacle\":" + std::to_string(c.obstacle) + ",\"part\":";
-        w.text() += c.robot ? std::to_string(*c.robot) : std::string("\"payload\"");
+      for (std::size_t c = 0; c < tr.contacts[k].size(); ++c) {
+        const ContactRecord& r = tr.contacts[k][c];
+        if (c) w.text() += ',';
+        w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
+        part(r.part);
         w.text() += ",\"point\":";
-        w.vector(c.point);
+        w.vector(r.point);
         w.text() += ",\"normal\":";
-        w.vector(c.normal);
+        w.vector(r.normal);
         w.text() += ",\"force\":";
-        w.number(c.force, kPositionDigits);
+        w.number(r.force, kPositionDigits);
         w.text() += '}';
       }
       w.text() += ']';
@@ -475,7 +491,7 @@ Trajectory trajectory_as_written(Trajectory out) {
     for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.clearance) v = as_written(v, kPositionDigits);
   for (auto& contacts : out.contacts)
-    for (Contact& c : contacts) {
+    for (ContactRecord& c : contacts) {
       c.point = as_written(c.point);
       c.normal = as_written(c.normal);
       c.force = as_written(c.force, kPositionDigits);

@@ -145,29 +145,47 @@ ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, El
           }};
 }
 
-// frames.contacts: per frame a list, mostly empty, of contact objects. They
-// are few, so each is read through JsonNode, which names its key path itself.
+// A body part as frames and summary write it: "payload" or a robot index.
+int part_index(const JsonNode& node, std::size_t robot_count) {
+  if (node.value().is_string()) {
+    if (node.string() != "payload") node.fail("must be \"payload\" or a robot index");
+    return kPayloadPart;
+  }
+  return static_cast<int>(whole_number(node, 0, static_cast<double>(robot_count) - 1));
+}
+
+ClearancePair read_pair(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
+  node.expect_object({"obstacle", "part"});
+  return {static_cast<int>(whole_number(node.at("obstacle"), 0, static_cast<double>(obstacle_count) - 1)),
+          part_index(node.at("part"), robot_count)};
+}
+
+// The obstacle columns: their cells are objects, read through JsonNode
+// (a run has few contacts; the key path comes for free).
+ColumnReader clearance_pair_column() {
+  return {[](Trajectory& tr, std::size_t frames) { tr.clearance_pair.reserve(frames); },
+          [](const FrameEntry& e, Trajectory& tr) {
+            const JsonNode cell(e.entry, e.column_path + "[" + std::to_string(e.frame) + "]", e.file);
+            tr.clearance_pair.push_back(read_pair(cell, e.robots, tr.geometry.obstacles.size()));
+          }};
+}
+
 ColumnReader contacts_column() {
   return {[](Trajectory& tr, std::size_t frames) { tr.contacts.reserve(frames); },
           [](const FrameEntry& e, Trajectory& tr) {
-            const double last_obstacle = static_cast<double>(tr.geometry.obstacles.size()) - 1.0;
-            const double last_robot = static_cast<double>(e.robots) - 1.0;
             const JsonNode list(e.entry, e.column_path + "[" + std::to_string(e.frame) + "]", e.file);
-            std::vector<Contact>& contacts = tr.contacts.emplace_back();
-            for (std::size_t j = 0; j < list.array_size(); ++j) {
-              const JsonNode entry = list.element(j);
+            const double last_obstacle = static_cast<double>(tr.geometry.obstacles.size()) - 1.0;
+            std::vector<ContactRecord>& contacts = tr.contacts.emplace_back();
+            for (std::size_t c = 0; c < list.array_size(); ++c) {
+              const JsonNode entry = list.element(c);
               entry.expect_object({"obstacle", "part", "point", "normal", "force"});
-              Contact c;
-              c.obstacle = static_cast<std::size_t>(whole_number(entry.at("obstacle"), 0, last_obstacle));
-              const JsonNode part = entry.at("part");
-              if (!part.value().is_string())
-                c.robot = static_cast<std::size_t>(whole_number(part, 0, last_robot));
-              else if (part.string() != "payload")
-                part.fail("must be \"payload\" or a robot index");
-              c.point = entry.at("point").vec3();
-              c.normal = entry.at("normal").vec3();
-              c.force = entry.at("force").non_negative();
-              contacts.push_back(c);
+              ContactRecord r;
+              r.obstacle = static_cast<int>(whole_number(entry.at("obstacle"), 0, last_obstacle));
+              r.part = part_index(entry.at("part"), e.robots);
+              r.point = entry.at("point").vec3();
+              r.normal = entry.at("normal").vec3();
+              r.force = entry.at("force").non_negative();
+              contacts.push_back(r);
             }
           }};
 }
@@ -206,6 +224,7 @@ const std::vector<FrameColumn>& frame_columns() {
       {"reference_rotation", per_frame(&Trajectory::reference_rotation, unit_quaternion), Written::kWithRotation},
       {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
       {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
+      {"clearance_pair", clearance_pair_column(), Written::kWithObstacles},
       {"contacts", contacts_column(), Written::kWithObstacles},
   };
   return columns;
@@ -363,15 +382,24 @@ LoadsSummary read_loads(const JsonNode& node, std::size_t robot_count) {
   return l;
 }
 
-ObstaclesSummary read_obstacles(const JsonNode& node) {
+ObstaclesSummary read_obstacles(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
   ObstaclesSummary o;
   o.min_clearance = node.at("min_clearance").non_negative();
   o.min_clearance_time = node.at("min_clearance_time").non_negative();
+  o.min_clearance_pair = read_pair(node.at("min_clearance_pair"), robot_count, obstacle_count);
   const JsonNode first = node.at("first_contact_time");
-  if (!first.value().is_null()) o.first_contact_time = first.non_negative();
+  const JsonNode first_pair = node.at("first_contact_pair");
+  if (first.value().is_null() != first_pair.value().is_null())
+    first_pair.fail("must be null exactly when first_contact_time is");
+  if (!first.value().is_null()) {
+    o.first_contact_time = first.non_negative();
+    o.first_contact_pair = read_pair(first_pair, robot_count, obstacle_count);
+  }
   o.contact_events = static_cast<long long>(whole_number(node.at("contact_events"), 0, 9e15));
   o.peak_normal_force = node.at("peak_normal_force").non_negative();
+  o.peak_normal_force_time = node.at("peak_normal_force_time").non_negative();
   o.contact_impulse = node.at("contact_impulse").non_negative();
+  o.ends_in_contact = node.at("ends_in_contact").boolean();
   const JsonNode outcome = node.at("outcome");
   o.outcome = outcome.string();
   if (o.outcome != "reached" && o.outcome != "blocked" && o.outcome != "moving")
@@ -415,11 +443,11 @@ std::vector<Vec3> vec3_list(const JsonNode& node) {
   return out;
 }
 
-// A payload part (its kind under "type") or an obstacle (under "kind"):
-// the kind's shape keys and the pose.
-PayloadPart read_shape(const JsonNode& node, const char* kind_key) {
+// A payload part or an obstacle: its kind under "type", the kind's shape
+// keys and the pose.
+PayloadPart read_part(const JsonNode& node) {
   PayloadPart p;
-  const JsonNode type = node.at(kind_key);
+  const JsonNode type = node.at("type");
   const std::string kind = type.string();
   if (kind == "box") {
     p.kind = PayloadPart::Kind::kBox;
@@ -473,13 +501,14 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
     g.robot_orientations.push_back(orientation ? geometry_quaternion(*orientation) : Eigen::Quaterniond::Identity());
   }
   const JsonNode parts = geometry.at("payload_parts");
-  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_shape(parts.element(i), "type"));
+  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_part(parts.element(i)));
   if (const auto limit = geometry.find("thrust_limit")) g.thrust_limit = limit->positive_vec3();
   if (const auto obstacles = geometry.find("obstacles")) {
-    if (obstacles->array_size() == 0) obstacles->fail("must list at least one obstacle (or be left out)");
-    for (std::size_t i = 0; i < obstacles->array_size(); ++i) {
-      const JsonNode obstacle = obstacles->element(i);
-      g.obstacles.push_back({obstacle.at("name").string(), read_shape(obstacle, "kind")});
+    for (std::size_t k = 0; k < obstacles->array_size(); ++k) {
+      const JsonNode o = obstacles->element(k);
+      const JsonNode name = o.at("name");
+      g.obstacles.push_back({name.string(), read_part(o)});
+      if (!is_valid_run_name(g.obstacles.back().name)) name.fail(kRunNameRule);
     }
   }
   return g;
@@ -505,7 +534,7 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
     (obstacles ? *obstacles : summary)
         .fail(obstacles ? "must be left out exactly when geometry.obstacles is"
                         : "must have \"obstacles\" exactly when geometry has obstacles");
-  if (obstacles) tr.summary.obstacles = read_obstacles(*obstacles);
+  if (obstacles) tr.summary.obstacles = read_obstacles(*obstacles, tr.robot_count(), tr.geometry.obstacles.size());
 }
 
 // The header: every key but "frames", checked and read into `tr`; it

@@ -18,6 +18,10 @@
 // Prints simulate()'s ns per step with the scenario's built-in "pd" and with
 // the example plug-in my-pd computing the same law, rounds interleaved, and
 // the ratio plug-in / built-in (docs/benchmarks.md, "Controller plug-ins").
+//   build/tests/bench_simulation --obstacles [SCENARIO.json ...]
+// Prints simulate()'s ns per step with 0, 1, 10 and 100 sphere obstacles
+// near the team's path (never touched) and the ratios to none
+// (docs/benchmarks.md, "Obstacles: cost per step").
 //   build/tests/bench_simulation --bare SCENARIO.json
 // Steps the scenario's body with bare Bullet once and exits: the baseline
 // process to time a whole `cotransport run --no-video` process against
@@ -27,6 +31,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -206,6 +211,38 @@ void plugin_cost(const std::string& file, int repeat) {
   std::printf("%-28.28s %12.0f %12.0f %8.3f\n", a.name.c_str(), best_a * per_step, best_b * per_step, best_b / best_a);
 }
 
+// The cost per step of obstacles the team never touches: Bullet's broadphase
+// and, at each recorded frame, the clearance. Spheres of 0.3 m on a 1 m
+// grid in the plane 3 m above the team's start, the first `count` of a
+// 10 × 10 grid; the runs are otherwise the scenario's.
+void obstacles_cost(const std::string& file, int repeat) {
+  const nlohmann::json base = cot::read_json_file(file);
+  const Vec3 start = cot::parse_scenario(base, file).payload.position;
+  const std::array<int, 4> counts = {0, 1, 10, 100};
+  std::vector<cot::Scenario> scenarios;
+  for (const int count : counts) {
+    nlohmann::json doc = base;
+    if (count > 0) doc["obstacles"] = nlohmann::json::array();
+    for (int k = 0; k < count; ++k)
+      doc["obstacles"].push_back(
+          {{"shape", {{"type", "sphere"}, {"radius", 0.3}}},
+           {"position", {start.x() - 4.5 + (k % 10), start.y() - 4.5 + (k / 10), start.z() + 3.0}}});
+    scenarios.push_back(cot::parse_scenario(doc, file));
+  }
+  const cot::MassProperties mass = cot::compute_mass_properties(scenarios[0]);
+  // Interleaved (each round runs every count once), best of the rounds: a
+  // shared machine's load then slows every count alike.
+  std::vector<double> best(counts.size(), 1e300);
+  for (int round = 0; round < repeat; ++round)
+    for (std::size_t c = 0; c < counts.size(); ++c)
+      best[c] = std::min(best[c], best_seconds(1, [&] { cot::simulate(scenarios[c], mass); }));
+  std::printf("%-28s %10s %10s %8s\n", "scenario", "obstacles", "ns/step", "ratio");
+  const double steps = static_cast<double>(cot::step_count(scenarios[0].simulation));
+  for (std::size_t c = 0; c < counts.size(); ++c)
+    std::printf("%-28.28s %10d %10.0f %8.2f\n", scenarios[c].name.c_str(), counts[c], 1e9 * best[c] / steps,
+                best[c] / best[0]);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -215,6 +252,7 @@ int main(int argc, char** argv) {
   bool effects = false;
   bool loads = false;
   bool plugin = false;
+  bool obstacles = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--repeat" && i + 1 < argc)
@@ -227,6 +265,8 @@ int main(int argc, char** argv) {
       loads = true;
     else if (arg == "--plugin")
       plugin = true;
+    else if (arg == "--obstacles")
+      obstacles = true;
     else
       files.push_back(arg);
   }
@@ -248,6 +288,10 @@ int main(int argc, char** argv) {
   if (plugin) {
     std::printf("%-28s %12s %12s %8s\n", "scenario", "pd ns/step", "my-pd ns", "ratio");
     for (const auto& file : files) plugin_cost(file, repeat);
+    return 0;
+  }
+  if (obstacles) {
+    for (const auto& file : files) obstacles_cost(file, repeat);
     return 0;
   }
   if (loads) {
