@@ -213,7 +213,16 @@ class TrajectoryNewKeysTest : public TrajectoryReaderTest {
     tr.geometry.obstacles[1].shape.kind = PayloadPart::Kind::kSphere;
     tr.geometry.obstacles[1].shape.radius = 0.4;
     tr.geometry.obstacles[1].shape.position = Vec3(2, 0, 0);
-    tr.summary.obstacles = ObstaclesSummary{0.0, 1.5, 1.25, 2, 3.5, 0.75, "blocked"};
+    ObstaclesSummary obstacles;
+    obstacles.min_clearance_time = 1.5;
+    obstacles.min_clearance_pair = {1, kPayloadPart};
+    obstacles.first_contact_time = 1.25;
+    obstacles.first_contact_pair = ClearancePair{1, kPayloadPart};
+    obstacles.contact_events = 2;
+    obstacles.peak_normal_force = 3.5;
+    obstacles.contact_impulse = 0.75;
+    obstacles.outcome = "blocked";
+    tr.summary.obstacles = obstacles;
     const std::size_t count = tr.frame_count();
     for (std::size_t k = 0; k < count; ++k) {
       const double s = static_cast<double>(k) / static_cast<double>(count);
@@ -221,8 +230,9 @@ class TrajectoryNewKeysTest : public TrajectoryReaderTest {
       tr.reference_rotation.push_back(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * s, Vec3::UnitZ())));
       tr.robot_torques.push_back(std::vector<Vec3>(tr.robot_count(), Vec3(0.1, -0.2, s)));
       tr.clearance.push_back(k % 5 == 0 ? 0.0 : 0.1 * s);
+      tr.clearance_pair.push_back({1, kPayloadPart});
       tr.contacts.emplace_back();
-      if (k % 5 == 0) tr.contacts.back().push_back({1, std::nullopt, Vec3(s, 1, 2), Vec3(-1, 0, 0), 2.0 / 3.0});
+      if (k % 5 == 0) tr.contacts.back().push_back({1, kPayloadPart, Vec3(s, 1, 2), Vec3(-1, 0, 0), 2.0 / 3.0});
       if (k == 10) tr.contacts.back().push_back({0, 2, Vec3(0, 1, 2), Vec3(0, 0, 1), 0.5});
     }
     file_ = write_trajectory_file(dir_, trajectory_, scenario_, mass_);
@@ -251,15 +261,15 @@ TEST_F(TrajectoryNewKeysTest, ReadBackAsWritten) {
   for (std::size_t k = 0; k < back.frame_count(); ++k) {
     ASSERT_EQ(back.contacts[k].size(), written.contacts[k].size()) << k;
     for (std::size_t j = 0; j < back.contacts[k].size(); ++j) {
-      const Contact &a = back.contacts[k][j], &b = written.contacts[k][j];
+      const ContactRecord &a = back.contacts[k][j], &b = written.contacts[k][j];
       EXPECT_EQ(a.obstacle, b.obstacle);
-      EXPECT_EQ(a.robot, b.robot);
+      EXPECT_EQ(a.part, b.part);
       EXPECT_EQ(a.point, b.point);
       EXPECT_EQ(a.normal, b.normal);
       EXPECT_EQ(a.force, b.force);
     }
   }
-  EXPECT_EQ(back.contacts[10][1].robot, std::optional<std::size_t>(2));
+  EXPECT_EQ(back.contacts[10][1].part, 2);
   // 2/3 N is written to 1e-6 N.
   EXPECT_EQ(back.contacts[5][0].force, 0.666667);
   ASSERT_EQ(back.geometry.obstacles.size(), 2u);
@@ -272,7 +282,7 @@ TEST_F(TrajectoryNewKeysTest, ReadBackAsWritten) {
   EXPECT_EQ(back.summary.obstacles->first_contact_time, std::optional<double>(1.25));
   EXPECT_EQ(back.summary.obstacles->contact_events, 2);
   EXPECT_EQ(back.summary.obstacles->outcome, "blocked");
-  EXPECT_EQ(document_["geometry"]["obstacles"][1]["kind"], "sphere");
+  EXPECT_EQ(document_["geometry"]["obstacles"][1]["type"], "sphere");
   EXPECT_EQ(document_["frames"]["contacts"][10][1]["part"], 2);
   EXPECT_EQ(document_["frames"]["contacts"][10][0]["part"], "payload");
 }
@@ -315,11 +325,9 @@ TEST_F(TrajectoryNewKeysTest, NamesTheKeyOfEachProblem) {
        "summary.obstacles.outcome: must be \"reached\", \"blocked\" or \"moving\""},
       {[](json& d) { d["summary"]["obstacles"]["min_clearance"] = -1; },
        "summary.obstacles.min_clearance: must be >= 0"},
-      {[](json& d) { d["summary"].erase("obstacles"); },
-       "summary: must have \"obstacles\" exactly when geometry has obstacles"},
-      {[](json& d) { d["geometry"].erase("obstacles"); },
-       "summary.obstacles: must be left out exactly when geometry.obstacles is"},
-      {[](json& d) { d["geometry"]["obstacles"][1]["kind"] = "cone"; }, "geometry.obstacles[1].kind: must be one of"},
+      {[](json& d) { d["geometry"].erase("obstacles"); }, "summary.obstacles: needs geometry.obstacles"},
+      {[](json& d) { d["geometry"]["obstacles"][1]["type"] = "cone"; }, "geometry.obstacles[1].type: must be one of"},
+      {[](json& d) { d["frames"].erase("clearance_pair"); }, "frames.clearance_pair: missing required key"},
       {[](json& d) { d["geometry"]["obstacles"][1].erase("name"); },
        "geometry.obstacles[1].name: missing required key"},
   };

@@ -39,6 +39,7 @@ add_library(cotransport_render
   error_history.cpp
   effects_overlay.cpp
   loads_overlay.cpp
+  obstacles_overlay.cpp
   overlay.cpp
   plots.cpp
   stream_remux.cpp

@@ -11,8 +11,8 @@ ErrorHistory error_history(const Trajectory& trajectory) {
   history.time = trajectory.t;
   history.predicted_norm = trajectory.summary.predicted_error_norm;
   double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
-  for (const auto& p : trajectory.payload_position) {
-    const double e = (p - trajectory.target).norm();
+  for (std::size_t k = 0; k < trajectory.frame_count(); ++k) {
+    const double e = (trajectory.payload_position[k] - trajectory.reference_at(k)).norm();
     history.error_norm.push_back(e);
     largest = std::max(largest, e);
     if (e > 0.0) smallest = std::min(smallest, e);

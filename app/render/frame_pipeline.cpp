@@ -73,9 +73,11 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
                        : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();
-  const Camera overview = overview_camera(
-      trajectory.payload_position, radius,
-      {trajectory.target, layout.axes_origin, layout.axes_origin + layout.axes_length * Vec3::UnitZ()}, aspect);
+  // Marks: the target, the axis triad, and a moving target's reference path.
+  std::vector<Vec3> marks = {trajectory.target, layout.axes_origin,
+                             layout.axes_origin + layout.axes_length * Vec3::UnitZ()};
+  marks.insert(marks.end(), trajectory.reference_position.begin(), trajectory.reference_position.end());
+  const Camera overview = overview_camera(trajectory.payload_position, radius, marks, aspect);
   EglContext reader_context = context.create_shared();
   PixelReadback readback(settings.width, settings.height, kPixelBuffers);
 

@@ -31,7 +31,8 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   }
   const JsonNode root(value, "", name);
   root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target",
-                      "thrust", "failed", "grip"});
+                      "thrust", "failed", "grip", "obstacle", "contact", "clearance", "safety_clearance",
+                      "reference_path"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});
@@ -44,6 +45,11 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   root.at("thrust").expect_object({"color", "clipped_color", "scale_m_per_N", "width", "head"});
   root.at("failed").expect_object({"off_color", "stuck_color"});
   root.at("grip").expect_object({"color", "peak_length", "width", "head", "load_colors"});
+  root.at("obstacle").expect_object({"color", "opacity"});
+  root.at("contact").expect_object({"color", "flash", "radius"});
+  root.at("clearance").expect_object({"color"});
+  root.at("safety_clearance").expect_object({"color"});
+  root.at("reference_path").expect_object({"color", "width"});
   Look look;
   look.background = colour(root.at("background"));
   look.payload = colour(root.at("payload").at("color"));
@@ -83,6 +89,16 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   if (load_colours.array_size() < 2) load_colours.fail("must hold at least 2 colours (no load, the run's peak)");
   for (std::size_t i = 0; i < load_colours.array_size(); ++i)
     look.load_colours.push_back(colour(load_colours.element(i)));
+  look.obstacle = colour(root.at("obstacle").at("color"));
+  look.obstacle_opacity = root.at("obstacle").at("opacity").positive_at_most(1.0);
+  const JsonNode contact = root.at("contact");
+  look.contact = colour(contact.at("color"));
+  look.contact_flash = contact.at("flash").positive();
+  look.contact_radius = contact.at("radius").positive();
+  look.clearance = colour(root.at("clearance").at("color"));
+  look.safety_clearance = colour(root.at("safety_clearance").at("color"));
+  look.reference_path = colour(root.at("reference_path").at("color"));
+  look.reference_path_width = root.at("reference_path").at("width").positive();
   return look;
 }
 

@@ -56,6 +56,21 @@ struct Look {
   // Robots coloured by their load |F_i| / the run's peak: these colours
   // evenly spaced from 0 to 1, blended linearly between them.
   std::vector<Colour> load_colours;
+  // Obstacles, drawn see-through with this opacity so that the team shows
+  // behind them.
+  Colour obstacle;
+  double obstacle_opacity = 1.0;
+  // A contact flashes at its point: a disc while in force, then a ring that
+  // widens and fades for contact_flash seconds; contact_radius pixels at 720 rows.
+  Colour contact;
+  double contact_flash = 0.0;
+  double contact_radius = 0.0;
+  // The clearance plot's curve, and the safety stage's clearance on it.
+  Colour clearance;
+  Colour safety_clearance;
+  // The reference r(t) of a moving target: its whole path and a mark at now.
+  Colour reference_path;
+  double reference_path_width = 0.0;  // pixels at 720 rows
 };
 
 // The colour a robot is drawn in, by what its thrusters do.

@@ -9,6 +9,7 @@
 
 #include "app/render/loads_overlay.h"
 #include "app/render/look.h"
+#include "app/render/obstacles_overlay.h"
 
 namespace cot::render {
 namespace {
@@ -59,6 +60,46 @@ InsetCurve internal_force_curve(const Trajectory& trajectory) {
   return curve;
 }
 
+// The clearance on a linear axis from 0 to a little above its largest, or
+// the safety stage's clearance where that is larger.
+InsetCurve clearance_curve(const Trajectory& trajectory) {
+  InsetCurve curve;
+  curve.series.x = trajectory.t;
+  curve.series.y = trajectory.clearance;
+  curve.series.color = bgr_of(look().clearance);
+  const double peak = std::max(*std::max_element(curve.series.y.begin(), curve.series.y.end()),
+                               trajectory.safety_clearance.value_or(0.0));
+  curve.high = peak > 0.0 ? 1.08 * peak : 1.0;
+  curve.label = "clearance (m)";
+  return curve;
+}
+
+InsetCurve inset_curve(const Trajectory& trajectory, InsetPlot plot, const ErrorHistory& history) {
+  switch (plot) {
+    case InsetPlot::kInternalForce:
+      return internal_force_curve(trajectory);
+    case InsetPlot::kClearance:
+      return clearance_curve(trajectory);
+    case InsetPlot::kError:
+      break;
+  }
+  return error_curve(history);
+}
+
+// A level across the whole inset, dashed, with its label at the left.
+void draw_level(cv::Mat& inset, const ChartAxes& axes, const Trajectory& trajectory, double level,
+                const cv::Scalar& colour, const std::string& label, double scale) {
+  ChartSeries line;
+  line.x = {trajectory.t.front(), trajectory.t.back()};
+  line.y = {level, level};
+  line.color = colour;
+  line.thickness = 1.5;
+  line.dash = 6.0;
+  axes.draw_series(inset, line);
+  const cv::Point2d start = axes.to_pixel(trajectory.t.front(), level);
+  draw_text(inset, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, 0.4 * scale, colour);
+}
+
 }  // namespace
 
 Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Size size, const OverlayOptions& options)
@@ -68,7 +109,7 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
       scale_(size.height / 720.0),
       options_(options),
       history_(error_history(trajectory)),
-      curve_(options.inset == InsetPlot::kInternalForce ? internal_force_curve(trajectory) : error_curve(history_)),
+      curve_(inset_curve(trajectory, options.inset, history_)),
       inset_(inset_rect(size)),
       inset_axes_(cv::Rect(0, 0, inset_.width, inset_.height), trajectory.t.front(),
                   trajectory.t.back() > trajectory.t.front() ? trajectory.t.back() : trajectory.t.front() + 1.0,
@@ -78,20 +119,13 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
   if (options.inset == InsetPlot::kError && trajectory.summary.has_prediction) {
-    ChartSeries predicted;
     const double level = history_.predicted_norm > 0.0 ? history_.predicted_norm : history_.axis_low;
-    predicted.x = {trajectory.t.front(), trajectory.t.back()};
-    predicted.y = {level, level};
-    predicted.color = bgr_of(look().target);
-    predicted.thickness = 1.5;
-    predicted.dash = 6.0;
-    inset_axes_.draw_series(inset_background_, predicted);
-    const std::string label = history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0";
-    const double font = 0.4 * scale_;
-    const cv::Point2d start = inset_axes_.to_pixel(trajectory.t.front(), level);
-    draw_text(inset_background_, label, {static_cast<int>(start.x) + 4, static_cast<int>(start.y) - 5}, font,
-              bgr_of(look().target));
+    draw_level(inset_background_, inset_axes_, trajectory, level, bgr_of(look().target),
+               history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0", scale_);
   }
+  if (options.inset == InsetPlot::kClearance && trajectory.safety_clearance)
+    draw_level(inset_background_, inset_axes_, trajectory, *trajectory.safety_clearance,
+               bgr_of(look().safety_clearance), "safety clearance", scale_);
   effects_.draw_fault_times(inset_background_, inset_axes_);
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }
@@ -105,6 +139,8 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   // Under the text, so that the panel stays readable.
   effects_.draw_marks(bgr, state, camera, scale_);
   if (options_.grip_arrows) draw_grip_arrows(bgr, trajectory_, state, camera, grip_newtons_per_metre_, scale_);
+  draw_reference_mark(bgr, trajectory_, state, camera, scale_);
+  draw_contacts(bgr, state, camera, scale_);
 
   // Text panel, top left, on a translucent white box so it reads over the
   // scene; the effects' lines below, smaller.
@@ -118,6 +154,7 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
           : "|e_o*|: no prediction",
   };
   const std::size_t main_lines = lines.size();
+  for (auto& text : obstacle_facts(trajectory_, state)) lines.push_back(std::move(text));
   for (auto& text : effects_.facts(state)) lines.push_back(std::move(text));
   const double small = 0.75;  // the effects' lines: font and spacing
   const auto font_of = [&](std::size_t i) { return i == 0 ? 1.1 * font : i < main_lines ? font : small * font; };
@@ -140,7 +177,9 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
   cv::Mat inset = bgr(inset_);
   inset_background_.copyTo(inset);
   inset_axes_.draw_series(inset, curve_.series, static_cast<long>(state.path_frames));
-  const double value = options_.inset == InsetPlot::kInternalForce ? state.internal_force : state.error_norm;
+  const double value = options_.inset == InsetPlot::kInternalForce ? state.internal_force
+                       : options_.inset == InsetPlot::kClearance   ? state.clearance
+                                                                   : state.error_norm;
   const cv::Point2d now = inset_axes_.to_pixel(state.time, curve_.log ? std::max(value, curve_.low) : value);
   if (inset_axes_.plot().contains(cv::Point(static_cast<int>(now.x), static_cast<int>(now.y))))
     cv::circle(inset, now, std::max(2, static_cast<int>(4 * scale_)), curve_.series.color, cv::FILLED, cv::LINE_AA);

@@ -2,9 +2,11 @@
 // What the video shows on top of the rendered scene, drawn with OpenCV on
 // the read-back image: the title, the simulated time, |e_o| and the
 // predicted |e_o*|, a small inset plot of |e_o|(t) with the predicted level
-// (or of the internal force ‖F_int‖(t)), the target marker, the axis names
-// and the grid spacing; with robot effects, what effects_overlay.h draws;
-// asked for, the grip-force arrows of loads_overlay.h.
+// (or of the internal force ‖F_int‖(t), or of the clearance with the safety
+// stage's as a line), the target marker, the axis names and the grid
+// spacing; with robot effects, what effects_overlay.h draws; with obstacles
+// or a moving target, what obstacles_overlay.h draws; asked for, the
+// grip-force arrows of loads_overlay.h.
 
 #include <opencv2/core.hpp>
 #include <string>
@@ -25,7 +27,7 @@ struct OverlayOptions {
   bool thrust_arrows = false;
   // Grip-force arrows; the trajectory must have gripper loads (has_loads()).
   bool grip_arrows = false;
-  // The inset's curve; kInternalForce needs gripper loads.
+  // The inset's curve; kInternalForce needs gripper loads, kClearance obstacles.
   InsetPlot inset = InsetPlot::kError;
 };
 

@@ -9,6 +9,7 @@
 #include "app/render/frame_pipeline.h"
 #include "app/render/frame_schedule.h"
 #include "app/render/loads_overlay.h"
+#include "app/render/obstacles_overlay.h"
 #include "app/render/plots.h"
 #include "app/render/video_encoder.h"
 #include "app/trajectory/video_sidecar.h"
@@ -33,6 +34,9 @@ void validate(const RenderOptions& options, const Trajectory& trajectory) {
     throw std::invalid_argument(std::string(needs_loads) + " needs gripper loads, and trajectory '" + trajectory.name +
                                 "' has none (no summary.loads or frames.grip_forces: a file from before they existed; "
                                 "run its scenario again)");
+  if (options.inset == InsetPlot::kClearance && needs_rendering(options) && !has_obstacles(trajectory))
+    throw std::invalid_argument("--inset clearance needs obstacles, and trajectory '" + trajectory.name +
+                                "' has none (its scenario has no obstacles)");
 }
 
 // Puts the video in place, then its sidecar; returns both paths. A sidecar

@@ -37,7 +37,8 @@ const std::vector<RenderOptionSpec>& render_option_specs() {
       {"--camera", "MODE", "overview (fixed, framed on the whole run; default) or follow (moves with the payload)"},
       {"--thrust-arrows", "", "draw thrust arrows on a run without robot effects too (a run with effects has them)"},
       {"--grip-arrows", "", "draw each robot's grip force as an arrow at its grip point (needs gripper loads)"},
-      {"--inset", "PLOT", "what the video's inset plots: error (|e_o|; default) or internal-force (|F_int|)"},
+      {"--inset", "PLOT",
+       "what the video's inset plots: error (|e_o|; default), internal-force (|F_int|) or clearance (to obstacles)"},
       {"--samples", "N", "multisampling, samples per pixel (default 4; 1 turns it off)"},
       {"--codec", "CODEC", "auto (H.264 in MP4, else VP9 in WebM; default), h264 or vp9"},
       {"--egl-device", "N", "EGL device to render on (default: $COTRANSPORT_EGL_DEVICE, else the first that works)"},
@@ -85,8 +86,10 @@ void apply_render_option(RenderOptions& options, const std::string& name, const 
       options.inset = InsetPlot::kError;
     else if (value == "internal-force")
       options.inset = InsetPlot::kInternalForce;
+    else if (value == "clearance")
+      options.inset = InsetPlot::kClearance;
     else
-      throw bad(name, value, "error or internal-force");
+      throw bad(name, value, "error, internal-force or clearance");
   } else if (name == "--samples") {
     options.samples = parse_int(name, value, value, 1, 32);
   } else if (name == "--codec") {

@@ -19,6 +19,7 @@ namespace cot::render {
 enum class InsetPlot {
   kError,          // |e_o| on a log axis, with the predicted |e_o*|
   kInternalForce,  // ‖F_int‖ of the gripper loads
+  kClearance,      // the body's clearance to the obstacles, with the safety stage's
 };
 
 struct RenderOptions {

@@ -44,6 +44,7 @@ uniform vec3 u_color;
 uniform vec3 u_eye;
 uniform vec3 u_key;
 uniform vec3 u_fill;
+uniform float u_alpha;
 out vec4 out_color;
 void main() {
   vec3 n = normalize(v_normal);
@@ -53,7 +54,7 @@ void main() {
   float key = max(dot(n, u_key), 0.0) * 0.55;
   float fill = max(dot(n, u_fill), 0.0) * 0.20;
   float highlight = pow(max(dot(n, normalize(u_key + v)), 0.0), 40.0) * 0.12;
-  out_color = vec4(u_color * (ambient + key + fill) + vec3(highlight), 1.0);
+  out_color = vec4(u_color * (ambient + key + fill) + vec3(highlight), u_alpha);
 }
 )";
 
@@ -260,12 +261,13 @@ SceneLayout scene_layout(const Trajectory& trajectory) {
 struct SceneRenderer::Resources {
   GlProgram lit, line;
   struct {
-    GLint model, normal_matrix, view_projection, color, eye, key, fill;
+    GLint model, normal_matrix, view_projection, color, eye, key, fill, alpha;
   } lit_uniforms{};
   struct {
     GLint view_projection, viewport, half_width, color, dash;
   } line_uniforms{};
   Buffer payload, cube, cylinder, path, grid, axes, target_line;
+  Buffer obstacles, reference_path;  // only with obstacles, and with a moving target
   double dash_length = 0.1;
   GlFramebuffer draw_fbo;
   GlRenderbuffer color_rb, depth_rb;
@@ -288,7 +290,8 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
                     uniform_location(lit, "lit", "u_color"),
                     uniform_location(lit, "lit", "u_eye"),
                     uniform_location(lit, "lit", "u_key"),
-                    uniform_location(lit, "lit", "u_fill")};
+                    uniform_location(lit, "lit", "u_fill"),
+                    uniform_location(lit, "lit", "u_alpha")};
   r.line = link_program("line", kLineVertex, kLineFragment);
   const GLuint line = r.line.get();
   r.line_uniforms = {uniform_location(line, "line", "u_view_projection"), uniform_location(line, "line", "u_viewport"),
@@ -300,10 +303,24 @@ SceneRenderer::SceneRenderer(const Trajectory& trajectory, int width, int height
   r.payload = upload_mesh(payload);
   r.cube = upload_mesh(box_mesh(Vec3::Ones()));
   r.cylinder = upload_mesh(cylinder_mesh(1.0, 1.0, 2, 16));
+  // Obstacles are posed in the world: one mesh of them all, drawn unmoved.
+  std::vector<PayloadPart> obstacle_shapes;
+  for (const ObstacleGeometry& o : trajectory.geometry.obstacles) obstacle_shapes.push_back(o.shape);
+  const Mesh obstacles = payload_mesh(obstacle_shapes);
+  if (obstacles.vertex_count() > 0) r.obstacles = upload_mesh(obstacles);
+  Eigen::AlignedBox3d obstacle_box;
+  for (const Eigen::Vector3f& p : obstacles.positions) obstacle_box.extend(p.cast<double>());
+  if (!obstacle_box.isEmpty())
+    for (int i = 0; i < 8; ++i) extent_.push_back(obstacle_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
 
   LineBuilder path;
   path.polyline(trajectory.payload_position);
   r.path = path.upload();
+  if (!trajectory.reference_position.empty()) {
+    LineBuilder reference;
+    reference.polyline(trajectory.reference_position);
+    r.reference_path = reference.upload();  // inside scene_bounds, so inside extent_
+  }
   r.dash_length = look().path_dash * std::max(scene_bounds(trajectory).diagonal().norm(), 1e-3);
 
   const SceneLayout& l = layout_;
@@ -456,6 +473,9 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   for (int i = 0; i < 3; ++i) draw_lines(r.axes, 6 * i, 6, l.axes[i], half(l.axes_width), 0.0f);
   draw_lines(r.target_line, 0, r.target_line.vertices, l.target, half(l.target_width),
              static_cast<float>(0.6 * r.dash_length));
+  // A moving target's reference path, whole: where the team is steered.
+  if (r.reference_path.vertices > 0)
+    draw_lines(r.reference_path, 0, r.reference_path.vertices, l.reference_path, half(l.reference_path_width), 0.0f);
   if (state.path_frames > 1)
     draw_lines(r.path, 0, static_cast<GLsizei>(6 * (state.path_frames - 1)), l.path, half(l.path_width),
                static_cast<float>(r.dash_length));
@@ -472,6 +492,7 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
   glUniform3fv(r.lit_uniforms.eye, 1, eye.data());
   glUniform3fv(r.lit_uniforms.key, 1, key.data());
   glUniform3fv(r.lit_uniforms.fill, 1, fill.data());
+  glUniform1f(r.lit_uniforms.alpha, 1.0f);
   const auto draw_solid = [&](const Buffer& b, const Eigen::Affine3d& model, const Eigen::Vector3f& color) {
     const Eigen::Matrix4f m = model.matrix().cast<float>();
     const Eigen::Matrix3f normal_matrix = model.linear().inverse().transpose().cast<float>();
@@ -505,6 +526,17 @@ void SceneRenderer::draw(const SceneState& state, const Camera& camera) {
     Eigen::Affine3d gripper = Eigen::Affine3d::Identity();
     gripper.translate(grip).rotate(R_WP).scale(l.gripper_edge * size);
     draw_solid(r.cube, gripper, l.gripper);
+  }
+  // Obstacles last and see-through, so that the team shows behind them:
+  // blended over what is drawn, and writing no depth.
+  if (r.obstacles.vertices > 0) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glUniform1f(r.lit_uniforms.alpha, static_cast<float>(l.obstacle_opacity));
+    draw_solid(r.obstacles, Eigen::Affine3d::Identity(), l.obstacle);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
   glDisable(GL_SCISSOR_TEST);
   check_gl("drawing the scene");

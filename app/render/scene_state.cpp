@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "app/render/look.h"
+
 namespace cot::render {
 namespace {
 
@@ -23,6 +25,13 @@ double part_radius(const PayloadPart& part) {
     }
   }
   return 0.0;
+}
+
+// Whether the same obstacle and part touch among `contacts`: a contact that
+// was in force the frame before has not just begun.
+bool touching(const std::vector<ContactRecord>& contacts, const ContactRecord& c) {
+  return std::any_of(contacts.begin(), contacts.end(),
+                     [&](const ContactRecord& o) { return o.obstacle == c.obstacle && o.part == c.part; });
 }
 
 }  // namespace
@@ -50,7 +59,8 @@ SceneState sample_scene(const Trajectory& trajectory, double time) {
   const auto& r1 = trajectory.robot_positions[k1];
   state.robot_positions.resize(r0.size());
   for (std::size_t i = 0; i < r0.size(); ++i) state.robot_positions[i] = (1.0 - s) * r0[i] + s * r1[i];
-  state.error_norm = (state.p_WO - trajectory.target).norm();
+  state.reference = (1.0 - s) * trajectory.reference_at(k0) + s * trajectory.reference_at(k1);
+  state.error_norm = (state.p_WO - state.reference).norm();
   const std::size_t held = k0;  // the frame at or before `time`
   if (held < trajectory.robot_forces.size()) state.robot_forces = trajectory.robot_forces[held];
   if (held < trajectory.robot_states.size())
@@ -59,6 +69,14 @@ SceneState sample_scene(const Trajectory& trajectory, double time) {
     for (const auto value : trajectory.robot_clipped[held]) state.robot_clipped.push_back(value != 0);
   if (held < trajectory.grip_forces.size()) state.grip_forces = trajectory.grip_forces[held];
   if (held < trajectory.internal_force.size()) state.internal_force = trajectory.internal_force[held];
+  if (held < trajectory.clearance.size()) state.clearance = trajectory.clearance[held];
+  if (held < trajectory.contacts.size()) {
+    for (const ContactRecord& c : trajectory.contacts[held]) state.contacts.push_back({c.point, 0.0, true});
+    for (std::size_t j = held + 1; j-- > 0 && clamped - t[j] < look().contact_flash;)
+      for (const ContactRecord& c : trajectory.contacts[j])
+        if (j == 0 || !touching(trajectory.contacts[j - 1], c))
+          state.contacts.push_back({c.point, clamped - t[j], false});
+  }
   return state;
 }
 
@@ -88,6 +106,7 @@ Eigen::AlignedBox3d scene_bounds(const Trajectory& trajectory) {
     bounds.extend(p - extent);
     bounds.extend(p + extent);
   }
+  for (const auto& r : trajectory.reference_position) bounds.extend(r);
   return bounds;
 }
 

@@ -2,6 +2,7 @@
 // The scene at one instant, sampled from a trajectory between its frames.
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -9,12 +10,23 @@
 
 namespace cot::render {
 
+// A contact as the scene flashes it (docs/rendering.md#obstacles): a mark
+// while it is in force, and for look().contact_flash seconds after it
+// began, a ring that widens and fades.
+struct ContactMark {
+  Vec3 point = Vec3::Zero();  // world
+  double age = 0.0;           // s since the frame it began (a ring), or 0 (in force now)
+  bool in_force = false;
+};
+
 struct SceneState {
   double time = 0.0;
   Eigen::Isometry3d X_WP = Eigen::Isometry3d::Identity();  // payload frame P in the world
   Vec3 p_WO = Vec3::Zero();                                // payload centre of mass O
   std::vector<Vec3> robot_positions;                       // robot centres, world
-  double error_norm = 0.0;                                 // |e_o| = |x_o − x_d|
+  // x_d: the reference r(t) of a moving target (lerped between frames), else the target.
+  Vec3 reference = Vec3::Zero();
+  double error_norm = 0.0;  // |e_o| = |x_o − x_d|
   // As recorded at the last frame at or before `time` (the force is held
   // between control updates, a state changes at one): the applied force
   // (world), and with robot effects each robot's state and whether its
@@ -26,6 +38,11 @@ struct SceneState {
   // robot's grip force F_i (world) and ‖F_int‖.
   std::vector<Vec3> grip_forces;
   double internal_force = 0.0;
+  // With obstacles (NaN and empty without), at the same frame: the
+  // clearance (m), and the contacts to flash: those in force, and those that
+  // began within look().contact_flash seconds before.
+  double clearance = std::nan("");
+  std::vector<ContactMark> contacts;
   // Frames [0, path_frames) of the trajectory lie at or before `time`: the
   // part of the centre-of-mass path drawn so far.
   std::size_t path_frames = 0;
@@ -47,7 +64,8 @@ SceneState sample_scene(const Trajectory& trajectory, double time);
 
 // Every point the scene occupies over the whole run, as an axis-aligned box
 // in the world: the payload (its parts' extent around the path of O), the
-// robots and the target.
+// robots, the target and a moving target's reference path (not the
+// obstacles: a wall would take the view from the team).
 Eigen::AlignedBox3d scene_bounds(const Trajectory& trajectory);
 
 // Radius of a sphere about O that holds the payload and the robots.

@@ -68,6 +68,8 @@ ViewerFrames viewer_frames(const Trajectory& tr) {
       for (const Vec3& f : tr.grip_forces[k]) put(f, 3, out.grip_forces);
     for (const double f : tr.internal_force) out.internal_force.push_back(static_cast<float>(f));
   }
+  for (const Vec3& r : tr.reference_position) put(r, 3, out.reference_position);
+  for (const double c : tr.clearance) out.clearance.push_back(static_cast<float>(c));
   if (tr.robot_states.empty()) return out;
   out.robot_forces.reserve(out.count * out.robot_count * 3);
   out.robot_states.reserve(out.count * out.robot_count);
@@ -133,6 +135,21 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
   // Only with effects (loads), so that a run without them keeps its header's bytes.
   if (frames.has_robot_effects()) packed.header["frames"]["robot_effects"] = true;
   if (frames.has_loads()) packed.header["frames"]["loads"] = true;
+  if (!frames.reference_position.empty()) packed.header["frames"]["reference"] = true;
+  // The contacts are few and of any number per frame: in the header, where
+  // they are, with what the viewer draws of them.
+  if (doc.trajectory.summary.obstacles) {
+    json contacts = json::array();
+    for (std::size_t k = 0; k < doc.trajectory.contacts.size(); ++k)
+      for (const ContactRecord& c : doc.trajectory.contacts[k])
+        contacts.push_back(
+            {{"frame", k},
+             {"obstacle", c.obstacle},
+             {"part", c.part == kPayloadPart ? json("payload") : json(c.part)},
+             {"point",
+              {static_cast<float>(c.point.x()), static_cast<float>(c.point.y()), static_cast<float>(c.point.z())}}});
+    packed.header["frames"]["contacts"] = contacts;
+  }
   return packed;
 }
 
@@ -141,7 +158,10 @@ std::string pack_frames(const ViewerFrames& frames) {
   const std::size_t robot_values = robots * 3;
   const bool effects = frames.has_robot_effects();
   const bool loads = frames.has_loads();
+  const bool reference = !frames.reference_position.empty();
+  const bool clearance = !frames.clearance.empty();
   const std::size_t frame_bytes = 8 + 4 * (3 + 4 + robot_values) + (loads ? 4 * (robot_values + 1) : 0) +
+                                  (reference ? 12 : 0) + (clearance ? 4 : 0) +
                                   (effects ? 4 * robot_values + 2 * robots : 0);
   ByteWriter out(frames.count * frame_bytes);
   for (std::size_t begin = 0; begin < frames.count; begin += kPackedBlockFrames) {
@@ -156,6 +176,8 @@ std::string pack_frames(const ViewerFrames& frames) {
       out.put_float32s(frames.grip_forces, begin * robot_values, end * robot_values);
       out.put_float32s(frames.internal_force, begin, end);
     }
+    if (reference) out.put_float32s(frames.reference_position, begin * 3, end * 3);
+    if (clearance) out.put_float32s(frames.clearance, begin, end);
     if (!effects) continue;
     out.put_float32s(frames.robot_forces, begin * robot_values, end * robot_values);
     out.put_bytes(frames.robot_states, begin * robots, end * robots);

@@ -63,6 +63,10 @@ struct ViewerFrames {
   std::vector<float> robot_forces;          // count × robot_count × 3
   std::vector<std::uint8_t> robot_states;   // count × robot_count
   std::vector<std::uint8_t> robot_clipped;  // count × robot_count, 0 or 1
+  // With a moving target only: r(t) (world, m); with obstacles only: the
+  // clearance (m). Empty otherwise, and then not packed.
+  std::vector<float> reference_position;  // count × 3
+  std::vector<float> clearance;           // count
   bool has_robot_effects() const { return !robot_states.empty(); }
   bool has_loads() const { return !internal_force.empty(); }
 };
@@ -79,8 +83,9 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& trajectory);
 // The frame blocks: for each block of up to kPackedBlockFrames frames, its
 // times (float64), payload positions, payload orientations and robot
 // positions (float32), with loads the grip forces and internal forces
-// (float32), and with robot effects the robot forces (float32), states and
-// clipped flags (uint8), each column whole before the next.
+// (float32), with a moving target r(t) (float32), with obstacles the
+// clearance (float32), and with robot effects the robot forces (float32),
+// states and clipped flags (uint8), each column whole before the next.
 std::string pack_frames(const ViewerFrames& frames);
 
 // The packed run as a standalone page inlines it: the header in

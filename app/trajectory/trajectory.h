@@ -27,16 +27,33 @@ struct PayloadPart {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // part → P
 };
 
-// A static obstacle of the world (docs/obstacles.md), for drawing: its shape
-// as a part posed in the WORLD, not in P (a mesh is its convex hull, as the
-// physics uses it).
-struct Obstacle {
+// A static obstacle as built (docs/obstacles.md): its shape, posed in the
+// WORLD (a mesh is its convex hull).
+struct ObstacleGeometry {
   std::string name;
   PayloadPart shape;
 };
 
+// Which part of the body: the payload (any leaf), or robot i's cube.
+inline constexpr int kPayloadPart = -1;
+
+// One contact point in force during a frame's step, world frame.
+struct ContactRecord {
+  int obstacle = 0;            // index into TeamGeometry::obstacles
+  int part = kPayloadPart;     // kPayloadPart or a robot index
+  Vec3 point = Vec3::Zero();   // on the body
+  Vec3 normal = Vec3::Zero();  // from the obstacle into the body
+  double force = 0.0;          // normal force (N): the step's normal impulse / dt
+};
+
+// The body–obstacle pair nearest at a frame.
+struct ClearancePair {
+  int obstacle = 0;
+  int part = kPayloadPart;
+};
+
 // The team as built: fixed for the whole run, all in the payload frame P
-// (but the obstacles, which are in the world).
+// (the obstacles in the world).
 struct TeamGeometry {
   std::vector<PayloadPart> payload_parts;
   Vec3 payload_com = Vec3::Zero();    // O in P
@@ -46,30 +63,7 @@ struct TeamGeometry {
   // Robot frames B_i in P; identity unless the scenario turns them.
   std::vector<Eigen::Quaterniond> robot_orientations;
   std::optional<Vec3> thrust_limit;  // N per axis of each robot's own frame
-  // Only with the scenario's `obstacles`.
-  std::vector<Obstacle> obstacles;
-};
-
-// A moving target as the scenario gave it (docs/controllers.md): the shared
-// reference r(t) through waypoints.
-struct Waypoint {
-  double time = 0.0;
-  Vec3 position = Vec3::Zero();  // world
-  std::optional<Vec3> rotation;  // roll, pitch, yaw from the payload's attitude at t = 0
-};
-
-struct Reference {
-  std::string interpolation;  // "linear" or "step"
-  std::vector<Waypoint> waypoints;
-};
-
-// One contact between the body and an obstacle in force during a frame's step.
-struct Contact {
-  std::size_t obstacle = 0;          // index into geometry.obstacles
-  std::optional<std::size_t> robot;  // the robot cube that touches; empty: the payload
-  Vec3 point = Vec3::Zero();         // world
-  Vec3 normal = Vec3::Zero();        // world, from the obstacle into the body
-  double force = 0.0;                // normal force (N)
+  std::vector<ObstacleGeometry> obstacles;
 };
 
 // Thresholds of the settling rule, documented in docs/trajectory-format.md.
@@ -149,16 +143,34 @@ struct LoadsSummary {
   std::string steady_state;
 };
 
-// Clearance and contacts over a run (docs/trajectory-format.md
-// `summary.obstacles`, docs/obstacles.md).
+// Obstacles over a run (docs/obstacles.md, "What a run records"). Contact
+// counts, the peak force and the impulse are over every physics step, not
+// only the recorded frames.
+// A moving target as the scenario gave it (docs/controllers.md): the shared
+// reference r(t) through waypoints.
+struct Waypoint {
+  double time = 0.0;
+  Vec3 position = Vec3::Zero();  // world
+  std::optional<Vec3> rotation;  // roll, pitch, yaw from the payload's attitude at t = 0
+};
+
+struct Reference {
+  std::string interpolation;  // "linear" or "step"
+  std::vector<Waypoint> waypoints;
+};
+
 struct ObstaclesSummary {
-  double min_clearance = 0.0;  // m, least over frames of frames.clearance
+  double min_clearance = 0.0;  // m, 0 if the body touched
   double min_clearance_time = 0.0;
-  std::optional<double> first_contact_time;  // empty: never touched
-  long long contact_events = 0;              // a pair touching after not touching
-  double peak_normal_force = 0.0;            // N
-  double contact_impulse = 0.0;              // N·s
-  std::string outcome;                       // "reached", "blocked" or "moving"
+  ClearancePair min_clearance_pair;
+  std::optional<double> first_contact_time;  // s, the start of the step it pushed in
+  std::optional<ClearancePair> first_contact_pair;
+  long long contact_events = 0;    // a pair (obstacle, part) touching after not touching
+  double peak_normal_force = 0.0;  // N, the largest sum of normal forces over one step
+  double peak_normal_force_time = 0.0;
+  double contact_impulse = 0.0;  // N·s, Σ over steps of the normal impulses
+  bool ends_in_contact = false;  // the last step pushed
+  std::string outcome;           // "reached", "blocked" or "moving"
 };
 
 struct Summary {
@@ -179,7 +191,7 @@ struct Summary {
   std::optional<EffectsSummary> effects;
   // Set for every new run; absent in files written before loads existed.
   std::optional<LoadsSummary> loads;
-  // Only with the scenario's `obstacles`.
+  // Only for runs with obstacles.
   std::optional<ObstaclesSummary> obstacles;
 };
 
@@ -213,15 +225,17 @@ struct Trajectory {
   std::vector<std::vector<Vec3>> grip_forces;
   std::vector<std::vector<Vec3>> grip_moments;
   std::vector<double> internal_force;
+  // With obstacles only (empty otherwise): the least body–obstacle distance
+  // (0 in contact) and its pair, and the contacts in force during the step
+  // that follows the frame (none after the last).
+  std::vector<double> clearance;
+  std::vector<ClearancePair> clearance_pair;
+  std::vector<std::vector<ContactRecord>> contacts;
   // With a reference only: r(t), world; and ΔR_d(t) where a waypoint has a rotation.
   std::vector<Vec3> reference_position;
   std::vector<Eigen::Quaterniond> reference_rotation;
   // With `robot.actuation: "wrench"` only: the torque each robot applied, world (N·m).
   std::vector<std::vector<Vec3>> robot_torques;
-  // With obstacles only: the body's least distance to them (m, 0 in contact),
-  // and the contacts in force during the frame's step.
-  std::vector<double> clearance;
-  std::vector<std::vector<Contact>> contacts;
 
   Summary summary;
 

@@ -72,14 +72,36 @@ ordered_json loads_json(const LoadsSummary& l) {
           {"steady_state", l.steady_state}};
 }
 
-ordered_json obstacles_summary_json(const ObstaclesSummary& o) {
+// "payload" or the robot's index, as frames and summary write a body part.
+ordered_json part_name(int part) { return part == kPayloadPart ? ordered_json("payload") : ordered_json(part); }
+
+ordered_json pair_json(const ClearancePair& p) { return {{"obstacle", p.obstacle}, {"part", part_name(p.part)}}; }
+
+ordered_json obstacles_json(const ObstaclesSummary& o) {
+  const auto optional = [](const auto& value, auto&& to_json) {
+    return value ? ordered_json(to_json(*value)) : ordered_json(nullptr);
+  };
   return {{"min_clearance", o.min_clearance},
           {"min_clearance_time", o.min_clearance_time},
-          {"first_contact_time", o.first_contact_time ? ordered_json(*o.first_contact_time) : ordered_json(nullptr)},
+          {"min_clearance_pair", pair_json(o.min_clearance_pair)},
+          {"first_contact_time", optional(o.first_contact_time, [](double t) { return t; })},
+          {"first_contact_pair", optional(o.first_contact_pair, pair_json)},
           {"contact_events", o.contact_events},
           {"peak_normal_force", o.peak_normal_force},
+          {"peak_normal_force_time", o.peak_normal_force_time},
           {"contact_impulse", o.contact_impulse},
+          {"ends_in_contact", o.ends_in_contact},
           {"outcome", o.outcome}};
+}
+
+ordered_json reference_json(const Reference& r) {
+  ordered_json waypoints = ordered_json::array();
+  for (const auto& w : r.waypoints) {
+    ordered_json waypoint = {{"time", w.time}, {"position", vec(w.position)}};
+    if (w.rotation) waypoint["rotation"] = vec(*w.rotation);
+    waypoints.push_back(waypoint);
+  }
+  return {{"interpolation", r.interpolation}, {"waypoints", waypoints}};
 }
 
 ordered_json summary_json(const Trajectory& tr) {
@@ -105,7 +127,7 @@ ordered_json summary_json(const Trajectory& tr) {
                       {"warnings", s.warnings}};
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
-  if (s.obstacles) out["obstacles"] = obstacles_summary_json(*s.obstacles);
+  if (s.obstacles) out["obstacles"] = obstacles_json(*s.obstacles);
   return out;
 }
 
@@ -127,39 +149,37 @@ const char* kind_name(PayloadPart::Kind kind) {
   return "";
 }
 
-// The shape keys of `p` and its pose, into `out`: a payload part's in P, an obstacle's in the world.
-void put_shape(const PayloadPart& p, ordered_json& out) {
+// A shape posed in its frame (P for a payload part, the world for an obstacle).
+ordered_json part_json(const PayloadPart& p) {
+  ordered_json part = {{"type", kind_name(p.kind)}};
   switch (p.kind) {
     case PayloadPart::Kind::kBox:
-      out["size"] = vec(p.size);
+      part["size"] = vec(p.size);
       break;
     case PayloadPart::Kind::kSphere:
-      out["radius"] = p.radius;
+      part["radius"] = p.radius;
       break;
     case PayloadPart::Kind::kCylinder:
-      out["radius"] = p.radius;
-      out["length"] = p.length;
-      out["axis"] = std::string(1, char('x' + p.axis));
+      part["radius"] = p.radius;
+      part["length"] = p.length;
+      part["axis"] = std::string(1, char('x' + p.axis));
       break;
     case PayloadPart::Kind::kMesh: {
       ordered_json vertices = ordered_json::array();
       for (const auto& v : p.vertices) vertices.push_back(vec(v));
-      out["vertices"] = vertices;
-      out["triangles"] = p.triangles;
+      part["vertices"] = vertices;
+      part["triangles"] = p.triangles;
       break;
     }
   }
-  out["position"] = vec(p.position);
-  out["orientation"] = quat(p.orientation);
+  part["position"] = vec(p.position);
+  part["orientation"] = quat(p.orientation);
+  return part;
 }
 
 ordered_json geometry_json(const TeamGeometry& g) {
   ordered_json parts = ordered_json::array();
-  for (const auto& p : g.payload_parts) {
-    ordered_json part = {{"type", kind_name(p.kind)}};
-    put_shape(p, part);
-    parts.push_back(part);
-  }
+  for (const auto& p : g.payload_parts) parts.push_back(part_json(p));
   ordered_json robots = ordered_json::array();
   for (std::size_t i = 0; i < g.robot_positions.size(); ++i) {
     ordered_json robot = {{"position", vec(g.robot_positions[i])},
@@ -175,23 +195,13 @@ ordered_json geometry_json(const TeamGeometry& g) {
   if (!g.obstacles.empty()) {
     ordered_json obstacles = ordered_json::array();
     for (const auto& o : g.obstacles) {
-      ordered_json obstacle = {{"name", o.name}, {"kind", kind_name(o.shape.kind)}};
-      put_shape(o.shape, obstacle);
-      obstacles.push_back(obstacle);
+      ordered_json entry = {{"name", o.name}};
+      entry.update(part_json(o.shape));
+      obstacles.push_back(entry);
     }
     out["obstacles"] = obstacles;
   }
   return out;
-}
-
-ordered_json reference_json(const Reference& r) {
-  ordered_json waypoints = ordered_json::array();
-  for (const auto& w : r.waypoints) {
-    ordered_json waypoint = {{"time", w.time}, {"position", vec(w.position)}};
-    if (w.rotation) waypoint["rotation"] = vec(*w.rotation);
-    waypoints.push_back(waypoint);
-  }
-  return {{"interpolation", r.interpolation}, {"waypoints", waypoints}};
 }
 
 // Frames are most of a run's output. They are written straight into one
@@ -252,11 +262,8 @@ class FrameWriter {
     text_ += ']';
   }
   void vector(const Vec3& v) { numbers(v.data(), 3, kPositionDigits); }
-  // A column of `count` entries; columns are separated by ",\n" and the
-  // frames object's end adds the last newline.
   template <class Element>
-  void column(const char* key, std::size_t count, Element&& element) {
-    if (columns_++) text_ += ",\n";
+  void column(const char* key, std::size_t count, Element&& element, bool last = false) {
     text_ += "    \"";
     text_ += key;
     text_ += "\": [";
@@ -265,7 +272,7 @@ class FrameWriter {
       element(k);
       if (sink_ && text_.size() >= kPieceBytes) flush();
     }
-    text_ += ']';
+    text_ += last ? "]\n" : "],\n";
   }
   std::string& text() { return text_; }
 
@@ -273,7 +280,6 @@ class FrameWriter {
   static constexpr std::size_t kPieceBytes = 1 << 18;
   const TextSink* sink_;
   std::string text_;
-  int columns_ = 0;
 };
 
 // The frames object, into `w`.
@@ -313,46 +319,61 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
     flags("robot_states", tr.robot_states);
     flags("robot_clipped", tr.robot_clipped);
   }
-  w.column("lyapunov", count, [&](std::size_t k) {
-    if (std::isfinite(tr.lyapunov[k]))
-      w.number(tr.lyapunov[k], kEnergyDigits);
-    else
-      w.text() += "null";
-  });
-  if (!tr.grip_forces.empty()) {
-    robots("grip_forces", tr.grip_forces);
-    robots("grip_moments", tr.grip_moments);
-    w.column("internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); });
-  }
-  // The columns of moving targets, wrench robots and obstacles come last,
-  // and only where they are, so that other files keep their bytes.
+  // A moving target's and wrench robots' columns, only where they are, so
+  // that other files keep their bytes.
   if (!tr.reference_position.empty())
     w.column("reference_position", count, [&](std::size_t k) { w.vector(tr.reference_position[k]); });
   if (!tr.reference_rotation.empty())
     w.column("reference_rotation", count,
              [&](std::size_t k) { w.numbers(tr.reference_rotation[k].coeffs().data(), 4, kQuaternionDigits); });
   if (!tr.robot_torques.empty()) robots("robot_torques", tr.robot_torques);
-  if (!tr.clearance.empty()) {
-    w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
-    w.column("contacts", count, [&](std::size_t k) {
-      w.text() += '[';
-      for (std::size_t j = 0; j < tr.contacts[k].size(); ++j) {
-        const Contact& c = tr.contacts[k][j];
-        if (j) w.text() += ',';
-        w.text() += "{\"obstacle\":" + std::to_string(c.obstacle) + ",\"part\":";
-        w.text() += c.robot ? std::to_string(*c.robot) : std::string("\"payload\"");
-        w.text() += ",\"point\":";
-        w.vector(c.point);
-        w.text() += ",\"normal\":";
-        w.vector(c.normal);
-        w.text() += ",\"force\":";
-        w.number(c.force, kPositionDigits);
-        w.text() += '}';
-      }
-      w.text() += ']';
-    });
+  const bool loads = !tr.grip_forces.empty();
+  const bool obstacles = !tr.clearance.empty();
+  w.column(
+      "lyapunov", count,
+      [&](std::size_t k) {
+        if (std::isfinite(tr.lyapunov[k]))
+          w.number(tr.lyapunov[k], kEnergyDigits);
+        else
+          w.text() += "null";
+      },
+      !loads && !obstacles);
+  if (loads) {
+    robots("grip_forces", tr.grip_forces);
+    robots("grip_moments", tr.grip_moments);
+    w.column(
+        "internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); }, !obstacles);
   }
-  w.text() += "\n  }";
+  if (obstacles) {
+    const auto part = [&](int p) { w.text() += p == kPayloadPart ? std::string("\"payload\"") : std::to_string(p); };
+    w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
+    w.column("clearance_pair", count, [&](std::size_t k) {
+      w.text() += "{\"obstacle\":" + std::to_string(tr.clearance_pair[k].obstacle) + ",\"part\":";
+      part(tr.clearance_pair[k].part);
+      w.text() += '}';
+    });
+    w.column(
+        "contacts", count,
+        [&](std::size_t k) {
+          w.text() += '[';
+          for (std::size_t c = 0; c < tr.contacts[k].size(); ++c) {
+            const ContactRecord& r = tr.contacts[k][c];
+            if (c) w.text() += ',';
+            w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
+            part(r.part);
+            w.text() += ",\"point\":";
+            w.vector(r.point);
+            w.text() += ",\"normal\":";
+            w.vector(r.normal);
+            w.text() += ",\"force\":";
+            w.number(r.force, kPositionDigits);
+            w.text() += '}';
+          }
+          w.text() += ']';
+        },
+        true);
+  }
+  w.text() += "  }";
 }
 
 // What a reader of the file gets back for `x` written with `digits`: the
@@ -366,11 +387,6 @@ double as_written(double x, int digits) {
 
 Vec3 as_written(const Vec3& v) {
   return {as_written(v.x(), kPositionDigits), as_written(v.y(), kPositionDigits), as_written(v.z(), kPositionDigits)};
-}
-
-Eigen::Quaterniond as_written(Eigen::Quaterniond q) {
-  for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
-  return q.normalized();  // as the reader does
 }
 
 // Pretty-prints objects one key per line but keeps arrays of numbers (and
@@ -401,11 +417,8 @@ std::string pretty(const ordered_json& value, int depth) {
 
 nlohmann::ordered_json trajectory_header_json(const Trajectory& tr, const Scenario& scenario,
                                               const MassProperties& mass) {
-  ordered_json header = {
-      {"format", kTrajectoryFormat},
-      {"name", tr.name},
-      {"title", tr.title},
-  };
+  ordered_json header = {{"format", kTrajectoryFormat}, {"name", tr.name}, {"title", tr.title}};
+  // Only a moving target has one, so that other files keep their bytes.
   if (tr.reference) header["reference"] = reference_json(*tr.reference);
   header["summary"] = summary_json(tr);
   header["scenario"] = scenario_to_json(scenario);
@@ -449,22 +462,23 @@ std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario,
 
 Trajectory trajectory_as_written(Trajectory out) {
   for (double& t : out.t) t = as_written(t, kTimeDigits);
-  for (auto* column : {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity})
-    for (Vec3& v : *column) v = as_written(v);
-  for (Eigen::Quaterniond& q : out.payload_orientation) q = as_written(q);
   for (auto* column :
-       {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces, &out.grip_forces, &out.grip_moments})
+       {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity, &out.reference_position})
+    for (Vec3& v : *column) v = as_written(v);
+  for (auto* column : {&out.payload_orientation, &out.reference_rotation})
+    for (Eigen::Quaterniond& q : *column) {
+      for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
+      q.normalize();  // as the reader does
+    }
+  for (auto* column : {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces, &out.grip_forces,
+                       &out.grip_moments, &out.robot_torques})
     for (auto& robots : *column)
       for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
   for (double& v : out.internal_force) v = as_written(v, kPositionDigits);
-  for (Vec3& v : out.reference_position) v = as_written(v);
-  for (Eigen::Quaterniond& q : out.reference_rotation) q = as_written(q);
-  for (auto& robots : out.robot_torques)
-    for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.clearance) v = as_written(v, kPositionDigits);
   for (auto& contacts : out.contacts)
-    for (Contact& c : contacts) {
+    for (ContactRecord& c : contacts) {
       c.point = as_written(c.point);
       c.normal = as_written(c.normal);
       c.force = as_written(c.force, kPositionDigits);

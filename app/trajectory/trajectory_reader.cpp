@@ -101,8 +101,22 @@ Eigen::Quaterniond unit_quaternion(const Cell& cell) {
   return q.normalized();
 }
 
-// What a column reader needs: the frames object, the frame count, the robot
-// count, the obstacle count.
+// A body part as frames and summary write it: "payload" or a robot index.
+int part_index(const JsonNode& node, std::size_t robot_count) {
+  if (node.value().is_string()) {
+    if (node.string() != "payload") node.fail("must be \"payload\" or a robot index");
+    return kPayloadPart;
+  }
+  return static_cast<int>(whole_number(node, 0, static_cast<double>(robot_count) - 1));
+}
+
+ClearancePair read_pair(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
+  node.expect_object({"obstacle", "part"});
+  return {static_cast<int>(whole_number(node.at("obstacle"), 0, static_cast<double>(obstacle_count) - 1)),
+          part_index(node.at("part"), robot_count)};
+}
+
+// What a column reader needs: the frames object, the frame count, the robot count.
 struct FramesContext {
   const JsonNode& frames;
   std::size_t count;
@@ -139,39 +153,37 @@ ColumnReader per_robot(std::vector<std::vector<Element>> Trajectory::*member, El
   };
 }
 
-// frames.contacts: per frame a list, mostly empty, of contact objects. They
-// are few, so each is read through JsonNode, which names its key path itself.
+// The obstacle columns: their cells are objects, read through JsonNode
+// (a run has few contacts; the key path comes for free).
+void read_clearance_pair(const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
+  for (std::size_t k = 0; k < frames.count; ++k)
+    tr.clearance_pair.push_back(read_pair(column.element(k), frames.robots, frames.obstacles));
+}
+
 void read_contacts(const JsonNode& column, const FramesContext& frames, Trajectory& tr) {
-  const double last_obstacle = static_cast<double>(frames.obstacles) - 1.0;
-  const double last_robot = static_cast<double>(frames.robots) - 1.0;
-  tr.contacts.reserve(frames.count);
   for (std::size_t k = 0; k < frames.count; ++k) {
     const JsonNode list = column.element(k);
-    std::vector<Contact>& contacts = tr.contacts.emplace_back();
-    for (std::size_t j = 0; j < list.array_size(); ++j) {
-      const JsonNode entry = list.element(j);
+    std::vector<ContactRecord>& contacts = tr.contacts.emplace_back();
+    for (std::size_t c = 0; c < list.array_size(); ++c) {
+      const JsonNode entry = list.element(c);
       entry.expect_object({"obstacle", "part", "point", "normal", "force"});
-      Contact c;
-      c.obstacle = static_cast<std::size_t>(whole_number(entry.at("obstacle"), 0, last_obstacle));
-      const JsonNode part = entry.at("part");
-      if (!part.value().is_string())
-        c.robot = static_cast<std::size_t>(whole_number(part, 0, last_robot));
-      else if (part.string() != "payload")
-        part.fail("must be \"payload\" or a robot index");
-      c.point = entry.at("point").vec3();
-      c.normal = entry.at("normal").vec3();
-      c.force = entry.at("force").non_negative();
-      contacts.push_back(c);
+      ContactRecord r;
+      r.obstacle = static_cast<int>(whole_number(entry.at("obstacle"), 0, static_cast<double>(frames.obstacles) - 1));
+      r.part = part_index(entry.at("part"), frames.robots);
+      r.point = entry.at("point").vec3();
+      r.normal = entry.at("normal").vec3();
+      r.force = entry.at("force").non_negative();
+      contacts.push_back(r);
     }
   }
 }
 
 // Which files have a column: all, or only those whose summary has
-// `effects` (robot effects in force) or `loads` (every run since loads), or
-// `obstacles`; those with a top-level `reference`, or one of whose waypoints
-// has a rotation; or those that happen to (robot torques: the scenario's
-// actuation decides, which the reader does not interpret).
-enum class Written { kAlways, kWithEffects, kWithLoads, kWithReference, kWithRotation, kWithObstacles, kIfPresent };
+// `effects` (robot effects in force), `loads` (every run since loads) or
+// `obstacles` (runs with obstacles); those with a top-level `reference`, or
+// one of whose waypoints has a rotation; or those that happen to (robot
+// torques: the scenario's actuation decides, which the reader does not interpret).
+enum class Written { kAlways, kWithEffects, kWithLoads, kWithObstacles, kWithReference, kWithRotation, kIfPresent };
 
 struct FrameColumn {
   const char* key;
@@ -192,14 +204,15 @@ const std::vector<FrameColumn>& frame_columns() {
       {"robot_commanded_forces", per_robot(&Trajectory::robot_commanded_forces, vec3), Written::kWithEffects},
       {"robot_states", per_robot(&Trajectory::robot_states, small_whole<2>), Written::kWithEffects},
       {"robot_clipped", per_robot(&Trajectory::robot_clipped, small_whole<1>), Written::kWithEffects},
+      {"reference_position", per_frame(&Trajectory::reference_position, vec3), Written::kWithReference},
+      {"reference_rotation", per_frame(&Trajectory::reference_rotation, unit_quaternion), Written::kWithRotation},
+      {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
       {"lyapunov", per_frame(&Trajectory::lyapunov, number_or_null)},
       {"grip_forces", per_robot(&Trajectory::grip_forces, vec3), Written::kWithLoads},
       {"grip_moments", per_robot(&Trajectory::grip_moments, vec3), Written::kWithLoads},
       {"internal_force", per_frame(&Trajectory::internal_force, non_negative_number), Written::kWithLoads},
-      {"reference_position", per_frame(&Trajectory::reference_position, vec3), Written::kWithReference},
-      {"reference_rotation", per_frame(&Trajectory::reference_rotation, unit_quaternion), Written::kWithRotation},
-      {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
       {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
+      {"clearance_pair", read_clearance_pair, Written::kWithObstacles},
       {"contacts", read_contacts, Written::kWithObstacles},
   };
   return columns;
@@ -347,15 +360,24 @@ LoadsSummary read_loads(const JsonNode& node, std::size_t robot_count) {
   return l;
 }
 
-ObstaclesSummary read_obstacles(const JsonNode& node) {
+ObstaclesSummary read_obstacles(const JsonNode& node, std::size_t robot_count, std::size_t obstacle_count) {
   ObstaclesSummary o;
   o.min_clearance = node.at("min_clearance").non_negative();
   o.min_clearance_time = node.at("min_clearance_time").non_negative();
+  o.min_clearance_pair = read_pair(node.at("min_clearance_pair"), robot_count, obstacle_count);
   const JsonNode first = node.at("first_contact_time");
-  if (!first.value().is_null()) o.first_contact_time = first.non_negative();
+  const JsonNode first_pair = node.at("first_contact_pair");
+  if (first.value().is_null() != first_pair.value().is_null())
+    first_pair.fail("must be null exactly when first_contact_time is");
+  if (!first.value().is_null()) {
+    o.first_contact_time = first.non_negative();
+    o.first_contact_pair = read_pair(first_pair, robot_count, obstacle_count);
+  }
   o.contact_events = static_cast<long long>(whole_number(node.at("contact_events"), 0, 9e15));
   o.peak_normal_force = node.at("peak_normal_force").non_negative();
+  o.peak_normal_force_time = node.at("peak_normal_force_time").non_negative();
   o.contact_impulse = node.at("contact_impulse").non_negative();
+  o.ends_in_contact = node.at("ends_in_contact").boolean();
   const JsonNode outcome = node.at("outcome");
   o.outcome = outcome.string();
   if (o.outcome != "reached" && o.outcome != "blocked" && o.outcome != "moving")
@@ -399,11 +421,9 @@ std::vector<Vec3> vec3_list(const JsonNode& node) {
   return out;
 }
 
-// A payload part (its kind under "type") or an obstacle (under "kind"):
-// the kind's shape keys and the pose.
-PayloadPart read_shape(const JsonNode& node, const char* kind_key) {
+PayloadPart read_part(const JsonNode& node) {
   PayloadPart p;
-  const JsonNode type = node.at(kind_key);
+  const JsonNode type = node.at("type");
   const std::string kind = type.string();
   if (kind == "box") {
     p.kind = PayloadPart::Kind::kBox;
@@ -457,13 +477,14 @@ TeamGeometry read_geometry(const JsonNode& geometry) {
     g.robot_orientations.push_back(orientation ? geometry_quaternion(*orientation) : Eigen::Quaterniond::Identity());
   }
   const JsonNode parts = geometry.at("payload_parts");
-  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_shape(parts.element(i), "type"));
+  for (std::size_t i = 0; i < parts.array_size(); ++i) g.payload_parts.push_back(read_part(parts.element(i)));
   if (const auto limit = geometry.find("thrust_limit")) g.thrust_limit = limit->positive_vec3();
   if (const auto obstacles = geometry.find("obstacles")) {
-    if (obstacles->array_size() == 0) obstacles->fail("must list at least one obstacle (or be left out)");
-    for (std::size_t i = 0; i < obstacles->array_size(); ++i) {
-      const JsonNode obstacle = obstacles->element(i);
-      g.obstacles.push_back({obstacle.at("name").string(), read_shape(obstacle, "kind")});
+    for (std::size_t k = 0; k < obstacles->array_size(); ++k) {
+      const JsonNode o = obstacles->element(k);
+      const JsonNode name = o.at("name");
+      g.obstacles.push_back({name.string(), read_part(o)});
+      if (!is_valid_run_name(g.obstacles.back().name)) name.fail(kRunNameRule);
     }
   }
   return g;
@@ -478,9 +499,9 @@ void read_frames(const JsonNode& frames, Trajectory& tr) {
   for (const auto& column : frame_columns()) {
     if ((column.written == Written::kWithEffects && !tr.summary.effects) ||
         (column.written == Written::kWithLoads && !tr.summary.loads) ||
+        (column.written == Written::kWithObstacles && !tr.summary.obstacles) ||
         (column.written == Written::kWithReference && !tr.reference) ||
         (column.written == Written::kWithRotation && !rotation) ||
-        (column.written == Written::kWithObstacles && !tr.summary.obstacles) ||
         (column.written == Written::kIfPresent && !frames.find(column.key)))
       continue;
     const JsonNode node = frames.at(column.key);
@@ -502,12 +523,10 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
   for (const auto& key : summary_keys()) key.read(summary.at(key.key), tr.summary);
   if (const auto effects = summary.find("effects")) tr.summary.effects = read_effects(*effects, tr.robot_count());
   if (const auto loads = summary.find("loads")) tr.summary.loads = read_loads(*loads, tr.robot_count());
-  const auto obstacles = summary.find("obstacles");
-  if (obstacles.has_value() != !tr.geometry.obstacles.empty())
-    (obstacles ? *obstacles : summary)
-        .fail(obstacles ? "must be left out exactly when geometry.obstacles is"
-                        : "must have \"obstacles\" exactly when geometry has obstacles");
-  if (obstacles) tr.summary.obstacles = read_obstacles(*obstacles);
+  if (const auto obstacles = summary.find("obstacles")) {
+    if (tr.geometry.obstacles.empty()) obstacles->fail("needs geometry.obstacles");
+    tr.summary.obstacles = read_obstacles(*obstacles, tr.robot_count(), tr.geometry.obstacles.size());
+  }
 }
 
 }  // namespace
@@ -533,7 +552,8 @@ TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
   } else {
     tr.target = root.at("scenario").at("target").vec3();
   }
-  // The safety stage's clearance, for the clearance plot; the scenario reader checked it when the run was made.
+  // The safety stage's clearance, for the clearance plot; the scenario reader
+  // checked it when the run was made.
   if (const auto safety = root.at("scenario").find("safety"))
     if (const auto clearance = safety->find("clearance")) tr.safety_clearance = clearance->positive();
   tr.geometry = read_geometry(root.at("geometry"));

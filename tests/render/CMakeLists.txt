@@ -18,6 +18,7 @@ add_executable(render_tests
   look_test.cpp
   effects_render_test.cpp
   loads_render_test.cpp
+  obstacles_render_test.cpp
 )
 target_link_libraries(render_tests PRIVATE cotransport_render opencv_imgcodecs OpenGL::OpenGL GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE

@@ -13,9 +13,11 @@ const ROBOT_SIZE = 0.32;
 // effects (robot effects as docs/trajectory-format.md writes them: a thrust
 // limit the forces are clipped to, robot 1 turned in the payload, and robot 0
 // off from the middle frame; see addEffects), loads (gripper loads laid out
-// as docs/trajectory-format.md writes them, with made-up values; see addLoads).
+// as docs/trajectory-format.md writes them, with made-up values; see addLoads),
+// obstacles (a sphere beside the path, its clearance and a contact; see
+// addObstacles), reference (a moving target from the start to the target; see addReference).
 export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots = 4, frames = 301, rate = 30,
-  start = [2.0, 1.5, 1.0], meshPart = true, effects = false, loads = false } = {}) {
+  start = [2.0, 1.5, 1.0], meshPart = true, effects = false, loads = false, obstacles = false, reference = false } = {}) {
   const timestep = 0.002;
   const stepsPerFrame = Math.round(1 / (rate * timestep));
   const robotPoints = robotLayout(robots);
@@ -92,7 +94,64 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
   };
   if (effects) addEffects(doc);
   if (loads) addLoads(doc);
+  if (obstacles) addObstacles(doc);
+  if (reference) addReference(doc);
   return doc;
+}
+
+// The obstacle of a run with obstacles: a sphere off the path, its safety clearance (m),
+// and the frames [from, to) in which the payload touches it.
+export const FIXTURE_OBSTACLE = { name: 'rock', type: 'sphere', radius: 0.3, position: [1.2, -1.0, 0.2], orientation: [0, 0, 0, 1] };
+export const FIXTURE_SAFETY_CLEARANCE = 0.25;
+export const fixtureContactFrames = (count) => [Math.floor(count / 3), Math.floor(count / 3) + 4];
+
+// Adds a sphere obstacle to `doc`: a clearance that is the distance of O to
+// its surface less 0.5 m (made up, at least 0), a contact at the sphere's
+// point nearest O in the frames fixtureContactFrames gives (and the clearance
+// 0 there), a safety stage, and the summary of them.
+function addObstacles(doc) {
+  const { frames } = doc;
+  const o = FIXTURE_OBSTACLE;
+  doc.geometry.obstacles = [o];
+  doc.scenario.obstacles = [{ name: o.name, shape: { type: 'sphere', radius: o.radius }, position: o.position, orientation: [0, 0, 0] }];
+  doc.scenario.safety = { type: 'barrier', clearance: FIXTURE_SAFETY_CLEARANCE, rate: 1 };
+  const [from, to] = fixtureContactFrames(frames.count);
+  frames.clearance = [];
+  frames.clearance_pair = [];
+  frames.contacts = [];
+  for (let k = 0; k < frames.count; k++) {
+    const away = frames.payload_position[k].map((v, j) => v - o.position[j]);
+    const distance = Math.hypot(...away);
+    const touching = k >= from && k < to;
+    frames.clearance.push(touching ? 0 : round(Math.max(distance - o.radius - 0.5, 0), 6));
+    frames.clearance_pair.push({ obstacle: 0, part: 'payload' });
+    const normal = away.map((v) => v / distance);
+    frames.contacts.push(touching ? [{ obstacle: 0, part: 'payload', point: o.position.map((v, j) => round(v + o.radius * normal[j], 6)),
+      normal: normal.map((v) => round(v, 6)), force: 2.5 }] : []);
+  }
+  const least = frames.clearance.reduce((best, v, k) => (v < frames.clearance[best] ? k : best), 0);
+  const pair = { obstacle: 0, part: 'payload' };
+  doc.summary.obstacles = { min_clearance: frames.clearance[least], min_clearance_time: frames.t[least], min_clearance_pair: pair,
+    first_contact_time: frames.t[from], first_contact_pair: pair, contact_events: 1, peak_normal_force: 2.5,
+    peak_normal_force_time: frames.t[from], contact_impulse: 0.4, ends_in_contact: false, outcome: 'blocked' };
+}
+
+// Makes `doc`'s target a moving one: three waypoints, linear, from O's start
+// at t = 0 up through a point 0.6 m above the middle of the way (off the
+// payload's straight path, so that the reference path shows beside it) to
+// the target at the end; and r(t) per frame.
+function addReference(doc) {
+  const { frames } = doc;
+  const start = frames.payload_position[0], end = doc.scenario.target, duration = frames.t[frames.count - 1];
+  const middle = start.map((v, j) => (v + end[j]) / 2 + (j === 2 ? 0.6 : 0));
+  const waypoints = [{ time: 0, position: start }, { time: duration / 2, position: middle }, { time: duration, position: end }];
+  doc.reference = { interpolation: 'linear', waypoints };
+  doc.scenario.target = { waypoints, interpolation: 'linear' };
+  frames.reference_position = frames.t.map((t) => {
+    const [a, b] = t < duration / 2 ? [waypoints[0], waypoints[1]] : [waypoints[1], waypoints[2]];
+    const s = (t - a.time) / (b.time - a.time);
+    return a.position.map((v, j) => round(v + (b.position[j] - v) * s, 6));
+  });
 }
 
 // Adds gripper loads to `doc`, synthetic: each robot's grip force is its

@@ -395,5 +395,45 @@ TEST(PackedTrajectoryTest, LoadColumnsFollowTheRobotPositionsAndOldRunsKeepTheir
   EXPECT_EQ(old_packed.frames.substr(0, grip_at), packed.frames.substr(0, grip_at));
 }
 
+// With a moving target r(t) and with obstacles the clearance follow the load
+// columns; the contacts, of any number per frame, go in the header with
+// their frame; a run without them packs as before.
+TEST(PackedTrajectoryTest, ReferenceAndClearanceFollowTheLoadsAndContactsGoInTheHeader) {
+  auto [run, plain] = packed_run(test::box_scenario(), "packed-obstacles-test");
+  const std::size_t robots = run.robot_count();
+  const std::size_t frames = run.frame_count();
+  ASSERT_LE(frames, kPackedBlockFrames);
+  EXPECT_FALSE(plain.header["frames"].contains("reference"));
+  EXPECT_FALSE(plain.header["frames"].contains("contacts"));
+  TrajectoryDocument doc{run, plain.header["trajectory"]};
+  Trajectory& tr = doc.trajectory;
+  PayloadPart sphere;
+  sphere.kind = PayloadPart::Kind::kSphere;
+  sphere.radius = 0.5;
+  tr.geometry.obstacles = {{"rock", sphere}};
+  tr.summary.obstacles = ObstaclesSummary{};
+  for (std::size_t k = 0; k < frames; ++k) {
+    tr.reference_position.emplace_back(0.1 * static_cast<double>(k), 1.0, 2.0);
+    tr.clearance.push_back(0.01 * static_cast<double>(k));
+    tr.clearance_pair.push_back({0, kPayloadPart});
+    tr.contacts.emplace_back();
+  }
+  tr.contacts[3] = {{0, kPayloadPart, Vec3(1, 2, 3), Vec3::UnitX(), 1.0}, {0, 2, Vec3(4, 5, 6), Vec3::UnitY(), 2.0}};
+  const PackedTrajectory packed = pack_trajectory(doc);
+  EXPECT_EQ(packed.header["frames"]["reference"], true);
+  EXPECT_EQ(packed.header["frames"]["contacts"],
+            json::parse(R"([{"frame": 3, "obstacle": 0, "part": "payload", "point": [1, 2, 3]},
+                            {"frame": 3, "obstacle": 0, "part": 2, "point": [4, 5, 6]}])"));
+  const std::size_t reference_at = frames * (plain_frame_bytes(robots) + load_frame_bytes(run));
+  const std::size_t clearance_at = reference_at + frames * 12;
+  ASSERT_EQ(packed.frames.size(), clearance_at + frames * 4);
+  for (std::size_t k = 0; k < frames; ++k) {
+    ASSERT_EQ(float_at(packed, clearance_at + 4 * k), static_cast<float>(tr.clearance[k])) << k;
+    for (std::size_t j = 0; j < 3; ++j)
+      ASSERT_EQ(float_at(packed, reference_at + 4 * (3 * k + j)), static_cast<float>(tr.reference_position[k][j])) << k;
+  }
+  EXPECT_EQ(packed.frames.substr(0, reference_at), plain.frames);
+}
+
 }  // namespace
 }  // namespace cot

@@ -28,6 +28,8 @@ function packedOf(doc, blockFrames = 4) {
   const robots = doc.geometry.robots.length;
   const effects = frames.robot_states !== undefined;
   const loads = frames.internal_force !== undefined;
+  const reference = frames.reference_position !== undefined;
+  const obstacles = frames.clearance !== undefined;
   const parts = [];
   for (let begin = 0; begin < frames.count; begin += blockFrames) {
     const end = Math.min(begin + blockFrames, frames.count);
@@ -40,6 +42,8 @@ function packedOf(doc, blockFrames = 4) {
       parts.push(Buffer.from(Float32Array.from(rows(frames.grip_forces)).buffer));
       parts.push(Buffer.from(Float32Array.from(frames.internal_force.slice(begin, end)).buffer));
     }
+    if (reference) parts.push(Buffer.from(Float32Array.from(rows(frames.reference_position)).buffer));
+    if (obstacles) parts.push(Buffer.from(Float32Array.from(frames.clearance.slice(begin, end)).buffer));
     if (effects) {
       parts.push(Buffer.from(Float32Array.from(rows(frames.robot_forces)).buffer));
       for (const column of [frames.robot_states, frames.robot_clipped]) parts.push(Buffer.from(Uint8Array.from(rows(column))));
@@ -55,10 +59,13 @@ function packedOf(doc, blockFrames = 4) {
       payload_position_range: { min: [0, 1, 2].map((j) => Math.min(...xyz(j))), max: [0, 1, 2].map((j) => Math.max(...xyz(j))) },
       ...(effects ? { robot_effects: true } : {}),
       ...(loads ? { loads: true } : {}),
+      ...(reference ? { reference: true } : {}),
+      ...(obstacles ? { contacts: frames.contacts.flatMap((list, k) => list.map(({ obstacle, part, point }) => ({ frame: k, obstacle, part, point }))) } : {}),
     },
     video_schedule: null,
   };
-  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots) + (loads ? 12 * robots + 4 : 0) + (effects ? 12 * robots + 2 * robots : 0)));
+  assert.equal(bytes.length, frames.count * (8 + 4 * (3 + 4 + 3 * robots) + (loads ? 12 * robots + 4 : 0) + (reference ? 12 : 0) +
+    (obstacles ? 4 : 0) + (effects ? 12 * robots + 2 * robots : 0)));
   return { header, bytes };
 }
 
@@ -178,6 +185,48 @@ test('a run with gripper loads packs its grip forces and internal force, with ef
   const broken = structuredClone(doc);
   broken.frames.internal_force.pop();
   assert.throws(() => runFromDocument(broken, 'x.json'), /x\.json: frames\.internal_force has 29 entries, expected frames\.count = 30/);
+});
+
+test('a run with obstacles and a moving target: its clearance, contacts and r(t), packed or not; |e_o| to r(t)', () => {
+  // 30 frames in blocks of 4, with loads and effects too: the new columns sit between the loads' and the one-byte ones.
+  const doc = makeTrajectory({ robots: 3, frames: 30, effects: true, loads: true, obstacles: true, reference: true });
+  const full = runFromDocument(structuredClone(doc), 'x.json');
+  assert.deepEqual(full.target, doc.reference.waypoints.at(-1).position, 'the target is the last waypoint');
+  assert.deepEqual([...full.obstacles.clearance], doc.frames.clearance.map(Math.fround));
+  assert.equal(full.obstacles.safetyClearance, 0.25);
+  // The contacts, frame by frame: frames 10 to 13 (fixture) hold one each.
+  assert.deepEqual([...full.obstacles.contactStart.subarray(9, 16)], [0, 0, 1, 2, 3, 4, 4]);
+  assert.deepEqual(full.obstacles.contacts[2], { frame: 12, obstacle: 0, part: 'payload', point: doc.frames.contacts[12][0].point });
+  // |e_o| to r(t), not to the target.
+  doc.frames.payload_position.forEach((p, k) => {
+    const expected = Math.hypot(...p.map((v, j) => v - doc.frames.reference_position[k][j]));
+    assert.ok(Math.abs(full.errorNorm[k] - expected) < 1e-6, `|e_o| at frame ${k}`);
+  });
+  const { header, bytes } = packedOf(doc);
+  const reader = new PackedRunReader(header, 'x.packed.json');
+  for (let at = 0; at < bytes.length; at += 13) reader.push(bytes.subarray(at, at + 13));
+  const packed = reader.finish();
+  for (const column of ['clearance', 'contactStart']) assert.deepEqual([...packed.obstacles[column]], [...full.obstacles[column]], column);
+  assert.deepEqual(packed.obstacles.contacts, full.obstacles.contacts);
+  assert.deepEqual([...packed.referencePosition], [...full.referencePosition]);
+  assert.deepEqual([...packed.errorNorm], [...full.errorNorm]);
+  assert.deepEqual([...packed.effects.clipped], [...full.effects.clipped]);
+
+  // Bad input names the field.
+  const broken = (change) => { const copy = structuredClone(doc); change(copy); return () => runFromDocument(copy, 'x.json'); };
+  assert.throws(broken((d) => { d.frames.contacts[11][0].obstacle = 1; }), /x\.json: frames\.contacts\[11\]\[0\]\.obstacle is 1, expected an index into geometry\.obstacles \(0 to 0\)/);
+  assert.throws(broken((d) => { d.frames.contacts[11][0].part = 3; }), /frames\.contacts\[11\]\[0\]\.part is 3, expected "payload" or a robot index \(0 to 2\)/);
+  assert.throws(broken((d) => { d.frames.clearance.pop(); }), /frames\.clearance has 29 entries, expected frames\.count = 30/);
+  assert.throws(broken((d) => { d.geometry.obstacles[0].type = 'cone'; }), /geometry\.obstacles\[0\]\.type is "cone", expected "box"/);
+  assert.throws(broken((d) => { d.frames.reference_position[3] = [1, 2]; }), /frames\.reference_position\[3\] should be a list of 3 numbers/);
+  const edited = (change) => { const copy = structuredClone(header); change(copy); return () => runFromPacked(copy, bytes, 'x.packed.json'); };
+  assert.throws(edited((h) => { delete h.frames.reference; }), /frames\.reference is missing, expected true/);
+  assert.throws(edited((h) => { h.frames.contacts[1].frame = 5; }), /frames\.contacts\[1\]\.frame is 5, expected a frame index, in order/);
+  // Without them: no columns, nulls.
+  const plain = runFromDocument(makeTrajectory({ robots: 3, frames: 30 }), 'plain.json');
+  assert.equal(plain.obstacles, null);
+  assert.equal(plain.reference, null);
+  assert.equal(plain.referencePosition, null);
 });
 
 test('grip arrows: 1, 2 or 5 × 10^k newtons per metre, the peak drawn at most peak_length × the team radius; loads coloured along the scale', () => {

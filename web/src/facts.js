@@ -1,7 +1,9 @@
 // The facts panel: one table row per fact, one column per run. Every value
 // comes from the file and goes in as text; a list of values as a list.
 // Runs with robot effects add theirs (docs/trajectory-format.md, `summary.effects`),
-// runs with gripper loads theirs (`summary.loads`): the peaks and when.
+// runs with gripper loads theirs (`summary.loads`): the peaks and when;
+// runs with a moving target its waypoints, runs with obstacles the least
+// clearance, the contacts and the outcome (`summary.obstacles`).
 
 import { formatNumber, formatMetres } from './plots.js';
 import { faultMarks, thrustLimit } from './effects.js';
@@ -54,6 +56,22 @@ const LOAD_FACTS = [
   ['Steady-state grip forces', (loads) => String(loads.steady_state ?? '—')],
 ];
 
+// Rows for runs with obstacles; '—' in the column of a run without.
+const OBSTACLE_FACTS = [
+  ['Outcome', (o) => String(o.outcome)],
+  ['Least clearance', (o) => `${formatMetres(o.min_clearance)} at ${seconds(o.min_clearance_time)}`],
+  ['Contacts', (o) => (typeof o.first_contact_time !== 'number' ? 'none'
+    : [`first at ${seconds(o.first_contact_time)}`, `${o.contact_events} contact events`, `peak normal force ${newtons(o.peak_normal_force)}`,
+      ...(typeof o.contact_impulse === 'number' ? [`impulse ${formatNumber(o.contact_impulse)} N·s`] : [])])],
+  ['Safety clearance', (o, run) => (run.obstacles.safetyClearance === null ? 'no safety stage' : formatMetres(run.obstacles.safetyClearance))],
+];
+
+// "3 waypoints, linear: (0, 0, 0) at 0 s, …".
+function describeReference(reference) {
+  const points = reference.waypoints.map((w) => `(${w.position.map(formatNumber).join(', ')}) at ${seconds(w.time)}`);
+  return [`${reference.waypoints.length} waypoint${reference.waypoints.length === 1 ? '' : 's'}, ${reference.interpolation}`, ...points];
+}
+
 // Per robot: its peak |F_i| and when, and its final |F_i| against the prediction.
 function robotLoadFacts(loads, i) {
   const robot = loads.robots[i];
@@ -93,6 +111,10 @@ export function fillFacts(table, runs, runColors) {
     const list = Array.isArray(run.summary.warnings) ? run.summary.warnings.map(String) : [];
     return list.length === 0 ? 'none' : list;
   });
+  if (runs.some((run) => run.reference)) addRow('Moving target', (run) => (run.reference ? describeReference(run.reference) : 'fixed'));
+  if (runs.some((run) => run.obstacles)) {
+    for (const [label, valueOf] of OBSTACLE_FACTS) addRow(label, (run) => (run.obstacles ? valueOf(run.obstacles.summary, run) : '—'));
+  }
   if (runs.some((run) => run.loads)) {
     const ofLoads = (valueOf) => (run) => (run.loads ? valueOf(run.loads.summary, run) : '—');
     for (const [label, valueOf] of LOAD_FACTS) addRow(label, ofLoads(valueOf));

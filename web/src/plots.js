@@ -2,7 +2,9 @@
 // against time, and |e_o| with the level the theory predicts; for runs with
 // gripper loads, the internal force ‖F_int‖ and each robot's grip force |F_i|
 // against its predicted steady state; for a run with robot effects, each
-// robot's thrust in its own frame against its limits.
+// robot's thrust in its own frame against its limits; for runs with
+// obstacles, the clearance against the safety stage's. A moving target's
+// |e_o| is to its reference r(t).
 // Each plot has a time cursor that follows playback, and the times the runs'
 // faults acted as dashed lines; a click on a plot seeks there.
 
@@ -40,7 +42,8 @@ export class Plots {
       componentSeries(['φ (roll)', 'θ (pitch)', 'ψ (yaw)']), x, onSeek);
     // No predicted level where the theory predicts none (robot effects).
     const predicted = (run) => run.summary.predicted_error_norm;
-    this.addChart('Position error |e_o| and predicted |e_o*|', 'm',
+    const toReference = runs.some((run) => run.reference) ? ' (to the reference r(t) of a moving target)' : '';
+    this.addChart(`Position error |e_o|${toReference} and predicted |e_o*|`, 'm',
       aligned((run) => [run.errorNorm, ...(predicted(run) === null ? [] : [new Float32Array(run.count).fill(predicted(run))])]),
       runs.flatMap((run, r) => [
         { label: label(run, '|e_o|'), stroke: runColors[r] },
@@ -48,6 +51,19 @@ export class Plots {
           { label: label(run, `predicted ${formatMetres(predicted(run))}`), stroke: runColors[r], dash: [6, 4] }]),
       ]), x, onSeek);
 
+    // The clearance of every run with obstacles on one plot, each run's safety clearance dashed.
+    const withObstacles = runs.map((run, r) => ({ run, r })).filter(({ run }) => run.obstacles);
+    if (withObstacles.length > 0) {
+      const colour = (r) => (compare ? runColors[r] : look.clearance.color);
+      const safety = (run) => run.obstacles.safetyClearance;
+      const chart = this.addChart('Clearance to the obstacles, and the safety clearance', 'm',
+        alignColumns(withObstacles.map(({ run }) => run), x, (run) => [run.obstacles.clearance,
+          ...(safety(run) === null ? [] : [new Float32Array(run.count).fill(safety(run))])]),
+        withObstacles.flatMap(({ run, r }) => [{ label: label(run, 'clearance'), stroke: colour(r) },
+          ...(safety(run) === null ? [] : [{ label: label(run, `safety clearance ${formatMetres(safety(run))}`),
+            stroke: compare ? runColors[r] : look.safety_clearance.color, dash: [6, 4] }])]), x, onSeek, { fromZero: true });
+      chart.kind = 'clearance';
+    }
     // ‖F_int‖ of every run with loads on one plot; per run and robot |F_i|,
     // with its predicted steady state dashed where the run predicts one.
     const withLoads = runs.map((run, r) => ({ run, r })).filter(({ run }) => run.loads);

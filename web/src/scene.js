@@ -12,7 +12,11 @@
 // with gripper loads gets a grip-force arrow at every grip point (F_i from
 // g_i, at the scale loads.js works out, as the video's) and its active robots
 // coloured by their load |F_i| against the run's peak (look.grip.load_colors);
-// setLoadDisplay() turns either off.
+// setLoadDisplay() turns either off. A run with obstacles gets them drawn
+// see-through (look.obstacle) and its contacts flashed where and when they
+// happen (look.contact: a disc while in force, then a ring that widens and
+// fades over look.contact.flash seconds); a run with a moving target gets its
+// reference path whole (look.reference_path) and a ring at r(t) now.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
@@ -177,6 +181,22 @@ export class Scene3D {
     }));
   }
 
+  // Run `i`'s obstacles, reference and contacts as drawn now, for tests:
+  // { obstacles (how many meshes), reference (r(t)'s mark in canvas pixels,
+  // or null), contacts: [{ inForce, age, at (canvas pixels) }] }.
+  obstacleMarks(i) {
+    const view = this.runViews[i];
+    this.root.updateMatrixWorld();
+    const pixel = (object) => this.canvasPixel(object.getWorldPosition(new THREE.Vector3()));
+    return {
+      obstacles: view.obstacleMeshes?.length ?? 0,
+      reference: view.referenceMark ? pixel(view.referenceMark) : null,
+      contacts: (view.contactsNow ?? []).map((mark) => ({
+        inForce: mark.inForce, age: mark.age,
+        at: this.canvasPixel(this.root.localToWorld(new THREE.Vector3().fromArray(mark.point))) })),
+    };
+  }
+
   // Run `i`'s grip arrows and robot colours as drawn now, for tests: per
   // robot { visible, length (m), color, from, tip, robotColor } with `from`
   // (the grip point) and `tip` in canvas pixels from the top left; [] for a
@@ -259,6 +279,25 @@ class RunView {
     this.updatePath();
 
     this.bounds.expandByPoint(new THREE.Vector3().fromArray(run.target));
+    if (run.referencePosition) {
+      // The waypoints bound the path before its frames arrive.
+      for (const waypoint of run.reference.waypoints) this.bounds.expandByPoint(new THREE.Vector3().fromArray(waypoint.position));
+      this.referencePath = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: look.reference_path.color }));
+      root.add(this.referencePath);
+      this.updateReferencePath();
+      this.referenceMark = ringMarker(look.reference_path.color, look.reference_path.width, 6, false);
+      root.add(this.referenceMark);
+      this.referenceNow = new THREE.Vector3();
+    }
+    if (run.obstacles) {
+      const material = new THREE.MeshLambertMaterial({
+        color: look.obstacle.color, transparent: true, opacity: look.obstacle.opacity, depthWrite: false });
+      this.obstacleMeshes = (run.geometry.obstacles ?? []).map((obstacle) => makePartMesh(obstacle, material));
+      for (const mesh of this.obstacleMeshes) root.add(mesh);
+      // Sprites for the contacts, made as needed and reused frame to frame.
+      this.contactMarks = [];
+      this.contactRoot = root;
+    }
     // Room for the payload and robots around the path.
     this.bounds.expandByScalar(teamRadius(geometry));
 
@@ -382,6 +421,54 @@ class RunView {
     this.path.geometry = new THREE.BufferGeometry();
     this.path.geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
     this.path.computeLineDistances();
+    if (this.referencePath) this.updateReferencePath();
+  }
+
+  // The reference path through the frames loaded so far.
+  updateReferencePath() {
+    const { run } = this;
+    const points = run.referencePosition.slice(0, run.loadedCount * 3);
+    this.referencePath.geometry.dispose();
+    this.referencePath.geometry = new THREE.BufferGeometry();
+    this.referencePath.geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
+  }
+
+  // The contacts to flash at `time`, held at frame `k`: those in force
+  // then, and those that began within look.contact.flash seconds before.
+  setContacts(k, time) {
+    const { run } = this;
+    const { contacts, contactStart } = run.obstacles;
+    const marks = [];
+    for (let c = contactStart[k]; c < contactStart[k + 1]; c++) marks.push({ point: contacts[c].point, age: 0, inForce: true });
+    for (let j = k; j >= 0 && time - run.t[j] < look.contact.flash; j--) {
+      for (let c = contactStart[j]; c < contactStart[j + 1]; c++) {
+        const contact = contacts[c];
+        if (j > 0 && touching(contacts, contactStart[j - 1], contactStart[j], contact)) continue;
+        marks.push({ point: contact.point, age: time - run.t[j], inForce: false });
+      }
+    }
+    this.contactsNow = marks;
+    while (this.contactMarks.length < marks.length) {
+      const pool = this.contactMarks.length;
+      const sprite = ringMarker(look.contact.color, 2.5, look.contact.radius, false);
+      sprite.userData.disc = ringMarker(look.contact.color, 0, look.contact.radius * 0.6, true);
+      this.contactRoot.add(sprite, sprite.userData.disc);
+      this.contactMarks[pool] = sprite;
+    }
+    this.contactMarks.forEach((sprite, i) => {
+      const mark = marks[i];
+      const disc = sprite.userData.disc;
+      sprite.visible = disc.visible = false;
+      if (!mark) return;
+      const shown = mark.inForce ? disc : sprite;
+      shown.visible = true;
+      shown.position.fromArray(mark.point);
+      if (!mark.inForce) {
+        const share = Math.min(mark.age / look.contact.flash, 1);
+        sprite.scale.copy(sprite.userData.unitScale).multiplyScalar(1 + 2 * share);
+        sprite.material.opacity = 1 - share;
+      }
+    });
   }
 
   setTime(time) {
@@ -415,9 +502,58 @@ class RunView {
     }
     if (this.arrows) this.setEffects(a);
     if (this.gripArrows) this.setLoads(a, q, centre);
+    if (this.referenceMark) {
+      const r = run.referencePosition;
+      this.referenceMark.position.fromArray(r, a * 3).lerp(this.referenceNow.fromArray(r, b * 3), alpha);
+    }
+    if (this.contactMarks) this.setContacts(a, time);
   }
 }
 
+// Whether the same obstacle and part touch among contacts[begin, end): a
+// contact in force the frame before has not just begun.
+function touching(contacts, begin, end, contact) {
+  for (let c = begin; c < end; c++) {
+    if (contacts[c].obstacle === contact.obstacle && contacts[c].part === contact.part) return true;
+  }
+  return false;
+}
+
+// A ring (or a disc, `filled`) of `radius` pixels at 720 rows and `width`
+// pixels of line, of a fixed size on screen and drawn over everything, as
+// the video draws its marks on the image.
+function ringMarker(color, width, radius, filled) {
+  const pixels = 64;
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = pixels;
+  const context = canvas.getContext('2d');
+  const centre = pixels / 2;
+  // The ring's outer edge at the canvas's edge: line widths in the canvas's pixels.
+  const lineWidth = filled ? 0 : Math.max(1, (width / radius) * centre);
+  context.beginPath();
+  context.arc(centre, centre, centre - lineWidth / 2 - 0.5, 0, 2 * Math.PI);
+  if (filled) {
+    context.fillStyle = color;
+    context.fill();
+  } else {
+    context.strokeStyle = color;
+    context.lineWidth = lineWidth;
+    context.stroke();
+  }
+  const texture = new THREE.CanvasTexture(canvas);
+  texture.colorSpace = THREE.SRGBColorSpace;  // the canvas holds sRGB colours, as look.json gives them
+  const material = new THREE.SpriteMaterial({ map: texture, depthTest: false, sizeAttenuation: false, transparent: true });
+  const sprite = new THREE.Sprite(material);
+  sprite.renderOrder = 2;
+  // Without size attenuation a sprite's scale is in view units at distance 1:
+  // the view's height there is 2·tan(fov/2), for the scene's 40° camera.
+  const size = 2 * (radius / 720) * 2 * Math.tan(THREE.MathUtils.degToRad(40 / 2));
+  sprite.scale.set(size, size, 1);
+  sprite.userData.unitScale = sprite.scale.clone();
+  return sprite;
+}
+
+// A payload part, or an obstacle (posed in the world).
 function makePartMesh(part, material) {
   let geometry;
   switch (part.type) {

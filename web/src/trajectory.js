@@ -26,6 +26,16 @@
 // has `run.loads` = { forces (N × 3 per frame: F_i, world, N), internal (one
 // per frame: ‖F_int‖, N), summary (summary.loads as written) }; a run
 // written before loads existed has null.
+//
+// A run with a moving target has `run.reference` (the top-level `reference`
+// as written: its waypoints) and `run.referencePosition` = r(t) (3 per frame,
+// world, m), and its |e_o| is to r(t); else both are null.
+// A run with obstacles (`summary.obstacles`) has `run.obstacles` = {
+// clearance (one per frame, m), contacts (every contact in force, frame by
+// frame: {frame, obstacle, part ('payload' or a robot index), point}),
+// contactStart (frame k's contacts are contacts[contactStart[k] ..
+// contactStart[k + 1])), summary (summary.obstacles as written),
+// safetyClearance (the scenario's safety.clearance, or null) }; else null.
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
 export const PACKED_FORMAT = 'cotransport.packed-trajectory/2';
@@ -91,6 +101,11 @@ function runFromTrajectory(doc, fail) {
     internal: flattenColumn(frames.internal_force, 'frames.internal_force', count, [], Float32Array, fail),
     summary: facts.summary.loads,
   };
+  const referencePosition = facts.reference === null ? null
+    : flattenColumn(frames.reference_position, 'frames.reference_position', count, [3], Float32Array, fail);
+  const obstacles = facts.summary.obstacles === undefined ? null : obstaclesOf(facts,
+    flattenColumn(frames.clearance, 'frames.clearance', count, [], Float32Array, fail),
+    contactsFromFrames(frames.contacts, count, facts, fail));
   const run = makeRun({ ...facts, videoSchedule: null }, count, robotCount, rangeOf(position), {
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
     position,
@@ -98,6 +113,8 @@ function runFromTrajectory(doc, fail) {
     robots: flattenColumn(frames.robot_positions, 'frames.robot_positions', count, [robotCount, 3], Float32Array, fail),
     effects,
     loads,
+    referencePosition,
+    obstacles,
   });
   deriveFrames(run, 0, count, fail);
   run.loadedCount = count;
@@ -130,11 +147,17 @@ export class PackedRunReader {
     const loads = frames.loads ?? false;
     if (typeof loads !== 'boolean') fail(`frames.loads is ${describe(loads)}, expected true or false`);
     if (loads) requireObject(facts.summary.loads, 'trajectory.summary.loads', fail);
+    // Only with a moving target (obstacles): r(t) (the clearance) as a column, the contacts in the header.
+    const reference = frames.reference ?? false;
+    if (reference !== (facts.reference !== null)) fail(`frames.reference is ${describe(frames.reference)}, expected ${facts.reference !== null} (the trajectory ${facts.reference !== null ? 'has' : 'has no'} reference)`);
+    const withObstacles = facts.summary.obstacles !== undefined;
+    if ((frames.contacts !== undefined) !== withObstacles) fail(`frames.contacts is ${describe(frames.contacts)}, expected ${withObstacles ? 'a list (the trajectory has obstacles)' : 'none'}`);
     // t as float64, then position (3), orientation (4) and robots (N × 3) as
     // float32; with loads, grip forces (N × 3) and the internal force (1) as
     // float32; with effects, forces (N × 3) as float32, states (N) and clipped (N) as uint8.
+    // Then with a reference r(t) (3) and with obstacles the clearance (1), float32.
     this.frameBytes = 8 + 4 * (3 + 4 + 3 * robotCount) + (loads ? 4 * (3 * robotCount + 1) : 0) +
-      (robotEffects ? 4 * 3 * robotCount + 2 * robotCount : 0);
+      (reference ? 12 : 0) + (withObstacles ? 4 : 0) + (robotEffects ? 4 * 3 * robotCount + 2 * robotCount : 0);
     const bytes = frames.bytes;
     if (bytes !== count * this.frameBytes) {
       fail(`frames.bytes is ${describe(bytes)}, expected ${count * this.frameBytes} (${count} frames of ${this.frameBytes} bytes)`);
@@ -162,6 +185,8 @@ export class PackedRunReader {
         internal: new Float32Array(count),
         summary: facts.summary.loads,
       } : null,
+      referencePosition: reference ? new Float32Array(count * 3) : null,
+      obstacles: withObstacles ? obstaclesOf(facts, new Float32Array(count), contactsFromPacked(frames.contacts, count, facts, fail)) : null,
     });
   }
 
@@ -209,6 +234,8 @@ export class PackedRunReader {
       take(Float32Array, run.loads.forces, run.robotCount * 3);
       take(Float32Array, run.loads.internal, 1);
     }
+    if (run.referencePosition) take(Float32Array, run.referencePosition, 3);
+    if (run.obstacles) take(Float32Array, run.obstacles.clearance, 1);
     if (run.effects) {
       take(Float32Array, run.effects.forces, run.robotCount * 3);
       take(Uint8Array, run.effects.states, run.robotCount);
@@ -244,7 +271,17 @@ function readFacts(doc, fail) {
     fail('geometry.payload_parts is not a non-empty list');
   }
   geometry.payload_parts.forEach((part, i) => checkPart(part, `geometry.payload_parts[${i}]`, fail));
-  requireVector(scenario.target, 'scenario.target', 3, fail);
+  // A moving target's reference: its target is the last waypoint (the scenario's target is then the waypoints).
+  const reference = doc.reference === undefined ? null : checkReference(doc.reference, fail);
+  const target = reference === null ? requireVector(scenario.target, 'scenario.target', 3, fail) : reference.waypoints.at(-1).position;
+  if (geometry.obstacles !== undefined) {
+    if (!Array.isArray(geometry.obstacles)) fail('geometry.obstacles is not a list');
+    geometry.obstacles.forEach((obstacle, i) => {
+      checkPart(obstacle, `geometry.obstacles[${i}]`, fail);
+      requireString(obstacle.name, `geometry.obstacles[${i}].name`, fail);
+    });
+  }
+  if (summary.obstacles !== undefined) checkObstacles(summary.obstacles, fail);
   // null where the theory predicts nothing (robot effects: a stuck robot, or none active).
   if (summary.predicted_error_norm !== null) requireNumber(summary.predicted_error_norm, 'summary.predicted_error_norm', fail);
   requireNumber(summary.final_error_norm, 'summary.final_error_norm', fail);
@@ -256,8 +293,73 @@ function readFacts(doc, fail) {
     scenario,
     massProperties: doc.mass_properties ?? null,
     geometry,
-    target: scenario.target,
+    target,
+    reference,
   };
+}
+
+// The top-level `reference`: its waypoints, each with a time and a position.
+function checkReference(reference, fail) {
+  requireObject(reference, 'reference', fail);
+  if (!Array.isArray(reference.waypoints) || reference.waypoints.length === 0) fail(`reference.waypoints is ${describe(reference.waypoints)}, expected a non-empty list`);
+  reference.waypoints.forEach((waypoint, i) => {
+    requireObject(waypoint, `reference.waypoints[${i}]`, fail);
+    requireNumber(waypoint.time, `reference.waypoints[${i}].time`, fail);
+    requireVector(waypoint.position, `reference.waypoints[${i}].position`, 3, fail);
+  });
+  requireString(reference.interpolation, 'reference.interpolation', fail);
+  return reference;
+}
+
+// What the viewer reads of summary.obstacles: the least clearance and when, the outcome.
+function checkObstacles(obstacles, fail) {
+  requireObject(obstacles, 'summary.obstacles', fail);
+  for (const key of ['min_clearance', 'min_clearance_time', 'contact_events', 'peak_normal_force']) requireNumber(obstacles[key], `summary.obstacles.${key}`, fail);
+  if (obstacles.first_contact_time !== null) requireNumber(obstacles.first_contact_time, 'summary.obstacles.first_contact_time', fail);
+  requireString(obstacles.outcome, 'summary.obstacles.outcome', fail);
+}
+
+function obstaclesOf(facts, clearance, { contacts, contactStart }) {
+  const safety = facts.scenario.safety?.clearance;
+  return { clearance, contacts, contactStart, summary: facts.summary.obstacles, safetyClearance: typeof safety === 'number' ? safety : null };
+}
+
+// One contact, checked: {obstacle, part, point} (the viewer draws where it is).
+function readContact(entry, frame, path, facts, fail) {
+  requireObject(entry, path, fail);
+  const obstacleCount = facts.geometry.obstacles?.length ?? 0;
+  if (!Number.isInteger(entry.obstacle) || entry.obstacle < 0 || entry.obstacle >= obstacleCount) fail(`${path}.obstacle is ${describe(entry.obstacle)}, expected an index into geometry.obstacles (0 to ${obstacleCount - 1})`);
+  const robots = facts.geometry.robots.length;
+  if (entry.part !== 'payload' && !(Number.isInteger(entry.part) && entry.part >= 0 && entry.part < robots)) fail(`${path}.part is ${describe(entry.part)}, expected "payload" or a robot index (0 to ${robots - 1})`);
+  return { frame, obstacle: entry.obstacle, part: entry.part, point: requireVector(entry.point, path + '.point', 3, fail) };
+}
+
+// frames.contacts of a trajectory file: per frame a list of contacts.
+function contactsFromFrames(rows, count, facts, fail) {
+  if (!Array.isArray(rows) || rows.length !== count) fail(`frames.contacts is ${describe(rows)}, expected a list of frames.count = ${count} lists`);
+  const contacts = [];
+  const contactStart = new Uint32Array(count + 1);
+  rows.forEach((row, k) => {
+    if (!Array.isArray(row)) fail(`frames.contacts[${k}] is ${describe(row)}, expected a list`);
+    row.forEach((entry, j) => contacts.push(readContact(entry, k, `frames.contacts[${k}][${j}]`, facts, fail)));
+    contactStart[k + 1] = contacts.length;
+  });
+  return { contacts, contactStart };
+}
+
+// frames.contacts of a packed header: every contact as {frame, obstacle, part, point}, in frame order.
+function contactsFromPacked(list, count, facts, fail) {
+  if (!Array.isArray(list)) fail(`frames.contacts is ${describe(list)}, expected a list`);
+  const contactStart = new Uint32Array(count + 1);
+  const contacts = list.map((entry, j) => {
+    const path = `frames.contacts[${j}]`;
+    const frame = entry?.frame;
+    if (!Number.isInteger(frame) || frame < 0 || frame >= count || (j > 0 && frame < list[j - 1].frame)) fail(`${path}.frame is ${describe(frame)}, expected a frame index, in order`);
+    contactStart[frame + 1] = j + 1;
+    return readContact(entry, frame, path, facts, fail);
+  });
+  for (let k = 1; k <= count; k++) contactStart[k] = Math.max(contactStart[k], contactStart[k - 1]);
+  return { contacts, contactStart };
 }
 
 // What the viewer needs of `video_schedule` to follow the video, or null
@@ -293,11 +395,13 @@ function checkLoads(loads, robotCount, fail) {
   for (const key of ['peak_internal_force', 'peak_internal_force_time']) requireNumber(loads[key], `summary.loads.${key}`, fail);
 }
 
+// A payload part, or an obstacle (the same keys, posed in the world).
 function checkPart(part, path, fail) {
   requireObject(part, path, fail);
+  const kind = part.type;
   requireVector(part.position, path + '.position', 3, fail);
   requireVector(part.orientation, path + '.orientation', 4, fail);
-  switch (part.type) {
+  switch (kind) {
     case 'box': requireVector(part.size, path + '.size', 3, fail); break;
     case 'sphere': requireNumber(part.radius, path + '.radius', fail); break;
     case 'cylinder':
@@ -318,7 +422,7 @@ function checkPart(part, path, fail) {
       });
       break;
     }
-    default: fail(`${path}.type is ${JSON.stringify(part.type)}, expected "box", "sphere", "cylinder" or "mesh"`);
+    default: fail(`${path}.type is ${JSON.stringify(kind)}, expected "box", "sphere", "cylinder" or "mesh"`);
   }
 }
 
@@ -329,11 +433,13 @@ function makeRun(facts, count, robotCount, positionRange, samples) {
 }
 
 // Checks the times of frames [begin, end) and adds what the plots show:
-// Euler angles (roll and yaw unwrapped from the frame before) and |e_o|.
+// Euler angles (roll and yaw unwrapped from the frame before) and |e_o|, to
+// the target or a moving target's r(t).
 function deriveFrames(run, begin, end, fail) {
-  const { t, position, orientation, euler, errorNorm } = run;
-  const [tx, ty, tz] = run.target;
+  const { t, position, orientation, euler, errorNorm, referencePosition } = run;
+  let [tx, ty, tz] = run.target;
   for (let k = begin; k < end; k++) {
+    if (referencePosition) [tx, ty, tz] = referencePosition.subarray(k * 3, k * 3 + 3);
     if (k > 0 && !(t[k] > t[k - 1])) fail(`frames.t is not increasing at frame ${k} (${t[k - 1]} then ${t[k]})`);
     eulerFromQuaternion(orientation, k * 4, euler, k * 3);
     if (k > 0) {

@@ -372,6 +372,11 @@ class Display {
     return this.scene.thrustArrows(i);
   }
 
+  // Run `i`'s obstacles, r(t) mark and contact marks as drawn now (for tests; see Scene3D.obstacleMarks).
+  obstacleMarks(i = 0) {
+    return this.scene.obstacleMarks(i);
+  }
+
   // Run `i`'s grip arrows and robot colours as drawn now (for tests; see Scene3D.gripArrows).
   gripArrows(i = 0) {
     return this.scene.gripArrows(i);
