@@ -25,6 +25,12 @@ target_compile_definitions(core_tests PRIVATE
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>")
 gtest_discover_tests(core_tests PROPERTIES LABELS core)
 
+# Obstacles: contacts, distances, the safety stage and the scenario keys.
+add_executable(obstacle_tests obstacles_test.cpp safety_stage_test.cpp)
+target_link_libraries(obstacle_tests PRIVATE cotransport_simulation cotransport_trajectory GTest::gtest_main)
+target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
+
 add_executable(cli_tests cli_test.cpp cli_export_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE

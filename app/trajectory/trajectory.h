@@ -143,9 +143,6 @@ struct LoadsSummary {
   std::string steady_state;
 };
 
-// Obstacles over a run (docs/obstacles.md, "What a run records"). Contact
-// counts, the peak force and the impulse are over every physics step, not
-// only the recorded frames.
 // A moving target as the scenario gave it (docs/controllers.md): the shared
 // reference r(t) through waypoints.
 struct Waypoint {
@@ -159,6 +156,9 @@ struct Reference {
   std::vector<Waypoint> waypoints;
 };
 
+// Obstacles over a run (docs/obstacles.md, "What a run records"). Contact
+// counts, the peak force and the impulse are over every physics step, not
+// only the recorded frames.
 struct ObstaclesSummary {
   double min_clearance = 0.0;  // m, 0 if the body touched
   double min_clearance_time = 0.0;
