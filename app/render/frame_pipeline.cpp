@@ -9,6 +9,7 @@
 
 #include "app/render/bounded_queue.h"
 #include "app/render/joining_thread.h"
+#include "app/render/look.h"
 #include "app/render/overlay.h"
 #include "app/render/pixel_readback.h"
 #include "app/render/scene_renderer.h"
@@ -143,6 +144,7 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
       if (!slot) break;
       const auto busy = Clock::now();
       SceneState state = sample_scene(trajectory, schedule.time_of(index));
+      state.contacts = contact_marks(trajectory, state.time, look().contact_flash * settings.speed);
       const Camera camera = settings.camera == CameraMode::kFollow ? follow_camera(state, radius, aspect) : overview;
       renderer.draw(state, camera);
       readback.start(*slot);

@@ -29,6 +29,10 @@ struct PipelineSettings {
   bool overlay = true;  // off for tests that look at the bare scene
   // Arrows and the inset's curve (with `overlay` only).
   OverlayOptions overlay_options;
+  // Simulated seconds per second of video: a contact's ring lasts
+  // look().contact_flash seconds of the video, whatever its speed (at the
+  // default 10×, a flash of simulated time would be over within two frames).
+  double speed = 1.0;
 };
 
 // Busy time of each stage, in seconds, waits excluded.

@@ -37,7 +37,7 @@ void draw_contacts(cv::Mat& bgr, const SceneState& state, const Camera& camera, 
       cv::circle(bgr, c, std::max(2, static_cast<int>(0.6 * radius)), colour, cv::FILLED, cv::LINE_AA);
       continue;
     }
-    const double share = std::clamp(mark.age / l.contact_flash, 0.0, 1.0);
+    const double share = std::clamp(mark.fade, 0.0, 1.0);
     const int thickness = std::max(1, static_cast<int>(std::lround((1.0 - share) * 3.0 * scale)));
     cv::circle(bgr, c, static_cast<int>(radius * (1.0 + 2.0 * share)), colour, thickness, cv::LINE_AA);
   }

@@ -23,7 +23,7 @@ bool has_obstacles(const Trajectory& trajectory);
 
 // Each contact of `state`: a filled disc while in force, and a ring that
 // widens from look().contact_radius to three times it and thins as it ages
-// over look().contact_flash seconds. `scale`: pixels per pixel at 720 rows.
+// over its flash (ContactMark::fade). `scale`: pixels per pixel at 720 rows.
 void draw_contacts(cv::Mat& bgr, const SceneState& state, const Camera& camera, double scale);
 
 // A moving target's reference at now: a small ring in look().reference_path

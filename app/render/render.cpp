@@ -89,6 +89,7 @@ RenderResult render_trajectory(const Trajectory& trajectory, const std::filesyst
     settings.samples = options.samples;
     settings.camera = options.camera;
     settings.overlay_options = {options.thrust_arrows, options.grip_arrows, options.inset};
+    settings.speed = options.speed;
 
     std::optional<VideoEncoder> encoder;
     if (options.video) {

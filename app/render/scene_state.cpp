@@ -4,8 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "app/render/look.h"
-
 namespace cot::render {
 namespace {
 
@@ -70,14 +68,21 @@ SceneState sample_scene(const Trajectory& trajectory, double time) {
   if (held < trajectory.grip_forces.size()) state.grip_forces = trajectory.grip_forces[held];
   if (held < trajectory.internal_force.size()) state.internal_force = trajectory.internal_force[held];
   if (held < trajectory.clearance.size()) state.clearance = trajectory.clearance[held];
-  if (held < trajectory.contacts.size()) {
-    for (const ContactRecord& c : trajectory.contacts[held]) state.contacts.push_back({c.point, 0.0, true});
-    for (std::size_t j = held + 1; j-- > 0 && clamped - t[j] < look().contact_flash;)
-      for (const ContactRecord& c : trajectory.contacts[j])
-        if (j == 0 || !touching(trajectory.contacts[j - 1], c))
-          state.contacts.push_back({c.point, clamped - t[j], false});
-  }
   return state;
+}
+
+std::vector<ContactMark> contact_marks(const Trajectory& trajectory, double time, double flash) {
+  std::vector<ContactMark> marks;
+  if (trajectory.contacts.empty()) return marks;
+  const auto& t = trajectory.t;
+  const double clamped = std::clamp(time, t.front(), t.back());
+  const auto held = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), clamped) - t.begin()) - 1;
+  for (const ContactRecord& c : trajectory.contacts[held]) marks.push_back({c.point, 0.0, 0.0, true});
+  for (std::size_t j = held + 1; j-- > 0 && clamped - t[j] < flash;)
+    for (const ContactRecord& c : trajectory.contacts[j])
+      if (j == 0 || !touching(trajectory.contacts[j - 1], c))
+        marks.push_back({c.point, clamped - t[j], (clamped - t[j]) / flash, false});
+  return marks;
 }
 
 Eigen::Matrix3d robot_rotation(const TeamGeometry& geometry, std::size_t i) {

@@ -11,11 +11,12 @@
 namespace cot::render {
 
 // A contact as the scene flashes it (docs/rendering.md#obstacles): a mark
-// while it is in force, and for look().contact_flash seconds after it
-// began, a ring that widens and fades.
+// while it is in force, and for a while after it began, a ring that widens
+// and fades.
 struct ContactMark {
   Vec3 point = Vec3::Zero();  // world
   double age = 0.0;           // s since the frame it began (a ring), or 0 (in force now)
+  double fade = 0.0;          // a ring's age as a share of its flash, in [0, 1)
   bool in_force = false;
 };
 
@@ -38,10 +39,10 @@ struct SceneState {
   // robot's grip force F_i (world) and ‖F_int‖.
   std::vector<Vec3> grip_forces;
   double internal_force = 0.0;
-  // With obstacles (NaN and empty without), at the same frame: the
-  // clearance (m), and the contacts to flash: those in force, and those that
-  // began within look().contact_flash seconds before.
+  // With obstacles (NaN without), at the same frame: the clearance (m).
   double clearance = std::nan("");
+  // The contacts to flash: contact_marks(), which sample_scene leaves to
+  // the caller (empty), as only it knows how long a flash lasts.
   std::vector<ContactMark> contacts;
   // Frames [0, path_frames) of the trajectory lie at or before `time`: the
   // part of the centre-of-mass path drawn so far.
@@ -61,6 +62,12 @@ Eigen::Matrix3d robot_rotation(const TeamGeometry& geometry, std::size_t i);
 // lerped, the orientation slerped), clamped to the trajectory's time span.
 // @throws std::invalid_argument for a trajectory with no frames.
 SceneState sample_scene(const Trajectory& trajectory, double time);
+
+// The contacts to flash at `time`, held at the frame at or before it: a mark
+// at each contact in force then, and a ring at each contact that began (its
+// obstacle and part not touching the frame before) less than `flash`
+// simulated seconds before `time`. Empty without obstacles.
+std::vector<ContactMark> contact_marks(const Trajectory& trajectory, double time, double flash);
 
 // Every point the scene occupies over the whole run, as an axis-aligned box
 // in the world: the payload (its parts' extent around the path of O), the

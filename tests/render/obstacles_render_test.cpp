@@ -83,8 +83,9 @@ struct Frame {
 };
 
 Frame render_at(const EglContext& context, const Trajectory& trajectory, double time, CameraMode mode,
-                bool overlay = true, InsetPlot inset = InsetPlot::kError) {
+                bool overlay = true, InsetPlot inset = InsetPlot::kError, double speed = 1.0) {
   PipelineSettings settings;
+  settings.speed = speed;
   settings.width = kWidth;
   settings.height = kHeight;
   settings.camera = mode;
@@ -148,7 +149,7 @@ TEST(ObstacleScene, AContactIsMarkedWhileInForceThenRingsForTheFlashTime) {
   const double t = trajectory.t[kContactFrame], step = trajectory.t[1];
   const double flash = look().contact_flash;
   ASSERT_LT(flash, 2.0 * step) << "the cases below assume the flash ends within two frames";
-  const auto marks = [&](double time) { return sample_scene(trajectory, time).contacts; };
+  const auto marks = [&](double time) { return contact_marks(trajectory, time, flash); };
   ASSERT_EQ(marks(t).size(), 2u);  // in force, and its ring, age 0
   EXPECT_TRUE(marks(t)[0].in_force);
   EXPECT_FALSE(marks(t)[1].in_force);
@@ -159,6 +160,7 @@ TEST(ObstacleScene, AContactIsMarkedWhileInForceThenRingsForTheFlashTime) {
   ASSERT_EQ(marks(later).size(), 1u);
   EXPECT_FALSE(marks(later)[0].in_force);
   EXPECT_NEAR(marks(later)[0].age, later - t, 1e-12);
+  EXPECT_NEAR(marks(later)[0].fade, (later - t) / flash, 1e-12);
   // Just before the contact and once the flash is over: nothing.
   EXPECT_TRUE(marks(t - 0.01).empty());
   EXPECT_TRUE(marks(t + flash + 0.01).empty());
@@ -172,11 +174,25 @@ TEST(ObstacleScene, AContactIsMarkedWhileInForceThenRingsForTheFlashTime) {
   // Another part touching the same obstacle is a contact of its own, and rings.
   trajectory.contacts[kContactFrame + 2].push_back({0, 1, Vec3(1, 1, 1), Vec3(0, 0, 1), 1.0});
   EXPECT_EQ(marks(trajectory.t[kContactFrame + 2]).size(), 3u);
+  // A longer flash (a video at 10×) keeps the ring past look()'s seconds, and ends too.
+  const Trajectory once = obstacle_team_trajectory();
+  ASSERT_EQ(contact_marks(once, t + flash + 0.01, 10.0 * flash).size(), 1u);
+  EXPECT_NEAR(contact_marks(once, t + flash + 0.01, 10.0 * flash)[0].fade, (flash + 0.01) / (10.0 * flash), 1e-12);
+  EXPECT_TRUE(contact_marks(once, t + 10.0 * flash + 0.01, 10.0 * flash).empty());
+  // Without obstacles: none.
+  EXPECT_TRUE(contact_marks(test::box_team_trajectory(), t, flash).empty());
+}
+
+// The scene at `time` with its contacts, as the pipeline samples it at 1×.
+SceneState scene_at(const Trajectory& trajectory, double time) {
+  SceneState state = sample_scene(trajectory, time);
+  state.contacts = contact_marks(trajectory, time, look().contact_flash);
+  return state;
 }
 
 TEST(ObstacleScene, TheFactsSayTheClearanceTheContactsAndTheOutcome) {
   const Trajectory trajectory = obstacle_team_trajectory();
-  const auto lines = obstacle_facts(trajectory, sample_scene(trajectory, trajectory.t[kContactFrame]));
+  const auto lines = obstacle_facts(trajectory, scene_at(trajectory, trajectory.t[kContactFrame]));
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0], "reference: 2 waypoints, linear");
   EXPECT_EQ(lines[1], "clearance = 0.0000 m (least 0.0000 m at 10.00 s)");
@@ -185,7 +201,7 @@ TEST(ObstacleScene, TheFactsSayTheClearanceTheContactsAndTheOutcome) {
   Trajectory untouched = trajectory;
   untouched.summary.obstacles->first_contact_time.reset();
   untouched.summary.obstacles->outcome = "reached";
-  const auto quiet = obstacle_facts(untouched, sample_scene(untouched, 0.0));
+  const auto quiet = obstacle_facts(untouched, scene_at(untouched, 0.0));
   EXPECT_EQ(quiet[1], "clearance = 1.5000 m (least 0.0000 m at 10.00 s)");
   EXPECT_EQ(quiet[2], "contacts: none in the run");
   EXPECT_EQ(quiet[3], "outcome: reached");
@@ -256,6 +272,11 @@ TEST_F(ObstaclesRenderTest, AContactFlashesAtItsPointWhenItHappens) {
   EXPECT_EQ(pixels_of(before.bgr, around, contact), 0);
   const Frame over = render_at(*context_, trajectory, t + look().contact_flash + 0.1, CameraMode::kFollow);
   EXPECT_EQ(pixels_of(over.bgr, around, contact), 0);
+  // A video at 10× flashes for look().contact_flash seconds of the video:
+  // ten times as long in simulated time, so that the ring is still there.
+  const Frame fast = render_at(*context_, trajectory, t + look().contact_flash + 0.1, CameraMode::kFollow, true,
+                               InsetPlot::kError, 10.0);
+  EXPECT_GT(pixels_of(fast.bgr, around, contact), 0) << "the flash ended in simulated time at 10x";
 }
 
 TEST_F(ObstaclesRenderTest, TheReferencePathIsDrawnWholeAndRNowMarked) {

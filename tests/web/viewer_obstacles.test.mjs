@@ -87,6 +87,15 @@ describe('obstacles and moving targets in the viewer', () => {
     await showTime(page, flashEnd + 2 / RATE);
     assert.deepEqual((await marks()).contacts, []);
     assert.equal(await pixelsNear(page, await sceneShot(page), rgb(LOOK.contact.color)), 0, 'a contact mark left on screen');
+
+    // Played at 10×, the ring lasts look.contact.flash seconds of playback: ten times as long in simulated time.
+    await page.selectOption('#speed', '10');
+    await showTime(page, flashEnd + 2 / RATE);
+    const fast = (await marks()).contacts;
+    assert.deepEqual(fast.map((m) => m.inForce), [false], 'no ring at 10× after the 1× flash');
+    assert.ok(Math.abs(fast[0].age - (flashEnd + 2 / RATE - doc.frames.t[from])) < 1e-6, `the ring aged ${fast[0].age} s`);
+    await showTime(page, doc.frames.t[from] + 10 * LOOK.contact.flash + 2 / RATE);
+    assert.deepEqual((await marks()).contacts, [], 'the ring outlasts its flash at 10×');
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

@@ -15,7 +15,7 @@
 // setLoadDisplay() turns either off. A run with obstacles gets them drawn
 // see-through (look.obstacle) and its contacts flashed where and when they
 // happen (look.contact: a disc while in force, then a ring that widens and
-// fades over look.contact.flash seconds); a run with a moving target gets its
+// fades over look.contact.flash seconds of playback); a run with a moving target gets its
 // reference path whole (look.reference_path) and a ring at r(t) now.
 
 import * as THREE from 'three';
@@ -129,10 +129,13 @@ export class Scene3D {
     this.dirty = true;
   }
 
-  // Poses every run at simulated time `time`.
-  setTime(time) {
+  // Poses every run at simulated time `time`, played at `speed` simulated
+  // seconds per second: a contact's ring lasts look.contact.flash seconds
+  // of playback, so look.contact.flash × speed simulated seconds.
+  setTime(time, speed = this.speed ?? 1) {
     this.time = time;
-    for (const view of this.runViews) view.setTime(time);
+    this.speed = speed;
+    for (const view of this.runViews) view.setTime(time, look.contact.flash * speed);
     this.dirty = true;
   }
 
@@ -331,7 +334,7 @@ class RunView {
       this.gripArrows = null;
     }
     this.states = new Uint8Array(run.robotCount);
-    this.setTime(0);
+    this.setTime(0, look.contact.flash);
   }
 
   // One arrow per robot in `material` (see layArrow): a unit shaft and a
@@ -434,17 +437,17 @@ class RunView {
   }
 
   // The contacts to flash at `time`, held at frame `k`: those in force
-  // then, and those that began within look.contact.flash seconds before.
-  setContacts(k, time) {
+  // then, and those that began less than `flash` simulated seconds before.
+  setContacts(k, time, flash) {
     const { run } = this;
     const { contacts, contactStart } = run.obstacles;
     const marks = [];
-    for (let c = contactStart[k]; c < contactStart[k + 1]; c++) marks.push({ point: contacts[c].point, age: 0, inForce: true });
-    for (let j = k; j >= 0 && time - run.t[j] < look.contact.flash; j--) {
+    for (let c = contactStart[k]; c < contactStart[k + 1]; c++) marks.push({ point: contacts[c].point, age: 0, fade: 0, inForce: true });
+    for (let j = k; j >= 0 && time - run.t[j] < flash; j--) {
       for (let c = contactStart[j]; c < contactStart[j + 1]; c++) {
         const contact = contacts[c];
         if (j > 0 && touching(contacts, contactStart[j - 1], contactStart[j], contact)) continue;
-        marks.push({ point: contact.point, age: time - run.t[j], inForce: false });
+        marks.push({ point: contact.point, age: time - run.t[j], fade: (time - run.t[j]) / flash, inForce: false });
       }
     }
     this.contactsNow = marks;
@@ -464,14 +467,15 @@ class RunView {
       shown.visible = true;
       shown.position.fromArray(mark.point);
       if (!mark.inForce) {
-        const share = Math.min(mark.age / look.contact.flash, 1);
+        const share = Math.min(mark.fade, 1);
         sprite.scale.copy(sprite.userData.unitScale).multiplyScalar(1 + 2 * share);
         sprite.material.opacity = 1 - share;
       }
     });
   }
 
-  setTime(time) {
+  // `flash`: how long a contact's ring lasts, in simulated seconds.
+  setTime(time, flash) {
     const { run } = this;
     const { index: a, next: b, alpha } = locateFrame(run.t, time, this.cursor);
     const q = this.payload.quaternion;
@@ -506,7 +510,7 @@ class RunView {
       const r = run.referencePosition;
       this.referenceMark.position.fromArray(r, a * 3).lerp(this.referenceNow.fromArray(r, b * 3), alpha);
     }
-    if (this.contactMarks) this.setContacts(a, time);
+    if (this.contactMarks) this.setContacts(a, time, flash);
   }
 }
 

@@ -286,7 +286,7 @@ class Display {
   // Brings the scene, the plots' cursors, the video and the controls to the clock's time.
   applyTime() {
     const { page, primary, clock } = this;
-    this.scene.setTime(clock.time);
+    this.scene.setTime(clock.time, clock.speed);
     this.plots.setTime(clock.time);
     this.videoFollower?.follow(clock.time, clock.playing, clock.speed);
     const frame = frameIndexAt(primary.t, clock.time);
