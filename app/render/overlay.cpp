@@ -123,9 +123,12 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
     draw_level(inset_background_, inset_axes_, trajectory, level, bgr_of(look().target),
                history_.predicted_norm > 0.0 ? "predicted" : "predicted: 0", scale_);
   }
+  // The stage keeps each robot's centre this far from what it senses
+  // (docs/obstacles.md), while the curve is the whole body's least distance:
+  // the label says which, so that a curve below the line reads right.
   if (options.inset == InsetPlot::kClearance && trajectory.safety_clearance)
     draw_level(inset_background_, inset_axes_, trajectory, *trajectory.safety_clearance,
-               bgr_of(look().safety_clearance), "safety clearance", scale_);
+               bgr_of(look().safety_clearance), "safety clearance (robot centres)", scale_);
   effects_.draw_fault_times(inset_background_, inset_axes_);
   cv::rectangle(inset_background_, cv::Rect(0, 0, inset_.width, inset_.height), cv::Scalar(190, 190, 190), 1);
 }

@@ -111,7 +111,7 @@ describe('obstacles and moving targets in the viewer', () => {
     // Float32: the clearance to 1e-6 m of values below 10 m.
     clearance.values[0].forEach((v, k) => assert.ok(Math.abs(v - doc.frames.clearance[k]) < 1e-6, `clearance at frame ${k}`));
     assert.ok(clearance.values[1].every((v) => Math.abs(v - FIXTURE_SAFETY_CLEARANCE) < 1e-7), 'the safety line');
-    assert.match(clearance.labels[1], /^safety clearance 0\.25 m/);
+    assert.match(clearance.labels[1], /^safety clearance 0\.25 m \(robot centres\)$/);
 
     // |e_o| is to r(t), which the error plot says: recomputed from the file's columns.
     const error = charts.find((c) => /^Position error/.test(c.caption));

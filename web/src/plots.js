@@ -51,7 +51,8 @@ export class Plots {
           { label: label(run, `predicted ${formatMetres(predicted(run))}`), stroke: runColors[r], dash: [6, 4] }]),
       ]), x, onSeek);
 
-    // The clearance of every run with obstacles on one plot, each run's safety clearance dashed.
+    // The clearance of every run with obstacles on one plot, each run's safety clearance dashed:
+    // the stage's distance of each robot's centre to what it senses, not the body's, as the label says.
     const withObstacles = runs.map((run, r) => ({ run, r })).filter(({ run }) => run.obstacles);
     if (withObstacles.length > 0) {
       const colour = (r) => (compare ? runColors[r] : look.clearance.color);
@@ -60,7 +61,7 @@ export class Plots {
         alignColumns(withObstacles.map(({ run }) => run), x, (run) => [run.obstacles.clearance,
           ...(safety(run) === null ? [] : [new Float32Array(run.count).fill(safety(run))])]),
         withObstacles.flatMap(({ run, r }) => [{ label: label(run, 'clearance'), stroke: colour(r) },
-          ...(safety(run) === null ? [] : [{ label: label(run, `safety clearance ${formatMetres(safety(run))}`),
+          ...(safety(run) === null ? [] : [{ label: label(run, `safety clearance ${formatMetres(safety(run))} (robot centres)`),
             stroke: compare ? runColors[r] : look.safety_clearance.color, dash: [6, 4] }])]), x, onSeek, { fromZero: true });
       chart.kind = 'clearance';
     }
