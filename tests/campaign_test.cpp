@@ -523,7 +523,7 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   std::ofstream(shard, std::ios::binary | std::ios::trunc)
       << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;1.5"}});
   EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
-  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5\n"), std::string::npos);
+  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5,"), std::string::npos);
 }
 
 TEST_F(CampaignTest, APluginCampaignSweepsItsParamsAndGivesTheSameResultsOnOneAndTwoJobs) {
@@ -925,7 +925,7 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
 
   const std::string results = read_file(dir_ / "sweep" / "results.csv");
   const std::string header = results.substr(0, results.find('\n'));
-  const std::string columns = ",peak_internal_force,min_clearance,contact_events,outcome";
+  const std::string columns = ",peak_internal_force,warnings,min_clearance,contact_events,outcome";
   EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
   const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);

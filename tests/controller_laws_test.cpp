@@ -188,10 +188,13 @@ TEST(ControllerLaws, AWaypointRunRecordsItsReferenceAndMeasuresTheErrorFromIt) {
   ASSERT_EQ(tr.reference_rotation.size(), tr.frame_count());
   ASSERT_EQ(tr.robot_torques.size(), tr.frame_count());
   for (std::size_t k = 0; k < tr.frame_count(); ++k) {
-    // r(t) at the frame's own time, the same evaluation as the loop's.
+    // r(t) at the frame's own time, the same evaluation as the loop's. The
+    // frame's time is recorded as the file writes it (k·dt rounded, 1e-14 s
+    // off at most here), so r(t) agrees to that times its rate: 1e-12 is
+    // a hundred times that, and a frame off by one step (2 ms) is 1e-4 off.
     const ReferenceState r = s.reference(tr.t[k]);
-    EXPECT_EQ(tr.reference_position[k], r.position) << "frame " << k;
-    EXPECT_EQ(tr.reference_rotation[k].coeffs(), r.rotation.coeffs()) << "frame " << k;
+    EXPECT_LT((tr.reference_position[k] - r.position).norm(), 1e-12) << "frame " << k;
+    EXPECT_LT((tr.reference_rotation[k].coeffs() - r.rotation.coeffs()).norm(), 1e-12) << "frame " << k;
     EXPECT_EQ(tr.robot_torques[k].size(), 3u);
   }
   // Half way through the turn at 5 s: 45° about z.

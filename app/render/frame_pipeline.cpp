@@ -9,6 +9,7 @@
 
 #include "app/render/bounded_queue.h"
 #include "app/render/joining_thread.h"
+#include "app/render/look.h"
 #include "app/render/overlay.h"
 #include "app/render/pixel_readback.h"
 #include "app/render/scene_renderer.h"
@@ -73,8 +74,10 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
                        : std::nullopt;
   const double radius = team_radius(trajectory);
   const SceneLayout& layout = renderer.layout();
-  const std::vector<Vec3> marks = {trajectory.target, layout.axes_origin,
-                                   layout.axes_origin + layout.axes_length * Vec3::UnitZ()};
+  // Marks: the target, the axis triad, and a moving target's reference path.
+  std::vector<Vec3> marks = {trajectory.target, layout.axes_origin,
+                             layout.axes_origin + layout.axes_length * Vec3::UnitZ()};
+  marks.insert(marks.end(), trajectory.reference_position.begin(), trajectory.reference_position.end());
   Eigen::AlignedBox3d bounds;
   for (const Vec3& p : trajectory.payload_position) bounds.extend(p);
   for (const Vec3& p : marks) bounds.extend(p);
@@ -147,6 +150,7 @@ PipelineTimes render_frames(const EglContext& context, const Trajectory& traject
       if (!slot) break;
       const auto busy = Clock::now();
       SceneState state = sample_scene(trajectory, schedule.time_of(index));
+      state.contacts = contact_marks(trajectory, state.time, look().contact_flash * settings.speed);
       const Camera camera = settings.camera != CameraMode::kFollow ? overview
                             : settings.view                        ? camera_at(state.p_WO)
                                                                    : follow_camera(state, radius, aspect);

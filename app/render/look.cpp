@@ -31,7 +31,8 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   }
   const JsonNode root(value, "", name);
   root.expect_object({"format", "background", "payload", "robot", "arm", "gripper", "path", "floor", "axes", "target",
-                      "thrust", "failed", "grip", "report"});
+                      "thrust", "failed", "grip", "report", "obstacle", "contact", "clearance", "safety_clearance",
+                      "reference_path"});
   if (root.at("format").string() != "cotransport.look/1") root.at("format").fail("must be \"cotransport.look/1\"");
   root.at("payload").expect_object({"color"});
   root.at("robot").expect_object({"color"});
@@ -44,6 +45,11 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   root.at("thrust").expect_object({"color", "clipped_color", "scale_m_per_N", "width", "head"});
   root.at("failed").expect_object({"off_color", "stuck_color"});
   root.at("grip").expect_object({"color", "peak_length", "width", "head", "load_colors"});
+  root.at("obstacle").expect_object({"color", "opacity"});
+  root.at("contact").expect_object({"color", "flash", "radius"});
+  root.at("clearance").expect_object({"color"});
+  root.at("safety_clearance").expect_object({"color"});
+  root.at("reference_path").expect_object({"color", "width"});
   Look look;
   look.background = colour(root.at("background"));
   look.payload = colour(root.at("payload").at("color"));
@@ -88,6 +94,16 @@ Look parse_look(const std::string& json_text, const std::string& name) {
   report.expect_object({"mean_color", "theory_color"});
   colour(report.at("mean_color"));
   colour(report.at("theory_color"));
+  look.obstacle = colour(root.at("obstacle").at("color"));
+  look.obstacle_opacity = root.at("obstacle").at("opacity").positive_at_most(1.0);
+  const JsonNode contact = root.at("contact");
+  look.contact = colour(contact.at("color"));
+  look.contact_flash = contact.at("flash").positive();
+  look.contact_radius = contact.at("radius").positive();
+  look.clearance = colour(root.at("clearance").at("color"));
+  look.safety_clearance = colour(root.at("safety_clearance").at("color"));
+  look.reference_path = colour(root.at("reference_path").at("color"));
+  look.reference_path_width = root.at("reference_path").at("width").positive();
   return look;
 }
 

@@ -568,7 +568,11 @@ void read_header(const json& header, const std::string& file, Trajectory& tr) {
 bool has_header(const json& document) {
   for (const char* key : {"format", "name", "title", "scenario", "geometry", "summary"})
     if (!document.contains(key)) return false;
-  return true;
+  // A moving target's file has its `reference` too, which says which
+  // columns there are (cotransport writes it after the title).
+  const json& scenario = document["scenario"];
+  const bool moving = scenario.is_object() && scenario.contains("target") && scenario["target"].is_object();
+  return !moving || document.contains("reference");
 }
 
 // Reads the frame columns entry by entry as the parser meets them, so that

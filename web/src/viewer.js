@@ -296,7 +296,7 @@ class Display {
   // Brings the scene, the plots' cursors, the video and the controls to the clock's time.
   applyTime() {
     const { page, primary, clock } = this;
-    this.scene.setTime(clock.time);
+    this.scene.setTime(clock.time, clock.speed);
     this.plots.setTime(clock.time);
     this.videoFollower?.follow(clock.time, clock.playing, clock.speed);
     const frame = frameIndexAt(primary.t, clock.time);
@@ -380,6 +380,11 @@ class Display {
   // Run `i`'s thrust arrows and robot states as drawn now (for tests; see Scene3D.thrustArrows).
   thrustArrows(i = 0) {
     return this.scene.thrustArrows(i);
+  }
+
+  // Run `i`'s obstacles, r(t) mark and contact marks as drawn now (for tests; see Scene3D.obstacleMarks).
+  obstacleMarks(i = 0) {
+    return this.scene.obstacleMarks(i);
   }
 
   // Run `i`'s grip arrows and robot colours as drawn now (for tests; see Scene3D.gripArrows).
