@@ -433,6 +433,23 @@ TEST(ObstacleScenarios, EveryShippedObstacleScenarioMeetsItsExpect) {
   EXPECT_EQ(count, 4u);
 }
 
+// The shipped wall hit lasts a physics step or two, far less than the
+// frames' spacing: its frames still record it, in the frame whose interval
+// holds the first contact (recording only the step after each frame, every
+// frame of this run was empty).
+TEST(ObstacleScenarios, AnImpactShorterThanAFrameIsRecordedInItsFrame) {
+  const Scenario s = load_scenario(test::scenarios_dir() / "obstacle-wall-contact.json");
+  const Trajectory tr = simulate(s, compute_mass_properties(s));
+  ASSERT_TRUE(tr.summary.obstacles && tr.summary.obstacles->first_contact_time);
+  const double first = *tr.summary.obstacles->first_contact_time;
+  std::size_t k = 0;
+  while (k < tr.frame_count() && tr.contacts[k].empty()) ++k;
+  ASSERT_LT(k + 1, tr.frame_count()) << "no frame records a contact";
+  EXPECT_LE(tr.t[k], first + 1e-9);
+  EXPECT_GT(tr.t[k + 1], first);
+  EXPECT_GT(tr.contacts[k].front().force, 0.0);
+}
+
 // ---- the safety stage in a run ----
 
 // One robot at the centre of a small sphere payload, driven through a

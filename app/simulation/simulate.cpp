@@ -405,6 +405,11 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       for (const Vec3& torque : tau) body.apply_torque(torque);
       body.step(dt);
       if (obstacles) obstacle_record.step(t, dt, body.contacts());
+      // A frame shows the contacts of its own step or, where none pushed
+      // then, of the first step before the next frame that had any: an
+      // impact shorter than the frames' spacing still shows.
+      if (obstacles && !frame_due && !tr.contacts.empty() && tr.contacts.back().empty())
+        tr.contacts.back() = obstacle_record.last_step();
     }
     if (frame_due || grip_sensing) {
       // The loads come from the body's accelerations during the step from
