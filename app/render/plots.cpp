@@ -156,7 +156,9 @@ ChartSpec orientation_chart(const Trajectory& trajectory) {
 }
 
 ChartSpec error_chart(const Trajectory& trajectory) {
-  ChartSpec chart = time_chart(trajectory, "distance to target", "|e_o| (m)");
+  // A moving target's error is to r(t) at each frame (error_history.h).
+  ChartSpec chart = time_chart(
+      trajectory, trajectory.reference ? "distance to the reference r(t)" : "distance to target", "|e_o| (m)");
   const ErrorHistory history = error_history(trajectory);
   std::vector<double> error;
   for (const double e : history.error_norm) error.push_back(std::max(e, history.axis_low));

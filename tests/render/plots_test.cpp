@@ -245,6 +245,20 @@ TEST(Plots, ALongTitleIsShortenedToFitInsteadOfCutOnBothSides) {
   EXPECT_EQ(short_title.text, "Box, four robots: distance to target");
 }
 
+// A moving target's error plot says what the error is measured to: r(t),
+// which error_history takes frame by frame.
+TEST(Plots, AMovingTargetsErrorIsToTheReference) {
+  Trajectory trajectory = test::box_team_trajectory();
+  EXPECT_EQ(error_chart(trajectory).title.find("r(t)"), std::string::npos);
+  trajectory.reference = Reference{"linear", {}};
+  for (std::size_t k = 0; k < trajectory.frame_count(); ++k)
+    trajectory.reference_position.push_back(trajectory.payload_position[k] + Vec3(0.0, 0.0, 0.25));
+  const ChartSpec chart = error_chart(trajectory);
+  EXPECT_NE(chart.title.find("distance to the reference r(t)"), std::string::npos) << chart.title;
+  // |e_o| = 0.25 m at every frame: to r(t), not to the fixed target.
+  for (const double e : chart.series.front().y) EXPECT_NEAR(e, 0.25, 1e-12);
+}
+
 TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
   const std::string title = "Six Astrobee robots at random on the box: thrust limits, 1 cm sensing noise — swept";
   EXPECT_EQ(fit_text("short", 0.7, 2, 400), "short");

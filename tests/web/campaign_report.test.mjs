@@ -74,7 +74,9 @@ const served = siteInChromium(findChromiumOrSkip(), (root) => {
   summaries.drawn = writeCampaign(folder('drawn-n'), { name: 'drawn', grid: { 'controller.kp': KP },
     trials: 30, drawnN: [3, 5, 8] });
   summaries.kp = writeCampaign(folder('kp-sweep'), { name: 'kp', grid: { 'controller.kp': KP_SWEEP }, trials: TRIALS });
-  for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
+  summaries.obstacles = writeCampaign(folder('obstacles'), { name: 'obstacles', grid: { 'safety.clearance': [0.8, 0.01] },
+    trials: 5, outcomes: [{ reached: 1, blocked: 0, moving: 0, collided: 0 }, { reached: 0.6, blocked: 0.2, moving: 0.2, collided: 1 }] });
+  for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep', 'obstacles']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
   // Broken campaigns: the report's files with no summary.json, or one of another format.
   for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
     const broken = folder(name);
@@ -245,6 +247,21 @@ describe('the campaign report', () => {
       ...summary.grid_keys.map((key) => [`grid.${key}`, String(cell.grid[key])]),
       ['N', String(cell.N)], ['count', String(cell.count)], ['settled_fraction', String(cell.settled_fraction)]]));
     await page.close();
+  });
+
+  test('a campaign with obstacles shows each cell\'s outcome shares; one without, no such column', async () => {
+    const page = await openReport('obstacles');
+    const shown = await page.evaluate(() => [...document.querySelectorAll('#stats td[data-field="outcomes"]')]
+      .map((td) => [td.textContent, td.dataset.value]));
+    assert.deepEqual(shown, [
+      ['reached 100 %, blocked 0 %, moving 0 %; collided 0 %', JSON.stringify(summaries.obstacles.cells[0].outcomes)],
+      ['reached 60 %, blocked 20 %, moving 20 %; collided 100 %', JSON.stringify(summaries.obstacles.cells[1].outcomes)]]);
+    assert.ok((await page.textContent('#stats thead')).includes('Outcomes'));
+    await page.close();
+    const plain = await openReport('sweep');
+    assert.equal(await plain.locator('#stats td[data-field="outcomes"]').count(), 0);
+    assert.ok(!(await plain.textContent('#stats thead')).includes('Outcomes'));
+    await plain.close();
   });
 
   test('a kept trial\'s link opens it in the viewer, which becomes ready', async () => {

@@ -347,8 +347,10 @@ function fillStatsTable(table, emptyNote, summary) {
     emptyNote.textContent = `No values in any cell, so not shown: ${empty.join(', ')}.`;
     emptyNote.hidden = false;
   }
+  // Campaigns with obstacles: each cell's shares of the outcomes (summary.json's `outcomes`).
+  const withOutcomes = summary.cells.some((cell) => cell.outcomes);
   const head = table.tHead.insertRow();
-  for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', 'Column', ...STAT_NAMES]) {
+  for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', ...(withOutcomes ? ['Outcomes'] : []), 'Column', ...STAT_NAMES]) {
     const th = document.createElement('th');
     th.textContent = text;
     head.append(th);
@@ -371,6 +373,7 @@ function fillStatsTable(table, emptyNote, summary) {
     spanning('count', cell.count === undefined ? '—' : String(cell.count), cell.count ?? null);
     spanning('settled_fraction', cell.settled_fraction === null ? '—' : `${Number((cell.settled_fraction * 100).toFixed(1))} %`,
       cell.settled_fraction);
+    if (withOutcomes) spanning('outcomes', outcomesText(cell.outcomes), cell.outcomes ? JSON.stringify(cell.outcomes) : null);
     columns.forEach((column, i) => {
       const line = i === 0 ? tr : body.insertRow();
       line.dataset.cell = String(cell.cell);
@@ -385,6 +388,13 @@ function fillStatsTable(table, emptyNote, summary) {
       }
     });
   }
+}
+
+// "reached 90 %, blocked 10 %, moving 0 %; collided 20 %", or a dash for a cell without obstacles.
+export function outcomesText(outcomes) {
+  if (!outcomes) return '—';
+  const share = (name) => `${name} ${Number((outcomes[name] * 100).toFixed(1))} %`;
+  return `${['reached', 'blocked', 'moving'].map(share).join(', ')}; ${share('collided')}`;
 }
 
 // A table cell showing `text`, with the exact value in data-value (and its tooltip).
