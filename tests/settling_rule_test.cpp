@@ -107,5 +107,85 @@ TEST(SettlingRule, DefaultsAreTheDocumentedThresholds) {
   EXPECT_EQ(rule.angle_band, kAngleBand);
 }
 
+// ---- the noisy rule (probe item 23): each of its conditions on its own ----
+
+// 401 frames 0.1 s apart: the final window (a quarter of the run) is frames
+// 300..400, 101 of them, so its halves have 50 and 51 frames and a mean
+// that divided one half's sum by the other's count would differ.
+constexpr std::size_t kNoisyFrames = 401;
+constexpr std::size_t kWindowFirst = 300;
+
+// A run whose payload sits at `e(k)` from the target at frame k, jittered by
+// ±0.4 mm (a noise-like alternation), not turning, its two robots moving
+// with it so that their centroid is `e(k)` plus `centroid_offset` from the
+// target.
+template <class Offset>
+Trajectory noisy_run(Offset e, const Vec3& centroid_offset) {
+  Trajectory tr;
+  tr.target = kTarget;
+  tr.geometry.robot_positions = {Vec3(0.5, 0.0, 0.0), Vec3(-0.5, 0.0, 0.0)};
+  for (std::size_t k = 0; k < kNoisyFrames; ++k) {
+    const Vec3 jitter = oblique(k % 2 == 0 ? 4e-4 : -4e-4);
+    const Vec3 at = kTarget + e(k) + jitter;
+    tr.t.push_back(0.1 * static_cast<double>(k));
+    tr.payload_position.push_back(at);
+    tr.payload_orientation.push_back(Eigen::Quaterniond::Identity());
+    tr.payload_velocity.push_back(Vec3::Zero());
+    tr.payload_angular_velocity.push_back(Vec3::Zero());
+    const Vec3 centroid = kTarget + e(k) + centroid_offset;
+    tr.robot_positions.push_back({centroid + Vec3(0.5, 0.0, 0.0), centroid - Vec3(0.5, 0.0, 0.0)});
+  }
+  return tr;
+}
+
+Settling assess_noisy(const Trajectory& tr) {
+  NoiseStatistics statistics;
+  const Settling s = assess_noisy_settling(tr, SettleRule{}, &statistics);
+  EXPECT_DOUBLE_EQ(statistics.window_start, 0.1 * kWindowFirst);
+  return s;
+}
+
+// At rest 0.3 m off the target (an asymmetric team's e_o*), its robots'
+// centroid on it: settled, from the window's first frame at the latest.
+TEST(NoisySettlingRule, ANoisyRestOffTheTargetSettles) {
+  const Vec3 rest = oblique(0.3);
+  const Trajectory tr = noisy_run([&](std::size_t) { return rest; }, -rest);
+  const Settling s = assess_noisy(tr);
+  ASSERT_TRUE(s.settled);
+  EXPECT_LE(*s.time, 0.1 * kWindowFirst);
+}
+
+// A slow drift straight through the target, crossing it at mid-window: the
+// window's mean is on the target and so is the robots' mean centroid, so
+// only the halves' disagreement (10 mm, ten times the band) says it is not
+// settled.
+TEST(NoisySettlingRule, ASlowDriftThroughTheTargetDoesNotSettle) {
+  const auto drift = [](std::size_t k) {
+    const double s = (static_cast<double>(k) - 350.0) / 100.0;  // -0.5 .. 0.5 over the window
+    return oblique(0.02 * s);
+  };
+  const Trajectory tr = noisy_run(drift, Vec3::Zero());
+  EXPECT_FALSE(assess_noisy(tr).settled);
+  // The same drift at 0.09 of the speed (0.9 mm between the halves' means,
+  // inside the 1 mm band) settles.
+  const auto slow = [](std::size_t k) { return oblique(0.9 * 0.002 * (static_cast<double>(k) - 350.0) / 100.0); };
+  EXPECT_TRUE(assess_noisy(noisy_run(slow, Vec3::Zero())).settled);
+}
+
+// Each of the other two conditions on its own: the robots' mean centroid
+// just inside and just outside the position band, and the mean |ω| just
+// inside and just outside kNoisyAngularSpeedFactor times the rule's.
+TEST(NoisySettlingRule, CentroidAndSpinThresholds) {
+  const Vec3 rest = oblique(0.3);
+  for (const double factor : {kInside, kOutside}) {
+    const Trajectory off = noisy_run([&](std::size_t) { return rest; }, -rest + oblique(factor * kPositionBand));
+    EXPECT_EQ(assess_noisy(off).settled, factor < 1.0) << "centroid " << factor * kPositionBand;
+    Trajectory spinning = noisy_run([&](std::size_t) { return rest; }, -rest);
+    for (auto& w : spinning.payload_angular_velocity) w = oblique(factor * kNoisyAngularSpeedFactor * kAngularSpeed);
+    EXPECT_EQ(assess_noisy(spinning).settled, factor < 1.0)
+        << "|ω| " << factor * kNoisyAngularSpeedFactor * kAngularSpeed;
+  }
+}
+
 }  // namespace
 }  // namespace cot

@@ -59,10 +59,10 @@ Settling assess_noisy_settling(const Trajectory& tr, const SettleRule& rule, Noi
     variance += (tr.payload_position[k] - tr.reference_at(k) - mean).cwiseAbs2();
   variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
   double norm_mean = 0.0, norm_variance = 0.0;
-  for (std::size_t k = first; k <= last; ++k) norm_mean += (tr.payload_position[k] - tr.target).norm();
+  for (std::size_t k = first; k <= last; ++k) norm_mean += (tr.payload_position[k] - tr.reference_at(k)).norm();
   norm_mean /= static_cast<double>(count);
   for (std::size_t k = first; k <= last; ++k)
-    norm_variance += std::pow((tr.payload_position[k] - tr.target).norm() - norm_mean, 2);
+    norm_variance += std::pow((tr.payload_position[k] - tr.reference_at(k)).norm() - norm_mean, 2);
   norm_variance /= static_cast<double>(std::max<std::size_t>(count - 1, 1));
   *stats = {tr.t[first], end, mean, mean.norm(), variance.cwiseSqrt(), std::sqrt(norm_variance)};
 
