@@ -278,8 +278,41 @@ TEST_F(CliTest, VerifyJsonGivesEachCheckWithItsNumbers) {
   EXPECT_EQ(theory["value"], run["final_error_norm"]);
   EXPECT_EQ(theory["expected"], run["predicted_error_norm"]);
   for (const auto& check : run["checks"])
-    for (const char* key : {"name", "passed", "value", "expected", "tolerance", "detail"})
+    for (const char* key : {"name", "passed", "value", "expected", "tolerance", "detail", "reason"})
       EXPECT_TRUE(check.contains(key)) << key << " in " << check.dump();
+  EXPECT_TRUE(theory["reason"].is_null());  // it passed on its numbers
+}
+
+// The probe's item 21: on bad input (exit 2) stdout is still one
+// cotransport.verify/1 document, its `error` what stderr says; and a run
+// cut short of settling fails the equilibrium checks with the reason, even
+// where the value is inside the tolerance.
+TEST_F(CliTest, VerifyJsonIsADocumentOnBadInputAndSaysWhyAnUnsettledCheckFailed) {
+  // stdout alone, into a file: the test's shell gives stdout and stderr together.
+  const auto verify_json = [&](const fs::path& file, int exit_code) {
+    const fs::path out = dir_ / "verify.json";
+    const Result r = ::cot::test::shell("(" + std::string(COTRANSPORT_BINARY) + " verify --json " + file.string() +
+                                        " > " + out.string() + ")");
+    EXPECT_EQ(r.exit_code, exit_code) << r.output;
+    return nlohmann::json::parse(std::ifstream(out));
+  };
+  const fs::path bad = write("bad.json", "{}");
+  const nlohmann::json doc = verify_json(bad, 2);
+  EXPECT_EQ(doc["format"], "cotransport.verify/1");
+  EXPECT_EQ(doc["passed"], false);
+  EXPECT_EQ(doc["error"], bad.string() + ": format: missing required key");
+  EXPECT_TRUE(doc["scenarios"].empty());
+
+  nlohmann::json short_run = nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
+  short_run["simulation"]["duration"] = 5.0;
+  short_run.erase("expect");
+  const nlohmann::json cut_doc = verify_json(write("short.json", short_run.dump()), 1);
+  EXPECT_FALSE(cut_doc.contains("error"));
+  for (const auto& check : cut_doc["scenarios"].at(0)["checks"])
+    if (check["name"] == "theory" || check["name"] == "steady_state_grip_forces") {
+      EXPECT_EQ(check["passed"], false) << check.dump();
+      EXPECT_EQ(check["reason"], "not_settled") << check.dump();
+    }
 }
 
 // The load checks of a scenario with load bounds (docs/loads.md): each

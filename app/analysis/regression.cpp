@@ -46,6 +46,7 @@ std::vector<Check> load_checks(const LoadsSummary& loads, const std::optional<Ex
                                  "relative to its tolerance",
                                  worst, off, *r.steady_state_tolerance)
                            : "not settled by the end of the run";
+    if (!settled) check.reason = kNotSettledReason;
     checks.push_back(check);
   }
   if (expect && expect->max_grip_force) {
@@ -79,6 +80,7 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
                  theory_tolerance};
     theory.detail = s.settled ? format("|e_o| - |rho_o|/N = %.3g m (tolerance %.3g m)", diff, theory_tolerance)
                               : "not settled by the end of the run";
+    if (!s.settled) theory.reason = kNotSettledReason;
     checks.push_back(theory);
   }
   if (expect) {

@@ -13,6 +13,8 @@
 
 namespace cot {
 
+inline constexpr const char* kNotSettledReason = "not_settled";
+
 struct Check {
   std::string name;  // "theory", "expect.final_error_norm", ...
   bool passed = false;
@@ -22,6 +24,10 @@ struct Check {
   nlohmann::json value;
   nlohmann::json expected;
   nlohmann::json tolerance;
+  // Why it failed where its numbers alone do not say: "not_settled" for a
+  // check of the equilibrium on a run that never reached it (the value may
+  // then be within the tolerance); empty otherwise.
+  std::string reason = {};
 };
 
 // Default for the theory check: the final |e_o| must equal |ρ_o|/N this

@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "app/analysis/regression.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
 #include "app/cli/scenario_runs.h"
+#include "app/common/json_node.h"
 
 namespace cot::cli {
 
@@ -29,7 +32,8 @@ nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<
                     {"value", c.value},
                     {"expected", c.expected},
                     {"tolerance", c.tolerance},
-                    {"detail", c.detail}});
+                    {"detail", c.detail},
+                    {"reason", c.reason.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(c.reason)}});
   return {{"name", run.scenario.name},
           {"file", run.scenario.source.string()},
           {"robot_count", run.trajectory.robot_count()},
@@ -61,6 +65,28 @@ void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
     if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
 }
 
+// Loads every file first (bad input stops before any run), then runs and
+// checks each, printing its row or adding its document to `results`.
+// Returns how many scenarios there were.
+std::size_t verify_all(const std::vector<std::string>& files, double tolerance, bool as_json, int* failures,
+                       nlohmann::ordered_json* results) {
+  const auto scenarios = load_scenarios(files);
+  if (!as_json)
+    std::printf("%-34s %3s %14s %14s %10s %9s  %s\n", "scenario", "N", "|e_o| (m)", "|e_o*| (m)", "diff (m)", "settled",
+                "result");
+  for (const auto& scenario : scenarios) {
+    const CompletedRun run = simulate_scenario(scenario);
+    print_warnings(run);
+    const auto checks = check_run(run.trajectory, scenario.expect, tolerance);
+    *failures += all_passed(checks) ? 0 : 1;
+    if (as_json)
+      results->push_back(scenario_json(run, checks));
+    else
+      print_row(run, checks);
+  }
+  return scenarios.size();
+}
+
 }  // namespace
 
 int verify_command(const std::vector<std::string>& args) {
@@ -81,30 +107,30 @@ int verify_command(const std::vector<std::string>& args) {
   const double tolerance = tolerance_text.empty() ? kTheoryTolerance : parse_number("--tolerance", tolerance_text);
   if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
 
-  const auto scenarios = load_scenarios(files);
-  if (!as_json)
-    std::printf("%-34s %3s %14s %14s %10s %9s  %s\n", "scenario", "N", "|e_o| (m)", "|e_o*| (m)", "diff (m)", "settled",
-                "result");
   int failures = 0;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
-  for (const auto& scenario : scenarios) {
-    const CompletedRun run = simulate_scenario(scenario);
-    print_warnings(run);
-    const auto checks = check_run(run.trajectory, scenario.expect, tolerance);
-    failures += all_passed(checks) ? 0 : 1;
-    if (as_json)
-      results.push_back(scenario_json(run, checks));
-    else
-      print_row(run, checks);
+  // With --json, stdout is a cotransport.verify/1 document on every exit,
+  // bad input (exit 2) too: its `error` says what stderr says.
+  const auto print_document = [&](const std::optional<std::string>& error) {
+    nlohmann::ordered_json document = {
+        {"format", kVerifyFormat}, {"passed", failures == 0 && !error}, {"failed", failures}};
+    if (error) document["error"] = *error;
+    document["scenarios"] = results;
+    std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  };
+  std::size_t count = 0;
+  try {
+    count = verify_all(files, tolerance, as_json, &failures, &results);
+  } catch (const InputError& e) {
+    if (as_json) print_document(std::string(e.what()));
+    throw;
   }
   if (as_json) {
-    const nlohmann::ordered_json document = {
-        {"format", kVerifyFormat}, {"passed", failures == 0}, {"failed", failures}, {"scenarios", results}};
-    std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+    print_document(std::nullopt);
   } else if (failures == 0) {
-    std::printf("verify: all %zu scenarios passed\n", scenarios.size());
+    std::printf("verify: all %zu scenarios passed\n", count);
   } else {
-    std::printf("verify: %d of %zu scenarios failed\n", failures, scenarios.size());
+    std::printf("verify: %d of %zu scenarios failed\n", failures, count);
   }
   return failures == 0 ? kExitOk : kExitCheckFailed;
 }
