@@ -13,6 +13,7 @@
 #include "app/simulation/simulate.h"
 #include "physics/rigid_assembly.h"
 #include "recording_controller.h"
+#include "scenario_file_fixture.h"
 #include "test_support.h"
 
 namespace cot {
@@ -217,36 +218,14 @@ TEST(ObstaclePhysics, NearestPointsAreWithinRangeAndNearestFirst) {
 
 // ---- the scenario keys ----
 
-class ObstacleScenarioTest : public ::testing::Test {
+// Loading fails, or the start-of-run check, naming the file and every part.
+class ObstacleScenarioTest : public test::ScenarioFileFixture {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cotransport-obstacle-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
+  Scenario load_checked(const std::filesystem::path& file) override {
+    Scenario s = load_scenario(file);
+    check_obstacles_clear(s, compute_mass_properties(s));
+    return s;
   }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::filesystem::path write(const json& document) {
-    const auto path = dir_ / "s.json";
-    std::ofstream(path) << document.dump();
-    return path;
-  }
-  // Loading (and the start-of-run check) fails naming the file and every part.
-  void expect_error(const json& document, std::initializer_list<std::string> parts) {
-    const auto file = write(document);
-    try {
-      const Scenario s = load_scenario(file);
-      check_obstacles_clear(s, compute_mass_properties(s));
-      FAIL() << "no error for " << document.dump().substr(0, 300);
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-      for (const auto& part : parts)
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-  std::filesystem::path dir_;
 };
 
 // The box team of test_support sits around (2, 1.5, 1); this wall is clear of it.

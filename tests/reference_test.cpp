@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "app/scenario/scenario_file.h"
+#include "scenario_file_fixture.h"
 #include "test_support.h"
 
 namespace cot {
@@ -112,30 +113,13 @@ TEST(ReferenceTest, AFixedTargetIsAtRestWithoutRotation) {
   EXPECT_EQ(r.angular_velocity, Vec3::Zero());
 }
 
-class TargetFileTest : public ::testing::Test {
+class TargetFileTest : public test::ScenarioFileFixture {
  protected:
-  std::filesystem::path file() const {
-    return std::filesystem::temp_directory_path() /
-           ("cotransport-target-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            ".json");
-  }
-  void TearDown() override { std::filesystem::remove(file()); }
-  Scenario load(const json& doc) {
-    std::ofstream(file()) << doc.dump();
-    return load_scenario(file());
-  }
-  void expect_error(const json& target, std::initializer_list<std::string> parts) {
+  // The box scenario with `target` must fail to load, naming the file and every part.
+  void expect_target_error(const json& target, std::initializer_list<std::string> parts) {
     json doc = test::box_scenario();
     doc["target"] = target;
-    try {
-      load(doc);
-      FAIL() << "no error for " << target.dump();
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file().string()), std::string::npos) << message;
-      for (const auto& part : parts)
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
+    expect_error(doc, parts);
   }
 };
 
@@ -164,25 +148,27 @@ TEST_F(TargetFileTest, WaypointsLoadEchoAndReload) {
 
 TEST_F(TargetFileTest, RejectsBadWaypoints) {
   const json one = {{"time", 0}, {"position", {0, 0, 0}}};
-  expect_error("here", {"target", "must be [x, y, z] or", "\"here\""});
-  expect_error({{"waypoints", json::array()}}, {"target.waypoints", "at least one waypoint"});
-  expect_error({{"waypoints", one}}, {"target.waypoints", "array"});
-  expect_error({{"waypoints", {one}}, {"interpolation", "cubic"}},
-               {"target.interpolation", "\"linear\" or \"step\"", "cubic"});
-  expect_error({{"waypoints", {one}}, {"interpolation", 1}}, {"target.interpolation", "string"});
-  expect_error({{"waypoints", {one}}, {"speed", 1}}, {"target", "speed"});
-  expect_error({{"waypoints", {{{"time", -1}, {"position", {0, 0, 0}}}}}}, {"target.waypoints[0].time", "-1"});
-  expect_error({{"waypoints", {{{"time", "0"}, {"position", {0, 0, 0}}}}}}, {"target.waypoints[0].time", "\"0\""});
-  expect_error({{"waypoints", {{{"position", {0, 0, 0}}}}}}, {"target.waypoints[0]", "time"});
-  expect_error({{"waypoints", {one, {{"time", 0}, {"position", {1, 0, 0}}}}}},
-               {"target.waypoints[1].time", "strictly", "got 0"});
-  expect_error({{"waypoints", {{{"time", 5}, {"position", {0, 0, 0}}}, {{"time", 4}, {"position", {1, 0, 0}}}}}},
-               {"target.waypoints[1].time", "got 4"});
-  expect_error({{"waypoints", {{{"time", 0}, {"position", {0, 0}}}}}}, {"target.waypoints[0].position"});
-  expect_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 1e9}}}}}}, {"target.waypoints[0].position[2]"});
-  expect_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 0}}, {"rotation", {0, true, 0}}}}}},
-               {"target.waypoints[0].rotation[1]", "true"});
-  expect_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 0}}, {"turn", 1}}}}}, {"target.waypoints[0]", "turn"});
+  expect_target_error("here", {"target", "must be [x, y, z] or", "\"here\""});
+  expect_target_error({{"waypoints", json::array()}}, {"target.waypoints", "at least one waypoint"});
+  expect_target_error({{"waypoints", one}}, {"target.waypoints", "array"});
+  expect_target_error({{"waypoints", {one}}, {"interpolation", "cubic"}},
+                      {"target.interpolation", "\"linear\" or \"step\"", "cubic"});
+  expect_target_error({{"waypoints", {one}}, {"interpolation", 1}}, {"target.interpolation", "string"});
+  expect_target_error({{"waypoints", {one}}, {"speed", 1}}, {"target", "speed"});
+  expect_target_error({{"waypoints", {{{"time", -1}, {"position", {0, 0, 0}}}}}}, {"target.waypoints[0].time", "-1"});
+  expect_target_error({{"waypoints", {{{"time", "0"}, {"position", {0, 0, 0}}}}}},
+                      {"target.waypoints[0].time", "\"0\""});
+  expect_target_error({{"waypoints", {{{"position", {0, 0, 0}}}}}}, {"target.waypoints[0]", "time"});
+  expect_target_error({{"waypoints", {one, {{"time", 0}, {"position", {1, 0, 0}}}}}},
+                      {"target.waypoints[1].time", "strictly", "got 0"});
+  expect_target_error({{"waypoints", {{{"time", 5}, {"position", {0, 0, 0}}}, {{"time", 4}, {"position", {1, 0, 0}}}}}},
+                      {"target.waypoints[1].time", "got 4"});
+  expect_target_error({{"waypoints", {{{"time", 0}, {"position", {0, 0}}}}}}, {"target.waypoints[0].position"});
+  expect_target_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 1e9}}}}}}, {"target.waypoints[0].position[2]"});
+  expect_target_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 0}}, {"rotation", {0, true, 0}}}}}},
+                      {"target.waypoints[0].rotation[1]", "true"});
+  expect_target_error({{"waypoints", {{{"time", 0}, {"position", {0, 0, 0}}, {"turn", 1}}}}},
+                      {"target.waypoints[0]", "turn"});
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "app/scenario/obj_mesh.h"
+#include "scenario_file_fixture.h"
 #include "test_support.h"
 
 namespace cot {
@@ -15,42 +16,7 @@ namespace {
 
 using nlohmann::json;
 
-class ScenarioFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cotransport-scenario-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  std::filesystem::path write(const std::string& name, const std::string& text) {
-    const auto path = dir_ / name;
-    std::ofstream(path) << text;
-    return path;
-  }
-  Scenario load(const json& document) { return load_scenario(write("s.json", document.dump())); }
-
-  // Loading must fail with a message holding every one of `parts`.
-  void expect_error(const json& document, std::initializer_list<std::string> parts) {
-    expect_error_text(document.dump(), parts);
-  }
-  void expect_error_text(const std::string& text, std::initializer_list<std::string> parts) {
-    const auto file = write("s.json", text);
-    try {
-      load_scenario(file);
-      FAIL() << "no error for " << text.substr(0, 200);
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-      for (const auto& part : parts)
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
-
-  std::filesystem::path dir_;
-};
+using ScenarioFileTest = test::ScenarioFileFixture;
 
 TEST_F(ScenarioFileTest, LoadsTheSpecExampleWithDefaults) {
   json doc = test::box_scenario();

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/robot_actuator.h"
+#include "scenario_file_fixture.h"
 #include "test_support.h"
 
 namespace cot {
@@ -15,30 +17,13 @@ namespace {
 
 using nlohmann::json;
 
-class WrenchKeysTest : public ::testing::Test {
+class WrenchKeysTest : public test::ScenarioFileFixture {
  protected:
-  std::filesystem::path file() const {
-    return std::filesystem::temp_directory_path() /
-           ("cotransport-wrench-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            ".json");
-  }
-  void TearDown() override { std::filesystem::remove(file()); }
-  Scenario load(const json& doc) {
-    std::ofstream(file()) << doc.dump();
-    return load_scenario(file());
-  }
-  void expect_error(const std::function<void(json&)>& change, std::initializer_list<std::string> parts) {
+  // The box scenario, changed, must fail to load, naming the file and every part.
+  void expect_changed_error(const std::function<void(json&)>& change, std::initializer_list<std::string> parts) {
     json doc = test::box_scenario();
     change(doc);
-    try {
-      load(doc);
-      FAIL() << "no error for " << doc["robot"].dump();
-    } catch (const InputError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(file().string()), std::string::npos) << message;
-      for (const auto& part : parts)
-        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
+    expect_error(doc, parts);
   }
 };
 
@@ -65,34 +50,34 @@ TEST_F(WrenchKeysTest, ReadsAndEchoesTheNewRobotKeys) {
 }
 
 TEST_F(WrenchKeysTest, RejectsBadRobotKeys) {
-  expect_error([](json& d) { d["robot"]["actuation"] = "torque"; },
-               {"robot.actuation", "\"force\" or \"wrench\"", "torque"});
-  expect_error([](json& d) { d["robot"]["actuation"] = 1; }, {"robot.actuation", "string"});
-  expect_error(
+  expect_changed_error([](json& d) { d["robot"]["actuation"] = "torque"; },
+                       {"robot.actuation", "\"force\" or \"wrench\"", "torque"});
+  expect_changed_error([](json& d) { d["robot"]["actuation"] = 1; }, {"robot.actuation", "string"});
+  expect_changed_error(
       [](json& d) {
         d["robot"]["torque_limit"] = {0.1, 0.1, 0.1};
       },
       {"robot.torque_limit", "needs robot.actuation \"wrench\""});
-  expect_error(
+  expect_changed_error(
       [](json& d) {
         d["robot"]["actuation"] = "force";
         d["robot"]["torque_limit"] = {0.1, 0.1, 0.1};
       },
       {"robot.torque_limit", "needs robot.actuation"});
-  expect_error(
+  expect_changed_error(
       [](json& d) {
         d["robot"]["actuation"] = "wrench";
         d["robot"]["torque_limit"] = {0.1, 0.0, 0.1};
       },
       {"robot.torque_limit[1]", "got 0"});
-  expect_error(
+  expect_changed_error(
       [](json& d) {
         d["robot"]["actuation"] = "wrench";
         d["robot"]["torque_limit"] = 0.1;
       },
       {"robot.torque_limit", "0.1"});
-  expect_error([](json& d) { d["robot"]["sensing"] = {{"grip", 1}}; }, {"robot.sensing.grip", "got 1"});
-  expect_error([](json& d) { d["robot"]["sensing"] = {{"grip", "yes"}}; }, {"robot.sensing.grip", "\"yes\""});
+  expect_changed_error([](json& d) { d["robot"]["sensing"] = {{"grip", 1}}; }, {"robot.sensing.grip", "got 1"});
+  expect_changed_error([](json& d) { d["robot"]["sensing"] = {{"grip", "yes"}}; }, {"robot.sensing.grip", "\"yes\""});
 }
 
 TEST(WrenchActuator, TorqueIsClippedPerAxisInTheRobotFrameAndHeldThere) {
