@@ -485,6 +485,8 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
        file + "3: noise_error_std is \"0x1p3\", not a number"},
       {"not settled, no reason", with_fields({{"settled", "0"}, {"warnings", "slow_to_settle"}}),
        file + "3: warnings is \"slow_to_settle\" for a trial that did not settle, without not_settled"},
+      {"an unknown outcome", with_field("outcome", "lost"),
+       file + "3: outcome is \"lost\", not empty, reached, blocked or moving"},
       {"N 999", with_field("N", "999"), file + "3: N is \"999\"; the plan gives 4"},
       {"another grid value", with_field("controller.kp", "0.4"),
        file + "3: controller.kp is \"0.4\"; cell 1 of the plan has \"0.5\""},

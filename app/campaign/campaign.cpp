@@ -289,10 +289,10 @@ class RowCheck {
     if (settled == "0" && fields[warnings_column_].find(kNotSettledCode) == std::string::npos)
       fail("warnings is " + json(fields[warnings_column_]).dump() + " for a trial that did not settle, without " +
            kNotSettledCode);
-    const std::string& outcome = fields[outcome_column_];
-    if (!outcome.empty() && outcome != "reached" && outcome != "blocked" && outcome != "moving")
-      fail("outcome is " + json(outcome).dump() + ", not empty, reached, blocked or moving");
-    if (numbers) numbers->outcomes.push_back(outcome);
+    const std::optional<TrialOutcome> outcome = trial_outcome(fields[outcome_column_]);
+    if (!outcome)
+      fail("outcome is " + json(fields[outcome_column_]).dump() + ", not empty, reached, blocked or moving");
+    if (numbers) numbers->outcomes.push_back(*outcome);
     const std::string& robots = fields[robots_column_];
     const std::string expected_robots = robot_count_column_ ? fields[*robot_count_column_] : base_robot_count_;
     if (expected_robots.empty() ? !parse_long(robots) || *parse_long(robots) < 1 : robots != expected_robots)

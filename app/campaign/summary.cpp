@@ -81,18 +81,28 @@ std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& resul
   return kept;
 }
 
+std::optional<TrialOutcome> trial_outcome(const std::string& field) {
+  if (field.empty()) return TrialOutcome::kNone;
+  if (field == "reached") return TrialOutcome::kReached;
+  if (field == "blocked") return TrialOutcome::kBlocked;
+  if (field == "moving") return TrialOutcome::kMoving;
+  return std::nullopt;
+}
+
+namespace {
+
 // The shares of the obstacle outcomes in rows [begin, end), and of trials
 // that touched an obstacle at all ("collided"); null for trials without
 // obstacles (their outcome field is empty).
 ordered_json outcome_shares(const ResultNumbers& results, std::size_t begin, std::size_t end) {
   double counted = 0.0, reached = 0.0, blocked = 0.0, moving = 0.0;
   for (std::size_t row = begin; row < end; ++row) {
-    const std::string& outcome = results.outcomes[row];
-    if (outcome.empty()) continue;
+    const TrialOutcome outcome = results.outcomes[row];
+    if (outcome == TrialOutcome::kNone) continue;
     ++counted;
-    reached += outcome == "reached";
-    blocked += outcome == "blocked";
-    moving += outcome == "moving";
+    reached += outcome == TrialOutcome::kReached;
+    blocked += outcome == TrialOutcome::kBlocked;
+    moving += outcome == TrialOutcome::kMoving;
   }
   if (counted == 0.0) return nullptr;
   const std::vector<double> events = results.numbers("contact_events", begin, end);
@@ -103,6 +113,8 @@ ordered_json outcome_shares(const ResultNumbers& results, std::size_t begin, std
           {"moving", moving / counted},
           {"collided", collided / counted}};
 }
+
+}  // namespace
 
 ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultNumbers& results,
                           const std::vector<KeptTrial>& kept) {

@@ -21,10 +21,17 @@ double quantile(const std::vector<double>& sorted, double q);
 // from: every column of summarized_columns(), N and settled, one double per
 // trial (NaN for an empty field). What a merge holds per trial: a few
 // numbers, not the row's text.
+// A trial's obstacle outcome (results.csv's `outcome`), one byte a trial in
+// the merge: kNone for a trial without obstacles (an empty field).
+enum class TrialOutcome : unsigned char { kNone, kReached, kBlocked, kMoving };
+
+// The outcome a results.csv field names; empty for a field that names none.
+std::optional<TrialOutcome> trial_outcome(const std::string& field);
+
 struct ResultNumbers {
   std::vector<std::string> columns;         // their names
   std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
-  std::vector<std::string> outcomes;        // outcome of trial row i: empty without obstacles
+  std::vector<TrialOutcome> outcomes;       // outcome of trial row i
 
   ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range
