@@ -555,7 +555,8 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     }
     sink(text);
   });
-  write_text_atomically(folder / "summary.json", summary_json(plan, hash, numbers, kept).dump(2) + "\n");
+  report.summary = summary_json(plan, hash, numbers, kept);
+  write_text_atomically(folder / "summary.json", report.summary.dump(2) + "\n");
   write_campaign_report(folder);
   return report;
 }

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,6 +80,7 @@ struct MergeReport {
   std::vector<std::filesystem::path> missing;  // shard files not there: nothing was written
   std::size_t trials = 0;
   std::size_t kept = 0;
+  nlohmann::ordered_json summary;  // as summary.json has it
 };
 
 // Joins the shards of `folder` into results.csv and summary.json, reruns the

@@ -10,7 +10,6 @@
 #include "app/campaign/plan.h"
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
-#include "app/common/json_node.h"
 #include "app/common/printable.h"
 
 namespace cot::cli {
@@ -35,11 +34,10 @@ void print_expected_output(const campaign::Plan& plan) {
 }
 
 // With obstacles: each cell's shares of the outcomes, as summary.json has them.
-void print_outcome_shares(const std::filesystem::path& summary_file) {
-  const nlohmann::json summary = read_json_file(summary_file.string());
+void print_outcome_shares(const nlohmann::ordered_json& summary) {
   for (const auto& cell : summary["cells"]) {
     if (!cell.contains("outcomes")) continue;
-    const nlohmann::json& o = cell["outcomes"];
+    const nlohmann::ordered_json& o = cell["outcomes"];
     std::printf("  outcomes        cell %d %s: reached %.0f%%, blocked %.0f%%, moving %.0f%%; collided %.0f%%\n",
                 cell["cell"].get<int>(), cell["grid"].dump().c_str(), 100.0 * o["reached"].get<double>(),
                 100.0 * o["blocked"].get<double>(), 100.0 * o["moving"].get<double>(),
@@ -59,7 +57,7 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
   std::printf("  results         %s (%zu trials)\n", printable((folder / "results.csv").string()).c_str(),
               merged.trials);
   std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
-  print_outcome_shares(folder / "summary.json");
+  print_outcome_shares(merged.summary);
   if (merged.kept != 0)
     std::printf("  kept trials     %s (%zu runs)\n", printable((folder / "trials" / "index.html").string()).c_str(),
                 merged.kept);
