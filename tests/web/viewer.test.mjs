@@ -27,6 +27,7 @@ const MARKUP_TITLE = '<img src=x onerror="window.__injected=1"></script><script>
 // with a sidecar written as if the renderer had made it from this run.
 const SYNCED = 'synced';
 const SYNCED_TITLE = 'Video that follows the clock';
+const LONG_RUN = 'long-run.json';
 
 const chromiumPath = findChromiumOrSkip();
 
@@ -55,6 +56,8 @@ before(async () => {
   writeFileSync(join(site, 'other-version.json'), JSON.stringify(wrongVersion));
   writeFileSync(join(site, 'broken.json'), '{"format": "cotransport.trajectory/1", "frames": [');
   writeFileSync(join(site, 'not-a-trajectory.json'), JSON.stringify({ hello: 'world' }));
+  // A long run, opened by its file name (not listed): 20,001 frames.
+  writeFileSync(join(site, LONG_RUN), JSON.stringify(makeTrajectory({ name: 'long', frames: 20001 })));
   const shortColumn = makeTrajectory({ name: 'short' });
   shortColumn.frames.payload_position.pop();
   writeFileSync(join(site, 'short-column.json'), JSON.stringify(shortColumn));
@@ -369,6 +372,49 @@ describe('site written by cotransport', () => {
     assert.equal(await page.locator('.time-cursor').count(), linear.plots);
     await toggle.uncheck();
     assert.equal((await look()).distr, 1);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a long run\'s plots draw a few of its frames per pixel column; the legend and a zoom read every frame', async () => {
+    const doc = JSON.parse(readFileSync(join(site, LONG_RUN), 'utf8'));
+    const frames = doc.frames.count;
+    const page = await open(viewerUrl(LONG_RUN));
+    const drawn = () => page.evaluate(() => {
+      const chart = window.cotransportViewer.plots.charts.find((c) => c.kind === 'error');
+      return { drawn: Array.from(chart.u.data[0]), all: chart.data[0].length, columns: chart.u.bbox.width };
+    });
+    const whole = await drawn();
+    assert.equal(whole.all, frames);
+    // At most the first, last and two extremes of each series per device pixel column (two series here).
+    assert.ok(whole.drawn.length <= 6 * (whole.columns + 2) && whole.drawn.length < frames / 2,
+      `${whole.drawn.length} of ${frames} frames drawn on ${whole.columns} columns`);
+    const times = new Set(doc.frames.t);
+    assert.ok(whole.drawn.every((t) => times.has(t)), 'a drawn point is not a frame');
+    assert.equal(whole.drawn[0], doc.frames.t[0]);
+    assert.equal(whole.drawn.at(-1), doc.frames.t[frames - 1]);
+
+    // The legend under the pointer gives the nearest frame's |e_o|, recomputed here from the file.
+    const over = page.locator('.plot', { hasText: 'Position error' }).locator('.u-over');
+    await over.scrollIntoViewIfNeeded();
+    const box = await over.boundingBox();
+    await page.mouse.move(box.x + 0.37 * box.width, box.y + box.height / 2);
+    const read = await page.evaluate(() => {
+      const { u } = window.cotransportViewer.plots.charts.find((c) => c.kind === 'error');
+      return { time: u.posToVal(u.cursor.left, 'x'), values: [...u.root.querySelectorAll('.u-legend .u-value')].map((e) => e.textContent) };
+    });
+    let k = 0;
+    for (let j = 1; j < frames; j++) if (Math.abs(doc.frames.t[j] - read.time) < Math.abs(doc.frames.t[k] - read.time)) k = j;
+    const error = Math.hypot(...doc.frames.payload_position[k].map((v, j) => v - doc.scenario.target[j]));
+    // Four significant digits, of a float32: within 1e-3 relative.
+    assert.ok(Math.abs(parseFloat(read.values[1]) - error) <= 1e-3 * error, `legend ${read.values[1]}, frame ${k}: ${error}`);
+    assert.equal(parseFloat(read.values[0]), Number(doc.frames.t[k].toPrecision(4)));
+
+    // Zoomed to 150 frames, every frame of the window is drawn, and the one either side.
+    const [a, b] = [10000, 10150];
+    await page.evaluate(([lo, hi]) => window.cotransportViewer.plots.charts.find((c) => c.kind === 'error').u
+      .setScale('x', { min: lo, max: hi }), [doc.frames.t[a], doc.frames.t[b]]);
+    assert.deepEqual((await drawn()).drawn, doc.frames.t.slice(a - 1, b + 2));
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

@@ -59,7 +59,7 @@ describe('robot effects in the viewer', () => {
     const plots = await page.evaluate(() => window.cotransportViewer.plots.charts.filter((c) => c.kind === 'thrust').map((c) => ({
       robot: c.robot, caption: c.u.root.parentElement.querySelector('figcaption').textContent,
       labels: c.u.series.map((s) => s.label),
-      lines: c.u.series.map((s, j) => (s.label.includes('limit') ? [c.u.data[j][0], c.u.data[j][c.u.data[j].length - 1]] : null)).filter(Boolean),
+      lines: c.u.series.map((s, j) => (s.label.includes('limit') ? [c.data[j][0], c.data[j][c.data[j].length - 1]] : null)).filter(Boolean),
     })));
     assert.deepEqual(plots.map((p) => p.robot), [0, 1, 2, 3]);
     for (const plot of plots) {
@@ -125,18 +125,24 @@ describe('robot effects in the viewer', () => {
     assert.ok(Math.abs(parseFloat(marks[0].left) - 100 * faultFrame / (doc.frames.count - 1)) < 0.1, `mark at ${marks[0].left}`);
 
     // On every plot, a dashed line at the fault's time in the off colour.
-    const lineCounts = await page.evaluate(([time, colour]) => window.cotransportViewer.plots.charts.map(({ u }) => {
+    // The line is dashed, 6 on and 4 off: in the clearest of the 3 columns it
+    // covers, 60% of the plot's height in that colour (less where a series
+    // passes under it and the line's antialiased edge blends with it: the
+    // fault's drop does, in the failed robot's grip force plot).
+    const lineShares = await page.evaluate(([time, colour]) => window.cotransportViewer.plots.charts.map(({ u }) => {
       const x = Math.round(u.valToPos(time, 'x', true));
-      const column = u.ctx.getImageData(x - 1, u.bbox.top, 3, u.bbox.height).data;
-      let count = 0;
-      for (let i = 0; i < column.length; i += 4) {
-        if (Math.abs(column[i] - colour[0]) + Math.abs(column[i + 1] - colour[1]) + Math.abs(column[i + 2] - colour[2]) < 24) count++;
-      }
-      return count;
+      const counts = [-1, 0, 1].map((dx) => {
+        const column = u.ctx.getImageData(x + dx, u.bbox.top, 1, u.bbox.height).data;
+        let count = 0;
+        for (let i = 0; i < column.length; i += 4) {
+          if (Math.abs(column[i] - colour[0]) + Math.abs(column[i + 1] - colour[1]) + Math.abs(column[i + 2] - colour[2]) < 24) count++;
+        }
+        return count;
+      });
+      return Math.max(...counts) / u.bbox.height;
     }), [fault.acted_at, rgb(LOOK.failed.off_color)]);
-    assert.equal(lineCounts.length, 3 + 1 + 6 + 6);  // the paper's, internal force, grip and thrust per robot
-    // The line is dashed, 6 on and 4 off: about half of the plot's height in each of 3 columns.
-    lineCounts.forEach((count, i) => assert.ok(count > 100, `plot ${i}: ${count} pixels of the fault line`));
+    assert.equal(lineShares.length, 3 + 1 + 6 + 6);  // the paper's, internal force, grip and thrust per robot
+    lineShares.forEach((share, i) => assert.ok(share > 0.5, `plot ${i}: ${share} of its height in the fault line's colour`));
 
     // The failed robot: off from the fault's frame, and drawn so. The camera
     // looks at it from outside the team, following it, and the arrows (drawn

@@ -128,7 +128,7 @@ describe('gripper loads in the viewer', () => {
     const charts = await page.evaluate(() => window.cotransportViewer.plots.charts
       .filter((c) => c.kind === 'internal-force' || c.kind === 'grip-force')
       .map((c) => ({ kind: c.kind, robot: c.robot, caption: c.u.root.parentElement.querySelector('figcaption').textContent,
-        values: Array.from(c.u.data[1]) })));
+        values: Array.from(c.data[1]) })));
     assert.deepEqual(charts.map((c) => c.kind), ['internal-force', 'grip-force', 'grip-force', 'grip-force', 'grip-force']);
     assert.match(charts[0].caption, /^Internal force ‖F_int‖/);
     // Float32 in the packed run: 1e-6 of values below 10 N.

@@ -105,7 +105,7 @@ describe('obstacles and moving targets in the viewer', () => {
     const page = await openRun(RUN);
     const charts = await page.evaluate(() => window.cotransportViewer.plots.charts.map((c) => ({
       kind: c.kind ?? null, caption: c.u.root.parentElement.querySelector('figcaption').textContent,
-      labels: c.u.series.slice(1).map((s) => s.label), values: c.u.data.slice(1).map((column) => Array.from(column)) })));
+      labels: c.u.series.slice(1).map((s) => s.label), values: c.data.slice(1).map((column) => Array.from(column)) })));
     const clearance = charts.find((c) => c.kind === 'clearance');
     assert.ok(clearance, `no clearance plot among ${charts.map((c) => c.caption)}`);
     // Float32: the clearance to 1e-6 m of values below 10 m.

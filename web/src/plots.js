@@ -12,6 +12,7 @@ import uPlot from 'uplot';
 import look from '../look.json' with { type: 'json' };
 import { faultColour, faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 import { gripForceMagnitudes } from './loads.js';
+import { envelopeIndices, nearestIndex, pick } from './plot_envelope.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
 // One colour per run compared (the path's first), or per curve of the campaign report.
@@ -128,23 +129,46 @@ export class Plots {
     caption.textContent = title;
     box.append(caption);
     this.container.append(box);
-    const chart = { u: null, line: null, time: 0, log: false };
-    const data = [x, ...columns];
+    // `data`: every frame, what the legend reads; the chart draws only the
+    // frames that shape each pixel column of the time window shown (plot_envelope.js).
+    const chart = { u: null, line: null, time: 0, log: false, data: [x, ...columns] };
     const linearY = fromZero ? { y: { range: (u, min, max) => [0, max > 0 ? 1.08 * max : 1] } } : {};
     // uPlot reads a scale's kind once: a change of axis is a new chart in the same place.
     const build = () => {
       chart.u?.destroy();
+      const full = chart.log ? positiveOnly(chart.data) : chart.data;
+      const drawn = (lo, hi) => pick(full, envelopeIndices(x, full.slice(1), lo, hi,
+        Math.ceil(this.plotWidth() * uPlot.pxRatio)));
+      // The legend gives the frame nearest the cursor's time, from every frame.
+      const frameValue = (u, raw, seriesIndex) => {
+        if (raw === null || raw === undefined || u.cursor.left < 0) return '--';
+        const value = full[seriesIndex][nearestIndex(x, u.posToVal(u.cursor.left, 'x'))];
+        return value === null || value === undefined ? '--' : formatNumber(value);
+      };
+      let shown = [x[0], x[x.length - 1]];
+      // A zoom, or a new width, draws the frames of the window shown at the new density.
+      chart.redraw = () => chart.u.setData(drawn(...shown), false);
       const options = {
         width: this.plotWidth(),
         height: 190,
         scales: { x: { time: false }, ...(chart.log ? { y: { distr: 3, log: 10 } } : linearY) },
         axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
-        series: [{ label: 't (s)' }, ...series.map((s) => ({ width: 1.5, spanGaps: true, ...s }))],
+        series: [{ label: 't (s)', value: frameValue },
+          ...series.map((s) => ({ width: 1.5, spanGaps: true, value: frameValue, ...s }))],
         cursor: { drag: { x: true, y: false } },
         legend: { live: true },
-        hooks: { setScale: [() => this.placeCursor(chart)], draw: [(u) => drawFaultMarks(u, this.faults)] },
+        hooks: {
+          setScale: [(u, key) => {
+            if (key === 'x' && chart.u === u && (u.scales.x.min !== shown[0] || u.scales.x.max !== shown[1])) {
+              shown = [u.scales.x.min, u.scales.x.max];
+              chart.redraw();
+            }
+            this.placeCursor(chart);
+          }],
+          draw: [(u) => drawFaultMarks(u, this.faults)],
+        },
       };
-      const u = new uPlot(options, chart.log ? positiveOnly(data) : data, box);
+      const u = new uPlot(options, drawn(...shown), box);
       const line = document.createElement('div');
       line.className = 'time-cursor';
       u.over.append(line);
@@ -190,7 +214,10 @@ export class Plots {
 
   resize() {
     const width = this.plotWidth();
-    for (const chart of this.charts) chart.u.setSize({ width, height: chart.u.height });
+    for (const chart of this.charts) {
+      chart.u.setSize({ width, height: chart.u.height });
+      chart.redraw();
+    }
   }
 
   destroy() {
