@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "app/analysis/grip_loads.h"
@@ -48,17 +49,19 @@ const char* kShipped[] = {"paper-1-cylinder-4-symmetric", "paper-2-box-4-asymmet
 // order).
 class ConstantForce : public controllers::Controller {
  public:
-  explicit ConstantForce(const std::array<double, 3>& f) : u_{{f[0], f[1], f[2]}, {0.0, 0.0, 0.0}} {}
+  explicit ConstantForce(const std::array<double, 3>& f, const std::array<double, 3>& torque = {0.0, 0.0, 0.0})
+      : u_{{f[0], f[1], f[2]}, {torque[0], torque[1], torque[2]}} {}
   controllers::Command compute(const controllers::Sensing&) override { return u_; }
 
  private:
   controllers::Command u_;
 };
 
-ControllerFactory constant_forces(std::vector<std::array<double, 3>> forces) {
+ControllerFactory constant_forces(std::vector<std::array<double, 3>> forces,
+                                  std::array<double, 3> torque = {0.0, 0.0, 0.0}) {
   auto next = std::make_shared<std::size_t>(0);
-  return [forces, next](const controllers::ControllerConfig&) {
-    return std::make_unique<ConstantForce>(forces.at((*next)++));
+  return [forces, torque, next](const controllers::ControllerConfig&) {
+    return std::make_unique<ConstantForce>(forces.at((*next)++), torque);
   };
 }
 
@@ -84,16 +87,32 @@ json sphere_team(const std::vector<Vec3>& positions, double radius = 0.5) {
 // payload's mass properties are its own, not the body's, so the check holds
 // only if F_i, M_i and the grip points are right.
 //
+// With obstacles the frame's recorded contacts (force · normal at point)
+// join the body's equations, and those on a payload part the payload's own;
+// a contact on a robot's cube reaches the payload only through that robot's
+// F_i and M_i. The recorded contact holds only the normal force, so a run
+// with contacts must be frictionless; and a frame's contacts must be those
+// of its own step (docs/loads.md: a frame whose step had none shows a later
+// step's), which the callers ensure.
+//
 // Bound: every term is a sum of a few products of recorded doubles, each
 // with a relative error of a few ε = 2.2e-16; 1e-12 of the largest term
-// (force scale Σ|f_i| + m·|a|, moment scale that times the body's extent
-// plus |I|·(|α| + |ω|²)) leaves a factor of ~1000 for the sums over robots.
+// (force scale Σ|f_i| + Σ|c_k| + m·|a|, moment scale that times the body's
+// extent plus |I|·(|α| + |ω|²) and Σ|τ_i|) leaves a factor of ~1000 for the
+// sums over robots and contacts.
 void expect_payload_balance(const LoadsRun& r) {
   const Trajectory& tr = r.trajectory;
   const double m = r.mass.system.mass, m_o = r.mass.payload.mass;
   const Vec3 O_P = r.mass.payload.com, C_P = r.mass.system.com;
   ASSERT_EQ(tr.grip_forces.size(), tr.frame_count());
   ASSERT_TRUE(tr.summary.loads);
+  const bool contacts = !tr.contacts.empty();
+  if (contacts) {
+    ASSERT_EQ(tr.contacts.size(), tr.frame_count());
+    ASSERT_TRUE(r.scenario.contact && r.scenario.contact->friction == 0.0)
+        << "the recorded contacts hold only their normal force";
+  }
+  const bool torques = !tr.robot_torques.empty();
   const std::vector<Vec3>& grips_P = tr.summary.loads->grip_points;
   double extent = 0.0;
   for (const auto& p : tr.geometry.robot_positions) extent = std::max(extent, (p - C_P).norm() + 1.0);
@@ -105,13 +124,28 @@ void expect_payload_balance(const LoadsRun& r) {
     const Mat3 I_C = R * r.mass.system.inertia * R.transpose();
     const Mat3 I_O = R * r.mass.payload.inertia * R.transpose();
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero(), sum_F = Vec3::Zero(), sum_M = Vec3::Zero();
-    double scale = 0.0;
+    double scale = 0.0, torque_scale = 0.0;
     for (std::size_t i = 0; i < tr.robot_count(); ++i) {
       const Vec3& f = tr.robot_forces[k][i];
       force += f;
       torque += (tr.robot_positions[k][i] - x_C).cross(f);
       scale += f.norm();
+      if (torques) {
+        torque += tr.robot_torques[k][i];
+        torque_scale += tr.robot_torques[k][i].norm();
+      }
     }
+    if (contacts)
+      for (const ContactRecord& c : tr.contacts[k]) {
+        const Vec3 f = c.force * c.normal;
+        force += f;
+        torque += (c.point - x_C).cross(f);
+        scale += f.norm();
+        if (c.part == kPayloadPart) {
+          sum_F += f;
+          sum_M += (c.point - x_O).cross(f);
+        }
+      }
     const Vec3 a_C = force / m;
     const Vec3 alpha = I_C.ldlt().solve(torque - w.cross(I_C * w));
     const Vec3 a_O = a_C + alpha.cross(x_O - x_C) + w.cross(w.cross(x_O - x_C));
@@ -121,12 +155,13 @@ void expect_payload_balance(const LoadsRun& r) {
       sum_M += (g - x_O).cross(tr.grip_forces[k][i]) + tr.grip_moments[k][i];
     }
     const double force_scale = scale + m * (a_C.norm() + alpha.norm() * extent + w.squaredNorm() * extent);
-    const double moment_scale = force_scale * extent + I_C.norm() * (alpha.norm() + w.squaredNorm());
+    const double moment_scale = force_scale * extent + I_C.norm() * (alpha.norm() + w.squaredNorm()) + torque_scale;
     const double force_error = (sum_F - m_o * a_O).norm() / force_scale;
     const double moment_error = (sum_M - (I_O * alpha + w.cross(I_O * w))).norm() / moment_scale;
     worst_force = std::max(worst_force, force_error);
     worst_moment = std::max(worst_moment, moment_error);
   }
+  std::printf("payload balance: worst relative force error %.3g, moment error %.3g\n", worst_force, worst_moment);
   EXPECT_LE(worst_force, 1e-12);
   EXPECT_LE(worst_moment, 1e-12);
 }
@@ -155,6 +190,66 @@ TEST(GripLoads, RobotsWithoutAGripHoldTheNearestSurfacePoint) {
   EXPECT_TRUE(test::near(loads.grip_points[1], Vec3(-0.6, 0.1, 0.0), 0.0));
   EXPECT_TRUE(test::near(loads.grip_points[2], Vec3(0.3, 0.4, 0.1), 1e-15));
   expect_payload_balance(r);
+}
+
+// Two robots on the test box push it (+x) into two frictionless spheres:
+// one touches robot 0's cube off its face centre, the other the payload's
+// +x face off its centre. The payload balances at every frame with the
+// recorded contacts: those on the payload in its own equations, the cube's
+// only through F_0 and M_0, which must carry the contact's moment about the
+// robot's centre, (p − x_0) × c (up to 4.8 N·m here: without it the moment
+// balance missed by 2.8e-2 of its scale, against 2e-17 with it).
+// A frame at every step, so every frame's contacts are those of its own
+// step (docs/loads.md: a frame whose step had none shows a later step's,
+// which its loads do not include). Thrust-only robots (no torque of their
+// own) and, again, torque-capable ones applying a small constant torque:
+// their recorded torques must stay the actuator's alone (the check adds
+// them to the body's equations). Tolerance: expect_payload_balance's 1e-12
+// of the scale.
+TEST(GripLoads, ThePayloadBalancesWithContactsOnItsPartsAndTheRobotsCubes) {
+  for (const bool wrench : {false, true}) {
+    SCOPED_TRACE(wrench ? "wrench" : "force");
+    json doc = test::box_scenario();
+    doc["payload"]["position"] = {0.0, 0.0, 0.0};
+    doc["payload"]["orientation"] = {0.0, 0.0, 0.0};
+    // Robot 0's cube spans x 0.68..1.0, y and z −0.16..0.16; the payload's
+    // +x face is at x = 0.6. Each sphere starts 0.1 mm away.
+    doc["robots"] = json::array({{{"position", {0.84, 0.0, 0.0}}}, {{"position", {-0.84, 0.0, 0.0}}}});
+    doc["obstacles"] = json::array(
+        {{{"name", "cube-post"}, {"shape", {{"type", "sphere"}, {"radius", 0.2}}}, {"position", {1.2001, 0.1, 0.1}}},
+         {{"name", "payload-post"},
+          {"shape", {{"type", "sphere"}, {"radius", 0.1}}},
+          {"position", {0.7001, -0.3, 0.0}}}});
+    doc["contact"] = {{"restitution", 0.0}, {"friction", 0.0}};
+    doc["simulation"] = {{"duration", 2.0}, {"timestep", 0.004}, {"output_rate", 250}};
+    if (wrench) doc["robot"]["actuation"] = "wrench";
+    const LoadsRun r =
+        run(doc, constant_forces({{2.0, 0.0, 0.0}, {2.0, 0.0, 0.0}}, wrench ? std::array<double, 3>{0.0, 0.02, 0.05}
+                                                                            : std::array<double, 3>{0.0, 0.0, 0.0}));
+    const Trajectory& tr = r.trajectory;
+    ASSERT_EQ(tr.frame_count(), 501u) << "a frame at every step";
+    std::size_t cube_frames = 0, payload_frames = 0;
+    double cube_moment = 0.0;
+    for (std::size_t k = 0; k < tr.frame_count(); ++k) {
+      bool cube = false, payload = false;
+      for (const ContactRecord& c : tr.contacts[k]) {
+        cube = cube || c.part == 0;
+        payload = payload || c.part == kPayloadPart;
+        if (c.part == 0)
+          cube_moment = std::max(cube_moment, (c.point - tr.robot_positions[k][0]).cross(c.force * c.normal).norm());
+      }
+      cube_frames += cube ? 1 : 0;
+      payload_frames += payload ? 1 : 0;
+    }
+    EXPECT_GT(cube_frames, 400u);
+    EXPECT_GT(payload_frames, 300u);
+    EXPECT_GT(cube_moment, 0.1) << "the cube's contact should have a moment about the robot's centre";
+    if (wrench) {
+      ASSERT_EQ(tr.robot_torques.size(), tr.frame_count());
+      EXPECT_GT(tr.robot_torques[tr.frame_count() / 2][0].norm(), 0.0);
+    }
+    expect_payload_balance(r);
+  }
 }
 
 TEST(GripLoads, ASymmetricTeamPushedInALineFromRestInClosedForm) {

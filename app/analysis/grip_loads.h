@@ -30,10 +30,11 @@ struct LoadsModel {
 };
 
 // Per-frame grip loads of one team. For robot i (point mass m_r at x_i, own
-// inertia J_i about x_i, thrust f_i at x_i, grip point g_i):
+// inertia J_i about x_i, external force f_i at x_i and torque τ_i about it,
+// grip point g_i):
 //   a_i = a_C + α × (x_i − x_C) + ω × (ω × (x_i − x_C))
 //   F_i = f_i − m_r·a_i
-//   M_i = (x_i − g_i) × F_i − (J_i·α + ω × J_i·ω)
+//   M_i = (x_i − g_i) × F_i − (J_i·α + ω × J_i·ω) + τ_i
 // The grasp of the grip points is built once, here, for the whole run.
 class GripLoads {
  public:
@@ -42,9 +43,11 @@ class GripLoads {
   GripLoads(double robot_mass, std::vector<Mat3> robot_inertia_P, LoadsModel grips, const Vec3& payload_com_P);
 
   // Appends one frame of grip_forces, grip_moments and internal_force to
-  // `trajectory`, for robots at x (world) applying f (world).
-  // `tau`: the torques robots with `actuation: "wrench"` apply about their
-  // centres (world; empty for thrust-only robots), which M_i carries.
+  // `trajectory`, for robots at x (world) with external forces f (world:
+  // each robot's thrust plus the contact forces on its cube).
+  // `tau`: the external torques about the robots' centres (world: the torque
+  // of a robot with `actuation: "wrench"` plus the moments (p_k − x_i) × c_k
+  // of the contacts on its cube; empty where there are none), which M_i carries.
   void record(const BodyMotion& motion, const std::vector<Vec3>& x, const std::vector<Vec3>& f,
               const std::vector<Vec3>& tau, Trajectory* trajectory) const;
   // F_i and M_i (world) of every robot at one instant, as record() computes them.

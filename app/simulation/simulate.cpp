@@ -243,13 +243,27 @@ TeamModel team_model(const Scenario& scenario, const MassProperties& mass) {
   return model;
 }
 
-// What pushes on robot i besides its grip: its thrust and the contacts on its cube.
-std::vector<Vec3> robot_external_forces(const std::vector<Vec3>& thrusts, const std::vector<physics::Contact>& contacts,
+// What acts on each robot besides its grip (world): its thrust and its
+// actuator torque `tau` (empty for thrust-only robots), and each contact on
+// its cube, a force c = impulse / dt at the contact point p, which also has
+// the moment (p − x_i) × c about the robot's centre. `torques` is sized n
+// once a cube has a contact, else it is `tau` as it was.
+struct RobotExternalLoads {
+  std::vector<Vec3> forces, torques;
+};
+
+RobotExternalLoads robot_external_loads(const std::vector<Vec3>& thrusts, const std::vector<Vec3>& tau,
+                                        const std::vector<Vec3>& x, const std::vector<physics::Contact>& contacts,
                                         const ObstacleRecord& record, double dt) {
-  std::vector<Vec3> out = thrusts;
+  RobotExternalLoads out{thrusts, tau};
   for (const auto& c : contacts) {
     const int robot = record.part_of(c.part);
-    if (robot != kPayloadPart) out[static_cast<std::size_t>(robot)] += c.impulse_W / dt;
+    if (robot == kPayloadPart) continue;
+    const auto i = static_cast<std::size_t>(robot);
+    const Vec3 force = c.impulse_W / dt;
+    out.forces[i] += force;
+    if (out.torques.empty()) out.torques.assign(thrusts.size(), Vec3::Zero());
+    out.torques[i] += (c.point_W - x[i]).cross(force);
   }
   return out;
 }
@@ -424,17 +438,19 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       }
       const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, forces, points, tau);
       const BodyMotion motion{state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W};
-      const std::vector<Vec3> external = robot_external_forces(f, contacts, obstacle_record, dt);
+      // The robots' own torques stay `tau` (applied above, recorded as
+      // frames.robot_torques); only the loads add the cube contacts' moments.
+      const RobotExternalLoads external = robot_external_loads(f, tau, x, contacts, obstacle_record, dt);
       if (grip_sensing) {
         // What each gripper feels during this step, read at the next update.
-        loads.compute(motion, x, external, tau, &grip_F, &grip_M);
+        loads.compute(motion, x, external.forces, external.torques, &grip_F, &grip_M);
         for (std::size_t i = 0; i < n; ++i) {
           const Mat3 R_BW = robots[i].attitude(R).transpose();
           grip[i] = {R_BW * grip_F[i], R_BW * grip_M[i]};
         }
       }
       if (frame_due) {
-        loads.record(motion, x, external, tau, &tr);
+        loads.record(motion, x, external.forces, external.torques, &tr);
         if (obstacles) tr.contacts.push_back(step < steps ? obstacle_record.last_step() : std::vector<ContactRecord>{});
       }
     }
