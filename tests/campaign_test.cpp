@@ -910,16 +910,19 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
-// The shipped obstacle campaign, cut to four trials a cell: results.csv gains
-// min_clearance, contact_events and outcome; each cell's summary gives the
-// outcome shares (summing to 1) and the share that touched the rock, which
-// the command line prints. The safety stage's 0.8 m keeps every trial clear;
-// at 0.01 m the team hits the rock.
+// The shipped obstacle campaign as it ships (2 cells of 30 trials, about
+// 3 s on two cores): results.csv gains min_clearance, contact_events and
+// outcome; each cell's summary gives the outcome shares (summing to 1) and
+// the share that touched the rock, which the command line prints. The
+// safety stage's 0.8 m keeps every trial clear; at 0.01 m the team hits the
+// rock. With the shipped seed the rock lands on the path and around the
+// target often enough that the plan shows every outcome its title names:
+// some trials reach the target, some are blocked (held off by the stage, or
+// resting on the rock) and some touch it.
 TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
   const fs::path campaigns = fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "campaigns";
   write("obstacle-base.json", read_file(campaigns / "obstacle-base.json"));
-  nlohmann::ordered_json plan = nlohmann::ordered_json::parse(read_file(campaigns / "obstacle-placement.json"));
-  plan["trials"] = 4;
+  const nlohmann::ordered_json plan = nlohmann::ordered_json::parse(read_file(campaigns / "obstacle-placement.json"));
   const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("sweep") + " --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("outcomes        cell 0 {\"safety.clearance\":0.8}: reached "), std::string::npos)
@@ -931,13 +934,18 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
   EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
   const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
+  double most_reached = 0.0, most_blocked = 0.0;
   for (const auto& cell : summary["cells"]) {
     const json& o = cell["outcomes"];
-    // Shares of four trials: exact quarters, so the sum is exact.
-    EXPECT_EQ(o["reached"].get<double>() + o["blocked"].get<double>() + o["moving"].get<double>(), 1.0) << o;
+    // Shares of 30 trials, k/30 each: their sum is 1 to round-off.
+    EXPECT_NEAR(o["reached"].get<double>() + o["blocked"].get<double>() + o["moving"].get<double>(), 1.0, 1e-12) << o;
+    most_reached = std::max(most_reached, o["reached"].get<double>());
+    most_blocked = std::max(most_blocked, o["blocked"].get<double>());
   }
   EXPECT_EQ(summary["cells"][0]["outcomes"]["collided"], 0.0);
   EXPECT_GT(summary["cells"][1]["outcomes"]["collided"].get<double>(), 0.0);
+  EXPECT_GT(most_reached, 0.0);
+  EXPECT_GT(most_blocked, 0.0);
 }
 
 }  // namespace
