@@ -9,7 +9,8 @@
 #   paper-2 and the same run without its load keys; skipped as web_viewer_browser is.
 # - web_viewer_obstacles_browser: obstacles, contacts, the clearance plot and a
 #   moving target in the viewer, on fixture runs; skipped as web_viewer_browser is.
-# - web_plot_units: what the viewer's plots draw of a long run (plot_envelope.js).
+# - web_plot_units: what the viewer's plots draw of a long run (plot_envelope.js),
+#   on CPU-backed canvases (cpu_canvas.js).
 # - web_index_links: the index page's links stay inside the site's folder.
 # - web_report_units: the campaign report's data (summary, results, curves).
 # - site_tests: the site export in C++, with the schedules of its videos, and
@@ -28,7 +29,7 @@ add_test(NAME web_viewer_loads_browser
 add_test(NAME web_viewer_obstacles_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_obstacles.test.mjs)
 add_test(NAME web_plot_units
-  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plot_envelope.test.mjs)
+  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plot_envelope.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/cpu_canvas.test.mjs)
 add_test(NAME web_index_links
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
 add_test(NAME web_report_units

@@ -386,6 +386,10 @@ describe('site written by cotransport', () => {
     });
     const whole = await drawn();
     assert.equal(whole.all, frames);
+    // Every plot draws on a CPU-backed canvas (web/src/cpu_canvas.js), the scene's canvas stays WebGL.
+    assert.deepEqual(await page.evaluate(() => window.cotransportViewer.plots.charts
+      .map(({ u }) => u.ctx.getContextAttributes().willReadFrequently)), Array(3).fill(true));
+    assert.ok(await page.evaluate(() => String(HTMLCanvasElement.prototype.getContext).includes('[native code]')), 'getContext left patched');
     // At most the first, last and two extremes of each series per device pixel column (two series here).
     assert.ok(whole.drawn.length <= 6 * (whole.columns + 2) && whole.drawn.length < frames / 2,
       `${whole.drawn.length} of ${frames} frames drawn on ${whole.columns} columns`);

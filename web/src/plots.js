@@ -13,6 +13,7 @@ import look from '../look.json' with { type: 'json' };
 import { faultColour, faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 import { gripForceMagnitudes } from './loads.js';
 import { envelopeIndices, nearestIndex, pick } from './plot_envelope.js';
+import { withCpuCanvases } from './cpu_canvas.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
 // One colour per run compared (the path's first), or per curve of the campaign report.
@@ -168,7 +169,7 @@ export class Plots {
           draw: [(u) => drawFaultMarks(u, this.faults)],
         },
       };
-      const u = new uPlot(options, drawn(...shown), box);
+      const u = withCpuCanvases(() => new uPlot(options, drawn(...shown), box));
       const line = document.createElement('div');
       line.className = 'time-cursor';
       u.over.append(line);

@@ -8,6 +8,7 @@
 import uPlot from 'uplot';
 import look from '../look.json' with { type: 'json' };
 import { RUN_COLORS, drawDashedVerticals, formatNumber } from './plots.js';
+import { withCpuCanvases } from './cpu_canvas.js';
 import {
   N_AXIS, STAT_NAMES, axisChoices, columnStats, defaultAxis, errorCurves, gridLabel, histogram, keptFileHref,
   keptViewerHref, parseResults, readSummary,
@@ -223,7 +224,7 @@ function factsLine(summary) {
 }
 
 function makeChart(box, options, data) {
-  return new uPlot({ width: plotWidth(box), height: PLOT_HEIGHT, legend: { live: true }, ...options }, data, box);
+  return withCpuCanvases(() => new uPlot({ width: plotWidth(box), height: PLOT_HEIGHT, legend: { live: true }, ...options }, data, box));
 }
 
 function plotWidth(box) {
