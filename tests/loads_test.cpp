@@ -91,9 +91,9 @@ json sphere_team(const std::vector<Vec3>& positions, double radius = 0.5) {
 // join the body's equations, and those on a payload part the payload's own;
 // a contact on a robot's cube reaches the payload only through that robot's
 // F_i and M_i. The recorded contact holds only the normal force, so a run
-// with contacts must be frictionless; and a frame's contacts must be those
-// of its own step (docs/loads.md: a frame whose step had none shows a later
-// step's), which the callers ensure.
+// with contacts must be frictionless. frames.contacts are exactly those of
+// the frame's own step, which its loads include; frames.contacts_between,
+// which the loads do not include, are left out.
 //
 // Bound: every term is a sum of a few products of recorded doubles, each
 // with a relative error of a few ε = 2.2e-16; 1e-12 of the largest term
@@ -250,6 +250,24 @@ TEST(GripLoads, ThePayloadBalancesWithContactsOnItsPartsAndTheRobotsCubes) {
     }
     expect_payload_balance(r);
   }
+}
+
+// The shipped wall hit, frictionless, at its 30 frames per second (500
+// steps per second): the impact lies between frames, in contacts_between,
+// and every frame's loads balance with its own contacts alone (1e-12 of the
+// largest term, as above).
+TEST(GripLoads, ThePayloadBalancesWhereAnImpactFallsBetweenFrames) {
+  json doc = read_json_file((test::scenarios_dir() / "obstacle-wall-contact.json").string());
+  doc["contact"]["friction"] = 0.0;
+  doc["simulation"]["duration"] = 6.0;
+  doc.erase("expect");
+  const LoadsRun r = run(doc);
+  const Trajectory& tr = r.trajectory;
+  ASSERT_EQ(tr.contacts_between.size(), tr.frame_count());
+  const auto between = std::count_if(tr.contacts_between.begin(), tr.contacts_between.end(),
+                                     [](const std::vector<ContactRecord>& c) { return !c.empty(); });
+  EXPECT_GT(between, 0) << "the impact should fall between frames";
+  expect_payload_balance(r);
 }
 
 TEST(GripLoads, ASymmetricTeamPushedInALineFromRestInClosedForm) {

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <optional>
 
 #include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
@@ -413,20 +415,72 @@ TEST(ObstacleScenarios, EveryShippedObstacleScenarioMeetsItsExpect) {
 }
 
 // The shipped wall hit lasts a physics step or two, far less than the
-// frames' spacing: its frames still record it, in the frame whose interval
-// holds the first contact (recording only the step after each frame, every
-// frame of this run was empty).
+// frames' spacing: its frame still records it, in contacts_between of the
+// frame whose interval holds the first contact, and not in its contacts
+// (those of the step after each frame, which its loads include: every frame
+// of this run has none). Times to 1e-9 s (the frames' times are written to
+// 1e-9 s).
 TEST(ObstacleScenarios, AnImpactShorterThanAFrameIsRecordedInItsFrame) {
   const Scenario s = load_scenario(test::scenarios_dir() / "obstacle-wall-contact.json");
   const Trajectory tr = simulate(s, compute_mass_properties(s));
   ASSERT_TRUE(tr.summary.obstacles && tr.summary.obstacles->first_contact_time);
   const double first = *tr.summary.obstacles->first_contact_time;
+  ASSERT_EQ(tr.contacts.size(), tr.frame_count());
+  ASSERT_EQ(tr.contacts_between.size(), tr.frame_count());
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) EXPECT_TRUE(tr.contacts[k].empty()) << "frame " << k;
   std::size_t k = 0;
-  while (k < tr.frame_count() && tr.contacts[k].empty()) ++k;
-  ASSERT_LT(k + 1, tr.frame_count()) << "no frame records a contact";
+  while (k < tr.frame_count() && tr.contacts_between[k].empty()) ++k;
+  ASSERT_LT(k + 1, tr.frame_count()) << "no frame records a contact between frames";
   EXPECT_LE(tr.t[k], first + 1e-9);
   EXPECT_GT(tr.t[k + 1], first);
-  EXPECT_GT(tr.contacts[k].front().force, 0.0);
+  EXPECT_GT(tr.contacts_between[k].front().force, 0.0);
+  EXPECT_EQ(&tr.shown_contacts(k), &tr.contacts_between[k]);
+}
+
+// Frames at every step (output_rate = 1 / timestep): each frame's contacts
+// are its own step's and nothing lies between frames. The contacts match the
+// run's physics as the obstacle summary sums it over every step: the first
+// contact at the first frame with any, the contact events (a pair touching
+// that did not the step before), the peak force and the total normal impulse
+// (to 1e-9 relative: a sum of the same doubles, in the same order, after the
+// frames' forces were divided by the timestep and multiplied back).
+TEST(ObstacleScenarios, FramesAtEveryStepRecordEachStepsContactsAndNoneBetween) {
+  json doc = read_json_file((test::scenarios_dir() / "obstacle-wall-contact.json").string());
+  doc["simulation"] = {{"duration", 4.0}, {"timestep", 0.002}, {"output_rate", 500}};
+  doc.erase("expect");
+  const Scenario s = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+  const Trajectory tr = simulate(s, compute_mass_properties(s));
+  ASSERT_EQ(tr.frame_count(), 2001u) << "a frame at every step";
+  ASSERT_TRUE(tr.summary.obstacles && tr.summary.obstacles->first_contact_time);
+  const ObstaclesSummary& o = *tr.summary.obstacles;
+  ASSERT_EQ(tr.contacts.size(), tr.frame_count());
+  ASSERT_EQ(tr.contacts_between.size(), tr.frame_count());
+  std::optional<double> first;
+  long long events = 0;
+  double impulse = 0.0, peak = 0.0;
+  for (std::size_t k = 0; k < tr.frame_count(); ++k) {
+    EXPECT_TRUE(tr.contacts_between[k].empty()) << "frame " << k;
+    double total = 0.0;
+    for (const ContactRecord& c : tr.contacts[k]) {
+      total += c.force;
+      impulse += c.force * 0.002;
+      const bool before =
+          k > 0 && std::any_of(tr.contacts[k - 1].begin(), tr.contacts[k - 1].end(),
+                               [&](const ContactRecord& p) { return p.obstacle == c.obstacle && p.part == c.part; });
+      const bool again =
+          std::any_of(tr.contacts[k].begin(), tr.contacts[k].begin() + (&c - tr.contacts[k].data()),
+                      [&](const ContactRecord& p) { return p.obstacle == c.obstacle && p.part == c.part; });
+      if (!before && !again) ++events;
+    }
+    if (!tr.contacts[k].empty() && !first) first = tr.t[k];
+    peak = std::max(peak, total);
+  }
+  ASSERT_TRUE(first);
+  EXPECT_NEAR(*first, *o.first_contact_time, 1e-9);
+  EXPECT_EQ(events, o.contact_events);
+  EXPECT_GT(o.contact_events, 0);
+  EXPECT_NEAR(peak, o.peak_normal_force, 1e-9 * o.peak_normal_force);
+  EXPECT_NEAR(impulse, o.contact_impulse, 1e-9 * o.contact_impulse);
 }
 
 // ---- the safety stage in a run ----

@@ -298,6 +298,9 @@ class TrajectoryNewKeysTest : public TrajectoryReaderTest {
       tr.contacts.emplace_back();
       if (k % 5 == 0) tr.contacts.back().push_back({1, kPayloadPart, Vec3(s, 1, 2), Vec3(-1, 0, 0), 2.0 / 3.0});
       if (k == 10) tr.contacts.back().push_back({0, 2, Vec3(0, 1, 2), Vec3(0, 0, 1), 0.5});
+      // A short impact between frames 7 and 8.
+      tr.contacts_between.emplace_back();
+      if (k == 7) tr.contacts_between.back().push_back({0, 1, Vec3(s, -1, 0), Vec3(0, 1, 0), 1.0 / 3.0});
     }
     file_ = write_trajectory_file(dir_, trajectory_, scenario_, mass_);
     document_ = json::parse(std::ifstream(file_));
@@ -336,6 +339,24 @@ TEST_F(TrajectoryNewKeysTest, ReadBackAsWritten) {
   EXPECT_EQ(back.contacts[10][1].part, 2);
   // 2/3 N is written to 1e-6 N.
   EXPECT_EQ(back.contacts[5][0].force, 0.666667);
+  // The contacts between frames, alike.
+  ASSERT_EQ(back.contacts_between.size(), back.frame_count());
+  for (std::size_t k = 0; k < back.frame_count(); ++k) {
+    ASSERT_EQ(back.contacts_between[k].size(), k == 7 ? 1u : 0u) << k;
+    ASSERT_EQ(written.contacts_between[k].size(), back.contacts_between[k].size()) << k;
+  }
+  const ContactRecord &between = back.contacts_between[7][0], &between_written = written.contacts_between[7][0];
+  EXPECT_EQ(between.obstacle, 0);
+  EXPECT_EQ(between.part, 1);
+  EXPECT_EQ(between.point, between_written.point);
+  EXPECT_EQ(between.normal, Vec3(0, 1, 0));
+  EXPECT_EQ(between.force, 0.333333);
+  EXPECT_TRUE(back.contacts[7].empty());
+  EXPECT_EQ(&back.shown_contacts(7), &back.contacts_between[7]);
+  EXPECT_EQ(&back.shown_contacts(5), &back.contacts[5]);
+  EXPECT_EQ(document_["frames"]["contacts_between"][7][0]["part"], 1);
+  EXPECT_TRUE(document_["frames"]["contacts_between"][6].is_array() &&
+              document_["frames"]["contacts_between"][6].empty());
   ASSERT_EQ(back.geometry.obstacles.size(), 2u);
   EXPECT_EQ(back.geometry.obstacles[0].name, "wall");
   EXPECT_EQ(back.geometry.obstacles[0].shape.triangles, trajectory_.geometry.payload_parts[0].triangles);
@@ -385,6 +406,15 @@ TEST_F(TrajectoryNewKeysTest, NamesTheKeyOfEachProblem) {
          d["frames"]["contacts"][5] = {{"obstacle", 0}};
        },
        "frames.contacts[5]"},
+      {[](json& d) { d["frames"]["contacts_between"][7][0]["force"] = -1; },
+       "frames.contacts_between[7][0].force: must be >= 0"},
+      {[](json& d) { d["frames"]["contacts_between"][7][0]["part"] = 3; },
+       "frames.contacts_between[7][0].part: must be a whole number from 0 to 2"},
+      {[](json& d) { d["frames"]["contacts_between"][7][0].erase("point"); },
+       "frames.contacts_between[7][0].point: missing required key"},
+      {[](json& d) { d["frames"]["contacts_between"].erase(0); },
+       "frames.contacts_between: must have frames.count = 31 entries (has 30)"},
+      {[](json& d) { d["frames"]["contacts_between"] = 0; }, "frames.contacts_between"},
       {[](json& d) { d["summary"]["obstacles"]["outcome"] = "lost"; },
        "summary.obstacles.outcome: must be \"reached\", \"blocked\" or \"moving\""},
       {[](json& d) { d["summary"]["obstacles"]["min_clearance"] = -1; },
@@ -415,9 +445,26 @@ TEST_F(TrajectoryNewKeysTest, OptionalColumnsGoWithTheirKeys) {
             "frames.reference_rotation: missing required key");
 }
 
+// A file with obstacles written before frames.contacts_between reads, with
+// none between frames.
+TEST_F(TrajectoryNewKeysTest, AFileWithoutContactsBetweenReadsWithNone) {
+  EXPECT_EQ(problem_after([](json& d) { d["frames"].erase("contacts_between"); }), "(accepted)");
+  json old = document_;
+  old["frames"].erase("contacts_between");
+  const fs::path file = dir_ / "old.trajectory.json";
+  std::ofstream(file) << old.dump();
+  const Trajectory back = read_trajectory_file(file);
+  ASSERT_EQ(back.contacts_between.size(), back.frame_count());
+  for (const auto& between : back.contacts_between) EXPECT_TRUE(between.empty());
+  EXPECT_EQ(back.contacts.size(), back.frame_count());
+  EXPECT_EQ(back.contacts[5].size(), 1u);
+  EXPECT_TRUE(back.shown_contacts(7).empty());
+}
+
 // Without the new keys, a file is exactly what it was: no new key appears.
 TEST_F(TrajectoryReaderTest, FilesWithoutTheNewKeysHaveNone) {
-  for (const char* key : {"reference_position", "reference_rotation", "robot_torques", "clearance", "contacts"})
+  for (const char* key :
+       {"reference_position", "reference_rotation", "robot_torques", "clearance", "contacts", "contacts_between"})
     EXPECT_FALSE(document_["frames"].contains(key)) << key;
   EXPECT_FALSE(document_.contains("reference"));
   EXPECT_FALSE(document_["geometry"].contains("obstacles"));

@@ -419,11 +419,12 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       for (const Vec3& torque : tau) body.apply_torque(torque);
       body.step(dt);
       if (obstacles) obstacle_record.step(t, dt, body.contacts());
-      // A frame shows the contacts of its own step or, where none pushed
-      // then, of the first step before the next frame that had any: an
-      // impact shorter than the frames' spacing still shows.
-      if (obstacles && !frame_due && !tr.contacts.empty() && tr.contacts.back().empty())
-        tr.contacts.back() = obstacle_record.last_step();
+      // Where a frame's own step had no contacts, those of the first step
+      // before the next frame that had any, apart from its own (which its
+      // loads include): an impact shorter than the frames' spacing still shows.
+      if (obstacles && !frame_due && !tr.contacts.empty() && tr.contacts.back().empty() &&
+          tr.contacts_between.back().empty())
+        tr.contacts_between.back() = obstacle_record.last_step();
     }
     if (frame_due || grip_sensing) {
       // The loads come from the body's accelerations during the step from
@@ -451,7 +452,10 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       }
       if (frame_due) {
         loads.record(motion, x, external.forces, external.torques, &tr);
-        if (obstacles) tr.contacts.push_back(step < steps ? obstacle_record.last_step() : std::vector<ContactRecord>{});
+        if (obstacles) {
+          tr.contacts.push_back(step < steps ? obstacle_record.last_step() : std::vector<ContactRecord>{});
+          tr.contacts_between.emplace_back();
+        }
       }
     }
     if (step == steps) break;

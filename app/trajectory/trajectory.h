@@ -243,12 +243,25 @@ struct Trajectory {
   std::vector<std::vector<Vec3>> robot_torques;
   // With obstacles only (empty otherwise): the least body–obstacle distance
   // (0 in contact) and its pair, and the contacts in force during the step
-  // that follows the frame (none after the last).
+  // that follows the frame (none after the last): those its loads include.
   std::vector<double> clearance;
   std::vector<ClearancePair> clearance_pair;
   std::vector<std::vector<ContactRecord>> contacts;
+  // With obstacles only: where a frame's own step had no contacts, those of
+  // the first later step before the next frame that had any (an impact
+  // shorter than the frames' spacing); else none. A file written before it
+  // existed reads as none.
+  std::vector<std::vector<ContactRecord>> contacts_between;
 
   Summary summary;
+
+  // The contacts frame k shows (the video, the viewer): its own or, where it
+  // has none, those between it and the next frame. Empty without obstacles.
+  const std::vector<ContactRecord>& shown_contacts(std::size_t k) const {
+    static const std::vector<ContactRecord> none;
+    if (k >= contacts.size()) return none;
+    return contacts[k].empty() && k < contacts_between.size() ? contacts_between[k] : contacts[k];
+  }
 
   std::size_t frame_count() const { return t.size(); }
   std::size_t robot_count() const { return geometry.robot_positions.size(); }

@@ -359,10 +359,10 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
       part(tr.clearance_pair[k].part);
       w.text() += '}';
     });
-    w.column("contacts", count, [&](std::size_t k) {
+    const auto contacts = [&](const std::vector<ContactRecord>& list) {
       w.text() += '[';
-      for (std::size_t c = 0; c < tr.contacts[k].size(); ++c) {
-        const ContactRecord& r = tr.contacts[k][c];
+      for (std::size_t c = 0; c < list.size(); ++c) {
+        const ContactRecord& r = list[c];
         if (c) w.text() += ',';
         w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
         part(r.part);
@@ -375,6 +375,11 @@ void write_frames(const Trajectory& tr, FrameWriter& w) {
         w.text() += '}';
       }
       w.text() += ']';
+    };
+    w.column("contacts", count, [&](std::size_t k) { contacts(tr.contacts[k]); });
+    // None where a trajectory made in memory has none.
+    w.column("contacts_between", count, [&](std::size_t k) {
+      contacts(k < tr.contacts_between.size() ? tr.contacts_between[k] : std::vector<ContactRecord>{});
     });
   }
   w.text() += "\n  }";
@@ -490,12 +495,15 @@ Trajectory trajectory_as_written(Trajectory out) {
   for (auto& robots : out.robot_torques)
     for (Vec3& v : robots) v = as_written(v);
   for (double& v : out.clearance) v = as_written(v, kPositionDigits);
-  for (auto& contacts : out.contacts)
-    for (ContactRecord& c : contacts) {
-      c.point = as_written(c.point);
-      c.normal = as_written(c.normal);
-      c.force = as_written(c.force, kPositionDigits);
-    }
+  // A trajectory made in memory without contacts_between is written as none.
+  if (!out.contacts.empty()) out.contacts_between.resize(out.contacts.size());
+  for (auto* column : {&out.contacts, &out.contacts_between})
+    for (auto& contacts : *column)
+      for (ContactRecord& c : contacts) {
+        c.point = as_written(c.point);
+        c.normal = as_written(c.normal);
+        c.force = as_written(c.force, kPositionDigits);
+      }
   return out;
 }
 

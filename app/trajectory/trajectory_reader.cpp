@@ -170,12 +170,12 @@ ColumnReader clearance_pair_column() {
           }};
 }
 
-ColumnReader contacts_column() {
-  return {[](Trajectory& tr, std::size_t frames) { tr.contacts.reserve(frames); },
-          [](const FrameEntry& e, Trajectory& tr) {
+ColumnReader contacts_column(std::vector<std::vector<ContactRecord>> Trajectory::*column) {
+  return {[column](Trajectory& tr, std::size_t frames) { (tr.*column).reserve(frames); },
+          [column](const FrameEntry& e, Trajectory& tr) {
             const JsonNode list(e.entry, e.column_path + "[" + std::to_string(e.frame) + "]", e.file);
             const double last_obstacle = static_cast<double>(tr.geometry.obstacles.size()) - 1.0;
-            std::vector<ContactRecord>& contacts = tr.contacts.emplace_back();
+            std::vector<ContactRecord>& contacts = (tr.*column).emplace_back();
             for (std::size_t c = 0; c < list.array_size(); ++c) {
               const JsonNode entry = list.element(c);
               entry.expect_object({"obstacle", "part", "point", "normal", "force"});
@@ -194,8 +194,22 @@ ColumnReader contacts_column() {
 // `effects` (robot effects in force) or `loads` (every run since loads), or
 // `obstacles`; those with a top-level `reference`, or one of whose waypoints
 // has a rotation; or those that happen to (robot torques: the scenario's
-// actuation decides, which the reader does not interpret).
-enum class Written { kAlways, kWithEffects, kWithLoads, kWithReference, kWithRotation, kWithObstacles, kIfPresent };
+// actuation decides, which the reader does not interpret); or those with
+// obstacles written since the column existed.
+enum class Written {
+  kAlways,
+  kWithEffects,
+  kWithLoads,
+  kWithReference,
+  kWithRotation,
+  kWithObstacles,
+  kIfPresent,
+  kIfPresentWithObstacles
+};
+
+bool if_present(Written written) {
+  return written == Written::kIfPresent || written == Written::kIfPresentWithObstacles;
+}
 
 struct FrameColumn {
   const char* key;
@@ -225,7 +239,8 @@ const std::vector<FrameColumn>& frame_columns() {
       {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
       {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
       {"clearance_pair", clearance_pair_column(), Written::kWithObstacles},
-      {"contacts", contacts_column(), Written::kWithObstacles},
+      {"contacts", contacts_column(&Trajectory::contacts), Written::kWithObstacles},
+      {"contacts_between", contacts_column(&Trajectory::contacts_between), Written::kIfPresentWithObstacles},
   };
   return columns;
 }
@@ -628,7 +643,7 @@ class FrameStream : public ArrayStream {
     // 2^53: beyond it a double no longer holds every whole number.
     const auto count = static_cast<std::size_t>(whole_number(frames.at("count"), 1, 9007199254740992.0));
     for (const auto& column : frame_columns()) {
-      if (!expected(column) || (column.written == Written::kIfPresent && !frames.find(column.key))) continue;
+      if (!expected(column) || (if_present(column.written) && !frames.find(column.key))) continue;
       const JsonNode node = frames.at(column.key);
       node.array_size();  // must be an array
       const auto size = sizes_.find(column.key);
@@ -653,7 +668,8 @@ class FrameStream : public ArrayStream {
            !(column.written == Written::kWithLoads && !tr_.summary.loads) &&
            !(column.written == Written::kWithReference && !tr_.reference) &&
            !(column.written == Written::kWithRotation && !rotation) &&
-           !(column.written == Written::kWithObstacles && !tr_.summary.obstacles);
+           !((column.written == Written::kWithObstacles || column.written == Written::kIfPresentWithObstacles) &&
+             !tr_.summary.obstacles);
   }
 
   // frames.count where it comes first and is a count, to make room once; at
@@ -698,6 +714,9 @@ TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
     }
   }
   frames.finish(JsonNode(doc.header, "", file_name).at("frames"));
+  // A file with obstacles written before frames.contacts_between: none between frames.
+  Trajectory& tr = doc.trajectory;
+  if (tr.summary.obstacles) tr.contacts_between.resize(tr.frame_count());
   doc.header.erase("frames");  // only the count is left of it: the columns were read into the trajectory
   return doc;
 }
