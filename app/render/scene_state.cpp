@@ -77,10 +77,10 @@ std::vector<ContactMark> contact_marks(const Trajectory& trajectory, double time
   const auto& t = trajectory.t;
   const double clamped = std::clamp(time, t.front(), t.back());
   const auto held = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), clamped) - t.begin()) - 1;
-  for (const ContactRecord& c : trajectory.contacts[held]) marks.push_back({c.point, 0.0, 0.0, true});
+  for (const ContactRecord& c : trajectory.shown_contacts(held)) marks.push_back({c.point, 0.0, 0.0, true});
   for (std::size_t j = held + 1; j-- > 0 && clamped - t[j] < flash;)
-    for (const ContactRecord& c : trajectory.contacts[j])
-      if (j == 0 || !touching(trajectory.contacts[j - 1], c))
+    for (const ContactRecord& c : trajectory.shown_contacts(j))
+      if (j == 0 || !touching(trajectory.shown_contacts(j - 1), c))
         marks.push_back({c.point, clamped - t[j], (clamped - t[j]) / flash, false});
   return marks;
 }

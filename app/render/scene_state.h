@@ -64,8 +64,9 @@ Eigen::Matrix3d robot_rotation(const TeamGeometry& geometry, std::size_t i);
 SceneState sample_scene(const Trajectory& trajectory, double time);
 
 // The contacts to flash at `time`, held at the frame at or before it: a mark
-// at each contact in force then, and a ring at each contact that began (its
-// obstacle and part not touching the frame before) less than `flash`
+// at each contact it shows (Trajectory::shown_contacts: its own or, where
+// none, those before the next frame), and a ring at each contact that began
+// (its obstacle and part not shown the frame before) less than `flash`
 // simulated seconds before `time`. Empty without obstacles.
 std::vector<ContactMark> contact_marks(const Trajectory& trajectory, double time, double flash);
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 #include <stdexcept>
+#include <utility>
 
 #include "app/render/effects_overlay.h"
 #include "app/render/frame_pipeline.h"
@@ -181,6 +182,28 @@ TEST(ObstacleScene, AContactIsMarkedWhileInForceThenRingsForTheFlashTime) {
   EXPECT_TRUE(contact_marks(once, t + 10.0 * flash + 0.01, 10.0 * flash).empty());
   // Without obstacles: none.
   EXPECT_TRUE(contact_marks(test::box_team_trajectory(), t, flash).empty());
+}
+
+// A frame whose own step had no contact but a later step before the next
+// frame had (frames.contacts_between, a short impact) shows that one, as if
+// its own: marked, and ringing, for the flash time; a frame with contacts of
+// its own shows only those. Times to 1e-12 s.
+TEST(ObstacleScene, AContactBetweenFramesIsFlashedAtItsFrame) {
+  Trajectory trajectory = obstacle_team_trajectory();
+  trajectory.contacts_between.resize(trajectory.frame_count());
+  std::swap(trajectory.contacts[kContactFrame], trajectory.contacts_between[kContactFrame]);
+  const double t = trajectory.t[kContactFrame], flash = look().contact_flash;
+  const auto marks = contact_marks(trajectory, t + 0.01, flash);
+  ASSERT_EQ(marks.size(), 2u);
+  EXPECT_TRUE(marks[0].in_force);
+  EXPECT_EQ(marks[0].point, trajectory.contacts_between[kContactFrame][0].point);
+  EXPECT_FALSE(marks[1].in_force);
+  EXPECT_NEAR(marks[1].age, 0.01, 1e-12);
+  // Its own contact elsewhere: the between one is not shown.
+  trajectory.contacts[kContactFrame] = {{0, 1, Vec3(1, 1, 1), Vec3(0, 0, 1), 1.0}};
+  const auto own = contact_marks(trajectory, t, flash);
+  ASSERT_EQ(own.size(), 2u);
+  for (const ContactMark& mark : own) EXPECT_EQ(mark.point, Vec3(1, 1, 1));
 }
 
 // The scene at `time` with its contacts, as the pipeline samples it at 1×.
