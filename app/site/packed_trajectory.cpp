@@ -139,16 +139,20 @@ PackedTrajectory pack_trajectory(const TrajectoryDocument& doc) {
   // The contacts are few and of any number per frame: in the header, where
   // they are, with what the viewer draws of them.
   if (doc.trajectory.summary.obstacles) {
-    json contacts = json::array();
-    for (std::size_t k = 0; k < doc.trajectory.contacts.size(); ++k)
-      for (const ContactRecord& c : doc.trajectory.contacts[k])
-        contacts.push_back(
-            {{"frame", k},
-             {"obstacle", c.obstacle},
-             {"part", c.part == kPayloadPart ? json("payload") : json(c.part)},
-             {"point",
-              {static_cast<float>(c.point.x()), static_cast<float>(c.point.y()), static_cast<float>(c.point.z())}}});
-    packed.header["frames"]["contacts"] = contacts;
+    const auto listed = [](const std::vector<std::vector<ContactRecord>>& frames) {
+      json contacts = json::array();
+      for (std::size_t k = 0; k < frames.size(); ++k)
+        for (const ContactRecord& c : frames[k])
+          contacts.push_back(
+              {{"frame", k},
+               {"obstacle", c.obstacle},
+               {"part", c.part == kPayloadPart ? json("payload") : json(c.part)},
+               {"point",
+                {static_cast<float>(c.point.x()), static_cast<float>(c.point.y()), static_cast<float>(c.point.z())}}});
+      return contacts;
+    };
+    packed.header["frames"]["contacts"] = listed(doc.trajectory.contacts);
+    packed.header["frames"]["contacts_between"] = listed(doc.trajectory.contacts_between);
   }
   return packed;
 }

@@ -104,11 +104,15 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
 export const FIXTURE_OBSTACLE = { name: 'rock', type: 'sphere', radius: 0.3, position: [1.2, -1.0, 0.2], orientation: [0, 0, 0, 1] };
 export const FIXTURE_SAFETY_CLEARANCE = 0.25;
 export const fixtureContactFrames = (count) => [Math.floor(count / 3), Math.floor(count / 3) + 4];
+// The frame whose interval holds a short impact, shorter than the frames'
+// spacing: in its frames.contacts_between, not its contacts.
+export const fixtureImpactFrame = (count) => Math.floor(count * 0.9);
 
 // Adds a sphere obstacle to `doc`: a clearance that is the distance of O to
 // its surface less 0.5 m (made up, at least 0), a contact at the sphere's
 // point nearest O in the frames fixtureContactFrames gives (and the clearance
-// 0 there), a safety stage, and the summary of them.
+// 0 there), a short impact there between frame fixtureImpactFrame and the
+// next, a safety stage, and the summary of them.
 function addObstacles(doc) {
   const { frames } = doc;
   const o = FIXTURE_OBSTACLE;
@@ -118,7 +122,9 @@ function addObstacles(doc) {
   const [from, to] = fixtureContactFrames(frames.count);
   frames.clearance = [];
   frames.clearance_pair = [];
+  const impact = fixtureImpactFrame(frames.count);
   frames.contacts = [];
+  frames.contacts_between = [];
   for (let k = 0; k < frames.count; k++) {
     const away = frames.payload_position[k].map((v, j) => v - o.position[j]);
     const distance = Math.hypot(...away);
@@ -126,14 +132,16 @@ function addObstacles(doc) {
     frames.clearance.push(touching ? 0 : round(Math.max(distance - o.radius - 0.5, 0), 6));
     frames.clearance_pair.push({ obstacle: 0, part: 'payload' });
     const normal = away.map((v) => v / distance);
-    frames.contacts.push(touching ? [{ obstacle: 0, part: 'payload', point: o.position.map((v, j) => round(v + o.radius * normal[j], 6)),
-      normal: normal.map((v) => round(v, 6)), force: 2.5 }] : []);
+    const contact = (force) => [{ obstacle: 0, part: 'payload', point: o.position.map((v, j) => round(v + o.radius * normal[j], 6)),
+      normal: normal.map((v) => round(v, 6)), force }];
+    frames.contacts.push(touching ? contact(2.5) : []);
+    frames.contacts_between.push(k === impact ? contact(40) : []);
   }
   const least = frames.clearance.reduce((best, v, k) => (v < frames.clearance[best] ? k : best), 0);
   const pair = { obstacle: 0, part: 'payload' };
   doc.summary.obstacles = { min_clearance: frames.clearance[least], min_clearance_time: frames.t[least], min_clearance_pair: pair,
-    first_contact_time: frames.t[from], first_contact_pair: pair, contact_events: 1, peak_normal_force: 2.5,
-    peak_normal_force_time: frames.t[from], contact_impulse: 0.4, ends_in_contact: false, outcome: 'blocked' };
+    first_contact_time: frames.t[from], first_contact_pair: pair, contact_events: 2, peak_normal_force: 40,
+    peak_normal_force_time: frames.t[impact], contact_impulse: 0.4, ends_in_contact: false, outcome: 'blocked' };
 }
 
 // Makes `doc`'s target a moving one: three waypoints, linear, from O's start

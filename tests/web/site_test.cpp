@@ -407,8 +407,8 @@ TEST(PackedTrajectoryTest, LoadColumnsFollowTheRobotPositionsAndOldRunsKeepTheir
 }
 
 // With a moving target r(t) and with obstacles the clearance follow the load
-// columns; the contacts, of any number per frame, go in the header with
-// their frame; a run without them packs as before.
+// columns; the contacts and those between frames, of any number per frame,
+// go in the header with their frame; a run without them packs as before.
 TEST(PackedTrajectoryTest, ReferenceAndClearanceFollowTheLoadsAndContactsGoInTheHeader) {
   auto [run, plain] = packed_run(test::box_scenario(), "packed-obstacles-test");
   const std::size_t robots = run.robot_count();
@@ -416,6 +416,7 @@ TEST(PackedTrajectoryTest, ReferenceAndClearanceFollowTheLoadsAndContactsGoInThe
   ASSERT_LE(frames, kPackedBlockFrames);
   EXPECT_FALSE(plain.header["frames"].contains("reference"));
   EXPECT_FALSE(plain.header["frames"].contains("contacts"));
+  EXPECT_FALSE(plain.header["frames"].contains("contacts_between"));
   TrajectoryDocument doc{run, plain.header["trajectory"]};
   Trajectory& tr = doc.trajectory;
   PayloadPart sphere;
@@ -428,13 +429,17 @@ TEST(PackedTrajectoryTest, ReferenceAndClearanceFollowTheLoadsAndContactsGoInThe
     tr.clearance.push_back(0.01 * static_cast<double>(k));
     tr.clearance_pair.push_back({0, kPayloadPart});
     tr.contacts.emplace_back();
+    tr.contacts_between.emplace_back();
   }
   tr.contacts[3] = {{0, kPayloadPart, Vec3(1, 2, 3), Vec3::UnitX(), 1.0}, {0, 2, Vec3(4, 5, 6), Vec3::UnitY(), 2.0}};
+  tr.contacts_between[1] = {{0, 1, Vec3(7, 8, 9), Vec3::UnitZ(), 3.0}};
   const PackedTrajectory packed = pack_trajectory(doc);
   EXPECT_EQ(packed.header["frames"]["reference"], true);
   EXPECT_EQ(packed.header["frames"]["contacts"],
             json::parse(R"([{"frame": 3, "obstacle": 0, "part": "payload", "point": [1, 2, 3]},
                             {"frame": 3, "obstacle": 0, "part": 2, "point": [4, 5, 6]}])"));
+  EXPECT_EQ(packed.header["frames"]["contacts_between"],
+            json::parse(R"([{"frame": 1, "obstacle": 0, "part": 1, "point": [7, 8, 9]}])"));
   const std::size_t reference_at = frames * (plain_frame_bytes(robots) + load_frame_bytes(run));
   const std::size_t clearance_at = reference_at + frames * 12;
   ASSERT_EQ(packed.frames.size(), clearance_at + frames * 4);

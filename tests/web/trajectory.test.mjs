@@ -51,6 +51,8 @@ function packedOf(doc, blockFrames = 4) {
     }
   }
   const bytes = new Uint8Array(Buffer.concat(parts));
+  // Contacts per frame as the packed header lists them, with their frame.
+  const listed = (rows) => rows.flatMap((list, k) => list.map(({ obstacle, part, point }) => ({ frame: k, obstacle, part, point })));
   const xyz = (j) => frames.payload_position.map((p) => Math.fround(p[j]));
   const header = {
     format: PACKED_FORMAT,
@@ -61,7 +63,8 @@ function packedOf(doc, blockFrames = 4) {
       ...(effects ? { robot_effects: true } : {}),
       ...(loads ? { loads: true } : {}),
       ...(reference ? { reference: true } : {}),
-      ...(obstacles ? { contacts: frames.contacts.flatMap((list, k) => list.map(({ obstacle, part, point }) => ({ frame: k, obstacle, part, point }))) } : {}),
+      ...(obstacles ? { contacts: listed(frames.contacts) } : {}),
+      ...(obstacles && frames.contacts_between !== undefined ? { contacts_between: listed(frames.contacts_between) } : {}),
     },
     video_schedule: null,
   };
@@ -261,9 +264,47 @@ test('a run with obstacles and a moving target: its clearance, contacts and r(t)
   const edited = (change) => { const copy = structuredClone(header); change(copy); return () => runFromPacked(copy, bytes, 'x.packed.json'); };
   assert.throws(edited((h) => { delete h.frames.reference; }), /frames\.reference is missing, expected true/);
   assert.throws(edited((h) => { h.frames.contacts[1].frame = 5; }), /frames\.contacts\[1\]\.frame is 5, expected a frame index, in order/);
+
+  // The short impact between frames 27 and 28 (fixture): in frames.contacts_between, not in the contacts
+  // (those of the loads); a frame shows its own contacts or, where none, those between.
+  const impact = 27;
+  assert.deepEqual(doc.frames.contacts[impact], []);
+  for (const run of [full, packed]) {
+    assert.deepEqual([...run.obstacles.between.contactStart.subarray(26, 30)], [0, 0, 1, 1]);
+    assert.deepEqual(run.obstacles.between.contacts, [{ frame: impact, obstacle: 0, part: 'payload', point: doc.frames.contacts_between[impact][0].point }]);
+    assert.equal(run.obstacles.contactStart[impact + 1] - run.obstacles.contactStart[impact], 0, 'no own contact at the impact');
+    assert.deepEqual(run.obstacles.shown.contacts, [...run.obstacles.contacts, ...run.obstacles.between.contacts]);
+    assert.deepEqual([...run.obstacles.shown.contactStart.subarray(9, 16)], [0, 0, 1, 2, 3, 4, 4]);
+    assert.deepEqual([...run.obstacles.shown.contactStart.subarray(26, 30)], [4, 4, 5, 5]);
+  }
+  // A frame with contacts of its own shows only those.
+  const both = structuredClone(doc);
+  both.frames.contacts_between[11] = [{ ...doc.frames.contacts[11][0], point: [9, 9, 9] }];
+  const shownAt11 = runFromDocument(both, 'x.json').obstacles.shown;
+  assert.deepEqual(shownAt11.contacts.slice(shownAt11.contactStart[11], shownAt11.contactStart[12]).map((c) => c.point), [doc.frames.contacts[11][0].point]);
+  // Files written before it, and packed before it: none between frames; the contacts shown are their own.
+  const old = structuredClone(doc);
+  delete old.frames.contacts_between;
+  const packedOld = packedOf(old);
+  assert.equal(packedOld.header.frames.contacts_between, undefined);
+  for (const run of [runFromDocument(old, 'old.json'), runFromPacked(packedOld.header, packedOld.bytes, 'old.packed.json')]) {
+    assert.deepEqual(run.obstacles.between.contacts, []);
+    assert.equal(run.obstacles.between.contactStart.length, 31);
+    assert.deepEqual(run.obstacles.shown.contacts, run.obstacles.contacts);
+    assert.deepEqual([...run.obstacles.shown.contactStart], [...run.obstacles.contactStart]);
+  }
+  // Bad ones name their key.
+  assert.throws(broken((d) => { d.frames.contacts_between[impact][0].part = 3; }), /x\.json: frames\.contacts_between\[27\]\[0\]\.part is 3, expected "payload" or a robot index \(0 to 2\)/);
+  assert.throws(broken((d) => { d.frames.contacts_between.pop(); }), /frames\.contacts_between is .*, expected a list of frames\.count = 30 lists/);
+  assert.throws(broken((d) => { d.frames.contacts_between[3] = 1; }), /frames\.contacts_between\[3\] is 1, expected a list/);
+  assert.throws(edited((h) => { h.frames.contacts_between = {}; }), /frames\.contacts_between is .*, expected a list/);
+  assert.throws(edited((h) => { h.frames.contacts_between[0].frame = 30; }), /frames\.contacts_between\[0\]\.frame is 30, expected a frame index, in order/);
   // Without them: no columns, nulls.
   const plain = runFromDocument(makeTrajectory({ robots: 3, frames: 30 }), 'plain.json');
   assert.equal(plain.obstacles, null);
+  const plainPacked = packedOf(makeTrajectory({ robots: 3, frames: 30 }));
+  plainPacked.header.frames.contacts_between = [];
+  assert.throws(() => runFromPacked(plainPacked.header, plainPacked.bytes, 'plain.packed.json'), /frames\.contacts_between is .*, expected none \(the trajectory has no obstacles\)/);
   assert.equal(plain.reference, null);
   assert.equal(plain.referencePosition, null);
 });

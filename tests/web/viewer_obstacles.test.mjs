@@ -16,7 +16,7 @@ import { readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { findChromiumOrSkip, openPage, pixelsDiffering, pixelsNear, siteInChromium } from './browser.mjs';
-import { FIXTURE_SAFETY_CLEARANCE, fixtureContactFrames, makeTrajectory } from './fixture.mjs';
+import { FIXTURE_SAFETY_CLEARANCE, fixtureContactFrames, fixtureImpactFrame, makeTrajectory } from './fixture.mjs';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
@@ -100,6 +100,31 @@ describe('obstacles and moving targets in the viewer', () => {
     await page.close();
   });
 
+  test('a short impact between frames (frames.contacts_between only) is flashed at its frame', async () => {
+    const doc = trajectory(RUN);
+    const impact = fixtureImpactFrame(doc.frames.count);
+    assert.deepEqual(doc.frames.contacts[impact], [], 'the fixture\'s impact is between frames only');
+    assert.equal(doc.frames.contacts_between[impact].length, 1);
+    const page = await openRun(RUN);
+    const marks = () => page.evaluate(() => window.cotransportViewer.obstacleMarks(0));
+    await showTime(page, doc.frames.t[impact - 1]);
+    assert.deepEqual((await marks()).contacts, [], 'no contact before the impact');
+    // At its frame: a disc as if in force, and the ring of its start.
+    await showTime(page, doc.frames.t[impact]);
+    assert.deepEqual((await marks()).contacts.map((m) => m.inForce), [true, false]);
+    assert.ok(await pixelsNear(page, await sceneShot(page), rgb(LOOK.contact.color)) > 20, 'no mark of the impact on screen');
+    // Half a frame past the next frame: the ring only (the flash lasts several frames), aged since the impact's frame.
+    const later = doc.frames.t[impact + 1] + 0.5 / RATE;
+    assert.ok(later - doc.frames.t[impact] < LOOK.contact.flash);
+    await showTime(page, later);
+    const after = (await marks()).contacts;
+    assert.deepEqual(after.map((m) => m.inForce), [false]);
+    // Times to 1e-6 s: float64 frame times, the seek's own time.
+    assert.ok(Math.abs(after[0].age - (later - doc.frames.t[impact])) < 1e-6, `the ring aged ${after[0].age} s`);
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
   test('the clearance plot with the safety line; |e_o| to r(t); the reference path and r(t) now; the facts', async () => {
     const doc = trajectory(RUN);
     const page = await openRun(RUN);
@@ -136,7 +161,7 @@ describe('obstacles and moving targets in the viewer', () => {
     assert.ok(await pixelsNear(page, await sceneShot(page), rgb(LOOK.reference_path.color)) > 50, 'no reference path on screen');
 
     const facts = await page.textContent('#facts');
-    for (const fact of ['Outcomeblocked', `Safety clearance${FIXTURE_SAFETY_CLEARANCE} m`, 'Moving target3 waypoints, linear', '1 contact events'])
+    for (const fact of ['Outcomeblocked', `Safety clearance${FIXTURE_SAFETY_CLEARANCE} m`, 'Moving target3 waypoints, linear', '2 contact events'])
       assert.ok(facts.includes(fact), `${fact} in ${facts}`);
     assert.deepEqual(page.scriptErrors, []);
     await page.close();

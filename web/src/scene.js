@@ -436,11 +436,12 @@ class RunView {
     this.referencePath.geometry.setAttribute('position', new THREE.BufferAttribute(points, 3));
   }
 
-  // The contacts to flash at `time`, held at frame `k`: those in force
-  // then, and those that began less than `flash` simulated seconds before.
+  // The contacts to flash at `time`, held at frame `k`: those it shows
+  // (run.obstacles.shown: its own or, where none, those before the next
+  // frame), and those that began less than `flash` simulated seconds before.
   setContacts(k, time, flash) {
     const { run } = this;
-    const { contacts, contactStart } = run.obstacles;
+    const { contacts, contactStart } = run.obstacles.shown;
     const marks = [];
     for (let c = contactStart[k]; c < contactStart[k + 1]; c++) marks.push({ point: contacts[c].point, age: 0, fade: 0, inForce: true });
     for (let j = k; j >= 0 && time - run.t[j] < flash; j--) {

@@ -33,11 +33,17 @@
 // as written: its waypoints) and `run.referencePosition` = r(t) (3 per frame,
 // world, m), and its |e_o| is to r(t); else both are null.
 // A run with obstacles (`summary.obstacles`) has `run.obstacles` = {
-// clearance (one per frame, m), contacts (every contact in force, frame by
-// frame: {frame, obstacle, part ('payload' or a robot index), point}),
-// contactStart (frame k's contacts are contacts[contactStart[k] ..
-// contactStart[k + 1])), summary (summary.obstacles as written),
-// safetyClearance (the scenario's safety.clearance, or null) }; else null.
+// clearance (one per frame, m), contacts (every contact in force during a
+// frame's own step, those its loads include, frame by frame: {frame,
+// obstacle, part ('payload' or a robot index), point}), contactStart (frame
+// k's contacts are contacts[contactStart[k] .. contactStart[k + 1])),
+// between ({contacts, contactStart} alike: frames.contacts_between, the
+// contacts of the first later step before the next frame that had any,
+// where the frame's own step had none; none in files written before it),
+// shown ({contacts, contactStart} alike: what a frame shows, its own
+// contacts or, where none, those between; see shownContacts), summary
+// (summary.obstacles as written), safetyClearance (the scenario's
+// safety.clearance, or null) }; else null.
 
 export const TRAJECTORY_FORMAT = 'cotransport.trajectory/1';
 export const PACKED_FORMAT = 'cotransport.packed-trajectory/2';
@@ -105,9 +111,12 @@ function runFromTrajectory(doc, fail) {
   };
   const referencePosition = facts.reference === null ? null
     : flattenColumn(frames.reference_position, 'frames.reference_position', count, [3], Float32Array, fail);
+  // frames.contacts_between: absent in files written before it (none between frames).
   const obstacles = facts.summary.obstacles === undefined ? null : obstaclesOf(facts,
     flattenColumn(frames.clearance, 'frames.clearance', count, [], Float32Array, fail),
-    contactsFromFrames(frames.contacts, count, facts, fail));
+    contactsFromFrames(frames.contacts, 'frames.contacts', count, facts, fail),
+    frames.contacts_between === undefined ? noContacts(count)
+      : contactsFromFrames(frames.contacts_between, 'frames.contacts_between', count, facts, fail));
   const run = makeRun({ ...facts, videoSchedule: null }, count, robotCount, rangeOf(position), {
     t: flattenColumn(frames.t, 'frames.t', count, [], Float64Array, fail),
     position,
@@ -155,6 +164,8 @@ export class PackedRunReader {
     if (reference !== (facts.reference !== null)) fail(`frames.reference is ${describe(frames.reference)}, expected ${facts.reference !== null} (the trajectory ${facts.reference !== null ? 'has' : 'has no'} reference)`);
     const withObstacles = facts.summary.obstacles !== undefined;
     if ((frames.contacts !== undefined) !== withObstacles) fail(`frames.contacts is ${describe(frames.contacts)}, expected ${withObstacles ? 'a list (the trajectory has obstacles)' : 'none'}`);
+    // Absent in files packed before it (none between frames).
+    if (frames.contacts_between !== undefined && !withObstacles) fail(`frames.contacts_between is ${describe(frames.contacts_between)}, expected none (the trajectory has no obstacles)`);
     // t as float64, then position (3), orientation (4) and robots (N × 3) as
     // float32; with loads, grip forces (N × 3) and the internal force (1) as
     // float32; with effects, forces (N × 3) as float32, states (N) and clipped (N) as uint8.
@@ -189,7 +200,10 @@ export class PackedRunReader {
         summary: facts.summary.loads,
       } : null,
       referencePosition: reference ? new Float32Array(count * 3) : null,
-      obstacles: withObstacles ? obstaclesOf(facts, new Float32Array(count), contactsFromPacked(frames.contacts, count, facts, fail)) : null,
+      obstacles: withObstacles ? obstaclesOf(facts, new Float32Array(count),
+        contactsFromPacked(frames.contacts, 'frames.contacts', count, facts, fail),
+        frames.contacts_between === undefined ? noContacts(count)
+          : contactsFromPacked(frames.contacts_between, 'frames.contacts_between', count, facts, fail)) : null,
     });
   }
 
@@ -322,9 +336,32 @@ function checkObstacles(obstacles, fail) {
   requireString(obstacles.outcome, 'summary.obstacles.outcome', fail);
 }
 
-function obstaclesOf(facts, clearance, { contacts, contactStart }) {
+function obstaclesOf(facts, clearance, own, between) {
   const safety = facts.scenario.safety?.clearance;
-  return { clearance, contacts, contactStart, summary: facts.summary.obstacles, safetyClearance: typeof safety === 'number' ? safety : null };
+  return {
+    clearance, contacts: own.contacts, contactStart: own.contactStart, between, shown: shownContacts(own, between),
+    summary: facts.summary.obstacles, safetyClearance: typeof safety === 'number' ? safety : null,
+  };
+}
+
+// The contacts each frame shows (the video draws the same): its own or,
+// where it has none, those between it and the next frame, so that an impact
+// shorter than the frames' spacing still shows.
+export function shownContacts(own, between) {
+  const count = own.contactStart.length - 1;
+  const contacts = [];
+  const contactStart = new Uint32Array(count + 1);
+  for (let k = 0; k < count; k++) {
+    const from = own.contactStart[k] < own.contactStart[k + 1] ? own : between;
+    for (let c = from.contactStart[k]; c < from.contactStart[k + 1]; c++) contacts.push(from.contacts[c]);
+    contactStart[k + 1] = contacts.length;
+  }
+  return { contacts, contactStart };
+}
+
+// No contacts in any of `count` frames.
+function noContacts(count) {
+  return { contacts: [], contactStart: new Uint32Array(count + 1) };
 }
 
 // One contact, checked: {obstacle, part, point} (the viewer draws where it is).
@@ -337,25 +374,26 @@ function readContact(entry, frame, path, facts, fail) {
   return { frame, obstacle: entry.obstacle, part: entry.part, point: requireVector(entry.point, path + '.point', 3, fail) };
 }
 
-// frames.contacts of a trajectory file: per frame a list of contacts.
-function contactsFromFrames(rows, count, facts, fail) {
-  if (!Array.isArray(rows) || rows.length !== count) fail(`frames.contacts is ${describe(rows)}, expected a list of frames.count = ${count} lists`);
+// frames.contacts (or frames.contacts_between, `key`) of a trajectory file: per frame a list of contacts.
+function contactsFromFrames(rows, key, count, facts, fail) {
+  if (!Array.isArray(rows) || rows.length !== count) fail(`${key} is ${describe(rows)}, expected a list of frames.count = ${count} lists`);
   const contacts = [];
   const contactStart = new Uint32Array(count + 1);
   rows.forEach((row, k) => {
-    if (!Array.isArray(row)) fail(`frames.contacts[${k}] is ${describe(row)}, expected a list`);
-    row.forEach((entry, j) => contacts.push(readContact(entry, k, `frames.contacts[${k}][${j}]`, facts, fail)));
+    if (!Array.isArray(row)) fail(`${key}[${k}] is ${describe(row)}, expected a list`);
+    row.forEach((entry, j) => contacts.push(readContact(entry, k, `${key}[${k}][${j}]`, facts, fail)));
     contactStart[k + 1] = contacts.length;
   });
   return { contacts, contactStart };
 }
 
-// frames.contacts of a packed header: every contact as {frame, obstacle, part, point}, in frame order.
-function contactsFromPacked(list, count, facts, fail) {
-  if (!Array.isArray(list)) fail(`frames.contacts is ${describe(list)}, expected a list`);
+// frames.contacts (or frames.contacts_between, `key`) of a packed header:
+// every contact as {frame, obstacle, part, point}, in frame order.
+function contactsFromPacked(list, key, count, facts, fail) {
+  if (!Array.isArray(list)) fail(`${key} is ${describe(list)}, expected a list`);
   const contactStart = new Uint32Array(count + 1);
   const contacts = list.map((entry, j) => {
-    const path = `frames.contacts[${j}]`;
+    const path = `${key}[${j}]`;
     const frame = entry?.frame;
     if (!Number.isInteger(frame) || frame < 0 || frame >= count || (j > 0 && frame < list[j - 1].frame)) fail(`${path}.frame is ${describe(frame)}, expected a frame index, in order`);
     contactStart[frame + 1] = j + 1;
