@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -99,6 +100,29 @@ TEST(TrajectoryCsvTest, TheRobotEffectsColumnsAppearWhereRecorded) {
   const std::vector<std::string> last_fields(table.rows[1].end() - 4, table.rows[1].end());
   EXPECT_EQ(last_fields, (std::vector<std::string>{"1", "2", "0", "0"}));
   EXPECT_EQ(table.rows[0].back(), "1");  // robot1 clipped at frame 0
+}
+
+TEST(TrajectoryCsvTest, TheTorqueAndObstacleColumnsAppearWhereRecorded) {
+  Trajectory tr = two_robot_trajectory();
+  tr.robot_torques = {{Vec3(0.1, 0, 0), Vec3(0, -0.2, 0)}, {Vec3(0, 0, 0.3), Vec3(0, 0, 0)}};
+  tr.clearance = {0.25, 0.0};
+  ContactRecord a, b;
+  a.force = 1.5;
+  b.force = 0.25;
+  tr.contacts = {{}, {a, b}};
+  const auto table = exported(tr);
+  std::vector<std::string> header = kTwoRobotHeader;
+  const auto thrust_end = std::find(header.begin(), header.end(), "robot1_thrust_z_N") + 1;
+  header.insert(thrust_end, {"robot0_torque_x_N_m", "robot0_torque_y_N_m", "robot0_torque_z_N_m", "robot1_torque_x_N_m",
+                             "robot1_torque_y_N_m", "robot1_torque_z_N_m"});
+  for (const char* name : {"clearance_m", "contact_count", "contact_normal_force_N"}) header.push_back(name);
+  EXPECT_EQ(table.header, header);
+  EXPECT_EQ(table.rows[0][table.column("robot1_torque_y_N_m")], "-0.2");
+  EXPECT_EQ(table.rows[1][table.column("robot0_torque_z_N_m")], "0.3");
+  const std::vector<std::string> first(table.rows[0].end() - 3, table.rows[0].end());
+  const std::vector<std::string> second(table.rows[1].end() - 3, table.rows[1].end());
+  EXPECT_EQ(first, (std::vector<std::string>{"0.25", "0", "0"}));
+  EXPECT_EQ(second, (std::vector<std::string>{"0", "2", "1.75"}));
 }
 
 // A run written to its file and read back: every number of the export is the

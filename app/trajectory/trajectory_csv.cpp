@@ -99,6 +99,7 @@ const std::vector<Quantity>& quantities() {
       per_frame(&Trajectory::lyapunov, {"lyapunov_V_J"}, number_fields),
       per_robot(&Trajectory::robot_positions, axes("position", "m"), vec3_fields),
       per_robot(&Trajectory::robot_forces, axes("thrust", "N"), vec3_fields),
+      per_robot(&Trajectory::robot_torques, axes("torque", "N_m"), vec3_fields),
       per_robot(&Trajectory::robot_commanded_forces, axes("commanded_thrust", "N"), vec3_fields),
       per_robot(&Trajectory::robot_states, {"state"}, whole_fields),
       per_robot(&Trajectory::robot_clipped, {"clipped"}, whole_fields),
