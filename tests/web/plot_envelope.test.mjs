@@ -5,7 +5,7 @@
 // the nearest frame the legend reads.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { envelopeIndices, nearestIndex, pick } from '../../web/src/plot_envelope.js';
+import { envelopeIndices, nearestIndex, pick, withRunEnds } from '../../web/src/plot_envelope.js';
 
 const times = (count, dt = 1 / 30) => Float64Array.from({ length: count }, (_, k) => k * dt);
 // A made-up signal with structure at every scale: a slow swing, a fast wiggle
@@ -104,4 +104,14 @@ test('the nearest frame to a time: the earlier on a tie, the ends outside the ru
     assert.equal(nearestIndex(x, t), expected, `t = ${t}`);
   }
   assert.equal(nearestIndex(new Float64Array(0), 1), -1);
+});
+
+test('the run\'s first and last frame are added where a window leaves them out, once', () => {
+  const ends = (indices, count) => Array.from(withRunEnds(Uint32Array.from(indices), count));
+  assert.deepEqual(ends([4, 5, 6], 10), [0, 4, 5, 6, 9]);
+  assert.deepEqual(ends([0, 5, 9], 10), [0, 5, 9]);
+  assert.deepEqual(ends([0, 5], 10), [0, 5, 9]);
+  assert.deepEqual(ends([], 10), [0, 9]);
+  assert.deepEqual(ends([], 1), [0]);
+  assert.deepEqual(ends([], 0), []);
 });

@@ -414,11 +414,35 @@ describe('site written by cotransport', () => {
     assert.ok(Math.abs(parseFloat(read.values[1]) - error) <= 1e-3 * error, `legend ${read.values[1]}, frame ${k}: ${error}`);
     assert.equal(parseFloat(read.values[0]), Number(doc.frames.t[k].toPrecision(4)));
 
-    // Zoomed to 150 frames, every frame of the window is drawn, and the one either side.
+    // Zoomed to 150 frames, every frame of the window is drawn, and the one
+    // either side, with the run's first and last (so that a reset restores the whole run).
     const [a, b] = [10000, 10150];
     await page.evaluate(([lo, hi]) => window.cotransportViewer.plots.charts.find((c) => c.kind === 'error').u
       .setScale('x', { min: lo, max: hi }), [doc.frames.t[a], doc.frames.t[b]]);
-    assert.deepEqual((await drawn()).drawn, doc.frames.t.slice(a - 1, b + 2));
+    await page.evaluate(() => new Promise(requestAnimationFrame));
+    const t = doc.frames.t;
+    assert.deepEqual((await drawn()).drawn, [t[0], ...t.slice(a - 1, b + 2), t[frames - 1]]);
+    // The |e_o| line is drawn across the whole window: in its first and last twentieth.
+    const inkAtEdges = () => page.evaluate((colour) => {
+      const { u } = window.cotransportViewer.plots.charts.find((c) => c.kind === 'error');
+      const { left, top, width, height } = u.bbox;
+      return [0.03, 0.97].map((share) => {
+        const column = u.ctx.getImageData(Math.round(left + share * width), top, 1, height).data;
+        let count = 0;
+        for (let i = 0; i < column.length; i += 4) {
+          if (Math.abs(column[i] - colour[0]) + Math.abs(column[i + 1] - colour[1]) + Math.abs(column[i + 2] - colour[2]) < 60) count++;
+        }
+        return count;
+      });
+    }, [0xe4, 0x1a, 0x1c]);
+    (await inkAtEdges()).forEach((count, i) => assert.ok(count > 0, `no |e_o| line at the window's ${i ? 'right' : 'left'} edge`));
+    // A double click resets the zoom to the whole run, drawn as before.
+    await over.dblclick();
+    await page.evaluate(() => new Promise(requestAnimationFrame));
+    const reset = await drawn();
+    assert.deepEqual(await page.evaluate(() => { const { u } = window.cotransportViewer.plots.charts.find((c) => c.kind === 'error'); return [u.scales.x.min, u.scales.x.max]; }),
+      [t[0], t[frames - 1]]);
+    assert.deepEqual(reset.drawn, whole.drawn);
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

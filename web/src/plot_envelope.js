@@ -64,6 +64,18 @@ export function envelopeIndices(x, series, lo, hi, columns) {
   return out;
 }
 
+// `indices` (ascending) with the run's first and last frame of `count`
+// added: a chart's data then always spans the whole run, and uPlot, which
+// resets a zoom to its data's range, resets it to the whole run.
+export function withRunEnds(indices, count) {
+  if (count === 0) return indices;
+  const out = [];
+  if (indices[0] !== 0) out.push(0);
+  out.push(...indices);
+  if (out[out.length - 1] !== count - 1) out.push(count - 1);
+  return out.length === indices.length ? indices : Uint32Array.from(out);
+}
+
 // uPlot data ([x, ...series]) of only the frames at `indices`; gaps stay null.
 export function pick(data, indices) {
   if (indices.length === data[0].length) return data;

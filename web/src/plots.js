@@ -12,7 +12,7 @@ import uPlot from 'uplot';
 import look from '../look.json' with { type: 'json' };
 import { faultColour, faultMarks, robotFrameThrust, thrustLimit } from './effects.js';
 import { gripForceMagnitudes } from './loads.js';
-import { envelopeIndices, nearestIndex, pick } from './plot_envelope.js';
+import { envelopeIndices, nearestIndex, pick, withRunEnds } from './plot_envelope.js';
 import { withCpuCanvases } from './cpu_canvas.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
@@ -138,8 +138,8 @@ export class Plots {
     const build = () => {
       chart.u?.destroy();
       const full = chart.log ? positiveOnly(chart.data) : chart.data;
-      const drawn = (lo, hi) => pick(full, envelopeIndices(x, full.slice(1), lo, hi,
-        Math.ceil(this.plotWidth() * uPlot.pxRatio)));
+      const drawn = (lo, hi) => pick(full, withRunEnds(envelopeIndices(x, full.slice(1), lo, hi,
+        Math.ceil(this.plotWidth() * uPlot.pxRatio)), x.length));
       // The legend gives the frame nearest the cursor's time, from every frame.
       const frameValue = (u, raw, seriesIndex) => {
         if (raw === null || raw === undefined || u.cursor.left < 0) return '--';
@@ -147,8 +147,13 @@ export class Plots {
         return value === null || value === undefined ? '--' : formatNumber(value);
       };
       let shown = [x[0], x[x.length - 1]];
-      // A zoom, or a new width, draws the frames of the window shown at the new density.
-      chart.redraw = () => chart.u.setData(drawn(...shown), false);
+      // A zoom, or a new width, draws the frames of the window shown at the
+      // new density. New data keeps the scale (false) and uPlot finds the
+      // frames in view again only when a scale is set: the same one, here.
+      chart.redraw = () => {
+        chart.u.setData(drawn(...shown), false);
+        chart.u.setScale('x', { min: shown[0], max: shown[1] });
+      };
       const options = {
         width: this.plotWidth(),
         height: 190,
@@ -162,7 +167,8 @@ export class Plots {
           setScale: [(u, key) => {
             if (key === 'x' && chart.u === u && (u.scales.x.min !== shown[0] || u.scales.x.max !== shown[1])) {
               shown = [u.scales.x.min, u.scales.x.max];
-              chart.redraw();
+              // After this hook: uPlot drops a scale set while it sets scales.
+              queueMicrotask(() => chart.u === u && chart.redraw());
             }
             this.placeCursor(chart);
           }],
