@@ -451,7 +451,9 @@ describe('site written by cotransport', () => {
     const page = await open(viewerUrl(packed(SCENARIOS[0])));
     await page.locator('#scene').click();
     await page.keyboard.press(' ');
-    await page.waitForTimeout(600);
+    // Plays on: past 0.2 s of the run within 10 s (0.6 s at 1× on a quiet
+    // machine; a loaded one delays the browser's frames, not the clock's rule).
+    await page.waitForFunction(() => window.cotransportViewer.clock.time > 0.2, null, { timeout: 10_000 }).catch(() => {});
     const playing = await state(page);
     assert.ok(playing.playing && playing.time > 0.2, `played to t = ${playing.time}`);
     await page.keyboard.press(' ');
