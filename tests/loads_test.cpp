@@ -199,9 +199,8 @@ TEST(GripLoads, RobotsWithoutAGripHoldTheNearestSurfacePoint) {
 // only through F_0 and M_0, which must carry the contact's moment about the
 // robot's centre, (p − x_0) × c (up to 4.8 N·m here: without it the moment
 // balance missed by 2.8e-2 of its scale, against 2e-17 with it).
-// A frame at every step, so every frame's contacts are those of its own
-// step (docs/loads.md: a frame whose step had none shows a later step's,
-// which its loads do not include). Thrust-only robots (no torque of their
+// A frame at every step, so that every step of the contact is checked.
+// Thrust-only robots (no torque of their
 // own) and, again, torque-capable ones applying a small constant torque:
 // their recorded torques must stay the actuator's alone (the check adds
 // them to the body's equations). Tolerance: expect_payload_balance's 1e-12

@@ -464,12 +464,13 @@ TEST(ObstacleScenarios, FramesAtEveryStepRecordEachStepsContactsAndNoneBetween) 
     for (const ContactRecord& c : tr.contacts[k]) {
       total += c.force;
       impulse += c.force * 0.002;
-      const bool before =
-          k > 0 && std::any_of(tr.contacts[k - 1].begin(), tr.contacts[k - 1].end(),
-                               [&](const ContactRecord& p) { return p.obstacle == c.obstacle && p.part == c.part; });
-      const bool again =
-          std::any_of(tr.contacts[k].begin(), tr.contacts[k].begin() + (&c - tr.contacts[k].data()),
-                      [&](const ContactRecord& p) { return p.obstacle == c.obstacle && p.part == c.part; });
+      // The pair of c among [begin, end): touching then.
+      const auto pair_among = [&c](auto begin, auto end) {
+        return std::any_of(begin, end,
+                           [&c](const ContactRecord& p) { return p.obstacle == c.obstacle && p.part == c.part; });
+      };
+      const bool before = k > 0 && pair_among(tr.contacts[k - 1].begin(), tr.contacts[k - 1].end());
+      const bool again = pair_among(tr.contacts[k].begin(), tr.contacts[k].begin() + (&c - tr.contacts[k].data()));
       if (!before && !again) ++events;
     }
     if (!tr.contacts[k].empty() && !first) first = tr.t[k];
