@@ -242,12 +242,25 @@ std::optional<ordered_json> read_run_list(const fs::path& folder) {
   }
 }
 
-SiteResult rebuild_site(const fs::path& folder, const SiteOptions& options) {
+// The run a command has just written and packed: its trajectory file and
+// its entry in the run list.
+struct WrittenRun {
+  fs::path trajectory_file;
+  ordered_json entry;
+};
+
+// `written`, when given, is listed with its entry as it is: reading its
+// file back and packing it again would only cost (a third of a whole
+// `run` of a long scenario into a new folder).
+SiteResult rebuild_site(const fs::path& folder, const SiteOptions& options, const WrittenRun* written = nullptr) {
   SiteResult result;
   ordered_json runs = ordered_json::array();
   for (const auto& file : trajectory_files(folder)) {
     try {
-      runs.push_back(write_run_files(folder, read_trajectory_document(file), file, options));
+      if (written && file.filename() == written->trajectory_file.filename())
+        runs.push_back(written->entry);
+      else
+        runs.push_back(write_run_files(folder, read_trajectory_document(file), file, options));
     } catch (const InputError& e) {
       result.skipped.push_back(e.what());
     }
@@ -289,7 +302,10 @@ SiteResult update_site(const fs::path& folder, const TrajectoryDocument& run, co
   const ordered_json entry = write_run_files(folder, run, trajectory_file, options);
   const FolderLock lock(folder);
   std::optional<ordered_json> listed = read_run_list(folder);
-  if (!listed) return rebuild_site(folder, options);
+  if (!listed) {
+    const WrittenRun written{trajectory_file, entry};
+    return rebuild_site(folder, options, &written);
+  }
   const std::string name = trajectory_file.filename().string();
   ordered_json runs = ordered_json::array();
   for (auto& other : *listed) {

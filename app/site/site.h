@@ -44,7 +44,8 @@ SiteResult write_site(const std::filesystem::path& folder, const SiteOptions& op
 // site: its packed data (and standalone page, as write_site decides), then
 // runs.json with its entry added or replaced and entries whose trajectory
 // file is gone dropped, and index.html. A folder with no valid runs.json yet
-// gets write_site() instead.
+// is rebuilt as write_site() does, with `run` listed as given (its file is
+// not read back).
 // @throws InputError when the run's name cannot be listed or its video
 // sidecar is not valid.
 SiteResult update_site(const std::filesystem::path& folder, const TrajectoryDocument& run,

@@ -279,6 +279,24 @@ TEST_F(SiteTest, AFolderWithoutARunListIsRebuiltWhole) {
   EXPECT_EQ(listed(), (std::vector<std::string>{"second", "test-box"}));
   for (const char* file : {"viewer.html", "viewer.js", "style.css", "index.html", "test-box.packed.json"})
     EXPECT_TRUE(fs::exists(dir_ / file)) << file;
+  // The run's own files as a rebuild from its trajectory file writes them.
+  const std::string packed = text_of("second.packed.json");
+  const std::string list = text_of("runs.json");
+  write_site(dir_);
+  EXPECT_EQ(text_of("second.packed.json"), packed);
+  EXPECT_EQ(text_of("runs.json"), list);
+}
+
+// The rebuild of a folder without a run list takes the updated run as the
+// command has it: reading back the file it just wrote was a third of a
+// whole `run` of paper-2 over 200 s into a new folder (docs/benchmarks.md).
+TEST_F(SiteTest, AFirstUpdateDoesNotReadItsOwnRunBack) {
+  const TrajectoryDocument run = add_run("second");
+  // Its file no longer reads as a trajectory: a rebuild that read it back would leave it out.
+  write("second.trajectory.json", "not JSON");
+  const SiteResult site = update_site(dir_, run, trajectory_file("second"));
+  EXPECT_TRUE(site.skipped.empty()) << site.skipped.front();
+  EXPECT_EQ(listed(), (std::vector<std::string>{"second", "test-box"}));
 }
 
 // Runs side by side into one folder (the probe ran 40) must not drop each other's entries.
