@@ -158,12 +158,25 @@ Eigen::Isometry3d principal_frame(const BodySpec& spec, Eigen::Vector3d* princip
   return X_PB;
 }
 
+// Bullet's default pools hold 4096 contact manifolds and 4096 collision
+// algorithms, built up front: about 15 ms and 13 MB of first-touched memory
+// per world, a sixth of a whole 200 s run, for one body that has a
+// manifold only per obstacle it nears. Past the pools Bullet allocates
+// each one from the heap (btCollisionDispatcher), so a smaller pool only
+// moves where a rare extra manifold lives.
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 }  // namespace
 
 // Member order is destruction order in reverse: the world goes first, then
 // the body and the shapes it points to, then the world's helpers.
 struct RigidAssembly::Bullet {
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{small_pools()};
   btCollisionDispatcher dispatcher{&configuration};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

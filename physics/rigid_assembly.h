@@ -111,7 +111,11 @@ struct BodyState {
   Eigen::Vector3d com_position(const BodySpec& spec) const { return X_WP * spec.p_PC_P; }
   // Velocity of the body-fixed point currently at p_W.
   Eigen::Vector3d point_velocity(const BodySpec& spec, const Eigen::Vector3d& p_W) const {
-    return v_WC + w_W.cross(p_W - com_position(spec));
+    return point_velocity(com_position(spec), p_W);
+  }
+  // The same, with C's position x_C = com_position(spec) found once for many points.
+  Eigen::Vector3d point_velocity(const Eigen::Vector3d& x_C, const Eigen::Vector3d& p_W) const {
+    return v_WC + w_W.cross(p_W - x_C);
   }
 };
 

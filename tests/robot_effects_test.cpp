@@ -335,7 +335,7 @@ TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
   const int updates = 20000;
   double sums[2] = {0, 0}, squares[2] = {0, 0}, cross = 0;
   for (int k = 0; k < updates; ++k) {
-    sensor.observe(x, v, Mat3::Identity(), Vec3::Zero());
+    sensor.observe(x, v, Eigen::Quaterniond::Identity(), Vec3::Zero());
     const auto s = sensor.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     for (int a = 0; a < 3; ++a) {
       const double p = s.position[a] - x[a], q = s.velocity[a] - v[a];
@@ -754,8 +754,8 @@ TEST(RobotEffects, SeedsAreTakenExactlyUpTo64Bits) {
   RobotSensor a(spec, 0, 0);
   spec.seed = 9007199254740993ULL;
   RobotSensor b(spec, 0, 0);
-  a.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
-  b.observe(Vec3::Zero(), Vec3::Zero(), Mat3::Identity(), Vec3::Zero());
+  a.observe(Vec3::Zero(), Vec3::Zero(), Eigen::Quaterniond::Identity(), Vec3::Zero());
+  b.observe(Vec3::Zero(), Vec3::Zero(), Eigen::Quaterniond::Identity(), Vec3::Zero());
   EXPECT_NE(a.sense(0.0, fixed_reference(Vec3::Zero()), nullptr).position[0],
             b.sense(0.0, fixed_reference(Vec3::Zero()), nullptr).position[0]);
   // And the echo keeps every digit.
@@ -777,7 +777,7 @@ TEST(RobotEffects, TwoRobotsDrawDifferentNoise) {
   RobotSensor first(spec, 0, 0), second(spec, 0, 1), first_again(spec, 0, 0);
   const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
   for (int k = 0; k < 100; ++k) {
-    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v, Mat3::Identity(), Vec3::Zero());
+    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v, Eigen::Quaterniond::Identity(), Vec3::Zero());
     const auto a = first.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     const auto b = second.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     const auto c = first_again.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <random>
+#include <vector>
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
@@ -108,6 +111,39 @@ TEST_F(TrajectoryFileTest, RejectsOtherFormatsAndBrokenFiles) {
 TEST_F(TrajectoryFileTest, AFailedWriteLeavesNothingBehind) {
   EXPECT_THROW(write_trajectory_file(dir_ / "missing-folder", trajectory_, scenario_, mass_), std::runtime_error);
   EXPECT_TRUE(std::filesystem::is_empty(dir_));
+}
+
+// The writer rounds to its decimals as std::round does (half away from
+// zero) without calling it. Checked against std::round itself on the same
+// product, exactly: values in every range a file holds, both signs, and
+// near 3e6 s, where x·10⁹ is a multiple of 0.5 and half the cases are ties.
+TEST(TrajectoryNumbers, RoundToTheirDecimalsAsStdRoundDoes) {
+  const auto by_std_round = [](double x) {
+    const double scaled = std::round(x * 1e9);
+    return std::abs(scaled) < 9e18 ? scaled / 1e9 + 0.0 : x;
+  };
+  std::vector<double> values = {0.0, -0.0, 0.5e-9, -0.5e-9, 1.5e-9, 2.5e-9, 56.3, 28150 * 0.002,
+                                0.49999999999999994e-9, 9e9, -9e9, 8.999e9, 1e300, -1e300};
+  std::mt19937_64 random(12);
+  for (int k = 0; k < 20000; ++k) {
+    const double magnitude = std::pow(10.0, std::uniform_real_distribution<double>(-12.0, 9.0)(random));
+    const double x = (k % 2 ? -1.0 : 1.0) * magnitude * std::uniform_real_distribution<double>(0.0, 1.0)(random);
+    values.push_back(x);
+    values.push_back(std::nextafter(x, 0.0));
+  }
+  int ties = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double x = 3e6 + 1e-9 * k * 0.5 + 0.25e-9;
+    ties += (x * 1e9 - std::trunc(x * 1e9)) == 0.5;
+    values.push_back(x);
+    values.push_back(-x);
+  }
+  ASSERT_GT(ties, 100);  // the tie cases are really there
+  for (const double x : values) ASSERT_EQ(time_as_written(x), by_std_round(x)) << std::hexfloat << x;
+  for (const double x : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    const double written = time_as_written(x);
+    EXPECT_TRUE(written == x || (std::isnan(written) && std::isnan(x))) << x;
+  }
 }
 
 }  // namespace

@@ -10,6 +10,9 @@ RobotSensor::RobotSensor(const SensingSpec& spec, long long delay_steps, std::si
 
 namespace {
 
+static_assert(sizeof(controllers::Sensing::obstacle_points) / sizeof(controllers::Sensing::obstacle_points[0]) ==
+              kMaxSensedObstacles);
+
 void put(const Vec3& v, double out[3]) {
   for (int k = 0; k < 3; ++k) out[k] = v[k];
 }
@@ -24,9 +27,10 @@ void put(const Eigen::Quaterniond& q, double out[4]) {
 
 }  // namespace
 
-void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega) {
-  if (!initial_attitude_) initial_attitude_ = Eigen::Quaterniond(R_WB).normalized();
-  history_[next_] = {position, velocity, R_WB, omega};
+void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Eigen::Quaterniond& q_WB,
+                          const Vec3& omega) {
+  if (!initial_attitude_) initial_attitude_ = q_WB;
+  history_[next_] = {position, velocity, q_WB, omega};
   // Counted, not taken modulo the ring's size: a division per robot and step
   // was a tenth of the loop's overhead.
   if (++next_ == history_.size()) {
@@ -35,36 +39,40 @@ void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Mat3
   }
 }
 
-controllers::Sensing RobotSensor::sense(double time, const ReferenceState& reference, const GripReading* grip) {
+const controllers::Sensing& RobotSensor::sense(double time, const ReferenceState& reference,
+                                               const GripReading* grip) {
   // The ring holds the last delay + 1 states; once full, the oldest (the
   // state from `delay` ago) is the slot written next. Before t = delay it
   // has not wrapped, and slot 0 still holds the initial state.
   const Sample& s = history_[wrapped_ ? next_ : 0];
   const Vec3 position = noisy(s.position, position_sigma_);
   const Vec3 velocity = noisy(s.velocity, velocity_sigma_);
-  controllers::Sensing sensing{};
+  controllers::Sensing& sensing = sensing_;
   if (obstacle_sensing_) {
     // Seen relative to the robot, placed with its own position estimate.
     obstacle_points_ = obstacle_sensing_(s.position);
     for (Vec3& p : obstacle_points_) p += position - s.position;
     sensing.obstacle_count = static_cast<int>(obstacle_points_.size());
-    for (std::size_t k = 0; k < obstacle_points_.size(); ++k) put(obstacle_points_[k], sensing.obstacle_points[k]);
+    for (std::size_t k = 0; k < kMaxSensedObstacles; ++k) {
+      if (k < obstacle_points_.size())
+        put(obstacle_points_[k], sensing.obstacle_points[k]);
+      else
+        put(Vec3::Zero(), sensing.obstacle_points[k]);
+    }
   }
   sensing.time = time;
   put(position, sensing.position);
   put(velocity, sensing.velocity);
-  put(Eigen::Quaterniond(s.R_WB).normalized(), sensing.orientation);
+  put(s.q_WB, sensing.orientation);
   put(s.omega, sensing.angular_velocity);
   put(*initial_attitude_, sensing.initial_orientation);
   put(reference.position, sensing.target_position);
   put(reference.velocity, sensing.target_velocity);
   put(reference.rotation, sensing.target_rotation);
   put(reference.angular_velocity, sensing.target_angular_velocity);
-  if (grip) {
-    sensing.has_grip = 1;
-    put(grip->force_B, sensing.grip_force);
-    put(grip->moment_B, sensing.grip_torque);
-  }
+  sensing.has_grip = grip ? 1 : 0;
+  put(grip ? grip->force_B : Vec3::Zero(), sensing.grip_force);
+  put(grip ? grip->moment_B : Vec3::Zero(), sensing.grip_torque);
   return sensing;
 }
 

@@ -36,13 +36,13 @@ class RobotSensor {
   RobotSensor(const SensingSpec& spec, long long delay_steps, std::size_t robot_index);
 
   // Every physics step, first: the robot's true state, all in the world frame
-  // (R_WB its attitude, omega its angular velocity).
-  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WB, const Vec3& omega);
+  // (q_WB its attitude as a unit quaternion, omega its angular velocity).
+  void observe(const Vec3& position, const Vec3& velocity, const Eigen::Quaterniond& q_WB, const Vec3& omega);
   // At a control update, after this step's observe(): what the controller
   // gets: the reference r(t) as every robot gets it, with `grip` the robot's
   // own grip sensor (F_i, M_i in its frame), and with range sensing the
-  // obstacle points it sees.
-  controllers::Sensing sense(double time, const ReferenceState& reference, const GripReading* grip);
+  // obstacle points it sees. Valid until the next sense().
+  const controllers::Sensing& sense(double time, const ReferenceState& reference, const GripReading* grip);
   // With range sensing: what the last sense() saw of the obstacles, from the
   // same delayed state as its position and shifted by the same noise.
   void sense_obstacles(ObstacleSensing sensing) { obstacle_sensing_ = std::move(sensing); }
@@ -52,7 +52,7 @@ class RobotSensor {
   struct Sample {
     Vec3 position;
     Vec3 velocity;
-    Mat3 R_WB;
+    Eigen::Quaterniond q_WB;
     Vec3 omega;
   };
   Vec3 noisy(const Vec3& value, double sigma);
@@ -66,6 +66,9 @@ class RobotSensor {
   Random random_;
   ObstacleSensing obstacle_sensing_;
   std::vector<Vec3> obstacle_points_;
+  // Filled in place at each update: zeroing and building a fresh struct for
+  // every robot at every step cost more than the PD law it feeds.
+  controllers::Sensing sensing_{};
 };
 
 }  // namespace cot

@@ -29,11 +29,11 @@ RobotStack::RobotStack(std::size_t index, const Scenario& scenario, std::unique_
                 fault_of(index, scenario.faults)) {}
 
 void RobotStack::control(double time, const ReferenceState& reference, const Mat3& R_WP, const GripReading* grip) {
-  const controllers::Sensing sensing = sensor_.sense(time, reference, grip);
+  const controllers::Sensing& sensing = sensor_.sense(time, reference, grip);
   const controllers::Command u = controller_->compute(sensing);
   commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
   const Vec3 torque(u.torque[0], u.torque[1], u.torque[2]);
-  if (!wrench_ && torque != Vec3::Zero())
+  if (!wrench_ && (u.torque[0] != 0.0 || u.torque[1] != 0.0 || u.torque[2] != 0.0))
     throw controllers::ControllerError("returned a torque of [" + std::to_string(torque.x()) + ", " +
                                        std::to_string(torque.y()) + ", " + std::to_string(torque.z()) +
                                        "] N·m at t = " + std::to_string(time) +

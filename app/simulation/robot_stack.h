@@ -33,9 +33,12 @@ class RobotStack {
              long long delay_steps, bool keep_record);
 
   // Every physics step, first: the robot's true state (world frame), with
-  // the payload's attitude R_WP and angular velocity omega.
-  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Vec3& omega) {
-    sensor_.observe(position, velocity, turned_ ? Mat3(R_WP * R_PB_) : R_WP, omega);
+  // the payload's attitude as R_WP and as the unit quaternion q_WP (one
+  // conversion per step serves every robot not turned), and its angular
+  // velocity omega.
+  void observe(const Vec3& position, const Vec3& velocity, const Mat3& R_WP, const Eigen::Quaterniond& q_WP,
+               const Vec3& omega) {
+    sensor_.observe(position, velocity, turned_ ? Eigen::Quaterniond(Mat3(R_WP * R_PB_)).normalized() : q_WP, omega);
   }
   // With robot.sensing.range: how the robot finds the obstacles near it.
   void sense_obstacles(ObstacleSensing sensing) { sensor_.sense_obstacles(std::move(sensing)); }

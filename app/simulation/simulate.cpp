@@ -363,6 +363,9 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   // frame (zero before the first step).
   std::vector<GripReading> grip(grip_sensing ? n : 0);
   std::vector<Vec3> grip_F, grip_M;
+  // The controllers update at every `period`-th step, from step 0 (counted,
+  // not taken modulo: a division per step).
+  long long next_update = 0;
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
     const physics::BodyState state = body.state();
@@ -372,11 +375,17 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
                        "): the values in the file make the motion blow up; lower simulation.timestep, the gains "
                        "or the initial speeds");
     const Eigen::Matrix3d R = state.X_WP.linear();
+    const Eigen::Quaterniond q_WP = Eigen::Quaterniond(R).normalized();
+    const Vec3 x_C = state.com_position(body.spec());
     for (std::size_t i = 0; i < n; ++i) {
-      x[i] = state.X_WP * scenario.robots[i].position;
-      robots[i].observe(x[i], state.point_velocity(body.spec(), x[i]), R, state.w_W);
+      // Through a local: reading x[i] back just after storing it stalled
+      // the loop (the store and the load of a Vec3 do not line up).
+      const Vec3 x_i = state.X_WP * scenario.robots[i].position;
+      x[i] = x_i;
+      robots[i].observe(x_i, state.point_velocity(x_C, x_i), R, q_WP, state.w_W);
     }
-    if (step % period == 0) {
+    if (step == next_update) {
+      next_update += period;
       // r(t), once per update: every robot is given the same reference.
       const ReferenceState reference = scenario.reference(t);
       for (std::size_t i = 0; i < n; ++i) {
@@ -432,26 +441,35 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       // the step's contact forces (none after the last step).
       const std::vector<physics::Contact> none;
       const std::vector<physics::Contact>& contacts = obstacles && step < steps ? body.contacts() : none;
-      std::vector<Vec3> forces = f, points = x;
-      for (const auto& c : contacts) {
-        forces.push_back(c.impulse_W / dt);
-        points.push_back(c.point_W);
+      // Out of contact (nearly every frame), the thrusts alone, uncopied.
+      std::optional<physics::BodyAccelerations> acc;
+      std::optional<RobotExternalLoads> touched;
+      if (contacts.empty()) {
+        acc = physics::accelerations(body.spec(), state, f, x, tau);
+      } else {
+        std::vector<Vec3> forces = f, points = x;
+        for (const auto& c : contacts) {
+          forces.push_back(c.impulse_W / dt);
+          points.push_back(c.point_W);
+        }
+        acc = physics::accelerations(body.spec(), state, forces, points, tau);
+        // The robots' own torques stay `tau` (applied above, recorded as
+        // frames.robot_torques); only the loads add the cube contacts' moments.
+        touched = robot_external_loads(f, tau, x, contacts, obstacle_record, dt);
       }
-      const physics::BodyAccelerations acc = physics::accelerations(body.spec(), state, forces, points, tau);
-      const BodyMotion motion{state.X_WP, state.com_position(body.spec()), acc.a_WC, acc.alpha_W, state.w_W};
-      // The robots' own torques stay `tau` (applied above, recorded as
-      // frames.robot_torques); only the loads add the cube contacts' moments.
-      const RobotExternalLoads external = robot_external_loads(f, tau, x, contacts, obstacle_record, dt);
+      const BodyMotion motion{state.X_WP, x_C, acc->a_WC, acc->alpha_W, state.w_W};
+      const std::vector<Vec3>& external_forces = touched ? touched->forces : f;
+      const std::vector<Vec3>& external_torques = touched ? touched->torques : tau;
       if (grip_sensing) {
         // What each gripper feels during this step, read at the next update.
-        loads.compute(motion, x, external.forces, external.torques, &grip_F, &grip_M);
+        loads.compute(motion, x, external_forces, external_torques, &grip_F, &grip_M);
         for (std::size_t i = 0; i < n; ++i) {
           const Mat3 R_BW = robots[i].attitude(R).transpose();
           grip[i] = {R_BW * grip_F[i], R_BW * grip_M[i]};
         }
       }
       if (frame_due) {
-        loads.record(motion, x, external.forces, external.torques, &tr);
+        loads.record(motion, x, external_forces, external_torques, &tr);
         if (obstacles) {
           tr.contacts.push_back(step < steps ? obstacle_record.last_step() : std::vector<ContactRecord>{});
           tr.contacts_between.emplace_back();

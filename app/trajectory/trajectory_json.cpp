@@ -222,9 +222,18 @@ constexpr long long kPowers[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000
 // x · 10^digits rounded to a whole number, which the file holds as that many
 // decimals; nothing beyond 64 bits, where it holds x's shortest round-trip form.
 std::optional<long long> fixed_decimals(double x, int digits) {
-  const double scaled = std::round(x * static_cast<double>(kPowers[digits]));
+  const double scaled = x * static_cast<double>(kPowers[digits]);
   if (!(std::abs(scaled) < 9e18)) return std::nullopt;
-  return static_cast<long long>(scaled);
+  // std::round (half away from zero) without its library call, which was a
+  // tenth of writing a trajectory: the cast truncates exactly, and the
+  // fraction a double leaves after truncation is itself exact.
+  long long n = static_cast<long long>(scaled);
+  const double fraction = scaled - static_cast<double>(n);
+  if (fraction >= 0.5)
+    ++n;
+  else if (fraction <= -0.5)
+    --n;
+  return n;
 }
 
 class FrameWriter {
