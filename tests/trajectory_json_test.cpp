@@ -122,8 +122,9 @@ TEST(TrajectoryNumbers, RoundToTheirDecimalsAsStdRoundDoes) {
     const double scaled = std::round(x * 1e9);
     return std::abs(scaled) < 9e18 ? scaled / 1e9 + 0.0 : x;
   };
-  std::vector<double> values = {0.0, -0.0, 0.5e-9, -0.5e-9, 1.5e-9, 2.5e-9, 56.3, 28150 * 0.002,
-                                0.49999999999999994e-9, 9e9, -9e9, 8.999e9, 1e300, -1e300};
+  std::vector<double> values = {
+      0.0, -0.0, 0.5e-9,  -0.5e-9, 1.5e-9, 2.5e-9, 56.3, 28150 * 0.002, 0.49999999999999994e-9,
+      9e9, -9e9, 8.999e9, 1e300,   -1e300};
   std::mt19937_64 random(12);
   for (int k = 0; k < 20000; ++k) {
     const double magnitude = std::pow(10.0, std::uniform_real_distribution<double>(-12.0, 9.0)(random));
