@@ -777,7 +777,8 @@ TEST(RobotEffects, TwoRobotsDrawDifferentNoise) {
   RobotSensor first(spec, 0, 0), second(spec, 0, 1), first_again(spec, 0, 0);
   const Vec3 x(1.0, -2.0, 0.5), v(0.1, 0.2, -0.3);
   for (int k = 0; k < 100; ++k) {
-    for (RobotSensor* sensor : {&first, &second, &first_again}) sensor->observe(x, v, Eigen::Quaterniond::Identity(), Vec3::Zero());
+    for (RobotSensor* sensor : {&first, &second, &first_again})
+      sensor->observe(x, v, Eigen::Quaterniond::Identity(), Vec3::Zero());
     const auto a = first.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     const auto b = second.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
     const auto c = first_again.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);

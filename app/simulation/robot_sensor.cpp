@@ -39,8 +39,7 @@ void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Eige
   }
 }
 
-const controllers::Sensing& RobotSensor::sense(double time, const ReferenceState& reference,
-                                               const GripReading* grip) {
+const controllers::Sensing& RobotSensor::sense(double time, const ReferenceState& reference, const GripReading* grip) {
   // The ring holds the last delay + 1 states; once full, the oldest (the
   // state from `delay` ago) is the slot written next. Before t = delay it
   // has not wrapped, and slot 0 still holds the initial state.
