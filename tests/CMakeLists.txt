@@ -20,6 +20,7 @@ add_executable(core_tests
   trajectory_json_test.cpp
   trajectory_reader_test.cpp
   atomic_file_test.cpp
+  command_heap_test.cpp
   csv_test.cpp
   trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp

@@ -1,8 +1,6 @@
 // cotransport: simulate, render and check teams of free-flying robots that
 // carry a payload in microgravity.
 
-#include <malloc.h>
-
 #include <atomic>
 #include <iostream>
 #include <new>
@@ -11,6 +9,7 @@
 
 #include "app/cli/args.h"
 #include "app/cli/commands.h"
+#include "app/common/command_heap.h"
 #include "app/common/json_node.h"
 
 namespace {
@@ -65,20 +64,14 @@ void print_usage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // A run builds and frees several strings and trees of megabytes (the
-  // trajectory's text, its packed form). glibc would map each from fresh
-  // pages and unmap it again, and the page faults cost more than the work
-  // (a fifth of a 200 s run --no-video, docs/benchmarks.md); kept on the heap,
-  // the pages are reused. A command is one short process, so nothing is lost
-  // by returning the memory only at exit.
-  constexpr int kHeapBytes = 1 << 30;
-  mallopt(M_MMAP_THRESHOLD, kHeapBytes);
-  mallopt(M_TRIM_THRESHOLD, kHeapBytes);
   // Address space only: its pages are never touched. Where a limit allows
-  // less, a smaller one (a small document needs little to be freed).
+  // less, a smaller one (a small document needs little to be freed). Taken
+  // before the heap is set up, so that it is not carved from the part
+  // advised for huge pages.
   for (std::size_t bytes = kCushionBytes; bytes >= kCushionBytes / 64 && !cushion; bytes /= 2)
     cushion = new (std::nothrow) char[bytes];
   std::set_new_handler(release_cushion_and_throw);
+  cot::set_up_command_heap();
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     print_usage(std::cerr);

@@ -2,6 +2,7 @@
 # file output and CSV tables, whole-text numbers, rotation conventions.
 add_library(cotransport_common
   atomic_file.cpp
+  command_heap.cpp
   csv.cpp
   json_node.cpp
   number_text.cpp
