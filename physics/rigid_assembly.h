@@ -115,7 +115,12 @@ struct BodyState {
   }
   // The same, with C's position x_C = com_position(spec) found once for many points.
   Eigen::Vector3d point_velocity(const Eigen::Vector3d& x_C, const Eigen::Vector3d& p_W) const {
-    return v_WC + w_W.cross(p_W - x_C);
+    // v + ω × r written out: Eigen's cross product went through the stack
+    // as scalars and came back as a pair, a store-forwarding stall per robot
+    // and step.
+    const Eigen::Vector3d r = p_W - x_C;
+    return {v_WC.x() + (w_W.y() * r.z() - w_W.z() * r.y()), v_WC.y() + (w_W.z() * r.x() - w_W.x() * r.z()),
+            v_WC.z() + (w_W.x() * r.y() - w_W.y() * r.x())};
   }
 };
 
