@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <variant>
 #include <vector>
@@ -107,7 +108,16 @@ struct BodyState {
   Eigen::Vector3d v_WC = Eigen::Vector3d::Zero();  // velocity of C, world frame
   Eigen::Vector3d w_W = Eigen::Vector3d::Zero();   // angular velocity, world frame
 
-  bool is_finite() const { return X_WP.matrix().allFinite() && v_WC.allFinite() && w_W.allFinite(); }
+  // Element by element: Eigen's allFinite compares x − x with itself, a call
+  // per matrix, and the step loop asks at every step.
+  bool is_finite() const {
+    const auto finite = [](const auto& m) {
+      for (Eigen::Index k = 0; k < m.size(); ++k)
+        if (!std::isfinite(m.data()[k])) return false;
+      return true;
+    };
+    return finite(X_WP.matrix()) && finite(v_WC) && finite(w_W);
+  }
   Eigen::Vector3d com_position(const BodySpec& spec) const { return X_WP * spec.p_PC_P; }
   // Velocity of the body-fixed point currently at p_W.
   Eigen::Vector3d point_velocity(const BodySpec& spec, const Eigen::Vector3d& p_W) const {
