@@ -66,8 +66,8 @@ class RobotSensor {
   Random random_;
   ObstacleSensing obstacle_sensing_;
   std::vector<Vec3> obstacle_points_;
-  // Filled in place at each update: zeroing and building a fresh struct for
-  // every robot at every step cost more than the PD law it feeds.
+  // What sense() gives, filled in place at each update (every field is
+  // written each time; the obstacle points past those seen are zero).
   controllers::Sensing sensing_{};
 };
 
