@@ -20,8 +20,8 @@ TEST(BodyState, IsFiniteOnlyWhileEveryNumberOfItIs) {
   for (const double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
     for (int k = 0; k < 9; ++k) {
       BodyState t = s;
-      t.X_WP.linear().data()[k] = bad;
-      EXPECT_FALSE(t.is_finite()) << "rotation entry " << k << " = " << bad;
+      t.X_WP.linear()(k % 3, k / 3) = bad;
+      EXPECT_FALSE(t.is_finite()) << "rotation entry (" << k % 3 << ", " << k / 3 << ") = " << bad;
     }
     for (int k = 0; k < 3; ++k) {
       BodyState t = s;

@@ -21,8 +21,8 @@ HeapRange set_up_command_heap() {
   // Even reused, a page's first touch costs microseconds on a virtual
   // machine, and a 200 s run's frames touch a thousand and more: in huge
   // pages, where the kernel gives them on request (transparent_hugepage
-  // "madvise", Debian's default), a few. Where they are off, or always
-  // on, the advice changes nothing.
+  // "madvise", Debian's default), a few. Where they are off, the advice
+  // changes nothing.
   char* block = static_cast<char*>(std::malloc(kHugeHeapBytes));
   if (!block) return {};
   // Advised in whole pages, from the one the block starts in: the kernel

@@ -20,7 +20,8 @@ inline constexpr std::size_t kHugeHeapBytes = std::size_t{64} << 20;
 // so that freed pages are reused instead of unmapped and faulted in again;
 // then grows the heap by kHugeHeapBytes of address space, advises it for
 // transparent huge pages, and gives it back to malloc, which serves what
-// follows from it. Only pages touched are ever backed.
+// follows from it. It is backed as it is touched, 2 MB at a time where
+// the kernel gives huge pages.
 HeapRange set_up_command_heap();
 
 }  // namespace cot

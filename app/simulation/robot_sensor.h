@@ -66,8 +66,10 @@ class RobotSensor {
   Random random_;
   ObstacleSensing obstacle_sensing_;
   std::vector<Vec3> obstacle_points_;
-  // What sense() gives, filled in place at each update (every field is
-  // written each time; the obstacle points past those seen are zero).
+  // What sense() gives, filled in place at each update: every field that
+  // can change is written each time (the obstacle points past those seen
+  // are zeroed); without range sensing the obstacle fields stay zero. A
+  // controller gets it through a const pointer (controllers.md).
   controllers::Sensing sensing_{};
 };
 
