@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 
 #include "app/analysis/grip_loads.h"
@@ -161,7 +160,10 @@ void expect_payload_balance(const LoadsRun& r) {
     worst_force = std::max(worst_force, force_error);
     worst_moment = std::max(worst_moment, moment_error);
   }
-  std::printf("payload balance: worst relative force error %.3g, moment error %.3g\n", worst_force, worst_moment);
+  // The last check's worst errors go to the test's XML record (--gtest_output=xml)
+  // rather than to the log of every pass.
+  ::testing::Test::RecordProperty("worst_relative_force_error", ::testing::PrintToString(worst_force));
+  ::testing::Test::RecordProperty("worst_relative_moment_error", ::testing::PrintToString(worst_moment));
   EXPECT_LE(worst_force, 1e-12);
   EXPECT_LE(worst_moment, 1e-12);
 }
