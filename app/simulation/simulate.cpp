@@ -268,6 +268,22 @@ RobotExternalLoads robot_external_loads(const std::vector<Vec3>& thrusts, const 
   return out;
 }
 
+// The body's accelerations under the thrusts f at x, the torques tau and
+// the step's contact forces (impulse / dt at each contact's point); out of
+// contact, nearly every frame, f and x as they are, uncopied.
+physics::BodyAccelerations body_accelerations(const physics::BodySpec& spec, const physics::BodyState& state,
+                                              const std::vector<Vec3>& f, const std::vector<Vec3>& x,
+                                              const std::vector<Vec3>& tau,
+                                              const std::vector<physics::Contact>& contacts, double dt) {
+  if (contacts.empty()) return physics::accelerations(spec, state, f, x, tau);
+  std::vector<Vec3> forces = f, points = x;
+  for (const auto& c : contacts) {
+    forces.push_back(c.impulse_W / dt);
+    points.push_back(c.point_W);
+  }
+  return physics::accelerations(spec, state, forces, points, tau);
+}
+
 // summary.obstacles, and no prediction for a run that ends in contact: the
 // theory's equilibrium has no obstacle pushing.
 void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record, Trajectory* tr) {
@@ -441,23 +457,13 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       // the step's contact forces (none after the last step).
       const std::vector<physics::Contact> none;
       const std::vector<physics::Contact>& contacts = obstacles && step < steps ? body.contacts() : none;
-      // Out of contact (nearly every frame), the thrusts alone, uncopied.
-      std::optional<physics::BodyAccelerations> acc;
-      std::optional<RobotExternalLoads> touched;
-      if (contacts.empty()) {
-        acc = physics::accelerations(body.spec(), state, f, x, tau);
-      } else {
-        std::vector<Vec3> forces = f, points = x;
-        for (const auto& c : contacts) {
-          forces.push_back(c.impulse_W / dt);
-          points.push_back(c.point_W);
-        }
-        acc = physics::accelerations(body.spec(), state, forces, points, tau);
-        // The robots' own torques stay `tau` (applied above, recorded as
-        // frames.robot_torques); only the loads add the cube contacts' moments.
-        touched = robot_external_loads(f, tau, x, contacts, obstacle_record, dt);
-      }
-      const BodyMotion motion{state.X_WP, x_C, acc->a_WC, acc->alpha_W, state.w_W};
+      const physics::BodyAccelerations acc = body_accelerations(body.spec(), state, f, x, tau, contacts, dt);
+      const BodyMotion motion{state.X_WP, x_C, acc.a_WC, acc.alpha_W, state.w_W};
+      // The robots' own torques stay `tau` (applied above, recorded as
+      // frames.robot_torques); only the loads add the cube contacts' moments.
+      const std::optional<RobotExternalLoads> touched =
+          contacts.empty() ? std::nullopt
+                           : std::optional(robot_external_loads(f, tau, x, contacts, obstacle_record, dt));
       const std::vector<Vec3>& external_forces = touched ? touched->forces : f;
       const std::vector<Vec3>& external_torques = touched ? touched->torques : tau;
       if (grip_sensing) {
