@@ -403,13 +403,17 @@ TEST_F(CampaignTest, ANonEmptyFolderWithoutCampaignJsonIsRefused) {
 }
 
 // Two plans started at once on one new folder: campaign.json is created
-// exclusively, so one starts the folder and the other is refused (before,
-// both passed the check and wrote shards under one hash).
+// exclusively, so one starts the folder and the other is refused as another
+// plan's (before, both passed the check and wrote shards under one hash).
+// The loser may find the folder without campaign.json and then list it with
+// the winner's files; it must still be told the folder is another plan's,
+// not that it is someone else's non-empty folder. That window is narrow:
+// 20 races (about 0.3 s) hit it on most runs of the code that missed it.
 TEST_F(CampaignTest, OfTwoPlansStartedAtOnceOnOneFolderOneIsRefused) {
   nlohmann::ordered_json other = small_plan();
   other["seed"] = 4;
   const std::string a = plan_file(small_plan(), "a.json"), b = plan_file(other, "b.json");
-  for (int attempt = 0; attempt < 4; ++attempt) {
+  for (int attempt = 0; attempt < 20; ++attempt) {
     const std::string folder = out("race" + std::to_string(attempt));
     const Result r = cot::test::shell("{ (" + std::string(COTRANSPORT_BINARY) + " campaign " + a + " --quiet --out " +
                                       folder + " --shard 0/2; echo \"a=$?\") & (" + COTRANSPORT_BINARY + " campaign " +

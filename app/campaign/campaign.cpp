@@ -101,33 +101,42 @@ void check_shard_count(const Plan& plan, std::size_t count) {
                                          : ", its number of trials (each shard holds one at least)"));
 }
 
-// A folder without campaign.json is used only when it is new or empty (of
-// all but hidden files, such as the temporaries of a campaign being
-// started): the campaign's outputs would overwrite files of the same names.
-void check_new_folder(const fs::path& folder) {
+// The first name in the folder that is not hidden (the temporaries of a
+// campaign being started are), or nothing for a folder that is new or empty.
+std::optional<std::string> first_visible_name(const fs::path& folder) {
   std::error_code error;
-  if (!fs::exists(folder, error)) return;
+  if (!fs::exists(folder, error)) return std::nullopt;
   if (!fs::is_directory(folder, error)) throw InputError(folder.string() + ": not a folder");
   for (const auto& entry : fs::directory_iterator(folder, error)) {
     const std::string name = entry.path().filename().string();
-    if (name.empty() || name[0] != '.')
-      throw InputError(folder.string() + ": not a campaign folder (no campaign.json) and not empty (it holds " +
-                       json(name).dump() +
-                       "): a campaign writes results.csv, summary.json, index.html and more there; use a new or "
-                       "empty --out folder");
+    if (name.empty() || name[0] != '.') return name;
   }
   if (error) throw InputError(folder.string() + ": cannot list the folder: " + error.message());
+  return std::nullopt;
 }
 
 // The folder's shard count, after checking that it holds this plan; for a
 // new folder, the one asked for or the local default. Writes nothing.
+//
+// A folder without campaign.json is used only when it is new or empty: the
+// campaign's outputs would overwrite files of the same names. A folder found
+// without campaign.json and then listed with files may have been started by
+// another run in between; campaign.json is the first file a run publishes
+// there, so looking for it again after the listing tells the two apart.
 std::size_t shard_count_for(const Plan& plan, const std::string& hash, const fs::path& folder,
                             std::optional<std::size_t> asked) {
   if (asked) check_shard_count(plan, *asked);
   if (!fs::exists(state_file(folder))) {
-    check_new_folder(folder);
-    const std::size_t total = plan.trial_count();
-    return asked.value_or((total + kLocalShardTrials - 1) / kLocalShardTrials);
+    const std::optional<std::string> name = first_visible_name(folder);
+    if (!name) {
+      const std::size_t total = plan.trial_count();
+      return asked.value_or((total + kLocalShardTrials - 1) / kLocalShardTrials);
+    }
+    if (!fs::exists(state_file(folder)))
+      throw InputError(folder.string() + ": not a campaign folder (no campaign.json) and not empty (it holds " +
+                       json(*name).dump() +
+                       "): a campaign writes results.csv, summary.json, index.html and more there; use a new or "
+                       "empty --out folder");
   }
   const FolderState state = read_state(folder);
   check_same_plan(state, hash, folder);
