@@ -33,7 +33,7 @@ void RobotStack::control(double time, const ReferenceState& reference, const Mat
   const controllers::Command u = controller_->compute(sensing);
   commanded_W_ = Vec3(u.force[0], u.force[1], u.force[2]);
   const Vec3 torque(u.torque[0], u.torque[1], u.torque[2]);
-  if (!wrench_ && (u.torque[0] != 0.0 || u.torque[1] != 0.0 || u.torque[2] != 0.0))
+  if (!wrench_ && torque != Vec3::Zero())
     throw controllers::ControllerError("returned a torque of [" + std::to_string(torque.x()) + ", " +
                                        std::to_string(torque.y()) + ", " + std::to_string(torque.z()) +
                                        "] N·m at t = " + std::to_string(time) +
