@@ -33,6 +33,7 @@ include(cmake/layers.cmake)
 add_subdirectory(controllers)
 add_subdirectory(physics)
 add_subdirectory(app)
+add_subdirectory(python)
 
 if(COTRANSPORT_BUILD_TESTS)
   enable_testing()

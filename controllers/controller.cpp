@@ -19,6 +19,13 @@ void require_positive_gain(const char* law, const char* name, double value) {
                                 std::to_string(value));
 }
 
+std::optional<std::string> non_finite_problem(const Command& command, double time) {
+  for (int k = 0; k < 3; ++k)
+    if (!std::isfinite(command.force[k]) || !std::isfinite(command.torque[k]))
+      return "compute returned a non-finite force or torque at t = " + std::to_string(time) + " s";
+  return std::nullopt;
+}
+
 std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
   const ControllerType* type = find_controller_type(config.type);
   if (!type)
@@ -29,7 +36,7 @@ std::unique_ptr<Controller> make_controller(const ControllerConfig& config) {
 std::string describe(const ControllerConfig& config) {
   std::ostringstream out;
   out << config.type;
-  if (config.type == "plugin") out << " " << config.library;
+  if (!config.library.empty()) out << " " << config.library;
   if (config.gains.empty()) return out.str();
   out << " (";
   for (std::size_t i = 0; i < config.gains.size(); ++i)

@@ -8,6 +8,7 @@
 // standard library, so decentralisation holds by construction.
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -43,6 +44,8 @@ struct ControllerConfig {
   std::vector<std::pair<std::string, double>> gains;
   // "plugin" only: the shared library as the scenario names it, where it is
   // (resolved against the scenario's folder), and `params` as compact JSON.
+  // "python" (a law the Python module runs, docs/python.md): `library` is
+  // the law's class, by its qualified name, and `params` what it was given.
   std::string library;
   std::string library_path;
   std::string params;
@@ -54,6 +57,11 @@ struct ControllerConfig {
 // @throws std::invalid_argument unless `value` is finite and > 0, naming the
 // law and the gain.
 void require_positive_gain(const char* law, const char* name, double value);
+
+// "compute returned a non-finite force or torque at t = T s" when a
+// component of `command` is not finite: what a plug-in's or a Python law's
+// failure says.
+std::optional<std::string> non_finite_problem(const Command& command, double time);
 
 // A fresh, independent controller for one robot.
 // @throws std::invalid_argument for an unknown type or gains out of range.

@@ -2,8 +2,6 @@
 
 #include <dlfcn.h>
 
-#include <cmath>
-
 namespace cot::controllers {
 
 namespace {
@@ -64,10 +62,7 @@ Command PluginController::compute(const Sensing& sensing) {
   if (status != 0)
     fail(library_->path(), "compute failed at t = " + std::to_string(sensing.time) + " s (status " +
                                std::to_string(status) + "): " + message_of(error));
-  for (int k = 0; k < 3; ++k)
-    if (!std::isfinite(out.force[k]) || !std::isfinite(out.torque[k]))
-      fail(library_->path(),
-           "compute returned a non-finite force or torque at t = " + std::to_string(sensing.time) + " s");
+  if (const auto problem = non_finite_problem(out, sensing.time)) fail(library_->path(), *problem);
   return out;
 }
 

@@ -3,6 +3,8 @@
 # cotransport: Debian packages (as root, or through sudo) and the web
 # viewer's npm packages (from web/package-lock.json). Slurm and munge are
 # for the tests only: the Slurm test starts a cluster of this one machine.
+# pybind11 builds the Python module (docs/python.md); matplotlib, nbconvert
+# and ipykernel run its example notebook.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +16,8 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang-format
   slurmctld slurmd slurm-client munge
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib
+  jupyter-nbconvert python3-ipykernel
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 

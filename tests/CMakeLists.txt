@@ -81,6 +81,7 @@ gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)
 add_subdirectory(slurm)
+add_subdirectory(python)
 
 # The example plug-in builds from its own folder with the host's cmake, as
 # docs/controllers.md tells a user to, and runs: the same frames as "pd".

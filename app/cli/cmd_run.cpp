@@ -140,11 +140,9 @@ int run_command(const std::vector<std::string>& args) {
     print_summary(run, trajectory_file);
     render_and_report(run.trajectory, out_dir, render_options);
     // The folder's site lists every run in it, these and earlier ones; this
-    // run goes in from memory, as its file would read back. Its last use:
-    // the header first, then the frames are rounded in place.
-    nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
-    const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
-    site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
+    // run goes in from memory, as its file would read back (its last use).
+    site = update_site(out_dir, std::move(run.trajectory), run.scenario, run.mass, trajectory_file,
+                       SiteOptions{standalone});
     print_skipped(site, render_options.quiet);
   }
   print_site(site, out_dir);

@@ -629,6 +629,10 @@ ordered_json scenario_to_json(const Scenario& s) {
   for (const auto& [gain, value] : s.controller.gains) controller[gain] = value;
   if (s.controller.type == "plugin")
     controller.update({{"library", s.controller.library}, {"params", ordered_json::parse(s.controller.params)}});
+  // A Python law (docs/python.md): not a type a scenario file may name, but
+  // the trajectory of a run made with one says which law ran.
+  if (s.controller.type == "python")
+    controller.update({{"class", s.controller.library}, {"params", ordered_json::parse(s.controller.params)}});
   if (s.control_rate) controller["rate"] = *s.control_rate;
   ordered_json out = {{"format", kScenarioFormat},
                       {"name", s.name},

@@ -20,6 +20,7 @@
 #include "app/common/run_name.h"
 #include "app/site/embedded_viewer.h"
 #include "app/site/packed_trajectory.h"
+#include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/video_sidecar.h"
 
 namespace cot {
@@ -323,6 +324,14 @@ SiteResult update_site(const fs::path& folder, const TrajectoryDocument& run, co
   });
   write_run_list(folder, runs);
   return SiteResult{runs.size(), {}};
+}
+
+SiteResult update_site(const fs::path& folder, Trajectory trajectory, const Scenario& scenario,
+                       const MassProperties& mass, const fs::path& trajectory_file, const SiteOptions& options) {
+  // The header first, then the frames are rounded in place.
+  json header = trajectory_header_json(trajectory, scenario, mass);
+  const TrajectoryDocument written{trajectory_as_written(std::move(trajectory)), std::move(header)};
+  return update_site(folder, written, trajectory_file, options);
 }
 
 }  // namespace cot

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "app/scenario/mass_properties.h"
+#include "app/scenario/scenario.h"
 #include "app/trajectory/trajectory_reader.h"
 
 namespace cot {
@@ -50,6 +52,15 @@ SiteResult write_site(const std::filesystem::path& folder, const SiteOptions& op
 // sidecar is not valid.
 SiteResult update_site(const std::filesystem::path& folder, const TrajectoryDocument& run,
                        const std::filesystem::path& trajectory_file, const SiteOptions& options = {});
+
+// update_site() for a run simulated in memory and just written to
+// `trajectory_file` (trajectory_json.h): it is listed with its header and
+// frames as the file holds them, without reading the file back. What `run`
+// and the Python module's Run.write do; `trajectory` is taken by value so a
+// caller done with it can move it in.
+SiteResult update_site(const std::filesystem::path& folder, Trajectory trajectory, const Scenario& scenario,
+                       const MassProperties& mass, const std::filesystem::path& trajectory_file,
+                       const SiteOptions& options = {});
 
 // `<folder>/<name>.html` for `<folder>/<name>.trajectory.json`.
 // @throws InputError when <name> is one of the site's own pages.
