@@ -22,9 +22,7 @@ case $kind in
   notebook)
     "$python" -c "import matplotlib, nbconvert, ipykernel" 2>/dev/null ||
       skip "$python lacks matplotlib, nbconvert or ipykernel (Debian's python3-matplotlib, jupyter-nbconvert, python3-ipykernel)"
-    # The notebook runs from the source tree's root, where its paths start.
-    cd "$COTRANSPORT_SOURCE_DIR"
-    export MPLBACKEND=Agg COTRANSPORT_NOTEBOOK_OUT=$work/out
+    export COTRANSPORT_NOTEBOOK_OUT=$work/out
     "$python" -m nbconvert --to notebook --execute --ExecutePreprocessor.timeout=300 \
       --ExecutePreprocessor.kernel_name=python3 --output-dir "$work" "$file"
     ;;
