@@ -316,7 +316,10 @@ class Campaigns(TempDir):
         plan = self.make_plan()
         ct.campaign(plan, out=self.dir / "py", jobs=2)
         cli("campaign", plan, "--out", self.dir / "cli", "--jobs", "1", "--quiet")
-        for name in ("results.csv", "summary.json"):
+        py_files = sorted(p.relative_to(self.dir / "py") for p in (self.dir / "py").rglob("*") if p.is_file())
+        cli_files = sorted(p.relative_to(self.dir / "cli") for p in (self.dir / "cli").rglob("*") if p.is_file())
+        self.assertEqual(py_files, cli_files)
+        for name in py_files:
             self.assertEqual((self.dir / "py" / name).read_bytes(), (self.dir / "cli" / name).read_bytes(), name)
         df = ct.read_results(self.dir / "py")
         self.assertEqual(len(df), 6)
