@@ -10,6 +10,7 @@ import os
 import subprocess
 import tempfile
 import threading
+import time
 import unittest
 import warnings
 from pathlib import Path
@@ -161,15 +162,24 @@ class RunsAsArrays(TempDir):
 
     def test_the_engine_steps_without_the_gil(self):
         scenario = ct.load_scenario(PAPER_2)
-        worker = threading.Thread(target=ct.simulate, args=(scenario,))
-        ticks = 0
-        worker.start()
-        while worker.is_alive():
-            ticks += 1
-        worker.join()
-        # Holding the GIL, the engine would leave this loop a few switch
-        # intervals (5 ms each) of a 0.2 s and more run; without it, millions.
-        self.assertGreater(ticks, 100000)
+        call = []
+
+        def worker():
+            start = time.perf_counter()
+            ct.simulate(scenario)
+            call.extend([start, time.perf_counter()])
+
+        thread = threading.Thread(target=worker)
+        ticks = []
+        thread.start()
+        while thread.is_alive():
+            ticks.append(time.perf_counter())
+        thread.join()
+        # Holding the GIL, the engine would keep this thread from running
+        # at all during its middle half, however loaded the machine.
+        start, end = call
+        quarter = (end - start) / 4
+        self.assertTrue(any(start + quarter < t < end - quarter for t in ticks))
 
     def test_version_is_the_cli_version(self):
         self.assertEqual(cli("--version").stdout, f"cotransport {ct.__version__}\n")
