@@ -85,7 +85,10 @@ class RunsAsArrays(TempDir):
         self.assertEqual(run.scenario, document["scenario"])
 
     def test_simulate_writes_the_bytes_of_a_cli_run(self):
-        for name in ("paper-2-box-4-asymmetric.json", "obstacle-wall-contact.json"):
+        # Between them every frames column: grip loads, obstacles and contacts,
+        # robot effects, a moving and turning reference, robot torques.
+        for name in ("paper-2-box-4-asymmetric.json", "obstacle-wall-contact.json", "astrobee-3-box-6-fault.json",
+                     "attitude-2-box-turn.json"):
             with self.subTest(name):
                 cli("run", SCENARIOS / name, "--out", self.dir / "cli" / name, "--no-video")
                 run = ct.simulate(ct.load_scenario(SCENARIOS / name))
@@ -237,6 +240,22 @@ class PythonLaws(TempDir):
                     np.testing.assert_array_equal(position, run.robot_positions[k, robot])
                     matched += 1
             self.assertEqual(matched, len(run.t), robot)
+
+    def test_grip_readings_only_with_grip_sensing(self):
+        seen = []
+
+        class Grips(PD):
+            def compute(self, s):
+                seen.append((s.has_grip, None if s.grip_force is None else s.grip_force.shape,
+                             None if s.grip_torque is None else s.grip_torque.shape, s.obstacle_points.shape))
+                return super().compute(s)
+
+        with_grip = ct.load_scenario(SCENARIOS / "plugin" / "grip-sensing-my-pd.json")
+        ct.simulate(with_grip.with_values({"simulation.duration": 1}), controller=Grips)
+        self.assertEqual(set(seen), {(True, (3,), (3,), (0, 3))})
+        seen.clear()
+        ct.simulate(short(PAPER_2, 1), controller=Grips)
+        self.assertEqual(set(seen), {(False, None, None, (0, 3))})
 
     def test_sensing_arrays_are_copies_the_law_cannot_change(self):
         kept = []
