@@ -171,6 +171,82 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
+// What a world step does to a body that no contact point reaches, from the
+// solver on (Bullet 3.24): btSequentialImpulseConstraintSolver gives it
+// the external impulses of initSolverBody (F·m⁻¹·dt, τ·I_W⁻¹·dt, in those
+// operand orders) and convertBodies' implicit gyroscopic impulse, computed
+// from the velocities before the step; with no constraint the solver's
+// velocity change stays zero, and writeBackBodies sets (v + 0) + impulse,
+// the + 0 kept because it turns a −0 into +0 as the solver's does; the
+// transform it writes back is the body's own. integrateTransforms then
+// moves the body by the new velocities. Nothing else in a world step
+// touches this body: its damping is zero (a factor pow(1, dt) = 1), it
+// never sleeps, it has no motion state and no CCD threshold.
+void integrate_alone(btRigidBody& body, btScalar dt) {
+  const btVector3 force_impulse = body.getTotalForce() * body.getInvMass() * dt;
+  btVector3 torque_impulse = body.getTotalTorque() * body.getInvInertiaTensorWorld() * dt;
+  torque_impulse += body.computeGyroscopicImpulseImplicit_Body(dt);
+  const btVector3 no_change(0, 0, 0);
+  body.setLinearVelocity(body.getLinearVelocity() + no_change + force_impulse);
+  body.setAngularVelocity(body.getAngularVelocity() + no_change + torque_impulse);
+  btTransform next;
+  body.predictIntegratedTransform(dt, next);
+  body.proceedToTransform(next);
+}
+
+// Whether the solver would act this step: a contact point within its
+// manifold's processing threshold (0 here: touching or overlapping).
+bool contact_reaches_solver(btDispatcher& dispatcher) {
+  for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+    for (int c = 0; c < manifold->getNumContacts(); ++c)
+      if (manifold->getContactPoint(c).getDistance() <= manifold->getContactProcessingThreshold()) return true;
+  }
+  return false;
+}
+
+// Bullet's world, whose step hands the body to integrate_alone where no
+// contact point reaches the solver. Up to the solver the step is Bullet's
+// own (btDiscreteDynamicsWorld::internalSingleStepSimulation): the
+// broadphase, the pairs and the manifolds evolve exactly as in a plain
+// world, so the steps that do touch see the same contacts in the same
+// order. What it skips (islands, the solver's set-up, the transform loop,
+// activation) has no lasting effect on a body alone.
+class World final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  btRigidBody* body = nullptr;  // the one non-static body
+  bool body_alone_where_clear = true;
+  bool last_step_solved = false;
+
+ protected:
+  void internalSingleStepSimulation(btScalar dt) override {
+    last_step_solved = true;
+    if (!body_alone_where_clear) {
+      btDiscreteDynamicsWorld::internalSingleStepSimulation(dt);
+      return;
+    }
+    predictUnconstraintMotion(dt);
+    btDispatcherInfo& dispatch_info = getDispatchInfo();
+    dispatch_info.m_timeStep = dt;
+    dispatch_info.m_stepCount = 0;
+    dispatch_info.m_debugDraw = getDebugDrawer();
+    createPredictiveContacts(dt);
+    performDiscreteCollisionDetection();
+    if (!contact_reaches_solver(*getDispatcher())) {
+      last_step_solved = false;
+      integrate_alone(*body, dt);
+      return;
+    }
+    calculateSimulationIslands();
+    getSolverInfo().m_timeStep = dt;
+    solveConstraints(getSolverInfo());
+    integrateTransforms(dt);
+    updateActions(dt);
+    updateActivationState(dt);
+  }
+};
+
 }  // namespace
 
 // Member order is destruction order in reverse: the world goes first, then
@@ -200,7 +276,7 @@ struct RigidAssembly::Bullet {
   std::vector<PairMemo> clearance_memo;                    // part-major
   int last_nearest_part = -1, last_nearest_obstacle = -1;  // what the last clearance() found
   btSphereShape query_point{0.0};
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  World world{&dispatcher, &broadphase, &solver, &configuration};
 
   ~Bullet() {
     for (auto& o : obstacle_bodies) world.removeRigidBody(o.get());
@@ -244,8 +320,11 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
 }
 
 RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vector<Obstacle> obstacles,
-                             const ContactMaterial& material)
-    : spec_(std::move(spec)), obstacles_(std::move(obstacles)), bullet_(std::make_unique<Bullet>()) {
+                             const ContactMaterial& material, Stepping stepping)
+    : spec_(std::move(spec)),
+      obstacles_(std::move(obstacles)),
+      bullet_(std::make_unique<Bullet>()),
+      stepping_(stepping) {
   if (!(spec_.mass > 0.0)) throw std::invalid_argument("physics: mass must be > 0, got " + std::to_string(spec_.mass));
   Eigen::Vector3d moments;
   X_PB_ = principal_frame(spec_, &moments);
@@ -273,6 +352,8 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
   b.body->setAngularVelocity(to_bt(initial.w_W));
   b.body->setUserIndex(-1);
   b.world.addRigidBody(b.body.get());
+  b.world.body = b.body.get();
+  b.world.body_alone_where_clear = stepping_ == Stepping::kBodyAloneWhereClear;
   if (obstacles_.empty()) return;
 
   // Bullet multiplies the two objects' coefficients; obstacles carry 1.
@@ -335,11 +416,23 @@ void RigidAssembly::apply_force(const Eigen::Vector3d& f_W, const Eigen::Vector3
 
 void RigidAssembly::apply_torque(const Eigen::Vector3d& tau_W) { bullet_->body->applyTorque(to_bt(tau_W)); }
 
-void RigidAssembly::step(double dt) {
+StepPath RigidAssembly::step(double dt) {
+  contacts_.clear();
+  btRigidBody& body = *bullet_->body;
+  if (obstacles_.empty() && stepping_ == Stepping::kBodyAloneWhereClear) {
+    // What stepSimulation(dt, 0, dt) does around its internal step, for
+    // this body: the zero gravity force added (which turns a −0 force into
+    // +0), then the forces cleared. With nothing to collide with, the
+    // broadphase and the interpolation transform it reads have no use.
+    body.applyGravity();
+    integrate_alone(body, dt);
+    body.clearForces();
+    return StepPath::kBodyAlone;
+  }
   // maxSubSteps = 0: exactly one internal step of dt, no interpolation.
   bullet_->world.stepSimulation(dt, 0, dt);
-  contacts_.clear();
-  if (obstacles_.empty()) return;
+  if (!bullet_->world.last_step_solved) return StepPath::kBodyAlone;
+  if (obstacles_.empty()) return StepPath::kWorld;
   const btDispatcher& dispatcher = bullet_->dispatcher;
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = const_cast<btDispatcher&>(dispatcher).getManifoldByIndexInternal(m);
@@ -368,6 +461,7 @@ void RigidAssembly::step(double dt) {
       contacts_.push_back(contact);
     }
   }
+  return StepPath::kWorld;
 }
 
 Clearance RigidAssembly::clearance() const {

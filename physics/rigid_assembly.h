@@ -149,12 +149,21 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& points_W,
                                 const std::vector<Eigen::Vector3d>& torques_W = {});
 
+// How the body is stepped. kBodyAloneWhereClear integrates the body as
+// Bullet's world step would but without the world's islands and solver
+// (without any world, where there are no obstacles) on every step that no
+// contact point reaches; the bits are the same as kWorld's, which steps
+// Bullet's world every time and is there to check that.
+enum class Stepping { kBodyAloneWhereClear, kWorld };
+// Which way a step went.
+enum class StepPath { kBodyAlone, kWorld };
+
 class RigidAssembly {
  public:
   // @throws std::invalid_argument for a non-positive mass or an inertia that
   // is not symmetric positive definite.
   RigidAssembly(BodySpec spec, const BodyState& initial, std::vector<Obstacle> obstacles = {},
-                const ContactMaterial& material = {});
+                const ContactMaterial& material = {}, Stepping stepping = Stepping::kBodyAloneWhereClear);
   ~RigidAssembly();
   RigidAssembly(const RigidAssembly&) = delete;
   RigidAssembly& operator=(const RigidAssembly&) = delete;
@@ -167,7 +176,8 @@ class RigidAssembly {
   // Accumulates a pure torque (world frame) for the next step only.
   void apply_torque(const Eigen::Vector3d& tau_W);
   // Advances by exactly dt (no substeps) and clears the applied forces.
-  void step(double dt);
+  // kWorld where a contact point reached Bullet's solver this step.
+  StepPath step(double dt);
 
   // The contacts that pushed during the last step (read from Bullet's
   // contact manifolds after it), in manifold order.
@@ -187,6 +197,7 @@ class RigidAssembly {
   Eigen::Isometry3d X_BP_;  // and its inverse, used every step
   std::vector<Obstacle> obstacles_;
   std::unique_ptr<Bullet> bullet_;
+  Stepping stepping_;
   std::vector<Contact> contacts_;
   double last_dt_ = 0.0;
 };
