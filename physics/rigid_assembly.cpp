@@ -421,9 +421,9 @@ StepPath RigidAssembly::step(double dt) {
   btRigidBody& body = *bullet_->body;
   if (obstacles_.empty() && stepping_ == Stepping::kBodyAloneWhereClear) {
     // What stepSimulation(dt, 0, dt) does around its internal step, for
-    // this body: the zero gravity force added (which turns a −0 force into
-    // +0), then the forces cleared. With nothing to collide with, the
-    // broadphase and the interpolation transform it reads have no use.
+    // this body: the (zero) gravity force added, then the forces cleared.
+    // With nothing to collide with, the broadphase and the interpolation
+    // transform it reads have no use.
     body.applyGravity();
     integrate_alone(body, dt);
     body.clearForces();

@@ -21,6 +21,7 @@ add_executable(core_tests
   trajectory_reader_test.cpp
   atomic_file_test.cpp
   body_state_test.cpp
+  body_alone_test.cpp
   command_heap_test.cpp
   csv_test.cpp
   trajectory_csv_test.cpp
