@@ -205,45 +205,52 @@ bool contact_reaches_solver(btDispatcher& dispatcher) {
   return false;
 }
 
-// Bullet's world, whose step hands the body to integrate_alone where no
-// contact point reaches the solver. Up to the solver the step is Bullet's
-// own (btDiscreteDynamicsWorld::internalSingleStepSimulation): the
-// broadphase, the pairs and the manifolds evolve exactly as in a plain
-// world, so the steps that do touch see the same contacts in the same
-// order. What it skips (islands, the solver's set-up, the transform loop,
-// activation) has no lasting effect on a body alone.
+// Bullet's world of one body and static obstacles, stepped as
+// stepSimulation(dt, 0, dt) steps it but through the calls that act here
+// (Bullet 3.24's btDiscreteDynamicsWorld and btCollisionWorld), and with
+// the solver's part done by integrate_alone on every step where no contact
+// point reaches the solver. Up to the solver each step is Bullet's own: the
+// body's interpolation transform, its box in the broadphase, the pairs and
+// the manifolds evolve exactly as in a plain world, so a step that does
+// touch sees the same contacts in the same order. What is left out does
+// nothing for this world: kinematic bodies' state and motion states (there
+// are none), predictive contacts (no CCD threshold), the static obstacles'
+// boxes (they sleep, and setForceUpdateAllAabbs is off), dispatching an
+// empty pair cache, and islands, solver set-up and activation for a body
+// that sleeps never and touches nothing. What each of those calls costs
+// besides (profiling zones, loops over every object) was most of a step.
 class World final : public btDiscreteDynamicsWorld {
  public:
   using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
-  btRigidBody* body = nullptr;  // the one non-static body
-  bool body_alone_where_clear = true;
-  bool last_step_solved = false;
 
- protected:
-  void internalSingleStepSimulation(btScalar dt) override {
-    last_step_solved = true;
-    if (!body_alone_where_clear) {
-      btDiscreteDynamicsWorld::internalSingleStepSimulation(dt);
-      return;
-    }
-    predictUnconstraintMotion(dt);
+  StepPath step(btRigidBody& body, btScalar dt) {
+    body.applyGravity();
+    // predictUnconstraintMotion, for a body without damping.
+    body.predictIntegratedTransform(dt, body.getInterpolationWorldTransform());
     btDispatcherInfo& dispatch_info = getDispatchInfo();
     dispatch_info.m_timeStep = dt;
     dispatch_info.m_stepCount = 0;
     dispatch_info.m_debugDraw = getDebugDrawer();
-    createPredictiveContacts(dt);
-    performDiscreteCollisionDetection();
-    if (!contact_reaches_solver(*getDispatcher())) {
-      last_step_solved = false;
-      integrate_alone(*body, dt);
-      return;
+    // performDiscreteCollisionDetection.
+    updateSingleAabb(&body);
+    getBroadphase()->calculateOverlappingPairs(getDispatcher());
+    btOverlappingPairCache* pairs = getPairCache();
+    if (pairs->getNumOverlappingPairs() > 0)
+      getDispatcher()->dispatchAllCollisionPairs(pairs, dispatch_info, getDispatcher());
+    StepPath path = StepPath::kBodyAloneAfterCollisionDetection;
+    if (contact_reaches_solver(*getDispatcher())) {
+      calculateSimulationIslands();
+      getSolverInfo().m_timeStep = dt;
+      solveConstraints(getSolverInfo());
+      integrateTransforms(dt);
+      updateActions(dt);
+      updateActivationState(dt);
+      path = StepPath::kWorld;
+    } else {
+      integrate_alone(body, dt);
     }
-    calculateSimulationIslands();
-    getSolverInfo().m_timeStep = dt;
-    solveConstraints(getSolverInfo());
-    integrateTransforms(dt);
-    updateActions(dt);
-    updateActivationState(dt);
+    body.clearForces();
+    return path;
   }
 };
 
@@ -276,13 +283,56 @@ struct RigidAssembly::Bullet {
   std::vector<PairMemo> clearance_memo;                    // part-major
   int last_nearest_part = -1, last_nearest_obstacle = -1;  // what the last clearance() found
   btSphereShape query_point{0.0};
+  // How far a point of the body's box can move when the body turns by an
+  // angle θ: θ·reach (the box's centre's and half-diagonal's distances
+  // from C, with the compound's margin).
+  double reach = 0.0;
   World world{&dispatcher, &broadphase, &solver, &configuration};
+
+  bool collision_detection_idle(double dt) const;
 
   ~Bullet() {
     for (auto& o : obstacle_bodies) world.removeRigidBody(o.get());
     if (body) world.removeRigidBody(body.get());
   }
 };
+
+// Whether Bullet's collision detection would change nothing this step, so
+// that the step may leave it out. It holds where the pair cache is empty
+// (so there are no manifolds either), the obstacles have settled in the
+// broadphase's static tree (m_fixedleft = 0) with the body alone in the
+// dynamic one, and the body's box as updateSingleAabb would make it (its
+// boxes at its pose and at the pose predicted from its velocities, grown
+// by the contact breaking threshold) lies inside the body's broadphase
+// leaf, a box Bullet grows by a margin whenever it sets it. Here a box that
+// holds that box is tested: the predicted pose is the present one moved by
+// v·dt and turned by at most |ω|·dt. Then btDbvtBroadphase::setAabb leaves
+// the leaf as it is and looks for no pair, and the rest of its step
+// (btDbvtBroadphase::collide) touches only the stage lists and counters of
+// a tree with one leaf, and the proxy's stored box, which it reads only
+// times its velocity prediction (0); the interpolation transform it would
+// predict is overwritten by integrateTransforms. So the pairs found later,
+// and their order, are the plain world's.
+bool RigidAssembly::Bullet::collision_detection_idle(double dt) const {
+  if (broadphase.m_paircache->getNumOverlappingPairs() != 0 || broadphase.m_fixedleft != 0 ||
+      broadphase.m_sets[0].m_leaves != 1)
+    return false;
+  btVector3 lo, hi;
+  compound->getAabb(body->getWorldTransform(), lo, hi);
+  const btVector3 shift = body->getLinearVelocity() * dt;
+  // Rounding: Bullet's box is computed in a few operations; a nanometre
+  // and a relative 1e-12 cover them many times over.
+  btVector3 far = lo.absolute();
+  far.setMax(hi.absolute());
+  const double slack = gContactBreakingThreshold + body->getAngularVelocity().length() * dt * reach + 1e-9 +
+                       1e-12 * std::max({far.x(), far.y(), far.z()});
+  const btDbvtVolume& leaf = static_cast<const btDbvtProxy*>(body->getBroadphaseHandle())->leaf->volume;
+  for (int a = 0; a < 3; ++a)
+    if (std::min(lo[a], lo[a] + shift[a]) - slack < leaf.Mins()[a] ||
+        std::max(hi[a], hi[a] + shift[a]) + slack > leaf.Maxs()[a])
+      return false;
+  return true;
+}
 
 HullMesh convex_hull(const std::vector<Eigen::Vector3d>& points) {
   btConvexHullComputer hull;
@@ -352,9 +402,10 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
   b.body->setAngularVelocity(to_bt(initial.w_W));
   b.body->setUserIndex(-1);
   b.world.addRigidBody(b.body.get());
-  b.world.body = b.body.get();
-  b.world.body_alone_where_clear = stepping_ == Stepping::kBodyAloneWhereClear;
   if (obstacles_.empty()) return;
+  btVector3 local_lo, local_hi;
+  b.compound->getAabb(btTransform::getIdentity(), local_lo, local_hi);
+  b.reach = (0.5 * (local_lo + local_hi)).length() + (0.5 * (local_hi - local_lo)).length();
 
   // Bullet multiplies the two objects' coefficients; obstacles carry 1.
   b.body->setRestitution(material.restitution);
@@ -419,20 +470,23 @@ void RigidAssembly::apply_torque(const Eigen::Vector3d& tau_W) { bullet_->body->
 StepPath RigidAssembly::step(double dt) {
   contacts_.clear();
   btRigidBody& body = *bullet_->body;
-  if (obstacles_.empty() && stepping_ == Stepping::kBodyAloneWhereClear) {
+  if (stepping_ == Stepping::kBodyAloneWhereClear && (obstacles_.empty() || bullet_->collision_detection_idle(dt))) {
     // What stepSimulation(dt, 0, dt) does around its internal step, for
     // this body: the (zero) gravity force added, then the forces cleared.
-    // With nothing to collide with, the broadphase and the interpolation
-    // transform it reads have no use.
+    // The collision detection between them is left out: there is nothing
+    // to collide with, or nothing it would change (collision_detection_idle).
     body.applyGravity();
     integrate_alone(body, dt);
     body.clearForces();
     return StepPath::kBodyAlone;
   }
-  // maxSubSteps = 0: exactly one internal step of dt, no interpolation.
-  bullet_->world.stepSimulation(dt, 0, dt);
-  if (!bullet_->world.last_step_solved) return StepPath::kBodyAlone;
-  if (obstacles_.empty()) return StepPath::kWorld;
+  if (stepping_ == Stepping::kWorld) {
+    // maxSubSteps = 0: exactly one internal step of dt, no interpolation.
+    bullet_->world.stepSimulation(dt, 0, dt);
+    if (obstacles_.empty()) return StepPath::kWorld;
+  } else if (bullet_->world.step(body, dt) != StepPath::kWorld) {
+    return StepPath::kBodyAloneAfterCollisionDetection;  // no contact point: none to report
+  }
   const btDispatcher& dispatcher = bullet_->dispatcher;
   for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
     const btPersistentManifold* manifold = const_cast<btDispatcher&>(dispatcher).getManifoldByIndexInternal(m);

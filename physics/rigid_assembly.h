@@ -155,8 +155,11 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
 // contact point reaches; the bits are the same as kWorld's, which steps
 // Bullet's world every time and is there to check that.
 enum class Stepping { kBodyAloneWhereClear, kWorld };
-// Which way a step went.
-enum class StepPath { kBodyAlone, kWorld };
+// Which way a step went: the body alone (nothing near enough for Bullet's
+// collision detection to find), Bullet's collision detection and then the
+// body alone (obstacles near, no contact point at or below 0), or the
+// whole world step with its solver.
+enum class StepPath { kBodyAlone, kBodyAloneAfterCollisionDetection, kWorld };
 
 class RigidAssembly {
  public:
@@ -176,7 +179,6 @@ class RigidAssembly {
   // Accumulates a pure torque (world frame) for the next step only.
   void apply_torque(const Eigen::Vector3d& tau_W);
   // Advances by exactly dt (no substeps) and clears the applied forces.
-  // kWorld where a contact point reached Bullet's solver this step.
   StepPath step(double dt);
 
   // The contacts that pushed during the last step (read from Bullet's

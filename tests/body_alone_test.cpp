@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -59,13 +60,26 @@ physics::BodySpec team_body() {
 using Loads = std::function<void(long step, const physics::BodyState&, physics::RigidAssembly&)>;
 
 // Steps the same body both ways for `steps` steps under `loads`, and
-// reports the first step whose state differs in any bit, and the paths the
-// shortcut took.
+// reports the first step whose state or contacts differ in any bit, and
+// how many steps the shortcut took each way.
 struct Comparison {
   long first_difference = -1;
   std::string what;
-  long body_alone_steps = 0, world_steps = 0;
+  std::array<long, 3> paths{};  // indexed by StepPath
+  long steps_with_contacts = 0;
 };
+
+long count(const Comparison& c, StepPath path) { return c.paths[static_cast<std::size_t>(path)]; }
+
+std::string contact_difference(const std::vector<physics::Contact>& a, const std::vector<physics::Contact>& b) {
+  if (a.size() != b.size()) return " contact count";
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].obstacle != b[k].obstacle || a[k].part != b[k].part ||
+        !same_bits(a[k].impulse_W.data(), b[k].impulse_W.data(), 3) ||
+        !same_bits(a[k].point_W.data(), b[k].point_W.data(), 3))
+      return " contact " + std::to_string(k);
+  return "";
+}
 
 Comparison compare(const physics::BodySpec& spec, const physics::BodyState& initial,
                    const std::vector<physics::Obstacle>& obstacles, long steps, double dt, const Loads& loads) {
@@ -75,9 +89,15 @@ Comparison compare(const physics::BodySpec& spec, const physics::BodyState& init
   for (long n = 0; n < steps; ++n) {
     loads(n, shortcut.state(), shortcut);
     loads(n, world.state(), world);
-    (shortcut.step(dt) == StepPath::kBodyAlone ? out.body_alone_steps : out.world_steps) += 1;
+    const StepPath path = shortcut.step(dt);
+    ++out.paths[static_cast<std::size_t>(path)];
     EXPECT_EQ(world.step(dt), StepPath::kWorld);
-    const std::string what = difference(shortcut.state(), world.state());
+    if (!shortcut.contacts().empty()) {
+      ++out.steps_with_contacts;
+      EXPECT_EQ(path, StepPath::kWorld) << "step " << n;
+    }
+    const std::string what =
+        difference(shortcut.state(), world.state()) + contact_difference(shortcut.contacts(), world.contacts());
     if (!what.empty()) {
       out.first_difference = n;
       out.what = what;
@@ -86,6 +106,8 @@ Comparison compare(const physics::BodySpec& spec, const physics::BodyState& init
   }
   return out;
 }
+
+const Loads kNoLoads = [](long, const physics::BodyState&, physics::RigidAssembly&) {};
 
 // PD forces at four robot points toward the origin, as paper-2's team.
 void pd_forces(const physics::BodyState& s, physics::RigidAssembly& body) {
@@ -106,17 +128,16 @@ physics::BodyState spinning_start() {
 }
 
 TEST(BodyAlone, ForceFreeSpinIsBitIdenticalToTheWorldStep) {
-  const Comparison c = compare(team_body(), spinning_start(), {}, 20000, 0.002,
-                               [](long, const physics::BodyState&, physics::RigidAssembly&) {});
+  const Comparison c = compare(team_body(), spinning_start(), {}, 20000, 0.002, kNoLoads);
   EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
-  EXPECT_EQ(c.world_steps, 0);
+  EXPECT_EQ(c.paths, (std::array<long, 3>{c.paths[0], 0, 0}));
 }
 
 TEST(BodyAlone, PdForcesAtRobotPointsAreBitIdenticalToTheWorldStep) {
   const Comparison c = compare(team_body(), spinning_start(), {}, 50000, 0.002,
                                [](long, const physics::BodyState& s, physics::RigidAssembly& b) { pd_forces(s, b); });
   EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
-  EXPECT_EQ(c.world_steps, 0);
+  EXPECT_EQ(c.paths, (std::array<long, 3>{c.paths[0], 0, 0}));
 }
 
 TEST(BodyAlone, WrenchRobotsTorquesAreBitIdenticalToTheWorldStep) {
@@ -129,7 +150,7 @@ TEST(BodyAlone, WrenchRobotsTorquesAreBitIdenticalToTheWorldStep) {
   };
   const Comparison c = compare(team_body(), spinning_start(), {}, 50000, 0.002, loads);
   EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
-  EXPECT_EQ(c.world_steps, 0);
+  EXPECT_EQ(c.paths, (std::array<long, 3>{c.paths[0], 0, 0}));
 }
 
 TEST(BodyAlone, SignedZeroVelocityComesOutAsTheWorldWritesIt) {
@@ -162,50 +183,78 @@ physics::BodyState ball_at(double x, double vx) {
 }
 
 TEST(BodyAlone, ObstacleFarAwayLeavesEveryStepToTheBodyAlone) {
-  const Comparison c = compare(ball(), ball_at(-5.0, 0.0), {wall()}, 2000, 1.0 / 240.0,
-                               [](long, const physics::BodyState&, physics::RigidAssembly&) {});
+  const Comparison c = compare(ball(), ball_at(-5.0, 0.0), {wall()}, 2000, 1.0 / 240.0, kNoLoads);
   EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
-  EXPECT_EQ(c.world_steps, 0);
-  EXPECT_EQ(c.body_alone_steps, 2000);
+  // The first steps go through collision detection while Bullet settles
+  // the new obstacle into its static tree.
+  EXPECT_GE(count(c, StepPath::kBodyAlone), 1980);
+  EXPECT_EQ(count(c, StepPath::kWorld), 0);
 }
 
 TEST(BodyAlone, ImpactGoesThroughTheWorldAndTheWholeApproachAndReboundAreBitIdentical) {
-  // 0.5 m/s toward the wall from 0.7 m: touches at t = 1.4 s, bounces back
-  // (restitution 0, friction 0.5: it stays or slides; either way contacts).
-  const physics::BodySpec spec = ball();
-  physics::RigidAssembly shortcut(spec, ball_at(0.0, 0.5), {wall()}, {}, Stepping::kBodyAloneWhereClear);
-  physics::RigidAssembly world(spec, ball_at(0.0, 0.5), {wall()}, {}, Stepping::kWorld);
-  long world_steps = 0, first_world_step = -1, steps_with_contacts = 0;
-  const double dt = 1.0 / 240.0;
-  for (long n = 0; n < 720; ++n) {  // 3 s
-    // Pushed toward the wall throughout, so the contact lasts.
-    for (auto* b : {&shortcut, &world}) b->apply_force(Vector3d(0.4, 0.05, 0.0), b->state().com_position(spec));
-    const StepPath path = shortcut.step(dt);
-    world.step(dt);
-    if (path == StepPath::kWorld) {
-      ++world_steps;
-      if (first_world_step < 0) first_world_step = n;
-    }
-    // The contacts Bullet reports come only from steps the world solved.
-    if (!shortcut.contacts().empty()) {
-      ++steps_with_contacts;
-      EXPECT_EQ(path, StepPath::kWorld) << "step " << n;
-    }
-    ASSERT_EQ(shortcut.contacts().size(), world.contacts().size()) << "step " << n;
-    ASSERT_EQ(difference(shortcut.state(), world.state()), "") << "step " << n;
-  }
-  EXPECT_GT(steps_with_contacts, 100);
-  EXPECT_GE(world_steps, steps_with_contacts);
-  // Not before the ball reaches the wall: 0.7 m at 0.5 m/s and more, about 1.3 s.
-  EXPECT_GT(first_world_step, 240);
+  // 0.5 m/s toward the wall from 0.7 m, pushed on throughout: it touches at
+  // about 1.3 s and stays (restitution 0, friction 0.5).
+  const auto push = [](long, const physics::BodyState& s, physics::RigidAssembly& b) {
+    b.apply_force(Vector3d(0.4, 0.05, 0.0), s.com_position(b.spec()));
+  };
+  const Comparison c = compare(ball(), ball_at(0.0, 0.5), {wall()}, 720, 1.0 / 240.0, push);
+  EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
+  EXPECT_GT(c.steps_with_contacts, 100);
+  EXPECT_GT(count(c, StepPath::kBodyAlone), 150);  // most of the approach
+  EXPECT_GT(count(c, StepPath::kBodyAloneAfterCollisionDetection), 0);
+  EXPECT_GE(count(c, StepPath::kWorld), c.steps_with_contacts);
 }
 
-// The threshold: a contact point reaches Bullet's solver when its distance
-// is at most the processing threshold, 0. Just apart, the manifold has a
-// point (the shapes' boxes overlap) but the solver would not act on it.
-TEST(BodyAlone, JustApartFromTheWallTheBodyStepsAlone) {
+TEST(BodyAlone, PassingBetweenObstaclesTouchingBothAtOnceIsBitIdentical) {
+  // A turning box pushed along x between pairs of spheres that each reach
+  // 2 cm into its path from both sides: two manifolds begin in the same
+  // step, again and again, with stretches apart from everything between.
+  physics::BodySpec spec;
+  spec.mass = 5.0;
+  spec.I_C_P = Eigen::Vector3d(0.3, 0.3, 0.3).asDiagonal();
+  spec.parts.push_back({physics::CollisionBox{Vector3d::Constant(0.3)}, Eigen::Isometry3d::Identity()});
+  std::vector<physics::Obstacle> spheres;
+  for (const double x : {1.5, 3.0, 4.5})
+    for (const double y : {-0.48, 0.48}) spheres.push_back({physics::CollisionSphere{0.2}, at(Vector3d(x, y, 0.0))});
+  spheres.push_back({physics::CollisionSphere{0.2}, at(Vector3d(3.0, 5.0, 0.0))});  // never near
+  physics::BodyState s;
+  s.v_WC = Vector3d(1.0, 0.0, 0.0);
+  s.w_W = Vector3d(0.2, 0.0, 0.0);
+  const auto push = [](long, const physics::BodyState& state, physics::RigidAssembly& b) {
+    b.apply_force(Vector3d(3.0, 0.0, 0.0), state.com_position(b.spec()));
+  };
+  const Comparison c = compare(spec, s, spheres, 1440, 1.0 / 240.0, push);
+  EXPECT_EQ(c.first_difference, -1) << "step " << c.first_difference << ":" << c.what;
+  EXPECT_GT(c.steps_with_contacts, 10);
+  EXPECT_GT(count(c, StepPath::kBodyAlone), 100);
+}
+
+// The thresholds. Collision detection is left out while the body's box
+// over the step stays inside its broadphase leaf, which Bullet grows by a
+// margin (0.05 m) each time it moves it; the solver acts on a contact point
+// at distance 0 or less. Far from the wall, stepped until Bullet has
+// settled the wall into its static tree, then 20 steps:
+std::array<long, 3> paths_far_away(double speed) {
+  physics::RigidAssembly body(ball(), ball_at(-5.0, speed), {wall()});
+  for (int n = 0; n < 10; ++n) body.step(1.0 / 240.0);
+  std::array<long, 3> paths{};
+  for (int n = 0; n < 20; ++n) ++paths[static_cast<std::size_t>(body.step(1.0 / 240.0))];
+  return paths;
+}
+
+TEST(BodyAlone, BodyInsideItsBroadphaseLeafLeavesOutCollisionDetection) {
+  EXPECT_EQ(paths_far_away(0.0), (std::array<long, 3>{20, 0, 0}));  // at rest, turning
+}
+
+TEST(BodyAlone, BodyLeavingItsBroadphaseLeafEveryStepGoesThroughCollisionDetection) {
+  // 30 m/s: 0.125 m a step, more than the leaf's margin.
+  EXPECT_EQ(paths_far_away(30.0), (std::array<long, 3>{0, 20, 0}));
+}
+
+// Just apart, the manifold has a point but the solver would not act on it.
+TEST(BodyAlone, JustApartFromTheWallTheBodyStepsAloneAfterCollisionDetection) {
   physics::RigidAssembly body(ball(), ball_at(0.9 - 0.2 - 0.001, 0.0), {wall()});
-  EXPECT_EQ(body.step(1.0 / 240.0), StepPath::kBodyAlone);
+  EXPECT_EQ(body.step(1.0 / 240.0), StepPath::kBodyAloneAfterCollisionDetection);
   EXPECT_TRUE(body.contacts().empty());
   EXPECT_GT(body.clearance().distance, 0.0);
 }
