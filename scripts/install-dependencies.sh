@@ -13,6 +13,7 @@ packages=(
   gstreamer1.0-plugins-ugly gstreamer1.0-plugins-good
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang-format
+  hyperfine
   slurmctld slurmd slurm-client munge
 )
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
