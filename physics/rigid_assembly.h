@@ -150,10 +150,12 @@ BodyAccelerations accelerations(const BodySpec& spec, const BodyState& state,
                                 const std::vector<Eigen::Vector3d>& torques_W = {});
 
 // How the body is stepped. kBodyAloneWhereClear integrates the body as
-// Bullet's world step would but without the world's islands and solver
-// (without any world, where there are no obstacles) on every step that no
-// contact point reaches; the bits are the same as kWorld's, which steps
-// Bullet's world every time and is there to check that.
+// Bullet's world step would, but leaves out what would change nothing:
+// the world's islands and solver on every step that no contact point
+// reaches, and its collision detection too without obstacles or while the
+// body's box stays inside its broadphase leaf with no pair. The bits are
+// kWorld's, which steps Bullet's world every time and is there to check
+// that (tests/body_alone_test.cpp).
 enum class Stepping { kBodyAloneWhereClear, kWorld };
 // Which way a step went: the body alone (nothing near enough for Bullet's
 // collision detection to find), Bullet's collision detection and then the
