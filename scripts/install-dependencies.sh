@@ -15,6 +15,7 @@ packages=(
   gstreamer1.0-plugins-ugly gstreamer1.0-plugins-good
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang-format
+  hyperfine
   slurmctld slurmd slurm-client munge
   python3-dev pybind11-dev python3-numpy python3-pandas python3-matplotlib
   jupyter-nbconvert python3-ipykernel
