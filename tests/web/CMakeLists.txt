@@ -9,8 +9,12 @@
 #   paper-2 and the same run without its load keys; skipped as web_viewer_browser is.
 # - web_viewer_obstacles_browser: obstacles, contacts, the clearance plot and a
 #   moving target in the viewer, on fixture runs; skipped as web_viewer_browser is.
+# - web_viewer_teams_browser: large teams: envelope plots beyond 12 robots,
+#   1000 robots drawn instanced, compared runs labelled by short name, on
+#   fixture runs; skipped as web_viewer_browser is.
 # - web_plot_units: what the viewer's plots draw of a long run (plot_envelope.js),
-#   on CPU-backed canvases (cpu_canvas.js).
+#   on CPU-backed canvases (cpu_canvas.js), and a large team's envelope
+#   across robots (robot_envelope.js).
 # - web_index_links: the index page's links stay inside the site's folder.
 # - web_report_units: the campaign report's data (summary, results, curves).
 # - site_tests: the site export in C++, with the schedules of its videos, and
@@ -28,14 +32,18 @@ add_test(NAME web_viewer_loads_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_loads.test.mjs)
 add_test(NAME web_viewer_obstacles_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_obstacles.test.mjs)
+add_test(NAME web_viewer_teams_browser
+  COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_teams.test.mjs)
 add_test(NAME web_plot_units
-  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plot_envelope.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/cpu_canvas.test.mjs)
+  COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plot_envelope.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/cpu_canvas.test.mjs
+    ${CMAKE_CURRENT_SOURCE_DIR}/robot_envelope.test.mjs)
 add_test(NAME web_index_links
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
 add_test(NAME web_report_units
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/report_data.test.mjs)
 set_tests_properties(web_viewer_units web_plot_units web_index_links web_report_units PROPERTIES LABELS web TIMEOUT 60)
-set_tests_properties(web_viewer_browser web_viewer_effects_browser web_viewer_loads_browser web_viewer_obstacles_browser PROPERTIES
+set_tests_properties(web_viewer_browser web_viewer_effects_browser web_viewer_loads_browser web_viewer_obstacles_browser
+  web_viewer_teams_browser PROPERTIES
   LABELS web
   TIMEOUT 600
   SKIP_RETURN_CODE 77

@@ -15,12 +15,16 @@ const ROBOT_SIZE = 0.32;
 // off from the middle frame; see addEffects), loads (gripper loads laid out
 // as docs/trajectory-format.md writes them, with made-up values; see addLoads),
 // obstacles (a sphere beside the path, its clearance and a contact; see
-// addObstacles), reference (a moving target from the start to the target; see addReference).
+// addObstacles), reference (a moving target from the start to the target; see addReference),
+// surface (robots drawn uniformly by area over the box's surface, as a campaign's
+// `"robots": {"surface": true}` places them, instead of around its sides; see
+// surfaceLayout), robotSize (m).
 export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots = 4, frames = 301, rate = 30,
-  start = [2.0, 1.5, 1.0], meshPart = true, effects = false, loads = false, obstacles = false, reference = false } = {}) {
+  start = [2.0, 1.5, 1.0], meshPart = true, effects = false, loads = false, obstacles = false, reference = false,
+  surface = false, robotSize = ROBOT_SIZE } = {}) {
   const timestep = 0.002;
   const stepsPerFrame = Math.round(1 / (rate * timestep));
-  const robotPoints = robotLayout(robots);
+  const robotPoints = surface ? surfaceLayout(robots, robotSize) : robotLayout(robots, robotSize);
   const rho = robotPoints.reduce((sum, p) => sum.map((s, j) => s + p.position[j]), [0, 0, 0]);
   const predicted = rho.map((v) => -v / robots);
   const target = [0, 0, 0];
@@ -68,7 +72,7 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
       format: 'cotransport.scenario/1', name, title,
       payload: { shape: { type: 'box', size: BOX }, mass: 20, position: start, orientation: [0.39, 0.31, 0.52],
         velocity: [0, 0, 0], angular_velocity: [0, 0, 0] },
-      robot: { mass: 9.58, size: ROBOT_SIZE },
+      robot: { mass: 9.58, size: robotSize },
       robots: robotPoints.map((p) => ({ position: p.position, grip: p.grip })),
       controller: { type: 'pd', kp: 0.5, kd: 2 },
       target,
@@ -81,7 +85,7 @@ export function makeTrajectory({ name = 'fixture', title = 'Fixture run', robots
     },
     geometry: {
       payload_com: [0, 0, 0],
-      robot_size: ROBOT_SIZE,
+      robot_size: robotSize,
       robots: robotPoints.map((p) => ({ position: p.position, grip: p.grip })),
       payload_parts: [
         { type: 'box', size: BOX, position: [0, 0, 0], orientation: [0, 0, 0, 1] },
@@ -186,7 +190,8 @@ function addLoads(doc) {
       const k = peakOf(magnitudes);
       const final = frames.grip_forces[frames.count - 1][i];
       return { peak_grip_force: magnitudes[k], peak_grip_force_time: frames.t[k], peak_grip_moment: 0, peak_grip_moment_time: 0,
-        final_grip_force: final, predicted_grip_force: i === 0 ? null : final.map((v) => 1.1 * v), internal_share: 1 / robots };
+        final_grip_force: final, predicted_grip_force: i === 0 ? null : final.map((v) => 1.1 * v),
+        steady_state_tolerance: i === 0 ? null : 0.05, internal_share: 1 / robots };
     }),
     peak_internal_force: frames.internal_force[peakInternal], peak_internal_force_time: frames.t[peakInternal],
     final_internal_force: frames.internal_force[frames.count - 1],
@@ -237,7 +242,7 @@ function addEffects(doc) {
     in_force: ['thrust_limit', 'faults'],
     prediction: 'active robots (1 off)',
     faults: [{ robot: 0, mode: 'off', time: faultTime, acted_at: faultTime }],
-    robots: Array.from({ length: robots }, (_, i) => ({ peak_force: limit.map((v) => v * (i + 1) / robots), clipped_share: 0.25 * i, impulse: 3.5 + i })),
+    robots: Array.from({ length: robots }, (_, i) => ({ peak_force: limit.map((v) => v * (i + 1) / robots), clipped_share: 0.25 * (i % 5), impulse: 3.5 + i })),
   };
 }
 
@@ -251,7 +256,7 @@ export function writeTrajectory(path, options) {
 
 // Robots around the box's side faces, centres just outside, grips on the faces;
 // the layout is lopsided on purpose so that ρ_o ≠ 0.
-function robotLayout(count) {
+function robotLayout(count, robotSize) {
   const half = BOX.map((v) => v / 2);
   const out = [];
   for (let i = 0; i < count; i++) {
@@ -261,10 +266,36 @@ function robotLayout(count) {
     const reach = Math.min(half[0] / Math.abs(c || 1e-9), half[1] / Math.abs(s || 1e-9));
     const grip = [c * reach, s * reach, (i % 3 - 1) * 0.1];
     const outward = Math.abs(c) * half[1] > Math.abs(s) * half[0] ? [Math.sign(c), 0, 0] : [0, Math.sign(s), 0];
-    const gap = ROBOT_SIZE / 2 + 0.08;
+    const gap = robotSize / 2 + 0.08;
     out.push({ grip, position: grip.map((v, j) => v + outward[j] * gap) });
   }
   return out;
+}
+
+// Robots on the box's surface as app/scenario/payload_surface.cpp's
+// place_robots_on_surface puts them: grips drawn uniformly by area (a face
+// chosen by its area, then a point uniform in it), each centre robotSize/2
+// out along the face's normal. From a fixed seed, so the file is the same
+// every time.
+export function surfaceLayout(count, robotSize) {
+  const half = BOX.map((v) => v / 2);
+  const faces = [];
+  for (let axis = 0; axis < 3; axis++) {
+    for (const sign of [1, -1]) faces.push({ axis, sign, area: BOX[(axis + 1) % 3] * BOX[(axis + 2) % 3] });
+  }
+  const total = faces.reduce((sum, face) => sum + face.area, 0);
+  let state = 12345;
+  const uniform = () => {  // a 32-bit linear congruential generator (Numerical Recipes'): the same numbers everywhere
+    state = (Math.imul(state, 1664525) + 1013904223) >>> 0;
+    return state / 4294967296;
+  };
+  return Array.from({ length: count }, () => {
+    let pick = uniform() * total;
+    const face = faces.find((f) => (pick -= f.area) < 0) ?? faces.at(-1);
+    const grip = [0, 1, 2].map((j) => (j === face.axis ? face.sign * half[j] : (2 * uniform() - 1) * half[j]));
+    const position = grip.map((v, j) => (j === face.axis ? v + face.sign * robotSize / 2 : v));
+    return { grip: grip.map((v) => round(v, 6)), position: position.map((v) => round(v, 6)) };
+  });
 }
 
 // R = Rz(ψ)·Ry(θ)·Rx(φ) as [x, y, z, w].

@@ -475,7 +475,8 @@ describe('site written by cotransport', () => {
     const [a, b] = [SCENARIOS[0], SCENARIOS[1]];
     const page = await open(viewerUrl(packed(a), packed(b)));
     assert.equal(await page.getAttribute('body', 'data-error'), null);
-    assert.deepEqual(await page.locator('#legend div').allTextContents(), [trajectory(a).title, trajectory(b).title]);
+    // Each run's short name, which the plots and the facts use, with its title once.
+    assert.deepEqual(await page.locator('#legend div').allTextContents(), [a, b].map((name) => `${name}: ${trajectory(name).title}`));
     assert.equal(await page.locator('#facts thead th').count(), 3);
     const series = await page.evaluate(() => window.cotransportViewer.plots.charts.map((chart) => chart.u.series.length));
     // time + (x, y, z) per run; time + (|e_o|, predicted) per run; time + ‖F_int‖ per run

@@ -151,12 +151,12 @@ describe('robot effects in the viewer', () => {
     const lookAtRobot = () => page.evaluate((i) => new Promise((resolve) => {
       const { scene } = window.cotransportViewer;
       const view = scene.runViews[0];
-      const robotAt = scene.root.localToWorld(view.robots[i].position.clone());
+      const robotAt = scene.root.localToWorld(view.robotPositions[i].clone());
       const outward = robotAt.clone().sub(scene.root.localToWorld(view.payload.position.clone())).normalize();
       scene.camera.position.copy(robotAt).addScaledVector(outward, 1.2);
       scene.controls.target.copy(robotAt);
       scene.controls.update();
-      for (const arrow of view.arrows) arrow.group.visible = false;  // until the next seek
+      view.arrows.shafts.mesh.visible = view.arrows.heads.mesh.visible = false;  // the page is closed after the shots
       scene.dirty = true;
       scene.renderIfDirty();
       requestAnimationFrame(() => requestAnimationFrame(resolve));

@@ -5,7 +5,8 @@
 // runs with a moving target its waypoints, runs with obstacles the least
 // clearance, the contacts and the outcome (`summary.obstacles`).
 
-import { formatNumber, formatMetres } from './plots.js';
+import { formatNumber, formatMetres, shortNames } from './plots.js';
+import { showsEnvelopes } from './robot_envelope.js';
 import { faultMarks, thrustLimit } from './effects.js';
 
 const FACTS = [
@@ -90,9 +91,11 @@ export function fillFacts(table, runs, runColors) {
   if (runs.length > 1) {
     const head = table.createTHead().insertRow();
     head.append(document.createElement('th'));
+    const names = shortNames(runs);
     runs.forEach((run, r) => {
       const th = document.createElement('th');
-      th.textContent = run.title;
+      th.textContent = names.get(run);
+      th.title = run.title;
       th.style.borderBottomColor = runColors[r];
       head.append(th);
     });
@@ -118,14 +121,60 @@ export function fillFacts(table, runs, runColors) {
   if (runs.some((run) => run.loads)) {
     const ofLoads = (valueOf) => (run) => (run.loads ? valueOf(run.loads.summary, run) : '—');
     for (const [label, valueOf] of LOAD_FACTS) addRow(label, ofLoads(valueOf));
-    const robots = Math.max(...runs.map((run) => (run.loads ? run.robotCount : 0)));
-    for (let i = 0; i < robots; i++) addRow(`Robot ${i} grip force`, ofLoads((loads) => robotLoadFacts(loads, i)));
+    addRobotRows(addRow, runs.filter((run) => run.loads), 'grip force', ofLoads((loads, run) => teamLoadFacts(loads, run)),
+      (i) => ofLoads((loads) => robotLoadFacts(loads, i)));
   }
   if (!runs.some((run) => run.summary.effects)) return;
   const ofEffects = (valueOf) => (run) => (run.summary.effects ? valueOf(run.summary.effects, run) : '—');
   for (const [label, valueOf] of EFFECT_FACTS) addRow(label, ofEffects(valueOf));
-  const robots = Math.max(...runs.map((run) => (run.summary.effects ? run.robotCount : 0)));
-  for (let i = 0; i < robots; i++) addRow(`Robot ${i} thrust`, ofEffects((effects, run) => robotFacts(effects, run, i)));
+  addRobotRows(addRow, runs.filter((run) => run.summary.effects), 'thrust', ofEffects((effects, run) => teamThrustFacts(effects, run)),
+    (i) => ofEffects((effects, run) => robotFacts(effects, run, i)));
+}
+
+// One row per robot (`robotValue(i)`), or, where a run's team is larger than
+// the plots show robot by robot, one row for the team (`teamValue`): a
+// thousand rows are a page nobody reads.
+function addRobotRows(addRow, runs, what, teamValue, robotValue) {
+  if (runs.some((run) => showsEnvelopes(run.robotCount))) {
+    addRow(`Robots' ${what}`, teamValue);
+    return;
+  }
+  const robots = Math.max(...runs.map((run) => run.robotCount));
+  for (let i = 0; i < robots; i++) addRow(`Robot ${i} ${what}`, robotValue(i));
+}
+
+// A team's peak |F_i|: the largest and which robot, and the spread of the robots' peaks.
+function teamLoadFacts(loads, run) {
+  const peaks = loads.robots.map((robot) => robot.peak_grip_force);
+  const top = largestAt(peaks);
+  return [`largest peak |F|: ${newtons(peaks[top])}, robot ${top} at ${seconds(loads.robots[top].peak_grip_force_time)}`,
+    `robots' peaks: ${spread(peaks, newtons)} (${run.robotCount} robots)`];
+}
+
+// A team's thrust: the largest peak |f| per axis and which robot, and the spread of the clipped shares.
+function teamThrustFacts(effects, run) {
+  const limit = thrustLimit(run);
+  const peaks = [0, 1, 2].map((j) => {
+    const values = effects.robots.map((robot) => robot.peak_force[j]);
+    const top = largestAt(values);
+    return `${'xyz'[j]} ${newtons(values[top])}${limit ? ` of ${formatNumber(limit[j])}` : ''} (robot ${top})`;
+  });
+  const shares = effects.robots.map((robot) => 100 * robot.clipped_share);
+  const faults = faultMarks(run);
+  return [`largest peak |f|: ${peaks.join(', ')}`, `clipped: ${spread(shares, (v) => `${formatNumber(v)} %`)} of updates`,
+    `faults: ${faults.length === 0 ? 'none' : faults.length}`];
+}
+
+function largestAt(values) {
+  return values.reduce((best, v, i) => (v > values[best] ? i : best), 0);
+}
+
+// "least 1 N, median 2 N, greatest 3 N".
+function spread(values, format) {
+  const sorted = [...values].sort((a, b) => a - b);
+  const middle = sorted.length >> 1;
+  const median = sorted.length % 2 === 1 ? sorted[middle] : (sorted[middle - 1] + sorted[middle]) / 2;
+  return `least ${format(sorted[0])}, median ${format(median)}, greatest ${format(sorted.at(-1))}`;
 }
 
 // A value as text, or a list of values as a list.

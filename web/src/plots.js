@@ -4,7 +4,10 @@
 // against its predicted steady state; for a run with robot effects, each
 // robot's thrust in its own frame against its limits; for runs with
 // obstacles, the clearance against the safety stage's. A moving target's
-// |e_o| is to its reference r(t).
+// |e_o| is to its reference r(t). A team of more than 12 robots gets, instead
+// of a plot per robot, one plot of each per-robot series across the robots
+// (least, median, greatest, and one robot picked in the caption;
+// robot_envelope.js). Compared runs are labelled by their short names.
 // Each plot has a time cursor that follows playback, and the times the runs'
 // faults acted as dashed lines; a click on a plot seeks there.
 
@@ -14,6 +17,7 @@ import { faultColour, faultMarks, robotFrameThrust, thrustLimit } from './effect
 import { gripForceMagnitudes } from './loads.js';
 import { envelopeIndices, nearestIndex, pick, withRunEnds } from './plot_envelope.js';
 import { withCpuCanvases } from './cpu_canvas.js';
+import { acrossRobots, showsEnvelopes } from './robot_envelope.js';
 
 const COMPONENT_COLORS = ['#d62728', '#2ca02c', '#1f77b4'];
 // One colour per run compared (the path's first), or per curve of the campaign report.
@@ -21,6 +25,10 @@ export const RUN_COLORS = ['#e41a1c', '#377eb8', '#4daf4a', '#984ea3', '#ff7f00'
 // Compared runs differ by line style on the component plots.
 const RUN_DASHES = [[], [8, 4], [2, 3], [12, 3, 3, 3], [4, 6], [1, 6]];
 const CLICK_SLOP_PX = 3;
+// The robot picked on an envelope plot, drawn over the envelope.
+const CHOSEN_ROBOT_COLOR = '#222222';
+// An envelope's fill: its colour (#rrggbb) at this opacity (hex).
+const BAND_ALPHA = '30';
 
 export class Plots {
   // `runColors` are CSS colours, one per run; `onSeek(time)` is called on a click.
@@ -29,8 +37,12 @@ export class Plots {
     this.charts = [];
     // Every run's faults, marked on every plot.
     this.faults = runs.flatMap(faultMarks);
+    // Compared runs are told apart by their short names: a title repeated in
+    // every legend entry makes each legend many lines long.
     const compare = runs.length > 1;
-    const label = (run, text) => (compare ? `${text} · ${run.title}` : text);
+    const names = shortNames(runs);
+    const label = (run, text) => (compare ? `${text} · ${names.get(run)}` : text);
+    this.ofRun = (run) => (compare ? ` (${names.get(run)})` : '');
     const x = sharedTime(runs);
     const aligned = (columns) => alignColumns(runs, x, columns);
 
@@ -79,16 +91,13 @@ export class Plots {
       chart.kind = 'internal-force';
     }
     for (const { run, r } of withLoads) {
+      if (showsEnvelopes(run.robotCount)) {
+        this.addGripEnvelope(run, r, label, x, onSeek);
+        continue;
+      }
       const dash = RUN_DASHES[r % RUN_DASHES.length];
       for (let i = 0; i < run.robotCount; i++) {
-        const columns = [gripForceMagnitudes(run, i)];
-        const series = [{ label: label(run, '|F_i|'), stroke: look.grip.color, dash }];
-        const predicted = run.loads.summary.robots[i].predicted_grip_force;
-        if (Array.isArray(predicted)) {
-          const level = Math.hypot(...predicted);
-          columns.push(new Float32Array(run.count).fill(level));
-          series.push({ label: label(run, `predicted steady state ${formatNumber(level)} N`), stroke: look.grip.color, dash: [6, 4], width: 1 });
-        }
+        const { columns, series } = gripForceSeries(run, i, (text) => label(run, text), look.grip.color, dash);
         const chart = this.addChart(`Robot ${i} grip force |F_i|`, 'N', alignColumns([run], x, () => columns), series, x, onSeek,
           { fromZero: true });
         Object.assign(chart, { kind: 'grip-force', run: r, robot: i });
@@ -98,6 +107,10 @@ export class Plots {
     // Per robot, f_B against ±limit per axis (dashed, the axis's colour).
     runs.forEach((run, r) => {
       if (!run.effects) return;
+      if (showsEnvelopes(run.robotCount)) {
+        this.addThrustEnvelopes(run, r, label, x, onSeek);
+        return;
+      }
       const limit = thrustLimit(run);
       const dash = RUN_DASHES[r % RUN_DASHES.length];
       for (let i = 0; i < run.robotCount; i++) {
@@ -107,8 +120,7 @@ export class Plots {
           for (const sign of [1, -1]) {
             limit.forEach((value, j) => {
               columns.push(new Float32Array(run.count).fill(sign * value));
-              series.push({ label: label(run, `${sign > 0 ? '+' : '−'}limit ${'xyz'[j]} ${formatNumber(value)} N`),
-                stroke: COMPONENT_COLORS[j], dash: [5, 4], width: 1 });
+              series.push(limitSeries(label(run, `${sign > 0 ? '+' : '−'}limit ${'xyz'[j]} ${formatNumber(value)} N`), COMPONENT_COLORS[j]));
             });
           }
         }
@@ -119,11 +131,51 @@ export class Plots {
     });
   }
 
+  // A large team's |F_i|: the least, median and greatest across its robots
+  // at each frame, and one robot picked in the caption with its predicted
+  // steady state.
+  addGripEnvelope(run, r, label, x, onSeek) {
+    const spread = acrossRobots(run.robotCount, run.count, (i) => gripForceMagnitudes(run, i));
+    const chosen = (i) => gripForceSeries(run, i, (text) => label(run, `robot ${i} ${text}`), CHOSEN_ROBOT_COLOR, []);
+    const chart = this.addChart(`Grip force |F_i| across the ${run.robotCount} robots${this.ofRun(run)}`, 'N',
+      alignColumns([run], x, () => [spread.max, spread.median, spread.min]), envelopeSeries(label(run, '|F_i|'), look.grip.color),
+      x, onSeek, { fromZero: true, band: look.grip.color, chosen: chosenRobot(run, x, chosen) });
+    Object.assign(chart, { kind: 'grip-force-envelope', run: r });
+  }
+
+  // A large team's thrust f_B, one plot per axis: the least, median and
+  // greatest across its robots at each frame, ±limit dashed, and one robot
+  // picked in the caption.
+  addThrustEnvelopes(run, r, label, x, onSeek) {
+    const limit = thrustLimit(run);
+    const thrusts = Array.from({ length: run.robotCount }, (_, i) => robotFrameThrust(run, i));
+    ['x', 'y', 'z'].forEach((axis, j) => {
+      const spread = acrossRobots(run.robotCount, run.count, (i) => thrusts[i][j]);
+      const columns = [spread.max, spread.median, spread.min];
+      const series = envelopeSeries(label(run, `f_${axis}`), COMPONENT_COLORS[j]);
+      if (limit) {
+        for (const sign of [1, -1]) {
+          columns.push(new Float32Array(run.count).fill(sign * limit[j]));
+          series.push(limitSeries(label(run, `${sign > 0 ? '+' : '−'}limit ${formatNumber(limit[j])} N`), COMPONENT_COLORS[j]));
+        }
+      }
+      const chosen = (i) => ({ columns: [thrusts[i][j]], series: [{ label: label(run, `robot ${i} f_${axis}`), stroke: CHOSEN_ROBOT_COLOR }] });
+      const chart = this.addChart(`Thrust f_${axis} in the robots' own frames across the ${run.robotCount} robots` +
+        `${limit ? ', against its limit' : ''}${this.ofRun(run)}`, 'N',
+        alignColumns([run], x, () => columns), series, x, onSeek, { band: COMPONENT_COLORS[j], chosen: chosenRobot(run, x, chosen) });
+      Object.assign(chart, { kind: 'thrust-envelope', run: r, axis: j, limit });
+    });
+  }
+
   // `fromZero`: a y axis from 0, for magnitudes (forces), so that a small
   // change does not look like a large one. `logToggle`: a "log scale" box in
   // the caption that redraws the chart on a logarithmic y axis (|e_o| falls
   // by decades: on a linear axis the predicted level sits on the floor).
-  addChart(title, unit, columns, series, x, onSeek, { fromZero = false, logToggle = false } = {}) {
+  // `band`: a colour to fill between the first and the third series (an
+  // envelope's greatest and least). `chosen`: the series of one robot of a
+  // team, { robotCount, of(i) → { columns, series } }, drawn after the others,
+  // with a box in the caption to pick the robot (robot 0 at first).
+  addChart(title, unit, columns, series, x, onSeek, { fromZero = false, logToggle = false, band = null, chosen = null } = {}) {
     const box = document.createElement('figure');
     box.className = 'plot';
     const caption = document.createElement('figcaption');
@@ -132,7 +184,12 @@ export class Plots {
     this.container.append(box);
     // `data`: every frame, what the legend reads; the chart draws only the
     // frames that shape each pixel column of the time window shown (plot_envelope.js).
-    const chart = { u: null, line: null, time: 0, log: false, data: [x, ...columns] };
+    const chart = { u: null, line: null, time: 0, log: false, robot: 0, data: null, series: null };
+    const choose = (robot) => {
+      const extra = chosen ? chosen.of(robot) : { columns: [], series: [] };
+      Object.assign(chart, { robot, data: [x, ...columns, ...extra.columns], series: [...series, ...extra.series] });
+    };
+    choose(0);
     const linearY = fromZero ? { y: { range: (u, min, max) => [0, max > 0 ? 1.08 * max : 1] } } : {};
     // uPlot reads a scale's kind once: a change of axis is a new chart in the same place.
     const build = () => {
@@ -160,7 +217,8 @@ export class Plots {
         scales: { x: { time: false }, ...(chart.log ? { y: { distr: 3, log: 10 } } : linearY) },
         axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
         series: [{ label: 't (s)', value: frameValue },
-          ...series.map((s) => ({ width: 1.5, spanGaps: true, value: frameValue, ...s }))],
+          ...chart.series.map((s) => ({ width: 1.5, spanGaps: true, value: frameValue, ...s }))],
+        ...(band ? { bands: [{ series: [1, 3], fill: band + BAND_ALPHA }] } : {}),
         cursor: { drag: { x: true, y: false } },
         legend: { live: true },
         hooks: {
@@ -194,6 +252,23 @@ export class Plots {
       });
       toggle.append(checkbox, document.createTextNode(' log scale'));
       caption.append(' ', toggle);
+    }
+    if (chosen) {
+      const picker = document.createElement('label');
+      picker.className = 'robot-choice';
+      const input = document.createElement('input');
+      Object.assign(input, { type: 'number', min: '0', max: String(chosen.robotCount - 1), step: '1', value: '0' });
+      input.addEventListener('change', () => {
+        const robot = Math.round(Number(input.value));
+        if (!(robot >= 0 && robot < chosen.robotCount)) {
+          input.value = String(chart.robot);
+          return;
+        }
+        choose(robot);
+        build();
+      });
+      picker.append(document.createTextNode('robot shown '), input);
+      caption.append(' · ', picker);
     }
     build();
     this.charts.push(chart);
@@ -231,6 +306,56 @@ export class Plots {
     for (const chart of this.charts) chart.u.destroy();
     this.container.replaceChildren();
   }
+}
+
+// The chosen robot of an envelope plot: `seriesOf(i)` gives its { columns,
+// series }, aligned here to `x`.
+function chosenRobot(run, x, seriesOf) {
+  return {
+    robotCount: run.robotCount,
+    of: (i) => {
+      const { columns, series } = seriesOf(i);
+      return { columns: alignColumns([run], x, () => columns), series };
+    },
+  };
+}
+
+// Robot `i`'s |F_i| and, where the run predicts one, its steady state
+// dashed: { columns, series }, labelled by `label(text)`.
+function gripForceSeries(run, i, label, stroke, dash) {
+  const columns = [gripForceMagnitudes(run, i)];
+  const series = [{ label: label('|F_i|'), stroke, dash }];
+  const predicted = run.loads.summary.robots[i].predicted_grip_force;
+  if (Array.isArray(predicted)) {
+    const level = Math.hypot(...predicted);
+    columns.push(new Float32Array(run.count).fill(level));
+    series.push({ label: label(`predicted steady state ${formatNumber(level)} N`), stroke, dash: [6, 4], width: 1 });
+  }
+  return { columns, series };
+}
+
+// An envelope's series, for columns [max, median, min], labelled `what`.
+function envelopeSeries(what, stroke) {
+  return [{ label: `max ${what}`, stroke, width: 1 }, { label: `median ${what}`, stroke, width: 2 },
+    { label: `min ${what}`, stroke, width: 1 }];
+}
+
+// A ±limit line, dashed, thin.
+function limitSeries(label, stroke) {
+  return { label, stroke, dash: [5, 4], width: 1 };
+}
+
+// Each run's short name, for labels: its `name`, numbered where two runs
+// compared have the same (a run opened twice).
+export function shortNames(runs) {
+  const seen = new Map();
+  const names = new Map();
+  for (const run of runs) {
+    const n = (seen.get(run.name) ?? 0) + 1;
+    seen.set(run.name, n);
+    names.set(run, n === 1 ? run.name : `${run.name} (${n})`);
+  }
+  return names;
 }
 
 // The faults' times as dashed vertical lines in their state's colour.

@@ -24,6 +24,7 @@ import look from '../look.json' with { type: 'json' };
 import { locateFrame, makeFrameCursor } from './playback.js';
 import { ROBOT_STATES } from './effects.js';
 import { gripNewtonsPerMetre, loadColour, peakGripForce } from './loads.js';
+import { Arrows, Instances } from './instances.js';
 
 // The target marker's size as the video draws it: ring radius 9 pixels at 720 rows, arms 1.7 radii.
 const TARGET_RING_FRACTION = 9 / 720;
@@ -174,13 +175,13 @@ export class Scene3D {
     const view = this.runViews[i];
     if (!view.arrows) return [];
     this.root.updateMatrixWorld();
-    return view.arrows.map((arrow, r) => ({
+    return view.arrows.arrows.map((arrow, r) => ({
       state: ROBOT_STATES[view.states[r]] ?? 'active',
       length: arrow.length,
-      visible: arrow.group.visible,
-      clipped: arrow.clipped,
-      color: '#' + arrow.shaft.material.color.getHexString(),
-      tip: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0))),
+      visible: arrow.visible,
+      clipped: view.clipped[r] === 1,
+      color: '#' + arrow.color.getHexString(),
+      tip: this.canvasPixel(this.root.localToWorld(view.arrows.tip(r))),
     }));
   }
 
@@ -208,14 +209,27 @@ export class Scene3D {
     const view = this.runViews[i];
     if (!view.gripArrows) return [];
     this.root.updateMatrixWorld();
-    return view.gripArrows.map((arrow, r) => ({
-      visible: arrow.group.visible,
+    return view.gripArrows.arrows.map((arrow, r) => ({
+      visible: arrow.visible,
       length: arrow.length,
-      color: '#' + arrow.shaft.material.color.getHexString(),
-      from: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, 0, 0))),
-      tip: this.canvasPixel(arrow.group.localToWorld(new THREE.Vector3(0, arrow.length, 0))),
-      robotColor: '#' + view.robots[r].material.color.getHexString(),
+      color: '#' + arrow.color.getHexString(),
+      from: this.canvasPixel(this.root.localToWorld(arrow.origin.clone())),
+      tip: this.canvasPixel(this.root.localToWorld(view.gripArrows.tip(r))),
+      robotColor: '#' + view.robotColours[r].getHexString(),
     }));
+  }
+
+  // Run `i`'s robots as drawn now, for tests: per robot { position (data
+  // frame, from the instance drawn), at (canvas pixels), color }, and
+  // `meshes`, how many meshes draw them (one, instanced).
+  robotMarks(i) {
+    const view = this.runViews[i];
+    this.root.updateMatrixWorld();
+    const robots = view.robotColours.map((color, r) => {
+      const position = view.robots.position(r);
+      return { position: position.toArray(), at: this.canvasPixel(this.root.localToWorld(position)), color: '#' + color.getHexString() };
+    });
+    return { robots, meshes: view.robots.mesh.isInstancedMesh ? 1 : robots.length, count: view.robots.mesh.count };
   }
 
   // A world point in canvas pixels from the top left.
@@ -240,16 +254,16 @@ class RunView {
     for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial));
     root.add(this.payload);
 
-    // Identical robots share one geometry and one material per state.
-    const robotGeometry = new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size);
-    const robotMaterial = new THREE.MeshLambertMaterial({ color: look.robot.color });
-    this.stateMaterials = [robotMaterial, new THREE.MeshLambertMaterial({ color: look.failed.off_color }),
-      new THREE.MeshLambertMaterial({ color: look.failed.stuck_color })];
-    this.robots = geometry.robots.map(() => {
-      const mesh = new THREE.Mesh(robotGeometry, robotMaterial);
-      root.add(mesh);
-      return mesh;
-    });
+    // The robots: one instanced cube, each copy in its own colour (its
+    // state's, or its load's); robotPositions and robotColours hold what is drawn.
+    const robotCount = geometry.robots.length;
+    this.robots = new Instances(new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size),
+      new THREE.MeshLambertMaterial({ color: 0xffffff }), robotCount, root);
+    this.robotPositions = Array.from({ length: robotCount }, () => new THREE.Vector3());
+    this.robotColours = Array.from({ length: robotCount }, () => new THREE.Color(look.robot.color));
+    // Colours made once: parsing a colour's text a thousand times a frame costs more than the drawing.
+    this.stateColours = [look.robot.color, look.failed.off_color, look.failed.stuck_color].map((hex) => new THREE.Color(hex));
+    this.arrowColours = [look.thrust.color, look.thrust.clipped_color, look.grip.color].map((hex) => new THREE.Color(hex));
 
     // Arms: a unit cylinder along Y, stretched between robot centre and grip each frame.
     const armGeometry = new THREE.CylinderGeometry(1, 1, 1, 8);
@@ -259,16 +273,11 @@ class RunView {
     const gripperEdge = geometry.robot_size * look.gripper.edge;
     const gripperGeometry = new THREE.BoxGeometry(gripperEdge, gripperEdge, gripperEdge);
     const gripperMaterial = new THREE.MeshLambertMaterial({ color: look.gripper.color });
-    this.arms = [];
-    geometry.robots.forEach((robot, i) => {
-      if (robot.grip === null) return;
-      const mesh = new THREE.Mesh(armGeometry, armMaterial);
-      mesh.scale.set(armRadius, 1, armRadius);
-      root.add(mesh);
-      const gripper = new THREE.Mesh(gripperGeometry, gripperMaterial);
-      root.add(gripper);
-      this.arms.push({ mesh, gripper, robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) });
-    });
+    this.arms = geometry.robots.flatMap((robot, i) => (robot.grip === null ? []
+      : [{ robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) }]));
+    this.armMeshes = new Instances(armGeometry, armMaterial, this.arms.length, root);
+    this.grippers = new Instances(gripperGeometry, gripperMaterial, this.arms.length, root);
+    this.armRadius = armRadius;
 
     // The path of O through the frames loaded so far (updatePath). The camera
     // is framed on the run's whole range of positions, known before its frames.
@@ -314,64 +323,23 @@ class RunView {
     this.armAxis = new THREE.Vector3();
     this.up = new THREE.Vector3(0, 1, 0);
     this.force = new THREE.Vector3();
-    if (run.effects) {
-      this.arrowMaterials = [look.thrust.color, look.thrust.clipped_color].map((color) =>
-        new THREE.MeshBasicMaterial({ color, depthTest: false }));
-      this.arrows = this.makeArrows(root, this.arrowMaterials[0]);
-    } else {
-      this.arrows = null;
-    }
+    this.armScale = new THREE.Vector3();
+    this.armTurn = new THREE.Quaternion();
+    this.arrows = run.effects ? new Arrows(root, robotCount, geometry.robot_size) : null;
+    // Whether the limit clipped each robot's thrust at the frame shown.
+    this.clipped = new Uint8Array(robotCount);
     this.loadDisplay = { arrows: true, colours: true };
     if (run.loads) {
-      this.gripArrows = this.makeArrows(root, new THREE.MeshBasicMaterial({ color: look.grip.color, depthTest: false }));
+      this.gripArrows = new Arrows(root, robotCount, geometry.robot_size);
       // g_i from O, in P: posed with the payload each frame.
       this.gripPoints = run.loads.summary.grip_points.map((point) => new THREE.Vector3().fromArray(point).sub(this.com));
       this.gripNewtonsPerMetre = gripNewtonsPerMetre;
       this.peakGripForce = peakGripForce(run);
-      // Each robot its own colour.
-      this.loadMaterials = this.robots.map(() => new THREE.MeshLambertMaterial({ color: look.robot.color }));
     } else {
       this.gripArrows = null;
     }
     this.states = new Uint8Array(run.robotCount);
     this.setTime(0, look.contact.flash);
-  }
-
-  // One arrow per robot in `material` (see layArrow): a unit shaft and a
-  // head along Y, laid along a force each frame. Unlit, so that its colour
-  // reads the same from any side, and drawn over the solids, so that no force
-  // is hidden.
-  makeArrows(root, material) {
-    const size = this.run.geometry.robot_size;
-    this.shaftRadius = size * 0.05;
-    this.headRadius = size * 0.13;
-    this.headLength = size * 0.35;
-    this.shaftGeometry ??= new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0);
-    this.headGeometry ??= new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0);
-    return this.robots.map(() => {
-      const group = new THREE.Group();
-      const shaft = new THREE.Mesh(this.shaftGeometry, material);
-      const head = new THREE.Mesh(this.headGeometry, material);
-      // Over the solids: near equilibrium the robots push into the payload.
-      shaft.renderOrder = head.renderOrder = 1;
-      group.add(shaft, head);
-      root.add(group);
-      return { group, shaft, head, length: 0, clipped: false };
-    });
-  }
-
-  // Lays `arrow` from `origin` along `force` (a Vector3, changed), `length` metres long.
-  layArrow(arrow, origin, force, length) {
-    arrow.length = length;
-    arrow.group.visible = length > 1e-6;
-    if (!arrow.group.visible) return;
-    // A short arrow is all head, drawn to scale.
-    const head = Math.min(this.headLength, length);
-    arrow.shaft.scale.set(this.shaftRadius, Math.max(length - head, 1e-9), this.shaftRadius);
-    arrow.head.scale.set(this.headRadius, head, this.headRadius);
-    arrow.head.position.y = length;
-    arrow.group.position.copy(origin);
-    arrow.group.quaternion.setFromUnitVectors(this.up, force.normalize());
   }
 
   // The arrows and robot colours of frame `k`: thrust is held between frames
@@ -383,12 +351,11 @@ class RunView {
     for (let i = 0; i < n; i++) {
       const state = states[k * n + i];
       this.states[i] = state;
-      this.robots[i].material = this.stateMaterials[state] ?? this.stateMaterials[0];
-      const arrow = this.arrows[i];
-      arrow.clipped = clipped[k * n + i] === 1;
-      arrow.shaft.material = arrow.head.material = this.arrowMaterials[arrow.clipped ? 1 : 0];
+      this.robotColours[i].copy(this.stateColours[state] ?? this.stateColours[0]);
+      this.clipped[i] = clipped[k * n + i];
       const force = this.force.fromArray(forces, (k * n + i) * 3);
-      this.layArrow(arrow, this.robots[i].position, force, force.length() * look.thrust.scale_m_per_N);
+      this.arrows.lay(i, this.robotPositions[i], force, force.length() * look.thrust.scale_m_per_N,
+        this.arrowColours[this.clipped[i] === 1 ? 1 : 0]);
     }
   }
 
@@ -402,15 +369,16 @@ class RunView {
     for (let i = 0; i < n; i++) {
       const force = this.force.fromArray(forces, (k * n + i) * 3);
       const magnitude = force.length();
-      const active = this.states[i] === 0;
-      if (active) this.robots[i].material = loadDisplay.colours ? this.loadMaterials[i] : this.stateMaterials[0];
-      if (loadDisplay.colours) {
-        const [r, g, b] = loadColour(this.peakGripForce > 0 ? magnitude / this.peakGripForce : 0);
-        this.loadMaterials[i].color.setRGB(r, g, b, THREE.SRGBColorSpace);
+      if (this.states[i] === 0) {
+        if (loadDisplay.colours) {
+          const [r, g, b] = loadColour(this.peakGripForce > 0 ? magnitude / this.peakGripForce : 0);
+          this.robotColours[i].setRGB(r, g, b, THREE.SRGBColorSpace);
+        } else {
+          this.robotColours[i].copy(this.stateColours[0]);
+        }
       }
-      const arrow = this.gripArrows[i];
       const grip = this.gripWorld.copy(this.gripPoints[i]).applyQuaternion(q).add(centre);
-      this.layArrow(arrow, grip, force, loadDisplay.arrows ? magnitude / this.gripNewtonsPerMetre : 0);
+      this.gripArrows.lay(i, grip, force, loadDisplay.arrows ? magnitude / this.gripNewtonsPerMetre : 0, this.arrowColours[2]);
     }
   }
 
@@ -490,23 +458,23 @@ class RunView {
 
     const n = run.robotCount;
     for (let i = 0; i < n; i++) {
-      const robot = this.robots[i];
-      robot.position.fromArray(run.robots, (a * n + i) * 3).lerp(this.r1.fromArray(run.robots, (b * n + i) * 3), alpha);
-      robot.quaternion.copy(q);  // rigidly attached: turns with the payload
+      const position = this.robotPositions[i];
+      position.fromArray(run.robots, (a * n + i) * 3).lerp(this.r1.fromArray(run.robots, (b * n + i) * 3), alpha);
+      this.robots.pose(i, position, q);  // rigidly attached: turns with the payload
     }
-    for (const arm of this.arms) {
-      const start = this.robots[arm.robotIndex].position;
+    this.arms.forEach((arm, j) => {
+      const start = this.robotPositions[arm.robotIndex];
       const grip = this.gripWorld.copy(arm.grip).applyQuaternion(q).add(centre);
       const axis = this.armAxis.subVectors(grip, start);
       const length = axis.length();
-      arm.mesh.position.addVectors(start, grip).multiplyScalar(0.5);
-      arm.mesh.scale.y = Math.max(length, 1e-9);
-      if (length > 0) arm.mesh.quaternion.setFromUnitVectors(this.up, axis.divideScalar(length));
-      arm.gripper.position.copy(grip);
-      arm.gripper.quaternion.copy(q);
-    }
+      if (length > 0) this.armTurn.setFromUnitVectors(this.up, axis.divideScalar(length));
+      this.armMeshes.pose(j, this.armAxis.addVectors(start, grip).multiplyScalar(0.5), this.armTurn,
+        this.armScale.set(this.armRadius, Math.max(length, 1e-9), this.armRadius));
+      this.grippers.pose(j, grip, q);
+    });
     if (this.arrows) this.setEffects(a);
     if (this.gripArrows) this.setLoads(a, q, centre);
+    for (let i = 0; i < n; i++) this.robots.colour(i, this.robotColours[i]);
     if (this.referenceMark) {
       const r = run.referencePosition;
       this.referenceMark.position.fromArray(r, a * 3).lerp(this.referenceNow.fromArray(r, b * 3), alpha);

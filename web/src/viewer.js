@@ -11,7 +11,7 @@ import { RunFormatError } from './trajectory.js';
 import { runsFromEmbedded, runsFromFiles, runsFromUrls } from './run_loading.js';
 import { PlayClock, frameIndexAt } from './playback.js';
 import { Scene3D } from './scene.js';
-import { Plots, RUN_COLORS, formatNumber } from './plots.js';
+import { Plots, RUN_COLORS, formatNumber, shortNames } from './plots.js';
 import { fillFacts } from './facts.js';
 import { VideoFollower } from './video_sync.js';
 import { faultColour, faultMarks, thrustLimit } from './effects.js';
@@ -137,7 +137,7 @@ class Display {
     page.title.textContent = runs.map((run) => run.title).join('  vs  ');
     page.main.hidden = false;
     page.main.classList.toggle('compare', runs.length > 1);
-    fillLegend(page.legend, runs, this.colors);
+    fillLegend(page.legend, runs, this.colors, shortNames(runs));
     fillSceneKey(page.effectsKey, runs, this.scene.gripNewtonsPerMetre);
     this.setUpLoadControls();
     this.enableControls(false);
@@ -392,6 +392,11 @@ class Display {
     return this.scene.gripArrows(i);
   }
 
+  // Run `i`'s robots as drawn now (for tests; see Scene3D.robotMarks).
+  robotMarks(i = 0) {
+    return this.scene.robotMarks(i);
+  }
+
   dispose() {
     this.disposed = true;
     this.settleFirstFrame();
@@ -432,7 +437,9 @@ class WebGLUnavailableError extends Error {
   name = 'WebGLUnavailableError';
 }
 
-function fillLegend(legend, runs, colors) {
+// The scene's key to compared runs: each run's colour, its short name (what
+// the plots and the facts call it) and its title, once.
+function fillLegend(legend, runs, colors, names) {
   legend.replaceChildren();
   legend.hidden = runs.length < 2;
   runs.forEach((run, i) => {
@@ -440,7 +447,9 @@ function fillLegend(legend, runs, colors) {
     const swatch = document.createElement('span');
     swatch.className = 'swatch';
     swatch.style.background = colors[i];
-    item.append(swatch, document.createTextNode(run.title));
+    const name = document.createElement('b');
+    name.textContent = names.get(run);
+    item.append(swatch, name, document.createTextNode(`: ${run.title}`));
     legend.append(item);
   });
 }
@@ -478,12 +487,13 @@ function fillSceneKey(key, runs, gripNewtonsPerMetre) {
 // Each fault's time on the slider, at `fraction(time)` of its length.
 function markFaults(container, runs, fraction) {
   container.replaceChildren();
+  const names = shortNames(runs);
   for (const run of runs) {
     for (const fault of faultMarks(run)) {
       const mark = document.createElement('div');
       mark.className = 'fault-mark';
       mark.dataset.time = String(fault.time);
-      mark.title = `${runs.length > 1 ? run.title + ': ' : ''}robot ${fault.robot} ${fault.mode} at ${formatNumber(fault.time)} s`;
+      mark.title = `${runs.length > 1 ? names.get(run) + ': ' : ''}robot ${fault.robot} ${fault.mode} at ${formatNumber(fault.time)} s`;
       mark.style.left = `${100 * fraction(fault.time)}%`;
       mark.style.background = faultColour(fault.mode);
       container.append(mark);
