@@ -10,16 +10,20 @@ const matrix = new THREE.Matrix4();
 const NO_SCALE = new THREE.Vector3(1, 1, 1);
 const HIDDEN = new THREE.Matrix4().makeScale(0, 0, 0);
 
-// `count` copies of `geometry` in `material`, each posed by pose() (hidden
-// until then) and, where colour() is called, each in its own colour (the
-// material's colour times it: give such a material white).
+// `count` copies of `geometry` in a lit material (Lambert), each posed by
+// pose() (hidden until then) and in its own colour, `color` (a THREE.Color)
+// until colour() changes it. Every Instances shares one shader program that
+// way, which a software renderer compiles before the first frame.
 export class Instances {
-  constructor(geometry, material, count, root) {
+  constructor(geometry, color, count, root, material = new THREE.MeshLambertMaterial({ color: 0xffffff })) {
     this.mesh = new THREE.InstancedMesh(geometry, material, count);
     this.mesh.instanceMatrix.setUsage(THREE.DynamicDrawUsage);
     // The copies move every frame; bounds computed once would cull them wrongly.
     this.mesh.frustumCulled = false;
-    for (let i = 0; i < count; i++) this.mesh.setMatrixAt(i, HIDDEN);
+    for (let i = 0; i < count; i++) {
+      this.mesh.setMatrixAt(i, HIDDEN);
+      this.mesh.setColorAt(i, color);
+    }
     root.add(this.mesh);
   }
 
@@ -60,8 +64,12 @@ export class Arrows {
     this.headRadius = robotSize * 0.13;
     this.headLength = robotSize * 0.35;
     const material = new THREE.MeshBasicMaterial({ color: 0xffffff, depthTest: false });
-    this.shafts = new Instances(new THREE.CylinderGeometry(1, 1, 1, 10).translate(0, 0.5, 0), material, count, root);
-    this.heads = new Instances(new THREE.ConeGeometry(1, 1, 14).translate(0, -0.5, 0), material, count, root);
+    const white = new THREE.Color(0xffffff);
+    // Thin and unlit: a few sides and no caps (the head covers the top, the
+    // robot or the payload the foot) look the same as many, at a thousand
+    // arrows a fraction of the triangles.
+    this.shafts = new Instances(new THREE.CylinderGeometry(1, 1, 1, 6, 1, true).translate(0, 0.5, 0), white, count, root, material);
+    this.heads = new Instances(new THREE.ConeGeometry(1, 1, 10).translate(0, -0.5, 0), white, count, root, material);
     // Over the solids: near equilibrium the robots push into the payload.
     this.shafts.renderOrder = this.heads.renderOrder = 1;
     this.arrows = Array.from({ length: count }, () => ({

@@ -6,11 +6,11 @@
 // A packed run served by URL arrives block by block: runsFromUrls calls
 // `onFirstFrames(runs)` once every run has its first frames (run.loadedCount
 // > 0), so that the page draws the first frame while the rest is on its way.
-// It may return a promise (the first frame presented): the runs read no
-// further until it settles, since the rest of a run, already downloaded,
-// would otherwise be decoded in one go and hold the first frame back until
-// the last block. The other loaders have the whole run at once and do not
-// call it.
+// The runs read on at once, but give the page a turn between pieces: the
+// rest of a run, already downloaded, would otherwise be decoded in one go
+// and hold the first frame's present back until the last block; waiting
+// for the present instead leaves the page idle while the compositor draws.
+// The other loaders have the whole run at once and do not call it.
 
 import { runNameProblem } from './run_names.js';
 import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
@@ -28,7 +28,7 @@ export async function runsFromUrls(urls, onFirstFrames) {
   let started = 0;
   let shown;
   const allShown = new Promise((resolve) => { shown = resolve; });
-  // Resolves once every run has its first frames and the page has shown them.
+  // Resolves once every run has its first frames and the page has them.
   const firstFramesOf = (i, run) => {
     runs[i] = run;
     if (++started === urls.length) shown(onFirstFrames([...runs]));
@@ -46,8 +46,8 @@ export async function runsFromUrls(urls, onFirstFrames) {
 }
 
 // A trajectory file, read whole, or a packed run's header and then its frames,
-// read as they stream in; after the first block, only once `onFirstFrames`
-// has settled.
+// read as they stream in; after the first block, once `onFirstFrames` has
+// returned, a piece at a time with a turn for the page between them.
 async function runFromUrl(url, onFirstFrames) {
   const doc = parseJson(await (await fetchOrFail(url, takeEarlyRequest(url))).text(), url);
   performance.mark('cotransport:header-fetched');
@@ -65,6 +65,7 @@ async function runFromUrl(url, onFirstFrames) {
   if (response.body) {
     const stream = response.body.getReader();
     for (let part = await stream.read(); !part.done; part = await stream.read()) {
+      if (announced) await pageTurn();
       if (reader.push(part.value) > 0 && !announced) {
         announced = true;
         performance.mark('cotransport:first-frames-in');
@@ -73,6 +74,13 @@ async function runFromUrl(url, onFirstFrames) {
     }
   }
   return reader.finish();
+}
+
+// Lets the page render and handle input before the next piece of work:
+// scheduler.yield() where the browser has it (it resumes ahead of other
+// tasks), else a new task.
+function pageTurn() {
+  return globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((resolve) => setTimeout(resolve, 0));
 }
 
 // The videos to try for a run whose files are in the folder of `folderUrl`:

@@ -258,25 +258,24 @@ class RunView {
     // state's, or its load's); robotPositions and robotColours hold what is drawn.
     const robotCount = geometry.robots.length;
     this.robots = new Instances(new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size),
-      new THREE.MeshLambertMaterial({ color: 0xffffff }), robotCount, root);
+      new THREE.Color(look.robot.color), robotCount, root);
     this.robotPositions = Array.from({ length: robotCount }, () => new THREE.Vector3());
     this.robotColours = Array.from({ length: robotCount }, () => new THREE.Color(look.robot.color));
     // Colours made once: parsing a colour's text a thousand times a frame costs more than the drawing.
     this.stateColours = [look.robot.color, look.failed.off_color, look.failed.stuck_color].map((hex) => new THREE.Color(hex));
     this.arrowColours = [look.thrust.color, look.thrust.clipped_color, look.grip.color].map((hex) => new THREE.Color(hex));
 
-    // Arms: a unit cylinder along Y, stretched between robot centre and grip each frame.
-    const armGeometry = new THREE.CylinderGeometry(1, 1, 1, 8);
-    const armMaterial = new THREE.MeshLambertMaterial({ color: look.arm.color });
+    // Arms: a unit cylinder along Y, stretched between robot centre and grip
+    // each frame; no caps, its ends are inside the robot and the gripper.
+    const armGeometry = new THREE.CylinderGeometry(1, 1, 1, 8, 1, true);
     const armRadius = geometry.robot_size * look.arm.radius;
     // The gripper: a small block at the grip point, turning with the payload.
     const gripperEdge = geometry.robot_size * look.gripper.edge;
     const gripperGeometry = new THREE.BoxGeometry(gripperEdge, gripperEdge, gripperEdge);
-    const gripperMaterial = new THREE.MeshLambertMaterial({ color: look.gripper.color });
     this.arms = geometry.robots.flatMap((robot, i) => (robot.grip === null ? []
       : [{ robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) }]));
-    this.armMeshes = new Instances(armGeometry, armMaterial, this.arms.length, root);
-    this.grippers = new Instances(gripperGeometry, gripperMaterial, this.arms.length, root);
+    this.armMeshes = new Instances(armGeometry, new THREE.Color(look.arm.color), this.arms.length, root);
+    this.grippers = new Instances(gripperGeometry, new THREE.Color(look.gripper.color), this.arms.length, root);
     this.armRadius = armRadius;
 
     // The path of O through the frames loaded so far (updatePath). The camera

@@ -40,17 +40,15 @@ export function startViewer() {
     document.body.dataset.error = page.message.textContent;
   };
   // `loader(onFirstFrames)` resolves to { runs, videos }; it may call
-  // onFirstFrames(runs) earlier, with runs whose first frames are in, and
-  // then waits for the first frame to be presented.
+  // onFirstFrames(runs) earlier, with runs whose first frames are in, which
+  // draws them.
   const load = async (loader) => {
     const id = ++loads;
     const latest = () => id === loads;
     try {
       let display = null;
       const { runs, videos } = await loader((runs) => {
-        if (!latest()) return undefined;
-        display = show(runs);
-        return display.firstFramePresented;
+        if (latest()) display = show(runs);
       });
       if (!latest()) return;
       display ??= show(runs);
@@ -150,7 +148,7 @@ class Display {
     this.scene.renderIfDirty();
     performance.mark('cotransport:first-frame-drawn');
     // Settles when the first frame is on screen, or when the display is
-    // disposed before (a run's loader waits for it to read on).
+    // disposed before (the page waits for it to build the rest).
     this.firstFramePresented = new Promise((resolve) => {
       this.settleFirstFrame = resolve;
       this.afterNextPaint(() => {
