@@ -19,19 +19,12 @@
 import { execFileSync } from 'node:child_process';
 import { copyFileSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { join, resolve } from 'node:path';
 import { findChromium, launchChromium } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
 import { surfaceLayout } from './fixture.mjs';
+import { BINARY, SOURCE, clickThrough, option, playbackRate } from './bench_pages.mjs';
 
-const HERE = dirname(fileURLToPath(import.meta.url));
-const SOURCE = resolve(HERE, '..', '..');
-const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
-const option = (name, fallback) => {
-  const at = process.argv.indexOf(name);
-  return at > 0 ? process.argv[at + 1] : fallback;
-};
 const REPEATS = Number(option('--repeats', 7));
 const ONLY = option('--only', null);
 const MINIMAL_RUN = option('--minimal-run', '/work/shared/bench/minimal-run.html');
@@ -120,7 +113,7 @@ async function alternate(cases, playback = false) {
       if (marks.error) throw new Error(`${label}: ${marks.error}`);
       times[c].firstFrame.push(marks.origin + marks.firstFrame - start);
       times[c].ready.push(marks.origin + marks.ready - start);
-      if (playback && round === REPEATS - 1) console.log(`${label}: playback ${await playbackRate(page)} frames/s drawn`);
+      if (playback && round === REPEATS - 1) console.log(`${label}: playback ${await playbackRate(page, PLAY_SECONDS)} frames/s drawn`);
       await page.close();
     }
   }
@@ -130,7 +123,7 @@ async function alternate(cases, playback = false) {
   });
 }
 
-// Opens the index in a new tab and clicks a link to `href` put into it;
+// Opens the index in a new tab and clicks a link to `href`;
 // `start` is the click (epoch ms). The tab notes in window.benchMarks when
 // <body> gets data-first-frame and data-ready.
 async function openFromIndex(href) {
@@ -151,29 +144,7 @@ async function openFromIndex(href) {
   });
   await page.goto(`${server.url}index.html`);
   await page.waitForLoadState('load');
-  const start = await page.evaluate((target) => {
-    const link = document.createElement('a');
-    link.href = target;
-    document.body.append(link);
-    const now = performance.timeOrigin + performance.now();
-    link.click();
-    return now;
-  }, href);
-  await page.waitForURL((url) => !url.pathname.endsWith('index.html'));
-  return { page, start };
-}
-
-// Plays for PLAY_SECONDS and counts the display frames that drew the scene.
-async function playbackRate(page) {
-  return page.evaluate(async (seconds) => {
-    const viewer = window.cotransportViewer;
-    const before = viewer.scene.renderer.info.render.frame;
-    viewer.togglePlay();
-    const start = performance.now();
-    await new Promise((done) => setTimeout(done, seconds * 1000));
-    viewer.togglePlay();
-    return ((viewer.scene.renderer.info.render.frame - before) / ((performance.now() - start) / 1000)).toFixed(1);
-  }, PLAY_SECONDS);
+  return { page, start: await clickThrough(page, href) };
 }
 
 function median(values) {

@@ -30,17 +30,11 @@ import { execFileSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir, cpus } from 'node:os';
 import { join, resolve, dirname } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { pathToFileURL } from 'node:url';
 import { findChromium, launchChromium } from './browser.mjs';
 import { serveFolder } from './static_server.mjs';
+import { BINARY, SOURCE, clickThrough, option, playbackRate } from './bench_pages.mjs';
 
-const HERE = dirname(fileURLToPath(import.meta.url));
-const SOURCE = resolve(HERE, '..', '..');
-const BINARY = process.env.COTRANSPORT_BINARY ?? join(SOURCE, 'build', 'cotransport');
-const option = (name, fallback) => {
-  const at = process.argv.indexOf(name);
-  return at > 0 ? process.argv[at + 1] : fallback;
-};
 const REPEATS = Number(option('--repeats', 5));
 const BASELINE = option('--baseline', null);
 const SCENARIO = join(SOURCE, 'assets', 'scenarios', 'paper-5-rock-10-uniform.json');
@@ -190,7 +184,7 @@ async function timeCase(label, load, measurePlayback = false) {
     firstFrames.push(since(marked ? last.marks['first-frame'] : last.presented.ready));
     readies.push(since(marked ? last.marks.ready : last.presented.ready));
     last.offset = last.origin - start;
-    if (measurePlayback && i === REPEATS - 1) console.log(`${label}: playback ${await playbackRate(page)} frames/s drawn`);
+    if (measurePlayback && i === REPEATS - 1) console.log(`${label}: playback ${await playbackRate(page, PLAY_SECONDS)} frames/s drawn`);
     await page.close();
   }
   const steps = Object.entries(last.marks).map(([k, v]) => `${k} ${Math.round(v + last.offset)}`).join(', ');
@@ -233,19 +227,7 @@ async function openFromIndex(siteUrl, name, href = null) {
   const page = await newPage();
   await page.goto(`${siteUrl}index.html`);
   await page.waitForFunction(() => typeof window.benchPresented.ready === 'number');
-  const target = href ?? `viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`;
-  const start = await page.evaluate((target) => {
-    let link = [...document.querySelectorAll('#runs a')].find((a) => a.getAttribute('href') === target);
-    if (!link) {
-      link = document.createElement('a');
-      link.href = target;
-      document.body.append(link);
-    }
-    const now = performance.timeOrigin + performance.now();
-    link.click();
-    return now;
-  }, target);
-  await page.waitForURL((url) => !url.pathname.endsWith('index.html'));
+  const start = await clickThrough(page, href ?? `viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`);
   return { page, start };
 }
 
@@ -254,18 +236,4 @@ async function openPage(url) {
   const page = await newPage();
   await page.goto(url);
   return { page, start: await page.evaluate(() => performance.timeOrigin) };
-}
-
-// Plays for PLAY_SECONDS and counts the display frames that drew the scene.
-async function playbackRate(page) {
-  return page.evaluate(async (seconds) => {
-    const viewer = window.cotransportViewer;
-    const renderer = viewer.scene.renderer;
-    const drawnBefore = renderer.info.render.frame;
-    viewer.togglePlay();
-    const start = performance.now();
-    await new Promise((done) => setTimeout(done, seconds * 1000));
-    viewer.togglePlay();
-    return ((renderer.info.render.frame - drawnBefore) / ((performance.now() - start) / 1000)).toFixed(1);
-  }, PLAY_SECONDS);
 }

@@ -60,20 +60,64 @@ async function runFromUrl(url, onFirstFrames) {
   if (reader.file === null) throw new RunFormatError(`${url}: frames.file is missing (the name of the run's frames file)`);
   // Encoded whole: the frames file is always beside its header, whatever its name holds.
   const framesUrl = new URL(encodeURIComponent(reader.file), new URL(url, location.href)).href;
-  const response = await fetchOrFail(framesUrl);
   let announced = false;
-  if (response.body) {
-    const stream = response.body.getReader();
-    for (let part = await stream.read(); !part.done; part = await stream.read()) {
-      if (announced) await pageTurn();
-      if (reader.push(part.value) > 0 && !announced) {
-        announced = true;
-        performance.mark('cotransport:first-frames-in');
-        await onFirstFrames(reader.run);
-      }
+  for await (const piece of downloadInWorker(framesUrl)) {
+    if (announced) await pageTurn();
+    if (reader.push(piece) > 0 && !announced) {
+      announced = true;
+      performance.mark('cotransport:first-frames-in');
+      await onFirstFrames(reader.run);
     }
   }
   return reader.finish();
+}
+
+// A worker that fetches the URL it is sent and posts back { ok, status,
+// statusText }, then each piece of the body as it arrives ({ piece }), then
+// { done }; or { error } where the fetch fails.
+const DOWNLOADER = `onmessage = async ({ data: url }) => {
+  try {
+    const response = await fetch(url);
+    postMessage({ ok: response.ok, status: response.status, statusText: response.statusText });
+    if (response.ok && response.body) {
+      const stream = response.body.getReader();
+      for (let part = await stream.read(); !part.done; part = await stream.read()) postMessage({ piece: part.value }, [part.value.buffer]);
+    }
+    postMessage({ done: true });
+  } catch (error) {
+    postMessage({ error: error.message });
+  }
+};`;
+
+// The body of `url` piece by piece, downloaded by a worker: a stream read
+// by the page itself stops downloading once the browser's buffer for it is
+// full, until the page reads again, and the page is busy building its scene
+// just after the first piece; the worker keeps reading meanwhile.
+async function* downloadInWorker(url) {
+  const worker = new Worker(URL.createObjectURL(new Blob([DOWNLOADER], { type: 'text/javascript' })));
+  const messages = [];
+  let wake = null;
+  worker.onmessage = ({ data }) => {
+    messages.push(data);
+    wake?.();
+  };
+  worker.onerror = (event) => {
+    messages.push({ error: event.message });
+    wake?.();
+  };
+  worker.postMessage(url);
+  try {
+    for (;;) {
+      while (messages.length === 0) await new Promise((resolve) => { wake = resolve; });
+      const message = messages.shift();
+      if ('error' in message) throw new RunFormatError(`${url}: cannot be fetched (${message.error})`);
+      if ('ok' in message && !message.ok) throw new RunFormatError(`${url}: HTTP ${message.status} ${message.statusText}`);
+      if (message.done) return;
+      if (message.piece) yield message.piece;
+    }
+  } finally {
+    worker.terminate();
+  }
 }
 
 // Lets the page render and handle input before the next piece of work:
