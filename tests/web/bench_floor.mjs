@@ -14,10 +14,15 @@
 //   (the three.js build it imports copied beside it).
 //
 //   COTRANSPORT_BINARY=build/cotransport node tests/web/bench_floor.mjs [--repeats 7] [--only teams|floor]
-//     [--minimal-run PATH/minimal-run.html]
+//     [--minimal-run PATH/minimal-run.html] [--baseline-web DIR]
+//
+// --baseline-web DIR (what `node web/build.mjs --out DIR` writes from another
+// checkout, say main's) adds the same viewer cases for that viewer, in a
+// folder of its own beside the runs (their files linked into it), opened
+// from its own index, in the same rounds.
 
 import { execFileSync } from 'node:child_process';
-import { copyFileSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readFileSync, readdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, tmpdir } from 'node:os';
 import { join, resolve } from 'node:path';
 import { findChromium, launchChromium } from './browser.mjs';
@@ -28,6 +33,8 @@ import { BINARY, SOURCE, clickThrough, option, playbackRate } from './bench_page
 const REPEATS = Number(option('--repeats', 7));
 const ONLY = option('--only', null);
 const MINIMAL_RUN = option('--minimal-run', '/work/shared/bench/minimal-run.html');
+const BASELINE_WEB = option('--baseline-web', null);
+const BASELINE = 'baseline';
 const SCENARIOS = join(SOURCE, 'assets', 'scenarios');
 const PAPER_2 = 'paper-2-box-4-asymmetric';
 const TEAM = 'paper-2-box-1000-surface';
@@ -43,14 +50,20 @@ const server = await serveFolder(scratch);
 try {
   console.log(`machine: ${cpus().length} × ${cpus()[0].model}; ${execFileSync(chromiumPath, ['--version']).toString().trim()}; ` +
     `load average ${loadavg().map((v) => v.toFixed(1)).join(' ')}`);
-  const viewer = (name) => `viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`;
+  const viewer = (name, folder = '') => [folder, `viewer.html?run=${encodeURIComponent(`${name}.packed.json`)}`];
+  // The viewer cases, and the baseline's after them.
+  const withBaseline = (cases) => [...cases, ...(BASELINE_WEB ? cases.map(([label, name]) => [`baseline: ${label}`, name, `${BASELINE}/`]) : [])];
+  const viewerCases = (cases) => withBaseline(cases).map(([label, name, folder]) => [label, ...viewer(name, folder)]);
   if (ONLY !== 'floor') {
     const paper2 = join(SCENARIOS, `${PAPER_2}.json`);
     const team = writeScenario(TEAM, teamScenario(JSON.parse(readFileSync(paper2, 'utf8'))));
     execFileSync(BINARY, ['run', paper2, team, '--no-video', '--quiet', '--out', scratch], { stdio: 'pipe' });
-    const [four, thousand] = await alternate([['paper-2 (4 robots)', viewer(PAPER_2)], ['1000 robots', viewer(TEAM)]], true);
-    console.log(`teams: 1000 robots / 4 robots, medians: first frame ${ratio(thousand.firstFrame, four.firstFrame)}, ` +
-      `data-ready ${ratio(thousand.ready, four.ready)}`);
+    linkBaseline();
+    const results = await alternate(viewerCases([['paper-2 (4 robots)', PAPER_2], ['1000 robots', TEAM]]), true);
+    for (let i = 0; i < results.length; i += 2) {
+      console.log(`teams${i > 0 ? ', baseline' : ''}: 1000 robots / 4 robots, medians: first frame ${ratio(results[i + 1].firstFrame, results[i].firstFrame)}, ` +
+        `data-ready ${ratio(results[i + 1].ready, results[i].ready)}`);
+    }
   }
   if (ONLY !== 'teams') {
     const paper5 = JSON.parse(readFileSync(join(SCENARIOS, 'paper-5-rock-10-uniform.json'), 'utf8'));
@@ -58,18 +71,34 @@ try {
     execFileSync(BINARY, ['run', ...runs, '--no-video', '--quiet', '--out', scratch], { stdio: 'pipe' });
     copyFileSync(MINIMAL_RUN, join(scratch, 'minimal-run.html'));
     for (const file of ['three.module.js', 'three.core.js']) copyFileSync(join(SOURCE, 'web', 'node_modules', 'three', 'build', file), join(scratch, file));
-    const [minimal, long, short] = await alternate([
-      ['minimal-run.html, long run', `minimal-run.html?run=${encodeURIComponent(`${LONG}.packed.json`)}`],
-      ['viewer, long run (36,001 frames)', viewer(LONG)], ['viewer, short run (3,601 frames)', viewer(SHORT)]]);
-    console.log(`floor, medians: first frame long/minimal ${ratio(long.firstFrame, minimal.firstFrame)} (goal ≤ 1.3), ` +
-      `data-ready long/minimal's ${ratio(long.ready, minimal.ready)} (goal ≤ 1.5), ` +
-      `first frame long/short ${ratio(long.firstFrame, short.firstFrame)} (goal ≤ 1.1)`);
+    linkBaseline();
+    const [minimal, ...results] = await alternate([
+      ['minimal-run.html, long run', '', `minimal-run.html?run=${encodeURIComponent(`${LONG}.packed.json`)}`],
+      ...viewerCases([['viewer, long run (36,001 frames)', LONG], ['viewer, short run (3,601 frames)', SHORT]])]);
+    for (let i = 0; i < results.length; i += 2) {
+      const [long, short] = results.slice(i, i + 2);
+      console.log(`floor${i > 0 ? ', baseline' : ''}, medians: first frame long/minimal ${ratio(long.firstFrame, minimal.firstFrame)} (goal ≤ 1.3), ` +
+        `data-ready long/minimal's ${ratio(long.ready, minimal.ready)} (goal ≤ 1.5), ` +
+        `first frame long/short ${ratio(long.firstFrame, short.firstFrame)} (goal ≤ 1.1)`);
+    }
   }
   console.log(`load average after: ${loadavg().map((v) => v.toFixed(1)).join(' ')}`);
 } finally {
   await chromium.close();
   await server.close();
   rmSync(scratch, { recursive: true, force: true });
+}
+
+// The baseline viewer's folder: its own pages and script, and every packed
+// run of the scratch folder linked in.
+function linkBaseline() {
+  if (!BASELINE_WEB) return;
+  const folder = join(scratch, BASELINE);
+  mkdirSync(folder, { recursive: true });
+  for (const file of ['index.html', 'viewer.html', 'viewer.js', 'style.css']) copyFileSync(join(BASELINE_WEB, file), join(folder, file));
+  for (const file of readdirSync(scratch).filter((name) => /\.packed\.(json|bin)$/.test(name))) {
+    if (!existsSync(join(folder, file))) symlinkSync(join(scratch, file), join(folder, file));
+  }
 }
 
 function writeScenario(name, scenario) {
@@ -105,8 +134,8 @@ function at30Hz(scenario, name, duration) {
 async function alternate(cases, playback = false) {
   const times = cases.map(() => ({ firstFrame: [], ready: [] }));
   for (let round = 0; round < REPEATS; round++) {
-    for (const [c, [label, href]] of cases.entries()) {
-      const { page, start } = await openFromIndex(href);
+    for (const [c, [label, folder, href]] of cases.entries()) {
+      const { page, start } = await openFromIndex(folder, href);
       const marks = await page.waitForFunction(() => window.benchMarks.ready !== undefined || 'error' in document.body.dataset,
         null, { timeout: 120_000 }).then(() => page.evaluate(() => ({ ...window.benchMarks, error: document.body.dataset.error,
         origin: performance.timeOrigin })));
@@ -123,10 +152,10 @@ async function alternate(cases, playback = false) {
   });
 }
 
-// Opens the index in a new tab and clicks a link to `href`;
+// Opens the index of `folder` ('' or 'name/') in a new tab and clicks a link to `href` there;
 // `start` is the click (epoch ms). The tab notes in window.benchMarks when
 // <body> gets data-first-frame and data-ready.
-async function openFromIndex(href) {
+async function openFromIndex(folder, href) {
   const page = await chromium.context.newPage();
   await page.addInitScript(() => {
     window.benchMarks = {};
@@ -142,7 +171,7 @@ async function openFromIndex(href) {
     if (document.body) watch();
     else document.addEventListener('DOMContentLoaded', watch);
   });
-  await page.goto(`${server.url}index.html`);
+  await page.goto(`${server.url}${folder}index.html`);
   await page.waitForLoadState('load');
   return { page, start: await clickThrough(page, href) };
 }
