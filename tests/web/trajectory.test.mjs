@@ -118,9 +118,11 @@ test('the packed form reads back to the same run, whole or streamed in pieces of
 });
 
 // The page shows a streamed run's first frame before the rest is decoded:
-// runsFromUrls reads no further than the first block until onFirstFrames's
-// promise settles, even when the rest has arrived (here: all of it at once).
-test('a streamed run is read past its first block only once its first frame is shown', async () => {
+// runsFromUrls calls onFirstFrames after the first block, and then gives the
+// page a turn (a task it queued runs) before it decodes the rest, even when
+// the rest has arrived (here: all of it at once). Node.js has no Worker: the
+// page's own fetch reads the frames here.
+test('a streamed run gives the page a turn after its first block, before the rest', async () => {
   const doc = makeTrajectory({ robots: 2, frames: 25 });
   const { header, bytes } = packedOf(doc);  // blocks of 4 frames
   const blockBytes = (bytes.length / 25) * 4;
@@ -138,17 +140,14 @@ test('a streamed run is read past its first block only once its first frame is s
     }));
   };
   try {
-    let show;
-    const shown = new Promise((resolve) => { show = resolve; });
     let first = null;
-    const loading = runsFromUrls(['x.packed.json'], (runs) => {
+    let loadedAtTurn = null;
+    const { runs } = await runsFromUrls(['x.packed.json'], (runs) => {
       first = runs[0];
-      return shown;
+      setTimeout(() => { loadedAtTurn = first.loadedCount; }, 0);  // what the page would draw then
     });
-    await new Promise((resolve) => setTimeout(resolve, 50));
-    assert.equal(first?.loadedCount, 4, 'the reader decoded past the first block before the first frame was shown');
-    show();
-    const { runs } = await loading;
+    assert.equal(loadedAtTurn, 4, 'the reader decoded past the first block before the page had a turn');
+    assert.equal(runs[0], first);
     assert.equal(runs[0].loadedCount, 25);
   } finally {
     Object.assign(globalThis, saved);

@@ -174,7 +174,6 @@ describe('large teams in the viewer', () => {
     await page.evaluate((frame) => window.cotransportViewer.seekFrame(frame), k);
     await nextFrame(page);
     const marks = await page.evaluate(() => window.cotransportViewer.robotMarks(0));
-    assert.equal(marks.meshes, 1);
     assert.equal(marks.count, 1000);
     // Positions are float32 in the packed run: 1e-5 m is a few roundings at these metres.
     marks.robots.forEach((robot, i) => robot.position.forEach((v, j) =>

@@ -31,7 +31,10 @@ export async function runsFromUrls(urls, onFirstFrames) {
   // Resolves once every run has its first frames and the page has them.
   const firstFramesOf = (i, run) => {
     runs[i] = run;
-    if (++started === urls.length) shown(onFirstFrames([...runs]));
+    if (++started === urls.length) {
+      onFirstFrames([...runs]);
+      shown();
+    }
     return allShown;
   };
   await Promise.all(urls.map((url, i) => runFromUrl(url, (run) => firstFramesOf(i, run))));
@@ -61,7 +64,8 @@ async function runFromUrl(url, onFirstFrames) {
   // Encoded whole: the frames file is always beside its header, whatever its name holds.
   const framesUrl = new URL(encodeURIComponent(reader.file), new URL(url, location.href)).href;
   let announced = false;
-  for await (const piece of downloadInWorker(framesUrl)) {
+  const pieces = typeof Worker === 'function' ? downloadInWorker(framesUrl) : downloadOnPage(framesUrl);
+  for await (const piece of pieces) {
     if (announced) await pageTurn();
     if (reader.push(piece) > 0 && !announced) {
       announced = true;
@@ -88,6 +92,14 @@ const DOWNLOADER = `onmessage = async ({ data: url }) => {
     postMessage({ error: error.message });
   }
 };`;
+
+// The body of `url` piece by piece, read by the page (where there are no workers).
+async function* downloadOnPage(url) {
+  const response = await fetchOrFail(url);
+  if (!response.body) return;
+  const stream = response.body.getReader();
+  for (let part = await stream.read(); !part.done; part = await stream.read()) yield part.value;
+}
 
 // The body of `url` piece by piece, downloaded by a worker: a stream read
 // by the page itself stops downloading once the browser's buffer for it is

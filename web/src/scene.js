@@ -221,7 +221,7 @@ export class Scene3D {
 
   // Run `i`'s robots as drawn now, for tests: per robot { position (data
   // frame, from the instance drawn), at (canvas pixels), color }, and
-  // `meshes`, how many meshes draw them (one, instanced).
+  // `count`, the instances of the one mesh that draws them.
   robotMarks(i) {
     const view = this.runViews[i];
     this.root.updateMatrixWorld();
@@ -229,7 +229,7 @@ export class Scene3D {
       const position = view.robots.position(r);
       return { position: position.toArray(), at: this.canvasPixel(this.root.localToWorld(position)), color: '#' + color.getHexString() };
     });
-    return { robots, meshes: view.robots.mesh.isInstancedMesh ? 1 : robots.length, count: view.robots.mesh.count };
+    return { robots, count: view.robots.mesh.count };
   }
 
   // A world point in canvas pixels from the top left.
