@@ -6,11 +6,11 @@
 // A packed run served by URL arrives block by block: runsFromUrls calls
 // `onFirstFrames(runs)` once every run has its first frames (run.loadedCount
 // > 0), so that the page draws the first frame while the rest is on its way.
-// It may return a promise (the first frame presented): the runs read no
-// further until it settles, since the rest of a run, already downloaded,
-// would otherwise be decoded in one go and hold the first frame back until
-// the last block. The other loaders have the whole run at once and do not
-// call it.
+// The runs read on at once, but give the page a turn between pieces: the
+// rest of a run, already downloaded, would otherwise be decoded in one go
+// and hold the first frame's present back until the last block; waiting
+// for the present instead leaves the page idle while the compositor draws.
+// The other loaders have the whole run at once and do not call it.
 
 import { runNameProblem } from './run_names.js';
 import { PackedRunReader, RunFormatError, decodeBase64, isPackedHeader, parseJson, runFromDocument, runFromPacked } from './trajectory.js';
@@ -28,10 +28,13 @@ export async function runsFromUrls(urls, onFirstFrames) {
   let started = 0;
   let shown;
   const allShown = new Promise((resolve) => { shown = resolve; });
-  // Resolves once every run has its first frames and the page has shown them.
+  // Resolves once every run has its first frames and the page has them.
   const firstFramesOf = (i, run) => {
     runs[i] = run;
-    if (++started === urls.length) shown(onFirstFrames([...runs]));
+    if (++started === urls.length) {
+      onFirstFrames([...runs]);
+      shown();
+    }
     return allShown;
   };
   await Promise.all(urls.map((url, i) => runFromUrl(url, (run) => firstFramesOf(i, run))));
@@ -46,8 +49,8 @@ export async function runsFromUrls(urls, onFirstFrames) {
 }
 
 // A trajectory file, read whole, or a packed run's header and then its frames,
-// read as they stream in; after the first block, only once `onFirstFrames`
-// has settled.
+// read as they stream in; after the first block, once `onFirstFrames` has
+// returned, a piece at a time with a turn for the page between them.
 async function runFromUrl(url, onFirstFrames) {
   const doc = parseJson(await (await fetchOrFail(url, takeEarlyRequest(url))).text(), url);
   performance.mark('cotransport:header-fetched');
@@ -60,19 +63,80 @@ async function runFromUrl(url, onFirstFrames) {
   if (reader.file === null) throw new RunFormatError(`${url}: frames.file is missing (the name of the run's frames file)`);
   // Encoded whole: the frames file is always beside its header, whatever its name holds.
   const framesUrl = new URL(encodeURIComponent(reader.file), new URL(url, location.href)).href;
-  const response = await fetchOrFail(framesUrl);
   let announced = false;
-  if (response.body) {
-    const stream = response.body.getReader();
-    for (let part = await stream.read(); !part.done; part = await stream.read()) {
-      if (reader.push(part.value) > 0 && !announced) {
-        announced = true;
-        performance.mark('cotransport:first-frames-in');
-        await onFirstFrames(reader.run);
-      }
+  const pieces = typeof Worker === 'function' ? downloadInWorker(framesUrl) : downloadOnPage(framesUrl);
+  for await (const piece of pieces) {
+    if (announced) await pageTurn();
+    if (reader.push(piece) > 0 && !announced) {
+      announced = true;
+      performance.mark('cotransport:first-frames-in');
+      await onFirstFrames(reader.run);
     }
   }
   return reader.finish();
+}
+
+// A worker that fetches the URL it is sent and posts back { ok, status,
+// statusText }, then each piece of the body as it arrives ({ piece }), then
+// { done }; or { error } where the fetch fails.
+const DOWNLOADER = `onmessage = async ({ data: url }) => {
+  try {
+    const response = await fetch(url);
+    postMessage({ ok: response.ok, status: response.status, statusText: response.statusText });
+    if (response.ok && response.body) {
+      const stream = response.body.getReader();
+      for (let part = await stream.read(); !part.done; part = await stream.read()) postMessage({ piece: part.value }, [part.value.buffer]);
+    }
+    postMessage({ done: true });
+  } catch (error) {
+    postMessage({ error: error.message });
+  }
+};`;
+
+// The body of `url` piece by piece, read by the page (where there are no workers).
+async function* downloadOnPage(url) {
+  const response = await fetchOrFail(url);
+  if (!response.body) return;
+  const stream = response.body.getReader();
+  for (let part = await stream.read(); !part.done; part = await stream.read()) yield part.value;
+}
+
+// The body of `url` piece by piece, downloaded by a worker: a stream read
+// by the page itself stops downloading once the browser's buffer for it is
+// full, until the page reads again, and the page is busy building its scene
+// just after the first piece; the worker keeps reading meanwhile.
+async function* downloadInWorker(url) {
+  const worker = new Worker(URL.createObjectURL(new Blob([DOWNLOADER], { type: 'text/javascript' })));
+  const messages = [];
+  let wake = null;
+  worker.onmessage = ({ data }) => {
+    messages.push(data);
+    wake?.();
+  };
+  worker.onerror = (event) => {
+    messages.push({ error: event.message });
+    wake?.();
+  };
+  worker.postMessage(url);
+  try {
+    for (;;) {
+      while (messages.length === 0) await new Promise((resolve) => { wake = resolve; });
+      const message = messages.shift();
+      if ('error' in message) throw new RunFormatError(`${url}: cannot be fetched (${message.error})`);
+      if ('ok' in message && !message.ok) throw new RunFormatError(`${url}: HTTP ${message.status} ${message.statusText}`);
+      if (message.done) return;
+      if (message.piece) yield message.piece;
+    }
+  } finally {
+    worker.terminate();
+  }
+}
+
+// Lets the page render and handle input before the next piece of work:
+// scheduler.yield() where the browser has it (it resumes ahead of other
+// tasks), else a new task.
+function pageTurn() {
+  return globalThis.scheduler?.yield ? globalThis.scheduler.yield() : new Promise((resolve) => setTimeout(resolve, 0));
 }
 
 // The videos to try for a run whose files are in the folder of `folderUrl`:
