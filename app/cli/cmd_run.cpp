@@ -115,6 +115,7 @@ int run_command(const std::vector<std::string>& args) {
   std::string out_dir = "out";
   RenderArgs render_args;
   bool standalone = false;
+  std::string timeout_text;
   ArgParser parser("run SCENARIO.json... [options]",
                    "Simulates each scenario, writes OUT/<name>.trajectory.json and renders OUT/<name>.mp4\n"
                    "(unless --no-video), prints a summary (final payload error, the theory's prediction, grip loads,\n"
@@ -125,7 +126,9 @@ int run_command(const std::vector<std::string>& args) {
   render_args.declare(parser);
   parser.flag("--standalone", &standalone,
               "also write OUT/<name>.html: viewer and run in one file that opens from disk");
+  declare_timeout(parser, &timeout_text);
   if (!parser.parse(args)) return kExitOk;
+  const std::optional<double> timeout = parse_timeout(timeout_text);
   check_output_folder("--out", out_dir);
   const render::RenderOptions render_options = render_args.options();
 
@@ -134,18 +137,26 @@ int run_command(const std::vector<std::string>& args) {
   remove_stale_temporaries(out_dir);
   SiteResult site;
   for (const auto& scenario : scenarios) {
-    CompletedRun run = simulate_scenario(scenario);
-    print_warnings(run, render_options.quiet);
-    const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
-    print_summary(run, trajectory_file);
-    render_and_report(run.trajectory, out_dir, render_options);
-    // The folder's site lists every run in it, these and earlier ones; this
-    // run goes in from memory, as its file would read back. Its last use:
-    // the header first, then the frames are rounded in place.
-    nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
-    const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
-    site = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
-    print_skipped(site, render_options.quiet);
+    // In a worker where the law is a plug-in: its files are written only
+    // once its last call came back, and the site it updated comes back here.
+    const std::string site_text = run_guarded(scenario, timeout, [&] {
+      CompletedRun run = simulate_scenario(scenario);
+      print_warnings(run, render_options.quiet);
+      const auto trajectory_file = write_trajectory_file(out_dir, run.trajectory, run.scenario, run.mass);
+      print_summary(run, trajectory_file);
+      render_and_report(run.trajectory, out_dir, render_options);
+      // The folder's site lists every run in it, these and earlier ones; this
+      // run goes in from memory, as its file would read back. Its last use:
+      // the header first, then the frames are rounded in place.
+      nlohmann::json header = trajectory_header_json(run.trajectory, run.scenario, run.mass);
+      const TrajectoryDocument written{trajectory_as_written(std::move(run.trajectory)), std::move(header)};
+      const SiteResult updated = update_site(out_dir, written, trajectory_file, SiteOptions{standalone});
+      print_skipped(updated, render_options.quiet);
+      return nlohmann::json{{"listed", updated.listed}, {"skipped", updated.skipped}}.dump();
+    });
+    const nlohmann::json site_json = nlohmann::json::parse(site_text);
+    site =
+        SiteResult{site_json.at("listed").get<std::size_t>(), site_json.at("skipped").get<std::vector<std::string>>()};
   }
   print_site(site, out_dir);
   return kExitOk;

@@ -68,21 +68,25 @@ void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
 // Loads every file first (bad input stops before any run), then runs and
 // checks each, printing its row or adding its document to `results`.
 // Returns how many scenarios there were.
-std::size_t verify_all(const std::vector<std::string>& files, double tolerance, bool as_json, int* failures,
-                       nlohmann::ordered_json* results) {
+std::size_t verify_all(const std::vector<std::string>& files, double tolerance, std::optional<double> timeout,
+                       bool as_json, int* failures, nlohmann::ordered_json* results) {
   const auto scenarios = load_scenarios(files);
   if (!as_json)
     std::printf("%-34s %3s %14s %14s %10s %9s  %s\n", "scenario", "N", "|e_o| (m)", "|e_o*| (m)", "diff (m)", "settled",
                 "result");
   for (const auto& scenario : scenarios) {
-    const CompletedRun run = simulate_scenario(scenario);
-    print_warnings(run);
-    const auto checks = check_run(run.trajectory, scenario.expect, tolerance);
-    *failures += all_passed(checks) ? 0 : 1;
-    if (as_json)
-      results->push_back(scenario_json(run, checks));
-    else
-      print_row(run, checks);
+    // The scenario's document (or its printed row) comes back from the
+    // worker a plug-in law runs in.
+    const std::string answer = run_guarded(scenario, timeout, [&] {
+      const CompletedRun run = simulate_scenario(scenario);
+      print_warnings(run);
+      const auto checks = check_run(run.trajectory, scenario.expect, tolerance);
+      if (!as_json) print_row(run, checks);
+      return scenario_json(run, checks).dump();
+    });
+    nlohmann::ordered_json document = nlohmann::ordered_json::parse(answer);
+    *failures += document.at("passed").get<bool>() ? 0 : 1;
+    if (as_json) results->push_back(std::move(document));
   }
   return scenarios.size();
 }
@@ -98,12 +102,16 @@ int verify_command(const std::vector<std::string>& args) {
                    "|rho_o|/N (the run must have settled), that the final grip forces equal their steady\n"
                    "state (docs/loads.md), and the scenario's `expect` values.\n"
                    "Prints a table, or with --json one cotransport.verify/1 document (README.md).\n"
-                   "Exits 0 when every check passes, 1 when any fails, 2 on bad input.");
+                   "Exits 0 when every check passes, 1 when any fails, 2 on bad input, 3 when a law crashes,\n"
+                   "exits or runs past --timeout.");
   parser.positionals(&files, 1);
   parser.option("--tolerance", &tolerance_text, "METRES",
                 "allowed | |e_o| - |rho_o|/N | for the theory check (default 1e-6)");
   parser.flag("--json", &as_json, "print every check with its value, expected value, tolerance and verdict as JSON");
+  std::string timeout_text;
+  declare_timeout(parser, &timeout_text);
   if (!parser.parse(args)) return kExitOk;
+  const std::optional<double> timeout = parse_timeout(timeout_text);
   const double tolerance = tolerance_text.empty() ? kTheoryTolerance : parse_number("--tolerance", tolerance_text);
   if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
 
@@ -120,8 +128,11 @@ int verify_command(const std::vector<std::string>& args) {
   };
   std::size_t count = 0;
   try {
-    count = verify_all(files, tolerance, as_json, &failures, &results);
+    count = verify_all(files, tolerance, timeout, as_json, &failures, &results);
   } catch (const InputError& e) {
+    if (as_json) print_document(std::string(e.what()));
+    throw;
+  } catch (const LawFailure& e) {
     if (as_json) print_document(std::string(e.what()));
     throw;
   }

@@ -7,6 +7,7 @@
 #include "app/analysis/grip_loads.h"
 #include "app/analysis/measure.h"
 #include "app/common/json_node.h"
+#include "app/common/worker_pool.h"
 #include "app/scenario/payload_surface.h"
 #include "app/simulation/obstacle_record.h"
 #include "app/simulation/robot_stack.h"
@@ -351,6 +352,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   robots.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     try {
+      note_law_call(i, 0.0);
       robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
     } catch (const controllers::ControllerError& e) {
       controller_failed(scenario, i, e);
@@ -406,6 +408,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       const ReferenceState reference = scenario.reference(t);
       for (std::size_t i = 0; i < n; ++i) {
         try {
+          note_law_call(i, t);
           robots[i].control(t, reference, R, grip_sensing ? &grip[i] : nullptr);
         } catch (const controllers::ControllerError& e) {
           controller_failed(scenario, i, e);
