@@ -469,6 +469,14 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
     for (std::size_t i = 0; i < lines.size(); ++i) text += (i == index ? line : lines[i]) + "\n";
     return text;
   };
+  // The shard with lines i and j swapped.
+  const auto swapped = [&](std::size_t i, std::size_t j) {
+    std::vector<std::string> order = lines;
+    std::swap(order[i], order[j]);
+    std::string text;
+    for (const auto& line : order) text += line + "\n";
+    return text;
+  };
   struct Case {
     std::string what;
     std::string text;
@@ -491,6 +499,20 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
        file + "3: warnings is \"slow_to_settle\" for a trial that did not settle, without not_settled"},
       {"an unknown outcome", with_field("outcome", "lost"),
        file + "3: outcome is \"lost\", not empty, reached, blocked or moving"},
+      {"an outcome without obstacles", with_field("outcome", "reached"),
+       file + "3: outcome is \"reached\"; cell 1 has no obstacles: empty"},
+      {"contact events below 0", with_field("contact_events", "-5"),
+       file + "3: contact_events is \"-5\", not a whole number >= 0"},
+      {"half a contact event", with_field("contact_events", "0.5"),
+       file + "3: contact_events is \"0.5\", not a whole number >= 0"},
+      {"a clearance below 0", with_field("min_clearance", "-3"), file + "3: min_clearance is \"-3\", not >= 0"},
+      {"a share above 1", with_field("clipped_share_x", "7"),
+       file + "3: clipped_share_x is \"7\", not a share in [0, 1]"},
+      {"a share below 0", with_field("max_clipped_share", "-0.1"),
+       file + "3: max_clipped_share is \"-0.1\", not a share in [0, 1]"},
+      {"an unknown failure", with_field("failure", "crashed"), file + "3: failure is \"crashed\", not empty"},
+      // Two rows swapped: each row is its own trial's, in order.
+      {"two rows swapped", swapped(2, 3), file + "3: expected the row of cell 1, trial 0"},
       {"N 999", with_field("N", "999"), file + "3: N is \"999\"; the plan gives 4"},
       {"another grid value", with_field("controller.kp", "0.4"),
        file + "3: controller.kp is \"0.4\"; cell 1 of the plan has \"0.5\""},
@@ -596,7 +618,7 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
             "clipped_share_x,clipped_share_y,clipped_share_z,noise_error_mean_norm,noise_error_std,"
-            "max_peak_grip_force,peak_internal_force,warnings,min_clearance,contact_events,outcome");
+            "max_peak_grip_force,peak_internal_force,warnings,min_clearance,contact_events,outcome,failure");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
   // Every trial records its grip loads: their two figures are filled in.
   const std::size_t row_start = results.find('\n') + 1;
@@ -827,7 +849,8 @@ TEST_F(CampaignTest, AChangedPlanOrBaseScenarioIsRefused) {
   plan_file(plan);
   const Result changed = cotransport("campaign " + file + " --out " + out("c") + " --shard 1/2");
   EXPECT_EQ(changed.exit_code, 2) << changed.output;
-  EXPECT_NE(changed.output.find("campaign.json: plan_hash"), std::string::npos) << changed.output;
+  EXPECT_NE(changed.output.find("error: " + file + ": changed since the shards of"), std::string::npos)
+      << changed.output;
   EXPECT_FALSE(fs::exists(dir_ / "c" / "shards" / "shard-1-of-2.csv"));
 
   // The base scenario changed between the shards and the merge.
@@ -839,7 +862,9 @@ TEST_F(CampaignTest, AChangedPlanOrBaseScenarioIsRefused) {
   write("short-box.json", scenario.dump(2));
   const Result merge = cotransport("campaign merge " + out("c"));
   EXPECT_EQ(merge.exit_code, 2) << merge.output;
-  EXPECT_NE(merge.output.find("plan_hash"), std::string::npos) << merge.output;
+  EXPECT_NE(merge.output.find("error: " + (dir_ / "short-box.json").string() + ": changed since the shards of"),
+            std::string::npos)
+      << merge.output;
   EXPECT_FALSE(fs::exists(dir_ / "c" / "results.csv"));
 }
 
@@ -934,7 +959,7 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
 
   const std::string results = read_file(dir_ / "sweep" / "results.csv");
   const std::string header = results.substr(0, results.find('\n'));
-  const std::string columns = ",peak_internal_force,warnings,min_clearance,contact_events,outcome";
+  const std::string columns = ",peak_internal_force,warnings,min_clearance,contact_events,outcome,failure";
   EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
   const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
@@ -953,3 +978,207 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
 }
 
 }  // namespace
+
+// The short box under the hostile law (tests/plugins/hostile_plugin.c): the
+// PD law, then from t = 1 s whatever the grid's mode asks for.
+nlohmann::ordered_json hostile_plan(const std::vector<std::string>& modes) {
+  nlohmann::ordered_json plan = {{"format", "cotransport.campaign/1"},
+                                 {"name", "hostile"},
+                                 {"scenario", "hostile.json"},
+                                 {"seed", 1},
+                                 {"trials", 3},
+                                 {"grid", {{"controller.params.mode", modes}}},
+                                 // A good trial takes milliseconds, the memory mode under a second.
+                                 {"limits", {{"trial_seconds", 2}, {"trial_memory_mb", 400}}}};
+  return plan;
+}
+
+class HostileCampaignTest : public CampaignTest {
+ protected:
+  void SetUp() override {
+    CampaignTest::SetUp();
+    json scenario = short_box_scenario();
+    scenario["controller"] = {
+        {"type", "plugin"}, {"library", COTRANSPORT_HOSTILE_PLUGIN}, {"params", {{"mode", "pd"}}}};
+    write("hostile.json", scenario.dump(2));
+  }
+};
+
+// The rows of results.csv, by the value of column `column`.
+std::vector<std::vector<std::string>> rows_where(const std::string& results, const std::string& column,
+                                                 const std::string& value) {
+  std::istringstream in(results);
+  std::string line;
+  std::getline(in, line);
+  const auto header = cot::split_csv_record(line);
+  const auto at = static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin());
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    auto fields = cot::split_csv_record(line);
+    if (fields.at(at) == value) rows.push_back(std::move(fields));
+  }
+  return rows;
+}
+
+// A law that segfaults, exits, loops, aborts or takes memory past the limit
+// fails its trials only: the campaign finishes (exit 0), each failed row names
+// its kind and has empty figures, the good rows are those of a campaign of
+// the good cell alone, summary.json counts the failures, and shards give the
+// same bytes as 2 jobs.
+TEST_F(HostileCampaignTest, EachWayALawFailsIsItsTrialsFailureAndTheCampaignGoesOn) {
+  const std::string plan = plan_file(hostile_plan({"pd", "segfault", "exit", "loop", "abort", "memory", "error"}));
+  const Result r = cotransport("campaign " + plan + " --quiet --jobs 2 --out " + out("all"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Each failure is told naming the plan, the cell and the trial.
+  EXPECT_NE(r.output.find("warning: " + plan + ": cell 1, trial 2 failed (signal:SIGSEGV): died of SIGSEGV"),
+            std::string::npos)
+      << r.output;
+  const std::string results = read_file(dir_ / "all" / "results.csv");
+  const std::size_t figures = cot::campaign::figure_column_count();
+  for (const auto& [mode, failure] :
+       {std::pair{"segfault", "signal:SIGSEGV"}, std::pair{"exit", "exit:0"}, std::pair{"loop", "timeout"},
+        std::pair{"abort", "signal:SIGABRT"}, std::pair{"memory", "out_of_memory"}}) {
+    SCOPED_TRACE(mode);
+    const auto rows = rows_where(results, "controller.params.mode", mode);
+    ASSERT_EQ(rows.size(), 3u);
+    for (const auto& row : rows) {
+      EXPECT_EQ(row.back(), failure);
+      for (std::size_t c = row.size() - 1 - figures; c + 1 < row.size(); ++c) EXPECT_EQ(row[c], "") << c;
+    }
+  }
+  for (const auto& row : rows_where(results, "controller.params.mode", "error"))
+    EXPECT_EQ(row.back().rfind("error:" + (dir_ / "hostile.json").string() + ": controller (plugin ", 0), 0u)
+        << row.back();
+
+  const std::string good = plan_file(hostile_plan({"pd"}), "good.json");
+  ASSERT_EQ(cotransport("campaign " + good + " --quiet --out " + out("good")).exit_code, 0);
+  const std::string good_results = read_file(dir_ / "good" / "results.csv");
+  const std::string good_rows = good_results.substr(good_results.find('\n') + 1);
+  EXPECT_EQ(results.substr(results.find('\n') + 1, good_rows.size()), good_rows);
+  EXPECT_EQ(rows_where(results, "failure", "").size(), 3u);
+
+  const json summary = json::parse(read_file(dir_ / "all" / "summary.json"));
+  EXPECT_EQ(summary["cells"][0]["failures"],
+            json::parse(R"({"signal": 0, "exit": 0, "timeout": 0, "out_of_memory": 0, "error": 0})"));
+  EXPECT_EQ(summary["cells"][1]["failures"]["signal"], 3);
+  EXPECT_EQ(summary["cells"][2]["failures"]["exit"], 3);
+  EXPECT_EQ(summary["cells"][3]["failures"]["timeout"], 3);
+  EXPECT_EQ(summary["cells"][5]["failures"]["out_of_memory"], 3);
+  EXPECT_EQ(summary["cells"][6]["failures"]["error"], 3);
+  EXPECT_EQ(summary["cells"][1]["stats"]["final_error_norm"]["count"], 0);
+
+  // In shards of one job each, merged: the same bytes; a failed trial is a
+  // finished one, so a second run finds nothing left to do.
+  for (const char* shard : {"0/3", "1/3", "2/3"})
+    ASSERT_EQ(cotransport("campaign " + plan + " --quiet --out " + out("sharded") + " --shard " + shard).exit_code, 0);
+  ASSERT_EQ(cotransport("campaign merge " + out("sharded")).exit_code, 0);
+  EXPECT_EQ(read_file(dir_ / "sharded" / "results.csv"), results);
+  EXPECT_EQ(read_file(dir_ / "sharded" / "summary.json"), read_file(dir_ / "all" / "summary.json"));
+  const Result again = cotransport("campaign " + plan + " --out " + out("sharded"));
+  EXPECT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(again.output.find("failed ("), std::string::npos) << again.output;
+}
+
+// Without limits.trial_memory_mb a worker's memory is not limited (the
+// good law's trials run), and limits out of their ranges or of unknown
+// names are refused naming the key, before anything is written.
+TEST_F(HostileCampaignTest, LimitsAreCheckedAndAbsentMeansNone) {
+  nlohmann::ordered_json plan = hostile_plan({"pd"});
+  plan["limits"].erase("trial_memory_mb");
+  ASSERT_EQ(cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("nolimit")).exit_code, 0);
+  EXPECT_EQ(rows_where(read_file(dir_ / "nolimit" / "results.csv"), "failure", "").size(), 3u);
+  for (const auto& [key, value, words] : {std::tuple{"trial_seconds", json(0), "limits.trial_seconds"},
+                                          std::tuple{"trial_memory_mb", json(100), "limits.trial_memory_mb"},
+                                          std::tuple{"trial_megabytes", json(1000), "limits.trial_megabytes"}}) {
+    nlohmann::ordered_json bad = hostile_plan({"pd"});
+    bad["limits"][key] = value;
+    const Result r = cotransport("campaign " + plan_file(bad) + " --out " + out("bad"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(words), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  }
+}
+
+// Every file a trial reads is in the plan's hash: a plug-in library, one a
+// grid value names, and an obstacle's mesh, each changed between two shards,
+// is refused naming the file.
+TEST_F(CampaignTest, ALibraryOrObstacleMeshChangedBetweenShardsIsRefusedNamingIt) {
+  fs::copy_file(COTRANSPORT_MY_PD_PLUGIN, dir_ / "a.so");
+  fs::copy_file(COTRANSPORT_MY_PD_PLUGIN, dir_ / "b.so");
+  fs::copy_file(fs::path(COTRANSPORT_SOURCE_DIR) / "assets" / "meshes" / "rock.obj", dir_ / "rock.obj");
+  json scenario = short_box_scenario();
+  scenario["controller"] = {{"type", "plugin"}, {"library", "a.so"}, {"params", {{"kp", 0.5}, {"kd", 5.0}}}};
+  scenario["obstacles"] = json::parse(
+      R"([{"name": "rock", "shape": {"type": "mesh", "file": "rock.obj", "scale": 0.5}, "position": [20, 20, 20]}])");
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["grid"] = {{"controller.library", {"a.so", "b.so"}}};
+  plan.erase("random");
+  const std::string file = plan_file(plan);
+  for (const std::string changed : {"a.so", "b.so", "rock.obj"}) {
+    SCOPED_TRACE(changed);
+    const std::string folder = out("c-" + changed);
+    ASSERT_EQ(cotransport("campaign " + file + " --quiet --out " + folder + " --shard 0/2").exit_code, 0);
+    const std::string bytes = read_file(dir_ / changed);
+    std::ofstream(dir_ / changed, std::ios::binary | std::ios::app) << "\n";
+    const Result r = cotransport("campaign " + file + " --quiet --out " + folder + " --shard 1/2");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("error: " + (dir_ / changed).string() + ": changed since the shards of"), std::string::npos)
+        << r.output;
+    EXPECT_FALSE(fs::exists(fs::path(folder) / "shards" / "shard-1-of-2.csv"));
+    std::ofstream(dir_ / changed, std::ios::binary | std::ios::trunc) << bytes;
+  }
+}
+
+// `outcome` is there exactly when the trial has obstacles, and a failed
+// trial's figures are empty: the merge refuses a shard that says otherwise.
+TEST_F(CampaignTest, MergeHoldsOutcomesToTheObstaclesAndFailuresToEmptyFigures) {
+  json scenario = short_box_scenario();
+  scenario["obstacles"] =
+      json::parse(R"([{"name": "rock", "shape": {"type": "sphere", "radius": 0.5}, "position": [20, 20, 20]}])");
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan.erase("random");
+  plan["trials"] = 1;
+  ASSERT_EQ(cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c") + " --shard 0/2").exit_code, 0);
+  ASSERT_EQ(cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c") + " --shard 1/2").exit_code, 0);
+  const fs::path shard = dir_ / "c" / "shards" / "shard-0-of-2.csv";
+  const std::string good = read_file(shard);
+  const std::size_t row_start = good.find('\n', good.find('\n') + 1) + 1;
+  const auto header = cot::split_csv_record(good.substr(good.find('\n') + 1, row_start - good.find('\n') - 2));
+  const auto fields = cot::split_csv_record(good.substr(row_start, good.size() - row_start - 1));
+  const auto with = [&](const std::vector<std::pair<std::string, std::string>>& changes) {
+    auto changed = fields;
+    for (const auto& [column, value] : changes)
+      changed[static_cast<std::size_t>(std::find(header.begin(), header.end(), column) - header.begin())] = value;
+    return good.substr(0, row_start) + cot::csv_record(changed);
+  };
+  std::vector<std::string> blank_figures;
+  const std::size_t first_figure = header.size() - 1 - cot::campaign::figure_column_count();
+  for (std::size_t c = first_figure; c + 1 < header.size(); ++c) blank_figures.push_back(header[c]);
+  const auto failed = [&](const std::string& failure, const std::string& keep) {
+    std::vector<std::pair<std::string, std::string>> changes = {{"failure", failure}};
+    for (const auto& column : blank_figures)
+      if (column != keep) changes.push_back({column, ""});
+    return with(changes);
+  };
+  const std::string at = shard.string() + ": line 3: ";
+  for (const auto& [text, expected] : std::vector<std::pair<std::string, std::string>>{
+           {with({{"outcome", ""}}), at + "outcome is \"\"; cell 0 has obstacles: reached, blocked or moving"},
+           {failed("signal:SIGSEGV", "N"), at + "N is \"4\" for a trial that failed (signal:SIGSEGV)"},
+           {failed("signal:segv", ""), at + "failure is \"signal:segv\", not empty, signal:SIG<NAME>"},
+           {failed("exit:256", ""), at + "failure is \"exit:256\""},
+           {failed("error:", ""), at + "failure is \"error:\""},
+       }) {
+    std::ofstream(shard, std::ios::binary | std::ios::trunc) << text;
+    const Result r = cotransport("campaign merge " + out("c"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << "\n" << r.output;
+  }
+  // Each form of a failure, with the figures empty, merges.
+  for (const std::string failure : {"signal:SIGSEGV", "exit:0", "exit:255", "timeout", "out_of_memory", "error:x"}) {
+    std::ofstream(shard, std::ios::binary | std::ios::trunc) << failed(failure, "");
+    const Result r = cotransport("campaign merge " + out("c"));
+    EXPECT_EQ(r.exit_code, 0) << failure << ": " << r.output;
+  }
+}

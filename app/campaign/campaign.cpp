@@ -25,7 +25,10 @@
 #include "app/common/input_file.h"
 #include "app/common/json_node.h"
 #include "app/common/number_text.h"
+#include "app/common/printable.h"
 #include "app/common/progress_bar.h"
+#include "app/common/worker_pool.h"
+#include "app/simulation/simulate.h"
 #include "app/site/campaign_report.h"
 #include "app/site/site.h"
 #include "app/trajectory/trajectory_json.h"
@@ -42,6 +45,7 @@ struct FolderState {
   std::string plan_hash;
   fs::path plan_file;  // the plan the folder's plan.json was copied from
   std::size_t shard_count = 0;
+  std::map<std::string, std::string> inputs;  // every file the trials read → its bytes' hash
 };
 
 fs::path state_file(const fs::path& folder) { return folder / "campaign.json"; }
@@ -74,21 +78,54 @@ FolderState read_state(const fs::path& folder) {
   if (!fs::exists(file)) throw InputError(folder.string() + ": not a campaign folder (no campaign.json)");
   const json document = read_json_file(file);
   const JsonNode root(document, "", file);
-  root.expect_object({"format", "plan_hash", "plan_file", "shards", "cells", "trials"});
+  root.expect_object({"format", "plan_hash", "plan_file", "shards", "cells", "trials", "inputs"});
   const JsonNode format = root.at("format");
   if (format.string() != kStateFormat) format.fail(std::string("must be \"") + kStateFormat + "\"");
   FolderState state;
   state.plan_hash = root.at("plan_hash").string();
   state.plan_file = root.at("plan_file").string();
   state.shard_count = static_cast<std::size_t>(root.at("shards").number_in(1.0, static_cast<double>(kMaxShards)));
+  // Folders started before campaign.json listed its inputs have none.
+  if (const auto inputs = root.find("inputs")) {
+    if (!inputs->value().is_object()) inputs->fail("must be an object of file → hash");
+    for (const auto& item : inputs->value().items()) state.inputs[item.key()] = inputs->at(item.key().c_str()).string();
+  }
   return state;
 }
 
-void check_same_plan(const FolderState& state, const std::string& hash, const fs::path& folder) {
-  if (state.plan_hash != hash)
-    throw InputError(state_file(folder).string() + ": plan_hash: \"" + state.plan_hash +
-                     "\" is another plan's or base scenario's (this one's is \"" + hash +
-                     "\"): they changed since the folder's shards were written; use a new --out folder");
+// The files the plan's trials read, the plan and its base scenario first,
+// each with the hash of its bytes.
+std::map<std::string, std::string> input_hashes(const Plan& plan) {
+  const auto hash_of = [](const std::string& bytes) {
+    Fnv1a hash;
+    hash.add(bytes);
+    return hash.hex();
+  };
+  std::map<std::string, std::string> inputs = {
+      {fs::absolute(plan.file).lexically_normal().string(), hash_of(plan.text)},
+      {fs::absolute(plan.scenario_file).lexically_normal().string(), hash_of(plan.scenario_text)}};
+  for (const auto& file : plan.input_files)
+    inputs[fs::absolute(file).lexically_normal().string()] = hash_of(read_bytes(file));
+  return inputs;
+}
+
+// A folder's shards are one plan's over the same files: a mesh or plug-in
+// library rebuilt between two shards would mix two worlds or two laws in
+// one results.csv. The message names the file that changed where
+// campaign.json lists its inputs.
+void check_same_plan(const FolderState& state, const Plan& plan, const std::string& hash, const fs::path& folder) {
+  if (state.plan_hash == hash) return;
+  for (const auto& [file, now] : input_hashes(plan)) {
+    const auto then = state.inputs.find(file);
+    if (then != state.inputs.end() && then->second != now)
+      throw InputError(file + ": changed since the shards of " + folder.string() + " were written (its hash was " +
+                       then->second + ", it is " + now +
+                       "): every shard of a campaign must read the same files; restore it or use a new --out folder");
+  }
+  throw InputError(state_file(folder).string() + ": plan_hash: \"" + state.plan_hash +
+                   "\" is another plan's or of other files (this one's is \"" + hash +
+                   "\"): the plan, its base scenario, a mesh or a plug-in library changed since the folder's shards "
+                   "were written; use a new --out folder");
 }
 
 // Every shard holds at least one trial, and a folder at most kMaxShards files.
@@ -139,7 +176,7 @@ std::size_t shard_count_for(const Plan& plan, const std::string& hash, const fs:
                        "empty --out folder");
   }
   const FolderState state = read_state(folder);
-  check_same_plan(state, hash, folder);
+  check_same_plan(state, plan, hash, folder);
   if (asked && *asked != state.shard_count)
     throw InputError(state_file(folder).string() + ": shards: the folder is split into " +
                      std::to_string(state.shard_count) + " shards, not " + std::to_string(*asked) + "; run --shard K/" +
@@ -160,7 +197,8 @@ void start_folder(const Plan& plan, const std::string& hash, const fs::path& fol
                               {"plan_file", fs::absolute(plan.file).lexically_normal().string()},
                               {"shards", shard_count},
                               {"cells", plan.cell_count()},
-                              {"trials", plan.trials}};
+                              {"trials", plan.trials},
+                              {"inputs", input_hashes(plan)}};
   // Checked again whenever the file is there now, not only where it was
   // when this run looked: another run may have started the folder since.
   if (!write_text_exclusively(state_file(folder), state.dump(2) + "\n"))
@@ -206,6 +244,12 @@ class RowCheck {
     robots_column_ = index("N");
     warnings_column_ = index("warnings");
     outcome_column_ = index("outcome");
+    failure_column_ = index(kFailureColumn);
+    first_figure_column_ = failure_column_ - figure_column_count();
+    for (const auto& name : {"contact_events", "min_clearance", "max_clipped_share", "clipped_share_x",
+                             "clipped_share_y", "clipped_share_z"})
+      ranged_.emplace(index(name), name);
+    find_cells_with_obstacles();
     const auto count = std::find(columns_.begin(), columns_.end(), kRobotCountKey);
     if (count != columns_.end()) robot_count_column_ = static_cast<std::size_t>(count - columns_.begin());
     // A grid or random value of `robots` (a list of robots) sets the count
@@ -279,6 +323,19 @@ class RowCheck {
         fail(plan_.grid[k].path + " is " + json(fields[2 + k]).dump() + "; cell " + std::to_string(cell) +
              " of the plan has " + json(expected).dump());
     }
+    // A failed trial is its settings, empty figures and how it failed.
+    const std::string& failure = fields[failure_column_];
+    const std::optional<TrialFailure> kind = trial_failure(failure);
+    if (!kind)
+      fail("failure is " + json(failure).dump() +
+           ", not empty, signal:SIG<NAME>, exit:<status>, timeout, out_of_memory or error:<message>");
+    if (*kind != TrialFailure::kNone) {
+      for (std::size_t c = first_figure_column_; c < failure_column_; ++c)
+        if (!fields[c].empty())
+          fail(columns_[c] + " is " + json(fields[c]).dump() + " for a trial that failed (" + failure +
+               "): a failed trial's figures are empty");
+    }
+    if (numbers) numbers->failures.push_back(*kind);
     for (std::size_t n = 0; n < numeric_.size(); ++n) {
       const std::string& field = fields[numeric_[n]];
       const std::string& name = columns_[numeric_[n]];
@@ -290,7 +347,13 @@ class RowCheck {
         if (!parsed) fail(name + " is " + json(field).dump() + ", not a number");
         value = *parsed;
       }
+      if (const auto ranged = ranged_.find(numeric_[n]); ranged != ranged_.end() && !field.empty())
+        check_range(ranged->second, field, value, fail);
       if (numbers) numbers->values[n].push_back(value);
+    }
+    if (*kind != TrialFailure::kNone) {
+      if (numbers) numbers->outcomes.push_back(TrialOutcome::kNone);
+      return;
     }
     const std::string& settled = fields[settled_column_];
     if (settled != "0" && settled != "1") fail("settled is " + json(settled).dump() + ", not 0 or 1");
@@ -301,6 +364,9 @@ class RowCheck {
     const std::optional<TrialOutcome> outcome = trial_outcome(fields[outcome_column_]);
     if (!outcome)
       fail("outcome is " + json(fields[outcome_column_]).dump() + ", not empty, reached, blocked or moving");
+    if (const auto obstacles = cell_has_obstacles_[cell]; obstacles && *obstacles != (*outcome != TrialOutcome::kNone))
+      fail("outcome is " + json(fields[outcome_column_]).dump() + "; cell " + std::to_string(cell) +
+           (*obstacles ? " has obstacles: reached, blocked or moving" : " has no obstacles: empty"));
     if (numbers) numbers->outcomes.push_back(*outcome);
     const std::string& robots = fields[robots_column_];
     const std::string expected_robots = robot_count_column_ ? fields[*robot_count_column_] : base_robot_count_;
@@ -309,12 +375,55 @@ class RowCheck {
            (expected_robots.empty() ? std::string("a whole number >= 1") : expected_robots));
   }
 
+  // What a run can write in the columns with a range: a count of events is
+  // whole and >= 0, a clearance >= 0, a share in [0, 1].
+  template <class Fail>
+  static void check_range(const std::string& name, const std::string& field, double value, const Fail& fail) {
+    if (name == "contact_events") {
+      if (!(value >= 0.0 && std::isfinite(value) && value == std::floor(value)))
+        fail(name + " is " + json(field).dump() + ", not a whole number >= 0");
+    } else if (name == "min_clearance") {
+      if (!(value >= 0.0)) fail(name + " is " + json(field).dump() + ", not >= 0");
+    } else if (!(value >= 0.0 && value <= 1.0)) {
+      fail(name + " is " + json(field).dump() + ", not a share in [0, 1]");
+    }
+  }
+
+  // Whether each cell's trials have obstacles, from the base scenario and
+  // the cell's grid values; unknown (either is accepted) where a random
+  // value may set them.
+  void find_cells_with_obstacles() {
+    const auto sets_obstacles = [](const std::string& path) { return path.rfind("obstacles", 0) == 0; };
+    const bool drawn = std::any_of(plan_.random.begin(), plan_.random.end(),
+                                   [&](const RandomKey& r) { return sets_obstacles(r.path); });
+    const bool swept =
+        std::any_of(plan_.grid.begin(), plan_.grid.end(), [&](const GridKey& g) { return sets_obstacles(g.path); });
+    const auto has_obstacles = [](const json& document) {
+      const auto found = document.find("obstacles");
+      return found != document.end() && found->is_array() && !found->empty();
+    };
+    const bool base = has_obstacles(plan_.base_scenario);
+    cell_has_obstacles_.assign(plan_.cell_count(), drawn ? std::nullopt : std::optional<bool>(base));
+    if (drawn || !swept) return;
+    for (std::size_t cell = 0; cell < plan_.cell_count(); ++cell) {
+      json document = plan_.base_scenario;
+      const auto indices = plan_.grid_indices(cell);
+      for (std::size_t k = 0; k < plan_.grid.size(); ++k)
+        if (sets_obstacles(plan_.grid[k].path))
+          set_key_path(&document, plan_.grid[k].path, plan_.grid[k].values[indices[k]]);
+      cell_has_obstacles_[cell] = has_obstacles(document);
+    }
+  }
+
   const Plan& plan_;
   std::string hash_;
   std::vector<std::string> columns_;
   std::string header_;
   std::vector<std::size_t> numeric_;  // of ResultNumbers' columns, in its order
   std::size_t settled_column_ = 0, robots_column_ = 0, warnings_column_ = 0, outcome_column_ = 0;
+  std::size_t failure_column_ = 0, first_figure_column_ = 0;
+  std::map<std::size_t, std::string> ranged_;  // column → name, of those check_range checks
+  std::vector<std::optional<bool>> cell_has_obstacles_;
   std::optional<std::size_t> robot_count_column_;
   std::string base_robot_count_;  // empty where a grid or random value sets the robots
 };
@@ -354,6 +463,48 @@ std::optional<std::size_t> trials_before_test_kill() {
   return static_cast<std::size_t>(*n);
 }
 
+// What a worker answers for a trial: its row ('R'), a law's failure it
+// reports ('F', the message) or a generated scenario that is not valid
+// ('I', the message: bad input, which stops the campaign).
+constexpr char kTrialRow = 'R', kLawFailed = 'F', kNotValid = 'I';
+
+std::string serve_trial(const TrialMaker& maker, const std::string& request) {
+  const std::size_t g = std::stoull(request), trials = maker.plan().trials;
+  try {
+    return kTrialRow + maker.run(g / trials, g % trials).row;
+  } catch (const LawError& e) {
+    return kLawFailed + std::string(e.what());
+  } catch (const InputError& e) {
+    return kNotValid + std::string(e.what());
+  }
+}
+
+// Trial g's row from its worker's outcome; a failure is also told on stderr,
+// naming the plan, the cell and the trial.
+std::string trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome) {
+  const Plan& plan = maker.plan();
+  const std::size_t cell = g / plan.trials, trial = g % plan.trials;
+  std::string failure, description;
+  if (outcome.failure) {
+    const WorkerFailure& f = *outcome.failure;
+    failure = f.field();
+    char time[32];
+    std::snprintf(time, sizeof time, "%.6g", f.site.time);
+    description = f.description() + (f.site.robot < 0 ? std::string(" before its first controller call")
+                                                      : " in robot " + std::to_string(f.site.robot) +
+                                                            "'s controller at t = " + time + " s");
+  } else {
+    const std::string& answer = *outcome.answer;
+    if (answer[0] == kTrialRow) return answer.substr(1);
+    if (answer[0] == kNotValid) throw InputError(answer.substr(1));
+    failure = error_failure_field(answer.substr(1));
+    description = answer.substr(1);
+  }
+  std::fprintf(stderr, "warning: %s: cell %zu, trial %zu failed (%s): %s\n", printable(plan.file.string()).c_str(),
+               cell, trial, outcome.failure ? failure.c_str() : "error", printable(description).c_str());
+  return maker.failed_row(cell, trial, failure);
+}
+
 // A shard being run: its rows fill in as its trials finish, in any order;
 // they are made when its first trial starts and freed once it is written,
 // so that a run holds the rows of the few shards in progress.
@@ -390,7 +541,7 @@ std::string plan_hash(const Plan& plan) {
   Fnv1a hash;
   hash.add(plan.text);
   hash.add(plan.scenario_text);
-  for (const auto& mesh : plan.mesh_files) hash.add(read_bytes(mesh));
+  for (const auto& file : plan.input_files) hash.add(read_bytes(file));
   return hash.hex();
 }
 
@@ -460,29 +611,27 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
 
   const std::optional<std::size_t> kill_after = trials_before_test_kill();
   ProgressBar bar(static_cast<long long>(trial_count), options.progress, "campaign " + plan.name, "trials");
-  std::mutex mutex;  // guards the shards' rows and counts and the bar
   std::size_t done = 0;
-  parallel_for(trial_count, options.jobs, [&](std::size_t i) {
-    const auto [w, g] = trial_at(i);
-    ShardWork& shard = work[w];
-    std::string row = maker.run(g / plan.trials, g % plan.trials).row;
-    std::optional<ShardWork> finished;
-    std::size_t done_now = 0;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (shard.rows.empty()) shard.rows.resize(shard.end - shard.begin);
-      shard.rows[g - shard.begin] = std::move(row);
-      if (--shard.remaining == 0) {
-        finished = ShardWork{shard.id, shard.begin, shard.end, std::move(shard.rows), 0};
-        shard.rows = {};
-      }
-      done_now = ++done;
-      bar.update(static_cast<long long>(done_now));
-    }
-    if (finished) write_shard(*finished);
-    if (kill_after && done_now >= *kill_after) ::kill(::getpid(), SIGKILL);
-  });
-
+  // Each trial in a worker process (one per job): a law that crashes, exits,
+  // hangs or takes too much memory costs that trial, which is a row with
+  // its `failure`, and the worker is replaced for the next.
+  WorkerPool workers(
+      options.jobs, [&](const std::string& request) { return serve_trial(maker, request); },
+      WorkerLimits{plan.limits.seconds, plan.limits.memory_mb});
+  workers.run(
+      trial_count, [&](std::size_t i) { return std::to_string(trial_at(i).second); },
+      [&](std::size_t i, WorkerOutcome outcome) {
+        const auto [w, g] = trial_at(i);
+        ShardWork& shard = work[w];
+        if (shard.rows.empty()) shard.rows.resize(shard.end - shard.begin);
+        shard.rows[g - shard.begin] = trial_row(maker, g, std::move(outcome));
+        if (--shard.remaining == 0) {
+          write_shard(shard);
+          shard.rows = {};
+        }
+        bar.update(static_cast<long long>(++done));
+        if (kill_after && done >= *kill_after) ::kill(::getpid(), SIGKILL);
+      });
   report.shards_run = work.size();
   report.trials_run = trial_count;
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -493,7 +642,7 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
   const FolderState state = read_state(folder);
   const Plan plan = load_plan_copy(folder / "plan.json", state.plan_file);
   const std::string hash = plan_hash(plan);
-  check_same_plan(state, hash, folder);
+  check_same_plan(state, plan, hash, folder);
   check_shard_count(plan, state.shard_count);
 
   MergeReport report;

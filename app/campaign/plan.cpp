@@ -47,7 +47,7 @@ class PlanReader {
 
   Plan read() {
     const JsonNode root(document_, "", file_);
-    root.expect_object({"format", "name", "title", "scenario", "seed", "trials", "grid", "random", "keep"});
+    root.expect_object({"format", "name", "title", "scenario", "seed", "trials", "grid", "random", "keep", "limits"});
     const JsonNode format = root.at("format");
     if (format.string() != kPlanFormat) format.fail(std::string("must be \"") + kPlanFormat + "\"");
     const JsonNode name = root.at("name");
@@ -74,6 +74,7 @@ class PlanReader {
     check_robot_count_keys(root);
     check_trial_names(name);
     if (auto keep = root.find("keep")) read_keep(*keep);
+    if (auto limits = root.find("limits")) read_limits(*limits);
     estimate_output(root);
     return std::move(plan_);
   }
@@ -85,7 +86,7 @@ class PlanReader {
       plan_.base_scenario = read_json_file(plan_.scenario_file.string());
       plan_.scenario_text = read_bytes(plan_.scenario_file);
       const Scenario base = parse_scenario(plan_.base_scenario, plan_.scenario_file);
-      add_mesh_files(base.payload.shape, plan_.scenario_file.parent_path());
+      add_input_files(base);
       base_robot_count_ = base.robots.size();
       base_duration_ = base.simulation.duration;
       base_output_rate_ = base.simulation.output_rate;
@@ -94,14 +95,26 @@ class PlanReader {
     }
   }
 
+  void add_input_file(const std::filesystem::path& file) {
+    auto& files = plan_.input_files;
+    if (std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
+  }
+
   void add_mesh_files(const Shape& shape, const std::filesystem::path& folder) {
-    if (const auto* mesh = std::get_if<MeshShape>(&shape)) {
-      const std::filesystem::path file = (folder / mesh->file).lexically_normal();
-      auto& files = plan_.mesh_files;
-      if (std::find(files.begin(), files.end(), file) == files.end()) files.push_back(file);
-    }
+    if (const auto* mesh = std::get_if<MeshShape>(&shape)) add_input_file((folder / mesh->file).lexically_normal());
     if (const auto* compound = std::get_if<CompoundShape>(&shape))
       for (const auto& part : compound->parts) add_mesh_files(part.shape, folder);
+  }
+
+  // The meshes and the plug-in library `scenario` reads.
+  void add_input_files(const Scenario& scenario) {
+    const std::filesystem::path folder = plan_.scenario_file.parent_path();
+    add_mesh_files(scenario.payload.shape, folder);
+    for (const auto& obstacle : scenario.obstacles)
+      if (const auto* mesh = std::get_if<MeshShape>(&obstacle.shape))
+        add_input_file((folder / mesh->file).lexically_normal());
+    if (!scenario.controller.library_path.empty())
+      add_input_file(std::filesystem::path(scenario.controller.library_path).lexically_normal());
   }
 
   // The cells are the product of the grid's list sizes, multiplied with a
@@ -291,7 +304,7 @@ class PlanReader {
       // A value may name a mesh (payload.shape): its bytes are part of
       // what the plan's hash covers.
       const Scenario scenario = parse_scenario(document, plan_.scenario_file);
-      add_mesh_files(scenario.payload.shape, plan_.scenario_file.parent_path());
+      add_input_files(scenario);
     } catch (const InputError& e) {
       node.fail("setting " + path + " to " + value.dump() + " gives a scenario that is not valid: " + e.what());
     }
@@ -318,6 +331,14 @@ class PlanReader {
     const std::string longest = trial_name(plan_.name, plan_.cell_count() - 1, plan_.trials - 1);
     if (!is_valid_run_name(longest))
       name.fail("is too long: trial names such as \"" + longest + "\" must be run names too (" + kRunNameRule + ")");
+  }
+
+  void read_limits(const JsonNode& node) {
+    node.expect_object({"trial_seconds", "trial_memory_mb"});
+    if (auto seconds = node.find("trial_seconds")) plan_.limits.seconds = seconds->number_in(0.001, 1e7);
+    // Less than the program itself takes could run nothing.
+    if (auto memory = node.find("trial_memory_mb"))
+      plan_.limits.memory_mb = static_cast<std::size_t>(whole_number(*memory, 256, 1 << 24));
   }
 
   void read_keep(const JsonNode& node) {

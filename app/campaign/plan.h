@@ -46,6 +46,14 @@ struct RandomKey {
   Distribution distribution;
 };
 
+// What one trial may take (plan key `limits`): past either, the worker
+// running it is ended and the trial is a failure (docs/campaign-format.md,
+// "Trials in worker processes").
+struct TrialLimits {
+  double seconds = 3600.0;               // limits.trial_seconds: wall time
+  std::optional<std::size_t> memory_mb;  // limits.trial_memory_mb: a worker's address space
+};
+
 struct KeepRule {
   std::size_t worst = 0;
   std::string by;  // a numeric results.csv column
@@ -74,14 +82,17 @@ struct Plan {
   std::filesystem::path scenario_file;  // resolved against the plan's folder
   std::string scenario_text;            // its bytes, as read
   nlohmann::json base_scenario;         // its document
-  // The meshes of the base scenario and those grid and random values name,
-  // each once: the plan's hash covers them too.
-  std::vector<std::filesystem::path> mesh_files;
+  // The files a trial reads besides the plan and the base scenario: the
+  // meshes (payload and obstacles) and plug-in libraries of the base
+  // scenario and of the grid and random values, each once. The plan's hash
+  // covers their bytes too.
+  std::vector<std::filesystem::path> input_files;
   std::uint64_t seed = 0;
   std::size_t trials = 0;  // per cell
   std::vector<GridKey> grid;
   std::vector<RandomKey> random;  // in the order the plan writes them
   std::optional<KeepRule> keep;
+  TrialLimits limits;
   OutputEstimate output;
 
   // The Cartesian product of the grid values; 1 without a grid. At most

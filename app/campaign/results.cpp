@@ -114,6 +114,7 @@ std::vector<std::string> result_columns(const Plan& plan) {
   for (const auto& r : plan.random)
     for (auto& c : drawn_columns(r)) columns.push_back(std::move(c));
   for (const auto& c : figure_columns()) columns.push_back(c);
+  columns.push_back(kFailureColumn);
   return columns;
 }
 
@@ -121,6 +122,15 @@ std::string value_field(const nlohmann::json& value) {
   if (value.is_number()) return csv_number(value.get<double>());
   if (value.is_string()) return value.get<std::string>();
   return value.dump();
+}
+
+std::size_t figure_column_count() { return figure_columns().size(); }
+
+std::string error_failure_field(const std::string& message) {
+  std::string field = "error:" + message.substr(0, kMaxFailureMessage);
+  for (char& c : field)
+    if (c == '\n' || c == '\r') c = ' ';
+  return field;
 }
 
 std::vector<std::string> figure_fields(const Trajectory& trajectory) {

@@ -41,5 +41,16 @@ inline constexpr const char* kNotSettledCode = "not_settled";
 
 // The figures of a trial's summary, one field per figure column.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
+// How many figure columns there are: a failed trial's are all empty.
+std::size_t figure_column_count();
+
+// The last column, `failure`: empty for a trial that ran, else how it
+// failed: "signal:SIGSEGV", "exit:0", "timeout", "out_of_memory" or
+// "error:<message>" (docs/campaign-format.md, "results.csv").
+inline constexpr const char* kFailureColumn = "failure";
+// `error:` and a law's message on one line, at most kMaxFailureMessage bytes
+// of it, so that a row stays one line of a bounded length.
+inline constexpr std::size_t kMaxFailureMessage = 400;
+std::string error_failure_field(const std::string& message);
 
 }  // namespace cot::campaign

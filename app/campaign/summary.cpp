@@ -89,7 +89,48 @@ std::optional<TrialOutcome> trial_outcome(const std::string& field) {
   return std::nullopt;
 }
 
+std::optional<TrialFailure> trial_failure(const std::string& field) {
+  const auto after = [&](const std::string& prefix) -> std::optional<std::string> {
+    if (field.rfind(prefix, 0) != 0) return std::nullopt;
+    return field.substr(prefix.size());
+  };
+  if (field.empty()) return TrialFailure::kNone;
+  if (field == "timeout") return TrialFailure::kTimeout;
+  if (field == "out_of_memory") return TrialFailure::kOutOfMemory;
+  if (const auto message = after("error:")) {
+    if (message->empty()) return std::nullopt;
+    return TrialFailure::kError;
+  }
+  if (const auto name = after("signal:SIG")) {
+    const bool word = !name->empty() && std::all_of(name->begin(), name->end(), [](char c) {
+      return (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '+' || c == '-';
+    });
+    if (!word) return std::nullopt;
+    return TrialFailure::kSignal;
+  }
+  if (const auto status = after("exit:")) {
+    const bool digits = !status->empty() && status->size() <= 3 &&
+                        std::all_of(status->begin(), status->end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!digits || std::stoi(*status) > 255 || (status->size() > 1 && (*status)[0] == '0')) return std::nullopt;
+    return TrialFailure::kExit;
+  }
+  return std::nullopt;
+}
+
 namespace {
+
+// How many trials of rows [begin, end) failed, by kind.
+ordered_json failure_counts(const ResultNumbers& results, std::size_t begin, std::size_t end) {
+  const auto count = [&](TrialFailure kind) {
+    return std::count(results.failures.begin() + static_cast<std::ptrdiff_t>(begin),
+                      results.failures.begin() + static_cast<std::ptrdiff_t>(end), kind);
+  };
+  return {{"signal", count(TrialFailure::kSignal)},
+          {"exit", count(TrialFailure::kExit)},
+          {"timeout", count(TrialFailure::kTimeout)},
+          {"out_of_memory", count(TrialFailure::kOutOfMemory)},
+          {"error", count(TrialFailure::kError)}};
+}
 
 // The shares of the obstacle outcomes in rows [begin, end), and of trials
 // that touched an obstacle at all ("collided"); null for trials without
@@ -150,6 +191,7 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
          {"N", one_count && !counts.empty() ? ordered_json(static_cast<std::size_t>(counts.front()))
                                             : ordered_json(nullptr)},
          {"count", end - begin},
+         {"failures", failure_counts(results, begin, end)},
          {"settled_fraction", mean_or_null(settled)},
          {"stats", stats},
          {"theory", {{"predicted_error_norm_mean", mean_or_null(results.numbers("predicted_error_norm", begin, end))}}},

@@ -28,10 +28,20 @@ enum class TrialOutcome : unsigned char { kNone, kReached, kBlocked, kMoving };
 // The outcome a results.csv field names; empty for a field that names none.
 std::optional<TrialOutcome> trial_outcome(const std::string& field);
 
+// How a trial failed (results.csv's `failure`, by kind), one byte a trial
+// in the merge: kNone for a trial that ran (an empty field).
+enum class TrialFailure : unsigned char { kNone, kSignal, kExit, kTimeout, kOutOfMemory, kError };
+
+// The kind a results.csv `failure` field gives; empty for a field that is
+// none of its forms ("signal:SIG<NAME>", "exit:<0..255>", "timeout",
+// "out_of_memory", "error:<message>").
+std::optional<TrialFailure> trial_failure(const std::string& field);
+
 struct ResultNumbers {
   std::vector<std::string> columns;         // their names
   std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
   std::vector<TrialOutcome> outcomes;       // outcome of trial row i
+  std::vector<TrialFailure> failures;       // failure of trial row i
 
   ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range

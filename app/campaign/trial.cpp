@@ -167,8 +167,16 @@ TrialRun TrialMaker::run(std::size_t cell, std::size_t trial) const {
   run.trajectory = simulate(run.setup.scenario, run.mass);
   std::vector<std::string> fields = run.setup.fields;
   for (auto& f : figure_fields(run.trajectory)) fields.push_back(std::move(f));
+  fields.emplace_back();  // failure: none
   run.row = csv_record(fields);
   return run;
+}
+
+std::string TrialMaker::failed_row(std::size_t cell, std::size_t trial, const std::string& failure) const {
+  std::vector<std::string> fields = setup(cell, trial).fields;
+  fields.resize(fields.size() + figure_column_count());
+  fields.push_back(failure);
+  return csv_record(fields);
 }
 
 }  // namespace cot::campaign

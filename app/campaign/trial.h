@@ -30,7 +30,7 @@ struct TrialRun {
   TrialSetup setup;
   MassProperties mass;
   Trajectory trajectory;
-  std::string row;  // its line of results.csv
+  std::string row;  // its line of results.csv, an empty failure field last
 };
 
 // Makes the trials of one plan. Thread-safe: workers share one.
@@ -47,7 +47,12 @@ class TrialMaker {
   TrialSetup setup(std::size_t cell, std::size_t trial) const;
 
   // Sets up and simulates the trial (on the calling thread) and forms its row.
+  // @throws LawError (simulate.h) when the law reports a failure.
   TrialRun run(std::size_t cell, std::size_t trial) const;
+
+  // The row of a trial that failed: its settings, empty figures and
+  // `failure` (results.h, kFailureColumn).
+  std::string failed_row(std::size_t cell, std::size_t trial, const std::string& failure) const;
 
  private:
   const Plan& plan_;

@@ -307,12 +307,12 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
   s.obstacles->outcome = obstacle_outcome(*tr, scenario.expect);
 }
 
-// A controller that cannot go on stops the run as bad input, naming the
-// robot (a plug-in's message names its library).
+// A controller that cannot go on stops the run, naming the robot (a
+// plug-in's message names its library).
 [[noreturn]] void controller_failed(const Scenario& scenario, std::size_t robot,
                                     const controllers::ControllerError& e) {
-  throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
-                   "): robot " + std::to_string(robot) + ": " + e.what());
+  throw LawError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
+                 "): robot " + std::to_string(robot) + ": " + e.what());
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 
+#include "app/common/json_node.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/scenario.h"
 #include "app/trajectory/trajectory.h"
@@ -25,13 +26,23 @@ using ControllerFactory = std::function<std::unique_ptr<controllers::Controller>
 using StepProgress = std::function<void(long long done, long long total)>;
 inline constexpr long long kProgressSteps = 4096;
 
+// A law that cannot go on (its create or compute failed, it returned a
+// non-finite command or a torque a force-only robot cannot give): bad input
+// for `run`, one trial's failure in a campaign. The message names the file,
+// the law and the robot.
+class LawError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // @throws InputError naming `obstacles[k]` when the body starts inside (or
 // touching) obstacle k: bad input, found before anything runs or is written.
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);
 
 // Runs the scenario to its end (checking check_obstacles_clear first). `make_controller` is called once per robot.
 // @throws InputError naming the scenario's file when the simulated state
-// stops being finite (values that make the motion blow up).
+// stops being finite (values that make the motion blow up); LawError when a
+// robot's controller fails.
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass,
                     const ControllerFactory& make_controller = controllers::make_controller,
                     const SettleRule& settle_rule = {}, const StepProgress& progress = {});
