@@ -76,7 +76,10 @@ const served = siteInChromium(findChromiumOrSkip(), (root) => {
   summaries.kp = writeCampaign(folder('kp-sweep'), { name: 'kp', grid: { 'controller.kp': KP_SWEEP }, trials: TRIALS });
   summaries.obstacles = writeCampaign(folder('obstacles'), { name: 'obstacles', grid: { 'safety.clearance': [0.8, 0.01] },
     trials: 5, outcomes: [{ reached: 1, blocked: 0, moving: 0, collided: 0 }, { reached: 0.6, blocked: 0.2, moving: 0.2, collided: 1 }] });
-  for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep', 'obstacles']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
+  const none = { signal: 0, exit: 0, timeout: 0, out_of_memory: 0, error: 0 };
+  summaries.failures = writeCampaign(folder('failures'), { name: 'failures', grid: { 'controller.kp': [0.3, 0.5] },
+    trials: 5, failures: [none, { ...none, signal: 2, timeout: 1 }] });
+  for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep', 'obstacles', 'failures']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
   // Broken campaigns: the report's files with no summary.json, or one of another format.
   for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
     const broken = folder(name);
@@ -261,6 +264,21 @@ describe('the campaign report', () => {
     const plain = await openReport('sweep');
     assert.equal(await plain.locator('#stats td[data-field="outcomes"]').count(), 0);
     assert.ok(!(await plain.textContent('#stats thead')).includes('Outcomes'));
+    await plain.close();
+  });
+
+  test('a campaign with failed trials shows each cell\'s failures by kind; one without, no such column', async () => {
+    const page = await openReport('failures');
+    const shown = await page.evaluate(() => [...document.querySelectorAll('#stats td[data-field="failures"]')]
+      .map((td) => [td.textContent, td.dataset.value]));
+    assert.deepEqual(shown, [
+      ['0', JSON.stringify(summaries.failures.cells[0].failures)],
+      ['3: signal 2, timeout 1', JSON.stringify(summaries.failures.cells[1].failures)]]);
+    assert.ok((await page.textContent('#stats thead')).includes('Failed'));
+    await page.close();
+    const plain = await openReport('sweep');
+    assert.equal(await plain.locator('#stats td[data-field="failures"]').count(), 0);
+    assert.ok(!(await plain.textContent('#stats thead')).includes('Failed'));
     await plain.close();
   });
 

@@ -39,6 +39,10 @@ export function readSummary(text) {
     if (!isObject(cell.grid)) fail(`${at}.grid`, 'is not an object');
     for (const key of summary.grid_keys) if (!(key in cell.grid)) fail(`${at}.grid`, `has no ${JSON.stringify(key)}`);
     if (cell.N !== null && !Number.isInteger(cell.N)) fail(`${at}.N`, `is ${JSON.stringify(cell.N)}, not an integer or null`);
+    if (cell.failures !== undefined && (!isObject(cell.failures) ||
+        !Object.values(cell.failures).every((n) => Number.isInteger(n) && n >= 0))) {
+      fail(`${at}.failures`, `is ${JSON.stringify(cell.failures)}, not counts by kind`);
+    }
     if (!isNumberOrNull(cell.settled_fraction)) fail(`${at}.settled_fraction`, `is ${JSON.stringify(cell.settled_fraction)}, not a number`);
     if (!isObject(cell.stats)) fail(`${at}.stats`, 'is not an object');
     for (const [column, stats] of Object.entries(cell.stats)) {

@@ -350,8 +350,12 @@ function fillStatsTable(table, emptyNote, summary) {
   }
   // Campaigns with obstacles: each cell's shares of the outcomes (summary.json's `outcomes`).
   const withOutcomes = summary.cells.some((cell) => cell.outcomes);
+  // Campaigns where a trial failed (its law crashed, exited, hung, ran out of memory or reported an error):
+  // each cell's counts by kind (summary.json's `failures`).
+  const withFailures = summary.cells.some((cell) => failureCount(cell.failures) > 0);
   const head = table.tHead.insertRow();
-  for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', ...(withOutcomes ? ['Outcomes'] : []), 'Column', ...STAT_NAMES]) {
+  for (const text of ['Cell', ...keys, 'N', 'Trials', ...(withFailures ? ['Failed'] : []), 'Settled',
+    ...(withOutcomes ? ['Outcomes'] : []), 'Column', ...STAT_NAMES]) {
     const th = document.createElement('th');
     th.textContent = text;
     head.append(th);
@@ -372,6 +376,7 @@ function fillStatsTable(table, emptyNote, summary) {
     for (const key of keys) spanning(`grid.${key}`, String(cell.grid[key]), cell.grid[key]);
     spanning('N', cell.N === null ? 'drawn' : String(cell.N), cell.N);
     spanning('count', cell.count === undefined ? '—' : String(cell.count), cell.count ?? null);
+    if (withFailures) spanning('failures', failuresText(cell.failures), cell.failures ? JSON.stringify(cell.failures) : null);
     spanning('settled_fraction', cell.settled_fraction === null ? '—' : `${Number((cell.settled_fraction * 100).toFixed(1))} %`,
       cell.settled_fraction);
     if (withOutcomes) spanning('outcomes', outcomesText(cell.outcomes), cell.outcomes ? JSON.stringify(cell.outcomes) : null);
@@ -389,6 +394,18 @@ function fillStatsTable(table, emptyNote, summary) {
       }
     });
   }
+}
+
+function failureCount(failures) {
+  return failures ? Object.values(failures).reduce((sum, n) => sum + n, 0) : 0;
+}
+
+// "3: signal 2, timeout 1" (the kinds with any), or "0".
+export function failuresText(failures) {
+  const total = failureCount(failures);
+  if (total === 0) return '0';
+  const kinds = Object.entries(failures).filter(([, n]) => n > 0).map(([kind, n]) => `${kind} ${n}`);
+  return `${total}: ${kinds.join(', ')}`;
 }
 
 // "reached 90 %, blocked 10 %, moving 0 %; collided 20 %", or a dash for a cell without obstacles.
