@@ -479,9 +479,14 @@ std::string serve_trial(const TrialMaker& maker, const std::string& request) {
   }
 }
 
+struct TrialRow {
+  std::string text;
+  bool failed = false;
+};
+
 // Trial g's row from its worker's outcome; a failure is also told on stderr,
 // naming the plan, the cell and the trial.
-std::string trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome) {
+TrialRow trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome) {
   const Plan& plan = maker.plan();
   const std::size_t cell = g / plan.trials, trial = g % plan.trials;
   std::string failure, description;
@@ -495,14 +500,14 @@ std::string trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outc
                                                             "'s controller at t = " + time + " s");
   } else {
     const std::string& answer = *outcome.answer;
-    if (answer[0] == kTrialRow) return answer.substr(1);
+    if (answer[0] == kTrialRow) return {answer.substr(1), false};
     if (answer[0] == kNotValid) throw InputError(answer.substr(1));
     failure = error_failure_field(answer.substr(1));
     description = answer.substr(1);
   }
   std::fprintf(stderr, "warning: %s: cell %zu, trial %zu failed (%s): %s\n", printable(plan.file.string()).c_str(),
                cell, trial, outcome.failure ? failure.c_str() : "error", printable(description).c_str());
-  return maker.failed_row(cell, trial, failure);
+  return {maker.failed_row(cell, trial, failure), true};
 }
 
 // A shard being run: its rows fill in as its trials finish, in any order;
@@ -624,7 +629,9 @@ RunReport run_shards(const Plan& plan, const fs::path& folder, const RunOptions&
         const auto [w, g] = trial_at(i);
         ShardWork& shard = work[w];
         if (shard.rows.empty()) shard.rows.resize(shard.end - shard.begin);
-        shard.rows[g - shard.begin] = trial_row(maker, g, std::move(outcome));
+        TrialRow row = trial_row(maker, g, std::move(outcome));
+        report.trials_failed += row.failed;
+        shard.rows[g - shard.begin] = std::move(row.text);
         if (--shard.remaining == 0) {
           write_shard(shard);
           shard.rows = {};

@@ -56,7 +56,7 @@ std::size_t prepare_folder(const Plan& plan, const std::filesystem::path& folder
                            std::optional<std::size_t> shard_count);
 
 struct RunOptions {
-  std::size_t jobs = 1;
+  std::size_t jobs = 1;          // worker processes
   std::optional<ShardId> shard;  // all shards when empty
   bool progress = true;          // a bar on a terminal
 };
@@ -66,11 +66,15 @@ struct RunReport {
   std::size_t shards_run = 0;
   std::size_t shards_skipped = 0;  // complete already
   std::size_t trials_run = 0;
+  std::size_t trials_failed = 0;  // of trials_run: rows with a failure
   double seconds = 0.0;
 };
 
-// Runs the plan's shards (one, or all) into `folder` on `options.jobs`
-// threads, each trial on one thread.
+// Runs the plan's shards (one, or all) into `folder` in `options.jobs`
+// worker processes forked from this one (docs/campaign-format.md, "Trials
+// in worker processes"), one trial at a time each; a trial whose law
+// crashes, exits, hangs, runs out of memory or reports an error is a row
+// with its `failure`, and the run goes on.
 // @throws InputError when the folder holds another plan's campaign, or
 // is split into another number of shards, or a generated scenario is not
 // valid; std::runtime_error when a file cannot be written.

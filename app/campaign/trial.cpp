@@ -91,7 +91,8 @@ bool random_keys_change_shape(const Plan& plan) {
 
 }  // namespace
 
-TrialMaker::TrialMaker(const Plan& plan) : plan_(plan) {}
+TrialMaker::TrialMaker(const Plan& plan)
+    : plan_(plan), scenario_file_(std::filesystem::absolute(plan.scenario_file).lexically_normal()) {}
 TrialMaker::~TrialMaker() = default;
 
 TrialSetup TrialMaker::setup(std::size_t cell, std::size_t trial) const {
@@ -135,7 +136,7 @@ TrialSetup TrialMaker::setup(std::size_t cell, std::size_t trial) const {
         if (found != samplers_.end()) sampler = found->second;
       }
       if (!sampler) {
-        sampler = std::make_shared<const SurfaceSampler>(payload_shape(document, plan_.scenario_file));
+        sampler = std::make_shared<const SurfaceSampler>(payload_shape(document, scenario_file_));
         // Shapes from grid values are few; ones drawn per trial are not kept.
         if (!random_keys_change_shape(plan_)) {
           std::lock_guard<std::mutex> lock(samplers_mutex_);
@@ -148,7 +149,7 @@ TrialSetup TrialMaker::setup(std::size_t cell, std::size_t trial) const {
         robots.push_back({{"position", vec_json(r.position)}, {"grip", vec_json(r.grip.value_or(r.position))}});
       document["robots"] = robots;
     }
-    setup.scenario = parse_scenario(document, plan_.scenario_file);
+    setup.scenario = parse_scenario(document, scenario_file_);
   } catch (const InputError& e) {
     std::string settings;
     const auto columns = result_columns(plan_);

@@ -5,6 +5,7 @@
 // the same row whichever thread, job or shard runs it.
 
 #include <cstddef>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -56,6 +57,10 @@ class TrialMaker {
 
  private:
   const Plan& plan_;
+  // The base scenario's file, absolute: what a trial's messages (and a
+  // failed trial's `error:` field) name, whatever folder the plan was named
+  // from, so that shards started from other folders write the same rows.
+  std::filesystem::path scenario_file_;
   // Surface samplers of the payload shapes the grid gives, made once each
   // by whichever trial needs one first.
   mutable std::mutex samplers_mutex_;

@@ -102,7 +102,7 @@ int run_plan_command(const std::vector<std::string>& args) {
       "naming the plan key, and writes nothing.");
   parser.positionals(&plans, 1);
   parser.option("--out", &out_dir, "DIR", "the campaign's folder (created if missing; required)");
-  parser.option("--jobs", &jobs_text, "J", "worker threads (default: every core)");
+  parser.option("--jobs", &jobs_text, "J", "worker processes (default: every core)");
   parser.option("--shard", &shard_text, "K/M", "run shard K of M only (0 <= K < M), and do not merge");
   parser.flag("--quiet", &quiet, "no progress bar, print nothing but errors");
   if (!parser.parse(args)) return kExitOk;
@@ -128,6 +128,11 @@ int run_plan_command(const std::vector<std::string>& args) {
     if (run.shards_skipped != 0) std::printf("  skipped         %zu shards already complete\n", run.shards_skipped);
     std::printf("  ran             %zu shards, %zu trials in %.1f s (%.1f trials/s, %zu jobs)\n", run.shards_run,
                 run.trials_run, run.seconds, run.seconds > 0 ? run.trials_run / run.seconds : 0.0, options.jobs);
+    if (run.trials_failed != 0)
+      std::printf(
+          "  failed          %zu trials (their law crashed, exited, hung, ran out of memory or reported an "
+          "error: results.csv's failure column)\n",
+          run.trials_failed);
   }
   if (options.shard) return kExitOk;
   return merge_and_report(folder, quiet, options.jobs);

@@ -58,7 +58,8 @@ void print_usage(std::ostream& out) {
          "  1  a check failed (verify), or shards are missing (campaign merge)\n"
          "  2  bad input or usage: the message names the file, the key and the bad value\n"
          "  3  the environment or an internal step failed: no EGL display, a file that cannot be\n"
-         "     written (the message gives the system's reason), the video encoder, memory\n";
+         "     written (the message gives the system's reason), the video encoder, memory;\n"
+         "     a plug-in law that crashed, exited or ran past --timeout\n";
 }
 
 }  // namespace
