@@ -38,9 +38,7 @@ add_library(test_plugin_abi2 MODULE plugins/test_plugin.c)
 target_compile_definitions(test_plugin_abi2 PRIVATE TEST_PLUGIN_ABI=2)
 add_library(test_plugin_no_export MODULE plugins/test_plugin.c)
 target_compile_definitions(test_plugin_no_export PRIVATE TEST_PLUGIN_NO_EXPORT)
-# A law that crashes, exits, hangs or takes memory on request (tests/plugins/hostile_plugin.c).
-add_library(hostile_plugin MODULE plugins/hostile_plugin.c)
-foreach(plugin test_plugin test_plugin_abi2 test_plugin_no_export hostile_plugin)
+foreach(plugin test_plugin test_plugin_abi2 test_plugin_no_export)
   target_include_directories(${plugin} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
 add_dependencies(core_tests test_plugin test_plugin_abi2 test_plugin_no_export my-pd)
@@ -67,9 +65,8 @@ target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
   COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>"
-  COTRANSPORT_HOSTILE_PLUGIN="$<TARGET_FILE:hostile_plugin>"
   COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
-add_dependencies(cli_tests cotransport test_plugin hostile_plugin my-pd)
+add_dependencies(cli_tests cotransport test_plugin my-pd)
 gtest_discover_tests(cli_tests PROPERTIES LABELS cli)
 
 # Campaigns: the plan reader and trials in-process, the command end to end.
@@ -79,8 +76,8 @@ target_compile_definitions(campaign_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
   COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>"
-  COTRANSPORT_HOSTILE_PLUGIN="$<TARGET_FILE:hostile_plugin>")
-add_dependencies(campaign_tests cotransport my-pd hostile_plugin)
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>")
+add_dependencies(campaign_tests cotransport my-pd test_plugin)
 gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)

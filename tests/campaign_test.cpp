@@ -979,7 +979,7 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
 
 }  // namespace
 
-// The short box under the hostile law (tests/plugins/hostile_plugin.c): the
+// The short box under the hostile law (tests/plugins/test_plugin.c): the
 // PD law, then from t = 1 s whatever the grid's mode asks for.
 nlohmann::ordered_json hostile_plan(const std::vector<std::string>& modes) {
   nlohmann::ordered_json plan = {{"format", "cotransport.campaign/1"},
@@ -998,8 +998,7 @@ class HostileCampaignTest : public CampaignTest {
   void SetUp() override {
     CampaignTest::SetUp();
     json scenario = short_box_scenario();
-    scenario["controller"] = {
-        {"type", "plugin"}, {"library", COTRANSPORT_HOSTILE_PLUGIN}, {"params", {{"mode", "pd"}}}};
+    scenario["controller"] = {{"type", "plugin"}, {"library", COTRANSPORT_TEST_PLUGIN}, {"params", {{"mode", "pd"}}}};
     write("hostile.json", scenario.dump(2));
   }
 };
@@ -1026,7 +1025,8 @@ std::vector<std::vector<std::string>> rows_where(const std::string& results, con
 // the good cell alone, summary.json counts the failures, and shards give the
 // same bytes as 2 jobs.
 TEST_F(HostileCampaignTest, EachWayALawFailsIsItsTrialsFailureAndTheCampaignGoesOn) {
-  const std::string plan = plan_file(hostile_plan({"pd", "segfault", "exit", "loop", "abort", "memory", "error"}));
+  const std::string plan =
+      plan_file(hostile_plan({"pd", "segfault", "exit", "loop", "abort", "memory", "compute-fails"}));
   const Result r = cotransport("campaign " + plan + " --quiet --jobs 2 --out " + out("all"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // Each failure is told naming the plan, the cell and the trial.
@@ -1046,7 +1046,7 @@ TEST_F(HostileCampaignTest, EachWayALawFailsIsItsTrialsFailureAndTheCampaignGoes
       for (std::size_t c = row.size() - 1 - figures; c + 1 < row.size(); ++c) EXPECT_EQ(row[c], "") << c;
     }
   }
-  for (const auto& row : rows_where(results, "controller.params.mode", "error"))
+  for (const auto& row : rows_where(results, "controller.params.mode", "compute-fails"))
     EXPECT_EQ(row.back().rfind("error:" + (dir_ / "hostile.json").string() + ": controller (plugin ", 0), 0u)
         << row.back();
 

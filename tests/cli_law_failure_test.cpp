@@ -13,11 +13,11 @@ namespace {
 
 class LawFailureTest : public CliTest {
  protected:
-  // paper-2's box and team under the hostile law (tests/plugins/hostile_plugin.c),
+  // paper-2's box and team under the hostile law (tests/plugins/test_plugin.c),
   // which misbehaves from t = 1 s on; 2 s in all.
   fs::path hostile_scenario(const std::string& mode) const {
     nlohmann::json doc = nlohmann::json::parse(std::ifstream(scenario("paper-2-box-4-asymmetric")));
-    doc["controller"] = {{"type", "plugin"}, {"library", COTRANSPORT_HOSTILE_PLUGIN}, {"params", {{"mode", mode}}}};
+    doc["controller"] = {{"type", "plugin"}, {"library", COTRANSPORT_TEST_PLUGIN}, {"params", {{"mode", mode}}}};
     doc["simulation"]["duration"] = 2.0;
     return write(mode + ".json", doc.dump());
   }
@@ -30,7 +30,7 @@ class LawFailureTest : public CliTest {
     const std::size_t start = r.output.rfind('\n', r.output.size() - 2);
     const std::string line = r.output.substr(start == std::string::npos ? 0 : start + 1);
     for (const std::string& part :
-         {file.string(), std::string(COTRANSPORT_HOSTILE_PLUGIN), std::string("robot 0's controller at t = 1 s"), how})
+         {file.string(), std::string(COTRANSPORT_TEST_PLUGIN), std::string("robot 0's controller at t = 1 s"), how})
       EXPECT_NE(line.find(part), std::string::npos) << "'" << part << "' not in: " << line;
   }
 };

@@ -7,6 +7,18 @@
  *   "torque"         a torque of 0.01 N·m about z
  *   "one-per-robot"  fails when one instance is asked twice for one time
  *                    (an instance shared between robots would be)
+ * and, for the tests of laws that fail past any message (a worker process
+ * runs them), the paper's PD law (kp 0.5, kd 5, as "type": "pd" gives them)
+ * until t >= 1 s, then:
+ *   "pd"             nothing: the PD law to the end
+ *   "segfault"       a write through a null pointer (SIGSEGV)
+ *   "exit"           exit(0), as a law that "finishes" might
+ *   "loop"           never returns
+ *   "abort"          abort() (SIGABRT)
+ *   "memory"         takes address space 64 MB at a time (touching a byte of
+ *                    each: the limit is on address space, pages need not be
+ *                    filled) and writes through the null pointer malloc
+ *                    returns at the limit
  * Built three ways (tests/CMakeLists.txt): as is; with TEST_PLUGIN_ABI=2;
  * with TEST_PLUGIN_NO_EXPORT (no cot_controller_plugin symbol). */
 #include <math.h>
@@ -42,9 +54,41 @@ static void* create(const char* params_json, char* error, unsigned long error_si
   return self;
 }
 
+/* Whether `mode` is one of the PD law's: "pd" and those that fail from 1 s on. */
+static int is_pd_mode(const char* mode) {
+  static const char* const modes[] = {"pd", "segfault", "exit", "loop", "abort", "memory"};
+  for (size_t i = 0; i < sizeof modes / sizeof modes[0]; ++i)
+    if (strcmp(mode, modes[i]) == 0) return 1;
+  return 0;
+}
+
+static void misbehave(const char* mode) {
+  if (strcmp(mode, "segfault") == 0) {
+    volatile int* nowhere = NULL;
+    *nowhere = 1;
+  }
+  if (strcmp(mode, "exit") == 0) exit(0);
+  if (strcmp(mode, "loop") == 0)
+    for (volatile unsigned long spin = 0;; ++spin) {
+    }
+  if (strcmp(mode, "abort") == 0) abort();
+  if (strcmp(mode, "memory") == 0)
+    for (;;) {
+      const size_t block = (size_t)64 << 20;
+      volatile char* taken = malloc(block);
+      taken[0] = 1; /* NULL at the limit: a write through it */
+    }
+}
+
 static int compute(void* opaque, const cot_sensing* in, cot_command* out, char* error, unsigned long error_size) {
   instance* self = opaque;
   memset(out, 0, sizeof *out);
+  if (is_pd_mode(self->mode)) {
+    if (in->time >= 1.0) misbehave(self->mode);
+    for (int k = 0; k < 3; ++k)
+      out->force[k] = -5.0 * in->velocity[k] - 0.5 * (in->position[k] - in->target_position[k]);
+    return 0;
+  }
   if (strcmp(self->mode, "compute-fails") == 0 && in->time >= 0.5) {
     snprintf(error, error_size, "asked to fail in compute");
     return 7;
