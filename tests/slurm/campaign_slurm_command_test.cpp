@@ -140,7 +140,7 @@ TEST_F(CampaignSlurmCommand, AChangedPlanIsRefusedLikeAShardWouldRefuseIt) {
   plan_copy([](nlohmann::ordered_json& p) { p["seed"] = 6; });
   const auto r = slurm("--tasks 2", "", plan);
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("plan_hash"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("error: " + plan.string() + ": changed since the shards of"), std::string::npos) << r.output;
   EXPECT_EQ(read_file(out() / "campaign.sbatch"), scripts);
 }
 
