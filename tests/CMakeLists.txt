@@ -26,6 +26,7 @@ add_executable(core_tests
   csv_test.cpp
   trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
+  worker_pool_test.cpp
 )
 target_link_libraries(core_tests PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)
@@ -60,7 +61,7 @@ target_link_libraries(obstacle_tests PRIVATE
 target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
 
-add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp docs_examples_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp cli_law_failure_test.cpp docs_examples_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -76,8 +77,9 @@ target_link_libraries(campaign_tests PRIVATE cotransport_campaign GTest::gtest_m
 target_compile_definitions(campaign_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COTRANSPORT_BINARY="$<TARGET_FILE:cotransport>"
-  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>")
-add_dependencies(campaign_tests cotransport my-pd)
+  COTRANSPORT_MY_PD_PLUGIN="$<TARGET_FILE:my-pd>"
+  COTRANSPORT_TEST_PLUGIN="$<TARGET_FILE:test_plugin>")
+add_dependencies(campaign_tests cotransport my-pd test_plugin)
 gtest_discover_tests(campaign_tests PROPERTIES LABELS campaign)
 
 add_subdirectory(web)

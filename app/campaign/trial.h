@@ -5,6 +5,7 @@
 // the same row whichever thread, job or shard runs it.
 
 #include <cstddef>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -30,7 +31,7 @@ struct TrialRun {
   TrialSetup setup;
   MassProperties mass;
   Trajectory trajectory;
-  std::string row;  // its line of results.csv
+  std::string row;  // its line of results.csv, an empty failure field last
 };
 
 // Makes the trials of one plan. Thread-safe: workers share one.
@@ -47,10 +48,19 @@ class TrialMaker {
   TrialSetup setup(std::size_t cell, std::size_t trial) const;
 
   // Sets up and simulates the trial (on the calling thread) and forms its row.
+  // @throws LawError (simulate.h) when the law reports a failure.
   TrialRun run(std::size_t cell, std::size_t trial) const;
+
+  // The row of a trial that failed: its settings, empty figures and
+  // `failure` (results.h, kFailureColumn).
+  std::string failed_row(std::size_t cell, std::size_t trial, const std::string& failure) const;
 
  private:
   const Plan& plan_;
+  // The base scenario's file, absolute: what a trial's messages (and a
+  // failed trial's `error:` field) name, whatever folder the plan was named
+  // from, so that shards started from other folders write the same rows.
+  std::filesystem::path scenario_file_;
   // Surface samplers of the payload shapes the grid gives, made once each
   // by whichever trial needs one first.
   mutable std::mutex samplers_mutex_;

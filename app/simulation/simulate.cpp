@@ -7,6 +7,7 @@
 #include "app/analysis/grip_loads.h"
 #include "app/analysis/measure.h"
 #include "app/common/json_node.h"
+#include "app/common/worker_pool.h"
 #include "app/scenario/payload_surface.h"
 #include "app/simulation/obstacle_record.h"
 #include "app/simulation/robot_stack.h"
@@ -306,12 +307,12 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
   s.obstacles->outcome = obstacle_outcome(*tr, scenario.expect);
 }
 
-// A controller that cannot go on stops the run as bad input, naming the
-// robot (a plug-in's message names its library).
+// A controller that cannot go on stops the run, naming the robot (a
+// plug-in's message names its library).
 [[noreturn]] void controller_failed(const Scenario& scenario, std::size_t robot,
                                     const controllers::ControllerError& e) {
-  throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
-                   "): robot " + std::to_string(robot) + ": " + e.what());
+  throw LawError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
+                 "): robot " + std::to_string(robot) + ": " + e.what());
 }
 
 }  // namespace
@@ -351,6 +352,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   robots.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     try {
+      note_law_call(i, 0.0);
       robots.emplace_back(i, scenario, make_controller(scenario.controller), delay, effects);
     } catch (const controllers::ControllerError& e) {
       controller_failed(scenario, i, e);
@@ -406,6 +408,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
       const ReferenceState reference = scenario.reference(t);
       for (std::size_t i = 0; i < n; ++i) {
         try {
+          note_law_call(i, t);
           robots[i].control(t, reference, R, grip_sensing ? &grip[i] : nullptr);
         } catch (const controllers::ControllerError& e) {
           controller_failed(scenario, i, e);
