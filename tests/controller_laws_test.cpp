@@ -78,7 +78,9 @@ TEST(ControllerLaws, APluginThatFailsStopsTheRunNamingLibraryRobotAndMessage) {
               {COTRANSPORT_TEST_PLUGIN_ABI2, "robot 0", "ABI 2"});
   expect_stop(with_plugin(doc, COTRANSPORT_TEST_PLUGIN_NO_EXPORT, {{"mode", "zero"}}),
               {COTRANSPORT_TEST_PLUGIN_NO_EXPORT, "robot 0", "cot_controller_plugin"});
-  expect_stop(with_plugin(doc, "no-such-plugin.so", {{"mode", "zero"}}), {"no-such-plugin.so", "robot 0"});
+  // A missing library is refused when the scenario loads (tests/input_integrity_test.cpp).
+  expect_stop(with_plugin(doc, "no-such-plugin.so", {{"mode", "zero"}}),
+              {"controller.library", "no-such-plugin.so", "does not exist"});
   // On wrench robots a torque is fine.
   json wrench = with_plugin(doc, plugin, {{"mode", "torque"}});
   wrench["robot"]["actuation"] = "wrench";
@@ -305,7 +307,7 @@ TEST(ControllerLaws, BadControllerKeysNameTheKeyPathAndTheValue) {
   bad.erase("kr");
   expect_bad(bad, {"controller", "kr"});
   expect_bad({{"type", "pd-tracking"}, {"kp", 0.5}, {"kd", 5.0}, {"kr", 0.2}}, {"controller", "kr"});
-  const json plugin = {{"type", "plugin"}, {"library", "libx.so"}, {"params", json::object()}};
+  const json plugin = {{"type", "plugin"}, {"library", COTRANSPORT_TEST_PLUGIN}, {"params", json::object()}};
   bad = plugin;
   bad["library"] = 3;
   expect_bad(bad, {"controller.library", "3"});

@@ -10,6 +10,7 @@
 #include "app/common/run_name.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
+#include "app/scenario/world.h"
 #include "controllers/registry.h"
 
 namespace cot {
@@ -29,7 +30,7 @@ constexpr double kMaxRecordedValues = 1e8;
 // in physics with no key.
 constexpr double kMinMass = 1e-6, kMaxMass = 1e9;      // kg
 constexpr double kMinLength = 1e-6, kMaxLength = 1e4;  // m: sizes, radii, positions in the payload frame
-constexpr double kMaxWorldCoordinate = 1e6;            // m: payload.position, target
+constexpr double kMaxWorldCoordinate = kWorldLimit;    // m: payload.position, target
 constexpr double kMaxAngle = 1e3;                      // rad: orientations
 constexpr double kMaxSpeed = 1e4;                      // m/s
 constexpr double kMaxAngularSpeed = 1e3;               // rad/s
@@ -48,6 +49,17 @@ constexpr double kMaxSteps = 1e8;
 constexpr double kMaxThrust = 1e9;               // N, along each robot axis
 constexpr double kMaxPositionNoise = 1e4;        // m: within the team's own size limit
 constexpr double kMaxVelocityNoise = kMaxSpeed;  // m/s
+// Counts that every step or every written file pays for: a tour of 10⁶
+// waypoints took 2 GB and wrote 300 MB for 500 steps; each obstacle is a
+// distance bound per body part at every frame.
+constexpr std::size_t kMaxWaypoints = 10000;
+constexpr std::size_t kMaxObstacles = 1000;
+
+// An array of at most `most` elements, checked before any is read.
+void check_count(const JsonNode& list, std::size_t most, const char* what) {
+  if (list.array_size() > most)
+    list.fail("lists " + std::to_string(list.array_size()) + " " + what + ", more than " + std::to_string(most));
+}
 
 // An optional vector whose elements lie within ±`max_abs`; zero when absent.
 Vec3 optional_vec3(const JsonNode& parent, const char* key, double max_abs) {
@@ -109,7 +121,7 @@ class Loader {
     const JsonNode controller = root.at("controller");
     s.controller = parse_controller(controller, s.actuation);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
-    parse_target(root.at("target"), &s);
+    parse_target(root.at("target"), s.simulation.timestep, &s);
     // Rates and delays are checked against the timestep, so after it.
     if (auto rate = controller.find("rate")) {
       s.control_rate = rate->positive();
@@ -305,7 +317,7 @@ class Loader {
       const JsonNode library = node.at("library");
       config.library = library.string();
       if (config.library.empty()) library.fail("must name a shared library");
-      config.library_path = (source_.parent_path() / config.library).string();
+      config.library_path = library_path(library);
       const JsonNode params = node.at("params");
       if (!params.value().is_object()) params.fail("must be an object");
       // Keys sorted, no spaces: what the plug-in's create() receives.
@@ -314,9 +326,25 @@ class Loader {
     return config;
   }
 
+  // Resolved against the scenario's folder, as meshes are, and always with a
+  // slash ("./libctl.so"): dlopen searches LD_LIBRARY_PATH and the system for
+  // a bare name. A FIFO or a folder would block or fail dlopen mid-command,
+  // so it must be a regular file now, before anything runs.
+  std::string library_path(const JsonNode& library) const {
+    const std::filesystem::path folder = source_.parent_path().empty() ? "." : source_.parent_path();
+    const std::string path = (folder / library.string()).string();
+    std::error_code error;
+    const auto status = std::filesystem::status(path, error);
+    if (!std::filesystem::exists(status)) library.fail("library " + path + " does not exist");
+    if (!std::filesystem::is_regular_file(status)) library.fail("library " + path + " is not a regular file");
+    return path;
+  }
+
   // `[x, y, z]`, or `{"waypoints": [...], "interpolation": ...}`: then
-  // `target` is the last waypoint's position.
-  static void parse_target(const JsonNode& node, Scenario* s) {
+  // `target` is the last waypoint's position. Waypoints closer than one
+  // physics step would ask for a target velocity the steps cannot follow
+  // (1e-300 s apart: infinite), so they are refused.
+  static void parse_target(const JsonNode& node, double timestep, Scenario* s) {
     if (node.value().is_array()) {
       s->target = node.vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
       return;
@@ -334,6 +362,7 @@ class Loader {
     }
     const JsonNode list = node.at("waypoints");
     if (list.array_size() == 0) list.fail("must list at least one waypoint");
+    check_count(list, kMaxWaypoints, "waypoints");
     std::vector<Waypoint> waypoints;
     for (std::size_t i = 0; i < list.array_size(); ++i) {
       const JsonNode w = list.element(i);
@@ -344,6 +373,10 @@ class Loader {
       if (!waypoints.empty() && !(waypoint.time > waypoints.back().time))
         time.fail("must be later than the previous waypoint's time (" + json(waypoints.back().time).dump() +
                   "): waypoint times increase strictly");
+      // Within 1e-9 relative, as whole_steps: 0.3 − 0.2 is 0.1 less a rounding.
+      if (!waypoints.empty() && waypoint.time - waypoints.back().time < timestep * (1.0 - 1e-9))
+        time.fail("must be at least simulation.timestep (" + json(timestep).dump() +
+                  " s) after the previous waypoint's time (" + json(waypoints.back().time).dump() + ")");
       waypoint.position = w.at("position").vec3_in(-kMaxWorldCoordinate, kMaxWorldCoordinate);
       if (auto rotation = w.find("rotation")) waypoint.rotation = rotation->vec3_in(-kMaxAngle, kMaxAngle);
       waypoints.push_back(waypoint);
@@ -404,6 +437,7 @@ class Loader {
   }
 
   std::vector<ObstacleSpec> parse_obstacles(const JsonNode& node) {
+    check_count(node, kMaxObstacles, "obstacles");
     std::vector<ObstacleSpec> obstacles;
     for (std::size_t j = 0; j < node.array_size(); ++j) {
       const JsonNode o = node.element(j);
