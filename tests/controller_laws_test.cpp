@@ -4,13 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <random>
 
 #include "app/common/json_node.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/trajectory_reader.h"
+#include "controllers/rotation_error.h"
 #include "recording_controller.h"
 #include "test_support.h"
 
@@ -85,6 +88,64 @@ TEST(ControllerLaws, APluginThatFailsStopsTheRunNamingLibraryRobotAndMessage) {
   json wrench = with_plugin(doc, plugin, {{"mode", "torque"}});
   wrench["robot"]["actuation"] = "wrench";
   EXPECT_NO_THROW(run(wrench));
+}
+
+// rotation_vector takes the short way round: q and −q, one rotation, give
+// the same vector (+90° about z is (0, 0, π/2), not −270°), and its norm is
+// at most π for any unit q (10000 drawn, seeded). Tolerance 1e-12: a few
+// ulps of the O(1) angles.
+TEST(RotationVector, QAndMinusQGiveOneVectorOfNormAtMostPi) {
+  using controllers::Quaternion;
+  using controllers::rotation_vector;
+  const double c = std::cos(M_PI / 4), s = std::sin(M_PI / 4);
+  for (const Quaternion& q : {Quaternion{c, 0, 0, s}, Quaternion{-c, 0, 0, -s}}) {
+    const auto theta = rotation_vector(q);
+    EXPECT_NEAR(theta[0], 0.0, 1e-12);
+    EXPECT_NEAR(theta[1], 0.0, 1e-12);
+    EXPECT_NEAR(theta[2], M_PI / 2, 1e-12);
+  }
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 10000; ++k) {
+    Quaternion q = {normal(random), normal(random), normal(random), normal(random)};
+    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (double& e : q) e /= n;
+    const auto a = rotation_vector(q);
+    const auto b = rotation_vector({-q[0], -q[1], -q[2], -q[3]});
+    ASSERT_LE(std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), M_PI + 1e-12) << k;
+    for (int i = 0; i < 3; ++i) ASSERT_NEAR(a[i], b[i], 1e-12) << k;
+  }
+}
+
+// A plug-in's command that carries the body out of the world (±1e6 m), or
+// makes its state stop being finite, stops the run naming the plug-in and
+// the robot that gave it: here robot 1, the one whose x (1.16 m, the box
+// team unrotated) is below 1.5. 1e100 N leaves in one step; 1e9 N on the
+// 49 kg team reaches 1e6 m at about 0.3 s; 1e5 N goes 1 km in the 1 s run.
+TEST(ControllerLaws, APluginCommandThatCarriesTheBodyOutOfTheWorldStopsTheRunNamingIt) {
+  json doc = test::box_scenario();
+  doc["payload"]["orientation"] = {0.0, 0.0, 0.0};
+  const std::string plugin = COTRANSPORT_TEST_PLUGIN;
+  const auto push = [&](double newtons) {
+    return with_plugin(doc, plugin, {{"mode", "push"}, {"newtons", newtons}, {"below_x", 1.5}});
+  };
+  expect_stop(push(1e100), {plugin, "robot 1", "left the world (±1e+06 m)", "a force of 1e+100 N"});
+  expect_stop(push(1e9), {plugin, "robot 1", "left the world", "a force of 1e+09 N"});
+  EXPECT_NO_THROW(run(push(1e5)));
+}
+
+// A built-in law's run that drifts out of the world stops too, naming the
+// file's values: every robot off, the payload at 1e4 m/s from x = 2 m
+// crosses 1e6 m at t ≈ 100 s of the 200 s run.
+TEST(ControllerLaws, ARunThatDriftsOutOfTheWorldStops) {
+  json doc = test::box_scenario();
+  doc["payload"]["velocity"] = {1e4, 0.0, 0.0};
+  doc["faults"] = json::array();
+  for (int i = 0; i < 3; ++i) doc["faults"].push_back({{"robot", i}, {"time", 0.0}, {"mode", "off"}});
+  doc["simulation"] = {{"duration", 200.0}, {"timestep", 0.1}, {"output_rate", 1.0}};
+  expect_stop(doc, {"left the world", "t = 100."});
+  doc["simulation"]["duration"] = 99.0;
+  EXPECT_NO_THROW(run(doc));
 }
 
 // A symmetric team on a box at rest in its own frame: the robots' centroid

@@ -331,6 +331,19 @@ TEST_F(ObstacleScenarioTest, AnObstacleJustClearOfTheBodyLoads) {
   expect_error(doc, {"obstacles[0]", "overlaps"});
 }
 
+// Exactly on the payload's face (measured 1e-16 m either side) is touching,
+// refused as an overlap is; 1e-5 m clear (beyond GJK's 1e-6 m) loads.
+TEST_F(ObstacleScenarioTest, AnObstacleTouchingTheBodyIsRefused) {
+  json doc = with_wall();
+  doc["payload"]["orientation"] = {0, 0, 0};
+  doc["robots"] = json::array({{{"position", {0.0, 0.0, 0.0}}}});
+  doc["obstacles"][0]["position"] = {2.6 + 0.1, 1.5, 1.0};
+  expect_error(doc, {"obstacles[0]", "\"wall\"", "the body at t = 0 (the payload"});
+  doc["obstacles"][0]["position"] = {2.6 + 0.1 + 1e-5, 1.5, 1.0};
+  const Scenario s = load_scenario(write(doc));
+  EXPECT_NO_THROW(check_obstacles_clear(s, compute_mass_properties(s)));
+}
+
 // ---- what a run records ----
 
 // One robot at the centre of a sphere payload, driven to a target beside a
@@ -367,11 +380,13 @@ TEST_F(ObstacleScenarioTest, RecordedClearanceEqualsTheAnalyticDistanceAtEveryFr
   EXPECT_NEAR(tr.summary.obstacles->min_clearance, 0.05, 1e-3);
 }
 
-// The same team driven into the shelf: contacts recorded, the run ends in
-// contact, so no prediction, and it is blocked.
+// The same team driven straight into the shelf: contacts recorded, the run
+// ends in contact, so no prediction, and it is blocked. (Driven at it
+// aslant, to (2, 1, 0), it still rolls along the shelf at 1e-4 m/s at the
+// end: moving.)
 TEST_F(ObstacleScenarioTest, ARunThatEndsInContactIsBlockedAndPredictsNothing) {
   json doc = passing_scenario();
-  doc["target"] = {2.0, 1.0, 0.0};
+  doc["target"] = {0.0, 1.0, 0.0};
   const Scenario s = load_scenario(write(doc));
   const Trajectory tr = simulate(s, compute_mass_properties(s));
   ASSERT_TRUE(tr.summary.obstacles);
@@ -391,6 +406,78 @@ TEST_F(ObstacleScenarioTest, ARunThatEndsInContactIsBlockedAndPredictsNothing) {
     EXPECT_NEAR(c.normal.y(), -1.0, 1e-6);
   }
   EXPECT_NEAR(total, 1.0 * (1.0 - 0.2), 1e-3);
+}
+
+// Which robot touched: robot 1's cube leads the team into the wall (its
+// face 0.1 m ahead of the payload's), so every contact, the first contact
+// pair and the least clearance name robot 1, never its neighbours 0 (at the
+// back) or 2 (at the centre, inside the payload: nothing turns), as a part
+// index shifted by one would, nor the payload.
+TEST_F(ObstacleScenarioTest, AContactNamesTheRobotThatTouched) {
+  json doc = passing_scenario();
+  doc["robots"] = json::array({{{"position", {-0.35, 0, 0}}}, {{"position", {0.35, 0, 0}}}, {{"position", {0, 0, 0}}}});
+  doc["target"] = {2.0, 0.0, 0.0};
+  doc["obstacles"] = json::array(
+      {{{"name", "wall"}, {"shape", {{"type", "box"}, {"size", {0.2, 4, 4}}}}, {"position", {1.1, 0.0, 0.0}}}});
+  const Scenario s = load_scenario(write(doc));
+  const Trajectory tr = simulate(s, compute_mass_properties(s));
+  const ObstaclesSummary& o = *tr.summary.obstacles;
+  ASSERT_TRUE(o.first_contact_pair);
+  EXPECT_EQ(o.first_contact_pair->part, 1);
+  EXPECT_EQ(o.min_clearance_pair.part, 1);
+  EXPECT_TRUE(o.ends_in_contact);
+  std::size_t contacts = 0;
+  for (const auto& frame : tr.contacts)
+    for (const auto& c : frame) {
+      EXPECT_EQ(c.part, 1);
+      ++contacts;
+    }
+  EXPECT_GT(contacts, 0u);
+  EXPECT_EQ(tr.clearance_pair.front().part, 1);  // 0.6 m off at t = 0, robot 1 nearest
+}
+
+// `blocked` needs an obstacle (docs/obstacles.md): the team of the shelf
+// scenario with its one robot off from t = 0 rests where it starts, 0.2 m
+// from the shelf (0.5 − 0.3), out of contact and not on its target. Without
+// sensing nothing stops it: it has not arrived, "moving". With a range, each
+// side of 0.2 m; the safety stage's clearance counts where it is wider.
+TEST_F(ObstacleScenarioTest, BlockedNeedsContactOrAnObstacleWithinSensingRange) {
+  const auto outcome = [&](std::optional<double> range, std::optional<double> safety_clearance) {
+    json doc = passing_scenario();
+    doc["simulation"]["duration"] = 2.0;
+    doc["faults"] = {{{"robot", 0}, {"time", 0.0}, {"mode", "off"}}};
+    if (range) doc["robot"]["sensing"] = {{"range", *range}};
+    if (safety_clearance) doc["safety"] = {{"type", "barrier"}, {"clearance", *safety_clearance}, {"rate", 1.0}};
+    const Scenario s = load_scenario(write(doc));
+    const Trajectory tr = simulate(s, compute_mass_properties(s));
+    EXPECT_NEAR(tr.clearance.back(), 0.2, 1e-9);
+    EXPECT_FALSE(tr.summary.settled);
+    return tr.summary.obstacles->outcome;
+  };
+  EXPECT_EQ(outcome(std::nullopt, std::nullopt), "moving");
+  EXPECT_EQ(outcome(0.21, std::nullopt), "blocked");
+  EXPECT_EQ(outcome(0.19, std::nullopt), "moving");
+  EXPECT_EQ(outcome(0.1, 0.21), "blocked");
+  EXPECT_EQ(outcome(0.1, 0.19), "moving");
+}
+
+// The outcome's rest is the settle rule's (1e-4 m/s, 1e-4 rad/s), not ten
+// times it: the same team, near the shelf in range, drifting at 5e-4 is
+// "moving", at 5e-5 at rest and "blocked" (no force acts: the speeds hold).
+TEST_F(ObstacleScenarioTest, TheOutcomesRestIsTheSettleRules) {
+  const auto outcome = [&](const char* key, double speed) {
+    json doc = passing_scenario();
+    doc["simulation"]["duration"] = 2.0;
+    doc["faults"] = {{{"robot", 0}, {"time", 0.0}, {"mode", "off"}}};
+    doc["robot"]["sensing"] = {{"range", 0.25}};
+    doc["payload"][key] = {speed, 0.0, 0.0};
+    const Scenario s = load_scenario(write(doc));
+    return simulate(s, compute_mass_properties(s)).summary.obstacles->outcome;
+  };
+  EXPECT_EQ(outcome("velocity", 5e-4), "moving");
+  EXPECT_EQ(outcome("velocity", 5e-5), "blocked");
+  EXPECT_EQ(outcome("angular_velocity", 5e-4), "moving");
+  EXPECT_EQ(outcome("angular_velocity", 5e-5), "blocked");
 }
 
 // The shipped obstacle scenarios meet their `expect` blocks (and the

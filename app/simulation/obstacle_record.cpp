@@ -59,19 +59,26 @@ ObstaclesSummary ObstacleRecord::summary() const {
   return s;
 }
 
-std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpec>& expect) {
+std::string obstacle_outcome(const Trajectory& tr, const Scenario& scenario) {
   const Summary& s = tr.summary;
-  const bool at_rest =
-      tr.payload_velocity.back().norm() <= kRestSpeed && tr.payload_angular_velocity.back().norm() <= kRestAngularSpeed;
+  const bool at_rest = tr.payload_velocity.back().norm() <= s.settle_rule.speed &&
+                       tr.payload_angular_velocity.back().norm() <= s.settle_rule.angular_speed;
   if (!at_rest) return "moving";
   const bool in_contact = s.obstacles && s.obstacles->ends_in_contact;
   if (!in_contact && s.settled) return "reached";
   // Without a prediction the scenario's expect says where the team should
   // end, unless it expects the team not to get there.
+  const auto& expect = scenario.expect;
   if (in_contact && expect && expect->outcome.value_or("reached") == "reached" &&
       std::abs(s.final_error_norm - expect->final_error_norm) <= expect->tolerance)
     return "reached";
-  return "blocked";
+  // Blocked by something: a contact, or an obstacle within what the robots
+  // sense (or keep their safety clearance from, where that is larger) at the
+  // end. A team at rest away from every obstacle has not arrived.
+  const double near =
+      std::max(scenario.sensing_range().value_or(0.0), scenario.safety ? scenario.safety->clearance : 0.0);
+  if (in_contact || tr.clearance.back() <= near) return "blocked";
+  return "moving";
 }
 
 }  // namespace cot

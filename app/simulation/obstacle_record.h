@@ -13,12 +13,6 @@
 
 namespace cot {
 
-// At rest at the end of a run: the last frame's speeds below these (m/s, rad/s).
-// Ten times the settle rule's: a team pressed on an obstacle by its thrust
-// keeps a small contact jitter that the rule's 1e-4 would call motion.
-inline constexpr double kRestSpeed = 1e-3;
-inline constexpr double kRestAngularSpeed = 1e-3;
-
 class ObstacleRecord {
  public:
   // `payload_leaves`: how many of the body's collision parts are payload
@@ -47,10 +41,13 @@ class ObstacleRecord {
   bool any_frame_ = false;
 };
 
-// The run's outcome: "moving" if not at rest at its last frame, "reached"
-// if at rest where it should be (settled out of contact, or, ending in
-// contact, within the scenario's expect block unless that expects another
-// outcome), else "blocked".
-std::string obstacle_outcome(const Trajectory& tr, const std::optional<ExpectSpec>& expect);
+// The run's outcome (docs/obstacles.md): "moving" if not at rest at its
+// last frame by the settle rule's speeds; "reached" if at rest where it
+// should be (settled out of contact, or, ending in contact, within the
+// scenario's expect block unless that expects another outcome); "blocked" if
+// at rest elsewhere in contact or with an obstacle within
+// robot.sensing.range (or safety.clearance, where larger) at the last frame;
+// else "moving": at rest away from every obstacle, it has not arrived.
+std::string obstacle_outcome(const Trajectory& tr, const Scenario& scenario);
 
 }  // namespace cot

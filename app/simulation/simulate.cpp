@@ -7,7 +7,9 @@
 #include "app/analysis/grip_loads.h"
 #include "app/analysis/measure.h"
 #include "app/common/json_node.h"
+#include "app/common/number_text.h"
 #include "app/scenario/payload_surface.h"
+#include "app/scenario/world.h"
 #include "app/simulation/obstacle_record.h"
 #include "app/simulation/robot_stack.h"
 #include "app/theory/law_theory.h"
@@ -101,12 +103,16 @@ std::vector<physics::Obstacle> physics_obstacles(const Scenario& scenario, TeamG
   std::vector<physics::Obstacle> out;
   for (const auto& o : scenario.obstacles) {
     const Eigen::Isometry3d X_WS = obstacle_pose(o);
-    out.push_back({collision_geometry(o.shape), X_WS});
     PayloadPart shape = drawing_part({o.shape, X_WS, 0.0});
     if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
+      // It collides as its hull: the hull's vertices alone, not every vertex
+      // of a dense mesh, which every distance query would scan.
       physics::HullMesh hull = physics::convex_hull(mesh->mesh.vertices);
+      out.push_back({physics::CollisionHull{hull.vertices}, X_WS});
       shape.vertices = std::move(hull.vertices);
       shape.triangles = std::move(hull.triangles);
+    } else {
+      out.push_back({collision_geometry(o.shape), X_WS});
     }
     geometry->obstacles.push_back({o.name, std::move(shape)});
   }
@@ -118,15 +124,23 @@ physics::ContactMaterial contact_material(const Scenario& scenario) {
   return {c.restitution, c.friction};
 }
 
-// Bad input, not a run: an obstacle the body starts inside.
+// Closer than this at t = 0 is touching: GJK's distances converge to about
+// 1e-6 m, so an obstacle placed exactly on a face measures 1e-16 m either side.
+constexpr double kTouchingDistance = 1e-6;  // m
+
+// Bad input, not a run: an obstacle the body starts inside or touching.
 void check_clear_at_start(const Scenario& scenario, const physics::RigidAssembly& body, std::size_t payload_leaves) {
   const physics::Clearance c = body.clearance();
-  if (c.obstacle < 0 || c.distance > 0.0) return;
+  if (c.obstacle < 0 || c.distance > kTouchingDistance) return;
   const int part = c.part - static_cast<int>(payload_leaves);
+  const std::string where = part < 0 ? std::string("the payload") : "robot " + std::to_string(part);
   throw InputError(scenario.source.string() + ": obstacles[" + std::to_string(c.obstacle) + "]: \"" +
-                   scenario.obstacles[static_cast<std::size_t>(c.obstacle)].name + "\" overlaps the body at t = 0 (" +
-                   (part < 0 ? std::string("the payload") : "robot " + std::to_string(part)) + ", " +
-                   std::to_string(-c.distance) + " m deep)");
+                   scenario.obstacles[static_cast<std::size_t>(c.obstacle)].name +
+                   (c.distance > 0.0
+                        ? "\" touches the body at t = 0 (" + where + ", " + short_number_text(c.distance) +
+                              " m apart, within " + short_number_text(kTouchingDistance) +
+                              " m): it must start clear of it"
+                        : "\" overlaps the body at t = 0 (" + where + ", " + std::to_string(-c.distance) + " m deep)"));
 }
 
 physics::BodyState initial_state(const PayloadSpec& payload, const MassProperties& mass) {
@@ -303,7 +317,7 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
                          tr->geometry.obstacles[static_cast<std::size_t>(record.last_step().front().obstacle)].name +
                          "\": the theory's prediction holds only out of contact, and none is made");
   }
-  s.obstacles->outcome = obstacle_outcome(*tr, scenario.expect);
+  s.obstacles->outcome = obstacle_outcome(*tr, scenario);
 }
 
 // A controller that cannot go on stops the run as bad input, naming the
@@ -312,6 +326,31 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
                                     const controllers::ControllerError& e) {
   throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
                    "): robot " + std::to_string(robot) + ": " + e.what());
+}
+
+// The body left the world (±kWorldLimit) or its state stopped being finite
+// before `step`, under the last step's thrusts `f` and torques `tau`. A
+// plug-in's command is named as the cause (the robot whose command was the
+// largest); a built-in law's gains are bounded, so it is the file's values.
+[[noreturn]] void motion_failed(const Scenario& scenario, const physics::BodyState& state, const std::vector<Vec3>& f,
+                                const std::vector<Vec3>& tau, double t, long long step) {
+  const std::string what = state.is_finite() ? "the body left the world (±" + short_number_text(kWorldLimit) + " m)"
+                                             : "the simulated state stopped being finite";
+  const std::string when = " at t = " + std::to_string(t) + " s (step " + std::to_string(step) + ")";
+  if (scenario.controller.type == "plugin") {
+    const auto size = [&](std::size_t i) { return std::max(f[i].norm(), tau.empty() ? 0.0 : tau[i].norm()); };
+    std::size_t robot = 0;
+    for (std::size_t i = 1; i < f.size(); ++i)
+      if (!(size(i) <= size(robot))) robot = i;
+    std::string command = "a force of " + short_number_text(f[robot].norm()) + " N";
+    if (!tau.empty()) command += " and a torque of " + short_number_text(tau[robot].norm()) + " N m";
+    throw InputError(scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
+                     "): robot " + std::to_string(robot) + ": " + what + when + " under the plug-in's command of " +
+                     command);
+  }
+  throw InputError(scenario.source.string() + ": " + what + when +
+                   ": the values in the file make the motion blow up; lower simulation.timestep, the gains "
+                   "or the initial speeds");
 }
 
 }  // namespace
@@ -385,11 +424,8 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   for (long long step = 0; step <= steps; ++step) {
     const double t = static_cast<double>(step) * dt;
     const physics::BodyState state = body.state();
-    if (!state.is_finite())
-      throw InputError(scenario.source.string() + ": the simulated state stopped being finite at t = " +
-                       std::to_string(t) + " s (step " + std::to_string(step) +
-                       "): the values in the file make the motion blow up; lower simulation.timestep, the gains "
-                       "or the initial speeds");
+    if (!state.is_finite() || state.X_WP.translation().cwiseAbs().maxCoeff() > kWorldLimit)
+      motion_failed(scenario, state, f, tau, t, step);
     const Eigen::Matrix3d R = state.X_WP.linear();
     const Eigen::Quaterniond q_WP = Eigen::Quaterniond(R).normalized();
     const Vec3 x_C = state.com_position(body.spec());

@@ -7,6 +7,8 @@
  *   "torque"         a torque of 0.01 N·m about z
  *   "one-per-robot"  fails when one instance is asked twice for one time
  *                    (an instance shared between robots would be)
+ *   "push"           a force of params "newtons" along world x from the
+ *                    robots whose first sensed x is below params "below_x"
  * Built three ways (tests/CMakeLists.txt): as is; with TEST_PLUGIN_ABI=2;
  * with TEST_PLUGIN_NO_EXPORT (no cot_controller_plugin symbol). */
 #include <math.h>
@@ -23,7 +25,17 @@
 typedef struct instance {
   char mode[32];
   double last_time;
+  double newtons, below_x;
+  int pushes; /* -1 until the first compute */
 } instance;
+
+/* The number after "key": in the params, or `otherwise`. */
+static double number_param(const char* params_json, const char* key, double otherwise) {
+  char quoted[40];
+  snprintf(quoted, sizeof quoted, "\"%s\":", key);
+  const char* at = strstr(params_json, quoted);
+  return at == NULL ? otherwise : strtod(at + strlen(quoted), NULL);
+}
 
 static void* create(const char* params_json, char* error, unsigned long error_size) {
   const char* at = strstr(params_json, "\"mode\":\"");
@@ -34,6 +46,9 @@ static void* create(const char* params_json, char* error, unsigned long error_si
   instance* self = calloc(1, sizeof *self);
   sscanf(at + 8, "%31[^\"]", self->mode);
   self->last_time = -1.0;
+  self->newtons = number_param(params_json, "newtons", 0.0);
+  self->below_x = number_param(params_json, "below_x", INFINITY);
+  self->pushes = -1;
   if (strcmp(self->mode, "create-fails") == 0) {
     snprintf(error, error_size, "asked to fail in create");
     free(self);
@@ -51,6 +66,10 @@ static int compute(void* opaque, const cot_sensing* in, cot_command* out, char* 
   }
   if (strcmp(self->mode, "nan") == 0 && in->time >= 0.5) out->force[1] = NAN;
   if (strcmp(self->mode, "torque") == 0) out->torque[2] = 0.01;
+  if (strcmp(self->mode, "push") == 0) {
+    if (self->pushes < 0) self->pushes = in->position[0] < self->below_x;
+    if (self->pushes) out->force[0] = self->newtons;
+  }
   if (strcmp(self->mode, "one-per-robot") == 0) {
     if (in->time == self->last_time) {
       snprintf(error, error_size, "instance shared: asked twice at t = %g", in->time);
