@@ -60,7 +60,8 @@ target_link_libraries(obstacle_tests PRIVATE
 target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
 
-add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp docs_examples_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp docs_examples_test.cpp
+  cli_integrity_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -914,6 +914,32 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "bad"));
 }
 
+// A grid value naming a library that is not there is bad input found before
+// anything is written: `campaign` and `campaign slurm` both exit 2 naming the
+// grid key and its value (that of the cells that take it), and leave no
+// folder. (Before, the library was first opened by the trials, after the
+// folder was written.)
+TEST_F(CampaignTest, AGridValueNamingAMissingLibraryIsRefusedBeforeAnythingIsWritten) {
+  nlohmann::ordered_json scenario = short_box_scenario();
+  scenario["controller"] = {
+      {"type", "plugin"}, {"library", COTRANSPORT_MY_PD_PLUGIN}, {"params", {{"kp", 0.5}, {"kd", 5.0}}}};
+  write("short-box.json", scenario.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["random"].erase("controller.kd");
+  plan["grid"] = {{"controller.library", {COTRANSPORT_MY_PD_PLUGIN, "missing.so"}}};
+  const std::string file = plan_file(plan);
+  for (const std::string command : {"campaign " + file + " --quiet", "campaign slurm " + file + " --tasks 2"}) {
+    SCOPED_TRACE(command);
+    const Result r = cotransport(command + " --out " + out("c"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const std::string part :
+         {std::string("grid.controller.library[1]"), std::string("setting controller.library to \"missing.so\""),
+          (dir_ / "missing.so").string(), std::string("does not exist")})
+      EXPECT_NE(r.output.find(part), std::string::npos) << "'" << part << "' not in: " << r.output;
+    EXPECT_FALSE(fs::exists(out("c")));
+  }
+}
+
 // The shipped obstacle campaign as it ships (2 cells of 30 trials, about
 // 3 s on two cores): results.csv gains min_clearance, contact_events and
 // outcome; each cell's summary gives the outcome shares (summing to 1) and

@@ -414,7 +414,11 @@ TEST(RobotEffects, EveryRobotOffDriftsWithNoPrediction) {
   const Trajectory& tr = r.trajectory;
   for (const auto& f : tr.robot_forces.back()) EXPECT_EQ(f, Vec3::Zero());
   EXPECT_TRUE(std::isnan(tr.lyapunov.back()));
-  EXPECT_TRUE(all_passed(check_run(tr, std::nullopt)));  // nothing to hold it to
+  // Nothing holds it to anything: verify must not pass it.
+  const auto checks = check_run(tr, std::nullopt);
+  ASSERT_EQ(checks.size(), 1u);
+  EXPECT_FALSE(checks[0].passed);
+  EXPECT_EQ(checks[0].reason, kNothingToCheckReason);
 }
 
 TEST(RobotEffects, StuckRobotLeavesNoPrediction) {

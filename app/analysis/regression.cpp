@@ -114,6 +114,9 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
   }
   if (s.loads)
     for (auto& check : load_checks(*s.loads, expect, s.settled, expects_unsettled)) checks.push_back(std::move(check));
+  // No theory and no expect block: a run that went anywhere would pass.
+  if (checks.empty())
+    checks.push_back({"expect", false, kNothingToCheckReason, nullptr, nullptr, nullptr, kNothingToCheckReason});
   return checks;
 }
 

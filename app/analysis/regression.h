@@ -14,6 +14,9 @@
 namespace cot {
 
 inline constexpr const char* kNotSettledReason = "not_settled";
+// The one check of a run that nothing else holds to anything (no theory
+// prediction, no `expect` block): failed, so that `verify` cannot pass it.
+inline constexpr const char* kNothingToCheckReason = "nothing to check: add an expect block";
 
 struct Check {
   std::string name;  // "theory", "expect.final_error_norm", ...
@@ -43,7 +46,9 @@ inline constexpr double kTheoryTolerance = 1e-6;
 // With summary.loads, `steady_state_grip_forces` holds every robot's final
 // grip force to its prediction within its steady_state_tolerance (the same
 // rule: made only where there is a prediction), and `expect.max_grip_force`
-// and `expect.max_internal_force` bound the peaks.
+// and `expect.max_internal_force` bound the peaks. Where none of these
+// applies, the one check is a failed "expect" whose reason is
+// kNothingToCheckReason.
 std::vector<Check> check_run(const Trajectory& trajectory, const std::optional<ExpectSpec>& expect,
                              double theory_tolerance = kTheoryTolerance);
 

@@ -92,7 +92,7 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
   std::printf("%s: %.6g s simulated in %lld steps, %.3f s wall\n", run.scenario.name.c_str(), run.trajectory.t.back(),
               s.steps, run.wall_seconds);
   std::printf("  team            %zu robots, %s\n", run.trajectory.robot_count(),
-              controllers::describe(run.scenario.controller).c_str());
+              printable(controllers::describe(run.scenario.controller)).c_str());
   std::printf("  final error     |e_o|  = %.9f m  [%.6f, %.6f, %.6f]\n", s.final_error_norm, s.final_error.x(),
               s.final_error.y(), s.final_error.z());
   if (s.has_prediction)
@@ -130,7 +130,7 @@ int run_command(const std::vector<std::string>& args) {
   const render::RenderOptions render_options = render_args.options();
 
   const auto scenarios = load_scenarios(files);
-  create_output_folder(out_dir);
+  const CreatedFolder out_folder(out_dir);
   remove_stale_temporaries(out_dir);
   SiteResult site;
   for (const auto& scenario : scenarios) {

@@ -1,6 +1,7 @@
 // cotransport verify: simulate scenarios and hold each to the theory and to
 // its own expectations.
 
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -103,14 +104,11 @@ int verify_command(const std::vector<std::string>& args) {
   parser.option("--tolerance", &tolerance_text, "METRES",
                 "allowed | |e_o| - |rho_o|/N | for the theory check (default 1e-6)");
   parser.flag("--json", &as_json, "print every check with its value, expected value, tolerance and verdict as JSON");
-  if (!parser.parse(args)) return kExitOk;
-  const double tolerance = tolerance_text.empty() ? kTheoryTolerance : parse_number("--tolerance", tolerance_text);
-  if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
 
   int failures = 0;
   nlohmann::ordered_json results = nlohmann::ordered_json::array();
   // With --json, stdout is a cotransport.verify/1 document on every exit,
-  // bad input (exit 2) too: its `error` says what stderr says.
+  // bad input and bad usage (exit 2) too: its `error` says what stderr says.
   const auto print_document = [&](const std::optional<std::string>& error) {
     nlohmann::ordered_json document = {
         {"format", kVerifyFormat}, {"passed", failures == 0 && !error}, {"failed", failures}};
@@ -118,6 +116,16 @@ int verify_command(const std::vector<std::string>& args) {
     document["scenarios"] = results;
     std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   };
+  double tolerance = kTheoryTolerance;
+  try {
+    if (!parser.parse(args)) return kExitOk;
+    if (!tolerance_text.empty()) tolerance = parse_number("--tolerance", tolerance_text);
+    if (!(tolerance > 0.0)) throw UsageError("--tolerance must be > 0");
+  } catch (const UsageError& e) {
+    // Looked for in `args`: the parser may have stopped before the flag.
+    if (std::find(args.begin(), args.end(), "--json") != args.end()) print_document(std::string(e.what()));
+    throw;
+  }
   std::size_t count = 0;
   try {
     count = verify_all(files, tolerance, as_json, &failures, &results);

@@ -85,6 +85,21 @@ void create_output_folder(const std::filesystem::path& folder) {
   if (!std::filesystem::is_directory(folder, error)) throw std::runtime_error(folder.string() + ": not a folder");
 }
 
+CreatedFolder::CreatedFolder(const std::filesystem::path& folder) {
+  std::error_code error;
+  for (auto missing = folder; !missing.empty() && !std::filesystem::exists(missing, error);
+       missing = missing.parent_path()) {
+    created_.push_back(missing);
+    if (missing == missing.parent_path()) break;
+  }
+  create_output_folder(folder);
+}
+
+CreatedFolder::~CreatedFolder() {
+  std::error_code error;  // a folder with files in it is not removed: that is the point
+  for (const auto& folder : created_) std::filesystem::remove(folder, error);
+}
+
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write) {
   const auto temporary = create_temporary_for(target);

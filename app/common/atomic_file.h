@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string_view>
+#include <vector>
 
 namespace cot {
 
@@ -50,5 +51,20 @@ int remove_stale_temporaries(const std::filesystem::path& folder);
 // Creates `folder` and its parents when missing.
 // @throws std::runtime_error naming the folder and the system's reason.
 void create_output_folder(const std::filesystem::path& folder);
+
+// A command's output folder, created (as create_output_folder does) for the
+// time the command runs: a command that fails before writing anything into
+// it leaves no empty folder behind. When it goes, each folder it created
+// that is still empty is removed, deepest first; others stay as they are.
+class CreatedFolder {
+ public:
+  explicit CreatedFolder(const std::filesystem::path& folder);
+  ~CreatedFolder();
+  CreatedFolder(const CreatedFolder&) = delete;
+  CreatedFolder& operator=(const CreatedFolder&) = delete;
+
+ private:
+  std::vector<std::filesystem::path> created_;  // deepest first
+};
 
 }  // namespace cot
