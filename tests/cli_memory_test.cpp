@@ -80,6 +80,31 @@ TEST_F(CliMemoryTest, ATrajectoryIsReadInABoundedMultipleOfItsSize) {
                                           << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
 }
 
+// Whatever key holds the bulk, reading stays within about 4 bytes per byte
+// (docs/trajectory-format.md): here a top-level `reference` of 700,000
+// waypoints (about 25 MB) on the short run, which the whole document built
+// at 8 to 15 bytes per byte. The reader refuses it, naming where it stopped.
+TEST_F(CliMemoryTest, BulkOutsideTheFramesIsReadInTheSameBound) {
+  nlohmann::ordered_json document = nlohmann::ordered_json::parse(std::ifstream(small_));
+  nlohmann::ordered_json waypoints = nlohmann::ordered_json::array();
+  for (int k = 0; k < 700000; ++k) waypoints.push_back({{"time", k}, {"position", {0, 0, 0}}});
+  document["reference"] = {{"interpolation", "linear"}, {"waypoints", std::move(waypoints)}};
+  const fs::path bulky = write("bulky.trajectory.json", document.dump());
+  document = nullptr;
+  const double bytes = static_cast<double>(fs::file_size(bulky));
+  ASSERT_GT(bytes, 20e6);
+  const auto [baseline, small_status] =
+      peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
+  ASSERT_EQ(small_status, 0);
+  const auto [peak, status] = peak_memory({"export", bulky.string(), "--csv", "--out", (dir_ / "b").string()});
+  EXPECT_EQ(status, 2);
+  EXPECT_LT(peak - baseline, 4.0 * bytes) << "peak " << peak << " B, baseline " << baseline << " B, file " << bytes
+                                          << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
+  const Result r = cotransport("export " + bulky.string() + " --csv --out " + (dir_ / "b").string());
+  EXPECT_NE(r.output.find("reference.waypoints["), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("values outside its streamed arrays"), std::string::npos) << r.output;
+}
+
 // `cotransport args` with at most `mib` MiB of address space.
 Result within(long mib, const std::string& args) {
   return shell("ulimit -v " + std::to_string(mib * 1024) + "; " + COTRANSPORT_BINARY + " " + args);

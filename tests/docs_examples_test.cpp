@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "cli_support.h"
 
@@ -123,6 +124,43 @@ TEST_F(CliTest, TrajectoryFormatExampleIsTheShapeOfItsRun) {
        {"robot_count", "steps", "final_time", "settled", "settling_time", "settle_rule", "warnings", "warning_codes"})
     EXPECT_EQ(example["summary"][key], written["summary"][key]) << "summary." << key;
   EXPECT_EQ(example["geometry"]["robots"], written["geometry"]["robots"]);
+}
+
+// docs/trajectory-format.md's frames table lists the keys in the order the
+// files hold them: a run with every optional column (effects, loads, a
+// turning waypoint target, wrench robots, obstacles) writes them in the
+// table's order, and none that is not in it.
+TEST_F(CliTest, TrajectoryFormatFramesTableIsInTheFilesOrder) {
+  const std::string doc = source_file("docs/trajectory-format.md");
+  const std::string table = doc.substr(doc.find("## `frames`"));
+  std::vector<std::string> listed;
+  const std::regex row(R"(^\| `([a-z_]+)` \|)");
+  for (std::size_t at = 0; at < table.size();) {
+    const std::size_t end = table.find('\n', at);
+    const std::string line = table.substr(at, end - at);
+    if (!listed.empty() && line.rfind("| ", 0) != 0) break;
+    std::smatch m;
+    if (std::regex_search(line, m, row)) listed.push_back(m[1]);
+    at = end + 1;
+  }
+  nlohmann::json scenario = nlohmann::json::parse(read_text(this->scenario("attitude-2-box-turn")));
+  scenario["simulation"]["duration"] = 2.0;
+  scenario["faults"] = {{{"robot", 0}, {"time", 1.0}, {"mode", "off"}}};
+  scenario["obstacles"] = {{{"shape", {{"type", "sphere"}, {"radius", 0.5}}}, {"position", {50.0, 50.0, 50.0}}}};
+  scenario.erase("expect");
+  write("all.json", scenario.dump());
+  const Result r = shell("cd '" + dir_.string() + "' && " + COTRANSPORT_BINARY + " run all.json --no-video");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto written = nlohmann::ordered_json::parse(
+      read_text(dir_ / "out" / (scenario["name"].get<std::string>() + ".trajectory.json")));
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : written["frames"].items()) keys.push_back(key);
+  std::vector<std::string> in_table_order;
+  for (const auto& key : listed)
+    if (written["frames"].contains(key)) in_table_order.push_back(key);
+  EXPECT_EQ(keys, in_table_order);
+  EXPECT_TRUE(written["frames"].contains("reference_rotation") && written["frames"].contains("robot_torques") &&
+              written["frames"].contains("contacts_between") && written["frames"].contains("robot_clipped"));
 }
 
 TEST_F(CliTest, ReadmeBadScenarioExampleIsTheMessage) {

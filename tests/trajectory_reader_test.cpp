@@ -433,6 +433,37 @@ TEST_F(TrajectoryNewKeysTest, NamesTheKeyOfEachProblem) {
 }
 
 // Each optional column is only required where its key says so.
+// What the site would pack as null, and the viewer then refuse, is refused
+// at read, so the site never lists such a run: a point or a size beyond the
+// world (±1e6 m) and a frame value beyond ±1e30 (the packed 32-bit floats
+// hold 3.4e38). Each side of the limits.
+TEST_F(TrajectoryNewKeysTest, ValuesTheViewerCannotHoldAreRefused) {
+  const std::pair<std::function<void(json&)>, std::string> cases[] = {
+      {[](json& d) { d["frames"]["contacts"][5][0]["point"][0] = 1e300; }, "frames.contacts[5][0].point[0]: must be"},
+      {[](json& d) { d["frames"]["contacts"][5][0]["point"][1] = -1.000001e6; },
+       "frames.contacts[5][0].point[1]: must be"},
+      {[](json& d) { d["geometry"]["obstacles"][1]["radius"] = 1e300; }, "geometry.obstacles[1].radius: must be"},
+      {[](json& d) { d["geometry"]["obstacles"][1]["position"][2] = 2e6; },
+       "geometry.obstacles[1].position[2]: must be"},
+      {[](json& d) { d["frames"]["payload_position"][3][0] = 1.000001e6; },
+       "frames.payload_position[3][0]: must be within the world, ±1e+06 m"},
+      {[](json& d) { d["frames"]["robot_positions"][2][1][2] = -2e6; },
+       "frames.robot_positions[2][1][2]: must be within the world"},
+      {[](json& d) { d["frames"]["robot_forces"][2][0][1] = 1e300; },
+       "frames.robot_forces[2][0][1]: must be within ±1e+30"},
+      {[](json& d) { d["frames"]["clearance"][3] = 1e31; }, "frames.clearance[3]: must be within ±1e+30"},
+  };
+  for (const auto& [change, problem] : cases)
+    EXPECT_EQ(problem_after(change).rfind(problem, 0), 0u) << problem_after(change) << "\nexpected: " << problem;
+  const std::function<void(json&)> within[] = {
+      [](json& d) { d["frames"]["contacts"][5][0]["point"][0] = 1e6; },
+      [](json& d) { d["geometry"]["obstacles"][1]["radius"] = 1e6; },
+      [](json& d) { d["frames"]["payload_position"][3][0] = -1e6; },
+      [](json& d) { d["frames"]["robot_forces"][2][0][1] = 1e30; },
+  };
+  for (const auto& change : within) EXPECT_EQ(problem_after(change), "(accepted)");
+}
+
 TEST_F(TrajectoryNewKeysTest, OptionalColumnsGoWithTheirKeys) {
   EXPECT_EQ(problem_after([](json& d) {
               d["frames"].erase("robot_torques");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <vector>
 
@@ -28,7 +29,10 @@ std::string shown(const json& value) {
 // complete, and the array stays empty in the document.
 class StrictDocumentBuilder : public nlohmann::json_sax<json> {
  public:
-  StrictDocumentBuilder(const std::string& file, ArrayStream* stream) : file_(file), stream_(stream) {}
+  // `kept_limit`: how many values the document may keep outside the
+  // streamed arrays' elements (only with a stream).
+  StrictDocumentBuilder(const std::string& file, ArrayStream* stream, std::size_t kept_limit)
+      : file_(file), stream_(stream), kept_limit_(kept_limit) {}
 
   json& document() { return document_; }
 
@@ -69,6 +73,10 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
   };
 
   bool add(json value) {
+    if (stream_ && streamed_levels_ == 0 && ++kept_ > kept_limit_)
+      fail("the file holds more than " + std::to_string(kept_limit_) +
+           " values outside its streamed arrays, more than a file of its size is read with (docs/trajectory-format.md, "
+           "\"Reading it\")");
     if (levels_.empty()) {
       document_ = std::move(value);
       return true;
@@ -103,12 +111,15 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
     levels_.push_back({opened, {}, nullptr});
     // The stream chooses among the arrays that are a key of a top-level key's object.
     if (stream_ && array && levels_.size() == 3 && levels_[0].container->is_object() &&
-        levels_[1].container->is_object())
+        levels_[1].container->is_object()) {
       levels_.back().streamed = stream_->streams(document_, levels_[0].key, levels_[1].key);
+      streamed_levels_ += levels_.back().streamed;
+    }
     return true;
   }
 
   bool close() {
+    streamed_levels_ -= levels_.back().streamed;
     levels_.pop_back();
     // An element of a streamed array is complete.
     if (!levels_.empty() && levels_.back().streamed) hand_over(std::move(element_));
@@ -143,17 +154,36 @@ class StrictDocumentBuilder : public nlohmann::json_sax<json> {
   json document_;
   json element_;  // the element of a streamed array being read
   std::vector<Level> levels_;
+  std::size_t streamed_levels_ = 0;  // 1 while inside a streamed array
+  std::size_t kept_ = 0;             // values the document keeps
+  std::size_t kept_limit_;
 };
 
 }  // namespace
 
 namespace {
 
+// A streamed reading keeps at most max(kMinKeptValues, file bytes /
+// kFileBytesPerKeptValue) values in the document, outside the streamed
+// arrays' elements: a value kept costs 16 to 50 bytes, so a file whose bulk
+// lies elsewhere (a 107 MB trajectory whose top-level `reference` held it
+// took 15 bytes per byte) is refused, naming where the limit was reached,
+// instead of built at that cost (this keeps it to about 3 bytes per byte).
+// Numbers as cotransport writes them (about 9 bytes each) stay within it
+// unless more than half the file, and over 10⁶ values, is outside the
+// streamed arrays (docs/trajectory-format.md, "Reading it").
+constexpr std::size_t kMinKeptValues = 1'000'000;
+constexpr std::uintmax_t kFileBytesPerKeptValue = 16;
+
 json read_json(const std::string& file, ArrayStream* stream) {
   if (const auto problem = input_file_problem(file, kMaxJsonFileBytes)) throw InputError(file + ": " + *problem);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open file");
-  StrictDocumentBuilder builder(file, stream);
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, error);
+  const std::size_t kept_limit =
+      std::max<std::size_t>(kMinKeptValues, static_cast<std::size_t>(bytes / kFileBytesPerKeptValue));
+  StrictDocumentBuilder builder(file, stream, kept_limit);
   json::sax_parse(in, &builder);
   return std::move(builder.document());
 }

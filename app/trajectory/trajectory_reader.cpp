@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "app/common/json_node.h"
+#include "app/common/number_text.h"
 #include "app/common/run_name.h"
+#include "app/scenario/world.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot {
@@ -19,6 +21,9 @@ namespace cot {
 using nlohmann::json;
 
 namespace {
+
+// The largest magnitude of a frame's number: well within a 32-bit float's.
+constexpr double kMaxFrameValue = 1e30;
 
 // One entry of a frame column, frames.<key>[frame] or
 // frames.<key>[frame][robot], in the frame's element `entry` as read. Columns
@@ -32,12 +37,15 @@ class Cell {
 
   const json& value() const { return value_; }
 
-  // A finite number: the cell itself, or its element `component`.
+  // A finite number: the cell itself, or its element `component`. Within
+  // ±kMaxFrameValue too: the site packs frames as 32-bit floats, and one
+  // beyond their range would reach the viewer as null.
   double number(std::optional<std::size_t> component = std::nullopt) const {
     const json& v = component ? value_[*component] : value_;
     if (v.is_number()) {
       const double x = v.get<double>();
-      if (std::isfinite(x)) return x;
+      if (std::abs(x) <= kMaxFrameValue) return x;
+      if (std::isfinite(x)) fail("must be within ±" + short_number_text(kMaxFrameValue), component);
     }
     fail("must be a finite number", component);
   }
@@ -89,6 +97,15 @@ double number_or_null(const Cell& cell) { return cell.value().is_null() ? std::n
 Vec3 vec3(const Cell& cell) {
   cell.expect_numbers(3);
   return {cell.number(0), cell.number(1), cell.number(2)};
+}
+
+// A point in the world (docs/scenario-format.md): within ±kWorldLimit.
+Vec3 world_point(const Cell& cell) {
+  const Vec3 p = vec3(cell);
+  for (std::size_t c = 0; c < 3; ++c)
+    if (std::abs(p[static_cast<Eigen::Index>(c)]) > kWorldLimit)
+      cell.fail("must be within the world, ±" + short_number_text(kWorldLimit) + " m", c);
+  return p;
 }
 
 // A small whole number from 0 to `high`, as a robot state or a flag is.
@@ -182,7 +199,7 @@ ColumnReader contacts_column(std::vector<std::vector<ContactRecord>> Trajectory:
               ContactRecord r;
               r.obstacle = static_cast<int>(whole_number(entry.at("obstacle"), 0, last_obstacle));
               r.part = part_index(entry.at("part"), e.robots);
-              r.point = entry.at("point").vec3();
+              r.point = entry.at("point").vec3_in(-kWorldLimit, kWorldLimit);
               r.normal = entry.at("normal").vec3();
               r.force = entry.at("force").non_negative();
               contacts.push_back(r);
@@ -221,11 +238,11 @@ struct FrameColumn {
 const std::vector<FrameColumn>& frame_columns() {
   static const std::vector<FrameColumn> columns = {
       {"t", per_frame(&Trajectory::t, number)},
-      {"payload_position", per_frame(&Trajectory::payload_position, vec3)},
+      {"payload_position", per_frame(&Trajectory::payload_position, world_point)},
       {"payload_orientation", per_frame(&Trajectory::payload_orientation, unit_quaternion)},
       {"payload_velocity", per_frame(&Trajectory::payload_velocity, vec3)},
       {"payload_angular_velocity", per_frame(&Trajectory::payload_angular_velocity, vec3)},
-      {"robot_positions", per_robot(&Trajectory::robot_positions, vec3)},
+      {"robot_positions", per_robot(&Trajectory::robot_positions, world_point)},
       {"robot_forces", per_robot(&Trajectory::robot_forces, vec3)},
       {"robot_commanded_forces", per_robot(&Trajectory::robot_commanded_forces, vec3), Written::kWithEffects},
       {"robot_states", per_robot(&Trajectory::robot_states, small_whole<2>), Written::kWithEffects},
@@ -234,7 +251,7 @@ const std::vector<FrameColumn>& frame_columns() {
       {"grip_forces", per_robot(&Trajectory::grip_forces, vec3), Written::kWithLoads},
       {"grip_moments", per_robot(&Trajectory::grip_moments, vec3), Written::kWithLoads},
       {"internal_force", per_frame(&Trajectory::internal_force, non_negative_number), Written::kWithLoads},
-      {"reference_position", per_frame(&Trajectory::reference_position, vec3), Written::kWithReference},
+      {"reference_position", per_frame(&Trajectory::reference_position, world_point), Written::kWithReference},
       {"reference_rotation", per_frame(&Trajectory::reference_rotation, unit_quaternion), Written::kWithRotation},
       {"robot_torques", per_robot(&Trajectory::robot_torques, vec3), Written::kIfPresent},
       {"clearance", per_frame(&Trajectory::clearance, non_negative_number), Written::kWithObstacles},
@@ -454,26 +471,27 @@ Eigen::Quaterniond geometry_quaternion(const JsonNode& node) {
 
 std::vector<Vec3> vec3_list(const JsonNode& node) {
   std::vector<Vec3> out;
-  for (std::size_t k = 0; k < node.array_size(); ++k) out.push_back(node.element(k).vec3());
+  for (std::size_t k = 0; k < node.array_size(); ++k) out.push_back(node.element(k).vec3_in(-kWorldLimit, kWorldLimit));
   return out;
 }
 
 // A payload part or an obstacle: its kind under "type", the kind's shape
-// keys and the pose.
+// keys and the pose. Every length and coordinate within the world
+// (±kWorldLimit), so that what the viewer is given it can draw.
 PayloadPart read_part(const JsonNode& node) {
   PayloadPart p;
   const JsonNode type = node.at("type");
   const std::string kind = type.string();
   if (kind == "box") {
     p.kind = PayloadPart::Kind::kBox;
-    p.size = node.at("size").positive_vec3();
+    p.size = node.at("size").positive_vec3_at_most(kWorldLimit);
   } else if (kind == "sphere") {
     p.kind = PayloadPart::Kind::kSphere;
-    p.radius = node.at("radius").positive();
+    p.radius = node.at("radius").positive_at_most(kWorldLimit);
   } else if (kind == "cylinder") {
     p.kind = PayloadPart::Kind::kCylinder;
-    p.radius = node.at("radius").positive();
-    p.length = node.at("length").positive();
+    p.radius = node.at("radius").positive_at_most(kWorldLimit);
+    p.length = node.at("length").positive_at_most(kWorldLimit);
     const JsonNode axis = node.at("axis");
     const std::string a = axis.string();
     if (a != "x" && a != "y" && a != "z") axis.fail("must be \"x\", \"y\" or \"z\"");
@@ -496,7 +514,7 @@ PayloadPart read_part(const JsonNode& node) {
   } else {
     type.fail("must be one of \"box\", \"sphere\", \"cylinder\", \"mesh\"");
   }
-  p.position = node.at("position").vec3();
+  p.position = node.at("position").vec3_in(-kWorldLimit, kWorldLimit);
   p.orientation = geometry_quaternion(node.at("orientation"));
   return p;
 }
