@@ -15,6 +15,7 @@
 #include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/theory/steady_state.h"
 #include "test_support.h"
 
 namespace cot {
@@ -349,6 +350,38 @@ TEST(GripLoads, SteadyStateGripForcesOnEveryShippedScenario) {
         std::find_if(checks.begin(), checks.end(), [](const Check& c) { return c.name == "steady_state_grip_forces"; });
     ASSERT_NE(steady, checks.end());
     EXPECT_TRUE(steady->passed) << steady->detail;
+  }
+}
+
+// The steady-state tolerance is its documented formula (docs/loads.md,
+// "Steady state"): tol_i = kp·(c + v_i·lag) + kd·v_i + |F_i − f_i| + 3e-6 N
+// without noise, v_i = s + w·|p_i − O|. The same run's last frame judged
+// with a lag of 0 and of 0.5 s: the tolerance grows by exactly kp·v_i·0.5.
+// Tolerance 1e-15 N: rounding of sums of terms of 1e-3 N and less.
+TEST(GripLoads, SteadyStateToleranceIsItsFormulaAndGrowsWithTheLag) {
+  const LoadsRun r = run(test::box_scenario());
+  const Trajectory& tr = r.trajectory;
+  SteadyStateInputs in;
+  in.kp = 0.5;
+  in.kd = 5.0;
+  in.active = {0, 1, 2};
+  const auto tolerances = [&](double lag) {
+    in.lag = lag;
+    LoadsSummary loads = *tr.summary.loads;
+    predict_steady_state(tr, in, &loads);
+    std::vector<double> out;
+    for (const auto& robot : loads.robots) out.push_back(*robot.steady_state_tolerance);
+    return out;
+  };
+  const std::vector<double> now = tolerances(0.0), later = tolerances(0.5);
+  const SettleRule& rule = in.rule;
+  const std::size_t last = tr.frame_count() - 1;
+  for (std::size_t i = 0; i < tr.robot_count(); ++i) {
+    const double v =
+        rule.speed + rule.angular_speed * (tr.geometry.robot_positions[i] - tr.geometry.payload_com).norm();
+    const double inertial = (tr.grip_forces[last][i] - tr.robot_forces[last][i]).norm();
+    EXPECT_NEAR(now[i], in.kp * rule.centroid_error + in.kd * v + inertial + 3e-6, 1e-15) << "robot " << i;
+    EXPECT_NEAR(later[i] - now[i], in.kp * v * 0.5, 1e-15) << "robot " << i;
   }
 }
 

@@ -28,6 +28,24 @@ ReferencePath tour(Interpolation interpolation) {
                        interpolation);
 }
 
+// The slerp's turn is R_{k+1}·R_kᵀ, applied on the left (world frame): from
+// R_a = Rx(90°) to R_b = Rz(90°)·Rx(90°) over 10 s it is Rz(90°), so at
+// t = 5 the rotation is Rz(45°)·Rx(90°) and ω_d = (0, 0, π/20); R_b at
+// t = 10. (R_kᵀ·R_{k+1} would turn about Rx(90°)ᵀ·z, the y axis: the two
+// agree only when the rotations commute, as every turn about z does.)
+TEST(ReferenceTest, SlerpTurnsInTheWorldFrameBetweenRotationsThatDoNotCommute) {
+  const ReferencePath path(
+      {{0.0, Vec3::Zero(), Vec3(M_PI / 2, 0, 0)}, {10.0, Vec3::Zero(), Vec3(M_PI / 2, 0, M_PI / 2)}},
+      Interpolation::kLinear);
+  const Eigen::Matrix3d Rx = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();
+  const auto Rz = [](double angle) { return Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix(); };
+  ReferenceState r = path.at(5.0);
+  EXPECT_TRUE(r.rotation.toRotationMatrix().isApprox(Rz(M_PI / 4) * Rx, kTol)) << r.rotation.toRotationMatrix();
+  EXPECT_TRUE(test::near(r.angular_velocity, Vec3(0, 0, M_PI / 20), kTol));
+  r = path.at(10.0);
+  EXPECT_TRUE(r.rotation.toRotationMatrix().isApprox(Rz(M_PI / 2) * Rx, kTol)) << r.rotation.toRotationMatrix();
+}
+
 TEST(ReferenceTest, LinearPositionAndVelocityBetweenWaypoints) {
   const ReferencePath path = tour(Interpolation::kLinear);
   // t = 12.5: a quarter of the first segment, 0.3 m/s along x.
