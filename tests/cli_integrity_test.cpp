@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -126,6 +127,42 @@ TEST_F(CliTest, AFailedRunRemovesTheEmptyOutputFolderItCreated) {
   fs::create_directory(dir_ / "there");
   EXPECT_EQ(cotransport("run " + file.string() + " --no-video --out " + (dir_ / "there").string()).exit_code, 2);
   EXPECT_TRUE(fs::is_directory(dir_ / "there"));
+}
+
+// The site never lists a run its viewer cannot open: a contact point of
+// 1e300 (packed as a 32-bit float it reached the viewer as null) and an
+// obstacle of size 1e300 are each refused at read, and the run left out
+// with a warning naming the key.
+TEST_F(CliTest, SiteLeavesOutARunWithValuesTheViewerCannotHold) {
+  const fs::path runs = dir_ / "runs";
+  ASSERT_EQ(cotransport("run " + scenario("obstacle-wall-contact") + " --no-video --out " + runs.string()).exit_code,
+            0);
+  const fs::path file = runs / "obstacle-wall-contact.trajectory.json";
+  const nlohmann::ordered_json written = nlohmann::ordered_json::parse(std::ifstream(file));
+  const auto site_of = [&](const std::function<void(nlohmann::ordered_json&)>& change) {
+    nlohmann::ordered_json document = written;
+    change(document);
+    std::ofstream(file) << document.dump();
+    const Result r = cotransport("site " + runs.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const auto manifest = nlohmann::json::parse(std::ifstream(runs / "runs.json"));
+    return std::pair{manifest["runs"].size(), r.output};
+  };
+  EXPECT_EQ(site_of([](nlohmann::ordered_json&) {}).first, 1u);
+  const auto [contact_runs, contact_output] = site_of([](nlohmann::ordered_json& d) {
+    // This run's one contact falls between frames.
+    for (auto& frame : d["frames"]["contacts_between"])
+      if (!frame.empty()) {
+        frame[0]["point"][0] = 1e300;
+        return;
+      }
+  });
+  EXPECT_EQ(contact_runs, 0u);
+  expect_in(contact_output, {"left out", "frames.contacts_between[", "point[0]"});
+  const auto [size_runs, size_output] =
+      site_of([](nlohmann::ordered_json& d) { d["geometry"]["obstacles"][0]["size"][0] = 1e300; });
+  EXPECT_EQ(size_runs, 0u);
+  expect_in(size_output, {"left out", "geometry.obstacles[0].size"});
 }
 
 }  // namespace

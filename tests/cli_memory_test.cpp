@@ -62,6 +62,16 @@ class CliMemoryTest : public CliTest {
     small_ = dir_ / "runs" / "small.trajectory.json";
   }
 
+  // Memory per byte of `file` that `export --csv` of it takes above the
+  // short run's export, and the export's exit status.
+  std::pair<double, int> export_bytes_per_byte(const fs::path& file) const {
+    const auto [baseline, small_status] =
+        peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
+    EXPECT_EQ(small_status, 0);
+    const auto [peak, status] = peak_memory({"export", file.string(), "--csv", "--out", (dir_ / "b").string()});
+    return {(peak - baseline) / static_cast<double>(fs::file_size(file)), status};
+  }
+
   fs::path large_, small_;
 };
 
@@ -69,15 +79,10 @@ class CliMemoryTest : public CliTest {
 // never the whole document. The bound, twice the file, leaves room for the
 // heap's own growth; the whole document took more than 5 times the file.
 TEST_F(CliMemoryTest, ATrajectoryIsReadInABoundedMultipleOfItsSize) {
-  const double bytes = static_cast<double>(fs::file_size(large_));
-  ASSERT_GT(bytes, 20e6);
-  const auto [baseline, small_status] =
-      peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
-  ASSERT_EQ(small_status, 0);
-  const auto [peak, status] = peak_memory({"export", large_.string(), "--csv", "--out", (dir_ / "b").string()});
+  ASSERT_GT(fs::file_size(large_), 20e6);
+  const auto [per_byte, status] = export_bytes_per_byte(large_);
   ASSERT_EQ(status, 0);
-  EXPECT_LT(peak - baseline, 2.0 * bytes) << "peak " << peak << " B, baseline " << baseline << " B, file " << bytes
-                                          << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
+  EXPECT_LT(per_byte, 2.0) << per_byte << " bytes of memory per byte";
 }
 
 // Whatever key holds the bulk, reading stays within about 4 bytes per byte
@@ -91,15 +96,10 @@ TEST_F(CliMemoryTest, BulkOutsideTheFramesIsReadInTheSameBound) {
   document["reference"] = {{"interpolation", "linear"}, {"waypoints", std::move(waypoints)}};
   const fs::path bulky = write("bulky.trajectory.json", document.dump());
   document = nullptr;
-  const double bytes = static_cast<double>(fs::file_size(bulky));
-  ASSERT_GT(bytes, 20e6);
-  const auto [baseline, small_status] =
-      peak_memory({"export", small_.string(), "--csv", "--out", (dir_ / "a").string()});
-  ASSERT_EQ(small_status, 0);
-  const auto [peak, status] = peak_memory({"export", bulky.string(), "--csv", "--out", (dir_ / "b").string()});
+  ASSERT_GT(fs::file_size(bulky), 20e6);
+  const auto [per_byte, status] = export_bytes_per_byte(bulky);
   EXPECT_EQ(status, 2);
-  EXPECT_LT(peak - baseline, 4.0 * bytes) << "peak " << peak << " B, baseline " << baseline << " B, file " << bytes
-                                          << " B: " << (peak - baseline) / bytes << " bytes of memory per byte";
+  EXPECT_LT(per_byte, 4.0) << per_byte << " bytes of memory per byte";
   const Result r = cotransport("export " + bulky.string() + " --csv --out " + (dir_ / "b").string());
   EXPECT_NE(r.output.find("reference.waypoints["), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("values outside its streamed arrays"), std::string::npos) << r.output;

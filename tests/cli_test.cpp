@@ -184,7 +184,8 @@ TEST_F(CliTest, ARunThatStopsBeingFiniteExitsTwoAndWritesNothing) {
   const fs::path out = dir_ / "out";
   const Result r = cotransport("run " + file.string() + " --no-video --out " + out.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(file.string() + ": the simulated state stopped being finite at t = "), std::string::npos)
+  // It leaves the world (±1e6 m) before its numbers overflow.
+  EXPECT_NE(r.output.find(file.string() + ": the body left the world (±1e+06 m) at t = "), std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out / "paper-2-box-4-asymmetric.trajectory.json"));
   // The folder stays usable: a good run into it afterwards lists one run.

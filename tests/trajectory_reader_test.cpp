@@ -4,6 +4,7 @@
 #include "app/trajectory/trajectory_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <functional>
@@ -23,8 +24,11 @@ using nlohmann::json;
 class TrajectoryReaderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cotransport-reader-test-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    // The suite's name too (two suites have a NamesTheKeyOfEachProblem) and
+    // the process id: tests run in parallel must not share the folder.
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("cotransport-reader-test-" + std::string(info->test_suite_name()) + "-" +
+                                        info->name() + "-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     json doc = test::box_scenario();
     doc["payload"]["shape"] = {{"type", "mesh"}, {"file", "../meshes/rock.obj"}, {"scale", 0.5}};

@@ -165,15 +165,16 @@ namespace {
 
 // A streamed reading keeps at most max(kMinKeptValues, file bytes /
 // kFileBytesPerKeptValue) values in the document, outside the streamed
-// arrays' elements: a value kept costs 16 to 50 bytes, so a file whose bulk
-// lies elsewhere (a 107 MB trajectory whose top-level `reference` held it
-// took 15 bytes per byte) is refused, naming where the limit was reached,
-// instead of built at that cost (this keeps it to about 3 bytes per byte).
-// Numbers as cotransport writes them (about 9 bytes each) stay within it
-// unless more than half the file, and over 10⁶ values, is outside the
-// streamed arrays (docs/trajectory-format.md, "Reading it").
+// arrays' elements: a value kept costs 16 to 70 bytes (objects' keys the
+// most), so a file whose bulk lies elsewhere (a 107 MB trajectory whose
+// top-level `reference` held it took 15 bytes per byte) is refused, naming
+// where the limit was reached, instead of built at that cost (this keeps it
+// to about 3 bytes per byte). Numbers as cotransport writes them (about 9
+// bytes each) stay within it unless more than a third of the file, and over
+// 10⁶ values, is outside the streamed arrays (docs/trajectory-format.md,
+// "Reading it").
 constexpr std::size_t kMinKeptValues = 1'000'000;
-constexpr std::uintmax_t kFileBytesPerKeptValue = 16;
+constexpr std::uintmax_t kFileBytesPerKeptValue = 24;
 
 json read_json(const std::string& file, ArrayStream* stream) {
   if (const auto problem = input_file_problem(file, kMaxJsonFileBytes)) throw InputError(file + ": " + *problem);

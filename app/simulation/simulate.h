@@ -30,8 +30,10 @@ inline constexpr long long kProgressSteps = 4096;
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);
 
 // Runs the scenario to its end (checking check_obstacles_clear first). `make_controller` is called once per robot.
-// @throws InputError naming the scenario's file when the simulated state
-// stops being finite (values that make the motion blow up).
+// @throws InputError naming the scenario's file when the body leaves the
+// world (±kWorldLimit, app/scenario/world.h) or its state stops being
+// finite: values that make the motion blow up, or a plug-in's command (the
+// message then names the plug-in, the robot and the command).
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass,
                     const ControllerFactory& make_controller = controllers::make_controller,
                     const SettleRule& settle_rule = {}, const StepProgress& progress = {});
