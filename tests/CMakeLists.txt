@@ -27,6 +27,7 @@ add_executable(core_tests
   trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
   worker_pool_test.cpp
+  input_integrity_test.cpp
 )
 target_link_libraries(core_tests PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)
@@ -61,7 +62,8 @@ target_link_libraries(obstacle_tests PRIVATE
 target_compile_definitions(obstacle_tests PRIVATE COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(obstacle_tests PROPERTIES LABELS core)
 
-add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp cli_law_failure_test.cpp docs_examples_test.cpp)
+add_executable(cli_tests cli_test.cpp cli_export_test.cpp cli_memory_test.cpp cli_law_failure_test.cpp docs_examples_test.cpp
+  cli_integrity_test.cpp)
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(cli_tests PRIVATE
   COTRANSPORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -40,9 +40,11 @@ class LawError : public InputError {
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);
 
 // Runs the scenario to its end (checking check_obstacles_clear first). `make_controller` is called once per robot.
-// @throws InputError naming the scenario's file when the simulated state
-// stops being finite (values that make the motion blow up); LawError when a
-// robot's controller fails.
+// @throws InputError naming the scenario's file when the body leaves the
+// world (±kWorldLimit, app/scenario/world.h) or its state stops being
+// finite (values that make the motion blow up); LawError when a robot's
+// controller fails or a plug-in's command does that (the message then names
+// the plug-in, the robot and the command).
 Trajectory simulate(const Scenario& scenario, const MassProperties& mass,
                     const ControllerFactory& make_controller = controllers::make_controller,
                     const SettleRule& settle_rule = {}, const StepProgress& progress = {});
