@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 packages=(
   build-essential cmake pkg-config git
   libbullet-dev libeigen3-dev nlohmann-json3-dev libgtest-dev
-  libopencv-dev ffmpeg libavformat-dev libavcodec-dev libavutil-dev
+  libopencv-dev libfreetype-dev fonts-dejavu-core ffmpeg libavformat-dev libavcodec-dev libavutil-dev
   gstreamer1.0-plugins-ugly gstreamer1.0-plugins-good
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   chromium clang-format

@@ -285,6 +285,26 @@ TEST_F(CampaignTest, PlansAndSplitsBeyondTheLimitsAreRefusedBeforeAnyWork) {
   EXPECT_EQ(cotransport("campaign " + small + " --quiet --out " + out("split") + " --shard 9/10").exit_code, 0);
 }
 
+// One of anything is said so: "1 job", "1 run", not "1 jobs", "1 runs";
+// and the help gives merge its options.
+TEST_F(CampaignTest, CountsOfOneAreSingularAndTheHelpListsMergesOptions) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 1;
+  plan["grid"] = {{"controller.kp", {0.5}}};
+  const Result one = cotransport("campaign " + plan_file(plan) + " --out " + out("one") + " --jobs 1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  for (const char* said : {"(1 kept trial)\n", "small: 1 trial (1 cell of 1) in 1 shard\n",
+                           "ran             1 shard, 1 trial in ", " trials/s, 1 job)\n", "(1 trial)\n", "(1 run)\n"})
+    EXPECT_NE(one.output.find(said), std::string::npos) << said << " in " << one.output;
+  plan["trials"] = 2;
+  const Result two = cotransport("campaign " + plan_file(plan) + " --out " + out("two") + " --jobs 2");
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  for (const char* said : {"small: 2 trials (1 cell of 2) in ", " trials/s, 2 jobs)\n", "(2 trials)\n"})
+    EXPECT_NE(two.output.find(said), std::string::npos) << said << " in " << two.output;
+  const Result help = cotransport("campaign --help");
+  EXPECT_NE(help.output.find("campaign merge DIR [--jobs J] [--quiet]"), std::string::npos) << help.output;
+}
+
 // A run says what the whole campaign will write before it starts, and a
 // keep rule whose files would pass the limit (about 20 GB) is refused.
 TEST_F(CampaignTest, TheExpectedOutputIsPrintedAndHugeKeptTrialsAreRefused) {
@@ -876,6 +896,10 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
        "plan.json: grid.faults.0.time[0]: key path \"faults.0.time\" is not in the scenario: faults is not in the "
        "base scenario, so it has no element 0"},
       {"/grid/controller.kq", json::array({1}), "plan.json: grid.controller.kq[0]: setting controller.kq"},
+      // The value once, where the scenario's message names it ("got null, got null" before).
+      {"/grid/payload", json::array({nullptr}),
+       "plan.json: grid.payload[0]: setting payload to null gives a scenario that is not valid: "},
+      {"/grid/payload", json::array({nullptr}), "payload: must be an object, got null\n"},
       {"/grid/controller.kp", json::array({0.5, -1}), "plan.json: grid.controller.kp[1]: setting controller.kp to -1"},
       {"/grid/payload.mass", json::array(), "plan.json: grid.payload.mass: must list at least one value"},
       {"/random/controller.kd",

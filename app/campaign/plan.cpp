@@ -293,7 +293,9 @@ class PlanReader {
       const Scenario scenario = parse_scenario(document, plan_.scenario_file);
       add_mesh_files(scenario.payload.shape, plan_.scenario_file.parent_path());
     } catch (const InputError& e) {
-      node.fail("setting " + path + " to " + value.dump() + " gives a scenario that is not valid: " + e.what());
+      // Not node.fail: the scenario's message already ends with the value ("got null").
+      throw InputError(file_ + ": " + node.path() + ": setting " + path + " to " + value.dump() +
+                       " gives a scenario that is not valid: " + e.what());
     }
   }
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <string>
 #include <thread>
 
 #include "app/campaign/campaign.h"
@@ -22,13 +23,17 @@ std::size_t job_count(const std::string& text) {
   return static_cast<std::size_t>(parse_whole_number("--jobs", text, 1, 1024));
 }
 
+// "1 trial", "2 trials": a count and its noun, plural but for one.
+std::string counted(std::size_t n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
 // Before the work: what the whole campaign will write (the shard files
 // hold as much as results.csv again).
 void print_expected_output(const campaign::Plan& plan) {
   const campaign::OutputEstimate& e = plan.output;
   std::printf("  expected        results.csv about %s", campaign::byte_size_text(e.results_bytes).c_str());
   if (e.kept_trials != 0)
-    std::printf(", trials/ about %s (%zu kept trials)", campaign::byte_size_text(e.kept_bytes).c_str(), e.kept_trials);
+    std::printf(", trials/ about %s (%s)", campaign::byte_size_text(e.kept_bytes).c_str(),
+                counted(e.kept_trials, "kept trial").c_str());
   std::printf("\n");
   std::fflush(stdout);
 }
@@ -54,13 +59,13 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
     return kExitCheckFailed;
   }
   if (quiet) return kExitOk;
-  std::printf("  results         %s (%zu trials)\n", printable((folder / "results.csv").string()).c_str(),
-              merged.trials);
+  std::printf("  results         %s (%s)\n", printable((folder / "results.csv").string()).c_str(),
+              counted(merged.trials, "trial").c_str());
   std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
   print_outcome_shares(merged.summary);
   if (merged.kept != 0)
-    std::printf("  kept trials     %s (%zu runs)\n", printable((folder / "trials" / "index.html").string()).c_str(),
-                merged.kept);
+    std::printf("  kept trials     %s (%s)\n", printable((folder / "trials" / "index.html").string()).c_str(),
+                counted(merged.kept, "run").c_str());
   std::printf("  report          %s (serve the folder to open it)\n",
               printable((folder / "index.html").string()).c_str());
   return kExitOk;
@@ -90,7 +95,7 @@ int run_plan_command(const std::vector<std::string>& args) {
   bool quiet = false;
   ArgParser parser(
       "campaign PLAN.json --out DIR [--jobs J] [--shard K/M] [--quiet]\n"
-      "       cotransport campaign merge DIR\n"
+      "       cotransport campaign merge DIR [--jobs J] [--quiet]\n"
       "       cotransport campaign slurm PLAN.json --out DIR --tasks M [--submit]  (see campaign slurm --help)",
       "Runs every trial of the plan (each a scenario with the plan's grid values and random\n"
       "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
@@ -123,11 +128,13 @@ int run_plan_command(const std::vector<std::string>& args) {
   if (!quiet) print_expected_output(plan);
   const campaign::RunReport run = campaign::run_shards(plan, folder, options);
   if (!quiet) {
-    std::printf("%s: %zu trials (%zu cells of %zu) in %zu shards\n", plan.name.c_str(), plan.trial_count(),
-                plan.cell_count(), plan.trials, run.shard_count);
-    if (run.shards_skipped != 0) std::printf("  skipped         %zu shards already complete\n", run.shards_skipped);
-    std::printf("  ran             %zu shards, %zu trials in %.1f s (%.1f trials/s, %zu jobs)\n", run.shards_run,
-                run.trials_run, run.seconds, run.seconds > 0 ? run.trials_run / run.seconds : 0.0, options.jobs);
+    std::printf("%s: %s (%s of %zu) in %s\n", plan.name.c_str(), counted(plan.trial_count(), "trial").c_str(),
+                counted(plan.cell_count(), "cell").c_str(), plan.trials, counted(run.shard_count, "shard").c_str());
+    if (run.shards_skipped != 0)
+      std::printf("  skipped         %s already complete\n", counted(run.shards_skipped, "shard").c_str());
+    std::printf("  ran             %s, %s in %.1f s (%.1f trials/s, %s)\n", counted(run.shards_run, "shard").c_str(),
+                counted(run.trials_run, "trial").c_str(), run.seconds,
+                run.seconds > 0 ? run.trials_run / run.seconds : 0.0, counted(options.jobs, "job").c_str());
   }
   if (options.shard) return kExitOk;
   return merge_and_report(folder, quiet, options.jobs);

@@ -4,6 +4,11 @@
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
+# Text is drawn with DejaVu Sans through FreeType (text.h), which has the
+# glyphs OpenCV's Hershey font lacks ("°", "·", "ρ", "×").
+find_package(Freetype REQUIRED)
+find_path(DEJAVU_FONT_DIR DejaVuSans.ttf PATHS /usr/share/fonts/truetype/dejavu
+          DOC "the folder of DejaVuSans.ttf and DejaVuSans-Bold.ttf (Debian's fonts-dejavu-core)" REQUIRED)
 # libavformat remuxes the encoder's file so its index comes first; it is
 # what OpenCV's FFmpeg backend links anyway.
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
@@ -35,6 +40,7 @@ add_library(cotransport_render
   scene_mesh.cpp
   scene_renderer.cpp
   pixel_readback.cpp
+  text.cpp
   chart.cpp
   chart_svg.cpp
   error_history.cpp
@@ -49,10 +55,11 @@ add_library(cotransport_render
   render.cpp
 )
 target_include_directories(cotransport_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set_property(SOURCE text.cpp APPEND PROPERTY COMPILE_DEFINITIONS COTRANSPORT_FONT_DIR="${DEJAVU_FONT_DIR}")
 target_link_libraries(cotransport_render
   PUBLIC cotransport_render_client cotransport_trajectory cotransport_common Eigen3::Eigen
          opencv_core opencv_imgproc opencv_videoio
-  PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Threads::Threads)
+  PRIVATE OpenGL::EGL OpenGL::OpenGL opencv_imgcodecs PkgConfig::LIBAV Freetype::Freetype Threads::Threads)
 cotransport_layer(cotransport_render)
 
 # The module `cotransport` opens to render, beside the executable. Only its

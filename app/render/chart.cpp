@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 namespace cot::render {
 namespace {
 
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 // Fixed-point pixel coordinates for OpenCV's drawing: 4 fractional bits, so
 // lines land between pixels as precisely as anti-aliasing can show.
 constexpr int kShift = 4;
@@ -49,38 +49,6 @@ std::string tick_label(double value, double step) {
   const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
   std::snprintf(text, sizeof text, "%.*f", decimals, value);
   return text;
-}
-
-void draw_text(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
-               int thickness) {
-  cv::putText(image, text, origin, kFont, font_scale, color, thickness, cv::LINE_AA);
-}
-
-cv::Size text_size(const std::string& text, double font_scale, int thickness) {
-  int baseline = 0;
-  return cv::getTextSize(text, kFont, font_scale, thickness, &baseline);
-}
-
-std::string fit_text(const std::string& text, double font_scale, int thickness, int max_width) {
-  if (text_size(text, font_scale, thickness).width <= max_width) return text;
-  // Where the text may be cut: never inside a UTF-8 sequence.
-  std::vector<std::size_t> cuts;
-  for (std::size_t i = 0; i < text.size(); ++i)
-    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) cuts.push_back(i);
-  const auto fits = [&](std::size_t length) {
-    return text_size(text.substr(0, length) + "...", font_scale, thickness).width <= max_width;
-  };
-  // A longer start is never narrower, so the longest that fits is found by
-  // bisection: a few measures however long the text, not one per byte.
-  std::size_t low = 0, high = cuts.size();  // cuts[0..low) fit; cuts[high..) do not
-  while (low < high) {
-    const std::size_t middle = (low + high) / 2;
-    if (fits(cuts[middle]))
-      low = middle + 1;
-    else
-      high = middle;
-  }
-  return low == 0 ? "..." : text.substr(0, cuts[low - 1]) + "...";
 }
 
 void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness,
@@ -166,7 +134,7 @@ std::vector<ChartTick> ChartAxes::x_ticks() const {
                     {static_cast<int>(pixel) - size.width / 2,
                      plot_.y + plot_.height + static_cast<int>(6 * scale_) + size.height},
                     label_font(),
-                    1,
+                    FontWeight::kRegular,
                     kInk,
                     TextAnchor::kMiddle}});
   }
@@ -194,7 +162,7 @@ std::vector<ChartTick> ChartAxes::y_ticks() const {
                    {label,
                     {plot_.x - size.width - 6, static_cast<int>(pixel) + size.height / 2},
                     label_font(),
-                    1,
+                    FontWeight::kRegular,
                     kInk,
                     TextAnchor::kEnd}});
   }
@@ -204,13 +172,16 @@ std::vector<ChartTick> ChartAxes::y_ticks() const {
 ChartText ChartAxes::title() const {
   if (title_.empty()) return {};
   const double font = 1.2 * label_font();
-  const int thickness = scaled_thickness(1.5, scale_);
   const int margin = static_cast<int>(8 * scale_);
-  const std::string text = fit_text(title_, font, thickness, area_.width - 2 * margin);
-  const int width = text_size(text, font, thickness).width;
+  // What the chart shows comes after the run's name ("Box, four robots:
+  // robot 5 grip force"): a long name is cut, not that.
+  const std::size_t colon = title_.rfind(": ");
+  const std::size_t kept_end = colon == std::string::npos ? 0 : title_.size() - colon;
+  const std::string text = fit_text(title_, font, FontWeight::kBold, area_.width - 2 * margin, kept_end);
+  const int width = text_size(text, font, FontWeight::kBold).width;
   const int centred = plot_.x + (plot_.width - width) / 2;
   const int x = std::clamp(centred, area_.x + margin, area_.x + area_.width - margin - width);
-  return {text, {x, plot_.y - text_size("0", label_font()).height}, font, thickness, kInk, TextAnchor::kMiddle};
+  return {text, {x, plot_.y - text_size("0", label_font()).height}, font, FontWeight::kBold, kInk, TextAnchor::kMiddle};
 }
 
 ChartText ChartAxes::x_label() const {
@@ -222,7 +193,7 @@ ChartText ChartAxes::x_label() const {
       x_label_,
       {plot_.x + (plot_.width - size.width) / 2, plot_.y + plot_.height + static_cast<int>(12 * scale_ + 2.2 * line)},
       font,
-      1,
+      FontWeight::kRegular,
       kInk,
       TextAnchor::kMiddle};
 }
@@ -268,7 +239,7 @@ std::vector<ChartText> ChartAxes::mark_labels(const std::vector<ChartMark>& mark
     labels.push_back({mark.label,
                       {left, plot_.y + plot_.height - 10 - rows++ * row},
                       font,
-                      1,
+                      FontWeight::kRegular,
                       mark.color,
                       right ? TextAnchor::kStart : TextAnchor::kEnd});
   }
@@ -296,7 +267,7 @@ LegendLayout ChartAxes::legend(const std::vector<ChartSeries>& series) const {
     layout.rows.push_back({&s,
                            {double(layout.box.x + pad), double(y)},
                            {double(layout.box.x + pad + swatch), double(y)},
-                           {s.label, {layout.box.x + 2 * pad + swatch, y + text_size("0", font).height / 2}, font, 1}});
+                           {s.label, {layout.box.x + 2 * pad + swatch, y + text_size("0", font).height / 2}, font}});
     y += line;
   }
   return layout;
@@ -317,7 +288,7 @@ void ChartAxes::draw_frame(cv::Mat& image) const {
   for (const auto& tick : x_ticks()) texts.push_back(tick.label);
   for (const auto& tick : y_ticks()) texts.push_back(tick.label);
   for (const ChartText& text : texts)
-    if (!text.text.empty()) draw_text(image, text.text, text.origin, text.font, text.color, text.thickness);
+    if (!text.text.empty()) draw_text(image, text.text, text.origin, text.font, text.color, text.weight);
   if (!y_label_.empty()) {
     // OpenCV writes only horizontally: draw the label into a strip and turn it.
     const cv::Size size = text_size(y_label_, font);
@@ -354,7 +325,7 @@ void ChartAxes::draw_legend(cv::Mat& image, const std::vector<ChartSeries>& seri
   for (const auto& row : layout.rows) {
     draw_polyline(image, {row.swatch_from, row.swatch_to}, row.series->color,
                   scaled_thickness(row.series->thickness, scale_), row.series->dash * scale_ * 0.5);
-    draw_text(image, row.text.text, row.text.origin, row.text.font, row.text.color, row.text.thickness);
+    draw_text(image, row.text.text, row.text.origin, row.text.font, row.text.color, row.text.weight);
   }
 }
 
@@ -369,7 +340,7 @@ cv::Mat draw_chart(const ChartSpec& chart) {
   axes.draw_frame(image);
   for (const auto& mark : chart.marks) axes.draw_mark(image, mark);
   for (const auto& label : axes.mark_labels(chart.marks))
-    draw_text(image, label.text, label.origin, label.font, label.color, label.thickness);
+    draw_text(image, label.text, label.origin, label.font, label.color, label.weight);
   for (const auto& s : chart.series) axes.draw_series(image, s);
   axes.draw_legend(image, chart.series);
   return image;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "app/render/text.h"
+
 namespace cot::render {
 
 // Tick positions for [low, high]: about `target` steps of 1, 2 or 5 × 10^k.
@@ -45,17 +47,16 @@ struct ChartSpec {
   std::vector<ChartMark> marks;     // drawn under the series
 };
 
-// A text to draw: its baseline-left origin, font scale and stroke thickness
-// (OpenCV's Hershey font; the SVG back end sizes its font to match, and
-// keeps the text's `anchor` where OpenCV draws it, since the widths of the
-// two fonts differ).
+// A text to draw: its baseline-left origin, font scale and weight (text.h;
+// the SVG back end sizes its font to match, and keeps the text's `anchor`
+// where the raster draws it, since the viewer's font may be another).
 enum class TextAnchor { kStart, kMiddle, kEnd };
 
 struct ChartText {
   std::string text;
   cv::Point origin;
   double font = 1.0;
-  int thickness = 1;
+  FontWeight weight = FontWeight::kRegular;
   cv::Scalar color{40, 40, 40};  // BGR; the charts' ink unless a mark's
   TextAnchor anchor = TextAnchor::kStart;
 };
@@ -99,8 +100,9 @@ class ChartAxes {
   // The layout both back ends draw from.
   std::vector<ChartTick> x_ticks() const;
   std::vector<ChartTick> y_ticks() const;
-  // The title, shortened with "..." to fit the area, centred over the plot
-  // where it fits there, else kept inside the area; empty text when untitled.
+  // The title, shortened with "..." to fit the area (the run's name cut,
+  // what follows its last ": " kept), centred over the plot where it fits
+  // there, else kept inside the area; empty text when untitled.
   ChartText title() const;
   ChartText x_label() const;
   // The y label, drawn turned a quarter left, centred on y_label_centre().
@@ -137,15 +139,6 @@ cv::Mat draw_chart(const ChartSpec& chart);
 // Draws an anti-aliased polyline, dashed when `dash` > 0 (pixels).
 void draw_polyline(cv::Mat& image, const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness,
                    double dash);
-
-// Text at `origin` (baseline left), anti-aliased.
-void draw_text(cv::Mat& image, const std::string& text, cv::Point origin, double font_scale, const cv::Scalar& color,
-               int thickness = 1);
-cv::Size text_size(const std::string& text, double font_scale, int thickness = 1);
-// `text` as it is when it is at most `max_width` pixels wide, else cut at a
-// character boundary and ended with "..." to fit (a long scenario title
-// would otherwise run off the frame).
-std::string fit_text(const std::string& text, double font_scale, int thickness, int max_width);
 
 // Line widths in pixels for a width `thickness` before scaling.
 int scaled_thickness(double thickness, double scale);

@@ -6,10 +6,6 @@
 namespace cot::render {
 namespace {
 
-// Helvetica's cap height is 0.72 of its size: a font this size has the
-// Hershey font's digit height.
-constexpr double kCapHeight = 0.72;
-
 std::string colour(const cv::Scalar& bgr) {
   char text[8];
   std::snprintf(text, sizeof text, "#%02x%02x%02x", static_cast<int>(bgr[2]), static_cast<int>(bgr[1]),
@@ -38,15 +34,15 @@ void line(std::ostringstream& out, cv::Point2d a, cv::Point2d b, const cv::Scala
 
 void text(std::ostringstream& out, const ChartText& t) {
   if (t.text.empty()) return;
-  const cv::Size size = text_size(t.text, t.font, t.thickness);
-  const double size_px = text_size("0", t.font).height / kCapHeight;
+  const cv::Size size = text_size(t.text, t.font, t.weight);
+  const double size_px = font_pixels(t.font);
   const double x = t.origin.x + (t.anchor == TextAnchor::kStart    ? 0.0
                                  : t.anchor == TextAnchor::kMiddle ? size.width / 2.0
                                                                    : static_cast<double>(size.width));
   const char* anchor = t.anchor == TextAnchor::kStart ? "start" : t.anchor == TextAnchor::kMiddle ? "middle" : "end";
   out << "<text x=\"" << number(x) << "\" y=\"" << t.origin.y << "\" font-size=\"" << number(size_px)
       << "\" text-anchor=\"" << anchor << "\" fill=\"" << colour(t.color) << "\""
-      << (t.thickness > 1 ? " font-weight=\"bold\"" : "") << ">" << xml_escaped(t.text) << "</text>\n";
+      << (t.weight == FontWeight::kBold ? " font-weight=\"bold\"" : "") << ">" << xml_escaped(t.text) << "</text>\n";
 }
 
 void polyline(std::ostringstream& out, const std::vector<cv::Point2d>& points, const cv::Scalar& stroke, int width,
@@ -103,7 +99,7 @@ std::string chart_svg(const ChartSpec& chart) {
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << chart.size.width << "\" height=\"" << chart.size.height
       << "\" viewBox=\"0 0 " << chart.size.width << " " << chart.size.height
-      << "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
+      << "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n"
       << "<title>" << xml_escaped(chart.title) << "</title>\n";
   rect(out, {0, 0, chart.size.width, chart.size.height}, "fill=\"#ffffff\"");
   for (const auto& tick : axes.x_ticks())
@@ -117,7 +113,7 @@ std::string chart_svg(const ChartSpec& chart) {
   for (const auto& tick : axes.y_ticks()) text(out, tick.label);
   if (!axes.y_label().empty()) {
     const cv::Point2d c = axes.y_label_centre();
-    const double size_px = text_size("0", axes.label_font()).height / kCapHeight;
+    const double size_px = font_pixels(axes.label_font());
     out << "<text transform=\"rotate(-90 " << number(c.x) << " " << number(c.y) << ")\" x=\"" << number(c.x)
         << "\" y=\"" << number(c.y) << "\" font-size=\"" << number(size_px) << "\" text-anchor=\"middle\" fill=\""
         << colour(ink) << "\">" << xml_escaped(axes.y_label()) << "</text>\n";

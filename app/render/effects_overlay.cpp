@@ -151,7 +151,7 @@ void EffectsOverlay::draw_marks(cv::Mat& bgr, const SceneState& state, const Cam
       cv::circle(bgr, p, static_cast<int>(std::lround(1.2 * r)), colour, thickness, cv::LINE_AA);
     }
     draw_text(bgr, mode_word(robot), cv::Point(static_cast<int>(p.x + 1.3 * r), static_cast<int>(p.y - 0.9 * r)),
-              0.5 * scale, colour, std::max(1, thickness - 1));
+              0.5 * scale, colour);
   }
   if (!arrows_) return;
   for (const auto& arrow : thrust_arrows(state))

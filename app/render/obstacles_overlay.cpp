@@ -54,7 +54,7 @@ void draw_reference_mark(cv::Mat& bgr, const Trajectory& trajectory, const Scene
   cv::circle(bgr, c, static_cast<int>(6 * scale), colour, thickness, cv::LINE_AA);
   cv::circle(bgr, c, std::max(1, static_cast<int>(2 * scale)), colour, cv::FILLED, cv::LINE_AA);
   draw_text(bgr, "r(t)", cv::Point(static_cast<int>(c.x + 9 * scale), static_cast<int>(c.y + 16 * scale)), 0.5 * scale,
-            colour, std::max(1, thickness - 1));
+            colour);
 }
 
 std::vector<std::string> obstacle_facts(const Trajectory& trajectory, const SceneState& state) {

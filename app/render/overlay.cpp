@@ -116,8 +116,8 @@ Overlay::Overlay(const Trajectory& trajectory, const SceneLayout& layout, cv::Si
                   curve_.low, curve_.high, curve_.log, 0.75 * scale_, curve_.label, "t (s)", ""),
       effects_(trajectory, options.thrust_arrows) {
   // Fitted once: measuring the title is the costliest text of a frame.
-  title_ = fit_text(trajectory.title.empty() ? trajectory.name : trajectory.title, 1.1 * panel_font(), bold(),
-                    size.width - 2 * left_margin());
+  title_ = fit_text(trajectory.title.empty() ? trajectory.name : trajectory.title, 1.1 * panel_font(),
+                    FontWeight::kBold, size.width - 2 * left_margin());
   if (options.grip_arrows) grip_newtons_per_metre_ = grip_newtons_per_metre(trajectory);
   inset_background_ = cv::Mat(inset_.height, inset_.width, CV_8UC3, cv::Scalar(250, 250, 250));
   inset_axes_.draw_frame(inset_background_);
@@ -172,7 +172,7 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
     cv::line(bgr, c - cv::Point2d(0, 1.7 * r), c + cv::Point2d(0, 1.7 * r), bgr_of(look().target), thickness,
              cv::LINE_AA);
     draw_text(bgr, "target", cv::Point(static_cast<int>(c.x + 1.4 * r), static_cast<int>(c.y - 1.2 * r)), 0.5 * scale_,
-              bgr_of(look().target), std::max(1, thickness - 1));
+              bgr_of(look().target));
   }
 
   // Axis names at the tips of the triad.
@@ -182,12 +182,10 @@ void Overlay::draw(cv::Mat& bgr, const SceneState& state, const Camera& camera) 
     const Eigen::Vector3d p = camera.project(tip, size_.width, size_.height);
     if (p.z() > 0.0)
       draw_text(bgr, names[i], cv::Point(static_cast<int>(p.x() - 5 * scale_), static_cast<int>(p.y() + 5 * scale_)),
-                0.55 * scale_, kInk, std::max(1, bold() - 1));
+                0.55 * scale_, kInk);
   }
   if (options_.annotations) draw_keys(bgr);
 }
-
-int Overlay::bold() const { return std::max(1, static_cast<int>(std::lround(2 * scale_))); }
 
 double Overlay::panel_font() const { return 0.62 * scale_; }
 
@@ -195,7 +193,6 @@ int Overlay::left_margin() const { return static_cast<int>(18 * scale_); }
 
 void Overlay::draw_facts_panel(cv::Mat& bgr, const SceneState& state) const {
   const double font = panel_font();
-  const int bold = this->bold();
   const int line = static_cast<int>(34 * scale_);
   const int left = left_margin();
   // Text panel, top left, on a translucent white box so it reads over the
@@ -213,7 +210,7 @@ void Overlay::draw_facts_panel(cv::Mat& bgr, const SceneState& state) const {
   for (auto& text : effects_.facts(state)) lines.push_back(std::move(text));
   const double small = 0.75;  // the effects' lines: font and spacing
   const auto font_of = [&](std::size_t i) { return i == 0 ? 1.1 * font : i < main_lines ? font : small * font; };
-  const auto weight_of = [&](std::size_t i) { return i == 0 ? bold : std::max(1, bold - 1); };
+  const auto weight_of = [](std::size_t i) { return i == 0 ? FontWeight::kBold : FontWeight::kRegular; };
   int width = 0, height = left / 2;
   std::vector<int> baselines;
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -246,20 +243,20 @@ void Overlay::draw_keys(cv::Mat& bgr) const {
   // The grid spacing, and the arrows' scales one line each above it.
   const int left = left_margin();
   draw_text(bgr, "grid " + format("%g", layout_.grid_spacing) + " m",
-            {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk, 1);
+            {left, size_.height - static_cast<int>(16 * scale_)}, 0.5 * scale_, kInk);
   int key_row = 40;
   if (options_.grip_arrows) {
     draw_text(bgr, grip_scale_label(grip_newtons_per_metre_), {left, size_.height - static_cast<int>(40 * scale_)},
-              0.5 * scale_, bgr_of(look().grip), 1);
+              0.5 * scale_, bgr_of(look().grip));
     key_row += 24;
   }
   if (effects_.arrows()) {
     // The arrows' scale, and their two colours.
     const cv::Point at(left, size_.height - static_cast<int>(key_row * scale_));
     const std::string label = thrust_scale_label() + ", ";
-    draw_text(bgr, label, at, 0.5 * scale_, bgr_of(look().thrust), 1);
+    draw_text(bgr, label, at, 0.5 * scale_, bgr_of(look().thrust));
     draw_text(bgr, "clipped", {at.x + text_size(label, 0.5 * scale_).width, at.y}, 0.5 * scale_,
-              bgr_of(look().thrust_clipped), 1);
+              bgr_of(look().thrust_clipped));
   }
 }
 

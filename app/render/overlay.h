@@ -56,7 +56,6 @@ class Overlay {
   void draw_inset(cv::Mat& bgr, const SceneState& state) const;
   void draw_keys(cv::Mat& bgr) const;
   double panel_font() const;  // the facts panel's font scale (the title's is 1.1 times it)
-  int bold() const;           // the title's stroke
   int left_margin() const;
 
   const Trajectory& trajectory_;

@@ -22,6 +22,11 @@ const cv::Size kPlotSize(1500, 900);
 constexpr double kPlotScale = 2.0;  // fonts and lines, for a picture that reads at a glance in a paper
 // MATLAB's first colours (BGR), familiar from the paper's figures.
 const cv::Scalar kColours[3] = {{189, 114, 0}, {25, 83, 217}, {32, 177, 237}};
+// One colour per robot where each robot has a line of its own (BGR; the
+// "tab10" colours and two more, all apart from each other in hue or lightness).
+const cv::Scalar kRobotColours[kMaxRobotLines] = {{180, 119, 31},  {14, 127, 255}, {44, 160, 44},   {40, 39, 214},
+                                                  {189, 103, 148}, {75, 86, 140},  {194, 119, 227}, {127, 127, 127},
+                                                  {34, 189, 188},  {207, 190, 23}, {121, 59, 57},   {57, 121, 99}};
 const cv::Scalar kSettled(150, 150, 150);
 const cv::Scalar kErrorColour(40, 40, 200);
 const cv::Scalar kWholeTeamPrediction(60, 140, 30);
@@ -189,17 +194,58 @@ ChartSpec internal_force_chart(const Trajectory& trajectory) {
   return chart;
 }
 
-ChartSpec grip_force_chart(const Trajectory& trajectory, std::size_t robot) {
-  ChartSpec chart = time_chart(trajectory, "robot " + std::to_string(robot) + " grip force", "|F_i| (N)");
-  std::vector<double> magnitude;
-  for (const auto& forces : trajectory.grip_forces) magnitude.push_back(forces[robot].norm());
-  const cv::Scalar colour = bgr_of(look().grip);
-  chart.series.push_back(time_series(trajectory, std::move(magnitude), colour, "|F_i|"));
-  const auto& predicted = trajectory.summary.loads->robots[robot].predicted_grip_force;
-  if (predicted) {
-    char label[64];
-    std::snprintf(label, sizeof label, "predicted steady state |F_i*| = %.4g N", predicted->norm());
-    chart.series.push_back(flat_line(trajectory, predicted->norm(), colour, label));
+ChartSpec grip_force_chart(const Trajectory& trajectory) {
+  const std::size_t robots = trajectory.robot_count();
+  const bool lines = robots <= kMaxRobotLines;
+  ChartSpec chart = time_chart(
+      trajectory, lines ? "each robot's grip force" : "grip force over " + std::to_string(robots) + " robots",
+      "|F_i| (N)");
+  std::vector<std::vector<double>> magnitude(robots);  // [robot][frame]
+  for (const auto& forces : trajectory.grip_forces)
+    for (std::size_t i = 0; i < robots; ++i) magnitude[i].push_back(forces[i].norm());
+  if (!lines) {
+    // At each frame the least, middle and largest |F_i| of the team.
+    std::vector<double> low, middle, high, sorted(robots);
+    for (std::size_t k = 0; k < trajectory.grip_forces.size(); ++k) {
+      for (std::size_t i = 0; i < robots; ++i) sorted[i] = magnitude[i][k];
+      std::sort(sorted.begin(), sorted.end());
+      low.push_back(sorted.front());
+      middle.push_back(robots % 2 ? sorted[robots / 2] : 0.5 * (sorted[robots / 2 - 1] + sorted[robots / 2]));
+      high.push_back(sorted.back());
+    }
+    // And the robot whose force peaks highest, named, since that is the one to look at.
+    std::size_t peak_robot = 0;
+    for (std::size_t i = 1; i < robots; ++i)
+      if (*std::max_element(magnitude[i].begin(), magnitude[i].end()) >
+          *std::max_element(magnitude[peak_robot].begin(), magnitude[peak_robot].end()))
+        peak_robot = i;
+    chart.series.push_back(time_series(trajectory, std::move(high), kColours[1], "max over the robots"));
+    chart.series.push_back(time_series(trajectory, std::move(middle), bgr_of(look().grip), "median"));
+    chart.series.push_back(time_series(trajectory, std::move(low), kColours[2], "min"));
+    ChartSeries peak = time_series(trajectory, std::move(magnitude[peak_robot]), kSettled,
+                                   "robot " + std::to_string(peak_robot) + ", the highest peak");
+    peak.thickness = 1.0;
+    chart.series.push_back(std::move(peak));
+    set_y_range(chart, from_zero(chart.series));
+    return chart;
+  }
+  for (std::size_t i = 0; i < robots; ++i)
+    chart.series.push_back(
+        time_series(trajectory, std::move(magnitude[i]), kRobotColours[i], "robot " + std::to_string(i)));
+  bool predicted_any = false;
+  for (std::size_t i = 0; i < robots; ++i)
+    if (const auto& predicted = trajectory.summary.loads->robots[i].predicted_grip_force) {
+      chart.series.push_back(flat_line(trajectory, predicted->norm(), kRobotColours[i], ""));
+      predicted_any = true;
+    }
+  if (predicted_any) {
+    // The legend's one line for every robot's dashed level: a key without points.
+    ChartSeries key;
+    key.color = kSettled;
+    key.thickness = 1.5;
+    key.dash = 10.0;
+    key.label = "dashed: predicted steady state |F_i*|";
+    chart.series.push_back(std::move(key));
   }
   set_y_range(chart, from_zero(chart.series));
   return chart;
@@ -239,8 +285,7 @@ std::vector<Plot> run_plots(const Trajectory& trajectory) {
                              {"error", error_chart(trajectory)}};
   if (has_loads(trajectory)) {
     plots.push_back({"internal-force", internal_force_chart(trajectory)});
-    for (std::size_t i = 0; i < trajectory.robot_count(); ++i)
-      plots.push_back({"grip-force-" + std::to_string(i), grip_force_chart(trajectory, i)});
+    plots.push_back({"grip-force", grip_force_chart(trajectory)});
   }
   if (trajectory.summary.effects && !trajectory.robot_forces.empty())
     for (std::size_t i = 0; i < trajectory.robot_count(); ++i)

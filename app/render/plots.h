@@ -25,16 +25,25 @@ ChartSpec orientation_chart(const Trajectory& trajectory);
 ChartSpec error_chart(const Trajectory& trajectory);
 // ‖F_int‖ from 0 N; needs gripper loads.
 ChartSpec internal_force_chart(const Trajectory& trajectory);
-// Robot i's |F_i| from 0 N with its predicted steady state |F_i*| dashed
-// where the run predicts one; needs gripper loads.
-ChartSpec grip_force_chart(const Trajectory& trajectory, std::size_t robot);
+// A team of at most this many robots has a line per robot in a chart of
+// them all; a larger one would be a tangle, and its chart draws the team's
+// envelope instead.
+constexpr std::size_t kMaxRobotLines = 12;
+
+// Every robot's |F_i| from 0 N; needs gripper loads. Up to kMaxRobotLines
+// robots, a line each, named in the legend, with its predicted steady state
+// |F_i*| dashed in its colour where the run predicts one; beyond, the least,
+// median and largest |F_i| of the team at each time, and the robot whose
+// force peaks highest.
+ChartSpec grip_force_chart(const Trajectory& trajectory);
 // Robot i's applied thrust in its own frame, f_B = R_PBᵀ·R_WPᵀ·f_W, with
 // ±thrust_limit per axis dashed where the run has a limit; needs effects.
 ChartSpec thrust_chart(const Trajectory& trajectory, std::size_t robot);
 
 // Every plot of a run, each with the part of its file name after the run's
-// name ("position", "grip-force-2"): position, orientation and error; with
-// loads internal-force and grip-force-I per robot; with effects thrust-I.
+// name ("position", "thrust-2"): position, orientation and error; with
+// loads internal-force and grip-force (one for the team); with effects
+// thrust-I per robot.
 struct Plot {
   std::string kind;
   ChartSpec chart;

@@ -14,6 +14,7 @@ add_executable(render_tests
   video_encoder_test.cpp
   plots_test.cpp
   chart_svg_test.cpp
+  text_test.cpp
   figure_render_test.cpp
   render_command_test.cpp
   pipeline_test.cpp

@@ -96,16 +96,80 @@ TEST(Plots, AddsTheLoadsAndEachRobotsThrustWhereTheRunHasThem) {
   std::vector<std::string> names;
   for (const auto& file : files) names.push_back(file.filename().string());
   const std::vector<std::string> expected = {
-      "off-team.position.png",       "off-team.orientation.png",  "off-team.error.png",
-      "off-team.internal-force.png", "off-team.grip-force-0.png", "off-team.grip-force-1.png",
-      "off-team.grip-force-2.png",   "off-team.grip-force-3.png", "off-team.thrust-0.png",
-      "off-team.thrust-1.png",       "off-team.thrust-2.png",     "off-team.thrust-3.png"};
+      "off-team.position.png",       "off-team.orientation.png", "off-team.error.png",
+      "off-team.internal-force.png", "off-team.grip-force.png",  "off-team.thrust-0.png",
+      "off-team.thrust-1.png",       "off-team.thrust-2.png",    "off-team.thrust-3.png"};
   EXPECT_EQ(names, expected);
   for (const auto& file : files) EXPECT_FALSE(cv::imread(file.string()).empty()) << file;
   // Loads without effects: no thrust plots.
   const auto loads_only = run_plots(test::loads_team_trajectory());
-  ASSERT_EQ(loads_only.size(), 3u + 1u + 4u);
-  EXPECT_EQ(loads_only.back().kind, "grip-force-3");
+  ASSERT_EQ(loads_only.size(), 3u + 1u + 1u);
+  EXPECT_EQ(loads_only.back().kind, "grip-force");
+}
+
+// The loads team grown to `robots` robots, robot i's grip force i + 1 N
+// along x at every frame but robot 1's, which rises from 0 to 2·robots N.
+Trajectory loads_team_of(std::size_t robots) {
+  Trajectory trajectory = test::loads_team_trajectory();
+  trajectory.geometry.robot_positions.resize(robots, Vec3::Zero());
+  trajectory.summary.loads->robots.resize(robots);
+  const double end = trajectory.t.back();
+  for (std::size_t k = 0; k < trajectory.frame_count(); ++k) {
+    trajectory.grip_forces[k].resize(robots);
+    for (std::size_t i = 0; i < robots; ++i) trajectory.grip_forces[k][i] = Vec3(double(i) + 1.0, 0.0, 0.0);
+    trajectory.grip_forces[k][1] = Vec3(2.0 * double(robots) * trajectory.t[k] / end, 0.0, 0.0);
+  }
+  return trajectory;
+}
+
+TEST(Plots, OneGripForceFigureHasALineNamedForEachRobotUpToTwelve) {
+  Trajectory trajectory = loads_team_of(kMaxRobotLines);
+  trajectory.summary.loads->robots[4].predicted_grip_force = Vec3(0.0, 3.0, 4.0);
+  const auto plots = run_plots(trajectory);
+  EXPECT_EQ(std::count_if(plots.begin(), plots.end(), [](const Plot& p) { return p.kind.rfind("grip-force", 0) == 0; }),
+            1);
+  const ChartSpec chart = grip_force_chart(trajectory);
+  // A line per robot named in the legend, then robot 4's prediction dashed in
+  // its colour, and the legend's key for the dashes.
+  ASSERT_EQ(chart.series.size(), kMaxRobotLines + 2);
+  for (std::size_t i = 0; i < kMaxRobotLines; ++i) {
+    EXPECT_EQ(chart.series[i].label, "robot " + std::to_string(i));
+    EXPECT_EQ(chart.series[i].y.back(), trajectory.grip_forces.back()[i].norm()) << i;
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(chart.series[i].color, chart.series[j].color) << i << " " << j;
+  }
+  const ChartSeries& predicted = chart.series[kMaxRobotLines];
+  EXPECT_EQ(predicted.y, std::vector<double>({5.0, 5.0}));
+  EXPECT_EQ(predicted.color, chart.series[4].color);
+  EXPECT_GT(predicted.dash, 0.0);
+  EXPECT_TRUE(chart.series.back().x.empty());
+  EXPECT_NE(chart.series.back().label.find("predicted"), std::string::npos);
+  EXPECT_NE(chart.title.find("each robot's grip force"), std::string::npos) << chart.title;
+  // Every robot's line in the picture, and the legend beside them.
+  const cv::Mat image = draw_chart(chart);
+  for (std::size_t i = 0; i < kMaxRobotLines; ++i)
+    EXPECT_GT(pixels_near(image, chart.series[i].color, 12), 100) << "robot " << i;
+}
+
+TEST(Plots, ThirteenRobotsGripForcesAreTheirEnvelopeAndTheHighestPeak) {
+  const Trajectory trajectory = loads_team_of(kMaxRobotLines + 1);
+  const ChartSpec chart = grip_force_chart(trajectory);
+  ASSERT_EQ(chart.series.size(), 4u);
+  EXPECT_EQ(chart.series[0].label, "max over the robots");
+  EXPECT_EQ(chart.series[1].label, "median");
+  EXPECT_EQ(chart.series[2].label, "min");
+  // Robot 1 rises from 0 to 26 N past the others' 1..13 N: at the first
+  // frame the team is {0, 1, 3, 4, ..., 13} N, at the last {1, 3, ..., 13, 26} N.
+  EXPECT_EQ(chart.series[0].y.front(), 13.0);
+  EXPECT_EQ(chart.series[1].y.front(), 7.0);
+  EXPECT_EQ(chart.series[2].y.front(), 0.0);
+  EXPECT_EQ(chart.series[0].y.back(), 26.0);
+  EXPECT_EQ(chart.series[1].y.back(), 8.0);
+  EXPECT_EQ(chart.series[2].y.back(), 1.0);
+  std::vector<double> robot_1;
+  for (const auto& forces : trajectory.grip_forces) robot_1.push_back(forces[1].norm());
+  EXPECT_EQ(chart.series[3].label, "robot 1, the highest peak");
+  EXPECT_EQ(chart.series[3].y, robot_1);
+  EXPECT_NE(chart.title.find("grip force over 13 robots"), std::string::npos) << chart.title;
 }
 
 TEST(Plots, InternalAndGripForcesAreTheFramesOwnFromZero) {
@@ -116,13 +180,14 @@ TEST(Plots, InternalAndGripForcesAreTheFramesOwnFromZero) {
   EXPECT_EQ(internal.series[0].y, trajectory.internal_force);
   EXPECT_EQ(internal.y_low, 0.0);
   EXPECT_NEAR(internal.y_high, 1.08 * 0.7, 0.01);  // 0.4 + 0.3 sin, peak 0.7 within the 20 s
-  const ChartSpec grip = grip_force_chart(trajectory, 2);
-  // |F_2| = |(0, 0.6, 0.2)| at every frame, against its prediction |(0, 0.3, 0.4)| = 0.5 N.
-  ASSERT_EQ(grip.series.size(), 2u);
-  for (const double y : grip.series[0].y) EXPECT_NEAR(y, std::sqrt(0.4), 1e-12);
-  EXPECT_EQ(grip.series[1].y, std::vector<double>({0.5, 0.5}));
-  EXPECT_GT(grip.series[1].dash, 0.0);
-  EXPECT_EQ(grip_force_chart(trajectory, 1).series.size(), 1u);  // nothing predicted for robot 1
+  const ChartSpec grip = grip_force_chart(trajectory);
+  // |F_2| = |(0, 0.6, 0.2)| at every frame, against its prediction |(0, 0.3, 0.4)| = 0.5 N,
+  // the only one predicted; then the legend's key for the dashes.
+  ASSERT_EQ(grip.series.size(), 4u + 1u + 1u);
+  for (const double y : grip.series[2].y) EXPECT_NEAR(y, std::sqrt(0.4), 1e-12);
+  EXPECT_EQ(grip.series[4].y, std::vector<double>({0.5, 0.5}));
+  EXPECT_EQ(grip.series[4].color, grip.series[2].color);
+  EXPECT_GT(grip.series[4].dash, 0.0);
   EXPECT_EQ(grip.y_low, 0.0);
 }
 
@@ -229,10 +294,14 @@ TEST(Plots, ALongTitleIsShortenedToFitInsteadOfCutOnBothSides) {
   const ChartSpec chart = error_chart(trajectory);
   const ChartAxes axes = chart_axes(chart);
   const ChartText title = axes.title();
-  ASSERT_GT(title.text.size(), 3u);
-  EXPECT_EQ(title.text.substr(title.text.size() - 3), "...");
-  EXPECT_EQ(chart.title.compare(0, title.text.size() - 3, title.text, 0, title.text.size() - 3), 0);
-  const int width = text_size(title.text, title.font, title.thickness).width;
+  // The run's name is cut; what the chart shows, after it, is kept whole.
+  const std::string shows = "...: distance to target";
+  ASSERT_GT(title.text.size(), shows.size());
+  EXPECT_EQ(title.text.substr(title.text.size() - shows.size()), shows) << title.text;
+  const std::size_t kept = title.text.size() - shows.size();
+  EXPECT_GT(kept, 20u) << title.text;  // most of the name still there
+  EXPECT_EQ(chart.title.compare(0, kept, title.text, 0, kept), 0);
+  const int width = text_size(title.text, title.font, title.weight).width;
   EXPECT_GE(title.origin.x, 0);
   EXPECT_LE(title.origin.x + width, chart.size.width);
   // In the picture: no ink at either edge of the title's rows.
@@ -261,9 +330,9 @@ TEST(Plots, AMovingTargetsErrorIsToTheReference) {
 
 TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
   const std::string title = "Six Astrobee robots at random on the box: thrust limits, 1 cm sensing noise — swept";
-  EXPECT_EQ(fit_text("short", 0.7, 2, 400), "short");
-  const std::string cut = fit_text(title, 0.7, 2, 400);
-  EXPECT_LE(text_size(cut, 0.7, 2).width, 400);
+  EXPECT_EQ(fit_text("short", 0.7, FontWeight::kBold, 400), "short");
+  const std::string cut = fit_text(title, 0.7, FontWeight::kBold, 400);
+  EXPECT_LE(text_size(cut, 0.7, FontWeight::kBold).width, 400);
   ASSERT_GT(cut.size(), 3u);
   EXPECT_EQ(cut.substr(cut.size() - 3), "...");
   EXPECT_EQ(title.compare(0, cut.size() - 3, cut, 0, cut.size() - 3), 0) << cut;
@@ -271,7 +340,7 @@ TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
   // dropped; and the longest start that fits, as cutting one character at a
   // time from the end finds it.
   for (int width = 300; width < 700; width += 7) {
-    const std::string c = fit_text(title, 0.7, 2, width);
+    const std::string c = fit_text(title, 0.7, FontWeight::kBold, width);
     ASSERT_NE(c, title) << width;  // the title is wider than any of these
     const std::size_t kept = c.size() - 3;
     if (kept > 0) {
@@ -279,11 +348,13 @@ TEST(Chart, TextTooWideForTheFrameIsCutWithAnEllipsis) {
     }
     std::size_t longest = title.size();
     while (longest > 0 && ((static_cast<unsigned char>(title[longest]) & 0xC0) == 0x80 ||
-                           text_size(title.substr(0, longest) + "...", 0.7, 2).width > width))
+                           text_size(title.substr(0, longest) + "...", 0.7, FontWeight::kBold).width > width))
       --longest;
+    while (longest > 0 && (title[longest - 1] == ' ' || title[longest - 1] == ',' || title[longest - 1] == ':'))
+      --longest;  // the spaces and punctuation before the cut are left out
     EXPECT_EQ(kept, longest) << width;
   }
-  EXPECT_EQ(fit_text(title, 0.7, 2, 1), "...");
+  EXPECT_EQ(fit_text(title, 0.7, FontWeight::kBold, 1), "...");
 }
 
 TEST(Chart, TicksAreRoundNumbersCoveringTheRange) {

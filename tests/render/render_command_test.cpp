@@ -122,7 +122,7 @@ TEST_F(RenderCommandTest, FigureOptionsWriteVectorPlotsAndACleanSnapshot) {
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(svg.find("predicted |e_o*| = |rho_A|/|A|"), std::string::npos);
   EXPECT_NE(svg.find(" off at "), std::string::npos);
-  for (const char* kind : {"internal-force", "grip-force-0", "thrust-5"})
+  for (const char* kind : {"internal-force", "grip-force", "thrust-5"})
     EXPECT_TRUE(std::filesystem::exists(dir.path() / (name + "." + kind + ".svg"))) << kind;
 
   const std::string trajectory = out + "/" + name + ".trajectory.json";
