@@ -21,6 +21,7 @@ import look from '../../web/look.json' with { type: 'json' };
 import { findChromiumOrSkip, openPage, pixelsDiffering, siteInChromium } from './browser.mjs';
 import { writeCampaign } from './campaign_fixture.mjs';
 import { formatNumber, RUN_COLORS } from '../../web/src/plots.js';
+import { gridLabel } from '../../web/src/report_data.js';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 const SOURCE = resolve(HERE, '..', '..');
@@ -207,6 +208,15 @@ describe('the campaign report', () => {
     assert.deepEqual(settling.data[3], summary.cells.map((cell) => cell.stats.settling_time.p95));
     assert.ok(await drawnPixels(page, '#settled-plot') > DRAWN_PIXELS);
     assert.ok(await drawnPixels(page, '#settling-plot') > DRAWN_PIXELS);
+    // Each cell whose point stands for fewer than all its trials says how many
+    // (a median of 1 trial of 800 looked like the others'); kp = 0.5 settles every trial.
+    const caption = await page.textContent('#settling-counts');
+    const partial = summary.cells.filter((cell) => cell.stats.settling_time.count !== cell.count);
+    assert.ok(partial.length > 0 && partial.length < summary.cells.length, caption);
+    for (const cell of summary.cells) {
+      const said = `${gridLabel(cell, summary.grid_keys)}: ${cell.stats.settling_time.count} of ${cell.count} trials`;
+      assert.equal(caption.includes(said), partial.includes(cell), `${said} in ${caption}`);
+    }
 
     const total = (chart) => chart.data[1].reduce((sum, v) => sum + v, 0);
     assert.equal(total(histogram), TRIALS * summary.cells.length);

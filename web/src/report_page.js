@@ -20,6 +20,8 @@ const BAR_COLOR = '#377eb8';
 const MAX_VALUE_TICKS = 12;
 // Cell labels on an axis turn when there are more than this many.
 const UPRIGHT_CELL_LABELS = 8;
+// The settling plot's caption names at most this many cells whose point stands for fewer than all their trials.
+const MAX_LISTED_CELLS = 6;
 
 export async function startReport() {
   try {
@@ -164,15 +166,30 @@ class Report {
       return;
     }
     const hidden = { paths: () => null, points: { show: false } };
+    // A point stands for the trials of its cell that settled, which may be 1 of 800.
+    const settled = stat('count');
+    const of = (i) => `${settled[i] ?? 0} of ${cells[i].count ?? '?'} trials`;
     this.charts.settling = makeChart(box, {
       scales: { x: { time: false, range: () => [-0.5, cells.length - 0.5] } },
       axes: [cellAxis(this.summary), { label: 'settling time (s)', size: 60 }],
       series: [{ label: 'cell' },
-        { label: 'median', stroke: BAR_COLOR, paths: () => null, points: { show: true, size: 8, fill: BAR_COLOR } },
+        { label: 'median', stroke: BAR_COLOR, paths: () => null, points: { show: true, size: 8, fill: BAR_COLOR },
+          value: (u, v, s, i) => (v === null ? '—' : `${formatNumber(v)} s (${of(i)})`) },
         { label: 'p5', stroke: BAR_COLOR, ...hidden },
         { label: 'p95', stroke: BAR_COLOR, ...hidden }],
       hooks: { draw: [(u) => drawWhiskers(u, 2, 3, BAR_COLOR)] },
     }, [cells.map((_, i) => i), median, stat('p5'), stat('p95')]);
+    const partial = cells.map((cell, i) => i).filter((i) => median[i] !== null && settled[i] !== cells[i].count);
+    const caption = document.createElement('p');
+    caption.className = 'note';
+    caption.id = 'settling-counts';
+    const name = (cell) => (this.summary.grid_keys.length ? gridLabel(cell, this.summary.grid_keys) : `cell ${cell.cell}`);
+    const listed = partial.slice(0, MAX_LISTED_CELLS).map((i) => `${name(cells[i])}: ${of(i)}`);
+    if (partial.length > MAX_LISTED_CELLS) listed.push(`${partial.length - MAX_LISTED_CELLS} more cells`);
+    caption.textContent = partial.length === 0
+      ? 'Each point stands for every trial of its cell.'
+      : `Each point stands for the trials of its cell that settled: ${listed.join('; ')}.`;
+    box.append(caption);
   }
 
   histogramPicker(select, box) {
