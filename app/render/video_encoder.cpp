@@ -53,12 +53,17 @@ std::string gst_quoted(const std::string& text) {
 // GStreamer writer feeds BGR or GRAY8 only, and videoconvert's BGR to I420
 // costs more than the encoder saves, so frames go in as I420 already,
 // announced as GRAY8 1.5 times as tall (the same bytes), and capssetter
-// says what they are.
+// says what they are. The encoder is the largest cost of a frame
+// (docs/benchmarks.md, "Video rendering"): x264's sub-pixel refinement at
+// its fastest (subme 1, veryfast's is 2) takes a fifth off its CPU for a
+// file about 7 % larger, and one encoding thread instead of x264's three
+// frame threads another tenth for the same bytes (at under 3 ms a frame,
+// one thread keeps ahead of the drawing).
 std::string x264_pipeline(const std::filesystem::path& file, cv::Size size, int fps) {
   const std::string caps = "video/x-raw,format=I420,width=" + std::to_string(size.width) +
                            ",height=" + std::to_string(size.height) + ",framerate=" + std::to_string(fps) + "/1";
   return "appsrc ! capssetter replace=true caps=" + gst_quoted(caps) +
-         " ! x264enc speed-preset=veryfast pass=qual quantizer=23"
+         " ! x264enc speed-preset=veryfast subme=1 pass=qual quantizer=23 threads=1"
          " ! video/x-h264,profile=high ! mp4mux ! filesink location=" +
          gst_quoted(file.string());
 }

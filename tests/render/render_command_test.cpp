@@ -161,7 +161,7 @@ TEST_F(RenderCommandTest, FallsBackToFfmpegWithoutGStreamer) {
   const auto video = dir.path() / "fallback" / "paper-1-cylinder-4-symmetric.mp4";
   EXPECT_EQ(test::probe_video(video)["nb_read_frames"], "61");  // 120 s at 10x and 5 fps
   EXPECT_NE(test::x264_options(video).find(" subme=7 "), std::string::npos) << "not FFmpeg's x264 at medium";
-  EXPECT_NE(test::x264_options(dir.path() / "video" / "paper-1-cylinder-4-symmetric.mp4").find(" subme=2 "),
+  EXPECT_NE(test::x264_options(dir.path() / "video" / "paper-1-cylinder-4-symmetric.mp4").find(" subme=1 "),
             std::string::npos)
       << "with its plugins GStreamer should have encoded";
 }

@@ -47,8 +47,10 @@ std::string x264_options_of_clip(VideoEncoder& encoder) {
   return test::x264_options(video);
 }
 
-// x264's options, written into every stream it makes, tell which preset
-// encoded it: veryfast searches motion at subme=2, medium (FFmpeg's) at 7.
+// x264's options, written into every stream it makes, tell how it
+// encoded: through GStreamer at veryfast with the fastest sub-pixel search
+// (subme=1; veryfast's own is 2) on one thread, the cheapest CPU per frame
+// for a file about as small (docs/benchmarks.md); FFmpeg's medium at 7.
 TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
   const test::ScratchDir dir;
   std::optional<VideoEncoder> encoder;
@@ -59,7 +61,9 @@ TEST(VideoEncoder, H264GoesThroughGStreamerAtVeryfastWhenItIsThere) {
   }
   EXPECT_EQ(encoder->backend_name(), "GStreamer x264enc");
   const std::string options = x264_options_of_clip(*encoder);
-  EXPECT_NE(options.find(" subme=2 "), std::string::npos) << options;
+  EXPECT_NE(options.find(" subme=1 "), std::string::npos) << options;
+  EXPECT_NE(options.find(" threads=1 "), std::string::npos) << options;
+  EXPECT_NE(options.find(" me=hex "), std::string::npos) << options;  // veryfast's motion search
   EXPECT_NE(options.find(" crf=23.0 "), std::string::npos) << options;
   // The default picks it too.
   EXPECT_EQ(VideoEncoder(dir.path() / "other", cv::Size(64, 48), 30, VideoCodec::kAuto).backend_name(),
