@@ -812,7 +812,7 @@ TEST_F(CampaignTest, AKilledRunResumesToTheSameResults) {
 
   const Result resumed = cotransport("campaign " + file + " --out " + out("killed"));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
-  EXPECT_NE(resumed.output.find("skipped         1 shards already complete"), std::string::npos) << resumed.output;
+  EXPECT_NE(resumed.output.find("skipped         1 shard already complete"), std::string::npos) << resumed.output;
   EXPECT_EQ(read_file(dir_ / "whole" / "results.csv"), read_file(dir_ / "killed" / "results.csv"));
   EXPECT_FALSE(fs::exists(shards / ".shard-1-of-3.partial-999999999-abcdefgh.csv"));
 
