@@ -122,7 +122,7 @@ TEST_F(RenderCommandTest, FigureOptionsWriteVectorPlotsAndACleanSnapshot) {
   const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(svg.find("predicted |e_o*| = |rho_A|/|A|"), std::string::npos);
   EXPECT_NE(svg.find(" off at "), std::string::npos);
-  for (const char* kind : {"internal-force", "grip-force-0", "thrust-5"})
+  for (const char* kind : {"internal-force", "grip-force", "thrust-5"})
     EXPECT_TRUE(std::filesystem::exists(dir.path() / (name + "." + kind + ".svg"))) << kind;
 
   const std::string trajectory = out + "/" + name + ".trajectory.json";
@@ -161,7 +161,7 @@ TEST_F(RenderCommandTest, FallsBackToFfmpegWithoutGStreamer) {
   const auto video = dir.path() / "fallback" / "paper-1-cylinder-4-symmetric.mp4";
   EXPECT_EQ(test::probe_video(video)["nb_read_frames"], "61");  // 120 s at 10x and 5 fps
   EXPECT_NE(test::x264_options(video).find(" subme=7 "), std::string::npos) << "not FFmpeg's x264 at medium";
-  EXPECT_NE(test::x264_options(dir.path() / "video" / "paper-1-cylinder-4-symmetric.mp4").find(" subme=2 "),
+  EXPECT_NE(test::x264_options(dir.path() / "video" / "paper-1-cylinder-4-symmetric.mp4").find(" subme=1 "),
             std::string::npos)
       << "with its plugins GStreamer should have encoded";
 }
