@@ -25,6 +25,7 @@ add_executable(core_tests
   csv_test.cpp
   trajectory_csv_test.cpp
   json_input_test.cpp precession_test.cpp settling_rule_test.cpp lyapunov_record_test.cpp
+  measures_test.cpp
 )
 target_link_libraries(core_tests PRIVATE
   cotransport_simulation cotransport_theory cotransport_analysis cotransport_trajectory GTest::gtest_main)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/campaign/plan.h"
+#include "app/trajectory/measures.h"
 #include "app/trajectory/trajectory.h"
 
 namespace cot::campaign {
@@ -17,14 +18,14 @@ namespace cot::campaign {
 std::string trial_name(const std::string& plan_name, std::size_t cell, std::size_t trial);
 
 // The numeric result columns that summary.json summarizes per cell (and
-// that `keep.by` may name).
+// that `keep.by` may name): the measures flagged kSummarized.
 const std::vector<std::string>& summarized_columns();
 bool is_summarized_column(const std::string& name);
 std::string summarized_columns_text();  // for messages
 
 // The plan's columns, in order: cell, trial, one per grid key, the drawn
 // values (vectors one column per element, `<key>.<i>`), then the figures of
-// the trial's summary.
+// the trial's summary (app/trajectory/measures.h).
 std::vector<std::string> result_columns(const Plan& plan);
 
 // The columns a drawn value of `key` gives: none for the surface placement,
@@ -35,11 +36,7 @@ std::vector<std::string> drawn_columns(const RandomKey& key);
 // string as it is, anything else as its compact JSON text.
 std::string value_field(const nlohmann::json& value);
 
-// The `warnings` field's code for a trial that did not settle, after the
-// summary's warning codes (each once).
-inline constexpr const char* kNotSettledCode = "not_settled";
-
-// The figures of a trial's summary, one field per figure column.
+// The figures of a trial's summary, one field per measure.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
 
 }  // namespace cot::campaign

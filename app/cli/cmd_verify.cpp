@@ -12,16 +12,13 @@
 #include "app/cli/commands.h"
 #include "app/cli/scenario_runs.h"
 #include "app/common/json_node.h"
+#include "app/trajectory/measures.h"
 
 namespace cot::cli {
 
 namespace {
 
 constexpr const char* kVerifyFormat = "cotransport.verify/1";
-
-nlohmann::ordered_json optional_number(const std::optional<double>& value) {
-  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
-}
 
 nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<Check>& checks) {
   const Summary& s = run.trajectory.summary;
@@ -34,16 +31,14 @@ nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<
                     {"tolerance", c.tolerance},
                     {"detail", c.detail},
                     {"reason", c.reason.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(c.reason)}});
-  return {{"name", run.scenario.name},
-          {"file", run.scenario.source.string()},
-          {"robot_count", run.trajectory.robot_count()},
-          {"final_error_norm", s.final_error_norm},
-          {"predicted_error_norm", s.has_prediction ? nlohmann::ordered_json(s.predicted_error_norm) : nullptr},
-          {"settled", s.settled},
-          {"settling_time", optional_number(s.settling_time)},
-          {"warnings", s.warnings},
-          {"passed", all_passed(checks)},
-          {"checks", list}};
+  nlohmann::ordered_json out = {{"name", run.scenario.name},
+                                {"file", run.scenario.source.string()},
+                                {"robot_count", run.trajectory.robot_count()}};
+  for (const Measure* m : measures_shown(kInVerify)) out[m->name] = measure_json(m->value(run.trajectory));
+  out["warnings"] = s.warnings;
+  out["passed"] = all_passed(checks);
+  out["checks"] = list;
+  return out;
 }
 
 void print_row(const CompletedRun& run, const std::vector<Check>& checks) {

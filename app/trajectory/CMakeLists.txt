@@ -6,6 +6,7 @@ add_library(cotransport_trajectory
   trajectory_json.cpp
   trajectory_reader.cpp
   trajectory_csv.cpp
+  measures.cpp
   video_sidecar.cpp
 )
 target_link_libraries(cotransport_trajectory PUBLIC cotransport_scenario cotransport_common)
