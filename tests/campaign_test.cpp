@@ -569,6 +569,38 @@ TEST(CampaignPlan, TheMovingTargetPlanComparesPdAndPdTrackingOverRandomPlacement
   EXPECT_EQ(pd.scenario.robots.size(), 4u);
 }
 
+// A moving target swept over the two laws: each trial's row has its
+// tracking figures, summary.json their statistics per cell, and keep.by can
+// rank by them. 1 m in 20 s, kd/kp = 2 s: pd trails by kd·v/kp = 0.1 m at
+// the end of the leg, pd-tracking by none, each within 5e-3 m (what is left
+// at t = 20 s of the start's transient: about 2e-3 m for pd-tracking).
+TEST_F(CampaignTest, ACampaignSweepsAndSummarizesTheTrackingLag) {
+  json scenario = short_box_scenario();
+  scenario["controller"] = {{"type", "pd"}, {"kp", 2.5}, {"kd", 5.0}};
+  scenario["target"] = json::parse(R"({"interpolation": "linear", "waypoints": [
+      {"time": 0, "position": [0, 0, 0]}, {"time": 20, "position": [1, 0, 0]}]})");
+  scenario["simulation"] = {{"duration", 22.0}, {"timestep", 0.01}, {"output_rate", 10.0}};
+  scenario["payload"]["position"] = {0.0, 0.0, 0.0};  // at rest on r(0)
+  scenario["payload"]["orientation"] = {0.0, 0.0, 0.0};
+  write("moving.json", scenario.dump(2));
+  nlohmann::ordered_json plan = nlohmann::ordered_json::parse(R"({
+    "format": "cotransport.campaign/1", "name": "lag", "scenario": "moving.json", "seed": 1, "trials": 1,
+    "grid": {"controller.type": ["pd", "pd-tracking"]},
+    "keep": {"worst": 1, "by": "tracking_lag"}})");
+  const Result r = cotransport("campaign " + plan_file(plan) + " --out " + out("lag") + " --jobs 1 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json summary = json::parse(read_file(dir_ / "lag" / "summary.json"));
+  ASSERT_EQ(summary["cells"].size(), 2u);
+  const json& pd = summary["cells"][0]["stats"];
+  const json& tracking = summary["cells"][1]["stats"];
+  EXPECT_NEAR(pd["predicted_tracking_lag"]["mean"].get<double>(), 0.1, 1e-12);
+  EXPECT_NEAR(pd["tracking_lag"]["mean"].get<double>(), 0.1, 5e-3);
+  EXPECT_EQ(tracking["predicted_tracking_lag"]["mean"].get<double>(), 0.0);
+  EXPECT_NEAR(tracking["tracking_lag"]["mean"].get<double>(), 0.0, 5e-3);
+  EXPECT_GT(pd["tracking_error_mean"]["mean"].get<double>(), tracking["tracking_error_mean"]["mean"].get<double>());
+  EXPECT_EQ(summary["cells"][0]["kept"][0]["by"], "tracking_lag");
+}
+
 TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   const std::string plan = plan_file(small_plan());
   const Result one = cotransport("campaign " + plan + " --out " + out("one") + " --jobs 1");
@@ -596,7 +628,11 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
             "simulation.output_rate,robot.sensing.seed,N,final_error.0,final_error.1,final_error.2,"
             "final_error_norm,predicted_error_norm,settled,settling_time,max_peak_thrust,max_clipped_share,"
             "clipped_share_x,clipped_share_y,clipped_share_z,noise_error_mean_norm,noise_error_std,"
-            "max_peak_grip_force,peak_internal_force,warnings,min_clearance,contact_events,outcome");
+            "max_peak_grip_force,peak_internal_force,warnings,min_clearance,contact_events,outcome,"
+            "tracking_error_mean,tracking_error_max,tracking_lag,predicted_tracking_lag,final_attitude_error,"
+            "predicted_attitude_error,final_internal_force,max_final_grip_force,most_clipped_robot,"
+            "most_clipped_axis,most_clipped_share,most_clipped_time,contact_impulse,largest_episode_impulse,"
+            "largest_episode_mean_force");
   EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 11);
   // Every trial records its grip loads: their two figures are filled in.
   const std::size_t row_start = results.find('\n') + 1;
@@ -609,8 +645,13 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   };
   EXPECT_GT(std::stod(field("max_peak_grip_force")), 0.0);
   EXPECT_GT(std::stod(field("peak_internal_force")), 0.0);
-  // The obstacle figures are empty without obstacles.
-  for (const char* name : {"min_clearance", "contact_events", "outcome"}) EXPECT_EQ(field(name), "") << name;
+  EXPECT_GT(std::stod(field("final_internal_force")), 0.0);
+  EXPECT_GT(std::stod(field("max_final_grip_force")), 0.0);
+  // The obstacle, tracking and attitude figures are empty without obstacles
+  // and with a fixed target.
+  for (const char* name : {"min_clearance", "contact_events", "outcome", "contact_impulse", "largest_episode_impulse",
+                           "tracking_error_mean", "tracking_lag", "final_attitude_error"})
+    EXPECT_EQ(field(name), "") << name;
   // Two seconds are too short to settle, and the row says so: the team's
   // slowest modes (rotation and translation) decay more slowly than the run
   // lasts, one code for both, then not_settled.
@@ -934,8 +975,10 @@ TEST_F(CampaignTest, TheObstacleCampaignReportsTheShareOfEachOutcome) {
 
   const std::string results = read_file(dir_ / "sweep" / "results.csv");
   const std::string header = results.substr(0, results.find('\n'));
-  const std::string columns = ",peak_internal_force,warnings,min_clearance,contact_events,outcome";
-  EXPECT_EQ(header.substr(header.size() - columns.size()), columns) << header;
+  const std::string columns = ",peak_internal_force,warnings,min_clearance,contact_events,outcome,";
+  EXPECT_NE(header.find(columns), std::string::npos) << header;
+  const std::string contact = ",contact_impulse,largest_episode_impulse,largest_episode_mean_force";
+  EXPECT_NE(header.find(contact), std::string::npos) << header;
   const json summary = json::parse(read_file(dir_ / "sweep" / "summary.json"));
   ASSERT_EQ(summary["cells"].size(), 2u);
   double most_reached = 0.0, most_blocked = 0.0;

@@ -63,8 +63,11 @@ class CliExportTest : public CliTest {
 // exception: the reader scales it to unit length, and the file's components
 // are rounded to 1e-9, so |q| is 1 within 1e-9 and each component moves by at
 // most that much; 2e-9 leaves room for the division's round-off. Returns how
-// many columns were compared.
-std::size_t expect_file_numbers(const cot::test::CsvTable& table, const json& frames, std::size_t robots) {
+// many columns were compared. The reference is the file's r(t) where it
+// has one, else the scenario's target; the error is the position minus it,
+// exactly (the export subtracts the same two doubles).
+std::size_t expect_file_numbers(const cot::test::CsvTable& table, const json& doc, std::size_t robots) {
+  const json& frames = doc["frames"];
   const std::size_t count = frames["count"].get<std::size_t>();
   EXPECT_EQ(table.rows.size(), count);
   std::vector<bool> compared(table.header.size(), false);
@@ -88,6 +91,13 @@ std::size_t expect_file_numbers(const cot::test::CsvTable& table, const json& fr
   for (std::size_t k = 0; k < count; ++k) {
     expect_number(k, "t_s", frames["t"][k]);
     expect_vec3(k, "payload_position", "m", frames["payload_position"][k]);
+    const json& reference =
+        frames.contains("reference_position") ? frames["reference_position"][k] : doc["scenario"]["target"];
+    expect_vec3(k, "reference", "m", reference);
+    for (int c = 0; c < 3; ++c) {
+      const json error = frames["payload_position"][k][c].get<double>() - reference[c].get<double>();
+      expect_number(k, std::string("error_") + "xyz"[c] + "_m", error);
+    }
     const char* components[] = {"qx", "qy", "qz", "qw"};
     for (int c = 0; c < 4; ++c) {
       const std::string text = field(k, std::string("payload_orientation_") + components[c]);
@@ -133,9 +143,9 @@ TEST_F(CliExportTest, TheTableHoldsTheTrajectoryFilesNumbers) {
   EXPECT_NE(r.output.find(csv.string()), std::string::npos) << r.output;
   const json doc = json::parse(std::ifstream(trajectory));
   const cot::test::CsvTable table = read_table(csv);
-  // 18 payload columns; 3 each of position, thrust, grip force and grip
+  // 24 payload columns (with the reference and the error); 3 each of position, thrust, grip force and grip
   // moment for each of 4 robots; the internal force.
-  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 4), 18U + 4 * 12 + 1);
+  EXPECT_EQ(expect_file_numbers(table, doc, 4), 24U + 4 * 12 + 1);
   EXPECT_EQ(table.header.front(), "t_s");
   EXPECT_EQ(table.header.back(), "internal_force_N");
 }
@@ -149,7 +159,7 @@ TEST_F(CliExportTest, ARunWithRobotEffectsHasTheirColumns) {
   const json doc = json::parse(std::ifstream(trajectory));
   const cot::test::CsvTable table = read_table(out / "astrobee-3-box-6-fault.csv");
   // With effects, also 3 commanded thrust columns, the state and the clipped flag per robot.
-  EXPECT_EQ(expect_file_numbers(table, doc["frames"], 6), 18U + 6 * (12 + 3 + 2) + 1);
+  EXPECT_EQ(expect_file_numbers(table, doc, 6), 24U + 6 * (12 + 3 + 2) + 1);
   EXPECT_EQ(table.rows.front()[table.column("robot2_state")], "0");
   EXPECT_EQ(table.rows.back()[table.column("robot2_state")], "1");
 }
@@ -212,6 +222,7 @@ with open(sys.argv[1], newline="") as f:
 header, frames = rows[0], rows[1:]
 axes = "xyz"
 expected = (["t_s"] + [f"payload_position_{a}_m" for a in axes]
+            + [f"reference_{a}_m" for a in axes] + [f"error_{a}_m" for a in axes]
             + [f"payload_orientation_q{c}" for c in "xyzw"]
             + ["payload_roll_rad", "payload_pitch_rad", "payload_yaw_rad"]
             + [f"payload_velocity_{a}_m_per_s" for a in axes]
@@ -227,7 +238,7 @@ print(f"{len(frames)} rows of {len(header)} columns, last t = {frames[-1][0]}")
 )");
   const Result r = shell("python3 " + script.string() + " " + (dir_ / "paper-5-rock-10-uniform.csv").string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("rows of 139 columns, last t = 150"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rows of 145 columns, last t = 150"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -283,6 +283,30 @@ TEST_F(CliTest, VerifyJsonGivesEachCheckWithItsNumbers) {
   EXPECT_TRUE(theory["reason"].is_null());  // it passed on its numbers
 }
 
+// A commanded turn: verify prints the final attitude error beside the row
+// and --json holds it to pd-attitude's theory (0 rad) within the settle
+// rule's angle band, 1e-3 rad.
+TEST_F(CliTest, VerifyPrintsAndChecksTheFinalAttitudeError) {
+  const Result table = cotransport("verify " + scenario("attitude-2-box-turn") + " 2>/dev/null");
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.output.find("    attitude: final error 0.000133 rad, theory 0 rad\n"), std::string::npos)
+      << table.output;
+  const Result r = cotransport("verify --json " + scenario("attitude-2-box-turn") + " 2>/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json run = nlohmann::json::parse(r.output)["scenarios"].at(0);
+  EXPECT_NEAR(run["final_attitude_error"].get<double>(), 1.33e-4, 1e-6);
+  EXPECT_EQ(run["predicted_attitude_error"], 0.0);
+  bool checked = false;
+  for (const auto& check : run["checks"])
+    if (check["name"] == "theory.attitude") {
+      checked = true;
+      EXPECT_EQ(check["passed"], true);
+      EXPECT_EQ(check["value"], run["final_attitude_error"]);
+      EXPECT_EQ(check["tolerance"], 1e-3);
+    }
+  EXPECT_TRUE(checked) << r.output;
+}
+
 // The probe's item 21: on bad input (exit 2) stdout is still one
 // cotransport.verify/1 document, its `error` what stderr says; and a run
 // cut short of settling fails the equilibrium checks with the reason, even

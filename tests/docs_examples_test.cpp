@@ -49,15 +49,17 @@ std::string lines_after(const std::string& text, const std::string& first, const
   return text.substr(body, text.find("\n```", body) + 1 - body);
 }
 
-TEST_F(CliTest, ReadmeRunExampleIsWhatRunPrints) {
-  const std::string command =
-      "build/cotransport run assets/scenarios/paper-2-box-4-asymmetric.json --out out --no-video";
-  const std::string shown = lines_after(source_file("README.md"), "$ " + command, "README.md");
-  // From a folder of its own, so that `out/` is this test's; stderr apart (warnings).
-  const Result r = shell("cd '" + dir_.string() + "' && (" + COTRANSPORT_BINARY + " run " +
-                         scenario("paper-2-box-4-asymmetric") + " --out out --no-video 2>/dev/null)");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_EQ(without_wall_time(shown), without_wall_time(r.output));
+// Both examples into one `out/`, in the README's order: the second lists two runs.
+TEST_F(CliTest, ReadmeRunExamplesAreWhatRunPrints) {
+  for (const std::string name : {"paper-2-box-4-asymmetric", "waypoint-tour-pd"}) {
+    const std::string command = "build/cotransport run assets/scenarios/" + name + ".json --out out --no-video";
+    const std::string shown = lines_after(source_file("README.md"), "$ " + command, "README.md");
+    // From a folder of its own, so that `out/` is this test's; stderr apart (warnings).
+    const Result r = shell("cd '" + dir_.string() + "' && (" + COTRANSPORT_BINARY + " run " + scenario(name) +
+                           " --out out --no-video 2>/dev/null)");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(without_wall_time(shown), without_wall_time(r.output)) << name;
+  }
 }
 
 TEST_F(CliTest, ReadmeVerifyJsonExampleIsWhatVerifyPrints) {

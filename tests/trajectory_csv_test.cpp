@@ -49,6 +49,8 @@ Trajectory two_robot_trajectory() {
 const std::vector<std::string> kTwoRobotHeader = {
     "t_s",
     "payload_position_x_m", "payload_position_y_m", "payload_position_z_m",
+    "reference_x_m", "reference_y_m", "reference_z_m",
+    "error_x_m", "error_y_m", "error_z_m",
     "payload_orientation_qx", "payload_orientation_qy", "payload_orientation_qz", "payload_orientation_qw",
     "payload_roll_rad", "payload_pitch_rad", "payload_yaw_rad",
     "payload_velocity_x_m_per_s", "payload_velocity_y_m_per_s", "payload_velocity_z_m_per_s",
@@ -72,11 +74,13 @@ TEST(TrajectoryCsvTest, WritesOneRowPerFrameWithNoValueForAMissingV) {
   const auto table = exported(two_robot_trajectory());
   ASSERT_EQ(table.rows.size(), 2U);
   std::vector<std::string> second = table.rows[1];
-  const std::vector<std::string> angles(second.begin() + 8, second.begin() + 11);
-  second.erase(second.begin() + 8, second.begin() + 11);
-  EXPECT_EQ(second, (std::vector<std::string>{"0.5",  "0.1",   "0.2", "0.3", "0.8",   "0", "0",   "0.6", "-0.25",
-                                              "0",    "1e-06", "0",   "0",   "0.125", "",  "1.1", "0.2", "0.3",
-                                              "-0.9", "0.2",   "0.3", "0.5", "0",     "0", "0",   "0",   "0"}));
+  const std::vector<std::string> angles(second.begin() + 14, second.begin() + 17);
+  second.erase(second.begin() + 14, second.begin() + 17);
+  // The target is the origin: the reference is 0 and the error the position.
+  EXPECT_EQ(second,
+            (std::vector<std::string>{"0.5", "0.1", "0.2",  "0.3",   "0",   "0",     "0", "0.1", "0.2",   "0.3", "0.8",
+                                      "0",   "0",   "0.6",  "-0.25", "0",   "1e-06", "0", "0",   "0.125", "",    "1.1",
+                                      "0.2", "0.3", "-0.9", "0.2",   "0.3", "0.5",   "0", "0",   "0",     "0",   "0"}));
   // Roll, pitch, yaw: q = (w 0.6, x 0.8) turns by 2·atan2(0.8, 0.6) about x.
   // The angles pass through a rotation matrix, so within a few ulps (1e-12 rad).
   EXPECT_NEAR(std::stod(angles[0]), 2 * std::atan2(0.8, 0.6), 1e-12);
@@ -155,6 +159,14 @@ TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
     checked = 0;
     EXPECT_EQ(value(k, "t_s"), tr.t[k]);
     expect_vec3(k, "payload_position", "m", tr.payload_position[k]);
+    expect_vec3(k, "reference", "m", tr.reference_at(k));
+    // e_o from the export's own columns: the difference of the two doubles, exactly.
+    for (const char* axis : {"x", "y", "z"}) {
+      const std::string a = axis;
+      EXPECT_EQ(value(k, "error_" + a + "_m"),
+                value(k, "payload_position_" + a + "_m") - value(k, "reference_" + a + "_m"));
+      checked -= 2;  // the position and reference were counted above
+    }
     const Eigen::Quaterniond& q = tr.payload_orientation[k];
     EXPECT_EQ(value(k, "payload_orientation_qx"), q.x());
     EXPECT_EQ(value(k, "payload_orientation_qy"), q.y());
@@ -186,6 +198,27 @@ TEST(TrajectoryCsvTest, ARunReadBackFromItsFileExportsItsNumbersExactly) {
   }
   // The fault and the limit show in the export.
   EXPECT_EQ(table.rows.back()[table.column("robot1_state")], "1");
+}
+
+// A moving target: the reference columns are r(t) as the frames record it,
+// not the last waypoint, and the error is e_o to it.
+TEST(TrajectoryCsvTest, AMovingTargetExportsItsReferenceAndTheErrorToIt) {
+  nlohmann::json doc = test::box_scenario();
+  doc["target"] = nlohmann::json::parse(R"({"interpolation": "linear", "waypoints": [
+      {"time": 0, "position": [0, 0, 0]}, {"time": 1, "position": [1, 0, 0]}]})");
+  const Scenario scenario = parse_scenario(doc, test::scenarios_dir() / "inline.json");
+  const Trajectory tr = simulate(scenario, compute_mass_properties(scenario));
+  ASSERT_EQ(tr.reference_position.size(), tr.frame_count());
+  const auto table = exported(tr);
+  const std::size_t middle = tr.frame_count() / 2;
+  EXPECT_GT(tr.reference_position[middle].x(), 0.0);
+  EXPECT_LT(tr.reference_position[middle].x(), 1.0);
+  for (const std::size_t k : {std::size_t{0}, middle, tr.frame_count() - 1}) {
+    EXPECT_EQ(std::stod(table.rows[k][table.column("reference_x_m")]), tr.reference_position[k].x()) << k;
+    EXPECT_EQ(std::stod(table.rows[k][table.column("error_x_m")]),
+              tr.payload_position[k].x() - tr.reference_position[k].x())
+        << k;
+  }
 }
 
 }  // namespace

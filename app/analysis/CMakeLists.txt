@@ -7,6 +7,7 @@ add_library(cotransport_analysis
   grasp.cpp
   grip_loads.cpp
   measure.cpp
+  tracking.cpp
   regression.cpp
 )
 target_link_libraries(cotransport_analysis PUBLIC cotransport_trajectory cotransport_scenario cotransport_common)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "app/analysis/settling.h"
+#include "app/analysis/tracking.h"
 #include "app/common/rotation.h"
 
 namespace cot {
@@ -32,6 +33,8 @@ void measure(Trajectory* tr, const SettleRule& rule, std::optional<EffectsSummar
   s.settling_time = settling.time;
 
   if (!tr->grip_forces.empty()) s.loads = measure_loads(*tr, loads);
+  s.tracking = measure_tracking(*tr);
+  s.attitude = measure_attitude(*tr);
 }
 
 }  // namespace cot

@@ -15,7 +15,8 @@ namespace cot {
 // settling_time (the noisy rule when `effects` has sensing_noise in force,
 // with its statistics in effects.noise), effects (as the step loop recorded
 // them; empty for the ideal model) and, when the frames have grip loads,
-// loads without a steady-state prediction. The lyapunov column is all null
+// loads without a steady-state prediction, and tracking and attitude
+// (app/analysis/tracking.h) without theirs. The lyapunov column is all null
 // (V is a law's: its theory fills it); the prediction fields are left alone.
 void measure(Trajectory* trajectory, const SettleRule& rule, std::optional<EffectsSummary> effects,
              const GripLoads& loads);

@@ -83,6 +83,19 @@ std::vector<Check> check_run(const Trajectory& tr, const std::optional<ExpectSpe
     if (!s.settled) theory.reason = kNotSettledReason;
     checks.push_back(theory);
   }
+  // The settling rule holds the attitude within its angle band, so the
+  // theory's final attitude is held to that band too.
+  if (s.attitude && s.attitude->predicted_final_error && !expects_unsettled) {
+    const double diff = std::abs(s.attitude->final_error - *s.attitude->predicted_final_error);
+    const double band = s.settle_rule.angle_band;
+    Check attitude{"theory.attitude",       s.settled && diff <= band,          "",
+                   s.attitude->final_error, *s.attitude->predicted_final_error, band};
+    attitude.detail = s.settled ? format("final attitude error %.3g rad, theory %.3g rad (tolerance %.3g rad)",
+                                         s.attitude->final_error, *s.attitude->predicted_final_error, band)
+                                : "not settled by the end of the run";
+    if (!s.settled) attitude.reason = kNotSettledReason;
+    checks.push_back(attitude);
+  }
   if (expect) {
     // A noisy run's last frame is one sample of the noise: its final window's mean is the result.
     const double measured = noisy ? s.effects->noise->error_mean_norm : s.final_error_norm;

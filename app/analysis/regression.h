@@ -43,7 +43,9 @@ inline constexpr double kTheoryTolerance = 1e-6;
 // With summary.loads, `steady_state_grip_forces` holds every robot's final
 // grip force to its prediction within its steady_state_tolerance (the same
 // rule: made only where there is a prediction), and `expect.max_grip_force`
-// and `expect.max_internal_force` bound the peaks.
+// and `expect.max_internal_force` bound the peaks. With a reference attitude
+// and its theory (pd-attitude), `theory.attitude` holds the final attitude
+// error to the prediction within the settle rule's angle band (same rule).
 std::vector<Check> check_run(const Trajectory& trajectory, const std::optional<ExpectSpec>& expect,
                              double theory_tolerance = kTheoryTolerance);
 

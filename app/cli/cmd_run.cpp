@@ -45,6 +45,10 @@ void print_effects(const EffectsSummary& e, const TeamGeometry& geometry) {
     std::printf("                  clipped per axis (largest over robots): x %.1f %%, y %.1f %%, z %.1f %%\n",
                 100.0 * e.axis_clipped_share->x(), 100.0 * e.axis_clipped_share->y(),
                 100.0 * e.axis_clipped_share->z());
+  if (e.most_clipped && limited)
+    std::printf("                  clipped most: robot %zu on %c, %.1f %% of its updates, %.4g s\n",
+                e.most_clipped->robot, 'x' + e.most_clipped->axis, 100.0 * e.most_clipped->share,
+                e.most_clipped->seconds);
   for (const auto& f : e.faults) {
     if (f.acted_at)
       std::printf("  fault           robot %zu %s from t = %.6g s\n", f.robot, f.mode.c_str(), *f.acted_at);
@@ -59,6 +63,14 @@ void print_loads(const LoadsSummary& loads) {
   if (!loads.robots.empty())
     std::printf("  grip force      peak |F_i| = %.4g N (robot %zu, t = %.3f s)\n",
                 loads.robots[busiest].peak_grip_force, busiest, loads.robots[busiest].peak_grip_force_time);
+  std::string finals;
+  for (const auto& r : loads.robots) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.4g", r.final_grip_force.norm());
+    finals += (finals.empty() ? "" : ", ") + std::string(number);
+  }
+  if (!loads.robots.empty())
+    std::printf("                  final |F_i| = %s N (robots 0 to %zu)\n", finals.c_str(), loads.robots.size() - 1);
   std::printf("  internal force  peak %.4g N (t = %.3f s), final %.4g N; grasp %s\n", loads.peak_internal_force,
               loads.peak_internal_force_time, loads.final_internal_force, loads.grasp_case.c_str());
 }
@@ -77,13 +89,20 @@ void print_obstacles(const ObstaclesSummary& o, const Trajectory& tr, const Scen
               part_text(o.min_clearance_pair.part).c_str(), name(o.min_clearance_pair.obstacle).c_str());
   if (o.first_contact_time)
     std::printf(
-        "  contacts        first at t = %.3f s (%s on %s); %lld events, peak %.4g N at t = %.3f s, "
+        "  contacts        first at t = %.3f s (%s on %s); %lld events, per-step peak %.4g N at t = %.3f s, "
         "impulse %.4g N s%s\n",
         *o.first_contact_time, part_text(o.first_contact_pair->part).c_str(),
         name(o.first_contact_pair->obstacle).c_str(), o.contact_events, o.peak_normal_force, o.peak_normal_force_time,
         o.contact_impulse, o.ends_in_contact ? "; ends in contact" : "");
   else
     std::printf("  contacts        none\n");
+  if (!o.episodes.empty())
+    std::printf("  episodes        %lld (touches under %.3g s apart joined); the largest %zu by impulse:\n",
+                o.contact_episodes, kContactEpisodeGap, o.episodes.size());
+  for (const auto& e : o.episodes)
+    std::printf("                  %s on %s from t = %.3f s for %.4g s: impulse %.4g N s, mean force %.4g N\n",
+                part_text(e.pair.part).c_str(), name(e.pair.obstacle).c_str(), e.start, e.duration, e.impulse,
+                e.mean_force);
   std::printf("  outcome         %s\n", o.outcome.c_str());
 }
 
@@ -98,6 +117,20 @@ void print_summary(const CompletedRun& run, const std::filesystem::path& traject
   if (s.has_prediction)
     std::printf("  theory          |e_o*| = %.9f m  (|rho_o|/N; difference %.2e m)\n", s.predicted_error_norm,
                 std::abs(s.final_error_norm - s.predicted_error_norm));
+  if (s.tracking) {
+    const TrackingSummary& t = *s.tracking;
+    std::printf("  tracking        |e_o| to r(t) while it moves (%.4g s): mean %.6f m, max %.6f m (t = %.3f s)\n",
+                t.moving_time, t.error_mean, t.error_max, t.error_max_time);
+    std::printf("                  lag %.6f m behind r(t) at t = %.3f s (v = %.4g m/s)", t.lag, t.lag_time, t.speed);
+    if (t.predicted_lag)
+      std::printf("; theory%s %.6f m", run.scenario.controller.type == "pd" ? " kd*v/kp =" : "", *t.predicted_lag);
+    std::printf("\n");
+  }
+  if (s.attitude) {
+    std::printf("  attitude        final error to the reference attitude %.3g rad", s.attitude->final_error);
+    if (s.attitude->predicted_final_error) std::printf(" (theory %.3g rad)", *s.attitude->predicted_final_error);
+    std::printf("\n");
+  }
   if (s.effects) print_effects(*s.effects, run.trajectory.geometry);
   if (s.loads) print_loads(*s.loads);
   if (s.obstacles) print_obstacles(*s.obstacles, run.trajectory, run.scenario);

@@ -56,6 +56,12 @@ void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
   }
   std::printf("%-34s %3zu %14.9f %14s %10s %9s  %s\n", run.scenario.name.c_str(), run.trajectory.robot_count(),
               s.final_error_norm, predicted, diff, settled, all_passed(checks) ? "PASS" : "FAIL");
+  // The attitude has no column of its own: a line under the row of a run that turns.
+  if (s.attitude) {
+    std::printf("    attitude: final error %.3g rad", s.attitude->final_error);
+    if (s.attitude->predicted_final_error) std::printf(", theory %.3g rad", *s.attitude->predicted_final_error);
+    std::printf("\n");
+  }
   for (const auto& c : checks)
     if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
 }

@@ -21,6 +21,7 @@ void ObstacleRecord::step(double t, double dt, const std::vector<physics::Contac
     total += force;
     summary_.contact_impulse += c.normal_impulse;
     if (touching.insert({c.obstacle, part}).second && !touching_.count({c.obstacle, part})) ++summary_.contact_events;
+    add_to_episode({c.obstacle, part}, t, dt, c.normal_impulse);
     if (!summary_.first_contact_time) {
       summary_.first_contact_time = t;
       summary_.first_contact_pair = ClearancePair{c.obstacle, part};
@@ -32,6 +33,23 @@ void ObstacleRecord::step(double t, double dt, const std::vector<physics::Contac
   }
   summary_.ends_in_contact = !contacts.empty();
   touching_ = std::move(touching);
+}
+
+void ObstacleRecord::add_to_episode(const std::pair<int, int>& pair, double t, double dt, double impulse) {
+  const auto latest = latest_.find(pair);
+  ContactEpisode* episode = nullptr;
+  if (latest != latest_.end()) {
+    ContactEpisode& last = episodes_[latest->second];
+    if (t - (last.start + last.duration) < kContactEpisodeGap) episode = &last;
+  }
+  if (!episode) {
+    latest_[pair] = episodes_.size();
+    episode = &episodes_.emplace_back();
+    episode->pair = {pair.first, pair.second};
+    episode->start = t;
+  }
+  episode->duration = t + dt - episode->start;
+  episode->impulse += impulse;
 }
 
 void ObstacleRecord::frame(double t, const physics::Clearance& clearance, Trajectory* tr) {
@@ -49,6 +67,15 @@ void ObstacleRecord::frame(double t, const physics::Clearance& clearance, Trajec
 
 ObstaclesSummary ObstacleRecord::summary() const {
   ObstaclesSummary s = summary_;
+  s.contact_episodes = static_cast<long long>(episodes_.size());
+  std::vector<ContactEpisode> largest = episodes_;
+  const auto by_impulse = [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse > b.impulse; };
+  std::stable_sort(largest.begin(), largest.end(), by_impulse);
+  if (largest.size() > kListedContactEpisodes) largest.resize(kListedContactEpisodes);
+  std::stable_sort(largest.begin(), largest.end(),
+                   [](const ContactEpisode& a, const ContactEpisode& b) { return a.start < b.start; });
+  for (ContactEpisode& e : largest) e.mean_force = e.impulse / e.duration;
+  s.episodes = std::move(largest);
   // A contact between two frames still touched: the least clearance is 0,
   // first reached then (frames see only every few steps).
   if (s.first_contact_time && (s.min_clearance > 0.0 || *s.first_contact_time < s.min_clearance_time)) {

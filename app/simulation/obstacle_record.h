@@ -1,8 +1,9 @@
 #pragma once
 // What a run records of its obstacles (docs/obstacles.md, "What a run
 // records"): each step's contacts as the body's parts name them, the contact
-// events, peak force and impulse over every step, and the outcome.
+// events and episodes, peak force and impulse over every step, and the outcome.
 
+#include <map>
 #include <set>
 #include <utility>
 #include <vector>
@@ -40,10 +41,15 @@ class ObstacleRecord {
   ObstaclesSummary summary() const;
 
  private:
+  // One step's normal impulse of `pair` (obstacle, part), in the episode it
+  // continues (a touch less than kContactEpisodeGap after its last) or a new one.
+  void add_to_episode(const std::pair<int, int>& pair, double t, double dt, double impulse);
   std::size_t payload_leaves_;
   std::vector<ContactRecord> last_;
   std::set<std::pair<int, int>> touching_;  // (obstacle, part) pairs of the last step
   ObstaclesSummary summary_;
+  std::vector<ContactEpisode> episodes_;               // every one, in the order they began
+  std::map<std::pair<int, int>, std::size_t> latest_;  // (obstacle, part) → its latest episode
   bool any_frame_ = false;
 };
 

@@ -217,11 +217,18 @@ std::optional<EffectsSummary> effects_summary(const Scenario& scenario, const st
     return updates ? static_cast<double>(count) / static_cast<double>(updates) : 0.0;
   };
   e.axis_clipped_share = Vec3::Zero();
-  for (const auto& robot : robots) {
-    const ThrustRecord& r = robot.record();
+  const double control_period = static_cast<double>(scenario.control_period_steps()) * scenario.simulation.timestep;
+  long long most = 0;  // the clipped updates of e.most_clipped
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const ThrustRecord& r = robots[i].record();
     e.robots.push_back({r.peak_B, share(r.clipped, r.updates), r.impulse});
-    for (int a = 0; a < 3; ++a)
+    for (int a = 0; a < 3; ++a) {
       (*e.axis_clipped_share)[a] = std::max((*e.axis_clipped_share)[a], share(r.axis_clipped[a], r.updates));
+      if (r.axis_clipped[a] > most) {
+        most = r.axis_clipped[a];
+        e.most_clipped = MostClipped{i, a, share(most, r.updates), static_cast<double>(most) * control_period};
+      }
+    }
   }
   return e;
 }

@@ -244,6 +244,12 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
     }
   }
 
+  // At constant velocity the forces cancel when the centroid trails r(t) by
+  // kd·v/kp; pd-tracking's feed-forward leaves none (docs/controllers.md).
+  if (s.tracking) s.tracking->predicted_lag = model.controller.type == "pd" ? kd * s.tracking->speed / kp : 0.0;
+  // pd-attitude's torques vanish only at R* = ΔR_d·R_WP(0).
+  if (s.attitude && torques_damp_rotation_) s.attitude->predicted_final_error = 0.0;
+
   if (!s.loads) return;
   SteadyStateInputs inputs{kp,
                            kd,

@@ -25,6 +25,22 @@ std::optional<double> axis_share(const Trajectory& tr, int axis) {
   return (*e->axis_clipped_share)[axis];
 }
 
+MeasureValue tracking(const Trajectory& tr, double TrackingSummary::*figure) {
+  return tr.summary.tracking ? MeasureValue((*tr.summary.tracking).*figure) : MeasureValue();
+}
+
+std::optional<MostClipped> most_clipped(const Trajectory& tr) {
+  return tr.summary.effects ? tr.summary.effects->most_clipped : std::nullopt;
+}
+
+// The listed contact episode of the largest impulse; null without one.
+const ContactEpisode* largest_episode(const Trajectory& tr) {
+  if (!tr.summary.obstacles || tr.summary.obstacles->episodes.empty()) return nullptr;
+  const auto& list = tr.summary.obstacles->episodes;
+  return &*std::max_element(list.begin(), list.end(),
+                            [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse < b.impulse; });
+}
+
 // The summary's warning codes, each once (a limit binding on three robots is
 // one reason), then kNotSettledCode when the run did not settle, ';'-separated.
 std::string warnings_text(const Summary& s) {
@@ -113,6 +129,73 @@ const std::vector<Measure>& measures() {
        [](const Trajectory& tr) {
          const auto& o = tr.summary.obstacles;
          return o ? MeasureValue(o->outcome) : MeasureValue();
+       }},
+      {"tracking_error_mean", "m", "mean |e_o| to r(t) while r(t) moves", kSummarized | kInVerify,
+       [](const Trajectory& tr) { return tracking(tr, &TrackingSummary::error_mean); }},
+      {"tracking_error_max", "m", "largest |e_o| to r(t) while r(t) moves", kSummarized,
+       [](const Trajectory& tr) { return tracking(tr, &TrackingSummary::error_max); }},
+      {"tracking_lag", "m", "the robots' centroid behind r(t) along its velocity, at the last frame it moves",
+       kSummarized | kInVerify, [](const Trajectory& tr) { return tracking(tr, &TrackingSummary::lag); }},
+      {"predicted_tracking_lag", "m", "the theory's lag: kd*v/kp for pd, 0 for pd-tracking", kSummarized | kInVerify,
+       [](const Trajectory& tr) {
+         const auto& t = tr.summary.tracking;
+         return number(t ? t->predicted_lag : std::nullopt);
+       }},
+      {"final_attitude_error", "rad", "angle from the reference attitude at the last frame", kSummarized | kInVerify,
+       [](const Trajectory& tr) {
+         const auto& a = tr.summary.attitude;
+         return number(a ? std::optional<double>(a->final_error) : std::nullopt);
+       }},
+      {"predicted_attitude_error", "rad", "the theory's final attitude error: 0 for pd-attitude", kInVerify,
+       [](const Trajectory& tr) {
+         const auto& a = tr.summary.attitude;
+         return number(a ? a->predicted_final_error : std::nullopt);
+       }},
+      {"final_internal_force", "N", "internal force ||F_int|| at the last frame", kSummarized,
+       [](const Trajectory& tr) {
+         const auto& l = tr.summary.loads;
+         return number(l ? std::optional<double>(l->final_internal_force) : std::nullopt);
+       }},
+      {"max_final_grip_force", "N", "largest grip force |F_i| of any robot at the last frame", kSummarized,
+       [](const Trajectory& tr) {
+         const auto& l = tr.summary.loads;
+         return number(l ? largest(l->robots, [](const RobotLoads& r) { return r.final_grip_force.norm(); })
+                         : std::nullopt);
+       }},
+      {"most_clipped_robot", "", "the robot whose axis the thrust limit clipped most", kInResults,
+       [](const Trajectory& tr) {
+         const auto m = most_clipped(tr);
+         return m ? MeasureValue(static_cast<long long>(m->robot)) : MeasureValue();
+       }},
+      {"most_clipped_axis", "", "that axis of the robot's own frame: x, y or z", kInResults,
+       [](const Trajectory& tr) {
+         const auto m = most_clipped(tr);
+         return m ? MeasureValue(std::string(1, char('x' + m->axis))) : MeasureValue();
+       }},
+      {"most_clipped_share", "", "the share of that robot's control updates clipped on that axis", kSummarized,
+       [](const Trajectory& tr) {
+         const auto m = most_clipped(tr);
+         return m ? MeasureValue(m->share) : MeasureValue();
+       }},
+      {"most_clipped_time", "s", "how long they held it clipped there", kSummarized,
+       [](const Trajectory& tr) {
+         const auto m = most_clipped(tr);
+         return m ? MeasureValue(m->seconds) : MeasureValue();
+       }},
+      {"contact_impulse", "N s", "the normal impulses of every contact, with obstacles", kSummarized,
+       [](const Trajectory& tr) {
+         const auto& o = tr.summary.obstacles;
+         return number(o ? std::optional<double>(o->contact_impulse) : std::nullopt);
+       }},
+      {"largest_episode_impulse", "N s", "the impulse of the contact episode with the largest", kSummarized,
+       [](const Trajectory& tr) {
+         const ContactEpisode* e = largest_episode(tr);
+         return number(e ? std::optional<double>(e->impulse) : std::nullopt);
+       }},
+      {"largest_episode_mean_force", "N", "that episode's impulse over its duration", kSummarized,
+       [](const Trajectory& tr) {
+         const ContactEpisode* e = largest_episode(tr);
+         return number(e ? std::optional<double>(e->mean_force) : std::nullopt);
        }},
   };
   return list;

@@ -101,6 +101,15 @@ struct RobotThrust {
   double impulse = 0.0;            // ∫|f| dt over the run (N·s)
 };
 
+// The robot and axis of its own frame that the thrust limit clipped most
+// often, and for how long: the share alone depends on the run's length.
+struct MostClipped {
+  std::size_t robot = 0;
+  int axis = 0;          // 0 = x, 1 = y, 2 = z
+  double share = 0.0;    // of the robot's active control updates
+  double seconds = 0.0;  // those updates times the control period
+};
+
 struct FaultEvent {
   std::size_t robot = 0;
   std::string mode;                // "off" or "stuck"
@@ -132,6 +141,8 @@ struct EffectsSummary {
   // active control updates that the limit clipped on that axis; empty in
   // files written before it existed.
   std::optional<Vec3> axis_clipped_share;
+  // With a thrust limit that clipped at all; empty in files written before it existed.
+  std::optional<MostClipped> most_clipped;
   std::optional<NoiseStatistics> noise;
 };
 
@@ -164,6 +175,23 @@ struct LoadsSummary {
   std::string steady_state;
 };
 
+// One contact episode of a body part on an obstacle: its touches (steps that
+// pushed) less than kContactEpisodeGap apart. Its mean force does not grow as
+// the time step shrinks, as the largest one step's force does.
+struct ContactEpisode {
+  ClearancePair pair;
+  double start = 0.0;       // s, the start of its first step
+  double duration = 0.0;    // s, from that start to the end of its last step
+  double impulse = 0.0;     // N·s, Σ of its normal impulses
+  double mean_force = 0.0;  // N, impulse / duration
+};
+
+// Touches of a pair closer than this (s) are one episode: a body pressed
+// on an obstacle leaves and touches it again step after step.
+inline constexpr double kContactEpisodeGap = 0.1;
+// The episodes a summary lists, those of the largest impulse.
+inline constexpr std::size_t kListedContactEpisodes = 10;
+
 // Obstacles over a run (docs/obstacles.md, "What a run records"). Contact
 // counts, the peak force and the impulse are over every physics step, not
 // only the recorded frames.
@@ -173,12 +201,39 @@ struct ObstaclesSummary {
   ClearancePair min_clearance_pair;
   std::optional<double> first_contact_time;  // s, the start of the step it pushed in
   std::optional<ClearancePair> first_contact_pair;
-  long long contact_events = 0;    // a pair (obstacle, part) touching after not touching
-  double peak_normal_force = 0.0;  // N, the largest sum of normal forces over one step
+  long long contact_events = 0;  // a pair (obstacle, part) touching after not touching
+  // N, the largest sum of normal forces over one step: an impact's impulse
+  // over one step's length, so it grows as the time step shrinks.
+  double peak_normal_force = 0.0;
   double peak_normal_force_time = 0.0;
   double contact_impulse = 0.0;  // N·s, Σ over steps of the normal impulses
+  long long contact_episodes = 0;
+  // The kListedContactEpisodes episodes of the largest impulse, in time
+  // order; empty in files written before episodes existed.
+  std::vector<ContactEpisode> episodes;
   bool ends_in_contact = false;  // the last step pushed
   std::string outcome;           // "reached", "blocked" or "moving"
+};
+
+// A moving target (a reference whose r(t) moves): e_o to r(t) while it
+// moves, and the robots' centroid's lag behind it.
+struct TrackingSummary {
+  double moving_time = 0.0;  // s of the run during which r(t) moves
+  double error_mean = 0.0;   // mean |e_o| over the frames while r(t) moves (m)
+  double error_max = 0.0;    // largest of those (m)
+  double error_max_time = 0.0;
+  // −(x̄ − r)·v̂ at the last frame while r(t) moves, v its velocity then (m).
+  double lag = 0.0;
+  double lag_time = 0.0;
+  double speed = 0.0;                   // |v| then (m/s)
+  std::optional<double> predicted_lag;  // the law's theory: kd·|v|/kp for pd, 0 for pd-tracking
+};
+
+// A reference attitude (a waypoint with a rotation): the payload's attitude
+// at the last frame against ΔR_d(t)·R_WP(0).
+struct AttitudeSummary {
+  double final_error = 0.0;                     // rad, the angle between the two
+  std::optional<double> predicted_final_error;  // the law's theory: 0 for pd-attitude
 };
 
 struct Summary {
@@ -204,6 +259,9 @@ struct Summary {
   std::optional<LoadsSummary> loads;
   // Only for runs with obstacles.
   std::optional<ObstaclesSummary> obstacles;
+  // Only for runs whose reference moves, and for those with a reference attitude.
+  std::optional<TrackingSummary> tracking;
+  std::optional<AttitudeSummary> attitude;
 };
 
 // Samples, column-wise; frame k of every column belongs to time t[k].

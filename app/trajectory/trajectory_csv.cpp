@@ -82,12 +82,28 @@ Quantity per_robot(std::vector<std::vector<Element>> Trajectory::*member, std::v
   };
 }
 
+// Where the payload's centre is steered at each frame, x_d (r(t) of a moving
+// target, else the target), and e_o = O − x_d, its error there.
+Quantity steered_to() {
+  return [](const Trajectory& tr) -> std::optional<Columns> {
+    return Columns{axes("reference", "m"), [&tr](std::size_t k, Row& row) { vec3_fields(tr.reference_at(k), row); }};
+  };
+}
+Quantity error_to_reference() {
+  return [](const Trajectory& tr) -> std::optional<Columns> {
+    return Columns{axes("error", "m"),
+                   [&tr](std::size_t k, Row& row) { vec3_fields(tr.payload_position[k] - tr.reference_at(k), row); }};
+  };
+}
+
 // Every quantity of the export, in column order (docs/csv-export.md). A new
 // quantity is one line.
 const std::vector<Quantity>& quantities() {
   static const std::vector<Quantity> list = {
       per_frame(&Trajectory::t, {"t_s"}, number_fields),
       per_frame(&Trajectory::payload_position, axes("payload_position", "m"), vec3_fields),
+      steered_to(),
+      error_to_reference(),
       per_frame(
           &Trajectory::payload_orientation,
           {"payload_orientation_qx", "payload_orientation_qy", "payload_orientation_qz", "payload_orientation_qw"},

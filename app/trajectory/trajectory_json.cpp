@@ -44,6 +44,11 @@ ordered_json effects_json(const EffectsSummary& e) {
     out["clipped_share_y"] = e.axis_clipped_share->y();
     out["clipped_share_z"] = e.axis_clipped_share->z();
   }
+  if (e.most_clipped)
+    out["most_clipped"] = {{"robot", e.most_clipped->robot},
+                           {"axis", std::string(1, char('x' + e.most_clipped->axis))},
+                           {"share", e.most_clipped->share},
+                           {"time", e.most_clipped->seconds}};
   if (e.noise) {
     out["noise"] = {{"window", ordered_json::array({e.noise->window_start, e.noise->window_end})},
                     {"error_mean", vec(e.noise->error_mean)},
@@ -88,6 +93,13 @@ ordered_json obstacles_json(const ObstaclesSummary& o) {
   const auto optional = [](const auto& value, auto&& to_json) {
     return value ? ordered_json(to_json(*value)) : ordered_json(nullptr);
   };
+  ordered_json episodes = ordered_json::array();
+  for (const auto& e : o.episodes) {
+    ordered_json episode = pair_json(e.pair);
+    episode.update(
+        {{"start", e.start}, {"duration", e.duration}, {"impulse", e.impulse}, {"mean_force", e.mean_force}});
+    episodes.push_back(episode);
+  }
   return {{"min_clearance", o.min_clearance},
           {"min_clearance_time", o.min_clearance_time},
           {"min_clearance_pair", pair_json(o.min_clearance_pair)},
@@ -97,6 +109,8 @@ ordered_json obstacles_json(const ObstaclesSummary& o) {
           {"peak_normal_force", o.peak_normal_force},
           {"peak_normal_force_time", o.peak_normal_force_time},
           {"contact_impulse", o.contact_impulse},
+          {"contact_episodes", o.contact_episodes},
+          {"episodes", episodes},
           {"ends_in_contact", o.ends_in_contact},
           {"outcome", o.outcome}};
 }
@@ -127,6 +141,21 @@ ordered_json summary_json(const Trajectory& tr) {
   if (s.effects) out["effects"] = effects_json(*s.effects);
   if (s.loads) out["loads"] = loads_json(*s.loads);
   if (s.obstacles) out["obstacles"] = obstacles_json(*s.obstacles);
+  const auto number_or_null = [](const std::optional<double>& x) {
+    return x ? ordered_json(*x) : ordered_json(nullptr);
+  };
+  if (const auto& t = s.tracking)
+    out["tracking"] = {{"moving_time", t->moving_time},
+                       {"error_mean", t->error_mean},
+                       {"error_max", t->error_max},
+                       {"error_max_time", t->error_max_time},
+                       {"lag", t->lag},
+                       {"lag_time", t->lag_time},
+                       {"speed", t->speed},
+                       {"predicted_lag", number_or_null(t->predicted_lag)}};
+  if (const auto& a = s.attitude)
+    out["attitude"] = {{"final_error", a->final_error},
+                       {"predicted_final_error", number_or_null(a->predicted_final_error)}};
   return out;
 }
 

@@ -337,6 +337,19 @@ EffectsSummary read_effects(const JsonNode& node, std::size_t robot_count) {
     }
     e.axis_clipped_share = shares;
   }
+  if (const auto most = node.find("most_clipped")) {
+    MostClipped m;
+    m.robot = static_cast<std::size_t>(whole_number(most->at("robot"), 0, static_cast<double>(robot_count - 1)));
+    const JsonNode axis = most->at("axis");
+    const std::string a = axis.string();
+    if (a != "x" && a != "y" && a != "z") axis.fail("must be \"x\", \"y\" or \"z\"");
+    m.axis = a[0] - 'x';
+    const JsonNode share = most->at("share");
+    m.share = share.non_negative();
+    if (m.share > 1.0) share.fail("must be a share from 0 to 1");
+    m.seconds = most->at("time").non_negative();
+    e.most_clipped = m;
+  }
   if (const auto noise = node.find("noise")) {
     const JsonNode window = noise->at("window");
     if (window.array_size() != 2) window.fail("must be [start, end]");
@@ -414,6 +427,22 @@ ObstaclesSummary read_obstacles(const JsonNode& node, std::size_t robot_count, s
   o.peak_normal_force = node.at("peak_normal_force").non_negative();
   o.peak_normal_force_time = node.at("peak_normal_force_time").non_negative();
   o.contact_impulse = node.at("contact_impulse").non_negative();
+  if (const auto count = node.find("contact_episodes")) {
+    o.contact_episodes = static_cast<long long>(whole_number(*count, 0, 9e15));
+    const JsonNode episodes = node.at("episodes");
+    for (std::size_t k = 0; k < episodes.array_size(); ++k) {
+      const JsonNode e = episodes.element(k);
+      e.expect_object({"obstacle", "part", "start", "duration", "impulse", "mean_force"});
+      ContactEpisode episode;
+      episode.pair = {static_cast<int>(whole_number(e.at("obstacle"), 0, static_cast<double>(obstacle_count) - 1)),
+                      part_index(e.at("part"), robot_count)};
+      episode.start = e.at("start").non_negative();
+      episode.duration = e.at("duration").positive();
+      episode.impulse = e.at("impulse").non_negative();
+      episode.mean_force = e.at("mean_force").non_negative();
+      o.episodes.push_back(episode);
+    }
+  }
   o.ends_in_contact = node.at("ends_in_contact").boolean();
   const JsonNode outcome = node.at("outcome");
   o.outcome = outcome.string();
@@ -550,6 +579,27 @@ void read_summary(const JsonNode& summary, Trajectory& tr) {
         .fail(obstacles ? "must be left out exactly when geometry.obstacles is"
                         : "must have \"obstacles\" exactly when geometry has obstacles");
   if (obstacles) tr.summary.obstacles = read_obstacles(*obstacles, tr.robot_count(), tr.geometry.obstacles.size());
+  const auto optional_number = [](const JsonNode& n) {
+    return n.value().is_null() ? std::nullopt : std::optional<double>(n.number());
+  };
+  if (const auto tracking = summary.find("tracking")) {
+    TrackingSummary t;
+    t.moving_time = tracking->at("moving_time").non_negative();
+    t.error_mean = tracking->at("error_mean").non_negative();
+    t.error_max = tracking->at("error_max").non_negative();
+    t.error_max_time = tracking->at("error_max_time").non_negative();
+    t.lag = tracking->at("lag").number();
+    t.lag_time = tracking->at("lag_time").non_negative();
+    t.speed = tracking->at("speed").non_negative();
+    t.predicted_lag = optional_number(tracking->at("predicted_lag"));
+    tr.summary.tracking = t;
+  }
+  if (const auto attitude = summary.find("attitude")) {
+    AttitudeSummary a;
+    a.final_error = attitude->at("final_error").non_negative();
+    a.predicted_final_error = optional_number(attitude->at("predicted_final_error"));
+    tr.summary.attitude = a;
+  }
 }
 
 // The header: every key but "frames", checked and read into `tr`; it
