@@ -13,16 +13,13 @@
 #include "app/cli/commands.h"
 #include "app/cli/scenario_runs.h"
 #include "app/common/json_node.h"
+#include "app/trajectory/measures.h"
 
 namespace cot::cli {
 
 namespace {
 
 constexpr const char* kVerifyFormat = "cotransport.verify/1";
-
-nlohmann::ordered_json optional_number(const std::optional<double>& value) {
-  return value ? nlohmann::ordered_json(*value) : nlohmann::ordered_json(nullptr);
-}
 
 nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<Check>& checks) {
   const Summary& s = run.trajectory.summary;
@@ -35,16 +32,14 @@ nlohmann::ordered_json scenario_json(const CompletedRun& run, const std::vector<
                     {"tolerance", c.tolerance},
                     {"detail", c.detail},
                     {"reason", c.reason.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(c.reason)}});
-  return {{"name", run.scenario.name},
-          {"file", run.scenario.source.string()},
-          {"robot_count", run.trajectory.robot_count()},
-          {"final_error_norm", s.final_error_norm},
-          {"predicted_error_norm", s.has_prediction ? nlohmann::ordered_json(s.predicted_error_norm) : nullptr},
-          {"settled", s.settled},
-          {"settling_time", optional_number(s.settling_time)},
-          {"warnings", s.warnings},
-          {"passed", all_passed(checks)},
-          {"checks", list}};
+  nlohmann::ordered_json out = {{"name", run.scenario.name},
+                                {"file", run.scenario.source.string()},
+                                {"robot_count", run.trajectory.robot_count()}};
+  for (const Measure* m : measures_shown(kInVerify)) out[m->name] = measure_json(m->value(run.trajectory));
+  out["warnings"] = s.warnings;
+  out["passed"] = all_passed(checks);
+  out["checks"] = list;
+  return out;
 }
 
 void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
@@ -62,6 +57,12 @@ void print_row(const CompletedRun& run, const std::vector<Check>& checks) {
   }
   std::printf("%-34s %3zu %14.9f %14s %10s %9s  %s\n", run.scenario.name.c_str(), run.trajectory.robot_count(),
               s.final_error_norm, predicted, diff, settled, all_passed(checks) ? "PASS" : "FAIL");
+  // The attitude has no column of its own: a line under the row of a run that turns.
+  if (s.attitude) {
+    std::printf("    attitude: final error %.3g rad", s.attitude->final_error);
+    if (s.attitude->predicted_final_error) std::printf(", theory %.3g rad", *s.attitude->predicted_final_error);
+    std::printf("\n");
+  }
   for (const auto& c : checks)
     if (!c.passed) std::printf("    %s failed: %s\n", c.name.c_str(), c.detail.c_str());
 }
