@@ -481,8 +481,56 @@ TEST(RobotEffects, NearlyCollinearTeamIsWarnedAsWeaklyDamped) {
   EXPECT_NE(warnings[0].find(" days "), std::string::npos) << warnings[0];
   EXPECT_EQ(r.trajectory.summary.warning_codes, std::vector<std::string>{"slow_to_settle"});
   EXPECT_FALSE(r.trajectory.summary.settled);
-  // A well-spread team over the same run is not warned about.
-  EXPECT_TRUE(run(moving_box()).trajectory.summary.warnings.empty());
+  // A well-spread team over the same run is not warned about its rotation
+  // (only that 20 s are too short for its translation to settle).
+  const auto spread = run(moving_box()).trajectory.summary.warnings;
+  ASSERT_EQ(spread.size(), 1u);
+  EXPECT_NE(spread[0].find("slowest translation mode"), std::string::npos) << spread[0];
+}
+
+TEST(RobotEffects, LinearizedMotionFollowsTheClosedForm) {
+  // A team symmetric about C (S = 0) translates as m·ẍ + N·kd·ẋ + N·kp·x = 0
+  // per axis, overdamped here ((N·kd)² > 4·m·N·kp): x(t) = (r2·x0·e^{r1·t} − r1·x0·e^{r2·t})/(r2 − r1)
+  // from rest. exp(A·t) is accurate to rounding (1e-12 of x0 allowed).
+  const std::vector<Vec3> robots = {Vec3(1, 0.2, 0), Vec3(-1, -0.2, 0), Vec3(0.3, 1, 0.5), Vec3(-0.3, -1, -0.5)};
+  const double m = 60.0, kp = 0.5, kd = 8.0, n = 4.0, t = 80.0;
+  const Mat3 J = Vec3(8.0, 9.0, 12.0).asDiagonal();
+  LinearMotion start;
+  start.centroid_offset = Vec3(2.0, -1.0, 0.5);
+  const LinearMotion end = linearized_motion(robots, Mat3::Identity(), m, J, kp, kd, start, t);
+  const double disc = std::sqrt(n * kd * n * kd - 4.0 * m * n * kp);
+  const double r1 = (-n * kd + disc) / (2.0 * m), r2 = (-n * kd - disc) / (2.0 * m);
+  const Vec3 x = start.centroid_offset * (r2 * std::exp(r1 * t) - r1 * std::exp(r2 * t)) / (r2 - r1);
+  const Vec3 v = start.centroid_offset * r1 * r2 * (std::exp(r1 * t) - std::exp(r2 * t)) / (r2 - r1);
+  EXPECT_TRUE(test::near(end.centroid_offset, x, 1e-12 * 2.0)) << end.centroid_offset.transpose();
+  EXPECT_TRUE(test::near(end.com_velocity, v, 1e-12 * 2.0)) << end.com_velocity.transpose();
+  EXPECT_LT(end.angular_velocity.norm(), 1e-12);  // S = 0: translation does not turn it
+}
+
+// kp = 0.1 under Astrobee limits: the slowest mode's time constant (about
+// 47 s) is well inside a 300 s run, yet from 2.7 m away the linearized loop
+// is still millimetres off at its end; at 900 s it settles, and is not warned.
+TEST(RobotEffects, SlowToSettleWhenTheSlowestModeCannotSettleWithinTheRun) {
+  const auto soft = [](double duration) {
+    return run_shipped("astrobee-2-box-4-limits", [duration](json& doc) {
+      doc["controller"]["kp"] = 0.1;
+      doc["simulation"]["duration"] = duration;
+      doc["simulation"]["timestep"] = 0.02;  // 50 Hz, the controller's 62.5 Hz rounded down
+      doc["controller"].erase("rate");
+      doc.erase("expect");
+    });
+  };
+  const EffectsRun short_run = soft(300.0);
+  const Summary& s = short_run.trajectory.summary;
+  EXPECT_FALSE(s.settled);
+  ASSERT_EQ(s.warning_codes, std::vector<std::string>{"slow_to_settle"});
+  EXPECT_NE(s.warnings[0].find("still has the robots' centroid off the target by 0.00"), std::string::npos)
+      << s.warnings[0];
+  EXPECT_NE(s.warnings[0].find("slowest translation mode decays with a time constant of 4"), std::string::npos)
+      << s.warnings[0];
+  const EffectsRun long_run = soft(900.0);
+  EXPECT_TRUE(long_run.trajectory.summary.settled);
+  EXPECT_TRUE(long_run.trajectory.summary.warnings.empty()) << long_run.trajectory.summary.warnings[0];
 }
 
 TEST(RobotEffects, BindingThrustLimitIsWarned) {
@@ -494,10 +542,17 @@ TEST(RobotEffects, BindingThrustLimitIsWarned) {
   // Robot 0 sits 0.77 m along x from the centroid: it must hold kp·0.77 = 0.38 N.
   EXPECT_NE(warnings[0].find("robot 0 must hold 0.3"), std::string::npos) << warnings[0];
   EXPECT_NE(warnings[0].find("along its own x axis"), std::string::npos) << warnings[0];
-  EXPECT_EQ(r.trajectory.summary.warning_codes, std::vector<std::string>(warnings.size(), "thrust_limit_binding"));
-  // The codes go into the file beside the texts, one each; a run without warnings writes none.
+  // One code per warning: the limit's for each robot and axis that binds
+  // (four), then the run's 20 s being too short to settle.
+  std::vector<std::string> codes(4, "thrust_limit_binding");
+  codes.push_back("slow_to_settle");
+  EXPECT_EQ(r.trajectory.summary.warning_codes, codes);
+  // The codes go into the file beside the texts, one each; a run without
+  // warnings (one long enough to settle) writes none.
   EXPECT_NE(r.text().find("\"warning_codes\": [\"thrust_limit_binding\""), std::string::npos);
-  EXPECT_EQ(run(moving_box()).text().find("warning_codes"), std::string::npos);
+  json settling = moving_box();
+  settling["simulation"]["duration"] = 120.0;
+  EXPECT_EQ(run(settling).text().find("warning_codes"), std::string::npos);
   for (const auto& w : run(clipped_box()).trajectory.summary.warnings)  // Astrobee limits hold this team
     EXPECT_EQ(w.find("must hold"), std::string::npos) << w;
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "app/analysis/grasp.h"
 #include "app/analysis/robot_states.h"
@@ -44,29 +45,47 @@ std::vector<std::string> team_warnings(const std::vector<Vec3>& robot_positions_
   return {};
 }
 
-DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, double mass, const Mat3& J_C, double kp,
-                         double kd) {
-  // State z = (δe, δθ, v, ω) about the equilibrium e* = −S/N, all in the
-  // world frame, with a_i the robots' offsets from C and S = Σ a_i:
-  //   m·v̇ = −N·kp·δe + kp·[S]×·δθ − N·kd·v + kd·[S]×·ω
-  //   J·ω̇ = −kp·[S]×·δe + (kp/N)·[S]×[S]×·δθ − kd·[S]×·v − kd·M·ω,
-  // M = Σ (|a_i|²·I − a_i·a_iᵀ): linearizing Σ u_i and Σ a_i × u_i of Eq. (4).
-  const double n = static_cast<double>(robots_C.size());
-  Vec3 S = Vec3::Zero();
-  Mat3 M = Mat3::Zero();
-  double extent = 0.0;
+namespace {
+
+using ClosedLoop = Eigen::Matrix<double, 12, 12>;
+
+// The team's offsets from C in the world frame, as the linearized loop sees them.
+struct WorldTeam {
+  std::vector<Vec3> offsets;  // a_i = R_WP·p_i
+  Vec3 sum = Vec3::Zero();    // S = Σ a_i
+  double extent = 0.0;        // the largest |a_i|
+};
+
+WorldTeam world_team(const std::vector<Vec3>& robots_C, const Mat3& R_WP) {
+  WorldTeam team;
   for (const auto& p : robots_C) {
-    const Vec3 a = R_WP * p;
-    S += a;
-    M += a.squaredNorm() * Mat3::Identity() - a * a.transpose();
-    extent = std::max(extent, a.norm());
+    team.offsets.push_back(R_WP * p);
+    team.sum += team.offsets.back();
+    team.extent = std::max(team.extent, team.offsets.back().norm());
   }
+  return team;
+}
+
+Mat3 cross_matrix(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// State z = (δe, δθ, v, ω) about the equilibrium e* = −S/N, all in the
+// world frame, with a_i the robots' offsets from C and S = Σ a_i:
+//   m·v̇ = −N·kp·δe + kp·[S]×·δθ − N·kd·v + kd·[S]×·ω
+//   J·ω̇ = −kp·[S]×·δe + (kp/N)·[S]×[S]×·δθ − kd·[S]×·v − kd·M·ω,
+// M = Σ (|a_i|²·I − a_i·a_iᵀ): linearizing Σ u_i and Σ a_i × u_i of Eq. (4).
+ClosedLoop closed_loop(const WorldTeam& team, const Mat3& R_WP, double mass, const Mat3& J_C, double kp, double kd) {
+  const double n = static_cast<double>(team.offsets.size());
+  Mat3 M = Mat3::Zero();
+  for (const auto& a : team.offsets) M += a.squaredNorm() * Mat3::Identity() - a * a.transpose();
   const Mat3 J = R_WP * J_C * R_WP.transpose();
   const Mat3 J_inv = J.inverse();
-  Mat3 Sx;
-  Sx << 0, -S.z(), S.y(), S.z(), 0, -S.x(), -S.y(), S.x(), 0;
+  const Mat3 Sx = cross_matrix(team.sum);
   const Mat3 I = Mat3::Identity();
-  Eigen::Matrix<double, 12, 12> A = Eigen::Matrix<double, 12, 12>::Zero();
+  ClosedLoop A = ClosedLoop::Zero();
   A.block<3, 3>(0, 6) = I;
   A.block<3, 3>(3, 9) = I;
   A.block<3, 3>(6, 0) = -n * kp / mass * I;
@@ -77,14 +96,22 @@ DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, do
   A.block<3, 3>(9, 3) = kp / n * J_inv * Sx * Sx;
   A.block<3, 3>(9, 6) = -kd * J_inv * Sx;
   A.block<3, 3>(9, 9) = -kd * J_inv * M;
+  return A;
+}
 
+}  // namespace
+
+DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, double mass, const Mat3& J_C, double kp,
+                         double kd) {
+  const WorldTeam team = world_team(robots_C, R_WP);
+  const ClosedLoop A = closed_loop(team, R_WP, mass, J_C, kp, kd);
   const Eigen::EigenSolver<Eigen::Matrix<double, 12, 12>> eigen(A);
   const Eigen::Matrix<std::complex<double>, 12, 1> lambda = eigen.eigenvalues();
   const Eigen::Matrix<std::complex<double>, 12, 12> vectors = eigen.eigenvectors();
   double scale = 0.0;
   for (int k = 0; k < 12; ++k) scale = std::max(scale, std::abs(lambda(k)));
   DecayTimes slowest;
-  const double length = std::max(extent, 1e-9);
+  const double length = std::max(team.extent, 1e-9);
   for (int k = 0; k < 12; ++k) {
     if (std::abs(lambda(k)) <= 1e-9 * scale) continue;  // the neutral attitude modes
     const auto v = vectors.col(k);
@@ -96,6 +123,21 @@ DecayTimes slowest_decay(const std::vector<Vec3>& robots_C, const Mat3& R_WP, do
     slot = std::max(slot, decay);
   }
   return slowest;
+}
+
+LinearMotion linearized_motion(const std::vector<Vec3>& robots_C, const Mat3& R_WP, double mass, const Mat3& J_C,
+                               double kp, double kd, const LinearMotion& start, double elapsed) {
+  const WorldTeam team = world_team(robots_C, R_WP);
+  const ClosedLoop A = closed_loop(team, R_WP, mass, J_C, kp, kd);
+  // Starting at the attitude the loop is linearized about (δθ = 0), the
+  // centroid's offset C + S/N − x_d is δe.
+  Eigen::Matrix<double, 12, 1> z = Eigen::Matrix<double, 12, 1>::Zero();
+  z.segment<3>(0) = start.centroid_offset;
+  z.segment<3>(6) = start.com_velocity;
+  z.segment<3>(9) = start.angular_velocity;
+  const Eigen::Matrix<double, 12, 1> end = (A * elapsed).exp() * z;
+  const Vec3 centre = team.sum / static_cast<double>(team.offsets.size());
+  return {end.segment<3>(0) + Vec3(end.segment<3>(3)).cross(centre), end.segment<3>(6), end.segment<3>(9)};
 }
 
 namespace {
@@ -110,6 +152,71 @@ std::string seconds_text(double seconds) {
   else
     std::snprintf(buffer, sizeof buffer, "%.3g days", seconds / 86400.0);
   return buffer;
+}
+
+// The first frame from which the reference stays at rest: frame 0 for a
+// fixed target, else the first at or after the last waypoint; none when the
+// reference still moves at the run's end.
+std::optional<std::size_t> rest_frame(const Trajectory& tr) {
+  if (!tr.reference) return 0;
+  const double from = tr.reference->waypoints.back().time;
+  for (std::size_t k = 0; k < tr.frame_count(); ++k)
+    if (tr.t[k] >= from) return k;
+  return std::nullopt;
+}
+
+std::string three_digits(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
+}
+
+// The slowest modes may decay faster than the run lasts and still leave the
+// run unsettled: from the state at the reference's rest frame, the
+// linearized loop predicts the state at the run's end, which the settling
+// rule's at-rest thresholds (docs/trajectory-format.md, "Settling") judge as
+// they judge the run. The warning names the first threshold missed and the
+// slowest mode of its kind (translation for the centroid and the speed,
+// rotation for ω); none where the prediction settles.
+std::optional<std::string> unsettled_forecast(const Trajectory& tr, const TeamModel& model,
+                                              const std::vector<std::size_t>& active, const std::vector<Vec3>& from_C,
+                                              const DecayTimes& decay, bool noisy) {
+  const std::optional<std::size_t> k = rest_frame(tr);
+  if (!k) return std::nullopt;
+  const Mat3 R_start = tr.payload_orientation[*k].toRotationMatrix();
+  const Mat3 R_end = tr.payload_orientation.back().toRotationMatrix();
+  const Vec3 OC_P = model.com - tr.geometry.payload_com;
+  LinearMotion start;
+  for (const auto i : active) start.centroid_offset += tr.robot_positions[*k][i];
+  start.centroid_offset = start.centroid_offset / static_cast<double>(active.size()) - tr.reference_at(*k);
+  start.angular_velocity = R_start * tr.payload_angular_velocity[*k];
+  start.com_velocity = tr.payload_velocity[*k] + start.angular_velocity.cross(R_start * OC_P);
+  const double elapsed = tr.t.back() - tr.t[*k];
+  const LinearMotion end = linearized_motion(from_C, R_end, model.mass, model.inertia, model.controller.gain("kp"),
+                                             model.controller.gain("kd"), start, elapsed);
+  // The noisy rule judges means over the final window (settling.h): the
+  // centroid within the position band and |ω| within a wider bound, and no speed.
+  const SettleRule& rule = tr.summary.settle_rule;
+  const double centroid_limit = noisy ? rule.position_band : rule.centroid_error;
+  const double angular_limit = noisy ? kNoisyAngularSpeedFactor * rule.angular_speed : rule.angular_speed;
+  const double speed = (end.com_velocity - end.angular_velocity.cross(R_end * OC_P)).norm();
+  const auto warning = [&](const char* what, double value, double limit, const char* unit, const char* mode,
+                           double seconds) {
+    return std::string("slow to settle: the closed loop linearized about the equilibrium, started from the state at ") +
+           "t = " + three_digits(tr.t[*k]) + " s, still has " + what + " " + three_digits(value) + " " + unit +
+           " at the run's end (" + seconds_text(tr.t.back()) + "), above the settling rule's " + three_digits(limit) +
+           " " + unit + "; the team's slowest " + mode + " mode decays with a time constant of " +
+           seconds_text(seconds);
+  };
+  if (end.centroid_offset.norm() > centroid_limit)
+    return warning("the robots' centroid off the target by", end.centroid_offset.norm(), centroid_limit, "m",
+                   "translation", decay.translation);
+  if (!noisy && speed > rule.speed)
+    return warning("the payload moving at", speed, rule.speed, "m/s", "translation", decay.translation);
+  if (end.angular_velocity.norm() > angular_limit)
+    return warning("the payload turning at", end.angular_velocity.norm(), angular_limit, "rad/s", "rotation",
+                   decay.rotation);
+  return std::nullopt;
 }
 
 const char* kAxisNames[] = {"x", "y", "z"};
@@ -235,13 +342,20 @@ void PdTheory::predict(const TeamModel& model, Trajectory* tr) const {
     std::vector<Vec3> from_C;
     for (const auto& p : active_P) from_C.push_back(p - model.com);
     const DecayTimes decay = slowest_decay(from_C, q.toRotationMatrix(), model.mass, model.inertia, kp, kd);
+    bool slow = false;
     for (const auto& [what, seconds] : {std::pair{"rotation", decay.rotation}, {"translation", decay.translation}}) {
       if (seconds <= model.duration) continue;
       s.warnings.push_back(std::string("slow to settle: the team's slowest ") + what + " mode decays with a time " +
                            "constant of " + seconds_text(seconds) + " (the closed loop linearized about the " +
                            "equilibrium), longer than the run (" + seconds_text(model.duration) + ")");
       s.warning_codes.push_back(kSlowToSettleCode);
+      slow = true;
     }
+    if (!slow)
+      if (auto warning = unsettled_forecast(*tr, model, active, from_C, decay, noisy)) {
+        s.warnings.push_back(std::move(*warning));
+        s.warning_codes.push_back(kSlowToSettleCode);
+      }
   }
 
   if (!s.loads) return;

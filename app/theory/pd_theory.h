@@ -39,6 +39,18 @@ struct DecayTimes {
 DecayTimes slowest_decay(const std::vector<Vec3>& active_robots_C, const Mat3& R_WP, double mass, const Mat3& J_C,
                          double kp, double kd);
 
+// The motion slowest_decay's loop linearizes, in the world frame: the active
+// robots' centroid from the target, the velocity of C and ω.
+struct LinearMotion {
+  Vec3 centroid_offset = Vec3::Zero();
+  Vec3 com_velocity = Vec3::Zero();
+  Vec3 angular_velocity = Vec3::Zero();
+};
+// Where that loop, with the target at rest, takes `start` (at the attitude
+// R_WP) in `elapsed` s: exp(A·elapsed) applied to it.
+LinearMotion linearized_motion(const std::vector<Vec3>& active_robots_C, const Mat3& R_WP, double mass, const Mat3& J_C,
+                               double kp, double kd, const LinearMotion& start, double elapsed);
+
 // Teams for which the paper's LaSalle argument does not give convergence:
 // with one robot or all robots on one line, rotation about that line is not
 // damped (Q of Eq. 20 is only semidefinite).
