@@ -382,6 +382,10 @@ TEST_F(ObstacleScenarioTest, ARunThatEndsInContactIsBlockedAndPredictsNothing) {
   EXPECT_EQ(o.outcome, "blocked");
   EXPECT_DOUBLE_EQ(o.min_clearance, 0.0);
   EXPECT_FALSE(tr.summary.has_prediction);
+  // The warning that says so has its code, as every warning has.
+  ASSERT_FALSE(tr.summary.warnings.empty());
+  EXPECT_EQ(tr.summary.warning_codes.size(), tr.summary.warnings.size());
+  EXPECT_EQ(tr.summary.warning_codes.back(), "ends_in_contact");
   // At rest against the shelf, the contact force balances the PD pull: kp·(1.0 − 0.2).
   const auto& last = tr.contacts[tr.frame_count() - 2];
   ASSERT_FALSE(last.empty());
@@ -560,6 +564,36 @@ TEST_F(ObstacleScenarioTest, TheSafetyStageKeepsItsClearanceAndWithoutItTheRunCo
   const Trajectory hit = simulate(bare, compute_mass_properties(bare));
   EXPECT_TRUE(hit.summary.obstacles->first_contact_time);
   EXPECT_GE(hit.summary.obstacles->contact_events, 1);
+}
+
+// A robot whose centre starts inside its safety clearance is named, with
+// its distance; just outside it, nothing is said.
+TEST_F(ObstacleScenarioTest, ARobotStartingInsideItsClearanceIsWarned) {
+  const auto start = [&](double distance) {
+    json doc = test::box_scenario();
+    doc["payload"]["orientation"] = {0.0, 0.0, 0.0};
+    doc["robot"]["sensing"] = {{"range", 2.5}};
+    doc["safety"] = {{"type", "barrier"}, {"clearance", 0.8}, {"rate", 1.0}};
+    // Robot 0 is at (2.84, 1.7, 1.0): the rock's surface `distance` above it.
+    doc["obstacles"] = json::array({{{"name", "rock"},
+                                     {"shape", {{"type", "sphere"}, {"radius", 0.3}}},
+                                     {"position", {2.84, 1.7, 1.3 + distance}}}});
+    const Scenario s = load_scenario(write(doc));
+    return simulate(s, compute_mass_properties(s)).summary;
+  };
+  // The run's other warnings (a second is too short to settle) are the theory's.
+  const auto clearance_warnings = [](const Summary& s) {
+    std::vector<std::string> found;
+    for (std::size_t i = 0; i < s.warnings.size(); ++i)
+      if (s.warning_codes.at(i) == "inside_clearance") found.push_back(s.warnings[i]);
+    return found;
+  };
+  const std::vector<std::string> inside = clearance_warnings(start(0.79));
+  ASSERT_EQ(inside.size(), 1u);
+  EXPECT_NE(inside[0].find("robot 0 starts 0.79 m from obstacle \"rock\", inside its safety clearance of 0.8 m"),
+            std::string::npos)
+      << inside[0];
+  EXPECT_TRUE(clearance_warnings(start(0.81)).empty());
 }
 
 }  // namespace

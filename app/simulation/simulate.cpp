@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "app/analysis/grip_loads.h"
@@ -127,6 +128,28 @@ void check_clear_at_start(const Scenario& scenario, const physics::RigidAssembly
                    scenario.obstacles[static_cast<std::size_t>(c.obstacle)].name + "\" overlaps the body at t = 0 (" +
                    (part < 0 ? std::string("the payload") : "robot " + std::to_string(part)) + ", " +
                    std::to_string(-c.distance) + " m deep)");
+}
+
+// A robot whose centre starts within the safety clearance of an obstacle
+// is pushed away by its stage before it does anything else, and may hold
+// the team off: the run says so rather than ending `blocked` without a word.
+std::vector<std::string> inside_clearance_warnings(const Scenario& scenario, const physics::RigidAssembly& body) {
+  std::vector<std::string> warnings;
+  if (!scenario.safety) return warnings;
+  const double clearance = scenario.safety->clearance;
+  const Eigen::Isometry3d X_WP = body.state().X_WP;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    const std::vector<physics::NearestPoint> near = body.nearest_points(X_WP * scenario.robots[i].position, clearance);
+    if (near.empty() || near.front().distance >= clearance) continue;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "robot %zu starts %.3g m from obstacle \"%s\", inside its safety clearance of %.3g m: its safety "
+                  "stage pushes it away first, which can hold the team off",
+                  i, near.front().distance,
+                  scenario.obstacles[static_cast<std::size_t>(near.front().obstacle)].name.c_str(), clearance);
+    warnings.push_back(text);
+  }
+  return warnings;
 }
 
 physics::BodyState initial_state(const PayloadSpec& payload, const MassProperties& mass) {
@@ -302,6 +325,7 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
     s.warnings.push_back("the run ends in contact with obstacle \"" +
                          tr->geometry.obstacles[static_cast<std::size_t>(record.last_step().front().obstacle)].name +
                          "\": the theory's prediction holds only out of contact, and none is made");
+    s.warning_codes.push_back(kEndsInContactCode);
   }
   s.obstacles->outcome = obstacle_outcome(*tr, scenario.expect);
 }
@@ -339,6 +363,7 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   const bool obstacles = !scenario.obstacles.empty();
   const std::size_t payload_leaves = tr.geometry.payload_parts.size();
   if (obstacles) check_clear_at_start(scenario, body, payload_leaves);
+  const std::vector<std::string> start_warnings = inside_clearance_warnings(scenario, body);
   ObstacleRecord obstacle_record(payload_leaves);
 
   const double dt = scenario.simulation.timestep;
@@ -487,6 +512,10 @@ Trajectory simulate(const Scenario& scenario, const MassProperties& mass, const 
   tr.summary.steps = steps;
   measure(&tr, settle_rule, effects_summary(scenario, robots, std::move(in_force)), loads);
   predict(team_model(scenario, mass), &tr);
+  for (const auto& warning : start_warnings) {
+    tr.summary.warnings.push_back(warning);
+    tr.summary.warning_codes.push_back(kInsideClearanceCode);
+  }
   if (obstacles) summarize_obstacles(scenario, obstacle_record, &tr);
   return tr;
 }

@@ -25,6 +25,11 @@ using ControllerFactory = std::function<std::unique_ptr<controllers::Controller>
 using StepProgress = std::function<void(long long done, long long total)>;
 inline constexpr long long kProgressSteps = 4096;
 
+// The codes of the warnings the run itself gives (beside the theory's,
+// app/theory/law_theory.h), in summary.warning_codes.
+inline constexpr const char* kInsideClearanceCode = "inside_clearance";
+inline constexpr const char* kEndsInContactCode = "ends_in_contact";
+
 // @throws InputError naming `obstacles[k]` when the body starts inside (or
 // touching) obstacle k: bad input, found before anything runs or is written.
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);
