@@ -522,14 +522,24 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   fs::remove(shard);
   std::ofstream(shard, std::ios::binary) << good;
   EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
-  // The warnings column is text, not checked as a number: any codes pass, and
-  // a settled trial's may be empty.
+  // The warnings column holds codes, not a number: known codes pass (their
+  // shares go into summary.json), and a settled trial's may be empty; a code
+  // no run writes is refused.
+  fs::remove(dir_ / "c" / "results.csv");
+  fs::remove(dir_ / "c" / "summary.json");
+  std::ofstream(shard, std::ios::binary | std::ios::trunc)
+      << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;slow_to_settle"}});
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;slow_to_settle,"), std::string::npos);
   fs::remove(dir_ / "c" / "results.csv");
   fs::remove(dir_ / "c" / "summary.json");
   std::ofstream(shard, std::ios::binary | std::ios::trunc)
       << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;1.5"}});
-  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
-  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5,"), std::string::npos);
+  const Result unknown = cotransport("campaign merge " + out("c"));
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("warnings is \"thrust_limit_binding;1.5\", not ';'-separated warning codes"),
+            std::string::npos)
+      << unknown.output;
 }
 
 TEST_F(CampaignTest, APluginCampaignSweepsItsParamsAndGivesTheSameResultsOnOneAndTwoJobs) {
@@ -622,6 +632,28 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   EXPECT_EQ(summary["cells"][1]["grid"]["controller.kp"], 0.5);
   EXPECT_EQ(summary["cells"][1]["N"], 4);
   EXPECT_EQ(summary["cells"][0]["stats"]["final_error_norm"]["count"], 5);
+  // Each cell's share of trials with each warning code, every code listed,
+  // as results.csv's warnings fields give them.
+  const std::vector<std::string>& codes = cot::campaign::warning_codes();
+  std::vector<std::vector<std::string>> warnings_of_cell(2);
+  for (std::size_t start = row_start; start < results.size(); start = results.find('\n', start) + 1) {
+    const auto row = cot::split_csv_record(results.substr(start, results.find('\n', start) - start));
+    warnings_of_cell[std::stoul(row[0])].push_back(
+        row[static_cast<std::size_t>(std::find(header.begin(), header.end(), "warnings") - header.begin())]);
+  }
+  for (std::size_t cell = 0; cell < 2; ++cell) {
+    const json& shares = summary["cells"][cell]["warnings"];
+    ASSERT_EQ(shares.size(), codes.size());
+    for (const auto& code : codes) {
+      const auto& fields = warnings_of_cell[cell];
+      const double with = static_cast<double>(std::count_if(fields.begin(), fields.end(), [&](const std::string& f) {
+        return (";" + f + ";").find(";" + code + ";") != std::string::npos;
+      }));
+      EXPECT_EQ(shares[code], with / 5.0) << cell << " " << code;
+    }
+  }
+  EXPECT_EQ(summary["cells"][0]["warnings"]["not_settled"], 1.0);  // 2 s: no trial settles
+  EXPECT_EQ(summary["cells"][0]["warnings"]["degenerate_team"], 0.0);
   // The kept trial opens in the viewer: its trajectory and the site are there.
   const json& kept = summary["cells"][0]["kept"][0];
   EXPECT_TRUE(fs::exists(dir_ / "one" / kept["trajectory"].get<std::string>()));

@@ -298,6 +298,9 @@ class RowCheck {
     if (settled == "0" && fields[warnings_column_].find(kNotSettledCode) == std::string::npos)
       fail("warnings is " + json(fields[warnings_column_]).dump() + " for a trial that did not settle, without " +
            kNotSettledCode);
+    const std::optional<std::uint8_t> codes = warning_bits(fields[warnings_column_]);
+    if (!codes) fail("warnings is " + json(fields[warnings_column_]).dump() + ", not ';'-separated warning codes");
+    if (numbers) numbers->warnings.push_back(*codes);
     const std::optional<TrialOutcome> outcome = trial_outcome(fields[outcome_column_]);
     if (!outcome)
       fail("outcome is " + json(fields[outcome_column_]).dump() + ", not empty, reached, blocked or moving");

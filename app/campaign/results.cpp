@@ -4,6 +4,8 @@
 #include <stdexcept>
 
 #include "app/common/csv.h"
+#include "app/simulation/simulate.h"
+#include "app/theory/law_theory.h"
 
 namespace cot::campaign {
 
@@ -86,6 +88,12 @@ const std::vector<std::string>& summarized_columns() {
       "clipped_share_x",     "clipped_share_y",      "clipped_share_z", "noise_error_mean_norm", "noise_error_std",
       "max_peak_grip_force", "peak_internal_force",  "min_clearance",   "contact_events"};
   return columns;
+}
+
+const std::vector<std::string>& warning_codes() {
+  static const std::vector<std::string> codes = {kDegenerateTeamCode,  kSlowToSettleCode,  kThrustLimitBindingCode,
+                                                 kInsideClearanceCode, kEndsInContactCode, kNotSettledCode};
+  return codes;
 }
 
 bool is_summarized_column(const std::string& name) {

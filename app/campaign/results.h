@@ -39,6 +39,11 @@ std::string value_field(const nlohmann::json& value);
 // summary's warning codes (each once).
 inline constexpr const char* kNotSettledCode = "not_settled";
 
+// Every code the `warnings` field may hold, in the order summary.json gives
+// each cell's shares of them: the theory's and the run's warning codes, then
+// kNotSettledCode.
+const std::vector<std::string>& warning_codes();
+
 // The figures of a trial's summary, one field per figure column.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);
 

@@ -89,7 +89,35 @@ std::optional<TrialOutcome> trial_outcome(const std::string& field) {
   return std::nullopt;
 }
 
+std::optional<std::uint8_t> warning_bits(const std::string& field) {
+  const std::vector<std::string>& codes = warning_codes();
+  std::uint8_t bits = 0;
+  std::size_t start = 0;
+  while (start < field.size()) {
+    const std::size_t end = std::min(field.find(';', start), field.size());
+    const auto found = std::find(codes.begin(), codes.end(), field.substr(start, end - start));
+    if (found == codes.end()) return std::nullopt;
+    bits |= static_cast<std::uint8_t>(1u << (found - codes.begin()));
+    start = end + 1;
+  }
+  return bits;
+}
+
 namespace {
+
+// Each warning code's share of the trials in rows [begin, end) whose
+// `warnings` field holds it, every code of warning_codes() in its order.
+ordered_json warning_shares(const ResultNumbers& results, std::size_t begin, std::size_t end) {
+  ordered_json shares = ordered_json::object();
+  const std::vector<std::string>& codes = warning_codes();
+  for (std::size_t c = 0; c < codes.size(); ++c) {
+    const auto with = std::count_if(results.warnings.begin() + static_cast<std::ptrdiff_t>(begin),
+                                    results.warnings.begin() + static_cast<std::ptrdiff_t>(end),
+                                    [c](std::uint8_t bits) { return (bits >> c) & 1u; });
+    shares[codes[c]] = static_cast<double>(with) / static_cast<double>(end - begin);
+  }
+  return shares;
+}
 
 // The shares of the obstacle outcomes in rows [begin, end), and of trials
 // that touched an obstacle at all ("collided"); null for trials without
@@ -151,6 +179,7 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
                                             : ordered_json(nullptr)},
          {"count", end - begin},
          {"settled_fraction", mean_or_null(settled)},
+         {"warnings", warning_shares(results, begin, end)},
          {"stats", stats},
          {"theory", {{"predicted_error_norm_mean", mean_or_null(results.numbers("predicted_error_norm", begin, end))}}},
          {"kept", kept_here}});

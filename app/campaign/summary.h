@@ -4,6 +4,7 @@
 // share, the theory's mean and the kept trials.
 
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -28,10 +29,15 @@ enum class TrialOutcome : unsigned char { kNone, kReached, kBlocked, kMoving };
 // The outcome a results.csv field names; empty for a field that names none.
 std::optional<TrialOutcome> trial_outcome(const std::string& field);
 
+// The codes a results.csv `warnings` field holds, as bits: bit c for
+// warning_codes()[c]; empty for a field with a code that is not one of them.
+std::optional<std::uint8_t> warning_bits(const std::string& field);
+
 struct ResultNumbers {
   std::vector<std::string> columns;         // their names
   std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
   std::vector<TrialOutcome> outcomes;       // outcome of trial row i
+  std::vector<std::uint8_t> warnings;       // warning_bits of trial row i
 
   ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range

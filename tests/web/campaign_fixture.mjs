@@ -11,11 +11,12 @@ import { join } from 'node:path';
 // trial from these values instead of fixed per cell), theory (false: no
 // predictions, theory null), columns (the summarized columns), kept
 // (cell → [{trial, name}] of trials kept, their files made by the caller),
-// outcomes (cell → the shares summary.json gives a campaign with obstacles).
+// outcomes (cell → the shares summary.json gives a campaign with obstacles),
+// warnings (cell → each warning code's share of its trials).
 // Returns the summary written.
 export function writeCampaign(folder, { name = 'fixture', title = 'Fixture campaign', grid = {}, trials = 10,
   drawnN = null, baseN = 4, theory = true, columns = ['final_error_norm', 'predicted_error_norm', 'settling_time'],
-  kept = {}, outcomes = null } = {}) {
+  kept = {}, outcomes = null, warnings = null } = {}) {
   const gridKeys = Object.keys(grid);
   const cells = cartesian(gridKeys.map((key) => grid[key]));
   const random = generator(7);
@@ -55,6 +56,7 @@ export function writeCampaign(folder, { name = 'fixture', title = 'Fixture campa
         settled_fraction: own.filter((row) => row.settled).length / own.length,
         stats: Object.fromEntries(columns.map((column) => [column, stats(own.map((row) => row[column]))])),
         theory: predictions.length ? { predicted_error_norm_mean: mean(predictions) } : null,
+        ...(warnings ? { warnings: warnings[cell] } : {}),
         ...(outcomes ? { outcomes: outcomes[cell] } : {}),
         kept: (kept[cell] ?? []).map(({ trial, name: run }) => ({
           trial, name: run, trajectory: `trials/${run}.trajectory.json`,

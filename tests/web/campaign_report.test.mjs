@@ -75,7 +75,8 @@ const served = siteInChromium(findChromiumOrSkip(), (root) => {
     trials: 30, drawnN: [3, 5, 8] });
   summaries.kp = writeCampaign(folder('kp-sweep'), { name: 'kp', grid: { 'controller.kp': KP_SWEEP }, trials: TRIALS });
   summaries.obstacles = writeCampaign(folder('obstacles'), { name: 'obstacles', grid: { 'safety.clearance': [0.8, 0.01] },
-    trials: 5, outcomes: [{ reached: 1, blocked: 0, moving: 0, collided: 0 }, { reached: 0.6, blocked: 0.2, moving: 0.2, collided: 1 }] });
+    trials: 5, outcomes: [{ reached: 1, blocked: 0, moving: 0, collided: 0 }, { reached: 0.6, blocked: 0.2, moving: 0.2, collided: 1 }],
+    warnings: [{ slow_to_settle: 0, inside_clearance: 0, not_settled: 0 }, { slow_to_settle: 0.2, inside_clearance: 0, not_settled: 0.4 }] });
   for (const name of ['sweep', 'one-cell', 'drawn-n', 'kp-sweep', 'obstacles']) execFileSync(WRITER, [join(root, name)], { stdio: 'pipe' });
   // Broken campaigns: the report's files with no summary.json, or one of another format.
   for (const [name, summary] of [['no-summary', null], ['bad-format', '{"format": "cotransport.campaign-summary/9"}']]) {
@@ -241,12 +242,27 @@ describe('the campaign report', () => {
         }
       }
     }
-    // Each cell's own figures.
+    // Each cell's own figures, its warning shares among them (a real campaign's summary has them).
     const figures = await page.evaluate(() => [...document.querySelectorAll('#stats td[data-field]')].map((td) => [td.dataset.field, td.dataset.value]));
     assert.deepEqual(figures, summary.cells.flatMap((cell) => [['cell', String(cell.cell)],
       ...summary.grid_keys.map((key) => [`grid.${key}`, String(cell.grid[key])]),
-      ['N', String(cell.N)], ['count', String(cell.count)], ['settled_fraction', String(cell.settled_fraction)]]));
+      ['N', String(cell.N)], ['count', String(cell.count)], ['settled_fraction', String(cell.settled_fraction)],
+      ['warnings', JSON.stringify(cell.warnings)]]));
     await page.close();
+  });
+
+  test('each cell\'s warning shares are shown, the codes no trial has left out; a summary without them, no such column', async () => {
+    const page = await openReport('obstacles');
+    const shown = await page.evaluate(() => [...document.querySelectorAll('#stats td[data-field="warnings"]')]
+      .map((td) => [td.textContent, td.dataset.value]));
+    assert.deepEqual(shown, [
+      ['none', JSON.stringify(summaries.obstacles.cells[0].warnings)],
+      ['slow_to_settle 20 %, not_settled 40 %', JSON.stringify(summaries.obstacles.cells[1].warnings)]]);
+    assert.ok((await page.textContent('#stats thead')).includes('Warnings'));
+    await page.close();
+    const plain = await openReport('sweep');
+    assert.equal(await plain.locator('#stats td[data-field="warnings"]').count(), 0);
+    await plain.close();
   });
 
   test('a campaign with obstacles shows each cell\'s outcome shares; one without, no such column', async () => {

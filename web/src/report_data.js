@@ -52,6 +52,12 @@ export function readSummary(text) {
         (!isObject(cell.theory) || !isNumberOrNull(cell.theory.predicted_error_norm_mean))) {
       fail(`${at}.theory`, 'is neither null nor {"predicted_error_norm_mean": number or null}');
     }
+    if (cell.warnings !== undefined) {
+      if (!isObject(cell.warnings)) fail(`${at}.warnings`, 'is not an object of warning code → share');
+      for (const [code, share] of Object.entries(cell.warnings)) {
+        if (typeof share !== 'number') fail(`${at}.warnings.${code}`, `is ${JSON.stringify(share)}, not a number`);
+      }
+    }
     if (!Array.isArray(cell.kept ?? [])) fail(`${at}.kept`, 'is not a list');
   });
   return summary;

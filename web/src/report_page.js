@@ -350,8 +350,11 @@ function fillStatsTable(table, emptyNote, summary) {
   }
   // Campaigns with obstacles: each cell's shares of the outcomes (summary.json's `outcomes`).
   const withOutcomes = summary.cells.some((cell) => cell.outcomes);
+  // Each cell's shares of the trials with each warning code (summary.json's `warnings`).
+  const withWarnings = summary.cells.some((cell) => cell.warnings);
   const head = table.tHead.insertRow();
-  for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', ...(withOutcomes ? ['Outcomes'] : []), 'Column', ...STAT_NAMES]) {
+  for (const text of ['Cell', ...keys, 'N', 'Trials', 'Settled', ...(withWarnings ? ['Warnings'] : []),
+    ...(withOutcomes ? ['Outcomes'] : []), 'Column', ...STAT_NAMES]) {
     const th = document.createElement('th');
     th.textContent = text;
     head.append(th);
@@ -374,6 +377,7 @@ function fillStatsTable(table, emptyNote, summary) {
     spanning('count', cell.count === undefined ? '—' : String(cell.count), cell.count ?? null);
     spanning('settled_fraction', cell.settled_fraction === null ? '—' : `${Number((cell.settled_fraction * 100).toFixed(1))} %`,
       cell.settled_fraction);
+    if (withWarnings) spanning('warnings', warningsText(cell.warnings), cell.warnings ? JSON.stringify(cell.warnings) : null);
     if (withOutcomes) spanning('outcomes', outcomesText(cell.outcomes), cell.outcomes ? JSON.stringify(cell.outcomes) : null);
     columns.forEach((column, i) => {
       const line = i === 0 ? tr : body.insertRow();
@@ -389,6 +393,16 @@ function fillStatsTable(table, emptyNote, summary) {
       }
     });
   }
+}
+
+// "slow_to_settle 30 %, not_settled 40 %": the codes some trial of the cell
+// has, in summary.json's order; "none" where no trial has one, a dash for a
+// cell without the key.
+export function warningsText(warnings) {
+  if (!warnings) return '—';
+  const held = Object.entries(warnings).filter(([, share]) => share > 0);
+  if (held.length === 0) return 'none';
+  return held.map(([code, share]) => `${code} ${Number((share * 100).toFixed(1))} %`).join(', ');
 }
 
 // "reached 90 %, blocked 10 %, moving 0 %; collided 20 %", or a dash for a cell without obstacles.
