@@ -107,6 +107,43 @@ TEST(CampaignPlan, QuantilesInterpolateBetweenClosestRanksAsNumpy) {
   EXPECT_DOUBLE_EQ(cot::campaign::quantile({7.0}, 0.95), 7.0);
 }
 
+// By settling_time a trial that did not settle (no settling time) ranks as
+// the slowest, so the runs that never settle can be kept; by another
+// column a trial without a value is still not ranked.
+TEST(CampaignPlan, KeepBySettlingTimeKeepsTrialsThatDidNotSettle) {
+  cot::campaign::Plan plan;
+  plan.trials = 3;
+  plan.grid = {{"controller.kp", {0.3, 0.5}}};
+  plan.keep = cot::campaign::KeepRule{2, "settling_time"};
+  cot::campaign::ResultNumbers results;
+  const double none = std::nan("");
+  // Cell 0: settled at 5 s, not settled, settled at 9 s; cell 1: all settled.
+  const std::vector<double> settled = {1, 0, 1, 1, 1, 1}, times = {5, none, 9, 4, 8, 6};
+  for (std::size_t row = 0; row < settled.size(); ++row) {
+    results.outcomes.push_back(cot::campaign::TrialOutcome::kNone);
+    results.warnings.push_back(settled[row] == 0.0 ? *cot::campaign::warning_bits("not_settled") : 0);
+    for (std::size_t c = 0; c < results.columns.size(); ++c) {
+      const std::string& name = results.columns[c];
+      results.values[c].push_back(name == "settled" ? settled[row] : name == "settling_time" ? times[row] : 1.0);
+    }
+  }
+  const auto kept = cot::campaign::worst_trials(plan, results);
+  ASSERT_EQ(kept.size(), 4u);
+  EXPECT_EQ(kept[0].trial, 1u);  // never settled: the slowest
+  EXPECT_TRUE(std::isinf(kept[0].value));
+  EXPECT_EQ(kept[1].trial, 2u);
+  EXPECT_EQ(kept[2].trial, 1u);  // cell 1: 8 s, then 6 s
+  EXPECT_EQ(kept[3].trial, 2u);
+  const auto summary = cot::campaign::summary_json(plan, "0", results, kept);
+  EXPECT_TRUE(summary["cells"][0]["kept"][0]["value"].is_null());
+  EXPECT_EQ(summary["cells"][0]["kept"][1]["value"], 9.0);
+
+  plan.keep = cot::campaign::KeepRule{3, "final_error_norm"};
+  results.values[results.column("final_error_norm")][1] = none;
+  const auto by_error = cot::campaign::worst_trials(plan, results);
+  EXPECT_EQ(by_error.size(), 5u);  // cell 0's trial 1 has no value: not ranked
+}
+
 TEST(CampaignPlan, KeyPathsSetNestedKeysAndArrayElements) {
   json document = short_box_scenario();
   cot::campaign::set_key_path(&document, "robot.sensing.seed", 4);

@@ -67,10 +67,15 @@ std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& resul
   std::vector<KeptTrial> kept;
   if (!plan.keep) return kept;
   const std::vector<double>& by = results.values[results.column(plan.keep->by)];
+  const std::vector<double>& settled = results.values[results.column("settled")];
+  // A trial that did not settle has no settling time, and is the slowest
+  // to settle of all: by settling_time it ranks first, so it can be kept.
+  const bool unsettled_slowest = plan.keep->by == "settling_time";
   for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
     std::vector<KeptTrial> ranked;
     for (std::size_t trial = 0; trial < plan.trials; ++trial) {
-      const double value = by[cell * plan.trials + trial];
+      const std::size_t row = cell * plan.trials + trial;
+      const double value = unsettled_slowest && settled[row] == 0.0 ? HUGE_VAL : by[row];
       if (!std::isnan(value)) ranked.push_back({cell, trial, value});
     }
     std::stable_sort(ranked.begin(), ranked.end(),
@@ -170,7 +175,8 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
                            // The link the trials' own index.html gives this run (web/src/index_page.js).
                            {"viewer", "trials/viewer.html?run=" + name + ".packed.json"},
                            {"by", plan.keep->by},
-                           {"value", k.value}});
+                           // null for a trial ranked as never settling (JSON has no infinity)
+                           {"value", std::isinf(k.value) ? ordered_json(nullptr) : ordered_json(k.value)}});
     }
     cells.push_back(
         {{"cell", cell},

@@ -53,7 +53,8 @@ struct KeptTrial {
 
 // The worst `keep.worst` trials of each cell by `keep.by` (largest first,
 // the lower trial first among equal values; trials with an empty value are
-// not ranked). Nothing without a keep rule.
+// not ranked, except by settling_time, where a trial that did not settle
+// ranks as the slowest, value +inf). Nothing without a keep rule.
 std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& results);
 
 nlohmann::ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultNumbers& results,
