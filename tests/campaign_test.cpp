@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -153,6 +154,71 @@ TEST(CampaignPlan, KeyPathsSetNestedKeysAndArrayElements) {
   EXPECT_THROW(cot::campaign::set_key_path(&document, "robots.9.position", 1), std::invalid_argument);
   EXPECT_THROW(cot::campaign::set_key_path(&document, "controller.kp.x", 1), std::invalid_argument);
   EXPECT_THROW(cot::campaign::set_key_path(&document, "controller..kp", 1), std::invalid_argument);
+}
+
+TEST(CampaignPlan, NullRemovesAKeyButNoListElement) {
+  json document = short_box_scenario();
+  document["robot"]["sensing"] = {{"range", 2.0}};
+  cot::campaign::set_key_path(&document, "robot.sensing", nullptr);
+  EXPECT_FALSE(document["robot"].contains("sensing"));
+  cot::campaign::set_key_path(&document, "safety.clearance", nullptr);  // not there: nothing to remove
+  EXPECT_FALSE(document.contains("safety"));
+  EXPECT_THROW(cot::campaign::set_key_path(&document, "robots.0", nullptr), std::invalid_argument);
+  EXPECT_EQ(document["robots"].size(), 4u);
+}
+
+// A grid value null leaves a key out of a cell's scenarios: "without the
+// safety stage" is a cell of its own, not a 1 cm clearance.
+TEST_F(CampaignTest, ANullGridValueRemovesTheKeyForItsCell) {
+  json base = short_box_scenario();
+  base["robot"]["sensing"] = {{"range", 2.0}};
+  base["obstacles"] = json::array({{{"shape", {{"type", "sphere"}, {"radius", 0.3}}}, {"position", {50, 0, 0}}}});
+  base["safety"] = {{"type", "barrier"}, {"clearance", 0.8}, {"rate", 1.0}};
+  write("guarded-box.json", base.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["scenario"] = "guarded-box.json";
+  plan["grid"] = {{"safety", {{{"type", "barrier"}, {"clearance", 0.5}, {"rate", 1.0}}, nullptr}}};
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const cot::campaign::TrialMaker maker(loaded);
+  const auto with = maker.setup(0, 0), without = maker.setup(1, 0);
+  ASSERT_TRUE(with.scenario.safety);
+  EXPECT_DOUBLE_EQ(with.scenario.safety->clearance, 0.5);
+  EXPECT_FALSE(without.scenario.safety);
+  EXPECT_EQ(without.fields[2], "null");  // results.csv's grid column
+}
+
+// A list of a drawn length: each trial has between `count`'s ends of the
+// element, each with its own draws, named apart; results.csv has the count.
+TEST_F(CampaignTest, AListDistributionDrawsHowManyElementsThereAre) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 40;
+  plan["random"] = nlohmann::ordered_json::object();
+  plan["random"]["obstacles"] = {
+      {"list",
+       {{"count", {0, 3}},
+        {"each", {{"name", "rock"}, {"shape", {{"type", "sphere"}, {"radius", 0.2}}}, {"position", {50, 0, 0}}}},
+        {"random", {{"position.1", {{"uniform", {-5, 5}}}}}}}}};
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const auto columns = cot::campaign::result_columns(loaded);
+  ASSERT_EQ(columns[3], "obstacles.count");
+  const cot::campaign::TrialMaker maker(loaded);
+  std::set<std::size_t> counts;
+  for (std::size_t trial = 0; trial < 40; ++trial) {
+    const auto setup = maker.setup(0, trial);
+    const auto& obstacles = setup.scenario.obstacles;
+    counts.insert(obstacles.size());
+    EXPECT_EQ(setup.fields[3], std::to_string(obstacles.size()));
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      EXPECT_EQ(obstacles[i].name, "rock-" + std::to_string(i));
+      EXPECT_EQ(obstacles[i].position.x(), 50.0);  // the element's own value
+      EXPECT_GE(obstacles[i].position.y(), -5.0);
+      EXPECT_LT(obstacles[i].position.y(), 5.0);
+      if (i > 0) {
+        EXPECT_NE(obstacles[i].position.y(), obstacles[i - 1].position.y());  // each draws its own
+      }
+    }
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{0, 1, 2, 3}));  // both ends and between
 }
 
 TEST_F(CampaignTest, TrialsArePureFunctionsOfPlanCellAndTrial) {
@@ -960,6 +1026,19 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
        "plan.json: random.robot.sensing.seed.integer: must have lowest <= highest"},
       {"/grid/robots.count", json::array({2, 4}), "plan.json: grid.robots.count: needs random.robots"},
       {"/keep/by", "colour", "plan.json: keep.by: must be one of"},
+      {"/random/obstacles", json::parse(R"({"list": {"count": [3, 1], "each": {"position": [50, 0, 0]}}})"),
+       "plan.json: random.obstacles.list.count: must have fewest <= most"},
+      // The element alone is checked in the lists of the count's ends: here it has no shape.
+      {"/random/obstacles", json::parse(R"({"list": {"count": [0, 2], "each": {"position": [50, 0, 0]}}})"),
+       "plan.json: random.obstacles.list.count[1]: setting obstacles to"},
+      {"/random/obstacles", json::parse(R"({"list": {"count": [1, 2],
+         "each": {"shape": {"type": "sphere", "radius": 0.2}, "position": [50, 0, 0]},
+         "random": {"shape.radius": {"uniform": [-1, 1]}}}})"),
+       "plan.json: random.obstacles.list.random.shape.radius.uniform[0]: setting obstacles.0.shape.radius to -1"},
+      // null removes a key, but not an element of a list.
+      {"/grid/robots.1", json::array({nullptr}),
+       "plan.json: grid.robots.1[0]: key path \"robots.1\" is not in the "
+       "scenario: robots is a list: null cannot remove an element of it"},
   };
   for (const Case& c : cases) {
     nlohmann::ordered_json plan = small_plan();

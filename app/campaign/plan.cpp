@@ -148,7 +148,7 @@ class PlanReader {
   }
 
   Distribution read_distribution(const JsonNode& node, const std::string& path) {
-    const char* kKinds = "\"uniform\", \"normal\", \"integer\", \"choice\" or \"rotation\"";
+    const char* kKinds = "\"uniform\", \"normal\", \"integer\", \"choice\", \"rotation\" or \"list\"";
     if (!node.value().is_object() || node.value().size() != 1)
       node.fail(std::string("must be an object with one distribution: ") + kKinds +
                 (path == kSurfaceRobotsKey ? ", or {\"surface\": true}" : ""));
@@ -181,6 +181,8 @@ class PlanReader {
         check_setting(spec.element(i), path, spec.element(i).value());
         d.choices.push_back(spec.element(i).value());
       }
+    } else if (kind == "list") {
+      d = read_list(spec, path);
     } else if (kind == "rotation") {
       if (spec.string() != "uniform") spec.fail("must be \"uniform\" (uniform over all rotations)");
       d.kind = Distribution::Kind::kRotation;
@@ -191,6 +193,49 @@ class PlanReader {
     }
     if (path == kRobotCountKey && d.kind != Distribution::Kind::kInteger && d.kind != Distribution::Kind::kChoice)
       node.fail("must be an \"integer\" or \"choice\" distribution (a number of robots)");
+    return d;
+  }
+
+  // {"count": [fewest, most], "each": ELEMENT, "random": {key path in an
+  // element: distribution}}: a list of a drawn number of elements, each
+  // ELEMENT with its own draws. The element's draws are checked as those of
+  // `path`.0 in a list of one; the count's ends as lists of that many elements.
+  Distribution read_list(const JsonNode& spec, const std::string& path) {
+    spec.expect_object({"count", "each", "random"});
+    Distribution d;
+    d.kind = Distribution::Kind::kList;
+    const JsonNode count = spec.at("count");
+    if (count.array_size() != 2) count.fail("must be [fewest, most] (both included)");
+    d.first = whole_number(count.element(0), 0, kMaxListElements);
+    d.last = whole_number(count.element(1), 0, kMaxListElements);
+    if (d.last < d.first) count.fail("must have fewest <= most");
+    const JsonNode each = spec.at("each");
+    if (!each.value().is_object()) each.fail("must be an object: the element each drawn one starts from");
+    d.element = each.value();
+    if (auto random = spec.find("random")) {
+      if (!random->value().is_object()) random->fail("must be an object of key path in an element → distribution");
+      const json base = plan_.base_scenario;
+      try {
+        set_key_path(&plan_.base_scenario, path, json::array({list_element(d, 0)}));
+      } catch (const std::invalid_argument& e) {
+        spec.fail("key path \"" + path + "\" is not in the scenario: " + e.what());
+      }
+      for (const auto& item : written_.at("random").at(path).at("list").at("random").items()) {
+        const JsonNode node = random->at(item.key().c_str());
+        check_key_path(node, item.key());
+        Distribution drawn = read_distribution(node, path + ".0." + item.key());
+        if (drawn.kind == Distribution::Kind::kList || drawn.kind == Distribution::Kind::kSurface)
+          node.fail("must be a distribution of one value, not a list or a placement");
+        d.each.push_back({item.key(), std::move(drawn)});
+      }
+      plan_.base_scenario = base;
+    }
+    for (const JsonNode& end : {count.element(0), count.element(1)}) {
+      json list = json::array();
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(end.number()); ++i)
+        list.push_back(list_element(d, static_cast<std::size_t>(i)));
+      check_setting(end, path, list);
+    }
     return d;
   }
 
@@ -413,6 +458,33 @@ std::string byte_size_text(std::uintmax_t bytes) {
   return text;
 }
 
+namespace {
+
+// `null` as a setting: the key is removed, so that a plan can leave out a
+// part of the base scenario (`safety: null`: a cell without the stage).
+void remove_key_path(json* document, const std::string& path) {
+  json* node = document;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw std::invalid_argument("an empty key between dots");
+    if (node->is_array())
+      throw std::invalid_argument(path.substr(0, start == 0 ? 0 : start - 1) +
+                                  " is a list: null cannot remove an element of it (the later ones would move); "
+                                  "set the whole list");
+    if (!node->is_object() || !node->contains(key)) return;  // nothing there to remove
+    if (dot == std::string::npos) {
+      node->erase(key);
+      return;
+    }
+    node = &(*node)[key];
+    start = dot + 1;
+  }
+}
+
+}  // namespace
+
 std::string read_bytes(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream text;
@@ -421,7 +493,18 @@ std::string read_bytes(const std::filesystem::path& file) {
   return text.str();
 }
 
+json list_element(const Distribution& list, std::size_t index) {
+  json element = list.element;
+  if (element.contains("name") && element["name"].is_string())
+    element["name"] = element["name"].get<std::string>() + "-" + std::to_string(index);
+  return element;
+}
+
 void set_key_path(json* document, const std::string& path, const json& value) {
+  if (value.is_null()) {
+    remove_key_path(document, path);
+    return;
+  }
   json* node = document;
   std::string done;
   std::size_t start = 0;

@@ -25,15 +25,19 @@ inline constexpr const char* kSurfaceRobotsKey = "robots";
 inline constexpr std::size_t kMaxCells = 100000;
 inline constexpr std::size_t kMaxTrials = 10000000;  // in all cells together
 
+struct RandomKey;
+
 struct Distribution {
-  enum class Kind { kUniform, kNormal, kInteger, kChoice, kRotation, kSurface };
+  enum class Kind { kUniform, kNormal, kInteger, kChoice, kRotation, kSurface, kList };
   Kind kind = Kind::kUniform;
   // kUniform: per element; `vector` says whether the plan gave arrays.
   std::vector<double> low, high;
   bool vector = false;
   double mean = 0.0, sd = 0.0;          // kNormal
-  std::int64_t first = 0, last = 0;     // kInteger, inclusive
+  std::int64_t first = 0, last = 0;     // kInteger, inclusive; kList: how many elements
   std::vector<nlohmann::json> choices;  // kChoice
+  nlohmann::json element;               // kList: the element each drawn one starts from
+  std::vector<RandomKey> each;          // kList: drawn afresh in each element, key paths within it
 };
 
 struct GridKey {
@@ -45,6 +49,13 @@ struct RandomKey {
   std::string path;
   Distribution distribution;
 };
+
+// The most elements a list distribution may draw.
+inline constexpr std::int64_t kMaxListElements = 1000;
+
+// Element `index` of a drawn list before its own draws: the list's element,
+// with a `name` it gives made "<name>-<index>" (names in a list must differ).
+nlohmann::json list_element(const Distribution& list, std::size_t index);
 
 struct KeepRule {
   std::size_t worst = 0;
@@ -105,7 +116,9 @@ Plan load_plan_copy(const std::filesystem::path& copy, const std::filesystem::pa
 std::string read_bytes(const std::filesystem::path& file);
 
 // Sets `path` (dot-separated keys; a number indexes an array) in `document`
-// to `value`, creating missing objects on the way.
+// to `value`, creating missing objects on the way; `null` removes the key
+// instead (nothing to do where it is not there), except from a list, whose
+// later elements would move.
 // @throws std::invalid_argument describing the problem (a scalar or an array
 // index on the way that does not exist).
 void set_key_path(nlohmann::json* document, const std::string& path, const nlohmann::json& value);

@@ -109,6 +109,7 @@ std::string summarized_columns_text() {
 
 std::vector<std::string> drawn_columns(const RandomKey& key) {
   if (key.distribution.kind == Distribution::Kind::kSurface) return {};
+  if (key.distribution.kind == Distribution::Kind::kList) return {key.path + ".count"};
   const std::size_t elements = vector_elements(key.distribution);
   if (elements == 0) return {key.path};
   std::vector<std::string> columns;

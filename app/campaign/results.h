@@ -28,6 +28,7 @@ std::string summarized_columns_text();  // for messages
 std::vector<std::string> result_columns(const Plan& plan);
 
 // The columns a drawn value of `key` gives: none for the surface placement,
+// `<key>.count` for a list (its elements' draws are not columns),
 // one per element for vectors, one otherwise.
 std::vector<std::string> drawn_columns(const RandomKey& key);
 

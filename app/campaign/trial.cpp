@@ -30,6 +30,13 @@ Vec3 uniform_rotation_rpy(Random& random) {
   return rpy_from_rotation(q.toRotationMatrix());
 }
 
+// A whole number from `first` to `last`, both included. The modulo's bias is
+// below (range / 2^64): nothing any plan can see.
+std::int64_t draw_integer(std::int64_t first, std::int64_t last, Random& random) {
+  const auto range = static_cast<std::uint64_t>(last - first) + 1;
+  return first + static_cast<std::int64_t>(random.next_u64() % range);
+}
+
 // One draw of `d`, and its results.csv fields appended to `fields`.
 json draw(const Distribution& d, Random& random, std::vector<std::string>* fields) {
   switch (d.kind) {
@@ -48,11 +55,24 @@ json draw(const Distribution& d, Random& random, std::vector<std::string>* field
       return x;
     }
     case Distribution::Kind::kInteger: {
-      // The modulo's bias is below (range / 2^64): nothing any plan can see.
-      const auto range = static_cast<std::uint64_t>(d.last - d.first) + 1;
-      const std::int64_t x = d.first + static_cast<std::int64_t>(random.next_u64() % range);
+      const std::int64_t x = draw_integer(d.first, d.last, random);
       fields->push_back(std::to_string(x));
       return x;
+    }
+    case Distribution::Kind::kList: {
+      // The count, then each element's draws in order, from the key's one
+      // stream; only the count is a column.
+      const std::int64_t count = draw_integer(d.first, d.last, random);
+      fields->push_back(std::to_string(count));
+      json list = json::array();
+      std::vector<std::string> element_fields;
+      for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
+        json element = list_element(d, i);
+        for (const RandomKey& key : d.each)
+          set_key_path(&element, key.path, draw(key.distribution, random, &element_fields));
+        list.push_back(std::move(element));
+      }
+      return list;
     }
     case Distribution::Kind::kChoice: {
       const json& x = d.choices[random.next_u64() % d.choices.size()];
