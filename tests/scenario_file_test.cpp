@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "app/scenario/obj_mesh.h"
+#include "app/scenario/payload_surface.h"
 #include "scenario_file_fixture.h"
 #include "test_support.h"
 
@@ -356,6 +357,43 @@ TEST_F(ScenarioFileTest, RejectsCompoundMassesThatDoNotAddUp) {
   expect_error(doc, {"payload.shape.parts", "add up to 10", "payload.mass is 20"});
   doc["payload"]["shape"]["parts"][1].erase("mass");
   expect_error(doc, {"payload.shape.parts", "every part or for none"});
+}
+
+// `robots: {"surface": {...}}` places the team as a campaign's surface
+// placement does, from the same sampler and a stream of the seed: 200
+// robots with no list written out, each centre robot.size/2 off the
+// surface, its grip on it; the echo lists them.
+TEST_F(ScenarioFileTest, RobotsCanBePlacedOnThePayloadSurfaceFromASeedAndACount) {
+  json doc = test::box_scenario();
+  doc["robots"] = {{"surface", {{"count", 200}, {"seed", 7}}}};
+  const Scenario s = load(doc);
+  ASSERT_EQ(s.robots.size(), 200u);
+  Random random({7});
+  const std::vector<RobotSpec> expected =
+      place_robots_on_surface(SurfaceSampler(s.payload.shape), 200, s.robot_size, random);
+  for (std::size_t i = 0; i < 200; ++i) {
+    EXPECT_EQ(s.robots[i].position, expected[i].position) << i;
+    ASSERT_TRUE(s.robots[i].grip);
+    // 1e-12 m: the nearest point is found by the same arithmetic in another order.
+    const SurfacePoint nearest = nearest_surface_point(s.payload.shape, s.robots[i].position);
+    EXPECT_NEAR((nearest.point - *s.robots[i].grip).norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR((s.robots[i].position - *s.robots[i].grip).norm(), 0.5 * s.robot_size, 1e-12) << i;
+  }
+  EXPECT_EQ(scenario_to_json(s)["robots"].size(), 200u);
+  doc["robots"]["surface"]["seed"] = 8;
+  EXPECT_NE(load(doc).robots[0].position, s.robots[0].position);
+  doc["robots"]["surface"].erase("seed");  // default 0
+  EXPECT_EQ(load(doc).robots.size(), 200u);
+  doc["robots"]["surface"]["count"] = 1000;  // the most
+  EXPECT_EQ(load(doc).robots.size(), 1000u);
+  doc["robots"]["surface"]["count"] = 1001;
+  expect_error(doc, {"robots.surface.count", "1001"});
+  doc["robots"]["surface"]["count"] = 0;
+  expect_error(doc, {"robots.surface.count", "got 0"});
+  doc["robots"]["surface"]["count"] = 2.5;
+  expect_error(doc, {"robots.surface.count: must be a whole number of robots"});
+  doc["robots"] = {{"surface", {{"count", 3}, {"colour", 1}}}};
+  expect_error(doc, {"robots.surface", "colour"});
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "app/common/input_file.h"
 #include "app/common/json_node.h"
 #include "app/common/run_name.h"
+#include "app/scenario/payload_surface.h"
 #include "app/scenario/scenario_file.h"
 
 namespace cot::campaign {
@@ -23,7 +24,7 @@ using nlohmann::ordered_json;
 namespace {
 
 constexpr std::int64_t kMaxInteger = std::int64_t{1} << 53;  // every integer up to it is exact in a double
-constexpr std::int64_t kMaxRobots = 1000;
+constexpr auto kMaxRobots = static_cast<std::int64_t>(kMaxSurfaceRobots);
 
 // The range is written out in digits: "from 1 to 10000000", not 1e+07.
 std::int64_t whole_number(const JsonNode& node, std::int64_t min, std::int64_t max) {

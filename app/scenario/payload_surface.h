@@ -76,6 +76,10 @@ class SurfaceSampler {
   double covered_margin_ = 0.0;          // how far off the surface "inside another part" is tested
 };
 
+// The most robots a placement on the surface makes (a scenario's
+// `robots.surface.count`, a campaign's `robots.count`).
+inline constexpr std::size_t kMaxSurfaceRobots = 1000;
+
 // `count` robots on the surface, drawn from `random` one after the other:
 // each centre robot_size/2 out along the normal, its grip the surface point.
 std::vector<RobotSpec> place_robots_on_surface(const SurfaceSampler& sampler, std::size_t count, double robot_size,

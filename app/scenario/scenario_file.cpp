@@ -10,6 +10,7 @@
 #include "app/common/run_name.h"
 #include "app/scenario/mass_properties.h"
 #include "app/scenario/obj_mesh.h"
+#include "app/scenario/payload_surface.h"
 #include "controllers/registry.h"
 
 namespace cot {
@@ -94,18 +95,22 @@ class Loader {
     }
 
     const JsonNode robots = root.at("robots");
-    if (robots.array_size() == 0) robots.fail("must list at least one robot");
-    for (std::size_t i = 0; i < robots.array_size(); ++i) {
-      const JsonNode r = robots.element(i);
-      r.expect_object({"position", "grip", "orientation"});
-      RobotSpec spec;
-      spec.position = r.at("position").vec3_in(-kMaxLength, kMaxLength);
-      if (auto grip = r.find("grip")) spec.grip = grip->vec3_in(-kMaxLength, kMaxLength);
-      if (auto orientation = r.find("orientation")) spec.orientation = orientation->vec3_in(-kMaxAngle, kMaxAngle);
-      s.robots.push_back(spec);
+    s.payload = parse_payload(root.at("payload"));
+    if (robots.value().is_object()) {
+      s.robots = parse_surface_robots(robots, s);
+    } else {
+      if (robots.array_size() == 0) robots.fail("must list at least one robot");
+      for (std::size_t i = 0; i < robots.array_size(); ++i) {
+        const JsonNode r = robots.element(i);
+        r.expect_object({"position", "grip", "orientation"});
+        RobotSpec spec;
+        spec.position = r.at("position").vec3_in(-kMaxLength, kMaxLength);
+        if (auto grip = r.find("grip")) spec.grip = grip->vec3_in(-kMaxLength, kMaxLength);
+        if (auto orientation = r.find("orientation")) spec.orientation = orientation->vec3_in(-kMaxAngle, kMaxAngle);
+        s.robots.push_back(spec);
+      }
     }
 
-    s.payload = parse_payload(root.at("payload"));
     const JsonNode controller = root.at("controller");
     s.controller = parse_controller(controller, s.actuation);
     s.simulation = parse_simulation(root.at("simulation"), s.robots.size());
@@ -132,6 +137,26 @@ class Loader {
   }
 
  private:
+  // `robots: {"surface": {"count": N, "seed": S}}`: N robots drawn by area
+  // on the payload's surface from the stream Random({S}), placed as a
+  // campaign's `random.robots: {"surface": true}` places them (the same
+  // sampler), so a large team needs no list written out.
+  static std::vector<RobotSpec> parse_surface_robots(const JsonNode& node, const Scenario& s) {
+    node.expect_object({"surface"});
+    const JsonNode surface = node.at("surface");
+    surface.expect_object({"count", "seed"});
+    const JsonNode count = surface.at("count");
+    const double n = count.number_in(1.0, static_cast<double>(kMaxSurfaceRobots));
+    if (n != std::floor(n)) count.fail("must be a whole number of robots");
+    Random random({surface.find("seed") ? surface.at("seed").unsigned_integer() : 0});
+    try {
+      return place_robots_on_surface(SurfaceSampler(s.payload.shape), static_cast<std::size_t>(n), s.robot_size,
+                                     random);
+    } catch (const std::runtime_error& e) {
+      surface.fail(e.what());
+    }
+  }
+
   static std::string parse_name(const JsonNode& node) {
     // The name becomes file names: the one rule every command holds them to.
     const std::string name = node.string();
