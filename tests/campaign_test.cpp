@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -107,6 +108,43 @@ TEST(CampaignPlan, QuantilesInterpolateBetweenClosestRanksAsNumpy) {
   EXPECT_DOUBLE_EQ(cot::campaign::quantile({7.0}, 0.95), 7.0);
 }
 
+// By settling_time a trial that did not settle (no settling time) ranks as
+// the slowest, so the runs that never settle can be kept; by another
+// column a trial without a value is still not ranked.
+TEST(CampaignPlan, KeepBySettlingTimeKeepsTrialsThatDidNotSettle) {
+  cot::campaign::Plan plan;
+  plan.trials = 3;
+  plan.grid = {{"controller.kp", {0.3, 0.5}}};
+  plan.keep = cot::campaign::KeepRule{2, "settling_time"};
+  cot::campaign::ResultNumbers results;
+  const double none = std::nan("");
+  // Cell 0: settled at 5 s, not settled, settled at 9 s; cell 1: all settled.
+  const std::vector<double> settled = {1, 0, 1, 1, 1, 1}, times = {5, none, 9, 4, 8, 6};
+  for (std::size_t row = 0; row < settled.size(); ++row) {
+    results.outcomes.push_back(cot::campaign::TrialOutcome::kNone);
+    results.warnings.push_back(settled[row] == 0.0 ? *cot::campaign::warning_bits("not_settled") : 0);
+    for (std::size_t c = 0; c < results.columns.size(); ++c) {
+      const std::string& name = results.columns[c];
+      results.values[c].push_back(name == "settled" ? settled[row] : name == "settling_time" ? times[row] : 1.0);
+    }
+  }
+  const auto kept = cot::campaign::worst_trials(plan, results);
+  ASSERT_EQ(kept.size(), 4u);
+  EXPECT_EQ(kept[0].trial, 1u);  // never settled: the slowest
+  EXPECT_TRUE(std::isinf(kept[0].value));
+  EXPECT_EQ(kept[1].trial, 2u);
+  EXPECT_EQ(kept[2].trial, 1u);  // cell 1: 8 s, then 6 s
+  EXPECT_EQ(kept[3].trial, 2u);
+  const auto summary = cot::campaign::summary_json(plan, "0", results, kept);
+  EXPECT_TRUE(summary["cells"][0]["kept"][0]["value"].is_null());
+  EXPECT_EQ(summary["cells"][0]["kept"][1]["value"], 9.0);
+
+  plan.keep = cot::campaign::KeepRule{3, "final_error_norm"};
+  results.values[results.column("final_error_norm")][1] = none;
+  const auto by_error = cot::campaign::worst_trials(plan, results);
+  EXPECT_EQ(by_error.size(), 5u);  // cell 0's trial 1 has no value: not ranked
+}
+
 TEST(CampaignPlan, KeyPathsSetNestedKeysAndArrayElements) {
   json document = short_box_scenario();
   cot::campaign::set_key_path(&document, "robot.sensing.seed", 4);
@@ -116,6 +154,71 @@ TEST(CampaignPlan, KeyPathsSetNestedKeysAndArrayElements) {
   EXPECT_THROW(cot::campaign::set_key_path(&document, "robots.9.position", 1), std::invalid_argument);
   EXPECT_THROW(cot::campaign::set_key_path(&document, "controller.kp.x", 1), std::invalid_argument);
   EXPECT_THROW(cot::campaign::set_key_path(&document, "controller..kp", 1), std::invalid_argument);
+}
+
+TEST(CampaignPlan, NullRemovesAKeyButNoListElement) {
+  json document = short_box_scenario();
+  document["robot"]["sensing"] = {{"range", 2.0}};
+  cot::campaign::set_key_path(&document, "robot.sensing", nullptr);
+  EXPECT_FALSE(document["robot"].contains("sensing"));
+  cot::campaign::set_key_path(&document, "safety.clearance", nullptr);  // not there: nothing to remove
+  EXPECT_FALSE(document.contains("safety"));
+  EXPECT_THROW(cot::campaign::set_key_path(&document, "robots.0", nullptr), std::invalid_argument);
+  EXPECT_EQ(document["robots"].size(), 4u);
+}
+
+// A grid value null leaves a key out of a cell's scenarios: "without the
+// safety stage" is a cell of its own, not a 1 cm clearance.
+TEST_F(CampaignTest, ANullGridValueRemovesTheKeyForItsCell) {
+  json base = short_box_scenario();
+  base["robot"]["sensing"] = {{"range", 2.0}};
+  base["obstacles"] = json::array({{{"shape", {{"type", "sphere"}, {"radius", 0.3}}}, {"position", {50, 0, 0}}}});
+  base["safety"] = {{"type", "barrier"}, {"clearance", 0.8}, {"rate", 1.0}};
+  write("guarded-box.json", base.dump(2));
+  nlohmann::ordered_json plan = small_plan();
+  plan["scenario"] = "guarded-box.json";
+  plan["grid"] = {{"safety", {{{"type", "barrier"}, {"clearance", 0.5}, {"rate", 1.0}}, nullptr}}};
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const cot::campaign::TrialMaker maker(loaded);
+  const auto with = maker.setup(0, 0), without = maker.setup(1, 0);
+  ASSERT_TRUE(with.scenario.safety);
+  EXPECT_DOUBLE_EQ(with.scenario.safety->clearance, 0.5);
+  EXPECT_FALSE(without.scenario.safety);
+  EXPECT_EQ(without.fields[2], "null");  // results.csv's grid column
+}
+
+// A list of a drawn length: each trial has between `count`'s ends of the
+// element, each with its own draws, named apart; results.csv has the count.
+TEST_F(CampaignTest, AListDistributionDrawsHowManyElementsThereAre) {
+  nlohmann::ordered_json plan = small_plan();
+  plan["trials"] = 40;
+  plan["random"] = nlohmann::ordered_json::object();
+  plan["random"]["obstacles"] = {
+      {"list",
+       {{"count", {0, 3}},
+        {"each", {{"name", "rock"}, {"shape", {{"type", "sphere"}, {"radius", 0.2}}}, {"position", {50, 0, 0}}}},
+        {"random", {{"position.1", {{"uniform", {-5, 5}}}}}}}}};
+  const cot::campaign::Plan loaded = cot::campaign::load_plan(plan_file(plan));
+  const auto columns = cot::campaign::result_columns(loaded);
+  ASSERT_EQ(columns[3], "obstacles.count");
+  const cot::campaign::TrialMaker maker(loaded);
+  std::set<std::size_t> counts;
+  for (std::size_t trial = 0; trial < 40; ++trial) {
+    const auto setup = maker.setup(0, trial);
+    const auto& obstacles = setup.scenario.obstacles;
+    counts.insert(obstacles.size());
+    EXPECT_EQ(setup.fields[3], std::to_string(obstacles.size()));
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      EXPECT_EQ(obstacles[i].name, "rock-" + std::to_string(i));
+      EXPECT_EQ(obstacles[i].position.x(), 50.0);  // the element's own value
+      EXPECT_GE(obstacles[i].position.y(), -5.0);
+      EXPECT_LT(obstacles[i].position.y(), 5.0);
+      if (i > 0) {
+        EXPECT_NE(obstacles[i].position.y(), obstacles[i - 1].position.y());  // each draws its own
+      }
+    }
+  }
+  EXPECT_EQ(counts, (std::set<std::size_t>{0, 1, 2, 3}));  // both ends and between
 }
 
 TEST_F(CampaignTest, TrialsArePureFunctionsOfPlanCellAndTrial) {
@@ -564,14 +667,24 @@ TEST_F(CampaignTest, MergeRefusesShardRowsThePlanDoesNotWrite) {
   fs::remove(shard);
   std::ofstream(shard, std::ios::binary) << good;
   EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
-  // The warnings column is text, not checked as a number: any codes pass, and
-  // a settled trial's may be empty.
+  // The warnings column holds codes, not a number: known codes pass (their
+  // shares go into summary.json), and a settled trial's may be empty; a code
+  // no run writes is refused.
+  fs::remove(dir_ / "c" / "results.csv");
+  fs::remove(dir_ / "c" / "summary.json");
+  std::ofstream(shard, std::ios::binary | std::ios::trunc)
+      << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;slow_to_settle"}});
+  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
+  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;slow_to_settle,"), std::string::npos);
   fs::remove(dir_ / "c" / "results.csv");
   fs::remove(dir_ / "c" / "summary.json");
   std::ofstream(shard, std::ios::binary | std::ios::trunc)
       << with_fields({{"settled", "1"}, {"warnings", "thrust_limit_binding;1.5"}});
-  EXPECT_EQ(cotransport("campaign merge " + out("c")).exit_code, 0);
-  EXPECT_NE(read_file(dir_ / "c" / "results.csv").find(",thrust_limit_binding;1.5,"), std::string::npos);
+  const Result unknown = cotransport("campaign merge " + out("c"));
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("warnings is \"thrust_limit_binding;1.5\", not ';'-separated warning codes"),
+            std::string::npos)
+      << unknown.output;
 }
 
 TEST_F(CampaignTest, APluginCampaignSweepsItsParamsAndGivesTheSameResultsOnOneAndTwoJobs) {
@@ -705,6 +818,28 @@ TEST_F(CampaignTest, ResultsAreByteIdenticalForAnySplitIntoJobsAndShards) {
   EXPECT_EQ(summary["cells"][1]["grid"]["controller.kp"], 0.5);
   EXPECT_EQ(summary["cells"][1]["N"], 4);
   EXPECT_EQ(summary["cells"][0]["stats"]["final_error_norm"]["count"], 5);
+  // Each cell's share of trials with each warning code, every code listed,
+  // as results.csv's warnings fields give them.
+  const std::vector<std::string>& codes = cot::campaign::warning_codes();
+  std::vector<std::vector<std::string>> warnings_of_cell(2);
+  for (std::size_t start = row_start; start < results.size(); start = results.find('\n', start) + 1) {
+    const auto row = cot::split_csv_record(results.substr(start, results.find('\n', start) - start));
+    warnings_of_cell[std::stoul(row[0])].push_back(
+        row[static_cast<std::size_t>(std::find(header.begin(), header.end(), "warnings") - header.begin())]);
+  }
+  for (std::size_t cell = 0; cell < 2; ++cell) {
+    const json& shares = summary["cells"][cell]["warnings"];
+    ASSERT_EQ(shares.size(), codes.size());
+    for (const auto& code : codes) {
+      const auto& fields = warnings_of_cell[cell];
+      const double with = static_cast<double>(std::count_if(fields.begin(), fields.end(), [&](const std::string& f) {
+        return (";" + f + ";").find(";" + code + ";") != std::string::npos;
+      }));
+      EXPECT_EQ(shares[code], with / 5.0) << cell << " " << code;
+    }
+  }
+  EXPECT_EQ(summary["cells"][0]["warnings"]["not_settled"], 1.0);  // 2 s: no trial settles
+  EXPECT_EQ(summary["cells"][0]["warnings"]["degenerate_team"], 0.0);
   // The kept trial opens in the viewer: its trajectory and the site are there.
   const json& kept = summary["cells"][0]["kept"][0];
   EXPECT_TRUE(fs::exists(dir_ / "one" / kept["trajectory"].get<std::string>()));
@@ -981,6 +1116,19 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
        "plan.json: random.robot.sensing.seed.integer: must have lowest <= highest"},
       {"/grid/robots.count", json::array({2, 4}), "plan.json: grid.robots.count: needs random.robots"},
       {"/keep/by", "colour", "plan.json: keep.by: must be one of"},
+      {"/random/obstacles", json::parse(R"({"list": {"count": [3, 1], "each": {"position": [50, 0, 0]}}})"),
+       "plan.json: random.obstacles.list.count: must have fewest <= most"},
+      // The element alone is checked in the lists of the count's ends: here it has no shape.
+      {"/random/obstacles", json::parse(R"({"list": {"count": [0, 2], "each": {"position": [50, 0, 0]}}})"),
+       "plan.json: random.obstacles.list.count[1]: setting obstacles to"},
+      {"/random/obstacles", json::parse(R"({"list": {"count": [1, 2],
+         "each": {"shape": {"type": "sphere", "radius": 0.2}, "position": [50, 0, 0]},
+         "random": {"shape.radius": {"uniform": [-1, 1]}}}})"),
+       "plan.json: random.obstacles.list.random.shape.radius.uniform[0]: setting obstacles.0.shape.radius to -1"},
+      // null removes a key, but not an element of a list.
+      {"/grid/robots.1", json::array({nullptr}),
+       "plan.json: grid.robots.1[0]: key path \"robots.1\" is not in the "
+       "scenario: robots is a list: null cannot remove an element of it"},
   };
   for (const Case& c : cases) {
     nlohmann::ordered_json plan = small_plan();

@@ -4,6 +4,8 @@
 #include <stdexcept>
 
 #include "app/common/csv.h"
+#include "app/simulation/simulate.h"
+#include "app/theory/law_theory.h"
 
 namespace cot::campaign {
 
@@ -47,6 +49,12 @@ const std::vector<std::string>& summarized_columns() {
   return columns;
 }
 
+const std::vector<std::string>& warning_codes() {
+  static const std::vector<std::string> codes = {kDegenerateTeamCode,  kSlowToSettleCode,  kThrustLimitBindingCode,
+                                                 kInsideClearanceCode, kEndsInContactCode, kNotSettledCode};
+  return codes;
+}
+
 bool is_summarized_column(const std::string& name) {
   const auto& columns = summarized_columns();
   return std::find(columns.begin(), columns.end(), name) != columns.end();
@@ -60,6 +68,7 @@ std::string summarized_columns_text() {
 
 std::vector<std::string> drawn_columns(const RandomKey& key) {
   if (key.distribution.kind == Distribution::Kind::kSurface) return {};
+  if (key.distribution.kind == Distribution::Kind::kList) return {key.path + ".count"};
   const std::size_t elements = vector_elements(key.distribution);
   if (elements == 0) return {key.path};
   std::vector<std::string> columns;

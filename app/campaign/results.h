@@ -29,12 +29,18 @@ std::string summarized_columns_text();  // for messages
 std::vector<std::string> result_columns(const Plan& plan);
 
 // The columns a drawn value of `key` gives: none for the surface placement,
+// `<key>.count` for a list (its elements' draws are not columns),
 // one per element for vectors, one otherwise.
 std::vector<std::string> drawn_columns(const RandomKey& key);
 
 // A grid or drawn value as a field: a number as csv_number writes it, a
 // string as it is, anything else as its compact JSON text.
 std::string value_field(const nlohmann::json& value);
+
+// Every code the `warnings` field may hold, in the order summary.json gives
+// each cell's shares of them: the theory's and the run's warning codes, then
+// kNotSettledCode.
+const std::vector<std::string>& warning_codes();
 
 // The figures of a trial's summary, one field per measure.
 std::vector<std::string> figure_fields(const Trajectory& trajectory);

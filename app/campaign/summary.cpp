@@ -67,10 +67,15 @@ std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& resul
   std::vector<KeptTrial> kept;
   if (!plan.keep) return kept;
   const std::vector<double>& by = results.values[results.column(plan.keep->by)];
+  const std::vector<double>& settled = results.values[results.column("settled")];
+  // A trial that did not settle has no settling time, and is the slowest
+  // to settle of all: by settling_time it ranks first, so it can be kept.
+  const bool unsettled_slowest = plan.keep->by == "settling_time";
   for (std::size_t cell = 0; cell < plan.cell_count(); ++cell) {
     std::vector<KeptTrial> ranked;
     for (std::size_t trial = 0; trial < plan.trials; ++trial) {
-      const double value = by[cell * plan.trials + trial];
+      const std::size_t row = cell * plan.trials + trial;
+      const double value = unsettled_slowest && settled[row] == 0.0 ? HUGE_VAL : by[row];
       if (!std::isnan(value)) ranked.push_back({cell, trial, value});
     }
     std::stable_sort(ranked.begin(), ranked.end(),
@@ -117,6 +122,20 @@ std::optional<TrialFailure> trial_failure(const std::string& field) {
   return std::nullopt;
 }
 
+std::optional<std::uint8_t> warning_bits(const std::string& field) {
+  const std::vector<std::string>& codes = warning_codes();
+  std::uint8_t bits = 0;
+  std::size_t start = 0;
+  while (start < field.size()) {
+    const std::size_t end = std::min(field.find(';', start), field.size());
+    const auto found = std::find(codes.begin(), codes.end(), field.substr(start, end - start));
+    if (found == codes.end()) return std::nullopt;
+    bits |= static_cast<std::uint8_t>(1u << (found - codes.begin()));
+    start = end + 1;
+  }
+  return bits;
+}
+
 namespace {
 
 // How many trials of rows [begin, end) failed, by kind.
@@ -130,6 +149,20 @@ ordered_json failure_counts(const ResultNumbers& results, std::size_t begin, std
           {"timeout", count(TrialFailure::kTimeout)},
           {"out_of_memory", count(TrialFailure::kOutOfMemory)},
           {"error", count(TrialFailure::kError)}};
+}
+
+// Each warning code's share of the trials in rows [begin, end) whose
+// `warnings` field holds it, every code of warning_codes() in its order.
+ordered_json warning_shares(const ResultNumbers& results, std::size_t begin, std::size_t end) {
+  ordered_json shares = ordered_json::object();
+  const std::vector<std::string>& codes = warning_codes();
+  for (std::size_t c = 0; c < codes.size(); ++c) {
+    const auto with = std::count_if(results.warnings.begin() + static_cast<std::ptrdiff_t>(begin),
+                                    results.warnings.begin() + static_cast<std::ptrdiff_t>(end),
+                                    [c](std::uint8_t bits) { return (bits >> c) & 1u; });
+    shares[codes[c]] = static_cast<double>(with) / static_cast<double>(end - begin);
+  }
+  return shares;
 }
 
 // The shares of the obstacle outcomes in rows [begin, end), and of trials
@@ -183,7 +216,8 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
                            // The link the trials' own index.html gives this run (web/src/index_page.js).
                            {"viewer", "trials/viewer.html?run=" + name + ".packed.json"},
                            {"by", plan.keep->by},
-                           {"value", k.value}});
+                           // null for a trial ranked as never settling (JSON has no infinity)
+                           {"value", std::isinf(k.value) ? ordered_json(nullptr) : ordered_json(k.value)}});
     }
     cells.push_back(
         {{"cell", cell},
@@ -193,6 +227,7 @@ ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const 
          {"count", end - begin},
          {"failures", failure_counts(results, begin, end)},
          {"settled_fraction", mean_or_null(settled)},
+         {"warnings", warning_shares(results, begin, end)},
          {"stats", stats},
          {"theory", {{"predicted_error_norm_mean", mean_or_null(results.numbers("predicted_error_norm", begin, end))}}},
          {"kept", kept_here}});

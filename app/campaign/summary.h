@@ -4,6 +4,7 @@
 // share, the theory's mean and the kept trials.
 
 #include <cstddef>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -37,11 +38,16 @@ enum class TrialFailure : unsigned char { kNone, kSignal, kExit, kTimeout, kOutO
 // "out_of_memory", "error:<message>").
 std::optional<TrialFailure> trial_failure(const std::string& field);
 
+// The codes a results.csv `warnings` field holds, as bits: bit c for
+// warning_codes()[c]; empty for a field with a code that is not one of them.
+std::optional<std::uint8_t> warning_bits(const std::string& field);
+
 struct ResultNumbers {
   std::vector<std::string> columns;         // their names
   std::vector<std::vector<double>> values;  // values[c][i]: column c of trial row i
   std::vector<TrialOutcome> outcomes;       // outcome of trial row i
   std::vector<TrialFailure> failures;       // failure of trial row i
+  std::vector<std::uint8_t> warnings;       // warning_bits of trial row i
 
   ResultNumbers();
   std::size_t column(const std::string& name) const;  // @throws std::out_of_range
@@ -57,7 +63,8 @@ struct KeptTrial {
 
 // The worst `keep.worst` trials of each cell by `keep.by` (largest first,
 // the lower trial first among equal values; trials with an empty value are
-// not ranked). Nothing without a keep rule.
+// not ranked, except by settling_time, where a trial that did not settle
+// ranks as the slowest, value +inf). Nothing without a keep rule.
 std::vector<KeptTrial> worst_trials(const Plan& plan, const ResultNumbers& results);
 
 nlohmann::ordered_json summary_json(const Plan& plan, const std::string& plan_hash, const ResultNumbers& results,

@@ -35,6 +35,11 @@ class LawError : public InputError {
   using InputError::InputError;
 };
 
+// The codes of the warnings the run itself gives (beside the theory's,
+// app/theory/law_theory.h), in summary.warning_codes.
+inline constexpr const char* kInsideClearanceCode = "inside_clearance";
+inline constexpr const char* kEndsInContactCode = "ends_in_contact";
+
 // @throws InputError naming `obstacles[k]` when the body starts inside (or
 // touching) obstacle k: bad input, found before anything runs or is written.
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass);

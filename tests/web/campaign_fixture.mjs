@@ -12,11 +12,12 @@ import { join } from 'node:path';
 // predictions, theory null), columns (the summarized columns), kept
 // (cell → [{trial, name}] of trials kept, their files made by the caller),
 // outcomes (cell → the shares summary.json gives a campaign with obstacles),
-// failures (cell → the counts of failed trials by kind).
+// failures (cell → the counts of failed trials by kind), warnings (cell →
+// each warning code's share of its trials).
 // Returns the summary written.
 export function writeCampaign(folder, { name = 'fixture', title = 'Fixture campaign', grid = {}, trials = 10,
   drawnN = null, baseN = 4, theory = true, columns = ['final_error_norm', 'predicted_error_norm', 'settling_time'],
-  kept = {}, outcomes = null, failures = null } = {}) {
+  kept = {}, outcomes = null, failures = null, warnings = null } = {}) {
   const gridKeys = Object.keys(grid);
   const cells = cartesian(gridKeys.map((key) => grid[key]));
   const random = generator(7);
@@ -57,6 +58,7 @@ export function writeCampaign(folder, { name = 'fixture', title = 'Fixture campa
         settled_fraction: own.filter((row) => row.settled).length / own.length,
         stats: Object.fromEntries(columns.map((column) => [column, stats(own.map((row) => row[column]))])),
         theory: predictions.length ? { predicted_error_norm_mean: mean(predictions) } : null,
+        ...(warnings ? { warnings: warnings[cell] } : {}),
         ...(outcomes ? { outcomes: outcomes[cell] } : {}),
         kept: (kept[cell] ?? []).map(({ trial, name: run }) => ({
           trial, name: run, trajectory: `trials/${run}.trajectory.json`,
