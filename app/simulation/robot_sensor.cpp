@@ -1,5 +1,7 @@
 #include "app/simulation/robot_sensor.h"
 
+#include <cstring>
+
 namespace cot {
 
 RobotSensor::RobotSensor(const SensingSpec& spec, long long delay_steps, std::size_t robot_index)
@@ -13,9 +15,10 @@ namespace {
 static_assert(sizeof(controllers::Sensing::obstacle_points) / sizeof(controllers::Sensing::obstacle_points[0]) ==
               kMaxSensedObstacles);
 
-void put(const Vec3& v, double out[3]) {
-  for (int k = 0; k < 3; ++k) out[k] = v[k];
-}
+// Copied whole: stores of the widths the controller's loads read back
+// (a load that spans two narrower stores waits for both to reach the cache,
+// which was most of the cost of a PD update).
+void put(const Vec3& v, double out[3]) { std::memcpy(out, v.data(), 3 * sizeof(double)); }
 
 // w, x, y, z: the order of the plug-in interface.
 void put(const Eigen::Quaterniond& q, double out[4]) {
@@ -29,7 +32,10 @@ void put(const Eigen::Quaterniond& q, double out[4]) {
 
 void RobotSensor::observe(const Vec3& position, const Vec3& velocity, const Eigen::Quaterniond& q_WB,
                           const Vec3& omega) {
-  if (!initial_attitude_) initial_attitude_ = q_WB;
+  if (!observed_) {
+    observed_ = true;
+    put(q_WB, sensing_.initial_orientation);
+  }
   history_[next_] = {position, velocity, q_WB, omega};
   // Counted, not taken modulo the ring's size: a division per robot and step
   // was a tenth of the loop's overhead.
@@ -64,24 +70,24 @@ const controllers::Sensing& RobotSensor::sense(double time, const ReferenceState
   put(velocity, sensing.velocity);
   put(s.q_WB, sensing.orientation);
   put(s.omega, sensing.angular_velocity);
-  put(*initial_attitude_, sensing.initial_orientation);
   put(reference.position, sensing.target_position);
   put(reference.velocity, sensing.target_velocity);
   put(reference.rotation, sensing.target_rotation);
   put(reference.angular_velocity, sensing.target_angular_velocity);
-  sensing.has_grip = grip ? 1 : 0;
-  put(grip ? grip->force_B : Vec3::Zero(), sensing.grip_force);
-  put(grip ? grip->moment_B : Vec3::Zero(), sensing.grip_torque);
+  // Without a grip sensor the readings stay zero: written only while there is one, or the update it goes.
+  if (grip || sensing.has_grip) {
+    sensing.has_grip = grip ? 1 : 0;
+    put(grip ? grip->force_B : Vec3::Zero(), sensing.grip_force);
+    put(grip ? grip->moment_B : Vec3::Zero(), sensing.grip_torque);
+  }
   return sensing;
 }
 
-Vec3 RobotSensor::noisy(const Vec3& value, double sigma) {
-  // No draws at σ = 0: the stream and the sums stay exactly those of the ideal model.
-  if (sigma == 0.0) return value;
+Vec3 RobotSensor::noise(double sigma) {
   const double nx = random_.normal();
   const double ny = random_.normal();
   const double nz = random_.normal();
-  return value + sigma * Vec3(nx, ny, nz);
+  return sigma * Vec3(nx, ny, nz);
 }
 
 }  // namespace cot

@@ -55,12 +55,15 @@ class RobotSensor {
     Eigen::Quaterniond q_WB;
     Vec3 omega;
   };
-  Vec3 noisy(const Vec3& value, double sigma);
+  // No draws at σ = 0: the stream and the sums stay exactly those of the
+  // ideal model (and the update makes no call).
+  Vec3 noisy(const Vec3& value, double sigma) { return sigma == 0.0 ? value : Vec3(value + noise(sigma)); }
+  Vec3 noise(double sigma);
 
   std::vector<Sample> history_;  // ring of the last delay_steps + 1 states
   std::size_t next_ = 0;         // the slot observe() writes next
   bool wrapped_ = false;         // every slot has been written
-  std::optional<Eigen::Quaterniond> initial_attitude_;
+  bool observed_ = false;        // the first observe() has written the initial attitude
   double position_sigma_;
   double velocity_sigma_;
   Random random_;
@@ -68,8 +71,10 @@ class RobotSensor {
   std::vector<Vec3> obstacle_points_;
   // What sense() gives, filled in place at each update: every field that
   // can change is written each time (the obstacle points past those seen
-  // are zeroed); without range sensing the obstacle fields stay zero. A
-  // controller gets it through a const pointer (controllers.md).
+  // are zeroed); the initial attitude is written once, at the first
+  // observe(); without range sensing the obstacle fields stay zero, and
+  // without a grip reading the grip fields. A controller gets it through a
+  // const pointer (controllers.md).
   controllers::Sensing sensing_{};
 };
 
