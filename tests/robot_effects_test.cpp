@@ -354,6 +354,44 @@ TEST(RobotEffects, SensorNoiseHasTheRequestedMeanAndDeviation) {
   EXPECT_LT(std::abs(cross / n) / (sigma[0] * sigma[1]), 5.0 / std::sqrt(n));
 }
 
+// The sensor writes the attitude at t = 0 once, at the first observe(), and
+// the grip fields only while there is a reading or at the update after the
+// last one: each side of both conditions, exactly (copies, no arithmetic).
+TEST(RobotEffects, SensingKeepsTheFirstAttitudeAndZeroesGripFieldsOnceTheReadingGoes) {
+  RobotSensor sensor(SensingSpec{}, 0, 0);
+  const Eigen::Quaterniond first(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  const Eigen::Quaterniond later(Eigen::AngleAxisd(-1.1, Vec3::UnitX()));
+  const auto expect_quaternion = [](const double q[4], const Eigen::Quaterniond& expected) {
+    EXPECT_EQ(q[0], expected.w());
+    EXPECT_EQ(q[1], expected.x());
+    EXPECT_EQ(q[2], expected.y());
+    EXPECT_EQ(q[3], expected.z());
+  };
+  const auto expect_grip = [](const controllers::Sensing& s, int has, const Vec3& force, const Vec3& moment) {
+    EXPECT_EQ(s.has_grip, has);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(s.grip_force[k], force[k]) << k;
+      EXPECT_EQ(s.grip_torque[k], moment[k]) << k;
+    }
+  };
+  sensor.observe(Vec3::Zero(), Vec3::Zero(), first, Vec3::Zero());
+  const controllers::Sensing& s = sensor.sense(0.0, fixed_reference(Vec3::Zero()), nullptr);
+  expect_quaternion(s.initial_orientation, first);
+  expect_grip(s, 0, Vec3::Zero(), Vec3::Zero());  // no reading yet: zero
+
+  sensor.observe(Vec3::Zero(), Vec3::Zero(), later, Vec3::Zero());
+  const GripReading grip{Vec3(1.0, -2.0, 3.0), Vec3(-0.5, 0.25, 4.0)};
+  sensor.sense(0.002, fixed_reference(Vec3::Zero()), &grip);
+  expect_quaternion(s.orientation, later);
+  expect_quaternion(s.initial_orientation, first);  // not the attitude now
+  expect_grip(s, 1, grip.force_B, grip.moment_B);
+
+  sensor.sense(0.004, fixed_reference(Vec3::Zero()), nullptr);
+  expect_grip(s, 0, Vec3::Zero(), Vec3::Zero());  // the reading went: zeroed
+  sensor.sense(0.006, fixed_reference(Vec3::Zero()), nullptr);
+  expect_grip(s, 0, Vec3::Zero(), Vec3::Zero());
+}
+
 TEST(RobotEffects, RandomStreamsDependOnEveryKeyAndOnlyOnThem) {
   Random a({7, 0}), b({7, 0}), c({7, 1}), d({0, 7});
   const std::uint64_t first = a.next_u64();
