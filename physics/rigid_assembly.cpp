@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -271,6 +272,10 @@ struct RigidAssembly::Bullet {
   std::vector<btVector3> obstacle_min, obstacle_max;  // world AABBs, with margins
   std::vector<BoundingSphere> part_spheres;           // each part's, in the part's frame
   std::vector<BoundingSphere> obstacle_spheres;       // each obstacle's, world
+  // The obstacles' boxes in a tree of their own (the world's broadphase
+  // holds the body too and grows boxes as it pleases): range sensing asks
+  // it which boxes a query's cube meets, so far obstacles cost nothing.
+  btDbvt obstacle_tree;
   // What the clearance last knew of each (part, obstacle) pair: its
   // distance, or a lower bound of it, at the part's pose then.
   struct PairMemo {
@@ -440,12 +445,14 @@ RigidAssembly::RigidAssembly(BodySpec spec, const BodyState& initial, std::vecto
     b.obstacle_shapes.back()->getAabb(obstacle_info.m_startWorldTransform, lo, hi);
     b.obstacle_min.push_back(lo);
     b.obstacle_max.push_back(hi);
+    b.obstacle_tree.insert(btDbvtVolume::FromMM(lo, hi), reinterpret_cast<void*>(static_cast<std::intptr_t>(k)));
     BoundingSphere sphere = bounding_sphere(obstacles_[k].geometry);
     sphere.centre = obstacle_info.m_startWorldTransform * sphere.centre;
     b.obstacle_spheres.push_back(sphere);
     b.world.addRigidBody(obstacle.get());
     b.obstacle_bodies.push_back(std::move(obstacle));
   }
+  b.obstacle_tree.optimizeTopDown();
   b.clearance_memo.assign(spec_.parts.size() * obstacles_.size(), {});
 }
 
@@ -609,11 +616,28 @@ Clearance RigidAssembly::clearance() const {
 }
 
 std::vector<NearestPoint> RigidAssembly::nearest_points(const Eigen::Vector3d& p_W, double range) const {
-  std::vector<NearestPoint> out;
   const auto& b = *bullet_;
+  // The obstacles whose boxes meet the cube of half-side `range` about p_W:
+  // every box within `range` of it does. The cube is grown by far more than
+  // the rounding of its corners and of the distance below (relative to the
+  // coordinates' size), so that only the test below decides, exactly as a
+  // scan of every obstacle would.
+  struct Candidates : btDbvt::ICollide {
+    std::vector<std::size_t> obstacles;
+    void Process(const btDbvtNode* leaf) override {
+      obstacles.push_back(static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(leaf->data)));
+    }
+  } candidates;
+  const double grown = range + 1e-9 * (range + p_W.cwiseAbs().maxCoeff() + 1.0);
+  const btVector3 half(grown, grown, grown);
+  if (b.obstacle_tree.m_root)
+    b.obstacle_tree.collideTV(b.obstacle_tree.m_root, btDbvtVolume::FromMM(to_bt(p_W) - half, to_bt(p_W) + half),
+                              candidates);
+
+  std::vector<NearestPoint> out;
   btTransform X_Wp = btTransform::getIdentity();
   X_Wp.setOrigin(to_bt(p_W));
-  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+  for (const std::size_t k : candidates.obstacles) {
     // The bounding box is never farther than the surface: skip what it rules out.
     const Eigen::Vector3d lo = from_bt(b.obstacle_min[k]), hi = from_bt(b.obstacle_max[k]);
     if ((p_W - p_W.cwiseMax(lo).cwiseMin(hi)).norm() > range) continue;
@@ -622,8 +646,10 @@ std::vector<NearestPoint> RigidAssembly::nearest_points(const Eigen::Vector3d& p
         closest_distance(b.query_point, X_Wp, *b.obstacle_shapes[k], b.obstacle_bodies[k]->getWorldTransform(), &point);
     if (d <= range) out.push_back({static_cast<int>(k), from_bt(point), d});
   }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const NearestPoint& a, const NearestPoint& c) { return a.distance < c.distance; });
+  // The tree's order is not the obstacles': nearest first, ties by index.
+  std::sort(out.begin(), out.end(), [](const NearestPoint& a, const NearestPoint& c) {
+    return a.distance != c.distance ? a.distance < c.distance : a.obstacle < c.obstacle;
+  });
   return out;
 }
 

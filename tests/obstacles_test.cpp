@@ -9,6 +9,7 @@
 #include <fstream>
 #include <functional>
 #include <optional>
+#include <random>
 
 #include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
@@ -216,6 +217,56 @@ TEST(ObstaclePhysics, NearestPointsAreWithinRangeAndNearestFirst) {
   EXPECT_NEAR((points[0].point_W - Vector3d(0.9, 0, 0)).norm(), 0.0, 1e-6);
   EXPECT_EQ(points[1].obstacle, 1);
   EXPECT_NEAR(points[1].distance, std::hypot(0.2, 1.5) - 0.5, 1e-6);
+}
+
+// Range sensing asks a tree of the obstacles' boxes which are near: the
+// points must be exactly those of a scan of every obstacle, which is built
+// here from one assembly per obstacle (nothing there to prune). Random boxes,
+// spheres and cylinders, and ranges set to an obstacle's own distance and
+// one representable step either side of it, where the pruning must neither
+// drop the obstacle at the boundary nor keep the one just beyond.
+TEST(ObstaclePhysics, NearestPointsEqualAScanOfEveryObstacle) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> coordinate(-20.0, 20.0), size(0.05, 2.0);
+  const physics::BodySpec probe = one_part_body(physics::CollisionSphere{0.01}, 1.0);
+  const physics::BodyState far_away = moving(Vector3d(500, 500, 500), Vector3d::Zero());
+  for (int layout = 0; layout < 8; ++layout) {
+    std::vector<physics::Obstacle> obstacles;
+    for (int k = 0; k < 60; ++k) {
+      const Vector3d centre(coordinate(rng), coordinate(rng), coordinate(rng));
+      if (k % 3 == 0)
+        obstacles.push_back({physics::CollisionBox{Vector3d(size(rng), size(rng), size(rng))}, at(centre)});
+      else if (k % 3 == 1)
+        obstacles.push_back({physics::CollisionSphere{size(rng)}, at(centre)});
+      else
+        obstacles.push_back({physics::CollisionCylinder{size(rng), size(rng), k % 2}, at(centre)});
+    }
+    const physics::RigidAssembly world(probe, far_away, obstacles);
+    for (int query = 0; query < 10; ++query) {
+      const Vector3d p(coordinate(rng), coordinate(rng), coordinate(rng));
+      std::vector<physics::NearestPoint> each;
+      for (std::size_t k = 0; k < obstacles.size(); ++k) {
+        const auto one = physics::RigidAssembly(probe, far_away, {obstacles[k]}).nearest_points(p, 1e9);
+        ASSERT_EQ(one.size(), 1u);
+        each.push_back({static_cast<int>(k), one[0].point_W, one[0].distance});
+      }
+      const double boundary = each[static_cast<std::size_t>(query) % each.size()].distance;
+      for (const double range : {1.0, 8.0, boundary, std::nextafter(boundary, 0.0), std::nextafter(boundary, 1e9)}) {
+        std::vector<physics::NearestPoint> scan;
+        for (const auto& point : each)
+          if (point.distance <= range) scan.push_back(point);
+        std::stable_sort(scan.begin(), scan.end(),
+                         [](const auto& a, const auto& c) { return a.distance < c.distance; });
+        const auto pruned = world.nearest_points(p, range);
+        ASSERT_EQ(pruned.size(), scan.size()) << "layout " << layout << ", query " << query << ", range " << range;
+        for (std::size_t i = 0; i < scan.size(); ++i) {
+          EXPECT_EQ(pruned[i].obstacle, scan[i].obstacle);
+          EXPECT_EQ(pruned[i].distance, scan[i].distance);  // bit for bit: the same GJK run
+          EXPECT_EQ(pruned[i].point_W, scan[i].point_W);
+        }
+      }
+    }
+  }
 }
 
 // ---- the scenario keys ----
