@@ -113,9 +113,16 @@ std::unique_ptr<PyRun> simulate_scenario(const PyScenario& loaded, const py::obj
   try {
     py::gil_scoped_release release;
     run->trajectory = simulate(scenario, run->mass, factory);
-  } catch (const InputError& e) {
-    if (failure.happened) raise_controller_error(e.what(), failure);
-    throw;
+  } catch (const LawError& e) {
+    if (law_class.is_none()) throw;
+    // Not the law's own failure, where it has none: the engine refused what
+    // it returned (a torque from a robot that only pushes), which is as
+    // much the law's as a bad return.
+    if (!failure.happened) {
+      failure.robot = failure.last_robot;
+      failure.time = failure.last_time;
+    }
+    raise_controller_error(e.what(), failure);
   }
   run->header = trajectory_header_json(run->trajectory, scenario, run->mass);
   run->scenario = std::move(scenario);

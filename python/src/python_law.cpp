@@ -94,12 +94,19 @@ class PythonLaw : public controllers::Controller {
       fail(sensing.time, "compute returned " + short_repr(result) + " at t = " + std::to_string(sensing.time) +
                              " s, not (force, torque) of 3 numbers each");
     if (const auto problem = controllers::non_finite_problem(*command, sensing.time)) fail(sensing.time, *problem);
+    failure_->last_robot = robot_;
+    failure_->last_time = sensing.time;
     return *command;
   }
 
  private:
   [[noreturn]] void fail(double time, const std::string& problem, const py::object& cause = py::object()) {
-    if (!failure_->happened) *failure_ = LawFailure{true, robot_, time, cause};
+    if (!failure_->happened) {
+      failure_->happened = true;
+      failure_->robot = robot_;
+      failure_->time = time;
+      failure_->cause = cause;
+    }
     throw controllers::ControllerError("python law " + name_ + ": " + problem);
   }
 

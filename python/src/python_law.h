@@ -34,6 +34,11 @@ struct LawFailure {
   std::size_t robot = 0;
   std::optional<double> time;  // empty when making the robot's instance failed
   pybind11::object cause;      // the Python exception; none for a bad return
+  // The robot and time of the last compute that returned a command. A
+  // command the engine then refuses (a torque from a robot that only
+  // pushes) is that call's: the engine checks each command as it gets it.
+  std::size_t last_robot = 0;
+  double last_time = 0.0;
 };
 
 // The scenario's controller as the trajectory names a Python law: type

@@ -318,6 +318,26 @@ class PythonLaws(TempDir):
                 self.assertEqual(str(raised.exception), f"{PAPER_2}: controller (python {__name__}.{Bad.__qualname__})"
                                  f": robot 0: python law {__name__}.{Bad.__qualname__}: {messages[kind]}")
 
+    def test_a_torque_from_a_robot_that_only_pushes_is_the_laws_error(self):
+        # paper-2's robots only push: the engine refuses robot 2's torque at
+        # t = 1 s as it refuses a plug-in's, and the error is the law's.
+        class Twists(PD):
+            def __init__(self, params):
+                super().__init__(params)
+                self.robot = Twists.made = getattr(Twists, "made", -1) + 1
+
+            def compute(self, s):
+                force, _ = super().compute(s)
+                return force, (0.0, 0.0, 0.5 if self.robot == 2 and s.time >= 1.0 else 0.0)
+
+        with self.assertRaises(ct.ControllerError) as raised:
+            ct.simulate(ct.load_scenario(PAPER_2), controller=Twists)
+        self.assertEqual((raised.exception.robot, raised.exception.time), (2, 1.0))
+        self.assertIsNone(raised.exception.__cause__)
+        self.assertEqual(str(raised.exception), f"{PAPER_2}: controller (python {__name__}.{Twists.__qualname__})"
+                         ": robot 2: returned a torque of [0.000000, 0.000000, 0.500000] N·m at t = 1.000000 s, "
+                         "but robot.actuation is \"force\": this robot only pushes")
+
     def test_a_law_whose_constructor_raises_names_the_robot(self):
         class Refuses:
             def __init__(self, params):
