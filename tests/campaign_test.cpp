@@ -1261,6 +1261,48 @@ std::vector<std::vector<std::string>> rows_where(const std::string& results, con
   return rows;
 }
 
+// The merge runs the kept trials again for their trajectories, in worker
+// processes as the trials ran: a law that crashes on that run only (here
+// told to by the environment the merge has) costs the kept trial its
+// trajectory, and the merge finishes with the results the shards hold.
+TEST_F(HostileCampaignTest, AKeptTrialWhoseRerunCrashesIsThatTrialsFailureAndTheMergeFinishes) {
+  nlohmann::ordered_json plan = hostile_plan({"pd", "segfault-when-told"});
+  plan["keep"] = {{"worst", 1}, {"by", "final_error_norm"}};
+  const std::string file = plan_file(plan);
+  for (const char* folder : {"calm", "told"})
+    ASSERT_EQ(cotransport("campaign " + file + " --quiet --jobs 2 --shard 0/1 --out " + out(folder)).exit_code, 0);
+  const Result calm = cotransport("campaign merge " + out("calm") + " --jobs 2");
+  ASSERT_EQ(calm.exit_code, 0) << calm.output;
+  EXPECT_EQ(calm.output.find("failed when run again"), std::string::npos) << calm.output;
+
+  const Result told = cotransport("campaign merge " + out("told") + " --jobs 2", "COTRANSPORT_TEST_PLUGIN_CRASH=1 ");
+  ASSERT_EQ(told.exit_code, 0) << told.output;
+  const json calm_cells = json::parse(read_file(dir_ / "calm" / "summary.json"))["cells"];
+  const json told_cells = json::parse(read_file(dir_ / "told" / "summary.json"))["cells"];
+  ASSERT_EQ(calm_cells[1]["kept"].size(), 1u) << calm_cells;
+  const std::size_t trial = calm_cells[1]["kept"][0]["trial"].get<std::size_t>();
+  // summary.json lists the kept trials that have their trajectories.
+  EXPECT_EQ(told_cells[0]["kept"], calm_cells[0]["kept"]);
+  EXPECT_EQ(told_cells[1]["kept"], json::array());
+  // Named by the folder's copy of the plan, which the merge reads.
+  EXPECT_NE(told.output.find("warning: " + out("told") + "/plan.json: kept cell 1, trial " + std::to_string(trial) +
+                             " failed when run again for its trajectory (signal:SIGSEGV): died of SIGSEGV "
+                             "(Segmentation fault) in robot 0's controller at t = 1 s"),
+            std::string::npos)
+      << told.output;
+  EXPECT_NE(told.output.find("(2 runs, 1 failed when run again)"), std::string::npos) << told.output;
+  // The results are the shards', as without the crash; cell 0's kept trial
+  // has its trajectory, cell 1's none.
+  EXPECT_EQ(read_file(dir_ / "told" / "results.csv"), read_file(dir_ / "calm" / "results.csv"));
+  std::size_t calm_trajectories = 0, told_trajectories = 0;
+  for (const auto& [folder, count] : {std::pair{"calm", &calm_trajectories}, std::pair{"told", &told_trajectories}})
+    for (const auto& entry : fs::directory_iterator(dir_ / folder / "trials"))
+      *count += entry.path().string().size() > 16 &&
+                entry.path().string().rfind(".trajectory.json") == entry.path().string().size() - 16;
+  EXPECT_EQ(calm_trajectories, 2u);
+  EXPECT_EQ(told_trajectories, 1u);
+}
+
 // A law that segfaults, exits, loops, aborts or takes memory past the limit
 // fails its trials only: the campaign finishes (exit 0), each failed row names
 // its kind and has empty figures, the good rows are those of a campaign of

@@ -4,18 +4,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
-#include <mutex>
-#include <thread>
 
 #include "app/campaign/results.h"
 #include "app/campaign/summary.h"
@@ -431,30 +427,6 @@ class RowCheck {
   std::string base_robot_count_;  // empty where a grid or random value sets the robots
 };
 
-// Calls work(i) for every i < count on `jobs` threads (this one among them),
-// taking the i in order; the first exception stops the others from taking
-// more and passes on once all have stopped.
-void parallel_for(std::size_t count, std::size_t jobs, const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex mutex;
-  std::exception_ptr error;
-  const auto worker = [&] {
-    try {
-      for (std::size_t i = next++; i < count && !failed; i = next++) work(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  std::vector<std::thread> threads;
-  for (std::size_t j = 1; j < std::min(jobs, count); ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
-  if (error) std::rethrow_exception(error);
-}
-
 // For the test of resumption (campaign_test.cpp): with this variable set to
 // N, a run kills itself (SIGKILL, as a lost node or a time limit does) once
 // it has finished N trials. Nothing else reads it.
@@ -487,6 +459,35 @@ struct TrialRow {
   bool failed = false;
 };
 
+// "died of SIGSEGV in robot 2's controller at t = 1 s".
+std::string failure_description(const WorkerFailure& f) {
+  char time[32];
+  std::snprintf(time, sizeof time, "%.6g", f.site.time);
+  return f.description() + (f.site.robot < 0
+                                ? std::string(" before its first controller call")
+                                : " in robot " + std::to_string(f.site.robot) + "'s controller at t = " + time + " s");
+}
+
+// What a worker answers for a kept trial run again for its trajectory: the
+// trajectory written into `trials` ('W'), a row other than its shard's ('D',
+// the message), or a law's failure or a scenario refused ('F', the message).
+constexpr char kTrajectoryWritten = 'W', kRowDiffers = 'D';
+
+std::string serve_kept_rerun(const TrialMaker& maker, const KeptTrial& k, const std::string& shard_row,
+                             const fs::path& trials) {
+  try {
+    const TrialRun run = maker.run(k.cell, k.trial);
+    if (run.row != shard_row)
+      return kRowDiffers + ("cell " + std::to_string(k.cell) + ", trial " + std::to_string(k.trial) +
+                            " run again gives another row than its shard has (was the shard written by "
+                            "another build of cotransport?)");
+    write_trajectory_file(trials, run.trajectory, run.setup.scenario, run.mass);
+    return std::string(1, kTrajectoryWritten);
+  } catch (const InputError& e) {
+    return kLawFailed + std::string(e.what());
+  }
+}
+
 // Trial g's row from its worker's outcome; a failure is also told on stderr,
 // naming the plan, the cell and the trial.
 TrialRow trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome) {
@@ -494,13 +495,8 @@ TrialRow trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome
   const std::size_t cell = g / plan.trials, trial = g % plan.trials;
   std::string failure, description;
   if (outcome.failure) {
-    const WorkerFailure& f = *outcome.failure;
-    failure = f.field();
-    char time[32];
-    std::snprintf(time, sizeof time, "%.6g", f.site.time);
-    description = f.description() + (f.site.robot < 0 ? std::string(" before its first controller call")
-                                                      : " in robot " + std::to_string(f.site.robot) +
-                                                            "'s controller at t = " + time + " s");
+    failure = outcome.failure->field();
+    description = failure_description(*outcome.failure);
   } else {
     const std::string& answer = *outcome.answer;
     if (answer[0] == kTrialRow) return {answer.substr(1), false};
@@ -692,20 +688,43 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     });
   }
 
-  // Trials are pure: the kept ones are run again for their trajectories.
+  // Trials are pure: the kept ones are run again for their trajectories, in
+  // worker processes as the trials ran. A law that fails on some runs only
+  // may fail there: that costs the kept trial its trajectory, not the merge.
   if (!kept.empty()) {
     const fs::path trials = folder / "trials";
     create_output_folder(trials);
     const TrialMaker maker(plan);
-    parallel_for(kept.size(), jobs, [&](std::size_t i) {
-      const KeptTrial& k = kept[i];
-      const TrialRun run = maker.run(k.cell, k.trial);
-      if (run.row != kept_rows.at(k.cell * plan.trials + k.trial))
-        throw std::runtime_error("cell " + std::to_string(k.cell) + ", trial " + std::to_string(k.trial) +
-                                 " run again gives another row than its shard has (was the shard written by "
-                                 "another build of cotransport?)");
-      write_trajectory_file(trials, run.trajectory, run.setup.scenario, run.mass);
-    });
+    const auto shard_row = [&](const KeptTrial& k) -> const std::string& {
+      return kept_rows.at(k.cell * plan.trials + k.trial);
+    };
+    WorkerPool workers(
+        jobs,
+        [&](const std::string& request) {
+          const KeptTrial& k = kept[std::stoull(request)];
+          return serve_kept_rerun(maker, k, shard_row(k), trials);
+        },
+        WorkerLimits{plan.limits.seconds, plan.limits.memory_mb});
+    workers.run(
+        kept.size(), [](std::size_t i) { return std::to_string(i); },
+        [&](std::size_t i, WorkerOutcome outcome) {
+          std::string failure, description;
+          if (outcome.failure) {
+            failure = outcome.failure->field();
+            description = failure_description(*outcome.failure);
+          } else {
+            const std::string& answer = *outcome.answer;
+            if (answer[0] == kTrajectoryWritten) return;
+            if (answer[0] == kRowDiffers) throw std::runtime_error(answer.substr(1));
+            failure = error_failure_field(answer.substr(1));
+            description = answer.substr(1);
+          }
+          std::fprintf(stderr,
+                       "warning: %s: kept cell %zu, trial %zu failed when run again for its trajectory (%s): %s\n",
+                       printable(plan.file.string()).c_str(), kept[i].cell, kept[i].trial, failure.c_str(),
+                       printable(description).c_str());
+          report.kept_failed.push_back(kept[i]);
+        });
     write_site(trials);
   }
   report.kept = kept.size();
@@ -723,7 +742,13 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     }
     sink(text);
   });
-  report.summary = summary_json(plan, hash, numbers, kept);
+  // summary.json lists the kept trials that have their trajectories.
+  std::vector<KeptTrial> written;
+  for (const KeptTrial& k : kept)
+    if (std::none_of(report.kept_failed.begin(), report.kept_failed.end(),
+                     [&](const KeptTrial& f) { return f.cell == k.cell && f.trial == k.trial; }))
+      written.push_back(k);
+  report.summary = summary_json(plan, hash, numbers, written);
   write_text_atomically(folder / "summary.json", report.summary.dump(2) + "\n");
   write_campaign_report(folder);
   return report;

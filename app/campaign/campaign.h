@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "app/campaign/plan.h"
+#include "app/campaign/summary.h"
 
 namespace cot::campaign {
 
@@ -84,11 +85,15 @@ struct MergeReport {
   std::vector<std::filesystem::path> missing;  // shard files not there: nothing was written
   std::size_t trials = 0;
   std::size_t kept = 0;
+  // Kept trials whose rerun failed (a law that fails on some runs only):
+  // they have no trajectory in trials/.
+  std::vector<KeptTrial> kept_failed;
   nlohmann::ordered_json summary;  // as summary.json has it
 };
 
 // Joins the shards of `folder` into results.csv and summary.json, reruns the
-// kept trials (on `jobs` threads) into trials/ with the viewer site there, and writes the report
+// kept trials (in `jobs` worker processes, as the trials ran: a rerun that
+// crashes is told on stderr and in kept_failed) into trials/ with the viewer site there, and writes the report
 // page (index.html, site/campaign_report.h). Missing shards are
 // reported, and nothing is written then.
 // @throws InputError when the folder is not a campaign folder, its plan or

@@ -64,8 +64,11 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
   std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
   print_outcome_shares(merged.summary);
   if (merged.kept != 0)
-    std::printf("  kept trials     %s (%s)\n", printable((folder / "trials" / "index.html").string()).c_str(),
-                counted(merged.kept, "run").c_str());
+    std::printf("  kept trials     %s (%s%s)\n", printable((folder / "trials" / "index.html").string()).c_str(),
+                counted(merged.kept, "run").c_str(),
+                merged.kept_failed.empty()
+                    ? ""
+                    : (", " + std::to_string(merged.kept_failed.size()) + " failed when run again").c_str());
   std::printf("  report          %s (serve the folder to open it)\n",
               printable((folder / "index.html").string()).c_str());
   return kExitOk;

@@ -21,6 +21,9 @@
  *                    each: the limit is on address space, pages need not be
  *                    filled) and writes through the null pointer malloc
  *                    returns at the limit
+ *   "segfault-when-told"  as "segfault" where the environment has
+ *                    COTRANSPORT_TEST_PLUGIN_CRASH set, else "pd": a law
+ *                    that fails on some runs only
  * Built three ways (tests/CMakeLists.txt): as is; with TEST_PLUGIN_ABI=2;
  * with TEST_PLUGIN_NO_EXPORT (no cot_controller_plugin symbol). */
 #include <math.h>
@@ -71,14 +74,15 @@ static void* create(const char* params_json, char* error, unsigned long error_si
 
 /* Whether `mode` is one of the PD law's: "pd" and those that fail from 1 s on. */
 static int is_pd_mode(const char* mode) {
-  static const char* const modes[] = {"pd", "segfault", "exit", "loop", "abort", "memory"};
+  static const char* const modes[] = {"pd", "segfault", "exit", "loop", "abort", "memory", "segfault-when-told"};
   for (size_t i = 0; i < sizeof modes / sizeof modes[0]; ++i)
     if (strcmp(mode, modes[i]) == 0) return 1;
   return 0;
 }
 
 static void misbehave(const char* mode) {
-  if (strcmp(mode, "segfault") == 0) {
+  if (strcmp(mode, "segfault") == 0 ||
+      (strcmp(mode, "segfault-when-told") == 0 && getenv("COTRANSPORT_TEST_PLUGIN_CRASH"))) {
     volatile int* nowhere = NULL;
     *nowhere = 1;
   }
