@@ -1099,7 +1099,8 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
       {"/grid/controller.kq", json::array({1}), "plan.json: grid.controller.kq[0]: setting controller.kq"},
       // The value once, where the scenario's message names it ("got null, got null" before).
       {"/grid/payload", json::array({nullptr}),
-       "plan.json: grid.payload[0]: setting payload to null gives a scenario that is not valid: "},
+       "plan.json: grid.payload[0]: setting payload to null in cell 0 (the first of 2 cells with it) gives a "
+       "scenario that is not valid: "},
       {"/grid/payload", json::array({nullptr}), "payload: must be an object, got null\n"},
       {"/grid/controller.kp", json::array({0.5, -1}), "plan.json: grid.controller.kp[1]: setting controller.kp to -1"},
       {"/grid/payload.mass", json::array(), "plan.json: grid.payload.mass: must list at least one value"},
@@ -1259,6 +1260,35 @@ std::vector<std::vector<std::string>> rows_where(const std::string& results, con
     if (fields.at(at) == value) rows.push_back(std::move(fields));
   }
   return rows;
+}
+
+// A grid value naming a library that is not there is bad input before
+// anything is written, naming the grid key, the value once and the first
+// cell that takes it: with the library's key last (fastest) that is cell 1,
+// with it first cell 2.
+TEST_F(HostileCampaignTest, AGridValueNamingAMissingLibraryNamesTheKeyAndTheCell) {
+  for (const bool library_last : {true, false}) {
+    SCOPED_TRACE(library_last);
+    nlohmann::ordered_json plan = hostile_plan({"pd", "zero"});
+    const json libraries = json::array({COTRANSPORT_TEST_PLUGIN, "missing.so"});
+    if (library_last) {
+      plan["grid"]["controller.library"] = libraries;
+    } else {
+      plan["grid"] = {{"controller.library", libraries}, {"controller.params.mode", {"pd", "zero"}}};
+    }
+    const Result r = cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "c"));
+    EXPECT_NE(r.output.find(std::string("plan.json: grid.controller.library[1]: setting controller.library to "
+                                        "\"missing.so\" in cell ") +
+                            (library_last ? "1" : "2") +
+                            " (the first of 2 cells with it) gives a scenario that is not valid: " +
+                            (dir_ / "hostile.json").string() + ": controller.library: library " +
+                            (dir_ / "missing.so").string() + " does not exist\n"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("got"), std::string::npos) << r.output;
+  }
 }
 
 // The merge runs the kept trials again for their trajectories, in worker

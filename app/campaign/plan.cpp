@@ -138,16 +138,32 @@ class PlanReader {
   }
 
   void read_grid(const JsonNode& grid) {
+    // A refused value is named with the first cell that takes it: value i
+    // of a key is in every cell whose index, divided by the product of the
+    // later keys' sizes (the last key varies fastest), leaves i modulo its
+    // own size. The sizes are those of the lists (checked just above).
+    std::vector<std::size_t> sizes;
+    for (const auto& item : written_.at("grid").items()) sizes.push_back(item.value().size());
+    std::size_t cells = 1;
+    for (const std::size_t size : sizes) cells *= size;
+    std::size_t k = 0;
     for (const auto& item : written_.at("grid").items()) {
       const JsonNode values = grid.at(item.key().c_str());
       check_key_path(values, item.key());
+      std::size_t stride = 1;
+      for (std::size_t later = k + 1; later < sizes.size(); ++later) stride *= sizes[later];
       GridKey key{item.key(), {}};
       for (std::size_t i = 0; i < values.array_size(); ++i) {
         const JsonNode value = values.element(i);
-        check_setting(value, key.path, value.value());
+        const std::size_t taking = cells / sizes[k];
+        check_setting(
+            value, key.path, value.value(),
+            " in cell " + std::to_string(i * stride) +
+                (taking == 1 ? std::string() : " (the first of " + std::to_string(taking) + " cells with it)"));
         key.values.push_back(value.value());
       }
       plan_.grid.push_back(std::move(key));
+      ++k;
     }
   }
 
@@ -334,8 +350,9 @@ class PlanReader {
 
   // `value`, set at `path` in the base scenario alone, must give a valid
   // scenario: a key the scenario format does not know, or a value it
-  // refuses, is an error at `node` (the plan's key).
-  void check_setting(const JsonNode& node, const std::string& path, const json& value) {
+  // refuses, is an error at `node` (the plan's key), said to be `where`
+  // (a grid value's cell).
+  void check_setting(const JsonNode& node, const std::string& path, const json& value, const std::string& where = "") {
     if (path == kRobotCountKey) {
       whole_number(node, 1, kMaxRobots);
       return;
@@ -352,9 +369,14 @@ class PlanReader {
       const Scenario scenario = parse_scenario(document, plan_.scenario_file);
       add_input_files(scenario);
     } catch (const InputError& e) {
-      // Not node.fail: the scenario's message already ends with the value ("got null").
-      throw InputError(file_ + ": " + node.path() + ": setting " + path + " to " + value.dump() +
-                       " gives a scenario that is not valid: " + e.what());
+      // Not node.fail, whose message ends with the value: this one says it
+      // first, so the scenario's ", got <value>" is left out where it ends so.
+      std::string why = e.what();
+      const std::string got = ", got " + value.dump();
+      if (why.size() > got.size() && why.compare(why.size() - got.size(), got.size(), got) == 0)
+        why.resize(why.size() - got.size());
+      throw InputError(file_ + ": " + node.path() + ": setting " + path + " to " + value.dump() + where +
+                       " gives a scenario that is not valid: " + why);
     }
   }
 
