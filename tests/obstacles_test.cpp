@@ -13,6 +13,7 @@
 
 #include "app/analysis/regression.h"
 #include "app/scenario/scenario_file.h"
+#include "app/simulation/physics_obstacles.h"
 #include "app/simulation/simulate.h"
 #include "physics/rigid_assembly.h"
 #include "recording_controller.h"
@@ -267,6 +268,30 @@ TEST(ObstaclePhysics, NearestPointsEqualAScanOfEveryObstacle) {
       }
     }
   }
+}
+
+// A mesh obstacle collides as its convex hull's vertices alone, not as every
+// vertex of the mesh: a unit cube's surface sampled on a grid of 11 × 11
+// points a face (602 vertices, every one on the hull, 8 of them its
+// corners) collides as 8 points. Only the vertices matter here.
+TEST(ObstaclePhysics, AMeshObstacleCollidesAsItsHullsVertices) {
+  TriangleMesh dense;
+  constexpr int kDivisions = 10;
+  for (int i = 0; i <= kDivisions; ++i)
+    for (int j = 0; j <= kDivisions; ++j)
+      for (int k = 0; k <= kDivisions; ++k)
+        if (i == 0 || j == 0 || k == 0 || i == kDivisions || j == kDivisions || k == kDivisions)
+          dense.vertices.push_back(Vector3d(i, j, k) / kDivisions - Vector3d::Constant(0.5));
+  ASSERT_EQ(dense.vertices.size(), 602u);
+  Scenario scenario;
+  scenario.obstacles.push_back({"dense", MeshShape{"dense-cube.obj", Vector3d::Ones(), dense}, Vector3d(3, 0, 0), {}});
+  TeamGeometry geometry;
+  const std::vector<physics::Obstacle> obstacles = physics_obstacles(scenario, &geometry);
+  ASSERT_EQ(obstacles.size(), 1u);
+  const auto& hull = std::get<physics::CollisionHull>(obstacles[0].geometry);
+  EXPECT_EQ(hull.points.size(), 8u);
+  EXPECT_EQ(hull.points.size(), physics::convex_hull(dense.vertices).vertices.size());
+  for (const Vector3d& p : hull.points) EXPECT_EQ(p.cwiseAbs(), Vector3d::Constant(0.5)) << p.transpose();
 }
 
 // ---- the scenario keys ----

@@ -8,11 +8,12 @@
 #include "app/analysis/grip_loads.h"
 #include "app/analysis/measure.h"
 #include "app/common/json_node.h"
-#include "app/common/worker_pool.h"
 #include "app/common/number_text.h"
+#include "app/common/worker_pool.h"
 #include "app/scenario/payload_surface.h"
 #include "app/scenario/world.h"
 #include "app/simulation/obstacle_record.h"
+#include "app/simulation/physics_obstacles.h"
 #include "app/simulation/robot_stack.h"
 #include "app/theory/law_theory.h"
 #include "app/trajectory/trajectory_json.h"
@@ -97,28 +98,6 @@ physics::BodySpec body_spec(const Scenario& scenario, const MassProperties& mass
   geometry->robot_size = scenario.robot_size;
   geometry->thrust_limit = scenario.thrust_limit;
   return spec;
-}
-
-// The obstacles as Bullet collides with them, and as they are drawn (world
-// poses; a mesh as its convex hull).
-std::vector<physics::Obstacle> physics_obstacles(const Scenario& scenario, TeamGeometry* geometry) {
-  std::vector<physics::Obstacle> out;
-  for (const auto& o : scenario.obstacles) {
-    const Eigen::Isometry3d X_WS = obstacle_pose(o);
-    PayloadPart shape = drawing_part({o.shape, X_WS, 0.0});
-    if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
-      // It collides as its hull: the hull's vertices alone, not every vertex
-      // of a dense mesh, which every distance query would scan.
-      physics::HullMesh hull = physics::convex_hull(mesh->mesh.vertices);
-      out.push_back({physics::CollisionHull{hull.vertices}, X_WS});
-      shape.vertices = std::move(hull.vertices);
-      shape.triangles = std::move(hull.triangles);
-    } else {
-      out.push_back({collision_geometry(o.shape), X_WS});
-    }
-    geometry->obstacles.push_back({o.name, std::move(shape)});
-  }
-  return out;
 }
 
 physics::ContactMaterial contact_material(const Scenario& scenario) {
@@ -386,6 +365,24 @@ void summarize_obstacles(const Scenario& scenario, const ObstacleRecord& record,
 }
 
 }  // namespace
+
+std::vector<physics::Obstacle> physics_obstacles(const Scenario& scenario, TeamGeometry* geometry) {
+  std::vector<physics::Obstacle> out;
+  for (const auto& o : scenario.obstacles) {
+    const Eigen::Isometry3d X_WS = obstacle_pose(o);
+    PayloadPart shape = drawing_part({o.shape, X_WS, 0.0});
+    if (const auto* mesh = std::get_if<MeshShape>(&o.shape)) {
+      physics::HullMesh hull = physics::convex_hull(mesh->mesh.vertices);
+      out.push_back({physics::CollisionHull{hull.vertices}, X_WS});
+      shape.vertices = std::move(hull.vertices);
+      shape.triangles = std::move(hull.triangles);
+    } else {
+      out.push_back({collision_geometry(o.shape), X_WS});
+    }
+    geometry->obstacles.push_back({o.name, std::move(shape)});
+  }
+  return out;
+}
 
 void check_obstacles_clear(const Scenario& scenario, const MassProperties& mass) {
   if (scenario.obstacles.empty()) return;
