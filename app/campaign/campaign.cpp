@@ -459,13 +459,24 @@ struct TrialRow {
   bool failed = false;
 };
 
-// "died of SIGSEGV in robot 2's controller at t = 1 s".
-std::string failure_description(const WorkerFailure& f) {
+// How a request failed, as results.csv's `failure` field and for a message:
+// its worker died ("died of SIGSEGV in robot 2's controller at t = 1 s"), or
+// the answer is a law's reported failure (its first byte a code, then the
+// message).
+struct FailureText {
+  std::string field, description;
+};
+FailureText failure_text(const WorkerOutcome& outcome) {
+  if (!outcome.failure) {
+    const std::string message = outcome.answer->substr(1);
+    return {error_failure_field(message), message};
+  }
+  const WorkerFailure& f = *outcome.failure;
   char time[32];
   std::snprintf(time, sizeof time, "%.6g", f.site.time);
-  return f.description() + (f.site.robot < 0
-                                ? std::string(" before its first controller call")
-                                : " in robot " + std::to_string(f.site.robot) + "'s controller at t = " + time + " s");
+  return {f.field(), f.description() + (f.site.robot < 0 ? std::string(" before its first controller call")
+                                                         : " in robot " + std::to_string(f.site.robot) +
+                                                               "'s controller at t = " + time + " s")};
 }
 
 // What a worker answers for a kept trial run again for its trajectory: the
@@ -493,17 +504,12 @@ std::string serve_kept_rerun(const TrialMaker& maker, const KeptTrial& k, const 
 TrialRow trial_row(const TrialMaker& maker, std::size_t g, WorkerOutcome outcome) {
   const Plan& plan = maker.plan();
   const std::size_t cell = g / plan.trials, trial = g % plan.trials;
-  std::string failure, description;
-  if (outcome.failure) {
-    failure = outcome.failure->field();
-    description = failure_description(*outcome.failure);
-  } else {
+  if (!outcome.failure) {
     const std::string& answer = *outcome.answer;
     if (answer[0] == kTrialRow) return {answer.substr(1), false};
     if (answer[0] == kNotValid) throw InputError(answer.substr(1));
-    failure = error_failure_field(answer.substr(1));
-    description = answer.substr(1);
   }
+  const auto [failure, description] = failure_text(outcome);
   std::fprintf(stderr, "warning: %s: cell %zu, trial %zu failed (%s): %s\n", printable(plan.file.string()).c_str(),
                cell, trial, outcome.failure ? failure.c_str() : "error", printable(description).c_str());
   return {maker.failed_row(cell, trial, failure), true};
@@ -708,21 +714,16 @@ MergeReport merge_shards(const fs::path& folder, std::size_t jobs) {
     workers.run(
         kept.size(), [](std::size_t i) { return std::to_string(i); },
         [&](std::size_t i, WorkerOutcome outcome) {
-          std::string failure, description;
-          if (outcome.failure) {
-            failure = outcome.failure->field();
-            description = failure_description(*outcome.failure);
-          } else {
+          if (!outcome.failure) {
             const std::string& answer = *outcome.answer;
             if (answer[0] == kTrajectoryWritten) return;
             if (answer[0] == kRowDiffers) throw std::runtime_error(answer.substr(1));
-            failure = error_failure_field(answer.substr(1));
-            description = answer.substr(1);
           }
+          const auto [failure, description] = failure_text(outcome);
           std::fprintf(stderr,
                        "warning: %s: kept cell %zu, trial %zu failed when run again for its trajectory (%s): %s\n",
-                       printable(plan.file.string()).c_str(), kept[i].cell, kept[i].trial, failure.c_str(),
-                       printable(description).c_str());
+                       printable(plan.file.string()).c_str(), kept[i].cell, kept[i].trial,
+                       outcome.failure ? failure.c_str() : "error", printable(description).c_str());
           report.kept_failed.push_back(kept[i]);
         });
     write_site(trials);

@@ -85,7 +85,7 @@ int merge_command(const std::vector<std::string>& args) {
                    "shards, writing nothing, when any is missing; 2 when DIR's plan or base scenario\n"
                    "changed since its shards were written.");
   parser.positionals(&folders, 1);
-  parser.option("--jobs", &jobs_text, "J", "threads that rerun the kept trials (default: every core)");
+  parser.option("--jobs", &jobs_text, "J", "worker processes that rerun the kept trials (default: every core)");
   parser.flag("--quiet", &quiet, "print nothing but errors");
   if (!parser.parse(args)) return kExitOk;
   if (folders.size() != 1) throw UsageError("give one DIR, got " + std::to_string(folders.size()));
@@ -104,7 +104,7 @@ int run_plan_command(const std::vector<std::string>& args) {
       "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
       "(statistics per cell), DIR/index.html (the report page, with plots; serve DIR to open it)\n"
       "and DIR/trials (the kept trials, for the viewer). Trials run on\n"
-      "--jobs threads and are written in shard files (DIR/shards), so a run that was stopped\n"
+      "--jobs worker processes and are written in shard files (DIR/shards), so a run that was stopped\n"
       "resumes where it was. With --shard K/M it runs only shard K (0-based) of M and does not\n"
       "merge: what one task of a cluster runs, before `campaign merge DIR`. A bad plan exits 2\n"
       "naming the plan key, and writes nothing.");
