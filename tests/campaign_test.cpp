@@ -1099,7 +1099,8 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
       {"/grid/controller.kq", json::array({1}), "plan.json: grid.controller.kq[0]: setting controller.kq"},
       // The value once, where the scenario's message names it ("got null, got null" before).
       {"/grid/payload", json::array({nullptr}),
-       "plan.json: grid.payload[0]: setting payload to null gives a scenario that is not valid: "},
+       "plan.json: grid.payload[0]: setting payload to null in cell 0 (the first of 2 cells with it) gives a "
+       "scenario that is not valid: "},
       {"/grid/payload", json::array({nullptr}), "payload: must be an object, got null\n"},
       {"/grid/controller.kp", json::array({0.5, -1}), "plan.json: grid.controller.kp[1]: setting controller.kp to -1"},
       {"/grid/payload.mass", json::array(), "plan.json: grid.payload.mass: must list at least one value"},
@@ -1259,6 +1260,77 @@ std::vector<std::vector<std::string>> rows_where(const std::string& results, con
     if (fields.at(at) == value) rows.push_back(std::move(fields));
   }
   return rows;
+}
+
+// A grid value naming a library that is not there is bad input before
+// anything is written, naming the grid key, the value once and the first
+// cell that takes it: with the library's key last (fastest) that is cell 1,
+// with it first cell 2.
+TEST_F(HostileCampaignTest, AGridValueNamingAMissingLibraryNamesTheKeyAndTheCell) {
+  for (const bool library_last : {true, false}) {
+    SCOPED_TRACE(library_last);
+    nlohmann::ordered_json plan = hostile_plan({"pd", "zero"});
+    const json libraries = json::array({COTRANSPORT_TEST_PLUGIN, "missing.so"});
+    if (library_last) {
+      plan["grid"]["controller.library"] = libraries;
+    } else {
+      plan["grid"] = {{"controller.library", libraries}, {"controller.params.mode", {"pd", "zero"}}};
+    }
+    const Result r = cotransport("campaign " + plan_file(plan) + " --quiet --out " + out("c"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "c"));
+    EXPECT_NE(r.output.find(std::string("plan.json: grid.controller.library[1]: setting controller.library to "
+                                        "\"missing.so\" in cell ") +
+                            (library_last ? "1" : "2") +
+                            " (the first of 2 cells with it) gives a scenario that is not valid: " +
+                            (dir_ / "hostile.json").string() + ": controller.library: library " +
+                            (dir_ / "missing.so").string() + " does not exist\n"),
+              std::string::npos)
+        << r.output;
+    EXPECT_EQ(r.output.find("got"), std::string::npos) << r.output;
+  }
+}
+
+// The merge runs the kept trials again for their trajectories, in worker
+// processes as the trials ran: a law that crashes on that run only (here
+// told to by the environment the merge has) costs the kept trial its
+// trajectory, and the merge finishes with the results the shards hold.
+TEST_F(HostileCampaignTest, AKeptTrialWhoseRerunCrashesIsThatTrialsFailureAndTheMergeFinishes) {
+  nlohmann::ordered_json plan = hostile_plan({"pd", "segfault-when-told"});
+  plan["keep"] = {{"worst", 1}, {"by", "final_error_norm"}};
+  const std::string file = plan_file(plan);
+  for (const char* folder : {"calm", "told"})
+    ASSERT_EQ(cotransport("campaign " + file + " --quiet --jobs 2 --shard 0/1 --out " + out(folder)).exit_code, 0);
+  const Result calm = cotransport("campaign merge " + out("calm") + " --jobs 2");
+  ASSERT_EQ(calm.exit_code, 0) << calm.output;
+  EXPECT_EQ(calm.output.find("failed when run again"), std::string::npos) << calm.output;
+
+  const Result told = cotransport("campaign merge " + out("told") + " --jobs 2", "COTRANSPORT_TEST_PLUGIN_CRASH=1 ");
+  ASSERT_EQ(told.exit_code, 0) << told.output;
+  const json calm_cells = json::parse(read_file(dir_ / "calm" / "summary.json"))["cells"];
+  const json told_cells = json::parse(read_file(dir_ / "told" / "summary.json"))["cells"];
+  ASSERT_EQ(calm_cells[1]["kept"].size(), 1u) << calm_cells;
+  const std::size_t trial = calm_cells[1]["kept"][0]["trial"].get<std::size_t>();
+  // summary.json lists the kept trials that have their trajectories.
+  EXPECT_EQ(told_cells[0]["kept"], calm_cells[0]["kept"]);
+  EXPECT_EQ(told_cells[1]["kept"], json::array());
+  // Named by the folder's copy of the plan, which the merge reads.
+  EXPECT_NE(told.output.find("warning: " + out("told") + "/plan.json: kept cell 1, trial " + std::to_string(trial) +
+                             " failed when run again for its trajectory (signal:SIGSEGV): died of SIGSEGV "
+                             "(Segmentation fault) in robot 0's controller at t = 1 s"),
+            std::string::npos)
+      << told.output;
+  EXPECT_NE(told.output.find("(2 runs, 1 failed when run again)"), std::string::npos) << told.output;
+  // The results are the shards', as without the crash; cell 0's kept trial
+  // has its trajectory, cell 1's none.
+  EXPECT_EQ(read_file(dir_ / "told" / "results.csv"), read_file(dir_ / "calm" / "results.csv"));
+  std::size_t calm_trajectories = 0, told_trajectories = 0;
+  for (const auto& [folder, count] : {std::pair{"calm", &calm_trajectories}, std::pair{"told", &told_trajectories}})
+    for (const auto& entry : fs::directory_iterator(dir_ / folder / "trials"))
+      *count += entry.path().string().size() > 16 &&
+                entry.path().string().rfind(".trajectory.json") == entry.path().string().size() - 16;
+  EXPECT_EQ(calm_trajectories, 2u);
+  EXPECT_EQ(told_trajectories, 1u);
 }
 
 // A law that segfaults, exits, loops, aborts or takes memory past the limit

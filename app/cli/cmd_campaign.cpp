@@ -64,8 +64,11 @@ int merge_and_report(const std::filesystem::path& folder, bool quiet, std::size_
   std::printf("  summary         %s\n", printable((folder / "summary.json").string()).c_str());
   print_outcome_shares(merged.summary);
   if (merged.kept != 0)
-    std::printf("  kept trials     %s (%s)\n", printable((folder / "trials" / "index.html").string()).c_str(),
-                counted(merged.kept, "run").c_str());
+    std::printf("  kept trials     %s (%s%s)\n", printable((folder / "trials" / "index.html").string()).c_str(),
+                counted(merged.kept, "run").c_str(),
+                merged.kept_failed.empty()
+                    ? ""
+                    : (", " + std::to_string(merged.kept_failed.size()) + " failed when run again").c_str());
   std::printf("  report          %s (serve the folder to open it)\n",
               printable((folder / "index.html").string()).c_str());
   return kExitOk;
@@ -82,7 +85,7 @@ int merge_command(const std::vector<std::string>& args) {
                    "shards, writing nothing, when any is missing; 2 when DIR's plan or base scenario\n"
                    "changed since its shards were written.");
   parser.positionals(&folders, 1);
-  parser.option("--jobs", &jobs_text, "J", "threads that rerun the kept trials (default: every core)");
+  parser.option("--jobs", &jobs_text, "J", "worker processes that rerun the kept trials (default: every core)");
   parser.flag("--quiet", &quiet, "print nothing but errors");
   if (!parser.parse(args)) return kExitOk;
   if (folders.size() != 1) throw UsageError("give one DIR, got " + std::to_string(folders.size()));
@@ -101,7 +104,7 @@ int run_plan_command(const std::vector<std::string>& args) {
       "draws) into DIR, then merges: DIR/results.csv (a row per trial), DIR/summary.json\n"
       "(statistics per cell), DIR/index.html (the report page, with plots; serve DIR to open it)\n"
       "and DIR/trials (the kept trials, for the viewer). Trials run on\n"
-      "--jobs threads and are written in shard files (DIR/shards), so a run that was stopped\n"
+      "--jobs worker processes and are written in shard files (DIR/shards), so a run that was stopped\n"
       "resumes where it was. With --shard K/M it runs only shard K (0-based) of M and does not\n"
       "merge: what one task of a cluster runs, before `campaign merge DIR`. A bad plan exits 2\n"
       "naming the plan key, and writes nothing.");
