@@ -8,6 +8,7 @@
 #include "app/render/chart.h"
 #include "app/render/effects_overlay.h"
 #include "app/render/look.h"
+#include "app/trajectory/measures.h"
 
 namespace cot::render {
 namespace {
@@ -70,10 +71,19 @@ std::vector<std::string> obstacle_facts(const Trajectory& trajectory, const Scen
                   format(" at %.2f s)", o.min_clearance_time));
   const auto now = static_cast<double>(
       std::count_if(state.contacts.begin(), state.contacts.end(), [](const ContactMark& m) { return m.in_force; }));
-  lines.push_back(o.first_contact_time ? format("contacts: %.0f now; first at %.2f s", now, *o.first_contact_time) +
-                                             format(", %.0f events, peak %.3g N", static_cast<double>(o.contact_events),
-                                                    o.peak_normal_force)
-                                       : std::string("contacts: none in the run"));
+  if (!o.first_contact_time) {
+    lines.emplace_back("contacts: none in the run");
+  } else {
+    lines.push_back(
+        format("contacts: %.0f now; first at %.2f s", now, *o.first_contact_time) +
+        format(o.contact_events == 1 ? ", %.0f event" : ", %.0f events", static_cast<double>(o.contact_events)));
+    // The per-step peak grows as 1/dt for the same impact, so the episode's
+    // impulse and mean force are shown; files before episodes have only it.
+    const ContactEpisode* episode = largest_contact_episode(o);
+    lines.push_back(episode ? format("largest contact: %.3g N·s over %.3g s", episode->impulse, episode->duration) +
+                                  format(", mean %.3g N", episode->mean_force)
+                            : format("contact force: %.3g N at most in one step", o.peak_normal_force));
+  }
   lines.push_back("outcome: " + o.outcome);
   return lines;
 }

@@ -33,12 +33,8 @@ std::optional<MostClipped> most_clipped(const Trajectory& tr) {
   return tr.summary.effects ? tr.summary.effects->most_clipped : std::nullopt;
 }
 
-// The listed contact episode of the largest impulse; null without one.
 const ContactEpisode* largest_episode(const Trajectory& tr) {
-  if (!tr.summary.obstacles || tr.summary.obstacles->episodes.empty()) return nullptr;
-  const auto& list = tr.summary.obstacles->episodes;
-  return &*std::max_element(list.begin(), list.end(),
-                            [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse < b.impulse; });
+  return tr.summary.obstacles ? largest_contact_episode(*tr.summary.obstacles) : nullptr;
 }
 
 // The summary's warning codes, each once (a limit binding on three robots is
@@ -199,6 +195,13 @@ const std::vector<Measure>& measures() {
        }},
   };
   return list;
+}
+
+const ContactEpisode* largest_contact_episode(const ObstaclesSummary& obstacles) {
+  const auto& list = obstacles.episodes;
+  if (list.empty()) return nullptr;
+  return &*std::max_element(list.begin(), list.end(),
+                            [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse < b.impulse; });
 }
 
 std::vector<const Measure*> measures_shown(unsigned shown) {

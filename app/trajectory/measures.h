@@ -39,6 +39,10 @@ struct Measure {
   MeasureValue (*value)(const Trajectory&);
 };
 
+// The listed contact episode of the largest impulse, the contact whose
+// figures do not grow as the time step shrinks; null without one.
+const ContactEpisode* largest_contact_episode(const ObstaclesSummary& obstacles);
+
 // Every measure, in results.csv's order.
 const std::vector<Measure>& measures();
 

@@ -44,6 +44,7 @@ Trajectory obstacle_team_trajectory() {
   obstacles.contact_events = 1;
   obstacles.peak_normal_force = 4.5;
   obstacles.contact_impulse = 0.2;
+  obstacles.episodes = {{ClearancePair{0, kPayloadPart}, 10.0, 0.05, 0.2, 4.0}};
   obstacles.outcome = "blocked";
   trajectory.summary.obstacles = obstacles;
   trajectory.safety_clearance = 0.3;
@@ -216,19 +217,42 @@ SceneState scene_at(const Trajectory& trajectory, double time) {
 TEST(ObstacleScene, TheFactsSayTheClearanceTheContactsAndTheOutcome) {
   const Trajectory trajectory = obstacle_team_trajectory();
   const auto lines = obstacle_facts(trajectory, scene_at(trajectory, trajectory.t[kContactFrame]));
-  ASSERT_EQ(lines.size(), 4u);
+  ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0], "reference: 2 waypoints, linear");
   EXPECT_EQ(lines[1], "clearance = 0.0000 m (least 0.0000 m at 10.00 s)");
-  EXPECT_EQ(lines[2], "contacts: 1 now; first at 10.00 s, 1 events, peak 4.5 N");
-  EXPECT_EQ(lines[3], "outcome: blocked");
+  EXPECT_EQ(lines[2], "contacts: 1 now; first at 10.00 s, 1 event");
+  EXPECT_EQ(lines[3], "largest contact: 0.2 N·s over 0.05 s, mean 4 N");
+  EXPECT_EQ(lines[4], "outcome: blocked");
   Trajectory untouched = trajectory;
   untouched.summary.obstacles->first_contact_time.reset();
   untouched.summary.obstacles->outcome = "reached";
   const auto quiet = obstacle_facts(untouched, scene_at(untouched, 0.0));
+  ASSERT_EQ(quiet.size(), 4u);
   EXPECT_EQ(quiet[1], "clearance = 1.5000 m (least 0.0000 m at 10.00 s)");
   EXPECT_EQ(quiet[2], "contacts: none in the run");
   EXPECT_EQ(quiet[3], "outcome: reached");
   EXPECT_TRUE(obstacle_facts(test::box_team_trajectory(), sample_scene(test::box_team_trajectory(), 0.0)).empty());
+}
+
+// The per-step peak grows as 1/dt for one impact: the facts show the episode
+// of the largest impulse, not the first nor the peak, and name the peak as a
+// step's only in a file that lists no episodes.
+TEST(ObstacleScene, TheContactFactsShowTheLargestEpisodeNotThePerStepPeak) {
+  Trajectory trajectory = obstacle_team_trajectory();
+  auto& o = *trajectory.summary.obstacles;
+  o.contact_events = 2;
+  o.episodes = {{ClearancePair{0, kPayloadPart}, 10.0, 0.05, 0.2, 4.0},
+                {ClearancePair{0, kPayloadPart}, 12.0, 0.4, 1.2, 3.0},
+                {ClearancePair{0, kPayloadPart}, 14.0, 0.01, 0.1, 10.0}};
+  const SceneState state = scene_at(trajectory, trajectory.t[kContactFrame]);
+  auto lines = obstacle_facts(trajectory, state);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[2], "contacts: 1 now; first at 10.00 s, 2 events");
+  EXPECT_EQ(lines[3], "largest contact: 1.2 N·s over 0.4 s, mean 3 N");
+  o.episodes.clear();
+  lines = obstacle_facts(trajectory, state);
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[3], "contact force: 4.5 N at most in one step");
 }
 
 TEST(ObstacleScene, TheClearanceInsetRefusesATrajectoryWithoutObstacles) {
