@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -19,6 +17,7 @@
 #include "app/simulation/simulate.h"
 #include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/trajectory_reader.h"
+#include "docs_table.h"
 #include "test_support.h"
 
 namespace cot {
@@ -26,27 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The backquoted names of the first cell of each row of the table under
-// "## results.csv" in docs/campaign-format.md, in order.
+// results.csv's columns as docs/campaign-format.md's table lists them.
 std::vector<std::string> documented_columns() {
-  std::ifstream in(test::source_dir() / "docs" / "campaign-format.md");
-  std::string line;
-  bool in_section = false, in_table = false;
-  std::vector<std::string> names;
-  while (std::getline(in, line)) {
-    if (line.rfind("## ", 0) == 0) in_section = line == "## results.csv";
-    if (!in_section) continue;
-    if (line.rfind("| column | meaning |", 0) == 0) {
-      in_table = true;
-      continue;
-    }
-    if (!in_table) continue;
-    if (line.rfind("|", 0) != 0) break;
-    const std::string first = line.substr(1, line.find('|', 1) - 1);
-    const std::regex name("`([^`]+)`");
-    for (std::sregex_iterator m(first.begin(), first.end(), name), end; m != end; ++m) names.push_back((*m)[1]);
-  }
-  return names;
+  return test::docs_table_names("campaign-format.md", "## results.csv", "| column | meaning |");
 }
 
 TEST(MeasuresTest, DocsTableListsEveryMeasureInOrder) {

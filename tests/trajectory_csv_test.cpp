@@ -15,6 +15,7 @@
 #include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/trajectory_reader.h"
 #include "csv_table.h"
+#include "docs_table.h"
 #include "test_support.h"
 
 namespace cot {
@@ -127,6 +128,48 @@ TEST(TrajectoryCsvTest, TheTorqueAndObstacleColumnsAppearWhereRecorded) {
   const std::vector<std::string> second(table.rows[1].end() - 3, table.rows[1].end());
   EXPECT_EQ(first, (std::vector<std::string>{"0.25", "0", "0"}));
   EXPECT_EQ(second, (std::vector<std::string>{"0", "2", "1.75"}));
+}
+
+// docs/csv-export.md's names with `robot<i>` for each of `robots` and each
+// `{a,b}` for each of its words, in the export's order.
+std::vector<std::string> documented_columns(std::size_t robots) {
+  std::vector<std::string> names;
+  for (const std::string& pattern :
+       test::docs_table_names("csv-export.md", "## Columns, in order", "| columns | meaning |")) {
+    std::vector<std::string> per_robot = {pattern};
+    if (const auto at = pattern.find("<i>"); at != std::string::npos) {
+      per_robot.clear();
+      for (std::size_t i = 0; i < robots; ++i)
+        per_robot.push_back(std::string(pattern).replace(at, 3, std::to_string(i)));
+    }
+    for (const std::string& name : per_robot) {
+      const auto open = name.find('{');
+      if (open == std::string::npos) {
+        names.push_back(name);
+        continue;
+      }
+      const auto close = name.find('}', open);
+      std::stringstream words(name.substr(open + 1, close - open - 1));
+      for (std::string word; std::getline(words, word, ',');)
+        names.push_back(name.substr(0, open) + word + name.substr(close + 1));
+    }
+  }
+  return names;
+}
+
+// With every quantity recorded, the export's columns are the docs' table.
+TEST(TrajectoryCsvTest, DocsTableListsEveryColumnInOrder) {
+  Trajectory tr = two_robot_trajectory();
+  tr.robot_commanded_forces = tr.robot_forces;
+  tr.robot_states = {{0, 0}, {0, 0}};
+  tr.robot_clipped = {{0, 0}, {0, 0}};
+  tr.robot_torques = tr.robot_forces;
+  tr.grip_forces = tr.robot_forces;
+  tr.grip_moments = tr.robot_forces;
+  tr.internal_force = {0.0, 0.0};
+  tr.clearance = {0.25, 0.0};
+  tr.contacts = {{}, {}};
+  EXPECT_EQ(trajectory_csv_header(tr), documented_columns(tr.robot_count()));
 }
 
 // A run written to its file and read back: every number of the export is the

@@ -11,13 +11,27 @@
 
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
+#include "app/trajectory/frame_keys.h"
 #include "app/trajectory/trajectory_reader.h"
+#include "docs_table.h"
 #include "test_support.h"
 
 namespace cot {
 namespace {
 
 using nlohmann::json;
+
+// The writer's and the reader's frame columns are the docs' table, in the
+// order a file holds them (the table's first row, `count`, is not a column).
+TEST(FrameColumnsTest, DocsTableListsEveryColumnInOrder) {
+  std::vector<std::string> documented =
+      test::docs_table_names("trajectory-format.md", "## `frames`", "| key | shape |");
+  ASSERT_FALSE(documented.empty());
+  EXPECT_EQ(documented.front(), "count");
+  documented.erase(documented.begin());
+  EXPECT_EQ(written_frame_keys(), documented);
+  EXPECT_EQ(read_frame_keys(), documented);
+}
 
 class TrajectoryFileTest : public ::testing::Test {
  protected:

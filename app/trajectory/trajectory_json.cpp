@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "app/common/atomic_file.h"
 #include "app/scenario/scenario_file.h"
+#include "app/trajectory/frame_keys.h"
 
 namespace cot {
 
@@ -333,96 +336,6 @@ class FrameWriter {
   int columns_ = 0;
 };
 
-// The frames object, into `w`.
-void write_frames(const Trajectory& tr, FrameWriter& w) {
-  const std::size_t count = tr.frame_count();
-  w.text() += "{\n    \"count\": " + std::to_string(count) + ",\n";
-  w.column("t", count, [&](std::size_t k) { w.number(tr.t[k], kTimeDigits); });
-  w.column("payload_position", count, [&](std::size_t k) { w.vector(tr.payload_position[k]); });
-  w.column("payload_orientation", count,
-           [&](std::size_t k) { w.numbers(tr.payload_orientation[k].coeffs().data(), 4, kQuaternionDigits); });
-  w.column("payload_velocity", count, [&](std::size_t k) { w.vector(tr.payload_velocity[k]); });
-  w.column("payload_angular_velocity", count, [&](std::size_t k) { w.vector(tr.payload_angular_velocity[k]); });
-  const auto robots = [&](const char* key, const std::vector<std::vector<Vec3>>& column) {
-    w.column(key, count, [&](std::size_t k) {
-      w.text() += '[';
-      for (std::size_t i = 0; i < column[k].size(); ++i) {
-        if (i) w.text() += ',';
-        w.vector(column[k][i]);
-      }
-      w.text() += ']';
-    });
-  };
-  robots("robot_positions", tr.robot_positions);
-  robots("robot_forces", tr.robot_forces);
-  if (!tr.robot_states.empty()) {
-    const auto flags = [&](const char* key, const std::vector<std::vector<std::uint8_t>>& column) {
-      w.column(key, count, [&](std::size_t k) {
-        w.text() += '[';
-        for (std::size_t i = 0; i < column[k].size(); ++i) {
-          if (i) w.text() += ',';
-          w.text() += static_cast<char>('0' + column[k][i]);
-        }
-        w.text() += ']';
-      });
-    };
-    robots("robot_commanded_forces", tr.robot_commanded_forces);
-    flags("robot_states", tr.robot_states);
-    flags("robot_clipped", tr.robot_clipped);
-  }
-  w.column("lyapunov", count, [&](std::size_t k) {
-    if (std::isfinite(tr.lyapunov[k]))
-      w.number(tr.lyapunov[k], kEnergyDigits);
-    else
-      w.text() += "null";
-  });
-  if (!tr.grip_forces.empty()) {
-    robots("grip_forces", tr.grip_forces);
-    robots("grip_moments", tr.grip_moments);
-    w.column("internal_force", count, [&](std::size_t k) { w.number(tr.internal_force[k], kPositionDigits); });
-  }
-  // The columns of moving targets, wrench robots and obstacles come last,
-  // and only where they are, so that other files keep their bytes.
-  if (!tr.reference_position.empty())
-    w.column("reference_position", count, [&](std::size_t k) { w.vector(tr.reference_position[k]); });
-  if (!tr.reference_rotation.empty())
-    w.column("reference_rotation", count,
-             [&](std::size_t k) { w.numbers(tr.reference_rotation[k].coeffs().data(), 4, kQuaternionDigits); });
-  if (!tr.robot_torques.empty()) robots("robot_torques", tr.robot_torques);
-  if (!tr.clearance.empty()) {
-    const auto part = [&](int p) { w.text() += p == kPayloadPart ? std::string("\"payload\"") : std::to_string(p); };
-    w.column("clearance", count, [&](std::size_t k) { w.number(tr.clearance[k], kPositionDigits); });
-    w.column("clearance_pair", count, [&](std::size_t k) {
-      w.text() += "{\"obstacle\":" + std::to_string(tr.clearance_pair[k].obstacle) + ",\"part\":";
-      part(tr.clearance_pair[k].part);
-      w.text() += '}';
-    });
-    const auto contacts = [&](const std::vector<ContactRecord>& list) {
-      w.text() += '[';
-      for (std::size_t c = 0; c < list.size(); ++c) {
-        const ContactRecord& r = list[c];
-        if (c) w.text() += ',';
-        w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
-        part(r.part);
-        w.text() += ",\"point\":";
-        w.vector(r.point);
-        w.text() += ",\"normal\":";
-        w.vector(r.normal);
-        w.text() += ",\"force\":";
-        w.number(r.force, kPositionDigits);
-        w.text() += '}';
-      }
-      w.text() += ']';
-    };
-    w.column("contacts", count, [&](std::size_t k) { contacts(tr.contacts[k]); });
-    // None where a trajectory made in memory has none.
-    w.column("contacts_between", count, [&](std::size_t k) {
-      contacts(k < tr.contacts_between.size() ? tr.contacts_between[k] : std::vector<ContactRecord>{});
-    });
-  }
-  w.text() += "\n  }";
-}
-
 // What a reader of the file gets back for `x` written with `digits`: the
 // decimal n / 10^digits, which division of the two exact doubles rounds the
 // same way as parsing it (both give the nearest double). Adding 0.0 makes
@@ -439,6 +352,173 @@ Vec3 as_written(const Vec3& v) {
 Eigen::Quaterniond as_written(Eigen::Quaterniond q) {
   for (int c = 0; c < 4; ++c) q.coeffs()[c] = as_written(q.coeffs()[c], kQuaternionDigits);
   return q.normalized();  // as the reader does
+}
+
+// How one kind of entry is written, and what a reader gets back for it.
+template <class Element>
+struct EntryFormat {
+  void (*write)(FrameWriter&, const Element&);
+  void (*round)(Element&);  // null where writing keeps it exact
+};
+
+template <int digits>
+constexpr EntryFormat<double> kDecimals = {[](FrameWriter& w, const double& x) { w.number(x, digits); },
+                                           [](double& x) { x = as_written(x, digits); }};
+// V is null once no robot is active.
+constexpr EntryFormat<double> kEnergy = {
+    [](FrameWriter& w, const double& x) {
+      if (std::isfinite(x))
+        w.number(x, kEnergyDigits);
+      else
+        w.text() += "null";
+    },
+    [](double& x) { x = std::isfinite(x) ? as_written(x, kEnergyDigits) : std::nan(""); }};
+constexpr EntryFormat<Vec3> kVector = {[](FrameWriter& w, const Vec3& v) { w.vector(v); },
+                                       [](Vec3& v) { v = as_written(v); }};
+constexpr EntryFormat<Eigen::Quaterniond> kQuaternion = {
+    [](FrameWriter& w, const Eigen::Quaterniond& q) { w.numbers(q.coeffs().data(), 4, kQuaternionDigits); },
+    [](Eigen::Quaterniond& q) { q = as_written(q); }};
+constexpr EntryFormat<std::uint8_t> kFlag = {
+    [](FrameWriter& w, const std::uint8_t& x) { w.text() += static_cast<char>('0' + x); }, nullptr};
+
+// "payload" or the robot's index, as frames write a body part.
+void write_part(FrameWriter& w, int part) {
+  w.text() += part == kPayloadPart ? std::string("\"payload\"") : std::to_string(part);
+}
+constexpr EntryFormat<ClearancePair> kPair = {[](FrameWriter& w, const ClearancePair& pair) {
+                                                w.text() +=
+                                                    "{\"obstacle\":" + std::to_string(pair.obstacle) + ",\"part\":";
+                                                write_part(w, pair.part);
+                                                w.text() += '}';
+                                              },
+                                              nullptr};
+constexpr EntryFormat<std::vector<ContactRecord>> kContacts = {
+    [](FrameWriter& w, const std::vector<ContactRecord>& list) {
+      w.text() += '[';
+      for (std::size_t c = 0; c < list.size(); ++c) {
+        const ContactRecord& r = list[c];
+        if (c) w.text() += ',';
+        w.text() += "{\"obstacle\":" + std::to_string(r.obstacle) + ",\"part\":";
+        write_part(w, r.part);
+        w.text() += ",\"point\":";
+        w.vector(r.point);
+        w.text() += ",\"normal\":";
+        w.vector(r.normal);
+        w.text() += ",\"force\":";
+        w.number(r.force, kPositionDigits);
+        w.text() += '}';
+      }
+      w.text() += ']';
+    },
+    [](std::vector<ContactRecord>& list) {
+      for (ContactRecord& c : list) {
+        c.point = as_written(c.point);
+        c.normal = as_written(c.normal);
+        c.force = as_written(c.force, kPositionDigits);
+      }
+    }};
+
+// A column of `frames` as written: its key, whether a trajectory has it, one
+// frame's entry, and the column as a reader gets it back.
+struct WrittenColumn {
+  const char* key;
+  std::function<bool(const Trajectory&)> written;
+  std::function<void(const Trajectory&, FrameWriter&, std::size_t frame)> write;
+  std::function<void(Trajectory&)> round;
+};
+
+bool always(const Trajectory&) { return true; }
+bool with_effects(const Trajectory& tr) { return !tr.robot_states.empty(); }
+bool with_loads(const Trajectory& tr) { return !tr.grip_forces.empty(); }
+bool with_obstacles(const Trajectory& tr) { return !tr.clearance.empty(); }
+// Where the column has entries.
+template <class Column>
+std::function<bool(const Trajectory&)> if_present(Column Trajectory::*member) {
+  return [member](const Trajectory& tr) { return !(tr.*member).empty(); };
+}
+
+// A column with one entry per frame in `member`.
+template <class Element>
+WrittenColumn per_frame(const char* key, std::vector<Element> Trajectory::*member, EntryFormat<Element> format,
+                        std::function<bool(const Trajectory&)> written = always) {
+  return {key, std::move(written),
+          [member, format](const Trajectory& tr, FrameWriter& w, std::size_t k) { format.write(w, (tr.*member)[k]); },
+          [member, format](Trajectory& tr) {
+            if (format.round)
+              for (Element& x : tr.*member) format.round(x);
+          }};
+}
+
+// A column with, per frame, one entry per robot in `member`.
+template <class Element>
+WrittenColumn per_robot(const char* key, std::vector<std::vector<Element>> Trajectory::*member,
+                        EntryFormat<Element> format, std::function<bool(const Trajectory&)> written = always) {
+  return {key, std::move(written),
+          [member, format](const Trajectory& tr, FrameWriter& w, std::size_t k) {
+            const std::vector<Element>& robots = (tr.*member)[k];
+            w.text() += '[';
+            for (std::size_t i = 0; i < robots.size(); ++i) {
+              if (i) w.text() += ',';
+              format.write(w, robots[i]);
+            }
+            w.text() += ']';
+          },
+          [member, format](Trajectory& tr) {
+            if (format.round)
+              for (auto& robots : tr.*member)
+                for (Element& x : robots) format.round(x);
+          }};
+}
+
+// Every column of `frames`, in the order written (docs/trajectory-format.md;
+// trajectory_reader.cpp reads them). The columns of moving targets, wrench
+// robots and obstacles come last, and only where they are, so that other
+// files keep their bytes. A new column is one entry.
+const std::vector<WrittenColumn>& written_columns() {
+  static const std::vector<WrittenColumn> columns = {
+      per_frame("t", &Trajectory::t, kDecimals<kTimeDigits>),
+      per_frame("payload_position", &Trajectory::payload_position, kVector),
+      per_frame("payload_orientation", &Trajectory::payload_orientation, kQuaternion),
+      per_frame("payload_velocity", &Trajectory::payload_velocity, kVector),
+      per_frame("payload_angular_velocity", &Trajectory::payload_angular_velocity, kVector),
+      per_robot("robot_positions", &Trajectory::robot_positions, kVector),
+      per_robot("robot_forces", &Trajectory::robot_forces, kVector),
+      per_robot("robot_commanded_forces", &Trajectory::robot_commanded_forces, kVector, with_effects),
+      per_robot("robot_states", &Trajectory::robot_states, kFlag, with_effects),
+      per_robot("robot_clipped", &Trajectory::robot_clipped, kFlag, with_effects),
+      per_frame("lyapunov", &Trajectory::lyapunov, kEnergy),
+      per_robot("grip_forces", &Trajectory::grip_forces, kVector, with_loads),
+      per_robot("grip_moments", &Trajectory::grip_moments, kVector, with_loads),
+      per_frame("internal_force", &Trajectory::internal_force, kDecimals<kPositionDigits>, with_loads),
+      per_frame("reference_position", &Trajectory::reference_position, kVector,
+                if_present(&Trajectory::reference_position)),
+      per_frame("reference_rotation", &Trajectory::reference_rotation, kQuaternion,
+                if_present(&Trajectory::reference_rotation)),
+      per_robot("robot_torques", &Trajectory::robot_torques, kVector, if_present(&Trajectory::robot_torques)),
+      per_frame("clearance", &Trajectory::clearance, kDecimals<kPositionDigits>, with_obstacles),
+      per_frame("clearance_pair", &Trajectory::clearance_pair, kPair, with_obstacles),
+      per_frame("contacts", &Trajectory::contacts, kContacts, with_obstacles),
+      // None where a trajectory made in memory has none: written, and read
+      // back, as [] at every frame.
+      {"contacts_between", with_obstacles,
+       [](const Trajectory& tr, FrameWriter& w, std::size_t k) {
+         kContacts.write(w, k < tr.contacts_between.size() ? tr.contacts_between[k] : std::vector<ContactRecord>{});
+       },
+       [](Trajectory& tr) {
+         if (!tr.contacts.empty()) tr.contacts_between.resize(tr.contacts.size());
+         for (auto& list : tr.contacts_between) kContacts.round(list);
+       }},
+  };
+  return columns;
+}
+
+// The frames object, into `w`.
+void write_frames(const Trajectory& tr, FrameWriter& w) {
+  const std::size_t count = tr.frame_count();
+  w.text() += "{\n    \"count\": " + std::to_string(count) + ",\n";
+  for (const WrittenColumn& column : written_columns())
+    if (column.written(tr)) w.column(column.key, count, [&](std::size_t k) { column.write(tr, w, k); });
+  w.text() += "\n  }";
 }
 
 // Pretty-prints objects one key per line but keeps arrays of numbers (and
@@ -518,31 +598,14 @@ std::string trajectory_file_text(const Trajectory& tr, const Scenario& scenario,
 }
 
 Trajectory trajectory_as_written(Trajectory out) {
-  for (double& t : out.t) t = as_written(t, kTimeDigits);
-  for (auto* column : {&out.payload_position, &out.payload_velocity, &out.payload_angular_velocity})
-    for (Vec3& v : *column) v = as_written(v);
-  for (Eigen::Quaterniond& q : out.payload_orientation) q = as_written(q);
-  for (auto* column :
-       {&out.robot_positions, &out.robot_forces, &out.robot_commanded_forces, &out.grip_forces, &out.grip_moments})
-    for (auto& robots : *column)
-      for (Vec3& v : robots) v = as_written(v);
-  for (double& v : out.lyapunov) v = std::isfinite(v) ? as_written(v, kEnergyDigits) : std::nan("");
-  for (double& v : out.internal_force) v = as_written(v, kPositionDigits);
-  for (Vec3& v : out.reference_position) v = as_written(v);
-  for (Eigen::Quaterniond& q : out.reference_rotation) q = as_written(q);
-  for (auto& robots : out.robot_torques)
-    for (Vec3& v : robots) v = as_written(v);
-  for (double& v : out.clearance) v = as_written(v, kPositionDigits);
-  // A trajectory made in memory without contacts_between is written as none.
-  if (!out.contacts.empty()) out.contacts_between.resize(out.contacts.size());
-  for (auto* column : {&out.contacts, &out.contacts_between})
-    for (auto& contacts : *column)
-      for (ContactRecord& c : contacts) {
-        c.point = as_written(c.point);
-        c.normal = as_written(c.normal);
-        c.force = as_written(c.force, kPositionDigits);
-      }
+  for (const WrittenColumn& column : written_columns()) column.round(out);
   return out;
+}
+
+std::vector<std::string> written_frame_keys() {
+  std::vector<std::string> keys;
+  for (const WrittenColumn& column : written_columns()) keys.emplace_back(column.key);
+  return keys;
 }
 
 std::filesystem::path write_trajectory_file(const std::filesystem::path& out_dir, const Trajectory& tr,

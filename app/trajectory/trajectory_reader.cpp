@@ -14,6 +14,7 @@
 #include "app/common/number_text.h"
 #include "app/common/run_name.h"
 #include "app/scenario/world.h"
+#include "app/trajectory/frame_keys.h"
 #include "app/trajectory/trajectory_json.h"
 
 namespace cot {
@@ -787,6 +788,12 @@ TrajectoryDocument read_trajectory_document(const std::filesystem::path& file) {
   if (tr.summary.obstacles) tr.contacts_between.resize(tr.frame_count());
   doc.header.erase("frames");  // only the count is left of it: the columns were read into the trajectory
   return doc;
+}
+
+std::vector<std::string> read_frame_keys() {
+  std::vector<std::string> keys;
+  for (const FrameColumn& column : frame_columns()) keys.emplace_back(column.key);
+  return keys;
 }
 
 Trajectory read_trajectory_file(const std::filesystem::path& file) {
