@@ -8,6 +8,8 @@
 #include <limits>
 #include <vector>
 
+#include "app/trajectory/measures.h"
+
 namespace cot {
 
 using nlohmann::json;
@@ -106,11 +108,7 @@ RunListing read_listing(const TrajectoryDocument& doc) {
   listing.title = tr.title;
   listing.robot_count = static_cast<int>(tr.robot_count());
   listing.final_time = doc.header.at("summary").at("final_time").get<double>();
-  listing.final_error_norm = tr.summary.final_error_norm;
-  // No prediction (robot effects: a stuck robot, none active) is listed as null.
-  listing.predicted_error_norm = tr.summary.has_prediction ? tr.summary.predicted_error_norm : std::nan("");
-  listing.settled = tr.summary.settled;
-  listing.settling_time = tr.summary.settling_time;
+  for (const Measure* m : measures_shown(kInListing)) listing.measures[m->name] = measure_json(m->value(tr));
   return listing;
 }
 

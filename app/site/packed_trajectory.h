@@ -16,7 +16,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,10 +37,9 @@ struct RunListing {
   std::string title;
   int robot_count = 0;
   double final_time = 0.0;
-  double final_error_norm = 0.0;
-  double predicted_error_norm = 0.0;  // NaN where the theory predicts nothing
-  bool settled = false;
-  std::optional<double> settling_time;
+  // The measures the list shows (kInListing, app/trajectory/measures.h), by
+  // name in the registry's order; null where a run has none.
+  nlohmann::ordered_json measures = nlohmann::ordered_json::object();
 };
 
 // The columns the viewer draws, frame after frame.

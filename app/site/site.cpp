@@ -154,21 +154,21 @@ PackedTrajectory pack_run(const TrajectoryDocument& run, const std::string& fram
 
 ordered_json manifest_entry(const RunListing& listing, const fs::path& trajectory_file, const RunVideo& video) {
   const std::string stem = run_stem(trajectory_file);
-  return ordered_json{
+  ordered_json entry = {
       {"name", listing.name},
       {"title", listing.title},
       {"robot_count", listing.robot_count},
       {"final_time", listing.final_time},
-      {"final_error_norm", listing.final_error_norm},
-      {"predicted_error_norm", listing.predicted_error_norm},
-      {"settled", listing.settled},
-      {"settling_time", listing.settling_time ? json(*listing.settling_time) : json(nullptr)},
+  };
+  for (const auto& [name, value] : listing.measures.items()) entry[name] = value;
+  entry.update(ordered_json{
       {"trajectory", trajectory_file.filename().string()},
       {"packed", stem + ".packed.json"},
       {"video", video.file},
       {"video_schedule", video.schedule},
       {"standalone", is_reserved(stem) ? json(nullptr) : existing_file_name(standalone_path_for(trajectory_file))},
-  };
+  });
+  return entry;
 }
 
 // Writes the run's packed data (and its standalone page, when asked for or

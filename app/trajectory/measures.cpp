@@ -61,16 +61,17 @@ const std::vector<Measure>& measures() {
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error.y()); }},
       {"final_error.2", "m", "e_o at the last frame, z", kInResults,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error.z()); }},
-      {"final_error_norm", "m", "|e_o| at the last frame", kSummarized | kInVerify,
+      {"final_error_norm", "m", "|e_o| at the last frame", kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error_norm); }},
-      {"predicted_error_norm", "m", "the theory's |rho_o|/N; none without a prediction", kSummarized | kInVerify,
+      {"predicted_error_norm", "m", "the theory's |rho_o|/N; none without a prediction",
+       kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) {
          const Summary& s = tr.summary;
          return s.has_prediction ? MeasureValue(s.predicted_error_norm) : MeasureValue();
        }},
-      {"settled", "", "whether the run settled", kInVerify,
+      {"settled", "", "whether the run settled", kInVerify | kInListing,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.settled); }},
-      {"settling_time", "s", "when it settled; none when not settled", kSummarized | kInVerify,
+      {"settling_time", "s", "when it settled; none when not settled", kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) { return number(tr.summary.settling_time); }},
       {"max_peak_thrust", "N", "largest peak |f| of any robot on any of its axes, with robot effects", kSummarized,
        [](const Trajectory& tr) {

@@ -2,8 +2,8 @@
 // The figures of a run's summary that tables show, each declared once: its
 // name, unit, meaning and how it is read from the summary. results.csv's
 // columns and rows, summary.json's statistics (and `keep.by`), `verify
-// --json` and the tests of docs/campaign-format.md's table all read this
-// list, so a new figure is one entry here (and its test).
+// --json`, the site's run list and the tests of docs/campaign-format.md's
+// table all read this list, so a new figure is one entry here (and its test).
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -29,6 +29,8 @@ enum MeasureShown : unsigned {
   kSummarized = 1u << 0,
   // `verify --json` gives it for each scenario.
   kInVerify = 1u << 1,
+  // The site's run list (manifest.json) gives it for each run.
+  kInListing = 1u << 2,
 };
 
 struct Measure {

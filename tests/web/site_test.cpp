@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -20,6 +21,7 @@
 #include "app/scenario/scenario_file.h"
 #include "app/simulation/simulate.h"
 #include "app/site/packed_trajectory.h"
+#include "app/trajectory/measures.h"
 #include "app/trajectory/trajectory_json.h"
 #include "app/trajectory/trajectory_reader.h"
 #include "app/trajectory/video_sidecar.h"
@@ -82,6 +84,25 @@ TEST_F(SiteVideoTest, ScheduleFromTheSidecarReachesTheRunListAndThePackedRun) {
   const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
   EXPECT_NE(html.find("\"video_schedule\":" + json::parse(kSchedule).dump()), std::string::npos)
       << "the standalone page lacks the schedule";
+}
+
+// The run list shows the registry's listed measures, each as verify --json
+// gives it, between the final time and the files, in the registry's order.
+TEST_F(SiteVideoTest, TheRunListShowsTheRegistrysListedMeasuresInOrder) {
+  write_site(dir_, SiteOptions{true});
+  const auto run = nlohmann::ordered_json::parse(std::ifstream(dir_ / "runs.json"))["runs"][0];
+  const Trajectory trajectory = read_trajectory_file(dir_ / "test-box.trajectory.json");
+  std::vector<std::string> keys, expected = {"name", "title", "robot_count", "final_time"};
+  for (const auto& item : run.items()) keys.push_back(item.key());
+  const std::vector<const Measure*> listed = measures_shown(kInListing);
+  ASSERT_FALSE(listed.empty());
+  for (const Measure* m : listed) {
+    expected.emplace_back(m->name);
+    EXPECT_EQ(run[m->name], measure_json(m->value(trajectory))) << m->name;
+  }
+  expected.emplace_back("trajectory");
+  keys.resize(std::min(keys.size(), expected.size()));
+  EXPECT_EQ(keys, expected);
 }
 
 TEST_F(SiteVideoTest, AStandalonePageOlderThanTheSidecarGetsTheNewSchedule) {
