@@ -33,12 +33,8 @@ std::optional<MostClipped> most_clipped(const Trajectory& tr) {
   return tr.summary.effects ? tr.summary.effects->most_clipped : std::nullopt;
 }
 
-// The listed contact episode of the largest impulse; null without one.
 const ContactEpisode* largest_episode(const Trajectory& tr) {
-  if (!tr.summary.obstacles || tr.summary.obstacles->episodes.empty()) return nullptr;
-  const auto& list = tr.summary.obstacles->episodes;
-  return &*std::max_element(list.begin(), list.end(),
-                            [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse < b.impulse; });
+  return tr.summary.obstacles ? largest_contact_episode(*tr.summary.obstacles) : nullptr;
 }
 
 // The summary's warning codes, each once (a limit binding on three robots is
@@ -65,16 +61,17 @@ const std::vector<Measure>& measures() {
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error.y()); }},
       {"final_error.2", "m", "e_o at the last frame, z", kInResults,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error.z()); }},
-      {"final_error_norm", "m", "|e_o| at the last frame", kSummarized | kInVerify,
+      {"final_error_norm", "m", "|e_o| at the last frame", kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.final_error_norm); }},
-      {"predicted_error_norm", "m", "the theory's |rho_o|/N; none without a prediction", kSummarized | kInVerify,
+      {"predicted_error_norm", "m", "the theory's |rho_o|/N; none without a prediction",
+       kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) {
          const Summary& s = tr.summary;
          return s.has_prediction ? MeasureValue(s.predicted_error_norm) : MeasureValue();
        }},
-      {"settled", "", "whether the run settled", kInVerify,
+      {"settled", "", "whether the run settled", kInVerify | kInListing,
        [](const Trajectory& tr) { return MeasureValue(tr.summary.settled); }},
-      {"settling_time", "s", "when it settled; none when not settled", kSummarized | kInVerify,
+      {"settling_time", "s", "when it settled; none when not settled", kSummarized | kInVerify | kInListing,
        [](const Trajectory& tr) { return number(tr.summary.settling_time); }},
       {"max_peak_thrust", "N", "largest peak |f| of any robot on any of its axes, with robot effects", kSummarized,
        [](const Trajectory& tr) {
@@ -199,6 +196,13 @@ const std::vector<Measure>& measures() {
        }},
   };
   return list;
+}
+
+const ContactEpisode* largest_contact_episode(const ObstaclesSummary& obstacles) {
+  const auto& list = obstacles.episodes;
+  if (list.empty()) return nullptr;
+  return &*std::max_element(list.begin(), list.end(),
+                            [](const ContactEpisode& a, const ContactEpisode& b) { return a.impulse < b.impulse; });
 }
 
 std::vector<const Measure*> measures_shown(unsigned shown) {
