@@ -36,7 +36,7 @@ add_test(NAME web_viewer_teams_browser
   COMMAND ${COTRANSPORT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_teams.test.mjs)
 add_test(NAME web_plot_units
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/plot_envelope.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/cpu_canvas.test.mjs
-    ${CMAKE_CURRENT_SOURCE_DIR}/robot_envelope.test.mjs)
+    ${CMAKE_CURRENT_SOURCE_DIR}/robot_envelope.test.mjs ${CMAKE_CURRENT_SOURCE_DIR}/renderer.test.mjs)
 add_test(NAME web_index_links
   COMMAND ${COTRANSPORT_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/index_links.test.mjs)
 add_test(NAME web_report_units

@@ -2,10 +2,13 @@
 // (fixture.mjs) packed by the binary: with more than 12 robots the per-robot
 // series (grip force, thrust) are one envelope plot across the robots (least,
 // median, greatest, and one robot picked on the page) instead of one plot per
-// robot, on both sides of the threshold (12 and 13 robots); a thousand robots
-// on the payload's surface are drawn instanced, each where its frame puts it,
-// on a page of a readable length; and runs compared are labelled by their
-// short names. In Debian's headless Chromium, as viewer.test.mjs.
+// robot, on both sides of the threshold (12 and 13 robots); up to 12 robots
+// are instanced cubes, rods and cones, beyond 12 dots and lines; a thousand
+// robots on the payload's surface are drawn each where its frame puts it, on
+// a page of a readable length, their grip arrows gone from the picture when
+// turned off; the software renderer draws without multisampling; and runs
+// compared are labelled by their short names. In Debian's headless
+// Chromium, as viewer.test.mjs.
 //
 //   COTRANSPORT_BINARY=build/cotransport node tests/web/viewer_teams.test.mjs
 //
@@ -56,6 +59,19 @@ async function plotKinds(page) {
   return { figures: await page.locator('#plots figure.plot').count(), count };
 }
 
+// What draws each part of run 0's team: the three.js type of the object
+// of its robots, arms, grippers, and grip and thrust arrows' shafts and
+// heads (an InstancedMesh's type is Mesh's).
+const teamObjects = (page) => page.evaluate(() => {
+  const view = window.cotransportViewer.scene.runViews[0];
+  const type = (part) => (part ? (part.mesh.isInstancedMesh ? 'InstancedMesh' : part.mesh.type) : null);
+  return {
+    robots: type(view.robots), arms: type(view.armMeshes), grippers: type(view.grippers),
+    gripShafts: type(view.gripArrows?.shafts), gripHeads: type(view.gripArrows?.heads),
+    thrustShafts: type(view.arrows?.shafts), thrustHeads: type(view.arrows?.heads),
+  };
+});
+
 // The facts' rows of one robot each ("Robot 3 thrust").
 const robotFacts = (page) => page.evaluate(() => [...document.querySelectorAll('#facts tr[data-fact]')]
   .map((row) => row.dataset.fact).filter((fact) => /^Robot \d+ /.test(fact)));
@@ -101,6 +117,9 @@ describe('large teams in the viewer', () => {
     assert.equal(figures, RUN_PLOTS + 24);
     // Per robot in the facts too.
     assert.equal((await robotFacts(page)).length, 24);
+    // Solid shapes, instanced.
+    assert.deepEqual(await teamObjects(page), { robots: 'InstancedMesh', arms: 'InstancedMesh', grippers: 'InstancedMesh',
+      gripShafts: 'InstancedMesh', gripHeads: 'InstancedMesh', thrustShafts: 'InstancedMesh', thrustHeads: 'InstancedMesh' });
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });
@@ -117,6 +136,9 @@ describe('large teams in the viewer', () => {
     assert.equal(figures, RUN_PLOTS + 4);
     assert.deepEqual(await robotFacts(page), []);
     assert.equal(await page.locator('#facts tr[data-fact^="Robots\' "]').count(), 2);
+    // Dots and lines, a few triangles each for a software renderer.
+    assert.deepEqual(await teamObjects(page), { robots: 'Points', arms: 'LineSegments', grippers: 'Points',
+      gripShafts: 'LineSegments', gripHeads: 'Points', thrustShafts: 'LineSegments', thrustHeads: 'Points' });
 
     // |F_i| from the trajectory's grip forces.
     const grip = await chartData(page, 'grip-force-envelope');
@@ -159,7 +181,7 @@ describe('large teams in the viewer', () => {
     await page.close();
   });
 
-  test('1000 robots on the surface: drawn instanced at their frame\'s positions, envelopes on a page of readable length', async () => {
+  test('1000 robots on the surface: drawn at their frame\'s positions, envelopes on a page of readable length', async () => {
     const doc = trajectory(THOUSAND);
     const page = await openRuns(THOUSAND);
     assert.equal(await page.getAttribute('body', 'data-error'), null);
@@ -201,6 +223,42 @@ describe('large teams in the viewer', () => {
     assert.ok(changed >= 300, `${changed} of 1000 robot centres change when the robots are hidden`);
     const calls = await page.evaluate(() => window.cotransportViewer.scene.renderer.info.render.calls);
     assert.ok(calls < 40, `${calls} draw calls`);
+
+    // The grip arrows, lines with a dot for a head, are in the picture, and
+    // none is once turned off (a hidden dot or line is not drawn at all).
+    // Within 3 of look.grip.color per channel: no multisampling blends its
+    // edges, and no other colour of the scene is near it.
+    const gripPixels = () => page.evaluate(() => {
+      const scene = window.cotransportViewer.scene;
+      scene.dirty = true;
+      scene.renderIfDirty();
+      const canvas = document.getElementById('scene');
+      const copy = new OffscreenCanvas(canvas.width, canvas.height);
+      const context = copy.getContext('2d');
+      context.drawImage(canvas, 0, 0);
+      const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
+      let n = 0;
+      for (let p = 0; p < data.length; p += 4) {
+        if (Math.abs(data[p] - 0x1d) <= 3 && Math.abs(data[p + 1] - 0x3f) <= 3 && Math.abs(data[p + 2] - 0x8f) <= 3) n++;
+      }
+      return n;
+    });
+    assert.ok(await gripPixels() > 500, 'no grip arrows on screen');
+    await page.locator('#grip-arrows').uncheck();
+    assert.equal(await gripPixels(), 0, 'grip arrows drawn while turned off');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('a software renderer draws without multisampling', async () => {
+    const page = await openRuns(TWELVE);
+    const { renderer, antialias } = await page.evaluate(() => {
+      const gl = window.cotransportViewer.scene.renderer.getContext();
+      const info = gl.getExtension('WEBGL_debug_renderer_info');
+      return { renderer: gl.getParameter(info.UNMASKED_RENDERER_WEBGL), antialias: gl.getContextAttributes().antialias };
+    });
+    assert.match(renderer, /SwiftShader/, 'these tests run on SwiftShader (browser.mjs)');
+    assert.equal(antialias, false);
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

@@ -24,15 +24,21 @@ import look from '../look.json' with { type: 'json' };
 import { locateFrame, makeFrameCursor } from './playback.js';
 import { ROBOT_STATES } from './effects.js';
 import { gripNewtonsPerMetre, loadColour, peakGripForce } from './loads.js';
-import { Arrows, Instances } from './instances.js';
+import { Arrows, Dots, Instances, Lines, Rods } from './instances.js';
+import { ENVELOPE_ABOVE } from './robot_envelope.js';
+import { createRenderer } from './renderer.js';
 
 // The target marker's size as the video draws it: ring radius 9 pixels at 720 rows, arms 1.7 radii.
 const TARGET_RING_FRACTION = 9 / 720;
+// The camera's vertical field of view (degrees).
+const CAMERA_FOV = 40;
 
 export class Scene3D {
-  // `runs` with one path colour each (CSS colour strings).
+  // `runs` with one path colour each (CSS colour strings), drawn on `canvas`
+  // or on the fresh canvas put in its place (renderer.domElement).
   constructor(canvas, runs, pathColors) {
-    this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+    // Multisampled only on a GPU; its canvas may be a fresh one (renderer.js).
+    this.renderer = createRenderer(canvas);
     this.renderer.setPixelRatio(window.devicePixelRatio);
     this.renderer.setClearColor(look.background);
     this.scene = new THREE.Scene();
@@ -53,10 +59,10 @@ export class Scene3D {
     this.runViews = runs.map((run, i) => new RunView(run, pathColors[i], i === 0 ? 1 : 0.45, this.root, this.gripNewtonsPerMetre));
     const bounds = new THREE.Box3();
     for (const view of this.runViews) bounds.union(view.bounds);
-    this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
+    this.camera = new THREE.PerspectiveCamera(CAMERA_FOV, 1, 0.01, 1000);
     this.addFloorAndTargets(runs);
 
-    this.controls = new OrbitControls(this.camera, canvas);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.frameCamera(bounds);
     this.dirty = true;
     this.controls.addEventListener('change', () => { this.dirty = true; });
@@ -221,7 +227,7 @@ export class Scene3D {
 
   // Run `i`'s robots as drawn now, for tests: per robot { position (data
   // frame, from the instance drawn), at (canvas pixels), color }, and
-  // `count`, the instances of the one mesh that draws them.
+  // `count`, the copies of the one object that draws them.
   robotMarks(i) {
     const view = this.runViews[i];
     this.root.updateMatrixWorld();
@@ -229,7 +235,7 @@ export class Scene3D {
       const position = view.robots.position(r);
       return { position: position.toArray(), at: this.canvasPixel(this.root.localToWorld(position)), color: '#' + color.getHexString() };
     });
-    return { robots, count: view.robots.mesh.count };
+    return { robots, count: view.robots.count };
   }
 
   // A world point in canvas pixels from the top left.
@@ -257,8 +263,11 @@ class RunView {
     // The robots: one instanced cube, each copy in its own colour (its
     // state's, or its load's); robotPositions and robotColours hold what is drawn.
     const robotCount = geometry.robots.length;
-    this.robots = new Instances(new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size),
-      new THREE.Color(look.robot.color), robotCount, root);
+    // A large team's robots, arms, grippers and arrows are dots and lines (instances.js).
+    const pointScale = robotCount > ENVELOPE_ABOVE ? 1 / Math.tan(THREE.MathUtils.degToRad(CAMERA_FOV / 2)) : null;
+    this.robots = pointScale === null
+      ? new Instances(new THREE.BoxGeometry(geometry.robot_size, geometry.robot_size, geometry.robot_size), new THREE.Color(look.robot.color), robotCount, root)
+      : new Dots(geometry.robot_size, pointScale, new THREE.Color(look.robot.color), robotCount, root);
     this.robotPositions = Array.from({ length: robotCount }, () => new THREE.Vector3());
     this.robotColours = Array.from({ length: robotCount }, () => new THREE.Color(look.robot.color));
     // Colours made once: parsing a colour's text a thousand times a frame costs more than the drawing.
@@ -274,9 +283,12 @@ class RunView {
     const gripperGeometry = new THREE.BoxGeometry(gripperEdge, gripperEdge, gripperEdge);
     this.arms = geometry.robots.flatMap((robot, i) => (robot.grip === null ? []
       : [{ robotIndex: i, grip: new THREE.Vector3().fromArray(robot.grip).sub(this.com) }]));
-    this.armMeshes = new Instances(armGeometry, new THREE.Color(look.arm.color), this.arms.length, root);
-    this.grippers = new Instances(gripperGeometry, new THREE.Color(look.gripper.color), this.arms.length, root);
-    this.armRadius = armRadius;
+    this.armMeshes = pointScale === null
+      ? new Rods(armGeometry, new THREE.Color(look.arm.color), this.arms.length, root, armRadius)
+      : new Lines(new THREE.Color(look.arm.color), this.arms.length, root);
+    this.grippers = pointScale === null
+      ? new Instances(gripperGeometry, new THREE.Color(look.gripper.color), this.arms.length, root)
+      : new Dots(gripperEdge, pointScale, new THREE.Color(look.gripper.color), this.arms.length, root);
 
     // The path of O through the frames loaded so far (updatePath). The camera
     // is framed on the run's whole range of positions, known before its frames.
@@ -319,17 +331,13 @@ class RunView {
     this.o1 = new THREE.Vector3();
     this.r1 = new THREE.Vector3();
     this.gripWorld = new THREE.Vector3();
-    this.armAxis = new THREE.Vector3();
-    this.up = new THREE.Vector3(0, 1, 0);
     this.force = new THREE.Vector3();
-    this.armScale = new THREE.Vector3();
-    this.armTurn = new THREE.Quaternion();
-    this.arrows = run.effects ? new Arrows(root, robotCount, geometry.robot_size) : null;
+    this.arrows = run.effects ? new Arrows(root, robotCount, geometry.robot_size, pointScale) : null;
     // Whether the limit clipped each robot's thrust at the frame shown.
     this.clipped = new Uint8Array(robotCount);
     this.loadDisplay = { arrows: true, colours: true };
     if (run.loads) {
-      this.gripArrows = new Arrows(root, robotCount, geometry.robot_size);
+      this.gripArrows = new Arrows(root, robotCount, geometry.robot_size, pointScale);
       // g_i from O, in P: posed with the payload each frame.
       this.gripPoints = run.loads.summary.grip_points.map((point) => new THREE.Vector3().fromArray(point).sub(this.com));
       this.gripNewtonsPerMetre = gripNewtonsPerMetre;
@@ -464,11 +472,7 @@ class RunView {
     this.arms.forEach((arm, j) => {
       const start = this.robotPositions[arm.robotIndex];
       const grip = this.gripWorld.copy(arm.grip).applyQuaternion(q).add(centre);
-      const axis = this.armAxis.subVectors(grip, start);
-      const length = axis.length();
-      if (length > 0) this.armTurn.setFromUnitVectors(this.up, axis.divideScalar(length));
-      this.armMeshes.pose(j, this.armAxis.addVectors(start, grip).multiplyScalar(0.5), this.armTurn,
-        this.armScale.set(this.armRadius, Math.max(length, 1e-9), this.armRadius));
+      this.armMeshes.lay(j, start, grip);
       this.grippers.pose(j, grip, q);
     });
     if (this.arrows) this.setEffects(a);

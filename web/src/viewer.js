@@ -129,6 +129,7 @@ class Display {
     this.videoFollower = null;  // set once a video with a schedule has loaded
     this.onFrame = (now) => this.frame(now);
     this.scene = startScene(page.canvas, runs, this.colors);
+    page.canvas = this.scene.renderer.domElement;
     performance.mark('cotransport:scene-built');
 
     document.title = runs.map((run) => run.title).join(' vs ') + ' · cotransport';
