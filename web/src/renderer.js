@@ -24,10 +24,10 @@ const ATTRIBUTES = { alpha: false, depth: true, stencil: false, premultipliedAlp
 // A renderer on `canvas`, or, where a GPU draws and a multisampled context
 // is wanted, on a fresh copy of it put in its place (a canvas keeps the
 // first context made on it): the renderer's domElement is the canvas in the
-// page. Throws when there is no WebGL 2.
+// page. Throws, as three.js does, when there is no WebGL 2.
 export function createRenderer(canvas) {
   const plain = canvas.getContext('webgl2', { ...ATTRIBUTES, antialias: false });
-  if (!plain) throw new Error('no WebGL 2 context');
+  if (!plain) throw new Error('Error creating WebGL context.');  // three.js's words where it makes the context
   if (isSoftwareRenderer(rendererName(plain))) return new THREE.WebGLRenderer({ canvas, context: plain });
   plain.getExtension('WEBGL_lose_context')?.loseContext();
   const fresh = canvas.cloneNode(false);
