@@ -6,7 +6,8 @@
 // are instanced cubes, rods and cones, beyond 12 dots and lines; a thousand
 // robots on the payload's surface are drawn each where its frame puts it, on
 // a page of a readable length, their grip arrows gone from the picture when
-// turned off; the software renderer draws without multisampling; and runs
+// turned off; the payload shares the robots' shader program; the software
+// renderer draws without multisampling; and runs
 // compared are labelled by their short names. In Debian's headless
 // Chromium, as viewer.test.mjs.
 //
@@ -246,6 +247,15 @@ describe('large teams in the viewer', () => {
     assert.ok(await gripPixels() > 500, 'no grip arrows on screen');
     await page.locator('#grip-arrows').uncheck();
     assert.equal(await gripPixels(), 0, 'grip arrows drawn while turned off');
+    assert.deepEqual(page.scriptErrors, []);
+    await page.close();
+  });
+
+  test('the payload and the robots are drawn by one lit shader program', async () => {
+    const page = await openRuns(TWELVE);
+    // The first frame's programs, each compiled before it by a software renderer.
+    const programs = await page.evaluate(() => window.cotransportViewer.scene.renderer.info.programs.map((program) => program.type));
+    assert.equal(programs.filter((type) => type === 'MeshLambertMaterial').length, 1, programs.join(', '));
     assert.deepEqual(page.scriptErrors, []);
     await page.close();
   });

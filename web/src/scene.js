@@ -257,7 +257,10 @@ class RunView {
     this.payload = new THREE.Group();
     const payloadMaterial = new THREE.MeshLambertMaterial({
       color: look.payload.color, transparent: payloadOpacity < 1, opacity: payloadOpacity, depthWrite: payloadOpacity === 1 });
-    for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial));
+    // Each part one copy of an instanced mesh: then it is drawn by the
+    // robots' shader program, one fewer for a software renderer to compile
+    // before the first frame.
+    for (const part of geometry.payload_parts) this.payload.add(makePartMesh(part, payloadMaterial, true));
     root.add(this.payload);
 
     // The robots: one instanced cube, each copy in its own colour (its
@@ -529,8 +532,9 @@ function ringMarker(color, width, radius, filled) {
   return sprite;
 }
 
-// A payload part, or an obstacle (posed in the world).
-function makePartMesh(part, material) {
+// A payload part, or an obstacle (posed in the world); `instanced`: as the
+// one copy of an instanced mesh.
+function makePartMesh(part, material, instanced = false) {
   let geometry;
   switch (part.type) {
     case 'box':
@@ -552,7 +556,11 @@ function makePartMesh(part, material) {
       geometry.computeVertexNormals();
       break;
   }
-  const mesh = new THREE.Mesh(geometry, material);
+  const mesh = instanced ? new THREE.InstancedMesh(geometry, material, 1) : new THREE.Mesh(geometry, material);
+  if (instanced) {
+    mesh.setMatrixAt(0, new THREE.Matrix4());
+    mesh.setColorAt(0, new THREE.Color(0xffffff));  // the material's colour, as the robots' white copies
+  }
   mesh.position.fromArray(part.position);
   mesh.quaternion.fromArray(part.orientation);
   return mesh;
