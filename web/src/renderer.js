@@ -1,9 +1,10 @@
 // The scene's WebGL renderer, multisampled (antialias) only where a GPU
 // draws. A software renderer (SwiftShader, which headless Chromium and
-// browsers without a usable GPU fall back to) spends most of a frame on the
-// 4× multisampled buffer: its allocation was 87 ms of a 226 ms first frame
-// here, and playback of a 1000-robot team ran at a fraction of the rate
-// without it (docs/benchmarks.md, "Playback at team scale").
+// browsers without a usable GPU fall back to) pays for the 4× multisampled
+// buffer at every frame and every resize: its allocation was 87 ms of a
+// 226 ms first frame of a bare three.js page here, and the 4-robot paper-2
+// run plays 15-35 % faster without it (docs/benchmarks.md, "Playback at
+// team scale").
 
 import * as THREE from 'three';
 
