@@ -204,15 +204,22 @@ describe('large teams in the viewer', () => {
 
     // And they are on screen there: at most robots' centres the picture changes when the robots are hidden.
     // Drawn and read in one task: the drawing buffer is cleared once it is presented.
+    await page.evaluate(() => {
+      // The scene drawn now, as a 2D context to read.
+      window.drawSceneNow = () => {
+        const scene = window.cotransportViewer.scene;
+        scene.dirty = true;
+        scene.renderIfDirty();
+        const canvas = document.getElementById('scene');
+        const context = new OffscreenCanvas(canvas.width, canvas.height).getContext('2d');
+        context.drawImage(canvas, 0, 0);
+        return context;
+      };
+    });
     const pixelsAt = (visible) => page.evaluate(([points, shown]) => {
-      const scene = window.cotransportViewer.scene;
-      scene.runViews[0].robots.mesh.visible = shown;
-      scene.dirty = true;
-      scene.renderIfDirty();
+      window.cotransportViewer.scene.runViews[0].robots.mesh.visible = shown;
+      const context = window.drawSceneNow();
       const canvas = document.getElementById('scene');
-      const copy = new OffscreenCanvas(canvas.width, canvas.height);
-      const context = copy.getContext('2d');
-      context.drawImage(canvas, 0, 0);
       const scale = canvas.width / canvas.clientWidth;
       return points.map(([x, y]) => Array.from(context.getImageData(Math.round(x * scale), Math.round(y * scale), 1, 1).data.slice(0, 3)));
     }, [marks.robots.map((robot) => robot.at), visible]);
@@ -230,14 +237,8 @@ describe('large teams in the viewer', () => {
     // Within 3 of look.grip.color per channel: no multisampling blends its
     // edges, and no other colour of the scene is near it.
     const gripPixels = () => page.evaluate(() => {
-      const scene = window.cotransportViewer.scene;
-      scene.dirty = true;
-      scene.renderIfDirty();
-      const canvas = document.getElementById('scene');
-      const copy = new OffscreenCanvas(canvas.width, canvas.height);
-      const context = copy.getContext('2d');
-      context.drawImage(canvas, 0, 0);
-      const data = context.getImageData(0, 0, canvas.width, canvas.height).data;
+      const context = window.drawSceneNow();
+      const data = context.getImageData(0, 0, context.canvas.width, context.canvas.height).data;
       let n = 0;
       for (let p = 0; p < data.length; p += 4) {
         if (Math.abs(data[p] - 0x1d) <= 3 && Math.abs(data[p + 1] - 0x3f) <= 3 && Math.abs(data[p + 2] - 0x8f) <= 3) n++;
