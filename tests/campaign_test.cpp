@@ -123,6 +123,7 @@ TEST(CampaignPlan, KeepBySettlingTimeKeepsTrialsThatDidNotSettle) {
   for (std::size_t row = 0; row < settled.size(); ++row) {
     results.outcomes.push_back(cot::campaign::TrialOutcome::kNone);
     results.warnings.push_back(settled[row] == 0.0 ? *cot::campaign::warning_bits("not_settled") : 0);
+    results.failures.push_back(cot::campaign::TrialFailure::kNone);
     for (std::size_t c = 0; c < results.columns.size(); ++c) {
       const std::string& name = results.columns[c];
       results.values[c].push_back(name == "settled" ? settled[row] : name == "settling_time" ? times[row] : 1.0);

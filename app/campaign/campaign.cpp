@@ -348,7 +348,10 @@ class RowCheck {
       if (numbers) numbers->values[n].push_back(value);
     }
     if (*kind != TrialFailure::kNone) {
-      if (numbers) numbers->outcomes.push_back(TrialOutcome::kNone);
+      if (numbers) {
+        numbers->outcomes.push_back(TrialOutcome::kNone);
+        numbers->warnings.push_back(0);  // a failed trial gave no warning: every row has its entry
+      }
       return;
     }
     const std::string& settled = fields[settled_column_];
