@@ -1102,7 +1102,8 @@ TEST_F(CampaignTest, BadPlansExitTwoNamingTheKeyAndWriteNothing) {
       {"/grid/payload", json::array({nullptr}),
        "plan.json: grid.payload[0]: setting payload to null in cell 0 (the first of 2 cells with it) gives a "
        "scenario that is not valid: "},
-      {"/grid/payload", json::array({nullptr}), "payload: must be an object, got null\n"},
+      // null leaves the key out: the scenario then lacks it.
+      {"/grid/payload", json::array({nullptr}), "short-box.json: payload: missing required key\n"},
       {"/grid/controller.kp", json::array({0.5, -1}), "plan.json: grid.controller.kp[1]: setting controller.kp to -1"},
       {"/grid/payload.mass", json::array(), "plan.json: grid.payload.mass: must list at least one value"},
       {"/random/controller.kd",
