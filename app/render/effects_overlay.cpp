@@ -75,22 +75,6 @@ std::string thrust_scale_label() {
   return text;
 }
 
-std::string ascii_text(const std::string& text) {
-  std::string out;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    if (c < 0x80) {
-      out += text[i];
-    } else if (c == 0xc2 && i + 1 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0xb7) {
-      out += ' ';  // "·", a product
-      ++i;
-    } else if ((c & 0xc0) == 0xc0) {
-      out += '?';  // the first byte of any other character; its continuation bytes are dropped
-    }
-  }
-  return out;
-}
-
 std::vector<std::string> wrap_words(const std::string& text, std::size_t width) {
   std::vector<std::string> lines;
   std::istringstream words(text);
@@ -117,8 +101,7 @@ EffectsOverlay::EffectsOverlay(const Trajectory& trajectory, bool thrust_arrows)
     names += (names.empty() ? "" : ", ") + words;
   }
   fixed_facts_.push_back("effects: " + names);
-  for (const auto& line : wrap_words("prediction: " + ascii_text(effects->prediction), kFactsWidth))
-    fixed_facts_.push_back(line);
+  for (const auto& line : wrap_words("prediction: " + effects->prediction, kFactsWidth)) fixed_facts_.push_back(line);
 }
 
 std::vector<std::string> EffectsOverlay::facts(const SceneState& state) const {

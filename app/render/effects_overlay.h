@@ -44,10 +44,6 @@ std::vector<ThrustArrow> thrust_arrows(const SceneState& state);
 // "thrust arrows: 1 N = 1 m".
 std::string thrust_scale_label();
 
-// Text for the overlay: non-ASCII characters of the trajectory's prose
-// (the "·" of a prediction) replaced, since OpenCV's fonts draw ASCII only.
-std::string ascii_text(const std::string& text);
-
 // Words of `text` on lines of at most `width` characters (a longer word
 // gets a line of its own).
 std::vector<std::string> wrap_words(const std::string& text, std::size_t width);

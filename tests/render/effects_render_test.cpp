@@ -173,8 +173,17 @@ TEST(EffectsOverlay, FactsListTheEffectsThePredictionAndFaultsAsTheyHappen) {
   EXPECT_TRUE(EffectsOverlay(test::box_team_trajectory(), false).facts(SceneState{}).empty());
 }
 
-TEST(EffectsOverlay, TextIsAsciiAndWrapped) {
-  EXPECT_EQ(ascii_text("e_o* = -(1/N)\u00b7R*\u00b7rho_o, \u03c1"), "e_o* = -(1/N) R* rho_o, ?");
+// The overlay draws through FreeType (app/render/text.h), so the
+// prediction's "·" and Greek letters are kept as the summary writes them.
+TEST(EffectsOverlay, ThePredictionKeepsEveryCharacter) {
+  Trajectory trajectory = test::effects_team_trajectory();
+  trajectory.summary.effects->prediction = "e_o* = -(1/N)\u00b7R*\u00b7\u03c1_o";
+  const auto facts = EffectsOverlay(trajectory, false).facts(SceneState{});
+  ASSERT_GE(facts.size(), 2u);
+  EXPECT_EQ(facts[1], "prediction: e_o* = -(1/N)\u00b7R*\u00b7\u03c1_o");
+}
+
+TEST(EffectsOverlay, TextIsWrapped) {
   EXPECT_EQ(wrap_words("aa bb cc dddddd e", 5), (std::vector<std::string>{"aa bb", "cc", "dddddd", "e"}));
 }
 
