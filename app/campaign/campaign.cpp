@@ -475,11 +475,7 @@ FailureText failure_text(const WorkerOutcome& outcome) {
     return {error_failure_field(message), message};
   }
   const WorkerFailure& f = *outcome.failure;
-  char time[32];
-  std::snprintf(time, sizeof time, "%.6g", f.site.time);
-  return {f.field(), f.description() + (f.site.robot < 0 ? std::string(" before its first controller call")
-                                                         : " in robot " + std::to_string(f.site.robot) +
-                                                               "'s controller at t = " + time + " s")};
+  return {f.field(), f.description() + " " + f.where()};
 }
 
 // What a worker answers for a kept trial run again for its trajectory: the

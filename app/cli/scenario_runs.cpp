@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 
 #include "app/common/json_node.h"
@@ -50,13 +49,8 @@ constexpr char kResult = 'R', kInputError = 'I', kOtherError = 'E';
 // "FILE: controller (LAW): died of SIGSEGV (Segmentation fault) in robot 1's
 // controller at t = 1 s; nothing was written".
 std::string law_failure_text(const Scenario& scenario, const WorkerFailure& failure) {
-  char time[32];
-  std::snprintf(time, sizeof time, "%.6g", failure.site.time);
-  const std::string where =
-      failure.site.robot < 0 ? std::string("before its first controller call")
-                             : "in robot " + std::to_string(failure.site.robot) + "'s controller at t = " + time + " s";
   return scenario.source.string() + ": controller (" + controllers::describe(scenario.controller) +
-         "): " + failure.description() + " " + where + "; nothing was written";
+         "): " + failure.description() + " " + failure.where() + "; nothing was written";
 }
 
 }  // namespace

@@ -176,6 +176,13 @@ std::string WorkerFailure::description() const {
   return {};
 }
 
+std::string WorkerFailure::where() const {
+  if (site.robot < 0) return "before its first controller call";
+  char time[32];
+  std::snprintf(time, sizeof time, "%.6g", site.time);
+  return "in robot " + std::to_string(site.robot) + "'s controller at t = " + time + " s";
+}
+
 struct WorkerPool::Worker {
   pid_t pid = -1;
   int fd = -1;

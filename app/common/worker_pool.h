@@ -52,6 +52,9 @@ struct WorkerFailure {
   // For a message: "died of SIGSEGV", "exited with status 0", "timed out
   // after 2 s", "ran out of memory (limit 512 MB)".
   std::string description() const;
+  // Where it happened, from `site`: "in robot 2's controller at t = 1 s",
+  // or "before its first controller call".
+  std::string where() const;
 };
 
 struct WorkerOutcome {
